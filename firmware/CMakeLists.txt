@@ -1,0 +1,22 @@
+# Firmware core: C11, no heap, no global mutable state.
+# Built twice on the host: slosh_core_f64 (double, the host reference used by
+# the tools) and slosh_core_f32 (float, the MCU scalar type).
+set(SLOSH_CORE_SOURCES
+  src/slosh_params.c
+  src/slosh_excitation.c
+  src/slosh_model.c
+  src/slosh_height.c
+  src/slosh_estimator.c
+)
+
+function(slosh_add_core name real_double)
+  add_library(${name} STATIC ${SLOSH_CORE_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_definitions(${name} PUBLIC SLOSH_REAL_DOUBLE=${real_double})
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion $<$<EQUAL:${real_double},0>:-Wdouble-promotion> -ffp-contract=off)
+  target_link_libraries(${name} PUBLIC m)
+endfunction()
+
+slosh_add_core(slosh_core_f64 1)
+slosh_add_core(slosh_core_f32 0)

@@ -1,0 +1,86 @@
+/* slosh_height.c - sloshing-height formulations (see header). */
+#include "slosh/slosh_height.h"
+
+#include <stddef.h>
+
+slosh_status slosh_height_check(slosh_model_kind kind, slosh_height_formula formula)
+{
+    const int pen = (kind == SLOSH_MODEL_PEN);
+    switch (formula) {
+    case SLOSH_HEIGHT_PMSD:
+    case SLOSH_HEIGHT_L:
+    case SLOSH_HEIGHT_NL:
+    case SLOSH_HEIGHT_LP: return pen ? SLOSH_E_UNSUPPORTED : SLOSH_OK;
+    case SLOSH_HEIGHT_PEN_TAN:
+    case SLOSH_HEIGHT_PEN_TAN_XY:
+    case SLOSH_HEIGHT_PEN_RAD:
+    case SLOSH_HEIGHT_PEN_VERT: return pen ? SLOSH_OK : SLOSH_E_UNSUPPORTED;
+    }
+    return SLOSH_E_UNSUPPORTED;
+}
+
+int slosh_height_sums_modes(slosh_height_formula formula)
+{
+    return formula == SLOSH_HEIGHT_PMSD || formula == SLOSH_HEIGHT_PEN_RAD ||
+           formula == SLOSH_HEIGHT_PEN_VERT;
+}
+
+slosh_status slosh_height_mode(const slosh_params *p, int n, slosh_height_formula formula,
+                               const slosh_real q[2], slosh_real *eta)
+{
+    if (p == NULL || q == NULL || eta == NULL) return SLOSH_E_NULL;
+    if (n < 0 || n >= p->n_modes) return SLOSH_E_RANGE;
+    const slosh_mode_params *m = &p->mode[n];
+    const slosh_real R = p->container.radius, h = p->container.fill_height;
+    const slosh_real xi2m1 = m->xi * m->xi - SLOSH_R(1);
+    const slosh_real r = slosh_sqrt(q[0] * q[0] + q[1] * q[1]);
+    switch (formula) {
+    case SLOSH_HEIGHT_PMSD:
+        *eta = SLOSH_R(2) * R * m->omega * m->omega / (p->container.gravity * xi2m1) * r;
+        return SLOSH_OK;
+    case SLOSH_HEIGHT_NL:
+        *eta = m->xi * m->xi * h * m->mass / (p->liquid_mass * R) * r;
+        return SLOSH_OK;
+    case SLOSH_HEIGHT_L:
+    case SLOSH_HEIGHT_LP:
+        *eta = SLOSH_R(4) * h * m->mass / (p->liquid_mass * R) * r;
+        return SLOSH_OK;
+    default: break;
+    }
+    const slosh_real sy = slosh_sin(q[0]), cy = slosh_cos(q[0]);
+    const slosh_real sx = slosh_sin(q[1]), cx = slosh_cos(q[1]);
+    switch (formula) {
+    case SLOSH_HEIGHT_PEN_RAD:
+        *eta = SLOSH_R(2) * R / xi2m1 * slosh_sqrt(sy * sy * cx * cx + sx * sx);
+        return SLOSH_OK;
+    case SLOSH_HEIGHT_PEN_VERT: {
+        /* 1 - cx cy = 2 sin^2 via half angles would be more accurate near 0;
+         * use the identity 1 - cos a cos b = (1 - cos a) + cos a (1 - cos b). */
+        const slosh_real hx = slosh_sin(SLOSH_R(0.5) * q[1]), hy = slosh_sin(SLOSH_R(0.5) * q[0]);
+        const slosh_real one_minus = SLOSH_R(2) * hx * hx + cx * SLOSH_R(2) * hy * hy;
+        *eta = SLOSH_R(2) * R / xi2m1 * slosh_sqrt(SLOSH_R(2) * (one_minus > 0 ? one_minus : 0));
+        return SLOSH_OK;
+    }
+    case SLOSH_HEIGHT_PEN_TAN: {
+        const slosh_real c = slosh_fabs(cx * cy);
+        if (!(c > SLOSH_R(1e-6))) return SLOSH_E_SINGULAR;
+        /* sin^2 beta = 1 - cx^2 cy^2 = sx^2 + cx^2 sy^2 */
+        *eta = R * slosh_sqrt(sx * sx + cx * cx * sy * sy) / c;
+        return SLOSH_OK;
+    }
+    case SLOSH_HEIGHT_PEN_TAN_XY: {
+        if (!(slosh_fabs(cx) > SLOSH_R(1e-6)) || !(slosh_fabs(cy) > SLOSH_R(1e-6))) return SLOSH_E_SINGULAR;
+        const slosh_real tx = sx / cx, ty = sy / cy;
+        *eta = R * slosh_sqrt(tx * tx + ty * ty);
+        return SLOSH_OK;
+    }
+    default: break;
+    }
+    return SLOSH_E_UNSUPPORTED;
+}
+
+slosh_real slosh_height_vortex(const slosh_params *p, slosh_real w_z)
+{
+    const slosh_real R = p->container.radius;
+    return R * R * w_z * w_z / (SLOSH_R(4) * p->container.gravity);
+}

@@ -1,0 +1,104 @@
+// cmd_estimate.cpp - `slosh estimate`: sloshing height over a motion.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "motion_csv.hpp"
+#include "paper_paths.hpp"
+#include "trace_output.hpp"
+
+namespace slosh {
+
+const char *const kEstimateHelp =
+    "usage: slosh estimate (--path Se|Sc|Sg|Te|Tc|Tg [--duration T] | --motion FILE.csv)\n"
+    "                      --out eta.csv [--plot eta.png]\n"
+    "                      [--radius R] [--height H] [--model pmd|pmsd|lmsd|pen]\n"
+    "                      [--height-formula pmsd|pen-tan|pen-tan-xy|pen-rad|pen-vert|l|nl|lp]\n"
+    "                      [--modes N] [--alpha A --w W] [--rate HZ] [--rest FACTOR]\n"
+    "\n"
+    "Estimates the sloshing height at the container wall over a container motion.\n"
+    "  --path P        one of the paper's Table 3 paths with the modified trapezoidal law;\n"
+    "                  --duration T [s] defaults to the experiment's (Table 4);\n"
+    "                  --path-a, --path-b, --path-d [m], --path-tilt-deg override the constants\n"
+    "  --motion F      a motion CSV (see README: t,x,y,z,vx..az + theta/psi/quaternion block,\n"
+    "                  or t,x,y,z,theta|psi, differentiated by local cubic least squares\n"
+    "                  over +/- --smooth-window seconds, default 0.025)\n"
+    "  --model         pmd (default), pmsd (--alpha, default 0.58, --w, default 2), lmsd, pen\n"
+    "  --height-formula default pmsd for surface models, pen-tan for pen\n"
+    "  --modes N       1..5 sloshing modes (default 3)\n"
+    "  --rate HZ       fixed integration rate (default 1000; RK4)\n"
+    "  --rest FACTOR   simulated rest after the motion, as a fraction of its duration (default 0.5)\n"
+    "  --out F         CSV: t,eta,eta_1..eta_N (metres); written only if everything succeeds\n"
+    "  --plot F        PNG plot of eta(t)\n"
+    "Container: --radius R (0.049) --height H (0.078) [m], --density, --viscosity, --gravity.\n"
+    "Prints max eta during the motion and max/mean eta at rest.\n";
+
+int cmd_estimate(const std::vector<std::string> &argv)
+{
+    std::set<std::string> valued = kContainerOptions;
+    valued.insert(kModelOptions.begin(), kModelOptions.end());
+    for (const char *o : {"path", "duration", "motion", "out", "plot", "rate", "rest", "path-a", "path-b",
+                          "path-d", "path-tilt-deg", "smooth-window"})
+        valued.insert(o);
+    const Args a(argv, valued, {});
+    const std::string out = a.required("out");
+    const ModelChoice mc = model_from_args(a);
+    const slosh_params p = params_from_args(a, mc.n_modes);
+    EstimateSettings s = mc.settings;
+    s.rate_hz = a.number("rate", 1000.0, true);
+    const double rest_factor = a.number("rest", 0.5, false);
+    if (rest_factor < 0) throw UsageError("--rest: must be >= 0");
+
+    Motion motion;
+    std::string what;
+    const bool by_path = a.has("path"), by_file = a.has("motion");
+    if (by_path == by_file) throw UsageError("give exactly one of --path or --motion");
+    if (by_path) {
+        PaperPath path;
+        const std::string name = a.required("path");
+        if (!paper_path_from_name(name, &path))
+            throw UsageError("--path: unknown path '" + name + "' (Se, Sc, Sg, Te, Tc, Tg)");
+        const double T = a.number("duration", paper_path_duration(path), true);
+        PathConstants k;
+        k.a = a.number("path-a", k.a, true);
+        k.b = a.number("path-b", k.b, true);
+        k.d = a.number("path-d", k.d, true);
+        k.tilt = a.number("path-tilt-deg", k.tilt * 180.0 / 3.14159265358979323846, false) * 3.14159265358979323846 / 180.0;
+        motion = PaperPathMotion(path, T, k).sample(s.rate_hz, T);
+        what = std::string("path ") + name;
+    } else {
+        if (a.has("duration") || a.has("path-a") || a.has("path-b") || a.has("path-d") || a.has("path-tilt-deg"))
+            throw UsageError("--duration and --path-* go with --path");
+        MotionCsvOptions mo;
+        mo.smooth_half_width = a.number("smooth-window", mo.smooth_half_width, true);
+        bool diff = false;
+        motion = read_motion_csv(a.required("motion"), mo, &diff);
+        what = "motion " + a.required("motion") + (diff ? " (differentiated)" : "");
+    }
+    s.rest = rest_factor * motion.duration();
+    const HeightTrace tr = simulate_motion(motion, p, s);
+    const std::string title = what + ", " + model_name(s.config.model) + " N=" + std::to_string(mc.n_modes) + ", " +
+                              height_formula_name(s.config.formula);
+    write_trace_outputs(tr, out, a.str("plot", ""), title);
+
+    const TraceSummary sum = summarize(tr);
+    double t_peak = 0, best = -1;
+    for (size_t i = 0; i < tr.t.size(); ++i)
+        if (tr.t[i] <= tr.motion_end && tr.eta[i] > best) best = tr.eta[i], t_peak = tr.t[i];
+    const slosh_container &c = p.container;
+    std::printf("%s: %s motion, %.3f s, %zu samples\n", what.c_str(), rotation_kind_name(motion.kind),
+                motion.duration(), motion.samples.size());
+    std::printf("container: R = %.1f mm, h = %.1f mm (h/R = %.3f)\n", c.radius * 1e3, c.fill_height * 1e3,
+                c.fill_height / c.radius);
+    std::printf("model: %s, N = %d, height formula %s, RK4 at %.0f Hz, rest %.3f s\n", model_name(s.config.model),
+                mc.n_modes, height_formula_name(s.config.formula), s.rate_hz, s.rest);
+    std::printf("max eta during motion: %.2f mm at t = %.3f s\n", sum.max_motion * 1e3, t_peak);
+    std::printf("max eta at rest:       %.2f mm\n", sum.max_rest * 1e3);
+    std::printf("mean eta at rest:      %.2f mm\n", sum.mean_rest * 1e3);
+    std::printf("wrote %s%s%s\n", out.c_str(), a.has("plot") ? " and " : "", a.str("plot", "").c_str());
+    return 0;
+}
+
+}  // namespace slosh

@@ -1,0 +1,179 @@
+// cmd_validate.cpp - `slosh validate`: estimators against measured heights.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "atomic_file.hpp"
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "json.hpp"
+#include "trace_output.hpp"
+#include "validation.hpp"
+
+namespace slosh {
+
+const char *const kValidateHelp =
+    "usage: slosh validate --data DIR [--model M --height-formula F --modes N --alpha A --w W]\n"
+    "                      [--standard] [--json FILE] [--plot-dir DIR] [--markdown]\n"
+    "\n"
+    "Runs the estimator on every experiment folder in DIR (motion.csv, measured.csv,\n"
+    "meta.json; layout as tests/data/validation) and prints the paper's accuracy indices\n"
+    "per run (eqs. 63-64): eps = peak error during the motion [%], lambda = mean error\n"
+    "in the rest phase [T, 1.5T] normalised by the mean measured height during the motion [%].\n"
+    "  --standard     evaluate the paper's configurations: PMD N=1,2,3, PEN-tan, PEN-tan-xy\n"
+    "                 (instead of the one given by --model ...)\n"
+    "  --json FILE    write every index and the summary as JSON\n"
+    "  --plot-dir D   one PNG per run: model against measured eta(t)\n"
+    "  --markdown     print the tables as Markdown\n";
+
+namespace {
+
+struct Summary {
+    double mean_eps = 0, mean_abs_eps = 0, min_eps = 0, max_eps = 0, mean_lambda = 0, mean_abs_lambda = 0;
+};
+
+Summary summarize_runs(const std::vector<ValidationRun> &runs)
+{
+    Summary s;
+    s.min_eps = 1e300;
+    s.max_eps = -1e300;
+    for (const auto &r : runs) {
+        s.mean_eps += r.idx.eps;
+        s.mean_abs_eps += std::fabs(r.idx.eps);
+        s.mean_lambda += r.idx.lambda;
+        s.mean_abs_lambda += std::fabs(r.idx.lambda);
+        s.min_eps = std::min(s.min_eps, r.idx.eps);
+        s.max_eps = std::max(s.max_eps, r.idx.eps);
+    }
+    const double n = static_cast<double>(runs.size());
+    s.mean_eps /= n;
+    s.mean_abs_eps /= n;
+    s.mean_lambda /= n;
+    s.mean_abs_lambda /= n;
+    return s;
+}
+
+void plot_run(const std::string &dir, const ValidationRun &r, const std::string &label)
+{
+    PlotSpec p = trace_plot(r.trace, r.name + ": " + label + " against measured", false);
+    p.series[0].label = label;
+    PlotSeries m{"measured |eta|", r.meas_t, {}, "lines lw 1 lc rgb 'black'"};
+    for (double e : r.meas_eta) m.y.push_back(e * 1e3);
+    p.series.insert(p.series.begin(), m);
+    // Show the analysed window [0, 2T] only.
+    PlotSpec clipped = p;
+    for (auto &s : clipped.series) {
+        PlotSeries c{s.label, {}, {}, s.style};
+        for (size_t i = 0; i < s.x.size(); ++i)
+            if (s.x[i] >= -0.2 && s.x[i] <= 2.0 * r.duration) c.x.push_back(s.x[i]), c.y.push_back(s.y[i]);
+        s = c;
+    }
+    clipped.vline = r.duration;
+    std::string fname = label;
+    for (char &c : fname)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    plot_png((std::filesystem::path(dir) / (r.name + "_" + fname + ".png")).string(), clipped);
+}
+
+}  // namespace
+
+int cmd_validate(const std::vector<std::string> &argv)
+{
+    std::set<std::string> valued = kModelOptions;
+    for (const char *o : {"data", "json", "plot-dir"}) valued.insert(o);
+    const Args a(argv, valued, {"standard", "markdown"});
+    const std::string data = a.required("data");
+    std::vector<ValidationConfig> configs;
+    if (a.flag("standard")) {
+        for (const auto &o : kModelOptions)
+            if (a.has(o)) throw UsageError("--standard fixes the models; drop --" + o);
+        configs = standard_validation_configs();
+    } else {
+        const ModelChoice mc = model_from_args(a);
+        ValidationConfig c;
+        c.settings = mc.settings;
+        c.n_modes = mc.n_modes;
+        c.label = std::string(model_name(mc.settings.config.model)) + " N=" + std::to_string(mc.n_modes) + " " +
+                  height_formula_name(mc.settings.config.formula);
+        configs.push_back(c);
+    }
+    const std::string plot_dir = a.str("plot-dir", "");
+    if (!plot_dir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(plot_dir, ec);
+        if (ec) throw UsageError("--plot-dir: cannot create " + plot_dir + ": " + ec.message());
+    }
+    const std::vector<std::string> dirs = list_validation_runs(data);
+    std::vector<std::vector<ValidationRun>> results(configs.size());
+    for (size_t c = 0; c < configs.size(); ++c)
+        for (const auto &d : dirs) {
+            ValidationRun r = validate_run(d, configs[c]);
+            if (!plot_dir.empty()) plot_run(plot_dir, r, configs[c].label);
+            r.trace = HeightTrace();  // keep memory bounded
+            results[c].push_back(std::move(r));
+        }
+
+    const bool md = a.flag("markdown");
+    const char *sep = md ? " | " : "  ";
+    auto row_start = [&]() { return md ? "| " : ""; };
+    auto row_end = [&]() { return md ? " |" : ""; };
+    // Table 1: per-run peaks and eps/lambda for each configuration.
+    std::printf("%s%-28s%s%-5s%s%5s%s%9s", row_start(), "run", sep, "kind", sep, "T [s]", sep, "meas [mm]");
+    for (const auto &c : configs) std::printf("%s%14s%s%14s", sep, (c.label + " eps").c_str(), sep, (c.label + " lam").c_str());
+    std::printf("%s\n", row_end());
+    if (md) {
+        std::printf("|---|---|---:|---:");
+        for (size_t i = 0; i < configs.size(); ++i) std::printf("|---:|---:");
+        std::printf("|\n");
+    }
+    for (size_t r = 0; r < dirs.size(); ++r) {
+        const ValidationRun &v = results[0][r];
+        std::printf("%s%-28s%s%-5s%s%5.1f%s%9.2f", row_start(), v.name.c_str(), sep, v.kind.c_str(), sep, v.duration, sep,
+                    v.idx.peak_measured * 1e3);
+        for (size_t c = 0; c < configs.size(); ++c)
+            std::printf("%s%14.2f%s%14.2f", sep, results[c][r].idx.eps, sep, results[c][r].idx.lambda);
+        std::printf("%s\n", row_end());
+    }
+    std::printf("\nsummary over %zu runs [%%]:\n", dirs.size());
+    std::printf("%s%-16s%s%9s%s%9s%s%9s%s%9s%s%9s%s%9s%s\n", row_start(), "config", sep, "mean eps", sep, "mean|eps|", sep,
+                "min eps", sep, "max eps", sep, "mean lam", sep, "mean|lam|", row_end());
+    if (md) std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+    std::vector<Summary> sums;
+    for (size_t c = 0; c < configs.size(); ++c) {
+        const Summary s = summarize_runs(results[c]);
+        sums.push_back(s);
+        std::printf("%s%-16s%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s\n", row_start(), configs[c].label.c_str(), sep,
+                    s.mean_eps, sep, s.mean_abs_eps, sep, s.min_eps, sep, s.max_eps, sep, s.mean_lambda, sep,
+                    s.mean_abs_lambda, row_end());
+    }
+    if (a.has("json")) {
+        std::ostringstream js;
+        js.precision(10);
+        js << "{\n  \"data\": \"" << json_escape(data) << "\",\n  \"configs\": [\n";
+        for (size_t c = 0; c < configs.size(); ++c) {
+            const Summary &s = sums[c];
+            js << "    {\"label\": \"" << json_escape(configs[c].label) << "\", \"model\": \""
+               << model_name(configs[c].settings.config.model) << "\", \"height_formula\": \""
+               << height_formula_name(configs[c].settings.config.formula) << "\", \"modes\": " << configs[c].n_modes
+               << ",\n     \"summary\": {\"mean_eps\": " << s.mean_eps << ", \"mean_abs_eps\": " << s.mean_abs_eps
+               << ", \"min_eps\": " << s.min_eps << ", \"max_eps\": " << s.max_eps << ", \"mean_lambda\": "
+               << s.mean_lambda << ", \"mean_abs_lambda\": " << s.mean_abs_lambda << "},\n     \"runs\": [\n";
+            for (size_t r = 0; r < results[c].size(); ++r) {
+                const ValidationRun &v = results[c][r];
+                js << "       {\"name\": \"" << json_escape(v.name) << "\", \"kind\": \"" << json_escape(v.kind)
+                   << "\", \"duration\": " << v.duration << ", \"peak_measured\": " << v.idx.peak_measured
+                   << ", \"peak_model\": " << v.idx.peak_model << ", \"eps\": " << v.idx.eps
+                   << ", \"lambda\": " << v.idx.lambda << "}" << (r + 1 < results[c].size() ? "," : "") << "\n";
+            }
+            js << "     ]}" << (c + 1 < configs.size() ? "," : "") << "\n";
+        }
+        js << "  ]\n}\n";
+        write_file_atomic(a.required("json"), js.str());
+    }
+    return 0;
+}
+
+}  // namespace slosh

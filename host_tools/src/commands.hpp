@@ -1,0 +1,20 @@
+// commands.hpp - the slosh tool's sub-commands. Each returns the exit code
+// (0 success) and throws UsageError / CsvError for bad input (exit 2).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace slosh {
+
+int cmd_params(const std::vector<std::string> &args);
+int cmd_estimate(const std::vector<std::string> &args);
+int cmd_validate(const std::vector<std::string> &args);
+int cmd_bench(const std::vector<std::string> &args);
+
+extern const char *const kParamsHelp;
+extern const char *const kEstimateHelp;
+extern const char *const kValidateHelp;
+extern const char *const kBenchHelp;
+
+}  // namespace slosh

@@ -1,0 +1,34 @@
+// json.hpp - a small JSON reader (objects, arrays, strings, numbers, true,
+// false, null) for the validation metadata, and string escaping for writers.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace slosh {
+
+struct JsonError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct JsonValue {
+    enum class Type { Null, Bool, Number, String, Array, Object } type = Type::Null;
+    bool boolean = false;
+    double number = 0;
+    std::string string;
+    std::vector<JsonValue> array;
+    std::map<std::string, JsonValue> object;
+
+    const JsonValue *find(const std::string &key) const;
+    // Typed accessors that throw JsonError naming the key.
+    double number_at(const std::string &key) const;
+    std::string string_at(const std::string &key) const;
+};
+
+JsonValue parse_json(const std::string &text, const std::string &name);
+std::string json_escape(const std::string &s);
+
+}  // namespace slosh

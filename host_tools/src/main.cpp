@@ -1,0 +1,78 @@
+// main.cpp - the `slosh` command-line tool.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "json.hpp"
+#include "motion_csv.hpp"
+#include "plot.hpp"
+#include "simulate.hpp"
+
+namespace {
+
+const char *const kUsage =
+    "usage: slosh <command> [options]    (slosh <command> --help for details)\n"
+    "\n"
+    "Sloshing-height estimation for open cylindrical containers carried by a robot.\n"
+    "commands:\n"
+    "  params     equivalent-model parameters of a container (omega_n, l_n, m_n, h_n, zeta_n)\n"
+    "  estimate   sloshing height over a motion (paper path or motion CSV) -> CSV and PNG\n"
+    "  validate   estimators against measured heights; accuracy indices eps and lambda\n"
+    "  bench      estimator throughput\n"
+    "exit codes: 0 success, 1 runtime failure, 2 bad input\n";
+
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    using namespace slosh;
+    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+        std::fputs(kUsage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    const std::string cmd = argv[1];
+    const std::vector<std::string> args(argv + 2, argv + argc);
+    struct Entry {
+        const char *name;
+        int (*fn)(const std::vector<std::string> &);
+        const char *help;
+    };
+    const Entry entries[] = {{"params", cmd_params, kParamsHelp},
+                             {"estimate", cmd_estimate, kEstimateHelp},
+                             {"validate", cmd_validate, kValidateHelp},
+                             {"bench", cmd_bench, kBenchHelp}};
+    for (const Entry &e : entries) {
+        if (cmd != e.name) continue;
+        for (const auto &a : args)
+            if (a == "--help" || a == "-h") {
+                std::fputs(e.help, stdout);
+                return 0;
+            }
+        try {
+            return e.fn(args);
+        } catch (const UsageError &x) {
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, x.what());
+            return 2;
+        } catch (const CsvError &x) {
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, x.what());
+            return 2;
+        } catch (const JsonError &x) {
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, x.what());
+            return 2;
+        } catch (const SimulationError &x) {
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, x.what());
+            return 2;
+        } catch (const std::exception &x) {
+            std::fprintf(stderr, "slosh %s: error: %s\n", e.name, x.what());
+            return 1;
+        }
+    }
+    std::fprintf(stderr, "slosh: unknown command '%s'\n%s", cmd.c_str(), kUsage);
+    return 2;
+}

@@ -1,0 +1,52 @@
+// paper_paths.hpp - the six 4D paths of the sloshing paper's Table 3
+// (Se, Sc, Sg: SCARA; Te, Tc, Tg: tilting), driven by the modified
+// trapezoidal law over a duration T.
+//
+// Kept exactly as Table 3 prints them (constants overridable). DESIGN.md
+// section 3 and shared/validation/README.md record how the executed robot
+// motions differ (z sign of Se/Te, b = 1.5 for Sc/Tc, two tilt periods for
+// Te/Tc); validation uses the executed motions from the data files instead.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "motion.hpp"
+#include "motion_law.hpp"
+
+namespace slosh {
+
+struct PathConstants {
+    double a = 0.5;            // eight-shaped path size [m]
+    double b = 1.0;            // z-scaling / x-translation [m]
+    double d = 0.3;            // rotation-axis distance [m]
+    double tilt = 3.14159265358979323846 / 6.0;  // tilt amplitude [rad]
+};
+
+enum class PaperPath { Se, Sc, Sg, Te, Tc, Tg };
+
+// "Se" ... "Tg" (case-sensitive); false if unknown.
+bool paper_path_from_name(const std::string &name, PaperPath *out);
+const char *paper_path_name(PaperPath p);
+std::vector<PaperPath> all_paper_paths();
+// Duration used in the experiments (Table 4).
+double paper_path_duration(PaperPath p);
+RotationKind paper_path_kind(PaperPath p);
+
+class PaperPathMotion {
+public:
+    PaperPathMotion(PaperPath path, double duration, const PathConstants &k = PathConstants());
+    RotationKind kind() const { return paper_path_kind(path_); }
+    double duration() const { return law_.duration(); }
+    // Exact sample at any time (rest before 0 and after T).
+    MotionSample at(double t) const;
+    // Samples at t = i/rate for t in [0, t_end].
+    Motion sample(double rate_hz, double t_end) const;
+
+private:
+    PaperPath path_;
+    ModifiedTrapezoid law_;
+    PathConstants k_;
+};
+
+}  // namespace slosh

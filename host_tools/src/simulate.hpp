@@ -1,0 +1,57 @@
+// simulate.hpp - runs the firmware estimator over a whole container motion.
+//
+// The estimator steps at a fixed rate. Motion samples are turned into
+// body-frame excitations (slosh_excitation.h); between two samples the
+// excitation is interpolated linearly, and after the last sample the
+// container is held at rest in its final pose for `rest` seconds.
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "motion.hpp"
+#include "slosh/slosh_estimator.h"
+
+namespace slosh {
+
+struct EstimateSettings {
+    slosh_estimator_config config{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    double rate_hz = 1000.0;
+    double rest = -1.0;  // seconds after the motion; < 0: half the motion duration
+};
+
+struct HeightTrace {
+    std::vector<double> t;
+    std::vector<double> eta;                // total height [m]
+    std::vector<std::vector<double>> mode;  // [mode][sample] per-mode map values [m]
+    double motion_end = 0;                  // time the motion ends (rest begins)
+};
+
+struct TraceSummary {
+    double max_motion = 0;  // max eta for t <= motion_end
+    double max_rest = 0;    // max eta for t > motion_end
+    double mean_rest = 0;
+};
+
+struct SimulationError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Excitation at any time t in [t0, t1] (the caller interpolates as it likes).
+using ExcitationFn = std::function<slosh_excitation(double t)>;
+
+// Precomputes the excitation of every sample and interpolates linearly;
+// holds the final pose at rest after the last sample.
+ExcitationFn sampled_excitation(const Motion &m, double g);
+
+HeightTrace simulate(const ExcitationFn &exc, double t0, double motion_end, double t_end,
+                     const slosh_params &params, const EstimateSettings &s);
+
+// Convenience: a sampled motion with s.rest after it.
+HeightTrace simulate_motion(const Motion &m, const slosh_params &params, const EstimateSettings &s);
+
+TraceSummary summarize(const HeightTrace &tr);
+
+}  // namespace slosh

@@ -1,0 +1,22 @@
+// trace_output.hpp - height traces to CSV (t,eta,eta_1..eta_N in metres) and PNG.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "plot.hpp"
+#include "simulate.hpp"
+
+namespace slosh {
+
+void write_trace_csv(std::ostream &out, const HeightTrace &tr);
+
+// Plot of eta(t) in mm (total and each mode), with the motion end marked.
+PlotSpec trace_plot(const HeightTrace &tr, const std::string &title, bool per_mode);
+
+// Writes the CSV and, if plot_path is not empty, the PNG; nothing is left
+// behind if either fails.
+void write_trace_outputs(const HeightTrace &tr, const std::string &csv_path, const std::string &plot_path,
+                         const std::string &title);
+
+}  // namespace slosh
