@@ -1,0 +1,125 @@
+// Tests of slosh_params: Table 2 of the 4D sloshing paper and input checks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "slosh/slosh_params.h"
+
+namespace {
+
+// |value - printed| must not exceed half a unit of the printed last digit.
+void expect_printed(double value, double printed, int decimals, const char *what)
+{
+    const double half_unit = 0.5 * std::pow(10.0, -decimals) * (1 + 1e-9);
+    EXPECT_LE(std::fabs(value - printed), half_unit) << what << ": computed " << value << ", printed " << printed;
+}
+
+struct Table2Row {
+    double h_mm, mF;
+    double omega[3], l_mm[3], m[3], hn_mm[3], zeta[3];
+};
+
+// Table 2 of Di Leva et al. (R = 49 mm), as printed.
+const Table2Row kTable2[] = {
+    {30, 0.2259, {17.2772, 32.6174, 41.3319}, {32.9, 9.2, 5.7}, {0.1358, 0.0050, 0.0012}, {-6.6, 5.8, 9.3},
+     {0.0064, 0.0051, 0.0050}},
+    {49, 0.3689, {18.7189, 32.6644, 41.3331}, {28.0, 9.2, 5.7}, {0.1595, 0.0050, 0.0012}, {-0.8, 15.3, 18.8},
+     {0.0055, 0.0050, 0.0050}},
+    {78, 0.5873, {19.1414, 32.6651, 41.3331}, {26.8, 9.2, 5.7}, {0.1667, 0.0050, 0.0012}, {12.5, 29.8, 33.3},
+     {0.0052, 0.0050, 0.0050}},
+};
+
+}  // namespace
+
+TEST(Params, ReproducesTable2ToEveryPrintedDigit)
+{
+    for (const auto &row : kTable2) {
+        slosh_container c;
+        slosh_container_water(&c, 0.049, row.h_mm * 1e-3);
+        slosh_params p;
+        ASSERT_GE(slosh_params_compute(&c, 3, &p), 0);
+        SCOPED_TRACE("h = " + std::to_string(row.h_mm) + " mm");
+        expect_printed(p.liquid_mass, row.mF, 4, "m_F");
+        for (int n = 0; n < 3; ++n) {
+            SCOPED_TRACE("mode " + std::to_string(n + 1));
+            expect_printed(p.mode[n].omega, row.omega[n], 4, "omega");
+            expect_printed(p.mode[n].length * 1e3, row.l_mm[n], 1, "l");
+            expect_printed(p.mode[n].mass, row.m[n], 4, "m");
+            expect_printed(p.mode[n].height * 1e3, row.hn_mm[n], 1, "h_n");
+            expect_printed(p.mode[n].zeta, row.zeta[n], 4, "zeta");
+        }
+    }
+}
+
+TEST(Params, BesselRootsAreZerosOfJ1Prime)
+{
+    for (int n = 1; n <= SLOSH_MAX_MODES; ++n) {
+        const double x = slosh_bessel_j1p_root(n);
+        // J1'(x) = (J0(x) - J2(x)) / 2, evaluated independently by the C++17 library.
+        const double d = 0.5 * (std::cyl_bessel_j(0.0, x) - std::cyl_bessel_j(2.0, x));
+        EXPECT_NEAR(d, 0.0, 1e-9) << "root " << n;
+        if (n > 1) {
+            EXPECT_GT(x, slosh_bessel_j1p_root(n - 1) + 3.0);
+        }
+    }
+    EXPECT_EQ(slosh_bessel_j1p_root(0), 0.0);
+    EXPECT_EQ(slosh_bessel_j1p_root(6), 0.0);
+}
+
+TEST(Params, PendulumLengthMatchesEq29)
+{
+    slosh_container c;
+    slosh_container_water(&c, 0.05, 0.06);
+    slosh_params p;
+    ASSERT_EQ(slosh_params_compute(&c, 5, &p), SLOSH_OK);
+    for (int n = 0; n < 5; ++n) {
+        const double xi = p.mode[n].xi;
+        EXPECT_NEAR(p.mode[n].length, 0.05 / (xi * std::tanh(xi * 0.06 / 0.05)), 1e-12);
+    }
+}
+
+TEST(Params, RejectsBadInputAndLeavesOutputUntouched)
+{
+    slosh_params p;
+    p.n_modes = 42;
+    slosh_container c;
+    slosh_container_water(&c, 0.049, 0.078);
+    EXPECT_EQ(slosh_params_compute(nullptr, 3, &p), SLOSH_E_NULL);
+    EXPECT_EQ(slosh_params_compute(&c, 3, nullptr), SLOSH_E_NULL);
+    EXPECT_EQ(slosh_params_compute(&c, 0, &p), SLOSH_E_RANGE);
+    EXPECT_EQ(slosh_params_compute(&c, 6, &p), SLOSH_E_RANGE);
+    slosh_container bad = c;
+    bad.radius = -0.01;
+    EXPECT_EQ(slosh_params_compute(&bad, 3, &p), SLOSH_E_RANGE);
+    bad = c;
+    bad.fill_height = 0;
+    EXPECT_EQ(slosh_params_compute(&bad, 3, &p), SLOSH_E_RANGE);
+    bad = c;
+    bad.radius = NAN;
+    EXPECT_EQ(slosh_params_compute(&bad, 3, &p), SLOSH_E_NONFINITE);
+    bad = c;
+    bad.gravity = INFINITY;
+    EXPECT_EQ(slosh_params_compute(&bad, 3, &p), SLOSH_E_NONFINITE);
+    bad = c;
+    bad.kinematic_viscosity = 0;
+    EXPECT_EQ(slosh_params_compute(&bad, 3, &p), SLOSH_E_RANGE);
+    bad = c;
+    bad.fill_height = 0.29 * bad.radius;  // h/R below 0.3
+    EXPECT_EQ(slosh_params_compute(&bad, 3, &p), SLOSH_E_RANGE);
+    bad.fill_height = 3.01 * bad.radius;  // above 3
+    EXPECT_EQ(slosh_params_compute(&bad, 3, &p), SLOSH_E_RANGE);
+    EXPECT_EQ(p.n_modes, 42);  // untouched by every failed call
+}
+
+TEST(Params, WarnsOutsideValidatedRange)
+{
+    slosh_container c;
+    slosh_params p;
+    slosh_container_water(&c, 0.05, 0.025);  // h/R = 0.5
+    EXPECT_EQ(slosh_params_compute(&c, 3, &p), SLOSH_WARN_UNVALIDATED_RANGE);
+    slosh_container_water(&c, 0.05, 0.1);  // h/R = 2
+    EXPECT_EQ(slosh_params_compute(&c, 3, &p), SLOSH_WARN_UNVALIDATED_RANGE);
+    slosh_container_water(&c, 0.05, 0.05);
+    EXPECT_EQ(slosh_params_compute(&c, 3, &p), SLOSH_OK);
+    EXPECT_STRNE(slosh_status_str(SLOSH_E_RANGE), "");
+}
