@@ -11,10 +11,12 @@ int cmd_params(const std::vector<std::string> &args);
 int cmd_estimate(const std::vector<std::string> &args);
 int cmd_validate(const std::vector<std::string> &args);
 int cmd_bench(const std::vector<std::string> &args);
+int cmd_demo(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
 extern const char *const kValidateHelp;
 extern const char *const kBenchHelp;
+extern const char *const kDemoHelp;
 
 }  // namespace slosh

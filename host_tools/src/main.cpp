@@ -25,6 +25,7 @@ const char *const kUsage =
     "  estimate   sloshing height over a motion (paper path or motion CSV) -> CSV and PNG\n"
     "  validate   estimators against measured heights; accuracy indices eps and lambda\n"
     "  bench      estimator throughput\n"
+    "  demo       the six paper motions with PMD and PEN-tan: table and plots\n"
     "exit codes: 0 success, 1 runtime failure, 2 bad input\n";
 
 }  // namespace
@@ -46,7 +47,8 @@ int main(int argc, char **argv)
     const Entry entries[] = {{"params", cmd_params, kParamsHelp},
                              {"estimate", cmd_estimate, kEstimateHelp},
                              {"validate", cmd_validate, kValidateHelp},
-                             {"bench", cmd_bench, kBenchHelp}};
+                             {"bench", cmd_bench, kBenchHelp},
+                             {"demo", cmd_demo, kDemoHelp}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;
         for (const auto &a : args)

@@ -1,1 +1,237 @@
+// End-to-end tests of the `slosh` command-line tool: outputs, and exit code 2
+// with a message and no output file for every kind of bad input.
 #include <gtest/gtest.h>
+
+#include <png.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct CliRun {
+    int code;
+    std::string out, err;
+};
+
+std::string slurp(const std::string &p)
+{
+    std::ifstream f(p);
+    std::ostringstream os;
+    os << f.rdbuf();
+    return os.str();
+}
+
+bool exists(const std::string &p) { return static_cast<bool>(std::ifstream(p)); }
+
+// Unique per process: CTest runs the tests of this file in parallel.
+std::string tmp(const std::string &name)
+{
+    return ::testing::TempDir() + "/slosh_cli_" + std::to_string(static_cast<long>(::getpid())) + "_" + name;
+}
+
+CliRun slosh(const std::string &args)
+{
+    const std::string o = tmp("stdout"), e = tmp("stderr");
+    const std::string cmd = std::string(SLOSH_CLI_PATH) + " " + args + " >" + o + " 2>" + e + " </dev/null";
+    const int st = std::system(cmd.c_str());
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+}
+
+void write(const std::string &path, const std::string &text)
+{
+    std::ofstream(path) << text;
+}
+
+// Decodes a PNG; returns false if it is not one.
+bool read_png(const std::string &path, int *w, int *h, int *distinct_rows)
+{
+    FILE *f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        std::fclose(f);
+        return false;
+    }
+    png_init_io(png, f);
+    png_read_png(png, info, PNG_TRANSFORM_STRIP_16 | PNG_TRANSFORM_PACKING | PNG_TRANSFORM_EXPAND, nullptr);
+    *w = static_cast<int>(png_get_image_width(png, info));
+    *h = static_cast<int>(png_get_image_height(png, info));
+    png_bytepp rows = png_get_rows(png, info);
+    const size_t bytes = png_get_rowbytes(png, info);
+    int distinct = 0;
+    for (int y = 1; y < *h; ++y)
+        if (std::memcmp(rows[y], rows[y - 1], bytes) != 0) ++distinct;
+    *distinct_rows = distinct;
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::fclose(f);
+    return true;
+}
+
+const std::string kHeader = "t,x,y,z,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n";
+
+}  // namespace
+
+TEST(Cli, HelpAndParams)
+{
+    CliRun r = slosh("--help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("estimate"), std::string::npos);
+    r = slosh("estimate --help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("--height-formula"), std::string::npos);
+    r = slosh("params --radius 0.049 --height 0.049");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("18.7189"), std::string::npos) << r.out;
+    r = slosh("params --json --modes 5");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("\"n\": 5"), std::string::npos);
+    r = slosh("frobnicate");
+    EXPECT_EQ(r.code, 2);
+    r = slosh("");
+    EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, EstimateWritesCsvPlotAndSummary)
+{
+    const std::string csv = tmp("se.csv"), png = tmp("se.png");
+    std::remove(csv.c_str());
+    std::remove(png.c_str());
+    const CliRun r = slosh("estimate --path Sg --modes 3 --out " + csv + " --plot " + png);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::istringstream in(slurp(csv));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "t,eta,eta_1,eta_2,eta_3");
+    size_t rows = 0;
+    double peak = 0;
+    while (std::getline(in, line)) {
+        ++rows;
+        double t, eta, e1, e2, e3;
+        ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf", &t, &eta, &e1, &e2, &e3), 5) << line;
+        EXPECT_NEAR(eta, e1 + e2 + e3, 1e-9);
+        if (t <= 2.8) peak = std::max(peak, eta);
+    }
+    EXPECT_EQ(rows, 4201u);  // 1.5 T at 1 kHz, both ends
+    char expect[64];
+    std::snprintf(expect, sizeof expect, "max eta during motion: %.2f mm", peak * 1e3);
+    EXPECT_NE(r.out.find(expect), std::string::npos) << r.out;
+    int w = 0, h = 0, distinct = 0;
+    ASSERT_TRUE(read_png(png, &w, &h, &distinct));
+    EXPECT_EQ(w, 1100);
+    EXPECT_EQ(h, 500);
+    EXPECT_GT(distinct, 50);  // a drawn plot, not a blank image
+    EXPECT_FALSE(exists(csv + ".tmp"));
+}
+
+TEST(Cli, EstimateFromMotionFileAndFormulas)
+{
+    // A short tilt move written as a position-only file.
+    std::ostringstream os;
+    os << "t,x,y,z,psi\n";
+    for (int k = 0; k <= 1000; ++k) {
+        const double t = k * 1e-3, s = 0.5 - 0.5 * std::cos(M_PI * t);
+        os << t << "," << 0.2 * s << ",0,0," << 0.3 * s << "\n";
+    }
+    const std::string mf = tmp("tilt.csv"), out = tmp("tilt_eta.csv");
+    write(mf, os.str());
+    for (const char *f : {"pen-tan", "pen-tan-xy", "pen-rad", "pen-vert"}) {
+        const CliRun r = slosh("estimate --motion " + mf + " --model pen --height-formula " + f + " --out " + out);
+        EXPECT_EQ(r.code, 0) << f << ": " << r.err;
+        EXPECT_NE(r.out.find("differentiated"), std::string::npos);
+    }
+    for (const char *f : {"pmsd", "l", "nl", "lp"}) {
+        const CliRun r = slosh("estimate --motion " + mf + " --model pmsd --alpha 0.5 --w 3 --height-formula " +
+                            std::string(f) + " --modes 2 --out " + out);
+        EXPECT_EQ(r.code, 0) << f << ": " << r.err;
+    }
+    const CliRun r = slosh("estimate --path Te --model lmsd --rate 2000 --rest 0.2 --out " + out);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const CliRun warn = slosh("estimate --path Sg --radius 0.05 --height 0.1 --out " + out);
+    EXPECT_EQ(warn.code, 0);
+    EXPECT_NE(warn.err.find("validated range"), std::string::npos) << warn.err;
+}
+
+TEST(Cli, BadInputExitsWithCode2AndNoOutput)
+{
+    const std::string out = tmp("bad_out.csv");
+    const std::string good = tmp("good_motion.csv");
+    write(good, kHeader + "0,0,0,0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0,0,0,0,0,0\n");
+    const std::vector<std::pair<std::string, std::string>> bad_files = {
+        {"missing", "t,x,y,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n0,0,0,0,0,0,0,0,0,0,0,0\n"},
+        {"duplicate", "t,x,x,y,z,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n0,0,0,0,0,0,0,0,0,0,0,0,0,0\n"},
+        {"nonfinite", kHeader + "0,0,0,0,0,0,0,0,0,0,0,0,0\n0.001,0,nan,0,0,0,0,0,0,0,0,0,0\n"},
+        {"time", kHeader + "0,0,0,0,0,0,0,0,0,0,0,0,0\n0,0,0,0,0,0,0,0,0,0,0,0,0\n"},
+        {"two_blocks", "t,x,y,z,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta,psi,dpsi,ddpsi\n"
+                       "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n"},
+        {"ragged", kHeader + "0,0,0,0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0\n"},
+    };
+    std::vector<std::string> cases = {
+        "estimate --path Se --radius -0.05 --out " + out,
+        "estimate --path Se --radius nan --out " + out,
+        "estimate --path Se --height 0 --out " + out,
+        "estimate --path Se --height inf --out " + out,
+        "estimate --path Se --radius 0.05 --height 0.01 --out " + out,  // h/R = 0.2
+        "estimate --path Se --radius 0.05 --height 0.2 --out " + out,   // h/R = 4
+        "estimate --path Se --modes 0 --out " + out,
+        "estimate --path Se --modes 6 --out " + out,
+        "estimate --path Se --modes two --out " + out,
+        "estimate --path Se --model foo --out " + out,
+        "estimate --path Se --height-formula bar --out " + out,
+        "estimate --path Se --model pen --height-formula pmsd --out " + out,
+        "estimate --path Se --model pmd --height-formula pen-tan --out " + out,
+        "estimate --path Se --model pmd --alpha 0.5 --out " + out,
+        "estimate --path Se --model pmsd --alpha -1 --out " + out,
+        "estimate --path Se --rate 0 --out " + out,
+        "estimate --path Se --rate -1000 --out " + out,
+        "estimate --path Se --duration -1 --out " + out,
+        "estimate --path Se --duration 0 --out " + out,
+        "estimate --path Se --rest -0.5 --out " + out,
+        "estimate --path Xy --out " + out,
+        "estimate --path Se",
+        "estimate --out " + out,
+        "estimate --path Se --motion " + good + " --out " + out,
+        "estimate --path Se --out " + out + " --unknown 3",
+        "estimate --motion /nonexistent.csv --out " + out,
+        "estimate --motion " + good + " --duration 3 --out " + out,
+        "params --radius 0",
+        "validate --data /nonexistent",
+        "validate",
+    };
+    for (const auto &f : bad_files) {
+        const std::string p = tmp("bad_" + f.first + ".csv");
+        write(p, f.second);
+        cases.push_back("estimate --motion " + p + " --out " + out);
+    }
+    for (const auto &c : cases) {
+        std::remove(out.c_str());
+        const CliRun r = slosh(c);
+        EXPECT_EQ(r.code, 2) << c << "\nstderr: " << r.err;
+        EXPECT_FALSE(r.err.empty()) << c;
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one-line message expected for: " << c << "\n" << r.err;
+        EXPECT_FALSE(exists(out)) << "output written despite the error: " << c;
+    }
+    // An existing output file survives a failed run untouched.
+    write(out, "previous contents\n");
+    EXPECT_EQ(slosh("estimate --motion " + tmp("bad_nonfinite.csv") + " --out " + out).code, 2);
+    EXPECT_EQ(slurp(out), "previous contents\n");
+}
+
+TEST(Cli, ValidateWritesJson)
+{
+    const std::string js = tmp("validation.json");
+    std::remove(js.c_str());
+    const CliRun r = slosh(std::string("validate --data ") + SLOSH_TEST_DATA_DIR + "/validation --modes 1 --json " + js);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("summary over 24 runs"), std::string::npos);
+    EXPECT_NE(slurp(js).find("\"runs\""), std::string::npos);
+}

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include "paper_paths.hpp"
 #include "simulate.hpp"
@@ -29,7 +30,8 @@ TEST(FloatBuild, AgreesWithDoubleBuildOnPaperPaths)
         for (PaperPath path : all_paper_paths()) {
             const double T = paper_path_duration(path);
             const PaperPathMotion m(path, T);
-            const std::string in = dir + "/float_in.txt", out = dir + "/float_out.txt";
+            const std::string tag = std::to_string(static_cast<long>(::getpid()));
+            const std::string in = dir + "/float_in_" + tag + ".txt", out = dir + "/float_out_" + tag + ".txt";
             std::vector<double> ref;
             {
                 slosh_container ct;

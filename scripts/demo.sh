@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Sets up a fresh machine, builds the host preset and runs the main job on
+# built-in defaults: the sloshing height of the paper's six motions with the
+# PMD (N = 3) and PEN-tan estimators, as a table and PNG plots in out/demo/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+cmake --preset host
+cmake --build --preset host
+./build/host/bin/slosh demo --out-dir out/demo

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Sets up, builds and runs the whole test suite: the host preset (Release),
+# then the host-asan preset (AddressSanitizer + UndefinedBehaviorSanitizer).
+# Set SLOSH_SKIP_ASAN=1 to run the host preset only.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+presets=(host)
+if [ "${SLOSH_SKIP_ASAN:-0}" != "1" ]; then presets+=(host-asan); fi
+for p in "${presets[@]}"; do
+  echo "=== preset $p: configure and build"
+  cmake --preset "$p"
+  cmake --build --preset "$p" -j "$jobs"
+  echo "=== preset $p: tests"
+  ctest --preset "$p" -j "$jobs"
+done
+echo "=== benchmark (figures only, not a test)"
+./build/host/bin/slosh bench --repeat 10
