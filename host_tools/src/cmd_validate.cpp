@@ -138,8 +138,8 @@ int cmd_validate(const std::vector<std::string> &argv)
         std::printf("%s\n", row_end());
     }
     std::printf("\nsummary over %zu runs [%%]:\n", dirs.size());
-    std::printf("%s%-16s%s%9s%s%9s%s%9s%s%9s%s%9s%s%9s%s\n", row_start(), "config", sep, "mean eps", sep, "mean|eps|", sep,
-                "min eps", sep, "max eps", sep, "mean lam", sep, "mean|lam|", row_end());
+    std::printf("%s%-16s%s%9s%s%9s%s%9s%s%9s%s%9s%s%9s%s\n", row_start(), "config", sep, "mean eps", sep, "mean abs eps", sep,
+                "min eps", sep, "max eps", sep, "mean lam", sep, "mean abs lam", row_end());
     if (md) std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
     std::vector<Summary> sums;
     for (size_t c = 0; c < configs.size(); ++c) {
