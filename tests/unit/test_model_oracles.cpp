@@ -256,9 +256,8 @@ TEST_F(Oracles, GeneralMotionSatisfiesEulerLagrange)
         ASSERT_EQ(slosh_mode_model_init(&m, &rig.p, 0, kind, 0.8, 2), SLOSH_OK);
         const bool pen = kind == SLOSH_MODEL_PEN;
         auto pos = [&](const double q[2], double p[3]) { slosh_mode_position(&m, q, p); };
-        auto spring = [&](const double q[2]) {  // V_e/m
-            const double zero[2] = {0, 0}, pz0[3] = {0, 0, 0};
-            (void)pz0;
+        auto spring = [&](const double q[2]) {  // V_e/m: the energy at rest with g = 0
+            const double zero[2] = {0, 0};
             return slosh_mode_energy(&m, q, zero, 0.0);
         };
         // s(q, t) and s_dot(q, qd, t) by differences in time and q.
