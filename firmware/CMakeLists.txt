@@ -7,6 +7,8 @@ set(SLOSH_CORE_SOURCES
   src/slosh_model.c
   src/slosh_height.c
   src/slosh_estimator.c
+  src/slosh_fir.c
+  src/slosh_planner.c
 )
 
 function(slosh_add_core name real_double)

@@ -1,0 +1,160 @@
+/* slosh_fir.c - moving-average FIR cascade and its minimum-time design (see slosh_fir.h). */
+#include "slosh/slosh_fir.h"
+
+size_t slosh_fir_memory_size(const int *len, int n_stages, int dim)
+{
+    size_t total = 0;
+    if (len == NULL || n_stages < 1 || n_stages > SLOSH_FIR_MAX_STAGES || dim < 1 || dim > SLOSH_FIR_MAX_DIM) return 0;
+    for (int j = 0; j < n_stages; ++j) {
+        if (len[j] < 1) return 0;
+        total += (size_t)len[j] * (size_t)(j + 1) * (size_t)dim;
+    }
+    return total;
+}
+
+/* Value slot of (sample index s, level l, component i) in stage j. */
+static slosh_real *slot(const slosh_fir_stage *st, int j, int dim, int s, int l, int i)
+{
+    return st->buf + ((size_t)s * (size_t)(j + 1) + (size_t)l) * (size_t)dim + (size_t)i;
+}
+
+static void reset_stage(slosh_fir_stage *st, int j, int dim, const slosh_real *value)
+{
+    for (int s = 0; s < st->len; ++s)
+        for (int l = 0; l <= j; ++l)
+            for (int i = 0; i < dim; ++i) *slot(st, j, dim, s, l, i) = (l == 0) ? value[i] : SLOSH_R(0);
+    for (int l = 0; l < SLOSH_FIR_MAX_STAGES; ++l)
+        for (int i = 0; i < SLOSH_FIR_MAX_DIM; ++i)
+            st->sum[l][i] = (l == 0 && i < dim) ? (slosh_real)st->len * value[i] : SLOSH_R(0);
+    st->head = 0;
+    st->quiet = st->len;
+}
+
+slosh_status slosh_fir_init(slosh_fir *f, int n_stages, int dim, const int *len, slosh_real dt,
+                            slosh_real *memory, size_t capacity, const slosh_real *initial)
+{
+    if (f == NULL || len == NULL || memory == NULL || initial == NULL) return SLOSH_E_NULL;
+    if (!slosh_isfinite(dt)) return SLOSH_E_NONFINITE;
+    if (!(dt > SLOSH_R(0))) return SLOSH_E_RANGE;
+    const size_t need = slosh_fir_memory_size(len, n_stages, dim);
+    if (need == 0 || need > capacity) return SLOSH_E_RANGE;
+    for (int i = 0; i < dim; ++i)
+        if (!slosh_isfinite(initial[i])) return SLOSH_E_NONFINITE;
+    f->n_stages = n_stages;
+    f->dim = dim;
+    f->dt = dt;
+    slosh_real *p = memory;
+    for (int j = 0; j < n_stages; ++j) {
+        slosh_fir_stage *st = &f->stage[j];
+        st->len = len[j];
+        st->buf = p;
+        p += (size_t)len[j] * (size_t)(j + 1) * (size_t)dim;
+        reset_stage(st, j, dim, initial);
+    }
+    for (int k = 0; k <= SLOSH_FIR_MAX_STAGES; ++k)
+        for (int i = 0; i < SLOSH_FIR_MAX_DIM; ++i) f->out[k][i] = (k == 0 && i < dim) ? initial[i] : SLOSH_R(0);
+    f->ready = 1;
+    return SLOSH_OK;
+}
+
+const slosh_real *slosh_fir_oldest(const slosh_fir *f, int j, int level)
+{
+    if (f == NULL || j < 0 || j >= f->n_stages || level < 0 || level > j) return NULL;
+    const slosh_fir_stage *st = &f->stage[j];
+    return slot(st, j, f->dim, st->head, level, 0);
+}
+
+int slosh_fir_at_rest(const slosh_fir *f)
+{
+    for (int j = 0; j < f->n_stages; ++j)
+        if (f->stage[j].quiet < f->stage[j].len) return 0;
+    return 1;
+}
+
+slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
+{
+    if (f == NULL || input == NULL) return SLOSH_E_NULL;
+    if (!f->ready) return SLOSH_E_STATE;
+    const int dim = f->dim;
+    for (int i = 0; i < dim; ++i)
+        if (!slosh_isfinite(input[i])) return SLOSH_E_NONFINITE;
+    /* lv[l][i]: the signal entering the current stage, levels 0..j. */
+    slosh_real lv[SLOSH_FIR_MAX_STAGES + 1][SLOSH_FIR_MAX_DIM];
+    for (int i = 0; i < dim; ++i) lv[0][i] = input[i];
+    for (int j = 0; j < f->n_stages; ++j) {
+        slosh_fir_stage *st = &f->stage[j];
+        const slosh_real inv_len = SLOSH_R(1) / (slosh_real)st->len;
+        const slosh_real inv_t = SLOSH_R(1) / ((slosh_real)st->len * f->dt);
+        /* Same input as the newest in the window (all levels)? */
+        const int newest = (st->head + st->len - 1) % st->len;
+        int same = 1;
+        for (int l = 0; l <= j && same; ++l)
+            for (int i = 0; i < dim; ++i)
+                if (*slot(st, j, dim, newest, l, i) != lv[l][i]) {
+                    same = 0;
+                    break;
+                }
+        slosh_real top[SLOSH_FIR_MAX_DIM];
+        for (int l = 0; l <= j; ++l)
+            for (int i = 0; i < dim; ++i) {
+                slosh_real *old = slot(st, j, dim, st->head, l, i);
+                if (l == j) top[i] = (lv[l][i] - *old) * inv_t;
+                st->sum[l][i] += lv[l][i] - *old;
+                *old = lv[l][i];
+            }
+        st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
+        st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
+        if (st->quiet >= st->len) {
+            /* Whole window identical: make the sums exact. */
+            for (int l = 0; l <= j; ++l)
+                for (int i = 0; i < dim; ++i) st->sum[l][i] = (slosh_real)st->len * lv[l][i];
+        }
+        for (int l = 0; l <= j; ++l)
+            for (int i = 0; i < dim; ++i) lv[l][i] = st->sum[l][i] * inv_len;
+        for (int i = 0; i < dim; ++i) lv[j + 1][i] = top[i];
+    }
+    for (int k = 0; k <= f->n_stages; ++k)
+        for (int i = 0; i < dim; ++i) f->out[k][i] = lv[k][i];
+    return SLOSH_OK;
+}
+
+slosh_status slosh_fir_design(slosh_real h, const slosh_real *limit, int n, slosh_real *duration)
+{
+    if (limit == NULL || duration == NULL) return SLOSH_E_NULL;
+    if (!slosh_isfinite(h)) return SLOSH_E_NONFINITE;
+    if (h < SLOSH_R(0) || n < 1 || n > SLOSH_FIR_MAX_STAGES) return SLOSH_E_RANGE;
+    for (int k = 0; k < n; ++k) {
+        if (!slosh_isfinite(limit[k])) return SLOSH_E_NONFINITE;
+        if (!(limit[k] > SLOSH_R(0))) return SLOSH_E_RANGE;
+    }
+    if (h == SLOSH_R(0)) {
+        for (int k = 0; k < n; ++k) duration[k] = SLOSH_R(0);
+        return SLOSH_OK;
+    }
+    /* Pool adjacent violators on log T_k so that T is non-increasing; a block
+     * keeps the product of its durations (L_{a-1}/L_b) and takes its geometric mean. */
+    slosh_real block_prod[SLOSH_FIR_MAX_STAGES];
+    int block_len[SLOSH_FIR_MAX_STAGES];
+    int nb = 0;
+    for (int k = 0; k < n; ++k) {
+        const slosh_real prev = (k == 0) ? h : limit[k - 1];
+        block_prod[nb] = prev / limit[k];
+        block_len[nb] = 1;
+        ++nb;
+        /* Merge while the new block's mean exceeds the previous block's mean. */
+        while (nb > 1) {
+            const slosh_real m_prev = slosh_pow(block_prod[nb - 2], SLOSH_R(1) / (slosh_real)block_len[nb - 2]);
+            const slosh_real m_last = slosh_pow(block_prod[nb - 1], SLOSH_R(1) / (slosh_real)block_len[nb - 1]);
+            if (m_last <= m_prev) break;
+            block_prod[nb - 2] *= block_prod[nb - 1];
+            block_len[nb - 2] += block_len[nb - 1];
+            --nb;
+        }
+    }
+    int k = 0;
+    for (int b = 0; b < nb; ++b) {
+        const slosh_real m = slosh_pow(block_prod[b], SLOSH_R(1) / (slosh_real)block_len[b]);
+        for (int i = 0; i < block_len[b]; ++i) duration[k++] = m;
+    }
+    return SLOSH_OK;
+}
