@@ -9,6 +9,7 @@ set(SLOSH_CORE_SOURCES
   src/slosh_estimator.c
   src/slosh_fir.c
   src/slosh_planner.c
+  src/slosh_tilt.c
 )
 
 function(slosh_add_core name real_double)

@@ -58,7 +58,9 @@ TEST(FirDesign, MinimumTimeDurations)
         for (int k = 0; k < 3; ++k) {
             prod *= T[k];
             EXPECT_LE(h / prod, lim[k] * (1 + 1e-12)) << "h = " << h << " k = " << k;
-            if (k) EXPECT_GE(T[k - 1], T[k] * (1 - 1e-12));
+            if (k) {
+                EXPECT_GE(T[k - 1], T[k] * (1 - 1e-12));
+            }
         }
         EXPECT_NEAR(h / prod, lim[2], 1e-9 * lim[2]);
     }
