@@ -10,6 +10,7 @@ set(SLOSH_CORE_SOURCES
   src/slosh_fir.c
   src/slosh_planner.c
   src/slosh_tilt.c
+  src/slosh_ctrl.c
 )
 
 function(slosh_add_core name real_double)

@@ -105,12 +105,13 @@ slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
         st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
         st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
         if (st->quiet >= st->len) {
-            /* Whole window identical: make the sums exact. */
+            /* Whole window identical: make the sums exact; the average is the input itself. */
             for (int l = 0; l <= j; ++l)
                 for (int i = 0; i < dim; ++i) st->sum[l][i] = (slosh_real)st->len * lv[l][i];
+        } else {
+            for (int l = 0; l <= j; ++l)
+                for (int i = 0; i < dim; ++i) lv[l][i] = st->sum[l][i] * inv_len;
         }
-        for (int l = 0; l <= j; ++l)
-            for (int i = 0; i < dim; ++i) lv[l][i] = st->sum[l][i] * inv_len;
         for (int i = 0; i < dim; ++i) lv[j + 1][i] = top[i];
     }
     for (int k = 0; k <= f->n_stages; ++k)

@@ -1,0 +1,125 @@
+/*
+ * slosh_ctrl.h - the 1 kHz controller tick.
+ *
+ *   setpoint (target, gamma, limits, tilt on/off)
+ *     -> online planners (FIR cascades): rotation-centre path C(t) and gamma(t)
+ *     -> tilt-compensation law: orientation R, angular velocity and acceleration
+ *     -> container base pose: S = C - R [0, 0, d]   (d: rotation centre above the base)
+ *     -> PMD (N = 3) and PEN-tan estimators on the commanded container motion
+ *     -> output pose, velocity, acceleration, angular rates, predicted heights, flags
+ *
+ * Geometry: the planned path is that of the rotation centre, a point on the
+ * container axis d above the base centre. With d = 0 the container turns
+ * about its base centre (the tool point). With `centre_at_pendulum` the
+ * centre is the first-mode pendulum mass at rest, d = h/2 + h_1 (eq. 16 with
+ * d_1 = l_1): the mass then follows the planned path exactly and the tilt
+ * adds no centripetal or tangential acceleration to it; the base centre (and
+ * the tool holding it) moves by -R[0,0,d] + [0,0,d] around it.
+ *
+ * Fixed-size state (the FIR ring buffers live inside the struct), no heap,
+ * deterministic. A rejected setpoint leaves the previous target in force;
+ * the output is always finite.
+ */
+#ifndef SLOSH_CTRL_H
+#define SLOSH_CTRL_H
+
+#include "slosh/slosh_estimator.h"
+#include "slosh/slosh_planner.h"
+#include "slosh/slosh_tilt.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifndef SLOSH_CTRL_LIN_CAPACITY
+#define SLOSH_CTRL_LIN_CAPACITY 16384 /* slosh_real values for the translation cascade */
+#endif
+#ifndef SLOSH_CTRL_ROT_CAPACITY
+#define SLOSH_CTRL_ROT_CAPACITY 4096 /* slosh_real values for the rotation cascade */
+#endif
+
+typedef struct {
+    slosh_real dt;                   /* tick period [s] */
+    slosh_container container;       /* liquid and geometry for the estimators and omega_1 */
+    slosh_real workspace_min[3];     /* box for targets of the rotation centre [m] */
+    slosh_real workspace_max[3];
+    slosh_real gamma_max;            /* |gamma target| bound [rad] */
+    slosh_real tilt_max;             /* tilt bound, (0, pi/2) [rad] */
+    int zero_mode_periods;           /* k >= 1: extra translation stage k 2 pi/omega_1; 0: none */
+    int centre_at_pendulum;          /* 1: rotation centre at the first-mode mass */
+    slosh_real centre_height;        /* d when centre_at_pendulum = 0 [m] */
+    slosh_real initial_position[3];  /* rotation centre at start [m] */
+    slosh_real initial_gamma;        /* [rad] */
+    slosh_limits lin, rot;           /* limits until the first setpoint */
+} slosh_ctrl_config;
+
+typedef struct {
+    slosh_real target[3]; /* rotation-centre target, world [m] */
+    slosh_real gamma;     /* imposed rotation about z [rad] */
+    slosh_limits lin;     /* translation limits (norms) */
+    slosh_limits rot;     /* rotation limits */
+    int tilt;             /* 1: tilt compensation on (switches when the translation is at rest) */
+} slosh_setpoint;
+
+enum {
+    SLOSH_CTRL_MOVING = 1u << 0,          /* a planner is not at rest at its target */
+    SLOSH_CTRL_REJECTED = 1u << 1,        /* this tick's setpoint was rejected */
+    SLOSH_CTRL_TILT_SATURATED = 1u << 2,  /* tilt limited to tilt_max */
+    SLOSH_CTRL_ESTIMATOR_FAULT = 1u << 3, /* an estimator step failed; heights held */
+    SLOSH_CTRL_TILT_PENDING = 1u << 4     /* tilt on/off change waits for rest */
+};
+
+typedef struct {
+    slosh_real position[3];     /* container base centre, world [m] */
+    slosh_real velocity[3];
+    slosh_real acceleration[3];
+    slosh_real rot[9];          /* orientation, container -> world, row-major */
+    slosh_real quat[4];         /* (w, x, y, z) */
+    slosh_real omega[3];        /* angular velocity, world [rad/s] */
+    slosh_real domega[3];       /* angular acceleration, world [rad/s^2] */
+    slosh_real centre[3];       /* planned rotation-centre position [m] */
+    slosh_real centre_vel[3];   /* its velocity [m/s] */
+    slosh_real centre_acc[3];   /* its acceleration [m/s^2] */
+    slosh_real gamma, dgamma, ddgamma;
+    slosh_real tilt;            /* angle between container axis and vertical [rad] */
+    slosh_real eta_pmd;         /* predicted height, PMD N = 3 [m] */
+    slosh_real eta_pen;         /* predicted height, PEN-tan [m] */
+    unsigned flags;
+    slosh_limits lin_active, rot_active;
+} slosh_ctrl_output;
+
+typedef struct {
+    slosh_ctrl_config cfg;
+    slosh_params params;
+    slosh_real centre_height; /* d in use */
+    slosh_planner lin, rot;
+    slosh_estimator pmd, pen;
+    slosh_real eta_pmd, eta_pen;
+    int tilt_active, tilt_requested;
+    unsigned long ticks;
+    int ready;
+    slosh_real lin_mem[SLOSH_CTRL_LIN_CAPACITY];
+    slosh_real rot_mem[SLOSH_CTRL_ROT_CAPACITY];
+} slosh_ctrl;
+
+/* Fills a configuration with sensible defaults for a container of radius R and fill h. */
+void slosh_ctrl_config_default(slosh_ctrl_config *cfg, slosh_real radius, slosh_real fill_height);
+
+/* Validates the configuration and starts at rest. */
+slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg);
+
+/* Checks a setpoint against the configuration (what slosh_ctrl_step would reject). */
+slosh_status slosh_ctrl_check_setpoint(const slosh_ctrl *c, const slosh_setpoint *sp);
+
+/*
+ * One tick. sp may be NULL (no new setpoint). Returns the setpoint's status
+ * (SLOSH_OK, or the reason it was rejected); the tick itself always runs and
+ * fills *out with finite values.
+ */
+slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl_output *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_CTRL_H */

@@ -1,0 +1,212 @@
+/* slosh_ctrl.c - the controller tick (see header). */
+#include "slosh/slosh_ctrl.h"
+
+#include <stddef.h>
+
+#define CTRL_PI SLOSH_R(3.14159265358979323846)
+
+void slosh_ctrl_config_default(slosh_ctrl_config *cfg, slosh_real radius, slosh_real fill_height)
+{
+    if (cfg == NULL) return;
+    cfg->dt = SLOSH_R(1e-3);
+    slosh_container_water(&cfg->container, radius, fill_height);
+    for (int i = 0; i < 3; ++i) {
+        cfg->workspace_min[i] = SLOSH_R(-1.5);
+        cfg->workspace_max[i] = SLOSH_R(1.5);
+        cfg->initial_position[i] = SLOSH_R(0);
+    }
+    cfg->gamma_max = SLOSH_R(2) * CTRL_PI;
+    cfg->tilt_max = SLOSH_R(0.6);
+    cfg->zero_mode_periods = 1;
+    cfg->centre_at_pendulum = 1;
+    cfg->centre_height = SLOSH_R(0);
+    cfg->initial_gamma = SLOSH_R(0);
+    cfg->lin.vel = SLOSH_R(1.0);
+    cfg->lin.acc = SLOSH_R(3.0);
+    cfg->lin.jerk = SLOSH_R(40.0);
+    cfg->rot.vel = SLOSH_R(4.0);
+    cfg->rot.acc = SLOSH_R(20.0);
+    cfg->rot.jerk = SLOSH_R(400.0);
+}
+
+/* Largest translation acceleration whose tilt atan(a/(g - a)) stays within tilt_max. */
+static int acc_fits_tilt(slosh_real a, slosh_real g, slosh_real tilt_max)
+{
+    return a < g && slosh_atan2(a, g - a) <= tilt_max;
+}
+
+slosh_status slosh_ctrl_check_setpoint(const slosh_ctrl *c, const slosh_setpoint *sp)
+{
+    if (c == NULL || sp == NULL) return SLOSH_E_NULL;
+    for (int i = 0; i < 3; ++i)
+        if (!slosh_isfinite(sp->target[i])) return SLOSH_E_NONFINITE;
+    if (!slosh_isfinite(sp->gamma)) return SLOSH_E_NONFINITE;
+    slosh_status st = slosh_limits_check(&sp->lin);
+    if (st != SLOSH_OK) return st;
+    st = slosh_limits_check(&sp->rot);
+    if (st != SLOSH_OK) return st;
+    for (int i = 0; i < 3; ++i)
+        if (sp->target[i] < c->cfg.workspace_min[i] || sp->target[i] > c->cfg.workspace_max[i]) return SLOSH_E_RANGE;
+    if (slosh_fabs(sp->gamma) > c->cfg.gamma_max) return SLOSH_E_RANGE;
+    if (sp->tilt != 0 && sp->tilt != 1) return SLOSH_E_RANGE;
+    if (!acc_fits_tilt(sp->lin.acc, c->cfg.container.gravity, c->cfg.tilt_max)) return SLOSH_E_RANGE;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
+{
+    if (c == NULL || cfg == NULL) return SLOSH_E_NULL;
+    c->ready = 0;
+    if (!slosh_isfinite(cfg->dt) || !slosh_isfinite(cfg->gamma_max) || !slosh_isfinite(cfg->tilt_max) ||
+        !slosh_isfinite(cfg->centre_height) || !slosh_isfinite(cfg->initial_gamma))
+        return SLOSH_E_NONFINITE;
+    if (!(cfg->dt > SLOSH_R(0)) || !(cfg->gamma_max > SLOSH_R(0)) || !(cfg->tilt_max > SLOSH_R(0)) ||
+        !(cfg->tilt_max < SLOSH_R(0.5) * CTRL_PI) || cfg->zero_mode_periods < 0 || cfg->zero_mode_periods > 8)
+        return SLOSH_E_RANGE;
+    for (int i = 0; i < 3; ++i) {
+        if (!slosh_isfinite(cfg->workspace_min[i]) || !slosh_isfinite(cfg->workspace_max[i]) ||
+            !slosh_isfinite(cfg->initial_position[i]))
+            return SLOSH_E_NONFINITE;
+        if (!(cfg->workspace_min[i] <= cfg->initial_position[i] && cfg->initial_position[i] <= cfg->workspace_max[i]))
+            return SLOSH_E_RANGE;
+    }
+    if (slosh_fabs(cfg->initial_gamma) > cfg->gamma_max) return SLOSH_E_RANGE;
+    slosh_status st = slosh_params_compute(&cfg->container, 3, &c->params);
+    if (st < 0) return st;
+    if (slosh_limits_check(&cfg->lin) != SLOSH_OK || slosh_limits_check(&cfg->rot) != SLOSH_OK) return SLOSH_E_RANGE;
+    if (!acc_fits_tilt(cfg->lin.acc, cfg->container.gravity, cfg->tilt_max)) return SLOSH_E_RANGE;
+    c->cfg = *cfg;
+    c->centre_height = cfg->centre_at_pendulum
+                           ? SLOSH_R(0.5) * cfg->container.fill_height + c->params.mode[0].height
+                           : cfg->centre_height;
+    const slosh_planner_config lin_cfg = {3, cfg->dt,
+                                          (slosh_real)cfg->zero_mode_periods * SLOSH_R(2) * CTRL_PI /
+                                              c->params.mode[0].omega,
+                                          c->lin_mem, SLOSH_CTRL_LIN_CAPACITY};
+    const slosh_planner_config rot_cfg = {1, cfg->dt, SLOSH_R(0), c->rot_mem, SLOSH_CTRL_ROT_CAPACITY};
+    if ((st = slosh_planner_init(&c->lin, &lin_cfg, cfg->initial_position, &cfg->lin)) != SLOSH_OK) return st;
+    if ((st = slosh_planner_init(&c->rot, &rot_cfg, &cfg->initial_gamma, &cfg->rot)) != SLOSH_OK) return st;
+    /* Estimators start with the liquid at rest in the container at rest. */
+    slosh_excitation rest;
+    const slosh_real zero[3] = {0, 0, 0};
+    slosh_excitation_scara(&rest, zero, cfg->initial_gamma, 0, 0, cfg->container.gravity);
+    slosh_params p1 = c->params;
+    p1.n_modes = 1;
+    const slosh_estimator_config pmd = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0, 1};
+    const slosh_estimator_config pen = {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 0, 1};
+    if ((st = slosh_estimator_init(&c->pmd, &c->params, &pmd, cfg->dt, &rest)) != SLOSH_OK) return st;
+    if ((st = slosh_estimator_init(&c->pen, &p1, &pen, cfg->dt, &rest)) != SLOSH_OK) return st;
+    c->eta_pmd = c->eta_pen = SLOSH_R(0);
+    c->tilt_active = c->tilt_requested = 1;
+    c->ticks = 0;
+    c->ready = 1;
+    return SLOSH_OK;
+}
+
+static void cross(const slosh_real a[3], const slosh_real b[3], slosh_real o[3])
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl_output *out)
+{
+    if (c == NULL || out == NULL) return SLOSH_E_NULL;
+    if (!c->ready) return SLOSH_E_STATE;
+    unsigned flags = 0;
+    slosh_status sp_status = SLOSH_OK;
+    /* Switch tilt on/off only with the translation at rest (zero planned
+     * acceleration), where both laws give R = Rz(gamma); checked before a new
+     * target starts the next move. */
+    if (sp != NULL && sp->tilt != c->tilt_active && slosh_ctrl_check_setpoint(c, sp) == SLOSH_OK &&
+        !slosh_planner_moving(&c->lin))
+        c->tilt_active = sp->tilt;
+    if (sp != NULL) {
+        sp_status = slosh_ctrl_check_setpoint(c, sp);
+        if (sp_status == SLOSH_OK) {
+            /* Set both targets or neither. */
+            const slosh_planner lin_before = c->lin;
+            sp_status = slosh_planner_set_target(&c->lin, sp->target, &sp->lin);
+            if (sp_status == SLOSH_OK) {
+                sp_status = slosh_planner_set_target(&c->rot, &sp->gamma, &sp->rot);
+                if (sp_status != SLOSH_OK) c->lin = lin_before;
+            }
+            if (sp_status == SLOSH_OK) c->tilt_requested = sp->tilt;
+        }
+        if (sp_status != SLOSH_OK) flags |= SLOSH_CTRL_REJECTED;
+    }
+    const slosh_fir *lf = &c->lin.fir;
+    if (c->tilt_requested != c->tilt_active && !slosh_planner_moving(&c->lin)) c->tilt_active = c->tilt_requested;
+    slosh_planner_step(&c->lin); /* cannot fail after a successful init: inputs are checked */
+    slosh_planner_step(&c->rot);
+    if (c->tilt_requested != c->tilt_active) flags |= SLOSH_CTRL_TILT_PENDING;
+
+    slosh_real C[3], Cd[3], Cdd[3], jerk[3], snap[3];
+    for (int i = 0; i < 3; ++i) {
+        C[i] = lf->out[0][i];
+        Cd[i] = lf->out[1][i];
+        Cdd[i] = lf->out[2][i];
+        jerk[i] = lf->out[3][i];
+        snap[i] = (lf->n_stages >= 4) ? lf->out[4][i] : SLOSH_R(0);
+    }
+    const slosh_real gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
+    slosh_tilt t;
+    if (slosh_tilt_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity,
+                           c->cfg.tilt_max, &t) != SLOSH_OK) {
+        /* Not reachable with checked limits; fall back to no tilt. */
+        slosh_tilt_compute(0, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity, c->cfg.tilt_max, &t);
+        flags |= SLOSH_CTRL_TILT_SATURATED;
+    }
+    if (t.saturated) flags |= SLOSH_CTRL_TILT_SATURATED;
+
+    /* Base centre from the rotation centre: S = C - r, r = R [0, 0, d]. */
+    const slosh_real d = c->centre_height;
+    const slosh_real r[3] = {t.rot[2] * d, t.rot[5] * d, t.rot[8] * d};
+    slosh_real wr[3], wwr[3], dwr[3];
+    cross(t.omega, r, wr);
+    cross(t.omega, wr, wwr);
+    cross(t.domega, r, dwr);
+    for (int i = 0; i < 3; ++i) {
+        out->position[i] = C[i] - r[i];
+        out->velocity[i] = Cd[i] - wr[i];
+        out->acceleration[i] = Cdd[i] - dwr[i] - wwr[i];
+        out->omega[i] = t.omega[i];
+        out->domega[i] = t.domega[i];
+        out->centre[i] = C[i];
+        out->centre_vel[i] = Cd[i];
+        out->centre_acc[i] = Cdd[i];
+    }
+    for (int i = 0; i < 9; ++i) out->rot[i] = t.rot[i];
+    for (int i = 0; i < 4; ++i) out->quat[i] = t.quat[i];
+    out->gamma = gam;
+    out->dgamma = dgam;
+    out->ddgamma = ddgam;
+    out->tilt = slosh_atan2(slosh_sqrt(t.rot[2] * t.rot[2] + t.rot[5] * t.rot[5]), t.rot[8]);
+
+    /* Estimators on the commanded container motion (body-frame rates). */
+    slosh_real wb[3], dwb[3];
+    for (int i = 0; i < 3; ++i) {
+        wb[i] = t.rot[0 + i] * t.omega[0] + t.rot[3 + i] * t.omega[1] + t.rot[6 + i] * t.omega[2];
+        dwb[i] = t.rot[0 + i] * t.domega[0] + t.rot[3 + i] * t.domega[1] + t.rot[6 + i] * t.domega[2];
+    }
+    slosh_excitation e;
+    slosh_real eta;
+    if (slosh_excitation_from_matrix(&e, out->acceleration, t.rot, wb, dwb, c->cfg.container.gravity) == SLOSH_OK &&
+        slosh_estimator_step(&c->pmd, &e) == SLOSH_OK && slosh_estimator_height(&c->pmd, &eta, NULL) == SLOSH_OK)
+        c->eta_pmd = eta;
+    else
+        flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
+    if (slosh_estimator_step(&c->pen, &e) == SLOSH_OK && slosh_estimator_height(&c->pen, &eta, NULL) == SLOSH_OK)
+        c->eta_pen = eta;
+    else
+        flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
+    out->eta_pmd = c->eta_pmd;
+    out->eta_pen = c->eta_pen;
+    if (slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot)) flags |= SLOSH_CTRL_MOVING;
+    out->flags = flags;
+    out->lin_active = c->lin.active;
+    out->rot_active = c->rot.active;
+    c->ticks++;
+    return sp_status;
+}
