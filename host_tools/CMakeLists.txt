@@ -19,6 +19,9 @@ add_library(slosh_host STATIC
   src/cmd_validate.cpp
   src/cmd_bench.cpp
   src/cmd_demo.cpp
+  src/cmd_online.cpp
+  src/ctrl_runner.cpp
+  src/commanded_motion.cpp
 )
 target_include_directories(slosh_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(slosh_host PUBLIC slosh_core_f64 Eigen3::Eigen)

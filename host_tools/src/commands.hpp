@@ -12,11 +12,13 @@ int cmd_estimate(const std::vector<std::string> &args);
 int cmd_validate(const std::vector<std::string> &args);
 int cmd_bench(const std::vector<std::string> &args);
 int cmd_demo(const std::vector<std::string> &args);
+int cmd_online(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
 extern const char *const kValidateHelp;
 extern const char *const kBenchHelp;
 extern const char *const kDemoHelp;
+extern const char *const kOnlineHelp;
 
 }  // namespace slosh

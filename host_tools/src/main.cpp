@@ -26,6 +26,7 @@ const char *const kUsage =
     "  validate   estimators against measured heights; accuracy indices eps and lambda\n"
     "  bench      estimator throughput\n"
     "  demo       the six paper motions with PMD and PEN-tan: table and plots\n"
+    "  online     one move through the 1 kHz controller tick (FIR planner, tilt compensation)\n"
     "exit codes: 0 success, 1 runtime failure, 2 bad input\n";
 
 }  // namespace
@@ -48,7 +49,8 @@ int main(int argc, char **argv)
                              {"estimate", cmd_estimate, kEstimateHelp},
                              {"validate", cmd_validate, kValidateHelp},
                              {"bench", cmd_bench, kBenchHelp},
-                             {"demo", cmd_demo, kDemoHelp}};
+                             {"demo", cmd_demo, kDemoHelp},
+                             {"online", cmd_online, kOnlineHelp}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;
         for (const auto &a : args)

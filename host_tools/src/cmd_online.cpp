@@ -1,0 +1,136 @@
+// cmd_online.cpp - `slosh online`: one move through the controller tick.
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "atomic_file.hpp"
+#include "cli_args.hpp"
+#include "commanded_motion.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+
+namespace slosh {
+
+const char *const kOnlineHelp =
+    "usage: slosh online --to X,Y,Z [--from X,Y,Z] [--rotate DEG] [--vmax V --amax A --jmax J]\n"
+    "                    [--wmax W --dwmax DW --ddwmax DDW] [--tilt on|off] [--pivot-at-pendulum]\n"
+    "                    [--zero-stages K] [--radius R --height H] [--rest S] [--realtime]\n"
+    "                    --out traj.csv [--plot traj.png]\n"
+    "\n"
+    "Runs the 1 kHz controller tick on one move of the rotation centre from --from (default\n"
+    "0,0,0) to --to [m] with a rotation of --rotate degrees about z, and writes the commanded\n"
+    "container base-centre motion as a motion CSV (theta block without tilt, 6-DOF block\n"
+    "with it) plus the predicted heights eta_pmd (PMD N=3) and eta_pen (PEN-tan) [m].\n"
+    "  --vmax/--amax/--jmax     translation limits (default 1.0 m/s, 3.0 m/s^2, 40 m/s^3)\n"
+    "  --wmax/--dwmax/--ddwmax  rotation limits (default 4 rad/s, 20 rad/s^2, 400 rad/s^3)\n"
+    "  --tilt on|off            tilt compensation (default on)\n"
+    "  --pivot-at-pendulum      rotation centre at the first-mode pendulum mass (h/2 + h_1\n"
+    "                           above the base); default: at the base centre (tool point)\n"
+    "  --zero-stages K          FIR stages of k 2 pi/omega_1 (default 1; 0: none)\n"
+    "  --rest S                 rest simulated after the move (default 1 s)\n"
+    "  --realtime               run against the wall clock (absolute-deadline sleeps);\n"
+    "                           default: simulated clock, as fast as possible\n"
+    "Prints peak heights, durations and the tick timing (compute time, deadline misses).\n";
+
+namespace {
+
+void parse_vec3(const std::string &name, const std::string &s, double out[3])
+{
+    std::stringstream ss(s);
+    std::string item;
+    int n = 0;
+    while (std::getline(ss, item, ',')) {
+        if (n >= 3) throw UsageError("--" + name + ": expected X,Y,Z");
+        out[n++] = parse_number(name, item);
+    }
+    if (n != 3) throw UsageError("--" + name + ": expected X,Y,Z");
+}
+
+}  // namespace
+
+int cmd_online(const std::vector<std::string> &argv)
+{
+    std::set<std::string> valued = kContainerOptions;
+    for (const char *o : {"to", "from", "rotate", "vmax", "amax", "jmax", "wmax", "dwmax", "ddwmax", "tilt", "out",
+                          "plot", "rest", "zero-stages"})
+        valued.insert(o);
+    const Args a(argv, valued, {"pivot-at-pendulum", "realtime"});
+    const std::string out = a.required("out");
+    const slosh_params p = params_from_args(a, 3);
+    slosh_ctrl_config cfg;
+    slosh_ctrl_config_default(&cfg, p.container.radius, p.container.fill_height);
+    cfg.container = p.container;
+    cfg.centre_at_pendulum = a.flag("pivot-at-pendulum") ? 1 : 0;
+    cfg.zero_mode_periods = a.integer("zero-stages", 1, 0, 8);
+    double from[3] = {0, 0, 0}, to[3];
+    if (a.has("from")) parse_vec3("from", a.str("from", ""), from);
+    parse_vec3("to", a.required("to"), to);
+    for (int i = 0; i < 3; ++i) cfg.initial_position[i] = from[i];
+    const std::string tilt = a.str("tilt", "on");
+    if (tilt != "on" && tilt != "off") throw UsageError("--tilt: expected on or off, got '" + tilt + "'");
+    slosh_setpoint sp;
+    for (int i = 0; i < 3; ++i) sp.target[i] = to[i];
+    sp.gamma = a.number("rotate", 0.0, false) * 3.14159265358979323846 / 180.0;
+    sp.lin = {a.number("vmax", 1.0, true), a.number("amax", 3.0, true), a.number("jmax", 40.0, true)};
+    sp.rot = {a.number("wmax", 4.0, true), a.number("dwmax", 20.0, true), a.number("ddwmax", 400.0, true)};
+    sp.tilt = tilt == "on";
+    cfg.lin = sp.lin;
+    cfg.rot = sp.rot;
+    const double rest = a.number("rest", 1.0, false);
+    if (rest < 0) throw UsageError("--rest: must be >= 0");
+    slosh_ctrl probe;
+    slosh_status st = slosh_ctrl_init(&probe, &cfg);
+    if (st != SLOSH_OK)
+        throw UsageError(std::string("controller configuration (limits, start point, tilt bound): ") +
+                         slosh_status_str(st));
+    st = slosh_ctrl_check_setpoint(&probe, &sp);
+    if (st != SLOSH_OK) {
+        std::ostringstream os;
+        os << "setpoint rejected: " << slosh_status_str(st) << " (workspace box " << cfg.workspace_min[0] << ".."
+           << cfg.workspace_max[0] << " m per axis, |rotation| <= " << cfg.gamma_max * 180 / 3.14159265358979 << " deg, "
+           << "--amax must keep the tilt within " << cfg.tilt_max << " rad)";
+        throw UsageError(os.str());
+    }
+    const ClockMode mode = a.flag("realtime") ? ClockMode::WallClock : ClockMode::Simulated;
+    const CommandedRun run = run_scenario(cfg, {{0, sp}}, rest, mode);
+
+    AtomicFile csv(out);
+    write_commanded_csv(csv.stream(), run);
+    if (a.has("plot")) {
+        PlotSpec plot;
+        plot.title = "slosh online: tilt " + tilt + (cfg.centre_at_pendulum ? ", centre at pendulum mass" : ", centre at base");
+        plot.xlabel = "t [s]";
+        plot.ylabel = "predicted sloshing height [mm]";
+        plot.vline = run.motion_end;
+        PlotSeries pmd{"PMD N=3", {}, {}, "lines lw 2"}, pen{"PEN-tan", {}, {}, "lines lw 2"};
+        for (const auto &s : run.samples) {
+            pmd.x.push_back(s.t);
+            pmd.y.push_back(s.out.eta_pmd * 1e3);
+            pen.x.push_back(s.t);
+            pen.y.push_back(s.out.eta_pen * 1e3);
+        }
+        plot.series = {pmd, pen};
+        plot_png(a.str("plot", ""), plot);
+    }
+    csv.commit();
+
+    double peak_pmd = 0, peak_pen = 0, res_pmd = 0, res_pen = 0, acc = 0, tilt_max = 0;
+    for (const auto &s : run.samples) {
+        const slosh_ctrl_output &o = s.out;
+        const bool during = s.t <= run.motion_end;
+        (during ? peak_pmd : res_pmd) = std::max(during ? peak_pmd : res_pmd, o.eta_pmd);
+        (during ? peak_pen : res_pen) = std::max(during ? peak_pen : res_pen, o.eta_pen);
+        acc = std::max(acc, std::sqrt(o.centre_acc[0] * o.centre_acc[0] + o.centre_acc[1] * o.centre_acc[1] +
+                                      o.centre_acc[2] * o.centre_acc[2]));
+        tilt_max = std::max(tilt_max, o.tilt);
+    }
+    std::printf("move: %.3f s, peak |acc| of the rotation centre %.3f m/s^2, max tilt %.2f deg\n", run.motion_end, acc,
+                tilt_max * 180 / 3.14159265358979);
+    std::printf("predicted peak during the move: PMD N=3 %.2f mm, PEN-tan %.2f mm\n", peak_pmd * 1e3, peak_pen * 1e3);
+    std::printf("predicted max after the move:   PMD N=3 %.2f mm, PEN-tan %.2f mm\n", res_pmd * 1e3, res_pen * 1e3);
+    std::printf("%s\n", format_stats(run.stats, mode, 1.0 / cfg.dt).c_str());
+    std::printf("wrote %s%s%s\n", out.c_str(), a.has("plot") ? " and " : "", a.str("plot", "").c_str());
+    return 0;
+}
+
+}  // namespace slosh
