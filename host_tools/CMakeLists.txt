@@ -20,6 +20,8 @@ add_library(slosh_host STATIC
   src/cmd_bench.cpp
   src/cmd_demo.cpp
   src/cmd_online.cpp
+  src/cmd_experiments.cpp
+  src/tilt_experiments.cpp
   src/ctrl_runner.cpp
   src/commanded_motion.cpp
 )

@@ -29,10 +29,11 @@ void slosh_ctrl_config_default(slosh_ctrl_config *cfg, slosh_real radius, slosh_
     cfg->rot.jerk = SLOSH_R(400.0);
 }
 
-/* Largest translation acceleration whose tilt atan(a/(g - a)) stays within tilt_max. */
+/* Whether every acceleration of norm <= a keeps the tilt within tilt_max: the
+ * specific force a + g e_z leans at most asin(a/g) from the vertical (a < g). */
 static int acc_fits_tilt(slosh_real a, slosh_real g, slosh_real tilt_max)
 {
-    return a < g && slosh_atan2(a, g - a) <= tilt_max;
+    return a < g && slosh_atan2(a, slosh_sqrt(g * g - a * a)) <= tilt_max;
 }
 
 slosh_status slosh_ctrl_check_setpoint(const slosh_ctrl *c, const slosh_setpoint *sp)

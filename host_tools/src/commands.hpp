@@ -13,6 +13,7 @@ int cmd_validate(const std::vector<std::string> &args);
 int cmd_bench(const std::vector<std::string> &args);
 int cmd_demo(const std::vector<std::string> &args);
 int cmd_online(const std::vector<std::string> &args);
+int cmd_experiments(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
@@ -20,5 +21,6 @@ extern const char *const kValidateHelp;
 extern const char *const kBenchHelp;
 extern const char *const kDemoHelp;
 extern const char *const kOnlineHelp;
+extern const char *const kExperimentsHelp;
 
 }  // namespace slosh

@@ -27,6 +27,7 @@ const char *const kUsage =
     "  bench      estimator throughput\n"
     "  demo       the six paper motions with PMD and PEN-tan: table and plots\n"
     "  online     one move through the 1 kHz controller tick (FIR planner, tilt compensation)\n"
+    "  experiments the tilt paper's three experiments, with and without compensation\n"
     "exit codes: 0 success, 1 runtime failure, 2 bad input\n";
 
 }  // namespace
@@ -50,7 +51,8 @@ int main(int argc, char **argv)
                              {"validate", cmd_validate, kValidateHelp},
                              {"bench", cmd_bench, kBenchHelp},
                              {"demo", cmd_demo, kDemoHelp},
-                             {"online", cmd_online, kOnlineHelp}};
+                             {"online", cmd_online, kOnlineHelp},
+                             {"experiments", cmd_experiments, kExperimentsHelp}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;
         for (const auto &a : args)
