@@ -20,6 +20,13 @@ endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+if(CMAKE_CROSSCOMPILING)
+  # MCU build: the firmware library and the controller image only.
+  enable_testing()
+  add_subdirectory(firmware)
+  return()
+endif()
+
 add_subdirectory(firmware)
 if(SLOSH_BUILD_HOST_TOOLS)
   add_subdirectory(host_tools)

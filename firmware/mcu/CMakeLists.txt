@@ -1,0 +1,43 @@
+# Cortex-M4F controller image for QEMU's mps2-an386 machine.
+add_executable(slosh_controller
+  startup_mps2_an386.c
+  semihosting.c
+  controller_main.c
+)
+set_target_properties(slosh_controller PROPERTIES
+  SUFFIX ".elf"
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(slosh_controller PRIVATE slosh_core_f32)
+target_compile_options(slosh_controller PRIVATE -Wall -Wextra -Wdouble-promotion)
+target_link_options(slosh_controller PRIVATE
+  -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+  -Wl,-Map=${CMAKE_BINARY_DIR}/slosh_controller.map)
+set_property(TARGET slosh_controller APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+add_custom_command(TARGET slosh_controller POST_BUILD
+  COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller>
+  VERBATIM)
+
+# Image checks (run on the host by CTest): no heap, no stdio, size budget.
+add_test(NAME controller_image_check
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_controller>)
+
+# The check must reject an image that uses the heap and stdio.
+add_executable(heap_probe EXCLUDE_FROM_ALL startup_mps2_an386.c heap_probe_main.c)
+set_target_properties(heap_probe PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_options(heap_probe PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld --specs=nosys.specs)
+add_test(NAME build_heap_probe COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target heap_probe)
+set_tests_properties(build_heap_probe PROPERTIES FIXTURES_SETUP heap_probe)
+add_test(NAME controller_image_check_rejects_heap
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh ${CMAKE_BINARY_DIR}/heap_probe.elf)
+set_tests_properties(controller_image_check_rejects_heap PROPERTIES WILL_FAIL TRUE FIXTURES_REQUIRED heap_probe)
+
+# Smoke run under QEMU: boots, runs the built-in scenario at 1 kHz SysTick,
+# exits through semihosting with 0 on success. -icount makes it deterministic.
+find_program(QEMU_SYSTEM_ARM qemu-system-arm)
+if(QEMU_SYSTEM_ARM)
+  add_test(NAME controller_qemu_smoke
+    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
+            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
+            -kernel $<TARGET_FILE:slosh_controller>)
+  set_tests_properties(controller_qemu_smoke PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "ticks [0-9]+.*, ok")
+endif()
