@@ -90,8 +90,12 @@ static slosh_status design(slosh_planner *p, slosh_real h, const slosh_limits *l
     if (p->cfg.zero_period > SLOSH_R(0)) T[n++] = p->cfg.zero_period;
     int len[SLOSH_FIR_MAX_STAGES];
     for (int j = 0; j < n; ++j) {
+        /* Round up, so the peaks stay within the limits, but treat values within
+         * 1e-4 of a sample as that sample: float and double then agree on N
+         * (the peak exceeds its limit by at most 1e-4/N relative). */
         const slosh_real samples = T[j] / p->cfg.dt;
-        int N = (int)(samples - SLOSH_R(1e-6)) + 1; /* ceil, so the peaks stay within the limits */
+        int N = (int)(samples - SLOSH_R(1e-4));
+        if ((slosh_real)N < samples - SLOSH_R(1e-4)) ++N;
         if (N < 1) N = 1;
         len[j] = N;
     }

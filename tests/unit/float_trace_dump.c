@@ -6,16 +6,45 @@
  * usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT
  *   MODEL, FORMULA: the integer enum values; IN: 9 numbers per line
  *   (f[3] w[3] dw[3]); OUT: one height per line (metres).
+ * usage: float_trace_dump ctrl TILT CENTRE_AT_PENDULUM OUT
+ *   runs the controller tick on the straight line (0.5 m, 180 deg) and writes
+ *   per tick: centre x y z, base x y z, quaternion w x y z, eta_pmd, eta_pen.
  */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "slosh/slosh_ctrl.h"
 #include "slosh/slosh_estimator.h"
+
+static slosh_ctrl ctrl;
+
+static int run_ctrl(int tilt, int centre, const char *path)
+{
+    slosh_ctrl_config cfg;
+    slosh_ctrl_config_default(&cfg, 0.049f, 0.078f);
+    cfg.centre_at_pendulum = centre;
+    if (slosh_ctrl_init(&ctrl, &cfg) != SLOSH_OK) return 2;
+    const slosh_setpoint sp = {{0.5f, 0.0f, 0.0f}, 3.14159265358979f, {1.0f, 3.0f, 30.0f}, {6.0f, 20.0f, 300.0f}, tilt};
+    FILE *out = fopen(path, "w");
+    if (!out) return 2;
+    for (int k = 0; k < 2500; ++k) {
+        slosh_ctrl_output o;
+        if (slosh_ctrl_step(&ctrl, k == 0 ? &sp : NULL, &o) != SLOSH_OK) return 1;
+        fprintf(out, "%.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", (double)o.centre[0],
+                (double)o.centre[1], (double)o.centre[2], (double)o.position[0], (double)o.position[1],
+                (double)o.position[2], (double)o.quat[0], (double)o.quat[1], (double)o.quat[2], (double)o.quat[3],
+                (double)o.eta_pmd, (double)o.eta_pen);
+    }
+    return fclose(out) == 0 ? 0 : 1;
+}
 
 int main(int argc, char **argv)
 {
+    if (argc == 5 && strcmp(argv[1], "ctrl") == 0) return run_ctrl(atoi(argv[2]), atoi(argv[3]), argv[4]);
     if (argc != 9) {
-        fprintf(stderr, "usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT\n");
+        fprintf(stderr, "usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT\n"
+                        "       float_trace_dump ctrl TILT CENTRE_AT_PENDULUM OUT\n");
         return 2;
     }
     slosh_estimator_config cfg;

@@ -12,6 +12,8 @@
 
 #include "paper_paths.hpp"
 #include "simulate.hpp"
+#include "slosh/slosh_ctrl.h"
+#include <memory>
 
 using namespace slosh;
 
@@ -82,4 +84,49 @@ TEST(FloatBuild, AgreesWithDoubleBuildOnPaperPaths)
             worst_trace = std::max(worst_trace, te);
         }
     std::printf("worst: peak %.3e %%, trace %.3e %% of peak\n", worst_peak * 100, worst_trace * 100);
+}
+
+// The controller tick in the float build against the double build on the
+// straight line with a 180 deg turn. Tolerances: centre and base positions
+// 5 um, quaternion components 1e-5, heights 1 um (measured: 0.8 um, 1.8e-6, 0.1 um).
+TEST(FloatBuild, ControllerTickAgreesWithDoubleBuild)
+{
+    for (int tilt = 0; tilt <= 1; ++tilt)
+        for (int centre = 0; centre <= 1; ++centre) {
+            const std::string out =
+                ::testing::TempDir() + "/float_ctrl_" + std::to_string(static_cast<long>(::getpid())) + ".txt";
+            const std::string cmd = std::string(SLOSH_FLOAT_DUMP_PATH) + " ctrl " + std::to_string(tilt) + " " +
+                                    std::to_string(centre) + " " + out;
+            ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+            slosh_ctrl_config cfg;
+            slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+            cfg.centre_at_pendulum = centre;
+            auto c = std::make_unique<slosh_ctrl>();
+            ASSERT_EQ(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);
+            const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0}, {6.0, 20.0, 300.0}, tilt};
+            std::ifstream f(out);
+            double worst_pos = 0, worst_q = 0, worst_eta = 0;
+            for (int k = 0; k < 2500; ++k) {
+                slosh_ctrl_output o;
+                ASSERT_EQ(slosh_ctrl_step(c.get(), k == 0 ? &sp : nullptr, &o), SLOSH_OK);
+                double v[12];
+                for (double &x : v) ASSERT_TRUE(static_cast<bool>(f >> x)) << "short float output at tick " << k;
+                for (int i = 0; i < 3; ++i) {
+                    worst_pos = std::max(worst_pos, std::fabs(v[i] - o.centre[i]));
+                    worst_pos = std::max(worst_pos, std::fabs(v[3 + i] - o.position[i]));
+                }
+                double dq_plus = 0, dq_minus = 0;  // q and -q are the same rotation
+                for (int i = 0; i < 4; ++i) {
+                    dq_plus = std::max(dq_plus, std::fabs(v[6 + i] - o.quat[i]));
+                    dq_minus = std::max(dq_minus, std::fabs(v[6 + i] + o.quat[i]));
+                }
+                worst_q = std::max(worst_q, std::min(dq_plus, dq_minus));
+                worst_eta = std::max(worst_eta, std::max(std::fabs(v[10] - o.eta_pmd), std::fabs(v[11] - o.eta_pen)));
+            }
+            std::printf("tilt %d, centre at pendulum %d: float vs double max diff: position %.2e m, quaternion %.2e, "
+                        "height %.2e m\n", tilt, centre, worst_pos, worst_q, worst_eta);
+            EXPECT_LT(worst_pos, 5e-6);
+            EXPECT_LT(worst_q, 1e-5);
+            EXPECT_LT(worst_eta, 1e-6);
+        }
 }

@@ -3,9 +3,10 @@
  * FIR trajectory generator) for vectors of up to 3 components.
  *
  * A moving average of duration T = N dt has transfer (1 - e^{-sT})/(sT): a
- * cascade of n stages turns a step of size h into a C^{n-1} minimum-time
- * motion with d^k/dt^k peaks h/(T_1...T_k) (durations sorted, longest first),
- * and puts zeros at multiples of 2 pi / T_i.
+ * cascade of n stages turns a step of size h into a C^{n-1} motion whose k-th
+ * derivative peaks at most at h/(T_1...T_k) (durations sorted, longest
+ * first), exactly that when T_k >= T_{k+1} + ... + T_n, and puts zeros at
+ * multiples of 2 pi / T_i.
  *
  * Every stage is a running sum over a caller-owned ring buffer (O(1) per
  * sample). Stage j keeps its input's derivative levels 0..j, so the cascade
@@ -72,8 +73,9 @@ const slosh_real *slosh_fir_oldest(const slosh_fir *f, int j, int level);
 int slosh_fir_at_rest(const slosh_fir *f);
 
 /*
- * Minimum-time stage durations for a move of size h under limits on the
- * first n derivatives (limit[0] = velocity, limit[1] = acceleration, ...):
+ * Stage durations for a move of size h under limits on the first n
+ * derivatives (the minimum-time FIR profile when the durations also satisfy
+ * T_k >= T_{k+1} + ... + T_n; otherwise the limits are respected with margin) (limit[0] = velocity, limit[1] = acceleration, ...):
  * T_k = limit[k-1]/limit[k] (limit[-1] = h), made non-increasing by pooling
  * adjacent violators into their geometric mean (then the lower-derivative
  * limit is not reached, as in the short-move cases of the FIR method).
