@@ -9,6 +9,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   libpng-dev
   gnuplot-nox
+  gcc-arm-none-eabi libnewlib-arm-none-eabi
+  qemu-system-arm
 )
 
 SUDO=""

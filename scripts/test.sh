@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite: the host preset (Release),
-# then the host-asan preset (AddressSanitizer + UndefinedBehaviorSanitizer).
-# Set SLOSH_SKIP_ASAN=1 to run the host preset only.
+# the host-asan preset (AddressSanitizer + UndefinedBehaviorSanitizer), and
+# the arm-m4f cross build (image checks and a QEMU smoke run).
+# Set SLOSH_SKIP_ASAN=1 to skip the sanitizer build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 jobs=$(nproc 2>/dev/null || echo 2)
 presets=(host)
 if [ "${SLOSH_SKIP_ASAN:-0}" != "1" ]; then presets+=(host-asan); fi
+presets+=(arm-m4f)
 for p in "${presets[@]}"; do
   echo "=== preset $p: configure and build"
   cmake --preset "$p"

@@ -235,3 +235,48 @@ TEST(Cli, ValidateWritesJson)
     EXPECT_NE(r.out.find("summary over 24 runs"), std::string::npos);
     EXPECT_NE(slurp(js).find("\"runs\""), std::string::npos);
 }
+
+TEST(Cli, OnlineWritesCommandedMotionThatEstimatesAgain)
+{
+    const std::string out = tmp("online.csv"), png = tmp("online.png"), eta = tmp("online_eta.csv");
+    std::remove(out.c_str());
+    CliRun r = slosh("online --to 0.5,0,0 --rotate 180 --pivot-at-pendulum --out " + out + " --plot " + png);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("deadline misses 0"), std::string::npos) << r.out;
+    EXPECT_NE(slurp(out).find("qw,qx,qy,qz,wx,wy,wz,dwx,dwy,dwz,eta_pmd,eta_pen"), std::string::npos);
+    int w, h, distinct;
+    EXPECT_TRUE(read_png(png, &w, &h, &distinct));
+    // The written motion through `slosh estimate` gives the tick's own PMD prediction.
+    r = slosh("estimate --motion " + out + " --rest 0 --out " + eta);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::istringstream a(slurp(out)), b(slurp(eta));
+    std::string la, lb;
+    std::getline(a, la);
+    std::getline(b, lb);
+    double worst = 0;
+    while (std::getline(a, la) && std::getline(b, lb)) {
+        const double eta_tick = std::stod(la.substr(la.rfind(',', la.rfind(',') - 1) + 1));
+        const double eta_est = std::stod(lb.substr(lb.find(',') + 1));
+        worst = std::max(worst, std::fabs(eta_tick - eta_est));
+    }
+    EXPECT_LT(worst, 1e-7) << "tick and offline estimate differ";
+    // Without tilt the motion is a pure yaw: SCARA block.
+    r = slosh("online --to 0.2,0.1,0 --rotate 45 --tilt off --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(slurp(out).find("theta,dtheta,ddtheta,eta_pmd,eta_pen"), std::string::npos);
+}
+
+TEST(Cli, OnlineBadInput)
+{
+    const std::string out = tmp("online_bad.csv");
+    for (const std::string c : {"--to 0.5,0", "--to 0.5,0,0,1", "--to nan,0,0", "--to 5,0,0", "--to 0.5,0,0 --rotate 400",
+                                "--to 0.5,0,0 --vmax 0", "--to 0.5,0,0 --amax -1", "--to 0.5,0,0 --amax 9",
+                                "--to 0.5,0,0 --tilt maybe", "--to 0.5,0,0 --jmax inf", "--to 0.5,0,0 --zero-stages 9",
+                                "--to 0.5,0,0 --from 3,0,0", "--rotate 10"}) {
+        std::remove(out.c_str());
+        const CliRun r = slosh("online " + c + " --out " + out);
+        EXPECT_EQ(r.code, 2) << c << "\n" << r.err;
+        EXPECT_FALSE(r.err.empty()) << c;
+        EXPECT_FALSE(exists(out)) << c;
+    }
+}

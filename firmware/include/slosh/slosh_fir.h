@@ -74,8 +74,9 @@ int slosh_fir_at_rest(const slosh_fir *f);
 
 /*
  * Stage durations for a move of size h under limits on the first n
- * derivatives (the minimum-time FIR profile when the durations also satisfy
- * T_k >= T_{k+1} + ... + T_n; otherwise the limits are respected with margin) (limit[0] = velocity, limit[1] = acceleration, ...):
+ * derivatives (limit[0] = velocity, limit[1] = acceleration, ...): the
+ * minimum-time FIR profile when the durations also satisfy
+ * T_k >= T_{k+1} + ... + T_n, otherwise the limits hold with margin:
  * T_k = limit[k-1]/limit[k] (limit[-1] = h), made non-increasing by pooling
  * adjacent violators into their geometric mean (then the lower-derivative
  * limit is not reached, as in the short-move cases of the FIR method).
