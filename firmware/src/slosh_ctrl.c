@@ -117,25 +117,22 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     if (!c->ready) return SLOSH_E_STATE;
     unsigned flags = 0;
     slosh_status sp_status = SLOSH_OK;
-    /* Switch tilt on/off only with the translation at rest (zero planned
-     * acceleration), where both laws give R = Rz(gamma); checked before a new
-     * target starts the next move. */
-    if (sp != NULL && sp->tilt != c->tilt_active && slosh_ctrl_check_setpoint(c, sp) == SLOSH_OK &&
-        !slosh_planner_moving(&c->lin))
-        c->tilt_active = sp->tilt;
     if (sp != NULL) {
         sp_status = slosh_ctrl_check_setpoint(c, sp);
+        /* Both targets are checked before either is set, so a setpoint is taken whole or not at all. */
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_check_target(&c->lin, sp->target, &sp->lin);
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_check_target(&c->rot, &sp->gamma, &sp->rot);
         if (sp_status == SLOSH_OK) {
-            /* Set both targets or neither. */
-            const slosh_planner lin_before = c->lin;
-            sp_status = slosh_planner_set_target(&c->lin, sp->target, &sp->lin);
-            if (sp_status == SLOSH_OK) {
-                sp_status = slosh_planner_set_target(&c->rot, &sp->gamma, &sp->rot);
-                if (sp_status != SLOSH_OK) c->lin = lin_before;
-            }
-            if (sp_status == SLOSH_OK) c->tilt_requested = sp->tilt;
+            /* Tilt on/off switches only with the translation at rest (zero planned
+             * acceleration, where both laws give R = Rz(gamma)), before the new
+             * target starts the next move; otherwise it waits for the next rest. */
+            c->tilt_requested = sp->tilt;
+            if (!slosh_planner_moving(&c->lin)) c->tilt_active = sp->tilt;
+            slosh_planner_set_target(&c->lin, sp->target, &sp->lin);
+            slosh_planner_set_target(&c->rot, &sp->gamma, &sp->rot);
+        } else {
+            flags |= SLOSH_CTRL_REJECTED;
         }
-        if (sp_status != SLOSH_OK) flags |= SLOSH_CTRL_REJECTED;
     }
     const slosh_fir *lf = &c->lin.fir;
     if (c->tilt_requested != c->tilt_active && !slosh_planner_moving(&c->lin)) c->tilt_active = c->tilt_requested;

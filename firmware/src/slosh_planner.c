@@ -79,25 +79,24 @@ void slosh_planner_project(int dim, const slosh_real *x, const slosh_real *c1, s
     for (int i = 0; i < dim; ++i) out[i] = cc[i] + rc * v[i] / vn;
 }
 
-/* Designs the stage lengths for a move of size h and restarts the cascade at rest at `from`. */
-static slosh_status design(slosh_planner *p, slosh_real h, const slosh_limits *lim, const slosh_real *from)
+/* Stage lengths (longest first) for a move of size h; no side effects. */
+static slosh_status plan_lengths(const slosh_planner_config *cfg, slosh_real h, const slosh_limits *lim, int *len,
+                                 int *n_out)
 {
     const slosh_real limits[3] = {lim->vel, lim->acc, lim->jerk};
     slosh_real T[SLOSH_FIR_MAX_STAGES];
-    slosh_status st = slosh_fir_design(h, limits, 3, T);
+    const slosh_status st = slosh_fir_design(h, limits, 3, T);
     if (st != SLOSH_OK) return st;
     int n = 3;
-    if (p->cfg.zero_period > SLOSH_R(0)) T[n++] = p->cfg.zero_period;
-    int len[SLOSH_FIR_MAX_STAGES];
+    if (cfg->zero_period > SLOSH_R(0)) T[n++] = cfg->zero_period;
     for (int j = 0; j < n; ++j) {
         /* Round up, so the peaks stay within the limits, but treat values within
          * 1e-4 of a sample as that sample: float and double then agree on N
          * (the peak exceeds its limit by at most 1e-4/N relative). */
-        const slosh_real samples = T[j] / p->cfg.dt;
+        const slosh_real samples = T[j] / cfg->dt;
         int N = (int)(samples - SLOSH_R(1e-4));
         if ((slosh_real)N < samples - SLOSH_R(1e-4)) ++N;
-        if (N < 1) N = 1;
-        len[j] = N;
+        len[j] = N < 1 ? 1 : N;
     }
     /* Longest first: fewest levels in the biggest buffer. */
     for (int a = 1; a < n; ++a)
@@ -106,12 +105,22 @@ static slosh_status design(slosh_planner *p, slosh_real h, const slosh_limits *l
             len[b] = len[b - 1];
             len[b - 1] = t;
         }
-    while (slosh_fir_memory_size(len, n, p->cfg.dim) > p->cfg.capacity) {
+    while (slosh_fir_memory_size(len, n, cfg->dim) > cfg->capacity) {
         if (len[0] <= len[1] || len[0] <= 1) return SLOSH_E_RANGE;
-        const size_t over = slosh_fir_memory_size(len, n, p->cfg.dim) - p->cfg.capacity;
-        const int cut = (int)((over + (size_t)p->cfg.dim - 1) / (size_t)p->cfg.dim);
+        const size_t over = slosh_fir_memory_size(len, n, cfg->dim) - cfg->capacity;
+        const int cut = (int)((over + (size_t)cfg->dim - 1) / (size_t)cfg->dim);
         len[0] = (len[0] - cut > len[1]) ? len[0] - cut : len[1];
     }
+    *n_out = n;
+    return SLOSH_OK;
+}
+
+/* Designs the stage lengths for a move of size h and restarts the cascade at rest at `from`. */
+static slosh_status design(slosh_planner *p, slosh_real h, const slosh_limits *lim, const slosh_real *from)
+{
+    int len[SLOSH_FIR_MAX_STAGES], n;
+    slosh_status st = plan_lengths(&p->cfg, h, lim, len, &n);
+    if (st != SLOSH_OK) return st;
     slosh_fir fir;
     st = slosh_fir_init(&fir, n, p->cfg.dim, len, p->cfg.dt, p->cfg.memory, p->cfg.capacity, from);
     if (st != SLOSH_OK) return st;
@@ -147,14 +156,23 @@ int slosh_planner_moving(const slosh_planner *p)
     return !slosh_fir_at_rest(&p->fir);
 }
 
-slosh_status slosh_planner_set_target(slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
+slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
 {
     if (p == NULL || target == NULL || limits == NULL) return SLOSH_E_NULL;
     if (!p->ready) return SLOSH_E_STATE;
-    slosh_status st = slosh_limits_check(limits);
+    const slosh_status st = slosh_limits_check(limits);
     if (st != SLOSH_OK) return st;
     for (int i = 0; i < p->cfg.dim; ++i)
         if (!slosh_isfinite(target[i])) return SLOSH_E_NONFINITE;
+    if (slosh_planner_moving(p)) return SLOSH_OK;
+    int len[SLOSH_FIR_MAX_STAGES], n;
+    return plan_lengths(&p->cfg, dist(p->cfg.dim, target, p->fir.out[0]), limits, len, &n);
+}
+
+slosh_status slosh_planner_set_target(slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
+{
+    slosh_status st = slosh_planner_check_target(p, target, limits);
+    if (st != SLOSH_OK) return st;
     if (!slosh_planner_moving(p)) {
         const slosh_real h = dist(p->cfg.dim, target, p->fir.out[0]);
         if (h > SLOSH_R(0)) {

@@ -2,7 +2,6 @@
 #include "tilt_experiments.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -26,12 +25,12 @@ struct Leg {
 std::vector<Leg> legs_of(const std::string &path, const slosh_ctrl_config &cfg, const slosh_limits &lin)
 {
     if (path == "line") return {{{0.5, 0, 0}, kPi, 0}};
-    slosh_real mem[SLOSH_CTRL_LIN_CAPACITY];
+    std::vector<slosh_real> mem(SLOSH_CTRL_LIN_CAPACITY);
     slosh_planner p;
     slosh_params params;
     slosh_params_compute(&cfg.container, 1, &params);
-    const slosh_planner_config pc = {3, cfg.dt, cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega, mem,
-                                     SLOSH_CTRL_LIN_CAPACITY};
+    const slosh_planner_config pc = {3, cfg.dt, cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega, mem.data(),
+                                     mem.size()};
     slosh_planner_init(&p, &pc, cfg.initial_position, &lin);
     const slosh_real first[3] = {0.3, 0, 0};
     slosh_planner_set_target(&p, first, &lin);
@@ -47,12 +46,12 @@ std::vector<Leg> legs_of(const std::string &path, const slosh_ctrl_config &cfg, 
 void planner_profile(const slosh_ctrl_config &cfg, const std::vector<Leg> &legs, bool rotation,
                      const slosh_limits &lim, long start_tick, double *duration, double *peak)
 {
-    static slosh_real mem[SLOSH_CTRL_LIN_CAPACITY];
+    std::vector<slosh_real> mem(SLOSH_CTRL_LIN_CAPACITY);
     slosh_params params;
     slosh_params_compute(&cfg.container, 1, &params);
     const slosh_planner_config pc = {rotation ? 1 : 3, cfg.dt,
-                                     rotation ? 0.0 : cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega, mem,
-                                     SLOSH_CTRL_LIN_CAPACITY};
+                                     rotation ? 0.0 : cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega,
+                                     mem.data(), mem.size()};
     slosh_planner p;
     const slosh_real zero3[3] = {0, 0, 0};
     slosh_planner_init(&p, &pc, zero3, &lim);
@@ -61,11 +60,7 @@ void planner_profile(const slosh_ctrl_config &cfg, const std::vector<Leg> &legs,
     size_t next = 0;
     for (long k = 0; k < 200000; ++k) {
         while (next < legs.size() && legs[next].tick == k) {
-            if (rotation) {
-                if (legs[next].gamma != 0 || next == legs.size() - 1) slosh_planner_set_target(&p, &legs[next].gamma, &lim);
-            } else {
-                slosh_planner_set_target(&p, legs[next].target, &lim);
-            }
+            slosh_planner_set_target(&p, rotation ? &legs[next].gamma : legs[next].target, &lim);
             ++next;
         }
         slosh_planner_step(&p);
@@ -167,8 +162,7 @@ TiltResult run_tilt_experiment(const TiltExperiment &e, double radius, double fi
         cfg.centre_height = 0;
         std::vector<TimedSetpoint> sps;
         for (const Leg &l : legs) {
-            slosh_setpoint sp{{l.target[0], l.target[1], l.target[2]}, l.gamma, r.lin, r.rot, mode == 0 ? 0 : 1};
-            if (e.path != "line" && &l == &legs.front()) sp.gamma = 0;
+            const slosh_setpoint sp{{l.target[0], l.target[1], l.target[2]}, l.gamma, r.lin, r.rot, mode == 0 ? 0 : 1};
             sps.push_back({l.tick, sp});
         }
         const CommandedRun run = run_scenario(cfg, sps, 1.0);

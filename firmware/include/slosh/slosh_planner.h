@@ -61,6 +61,9 @@ typedef struct {
 slosh_status slosh_planner_init(slosh_planner *p, const slosh_planner_config *cfg, const slosh_real *initial,
                                 const slosh_limits *limits);
 
+/* Whether slosh_planner_set_target would accept this target; no side effects. */
+slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits);
+
 /* New target (dim values). Errors leave the planner unchanged. */
 slosh_status slosh_planner_set_target(slosh_planner *p, const slosh_real *target, const slosh_limits *limits);
 
