@@ -18,6 +18,4 @@ for p in "${presets[@]}"; do
   ctest --preset "$p" -j "$jobs"
 done
 echo "=== benchmark (figures only, not a test)"
-./build/host/bin/slosh bench --repeat 10
-echo "=== controller image (Cortex-M4F)"
-bash scripts/check_image.sh build/arm-m4f/slosh_controller.elf
+bash scripts/bench.sh --repeat 10

@@ -50,7 +50,7 @@ int main(void)
     slosh_ctrl_config cfg;
     slosh_ctrl_config_default(&cfg, 0.049f, 0.078f);
     if (slosh_ctrl_init(&ctrl, &cfg) != SLOSH_OK) semihosting_exit(2);
-    const slosh_setpoint sp = {{0.5f, 0.0f, 0.0f}, 3.14159265f, {1.0f, 3.0f, 30.0f}, {6.0f, 20.0f, 300.0f}, 1};
+    const slosh_setpoint sp = {{0.5f, 0.0f, 0.0f}, 3.14159265f, {1.0f, 3.0f, 30.0f, 0.0f}, {6.0f, 20.0f, 300.0f, 0.0f}, 1};
 
     SYST_RVR = CORE_CLOCK_HZ / TICK_HZ - 1u;
     SYST_CVR = 0;

@@ -18,15 +18,18 @@ void slosh_ctrl_config_default(slosh_ctrl_config *cfg, slosh_real radius, slosh_
     cfg->gamma_max = SLOSH_R(2) * CTRL_PI;
     cfg->tilt_max = SLOSH_R(0.6);
     cfg->zero_mode_periods = 1;
+    cfg->lin_order = 3;
     cfg->centre_at_pendulum = 1;
     cfg->centre_height = SLOSH_R(0);
     cfg->initial_gamma = SLOSH_R(0);
     cfg->lin.vel = SLOSH_R(1.0);
     cfg->lin.acc = SLOSH_R(3.0);
     cfg->lin.jerk = SLOSH_R(40.0);
+    cfg->lin.snap = SLOSH_R(800.0);
     cfg->rot.vel = SLOSH_R(4.0);
     cfg->rot.acc = SLOSH_R(20.0);
     cfg->rot.jerk = SLOSH_R(400.0);
+    cfg->rot.snap = SLOSH_R(0);
 }
 
 /* Whether every acceleration of norm <= a keeps the tilt within tilt_max: the
@@ -62,7 +65,8 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
         !slosh_isfinite(cfg->centre_height) || !slosh_isfinite(cfg->initial_gamma))
         return SLOSH_E_NONFINITE;
     if (!(cfg->dt > SLOSH_R(0)) || !(cfg->gamma_max > SLOSH_R(0)) || !(cfg->tilt_max > SLOSH_R(0)) ||
-        !(cfg->tilt_max < SLOSH_R(0.5) * CTRL_PI) || cfg->zero_mode_periods < 0 || cfg->zero_mode_periods > 8)
+        !(cfg->tilt_max < SLOSH_R(0.5) * CTRL_PI) || cfg->zero_mode_periods < 0 || cfg->zero_mode_periods > 8 ||
+        (cfg->lin_order != 3 && cfg->lin_order != 4))
         return SLOSH_E_RANGE;
     for (int i = 0; i < 3; ++i) {
         if (!slosh_isfinite(cfg->workspace_min[i]) || !slosh_isfinite(cfg->workspace_max[i]) ||
@@ -80,11 +84,11 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
     c->centre_height = cfg->centre_at_pendulum
                            ? SLOSH_R(0.5) * cfg->container.fill_height + c->params.mode[0].height
                            : cfg->centre_height;
-    const slosh_planner_config lin_cfg = {3, cfg->dt,
+    const slosh_planner_config lin_cfg = {3, cfg->lin_order, cfg->dt,
                                           (slosh_real)cfg->zero_mode_periods * SLOSH_R(2) * CTRL_PI /
                                               c->params.mode[0].omega,
                                           c->lin_mem, SLOSH_CTRL_LIN_CAPACITY};
-    const slosh_planner_config rot_cfg = {1, cfg->dt, SLOSH_R(0), c->rot_mem, SLOSH_CTRL_ROT_CAPACITY};
+    const slosh_planner_config rot_cfg = {1, 3, cfg->dt, SLOSH_R(0), c->rot_mem, SLOSH_CTRL_ROT_CAPACITY};
     if ((st = slosh_planner_init(&c->lin, &lin_cfg, cfg->initial_position, &cfg->lin)) != SLOSH_OK) return st;
     if ((st = slosh_planner_init(&c->rot, &rot_cfg, &cfg->initial_gamma, &cfg->rot)) != SLOSH_OK) return st;
     /* Estimators start with the liquid at rest in the container at rest. */
@@ -146,7 +150,7 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
         Cd[i] = lf->out[1][i];
         Cdd[i] = lf->out[2][i];
         jerk[i] = lf->out[3][i];
-        snap[i] = (lf->n_stages >= 4) ? lf->out[4][i] : SLOSH_R(0);
+        snap[i] = (lf->n_stages >= 4) ? lf->out[4][i] : SLOSH_R(0); /* 3 stages: jerk steps, no snap */
     }
     const slosh_real gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
     slosh_tilt t;

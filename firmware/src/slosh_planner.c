@@ -4,8 +4,10 @@
 slosh_status slosh_limits_check(const slosh_limits *l)
 {
     if (l == NULL) return SLOSH_E_NULL;
-    if (!slosh_isfinite(l->vel) || !slosh_isfinite(l->acc) || !slosh_isfinite(l->jerk)) return SLOSH_E_NONFINITE;
-    if (!(l->vel > SLOSH_R(0)) || !(l->acc > SLOSH_R(0)) || !(l->jerk > SLOSH_R(0))) return SLOSH_E_RANGE;
+    if (!slosh_isfinite(l->vel) || !slosh_isfinite(l->acc) || !slosh_isfinite(l->jerk) || !slosh_isfinite(l->snap))
+        return SLOSH_E_NONFINITE;
+    if (!(l->vel > SLOSH_R(0)) || !(l->acc > SLOSH_R(0)) || !(l->jerk > SLOSH_R(0)) || l->snap < SLOSH_R(0))
+        return SLOSH_E_RANGE;
     return SLOSH_OK;
 }
 
@@ -83,11 +85,11 @@ void slosh_planner_project(int dim, const slosh_real *x, const slosh_real *c1, s
 static slosh_status plan_lengths(const slosh_planner_config *cfg, slosh_real h, const slosh_limits *lim, int *len,
                                  int *n_out)
 {
-    const slosh_real limits[3] = {lim->vel, lim->acc, lim->jerk};
+    const slosh_real limits[4] = {lim->vel, lim->acc, lim->jerk, lim->snap};
     slosh_real T[SLOSH_FIR_MAX_STAGES];
-    const slosh_status st = slosh_fir_design(h, limits, 3, T);
+    const slosh_status st = slosh_fir_design(h, limits, cfg->order, T);
     if (st != SLOSH_OK) return st;
-    int n = 3;
+    int n = cfg->order;
     if (cfg->zero_period > SLOSH_R(0)) T[n++] = cfg->zero_period;
     for (int j = 0; j < n; ++j) {
         /* Round up, so the peaks stay within the limits, but treat values within
@@ -134,11 +136,12 @@ slosh_status slosh_planner_init(slosh_planner *p, const slosh_planner_config *cf
                                 const slosh_limits *limits)
 {
     if (p == NULL || cfg == NULL || initial == NULL || limits == NULL || cfg->memory == NULL) return SLOSH_E_NULL;
-    if (cfg->dim != 1 && cfg->dim != 3) return SLOSH_E_RANGE;
+    if ((cfg->dim != 1 && cfg->dim != 3) || (cfg->order != 3 && cfg->order != 4)) return SLOSH_E_RANGE;
     if (!slosh_isfinite(cfg->dt) || !slosh_isfinite(cfg->zero_period)) return SLOSH_E_NONFINITE;
     if (!(cfg->dt > SLOSH_R(0)) || cfg->zero_period < SLOSH_R(0)) return SLOSH_E_RANGE;
     slosh_status st = slosh_limits_check(limits);
     if (st != SLOSH_OK) return st;
+    if (cfg->order == 4 && !(limits->snap > SLOSH_R(0))) return SLOSH_E_RANGE;
     for (int i = 0; i < cfg->dim; ++i)
         if (!slosh_isfinite(initial[i])) return SLOSH_E_NONFINITE;
     p->cfg = *cfg;
@@ -162,6 +165,7 @@ slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real
     if (!p->ready) return SLOSH_E_STATE;
     const slosh_status st = slosh_limits_check(limits);
     if (st != SLOSH_OK) return st;
+    if (p->cfg.order == 4 && !(limits->snap > SLOSH_R(0))) return SLOSH_E_RANGE;
     for (int i = 0; i < p->cfg.dim; ++i)
         if (!slosh_isfinite(target[i])) return SLOSH_E_NONFINITE;
     if (slosh_planner_moving(p)) return SLOSH_OK;

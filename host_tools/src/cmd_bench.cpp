@@ -45,7 +45,7 @@ void bench_tick(int repeat)
     slosh_ctrl_config cfg;
     slosh_ctrl_config_default(&cfg, 0.049, 0.078);
     auto c = std::make_unique<slosh_ctrl>();
-    const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0}, {6.0, 20.0, 300.0}, 1};
+    const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0, 0}, {6.0, 20.0, 300.0, 0}, 1};
     const long ticks = 2000;  // the move and some rest
     slosh_ctrl_output out;
     volatile double sink = 0;

@@ -14,7 +14,8 @@ namespace slosh {
 const char *const kOnlineHelp =
     "usage: slosh online --to X,Y,Z [--from X,Y,Z] [--rotate DEG] [--vmax V --amax A --jmax J]\n"
     "                    [--wmax W --dwmax DW --ddwmax DDW] [--tilt on|off] [--pivot-at-pendulum]\n"
-    "                    [--zero-stages K] [--radius R --height H] [--rest S] [--realtime]\n"
+    "                    [--zero-stages K] [--order 3|4 --smax S] [--radius R --height H] [--rest S]\n"
+    "                    [--realtime]\n"
     "                    --out traj.csv [--plot traj.png]\n"
     "\n"
     "Runs the 1 kHz controller tick on one move of the rotation centre from --from (default\n"
@@ -27,6 +28,8 @@ const char *const kOnlineHelp =
     "  --pivot-at-pendulum      rotation centre at the first-mode pendulum mass (h/2 + h_1\n"
     "                           above the base); default: at the base centre (tool point)\n"
     "  --zero-stages K          FIR stages of k 2 pi/omega_1 (default 1; 0: none)\n"
+    "  --order 3|4              translation stages from limits: v, a, j (default) or also snap\n"
+    "                           (--smax, default 800 m/s^4)\n"
     "  --rest S                 rest simulated after the move (default 1 s)\n"
     "  --realtime               run against the wall clock (absolute-deadline sleeps);\n"
     "                           default: simulated clock, as fast as possible\n"
@@ -52,7 +55,7 @@ int cmd_online(const std::vector<std::string> &argv)
 {
     std::set<std::string> valued = kContainerOptions;
     for (const char *o : {"to", "from", "rotate", "vmax", "amax", "jmax", "wmax", "dwmax", "ddwmax", "tilt", "out",
-                          "plot", "rest", "zero-stages"})
+                          "plot", "rest", "zero-stages", "order", "smax"})
         valued.insert(o);
     const Args a(argv, valued, {"pivot-at-pendulum", "realtime"});
     const std::string out = a.required("out");
@@ -62,6 +65,7 @@ int cmd_online(const std::vector<std::string> &argv)
     cfg.container = p.container;
     cfg.centre_at_pendulum = a.flag("pivot-at-pendulum") ? 1 : 0;
     cfg.zero_mode_periods = a.integer("zero-stages", 1, 0, 8);
+    cfg.lin_order = a.integer("order", 3, 3, 4);
     double from[3] = {0, 0, 0}, to[3];
     if (a.has("from")) parse_vec3("from", a.str("from", ""), from);
     parse_vec3("to", a.required("to"), to);
@@ -71,8 +75,9 @@ int cmd_online(const std::vector<std::string> &argv)
     slosh_setpoint sp;
     for (int i = 0; i < 3; ++i) sp.target[i] = to[i];
     sp.gamma = a.number("rotate", 0.0, false) * 3.14159265358979323846 / 180.0;
-    sp.lin = {a.number("vmax", 1.0, true), a.number("amax", 3.0, true), a.number("jmax", 40.0, true)};
-    sp.rot = {a.number("wmax", 4.0, true), a.number("dwmax", 20.0, true), a.number("ddwmax", 400.0, true)};
+    sp.lin = {a.number("vmax", 1.0, true), a.number("amax", 3.0, true), a.number("jmax", 40.0, true),
+              a.number("smax", 800.0, true)};
+    sp.rot = {a.number("wmax", 4.0, true), a.number("dwmax", 20.0, true), a.number("ddwmax", 400.0, true), 0};
     sp.tilt = tilt == "on";
     cfg.lin = sp.lin;
     cfg.rot = sp.rot;

@@ -29,7 +29,7 @@ std::vector<Leg> legs_of(const std::string &path, const slosh_ctrl_config &cfg, 
     slosh_planner p;
     slosh_params params;
     slosh_params_compute(&cfg.container, 1, &params);
-    const slosh_planner_config pc = {3, cfg.dt, cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega, mem.data(),
+    const slosh_planner_config pc = {3, cfg.lin_order, cfg.dt, cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega, mem.data(),
                                      mem.size()};
     slosh_planner_init(&p, &pc, cfg.initial_position, &lin);
     const slosh_real first[3] = {0.3, 0, 0};
@@ -49,7 +49,7 @@ void planner_profile(const slosh_ctrl_config &cfg, const std::vector<Leg> &legs,
     std::vector<slosh_real> mem(SLOSH_CTRL_LIN_CAPACITY);
     slosh_params params;
     slosh_params_compute(&cfg.container, 1, &params);
-    const slosh_planner_config pc = {rotation ? 1 : 3, cfg.dt,
+    const slosh_planner_config pc = {rotation ? 1 : 3, rotation ? 3 : cfg.lin_order, cfg.dt,
                                      rotation ? 0.0 : cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega,
                                      mem.data(), mem.size()};
     slosh_planner p;
@@ -77,7 +77,7 @@ void planner_profile(const slosh_ctrl_config &cfg, const std::vector<Leg> &legs,
 
 // Limits from the velocity limit v and the length D of the acceleration and
 // jerk stages (T2 = T3 = D): a = v/D, j = a/D.
-slosh_limits limits_of(double v, double D) { return {v, v / D, v / (D * D)}; }
+slosh_limits limits_of(double v, double D) { return {v, v / D, v / (D * D), 0}; }
 
 using Profile = std::function<void(const slosh_limits &, double *, double *)>;
 
@@ -90,7 +90,7 @@ using Profile = std::function<void(const slosh_limits &, double *, double *)>;
 // peak; the peak is matched and the duration reported.)
 slosh_limits calibrate(const Profile &profile, double T, double peak_target, double max_acc_limit)
 {
-    slosh_limits best{1, 1, 1};
+    slosh_limits best{1, 1, 1, 0};
     double best_err = 1e300;
     for (int i = 1; i <= 30; ++i) {
         const double D = 0.02 * i;
@@ -153,7 +153,7 @@ TiltResult run_tilt_experiment(const TiltExperiment &e, double radius, double fi
         // A concentrated turn at the corner (the tool x axis follows the path
         // tangent): stages T1 = 2D, T2 = T3 = D with peak turn / (T1 T2) = table.
         const double D = std::sqrt(turn / (2 * e.table_rot));
-        r.rot = {turn / (2 * D), e.table_rot, e.table_rot / D};
+        r.rot = {turn / (2 * D), e.table_rot, e.table_rot / D, 0};
     }
     cfg.lin = r.lin;
     cfg.rot = r.rot;

@@ -25,7 +25,7 @@ static int run_ctrl(int tilt, int centre, const char *path)
     slosh_ctrl_config_default(&cfg, 0.049f, 0.078f);
     cfg.centre_at_pendulum = centre;
     if (slosh_ctrl_init(&ctrl, &cfg) != SLOSH_OK) return 2;
-    const slosh_setpoint sp = {{0.5f, 0.0f, 0.0f}, 3.14159265358979f, {1.0f, 3.0f, 30.0f}, {6.0f, 20.0f, 300.0f}, tilt};
+    const slosh_setpoint sp = {{0.5f, 0.0f, 0.0f}, 3.14159265358979f, {1.0f, 3.0f, 30.0f, 0.0f}, {6.0f, 20.0f, 300.0f, 0.0f}, tilt};
     FILE *out = fopen(path, "w");
     if (!out) return 2;
     for (int k = 0; k < 2500; ++k) {

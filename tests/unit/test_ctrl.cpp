@@ -51,8 +51,8 @@ TEST(Ctrl, PropertyRandomSetpoints)
         const bool send = u01(rng) < 0.05;
         for (int i = 0; i < 3; ++i) sp.target[i] = ws(rng) * 0.3;
         sp.gamma = (u01(rng) - 0.5) * 6.0;
-        sp.lin = {0.2 + 1.5 * u01(rng), 0.5 + 4.0 * u01(rng), 5 + 80 * u01(rng)};
-        sp.rot = {0.5 + 5 * u01(rng), 2 + 30 * u01(rng), 50 + 500 * u01(rng)};
+        sp.lin = {0.2 + 1.5 * u01(rng), 0.5 + 4.0 * u01(rng), 5 + 80 * u01(rng), 0};
+        sp.rot = {0.5 + 5 * u01(rng), 2 + 30 * u01(rng), 50 + 500 * u01(rng), 0};
         sp.tilt = u01(rng) < 0.7;
         const double bad = u01(rng);
         bool expect_bad = true;
@@ -65,6 +65,7 @@ TEST(Ctrl, PropertyRandomSetpoints)
         else if (bad < 0.24) sp.lin.acc = 6.0;  // tilt atan(6/(g-6)) > 0.5
         else if (bad < 0.26) sp.lin.jerk = NAN;
         else if (bad < 0.27) sp.tilt = 3;
+        else if (bad < 0.28) sp.lin.snap = -INFINITY;
         else expect_bad = false;
         slosh_ctrl_output o;
         const slosh_status st = slosh_ctrl_step(c.get(), send ? &sp : nullptr, &o);
@@ -138,7 +139,7 @@ TEST(Ctrl, FirstModeStageRemovesResidualSloshing)
     // A moderate move (1 m/s^2) meets 1 %; a violent one (3 m/s^2, 34 mm peak) is
     // reported: there the amplitude-dependent frequency of the nonlinear first
     // mode and the untouched second mode leave about 3 %.
-    const slosh_limits moderate{0.5, 1.0, 10}, violent{0.8, 3.0, 30};
+    const slosh_limits moderate{0.5, 1.0, 10, 0}, violent{0.8, 3.0, 30, 0};
     for (const slosh_limits *lim : {&moderate, &violent}) {
         double peak0, res0, peak1, res1;
         move_heights(0, *lim, &peak0, &res0);
@@ -201,7 +202,7 @@ TEST(Ctrl, CompensationAboutThePendulumMassCancelsTheFirstMode)
             slosh_ctrl_config_default(&cfg, 0.049, 0.078);
             cfg.centre_at_pendulum = centre;
             auto c = make_ctrl(cfg);
-            slosh_setpoint sp{{0.5, 0, 0}, 3.14159265, {1.2, 3.0, 30}, {6, 20, 300}, tilt};
+            slosh_setpoint sp{{0.5, 0, 0}, 3.14159265, {1.2, 3.0, 30, 0}, {6, 20, 300, 0}, tilt};
             slosh_ctrl_output o;
             ASSERT_EQ(slosh_ctrl_step(c.get(), &sp, &o), SLOSH_OK);
             for (int k = 0; k < 4000; ++k) {

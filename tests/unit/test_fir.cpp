@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "slosh/slosh_fir.h"
+#include "slosh/slosh_planner.h"
 
 namespace {
 
@@ -159,4 +160,32 @@ TEST(FirCascade, RejectsBadInput)
     EXPECT_EQ(slosh_fir_step(&f, nan_in), SLOSH_E_NONFINITE);
     EXPECT_EQ(std::memcmp(&before, &f, sizeof f), 0);
     EXPECT_EQ(mem, mem_before);
+}
+
+// Order 4 (a snap limit) through the planner: five derivative levels, all
+// within their limits, and the snap limit reached.
+TEST(FirCascade, FourthOrderPlannerRespectsSnapLimit)
+{
+    std::vector<double> mem(40000);
+    const slosh_planner_config cfg = {3, 4, 1e-3, 0.0, mem.data(), mem.size()};
+    const slosh_limits lim = {0.8, 3.0, 30.0, 600.0};
+    slosh_planner p;
+    const double x0[3] = {0, 0, 0}, goal[3] = {0.3, 0.4, 0};
+    ASSERT_EQ(slosh_planner_init(&p, &cfg, x0, &lim), SLOSH_OK);
+    ASSERT_EQ(slosh_planner_set_target(&p, goal, &lim), SLOSH_OK);
+    EXPECT_EQ(p.n_stages, 4);
+    double peak[5] = {0, 0, 0, 0, 0};
+    for (int k = 0; k < 3000; ++k) {
+        ASSERT_EQ(slosh_planner_step(&p), SLOSH_OK);
+        for (int d = 1; d <= 4; ++d)
+            peak[d] = std::max(peak[d], std::sqrt(p.fir.out[d][0] * p.fir.out[d][0] + p.fir.out[d][1] * p.fir.out[d][1]));
+    }
+    EXPECT_LE(peak[1], lim.vel * (1 + 1e-6));
+    EXPECT_LE(peak[2], lim.acc * (1 + 1e-6));
+    EXPECT_LE(peak[3], lim.jerk * (1 + 1e-6));
+    EXPECT_LE(peak[4], lim.snap * (1 + 1e-6));
+    EXPECT_GT(peak[4], 0.9 * lim.snap);
+    EXPECT_FALSE(slosh_planner_moving(&p));
+    const slosh_limits no_snap = {0.8, 3.0, 30.0, 0.0};
+    EXPECT_EQ(slosh_planner_check_target(&p, x0, &no_snap), SLOSH_E_RANGE);
 }

@@ -103,7 +103,7 @@ TEST(FloatBuild, ControllerTickAgreesWithDoubleBuild)
             cfg.centre_at_pendulum = centre;
             auto c = std::make_unique<slosh_ctrl>();
             ASSERT_EQ(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);
-            const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0}, {6.0, 20.0, 300.0}, tilt};
+            const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0, 0}, {6.0, 20.0, 300.0, 0}, tilt};
             std::ifstream f(out);
             double worst_pos = 0, worst_q = 0, worst_eta = 0;
             for (int k = 0; k < 2500; ++k) {

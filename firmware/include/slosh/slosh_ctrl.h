@@ -46,6 +46,7 @@ typedef struct {
     slosh_real gamma_max;            /* |gamma target| bound [rad] */
     slosh_real tilt_max;             /* tilt bound, (0, pi/2) [rad] */
     int zero_mode_periods;           /* k >= 1: extra translation stage k 2 pi/omega_1; 0: none */
+    int lin_order;                   /* translation stages from limits: 3 (v, a, j) or 4 (+ snap) */
     int centre_at_pendulum;          /* 1: rotation centre at the first-mode mass */
     slosh_real centre_height;        /* d when centre_at_pendulum = 0 [m] */
     slosh_real initial_position[3];  /* rotation centre at start [m] */

@@ -6,7 +6,8 @@
  *
  * Rest-to-rest moves: when a new target arrives with the cascade at rest, the
  * stage durations are designed for that displacement h from the limits
- * (slosh_fir_design: T1 = h/v, T2 = v/a, T3 = a/j), plus an optional stage of
+ * (slosh_fir_design: T1 = h/v, T2 = v/a, T3 = a/j, with order 4 also
+ * T4 = j/snap), plus an optional stage of
  * duration `zero_period` (k 2 pi/omega_1: zeros on the first sloshing mode);
  * the step then passes the limiter unchanged and the output is exactly the
  * FIR minimum-time profile. Vectors are filtered as vectors, so a move is a
@@ -31,16 +32,18 @@
 extern "C" {
 #endif
 
-/* Limits on the first three derivatives (norms for vectors), all > 0. */
+/* Limits on the derivatives (norms for vectors). vel, acc, jerk > 0; snap is
+ * used by planners of order 4 (> 0 there) and may be 0 for order 3. */
 typedef struct {
-    slosh_real vel, acc, jerk;
+    slosh_real vel, acc, jerk, snap;
 } slosh_limits;
 
-/* SLOSH_OK if all three are finite and positive. */
+/* SLOSH_OK if vel, acc, jerk are finite and positive and snap finite and >= 0. */
 slosh_status slosh_limits_check(const slosh_limits *l);
 
 typedef struct {
     int dim;                /* 1 (rotation) or 3 (translation) */
+    int order;              /* design stages from limits: 3 (v, a, j) or 4 (v, a, j, snap) */
     slosh_real dt;          /* sample period [s] */
     slosh_real zero_period; /* duration of the extra stage [s]; 0 for none */
     slosh_real *memory;     /* FIR ring buffers, caller-owned */
