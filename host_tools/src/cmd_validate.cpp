@@ -116,6 +116,19 @@ int cmd_validate(const std::vector<std::string> &argv)
             results[c].push_back(std::move(r));
         }
 
+    int outside = 0;
+    double lo = 1e300, hi = 0;
+    for (const auto &r : results[0]) {
+        const double ratio = r.height / r.radius;
+        if (ratio < SLOSH_FILL_RATIO_VALIDATED_MIN || ratio > SLOSH_FILL_RATIO_VALIDATED_MAX) {
+            ++outside;
+            lo = std::min(lo, ratio);
+            hi = std::max(hi, ratio);
+        }
+    }
+    if (outside)
+        std::fprintf(stderr, "warning: %d of %zu runs have h/R in %.3f..%.3f, outside the experimentally validated %.1f..%.1f\n",
+                     outside, results[0].size(), lo, hi, SLOSH_FILL_RATIO_VALIDATED_MIN, SLOSH_FILL_RATIO_VALIDATED_MAX);
     const bool md = a.flag("markdown");
     const char *sep = md ? " | " : "  ";
     auto row_start = [&]() { return md ? "| " : ""; };
