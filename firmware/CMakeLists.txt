@@ -11,6 +11,7 @@ set(SLOSH_CORE_SOURCES
   src/slosh_planner.c
   src/slosh_tilt.c
   src/slosh_ctrl.c
+  src/slosh_link.c
 )
 
 function(slosh_add_core name real_double)

@@ -11,6 +11,7 @@ PACKAGES=(
   gnuplot-nox
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   qemu-system-arm
+  clang libclang-rt-14-dev
 )
 
 SUDO=""

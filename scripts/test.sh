@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite: the host preset (Release),
 # the host-asan preset (AddressSanitizer + UndefinedBehaviorSanitizer), and
-# the arm-m4f cross build (image checks and a QEMU smoke run).
+# the arm-m4f cross build (image checks and a QEMU smoke run), and a short
+# fuzz pass of the link frame parser.
 # Set SLOSH_SKIP_ASAN=1 to skip the sanitizer build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,5 +18,7 @@ for p in "${presets[@]}"; do
   echo "=== preset $p: tests"
   ctest --preset "$p" -j "$jobs"
 done
+echo "=== short fuzz pass of the link frame parser (scripts/fuzz.sh for the long one)"
+bash scripts/fuzz.sh 200000
 echo "=== benchmark (figures only, not a test)"
 bash scripts/bench.sh --repeat 10
