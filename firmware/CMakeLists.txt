@@ -12,6 +12,7 @@ set(SLOSH_CORE_SOURCES
   src/slosh_tilt.c
   src/slosh_ctrl.c
   src/slosh_link.c
+  src/slosh_session.c
 )
 
 function(slosh_add_core name real_double)
