@@ -22,6 +22,8 @@ add_library(slosh_host STATIC
   src/cmd_online.cpp
   src/cmd_experiments.cpp
   src/tilt_experiments.cpp
+  src/cmd_pil.cpp
+  src/pil_bridge.cpp
   src/ctrl_runner.cpp
   src/commanded_motion.cpp
 )

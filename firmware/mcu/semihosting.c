@@ -13,6 +13,27 @@ static int semihost(int op, const void *arg)
 
 void semihosting_write0(const char *s) { (void)semihost(0x04, s); }
 
+int semihosting_open(const char *path, int mode)
+{
+    int len = 0;
+    while (path[len]) ++len;
+    const uint32_t block[3] = {(uint32_t)(uintptr_t)path, (uint32_t)mode, (uint32_t)len};
+    return semihost(0x01, block);
+}
+
+int semihosting_read(int fd, void *buf, int n)
+{
+    const uint32_t block[3] = {(uint32_t)fd, (uint32_t)(uintptr_t)buf, (uint32_t)n};
+    const int not_read = semihost(0x06, block);
+    return (not_read < 0 || not_read > n) ? -1 : n - not_read;
+}
+
+int semihosting_write(int fd, const void *buf, int n)
+{
+    const uint32_t block[3] = {(uint32_t)fd, (uint32_t)(uintptr_t)buf, (uint32_t)n};
+    return semihost(0x05, block);
+}
+
 void semihosting_exit(int code)
 {
     /* SYS_EXIT_EXTENDED (0x20): ADP_Stopped_ApplicationExit with the code. */

@@ -1,9 +1,18 @@
-/* semihosting.h - the two Arm semihosting calls the controller image uses. */
+/* semihosting.h - the Arm semihosting calls the controller images use. */
 #ifndef SLOSH_SEMIHOSTING_H
 #define SLOSH_SEMIHOSTING_H
 
 /* Writes a NUL-terminated string to the debugger's console (SYS_WRITE0). */
 void semihosting_write0(const char *s);
+
+/* Opens a host file (SYS_OPEN); mode 1 = "rb", 5 = "wb". Returns a handle or -1. */
+int semihosting_open(const char *path, int mode);
+
+/* Reads up to n bytes (SYS_READ); returns the number of bytes read (0 at end of file). */
+int semihosting_read(int fd, void *buf, int n);
+
+/* Writes n bytes (SYS_WRITE); returns 0 on success. */
+int semihosting_write(int fd, const void *buf, int n);
 
 /* Ends the run with an exit code (SYS_EXIT_EXTENDED); does not return. */
 void semihosting_exit(int code) __attribute__((noreturn));

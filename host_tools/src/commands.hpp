@@ -14,6 +14,7 @@ int cmd_bench(const std::vector<std::string> &args);
 int cmd_demo(const std::vector<std::string> &args);
 int cmd_online(const std::vector<std::string> &args);
 int cmd_experiments(const std::vector<std::string> &args);
+int cmd_pil(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
@@ -22,5 +23,6 @@ extern const char *const kBenchHelp;
 extern const char *const kDemoHelp;
 extern const char *const kOnlineHelp;
 extern const char *const kExperimentsHelp;
+extern const char *const kPilHelp;
 
 }  // namespace slosh

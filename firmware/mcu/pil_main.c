@@ -1,0 +1,97 @@
+/*
+ * pil_main.c - processor-in-the-loop image: the controller tick driven by a
+ * host bridge in lockstep over semihosting file I/O on two host FIFOs.
+ *
+ * Protocol: the bridge writes fixed slots of SLOT bytes to "pil_in", one per
+ * tick, each holding a link frame (SETPOINT or TICK) padded with zeros, or
+ * anything else (corrupted, truncated, silence = all zeros). The image feeds
+ * a slot's bytes to the frame parser, runs one tick of the link session with
+ * the frame that emerged (or none), and answers with one OUTPUT frame on
+ * "pil_out". A read blocks QEMU until the bridge writes, so virtual time
+ * advances exactly one tick per exchange. At end of file it prints the link
+ * counters and exits with code 0.
+ */
+#include <stdint.h>
+
+#include "semihosting.h"
+#include "slosh/slosh_session.h"
+
+#define SLOT 80
+
+static slosh_ctrl ctrl;
+static slosh_session session;
+static slosh_link_parser parser;
+
+void SysTick_Handler(void) {}
+
+static void put_uint(uint32_t v)
+{
+    char buf[12];
+    int i = 11;
+    buf[i] = 0;
+    do {
+        buf[--i] = (char)('0' + v % 10u);
+        v /= 10u;
+    } while (v && i > 0);
+    semihosting_write0(&buf[i]);
+}
+
+static void put_stat(const char *name, uint32_t v)
+{
+    semihosting_write0(" ");
+    semihosting_write0(name);
+    semihosting_write0("=");
+    put_uint(v);
+}
+
+int main(void)
+{
+    slosh_ctrl_config cfg;
+    slosh_ctrl_config_default(&cfg, 0.049f, 0.078f);
+    if (slosh_ctrl_init(&ctrl, &cfg) != SLOSH_OK) semihosting_exit(2);
+    slosh_session_init(&session, &ctrl, 100u);
+    slosh_link_parser_init(&parser);
+    const int in = semihosting_open("pil_in", 1);
+    const int out = semihosting_open("pil_out", 5);
+    if (in < 0 || out < 0) semihosting_exit(3);
+    uint8_t slot[SLOT], frame_bytes[SLOSH_LINK_MAX_FRAME];
+    uint32_t tick = 0;
+    uint16_t seq = 0;
+    for (;;) {
+        int got = 0;
+        while (got < SLOT) {
+            const int n = semihosting_read(in, slot + got, SLOT - got);
+            if (n <= 0) break;
+            got += n;
+        }
+        if (got < SLOT) break; /* end of the run */
+        for (int i = 0; i < SLOT; ++i) slosh_link_parser_push(&parser, slot[i]);
+        slosh_link_parser_idle(&parser); /* a slot ends every exchange */
+        slosh_link_frame f, extra;
+        const int have = slosh_link_parser_next(&parser, &f);
+        while (slosh_link_parser_next(&parser, &extra)) {
+        } /* at most one frame per slot counts; later ones are dropped */
+        slosh_ctrl_output o;
+        slosh_session_tick(&session, have ? &f : 0, &o);
+        slosh_link_frame reply;
+        slosh_link_put_output(&o, tick++, &reply);
+        reply.seq = seq++;
+        const size_t n = slosh_link_encode(&reply, frame_bytes, sizeof frame_bytes);
+        if (semihosting_write(out, frame_bytes, (int)n) != 0) semihosting_exit(4);
+    }
+    semihosting_write0("pil: ticks=");
+    put_uint(tick);
+    const slosh_link_stats *s = &parser.stats;
+    put_stat("frames", s->frames);
+    put_stat("bad_crc", s->bad_crc);
+    put_stat("oversized", s->oversized);
+    put_stat("bad_type", s->bad_type);
+    put_stat("truncated", s->truncated);
+    put_stat("repeated", s->repeated);
+    put_stat("out_of_order", s->out_of_order);
+    put_stat("gaps", s->gaps);
+    put_stat("rejected_setpoints", session.rejected_setpoints);
+    put_stat("timeouts", session.timeouts);
+    semihosting_write0("\n");
+    semihosting_exit(0);
+}
