@@ -24,6 +24,13 @@ target_link_libraries(slosh_pil PRIVATE slosh_core_f32)
 target_compile_options(slosh_pil PRIVATE -Wall -Wextra -Wdouble-promotion)
 target_link_options(slosh_pil PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
 
+# Instruction counts per tick and per part (run: scripts/bench.sh, or the CTest below).
+add_executable(slosh_bench startup_mps2_an386.c semihosting.c bench_main.c)
+set_target_properties(slosh_bench PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(slosh_bench PRIVATE slosh_core_f32)
+target_compile_options(slosh_bench PRIVATE -Wall -Wextra -Wdouble-promotion)
+target_link_options(slosh_bench PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+
 # Image checks (run on the host by CTest): no heap, no stdio, size budget.
 add_test(NAME controller_image_check
   COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_controller>)
@@ -47,6 +54,12 @@ if(QEMU_SYSTEM_ARM)
             -semihosting-config enable=on,target=native -icount shift=0,sleep=off
             -kernel $<TARGET_FILE:slosh_controller>)
   set_tests_properties(controller_qemu_smoke PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "ticks [0-9]+.*, ok")
+  add_test(NAME controller_instruction_counts
+    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
+            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
+            -kernel $<TARGET_FILE:slosh_bench>)
+  set_tests_properties(controller_instruction_counts PROPERTIES TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "full tick: [0-9]+ instructions")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first).
