@@ -1,6 +1,7 @@
 // cmd_online.cpp - `slosh online`: one move through the controller tick.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "atomic_file.hpp"
@@ -83,12 +84,12 @@ int cmd_online(const std::vector<std::string> &argv)
     cfg.rot = sp.rot;
     const double rest = a.number("rest", 1.0, false);
     if (rest < 0) throw UsageError("--rest: must be >= 0");
-    slosh_ctrl probe;
-    slosh_status st = slosh_ctrl_init(&probe, &cfg);
+    auto probe = std::make_unique<slosh_ctrl>();  // large: the FIR buffers live inside
+    slosh_status st = slosh_ctrl_init(probe.get(), &cfg);
     if (st != SLOSH_OK)
         throw UsageError(std::string("controller configuration (limits, start point, tilt bound): ") +
                          slosh_status_str(st));
-    st = slosh_ctrl_check_setpoint(&probe, &sp);
+    st = slosh_ctrl_check_setpoint(probe.get(), &sp);
     if (st != SLOSH_OK) {
         std::ostringstream os;
         os << "setpoint rejected: " << slosh_status_str(st) << " (workspace box " << cfg.workspace_min[0] << ".."
