@@ -1,5 +1,5 @@
 // motion_law.hpp - the "modified trapezoidal law with 6 segments" of the
-// 4D sloshing paper, as the authors implement it (DESIGN.md section 3):
+// 4D sloshing paper, as the authors' code implements it:
 // raised-cosine acceleration ramps of T/8 and flats of T/4,
 //   s''(tau) = A (1 - cos 8 pi tau)/2 on [0, 1/8] and [3/8, 1/2], A on [1/8, 3/8],
 //   s''(tau) = -s''(tau - 1/2) on [1/2, 1],     A = 16/3 (unit displacement),

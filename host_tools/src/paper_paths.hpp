@@ -2,10 +2,10 @@
 // (Se, Sc, Sg: SCARA; Te, Tc, Tg: tilting), driven by the modified
 // trapezoidal law over a duration T.
 //
-// Kept exactly as Table 3 prints them (constants overridable). DESIGN.md
-// section 3 and shared/validation/README.md record how the executed robot
-// motions differ (z sign of Se/Te, b = 1.5 for Sc/Tc, two tilt periods for
-// Te/Tc); validation uses the executed motions from the data files instead.
+// Kept exactly as Table 3 prints them (constants overridable). The executed
+// robot motions differ (z sign of Se/Te, b = 1.5 for Sc/Tc, two tilt periods
+// for Te/Tc; see README and tests/data/validation/README.md); validation uses
+// the executed motions from the data files instead.
 #pragma once
 
 #include <string>

@@ -1,6 +1,6 @@
 /*
  * slosh_model.h - one sloshing mode as a particle on a constraint surface
- * fixed to a moving container (DESIGN.md section 2).
+ * fixed to a moving container.
  *
  * The mode mass sits at p(q) in the container frame (origin at the base
  * centre, z along the container axis). Lagrange's equations with the
