@@ -36,7 +36,7 @@ add_test(NAME controller_image_check
   COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_controller>)
 
 # The check must reject an image that uses the heap and stdio.
-add_executable(heap_probe EXCLUDE_FROM_ALL startup_mps2_an386.c heap_probe_main.c)
+add_executable(heap_probe EXCLUDE_FROM_ALL startup_mps2_an386.c ${CMAKE_SOURCE_DIR}/tests/mcu/heap_probe_main.c)
 set_target_properties(heap_probe PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_options(heap_probe PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld --specs=nosys.specs)
 add_test(NAME build_heap_probe COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target heap_probe)

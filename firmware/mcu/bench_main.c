@@ -28,23 +28,11 @@ static uint32_t now(void) { return SYST_CVR; } /* counts down */
 /* 1000 NOPs (plus a call and a return) for the calibration. */
 __attribute__((noinline)) static void nops_1000(void) { __asm volatile(".rept 1000\n nop\n .endr" ::: "memory"); }
 
-static void put_uint(uint32_t v)
-{
-    char buf[12];
-    int i = 11;
-    buf[i] = 0;
-    do {
-        buf[--i] = (char)('0' + v % 10u);
-        v /= 10u;
-    } while (v && i > 0);
-    semihosting_write0(&buf[i]);
-}
-
 static void report(const char *name, uint64_t counts, uint32_t calls)
 {
     semihosting_write0(name);
     semihosting_write0(": ");
-    put_uint((uint32_t)((counts * INSNS_PER_COUNT + calls / 2u) / calls));
+    semihosting_write_uint((uint32_t)((counts * INSNS_PER_COUNT + calls / 2u) / calls));
     semihosting_write0(" instructions per call\n");
 }
 

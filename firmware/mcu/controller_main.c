@@ -24,18 +24,6 @@ static slosh_ctrl ctrl; /* all controller state, statically allocated */
 
 void SysTick_Handler(void) { pending_ticks++; }
 
-static void put_uint(uint32_t v)
-{
-    char buf[12];
-    int i = 11;
-    buf[i] = 0;
-    do {
-        buf[--i] = (char)('0' + v % 10u);
-        v /= 10u;
-    } while (v && i > 0);
-    semihosting_write0(&buf[i]);
-}
-
 static int finite_output(const slosh_ctrl_output *o)
 {
     const float *p = &o->position[0];
@@ -73,11 +61,11 @@ int main(void)
     const float err = out.centre[0] - 0.5f;
     if (!(err < 1e-5f && err > -1e-5f)) bad++;
     semihosting_write0("slosh_controller: ticks ");
-    put_uint(ticks);
+    semihosting_write_uint(ticks);
     semihosting_write0(", peak eta PMD [um] ");
-    put_uint((uint32_t)(peak_pmd * 1e6f));
+    semihosting_write_uint((uint32_t)(peak_pmd * 1e6f));
     semihosting_write0(", PEN-tan [um] ");
-    put_uint((uint32_t)(peak_pen * 1e6f));
+    semihosting_write_uint((uint32_t)(peak_pen * 1e6f));
     semihosting_write0(bad ? ", FAILED\n" : ", ok\n");
     semihosting_exit(bad ? 1 : 0);
 }

@@ -24,24 +24,12 @@ static slosh_link_parser parser;
 
 void SysTick_Handler(void) {}
 
-static void put_uint(uint32_t v)
-{
-    char buf[12];
-    int i = 11;
-    buf[i] = 0;
-    do {
-        buf[--i] = (char)('0' + v % 10u);
-        v /= 10u;
-    } while (v && i > 0);
-    semihosting_write0(&buf[i]);
-}
-
 static void put_stat(const char *name, uint32_t v)
 {
     semihosting_write0(" ");
     semihosting_write0(name);
     semihosting_write0("=");
-    put_uint(v);
+    semihosting_write_uint(v);
 }
 
 int main(void)
@@ -80,7 +68,7 @@ int main(void)
         if (semihosting_write(out, frame_bytes, (int)n) != 0) semihosting_exit(4);
     }
     semihosting_write0("pil: ticks=");
-    put_uint(tick);
+    semihosting_write_uint(tick);
     const slosh_link_stats *s = &parser.stats;
     put_stat("frames", s->frames);
     put_stat("bad_crc", s->bad_crc);

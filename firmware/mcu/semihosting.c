@@ -13,6 +13,18 @@ static int semihost(int op, const void *arg)
 
 void semihosting_write0(const char *s) { (void)semihost(0x04, s); }
 
+void semihosting_write_uint(uint32_t v)
+{
+    char buf[12];
+    int i = 11;
+    buf[i] = 0;
+    do {
+        buf[--i] = (char)('0' + v % 10u);
+        v /= 10u;
+    } while (v && i > 0);
+    semihosting_write0(&buf[i]);
+}
+
 int semihosting_open(const char *path, int mode)
 {
     int len = 0;

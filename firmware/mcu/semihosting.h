@@ -2,8 +2,13 @@
 #ifndef SLOSH_SEMIHOSTING_H
 #define SLOSH_SEMIHOSTING_H
 
+#include <stdint.h>
+
 /* Writes a NUL-terminated string to the debugger's console (SYS_WRITE0). */
 void semihosting_write0(const char *s);
+
+/* Writes an unsigned decimal number to the console. */
+void semihosting_write_uint(uint32_t v);
 
 /* Opens a host file (SYS_OPEN); mode 1 = "rb", 5 = "wb". Returns a handle or -1. */
 int semihosting_open(const char *path, int mode);
