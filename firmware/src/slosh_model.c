@@ -8,7 +8,13 @@ slosh_status slosh_mode_model_init(slosh_mode_model *m, const slosh_params *p, i
 {
     if (m == NULL || p == NULL) return SLOSH_E_NULL;
     if (n < 0 || n >= p->n_modes) return SLOSH_E_RANGE;
-    if ((int)kind < (int)SLOSH_MODEL_PMSD || (int)kind > (int)SLOSH_MODEL_PEN) return SLOSH_E_UNSUPPORTED;
+    switch (kind) {
+    case SLOSH_MODEL_PMSD:
+    case SLOSH_MODEL_PMD:
+    case SLOSH_MODEL_LMSD:
+    case SLOSH_MODEL_PEN: break;
+    default: return SLOSH_E_UNSUPPORTED;
+    }
     const slosh_mode_params *mp = &p->mode[n];
     const slosh_real R = p->container.radius;
     m->kind = kind;
