@@ -40,6 +40,9 @@ TEST_F(Fixture, InitRejectsBadArguments)
     c2.formula = SLOSH_HEIGHT_PEN_TAN;
     EXPECT_EQ(slosh_estimator_init(&est, &p, &c2, 1e-3, &rest), SLOSH_E_UNSUPPORTED);
     c2 = cfg;
+    c2.model = static_cast<slosh_model_kind>(9);
+    EXPECT_EQ(slosh_estimator_init(&est, &p, &c2, 1e-3, &rest), SLOSH_E_UNSUPPORTED);
+    c2 = cfg;
     c2.model = SLOSH_MODEL_PMSD;
     c2.spring_alpha = -1;
     EXPECT_EQ(slosh_estimator_init(&est, &p, &c2, 1e-3, &rest), SLOSH_E_RANGE);
