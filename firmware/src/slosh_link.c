@@ -8,7 +8,7 @@ uint16_t slosh_crc16(const uint8_t *data, size_t n, uint16_t crc)
     for (size_t i = 0; i < n; ++i) {
         crc = (uint16_t)(crc ^ (uint16_t)((uint16_t)data[i] << 8));
         for (int b = 0; b < 8; ++b)
-            crc = (crc & 0x8000u) ? (uint16_t)((crc << 1) ^ 0x1021u) : (uint16_t)(crc << 1);
+            crc = (uint16_t)((crc & 0x8000u) ? ((unsigned)crc << 1) ^ 0x1021u : (unsigned)crc << 1);
     }
     return crc;
 }

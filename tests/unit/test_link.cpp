@@ -18,7 +18,7 @@ std::vector<uint8_t> frame_bytes(uint8_t type, uint16_t seq, const std::vector<u
     f.type = type;
     f.seq = seq;
     f.len = static_cast<uint8_t>(payload.size());
-    std::memcpy(f.payload, payload.data(), payload.size());
+    if (!payload.empty()) std::memcpy(f.payload, payload.data(), payload.size());
     std::vector<uint8_t> out(SLOSH_LINK_MAX_FRAME);
     out.resize(slosh_link_encode(&f, out.data(), out.size()));
     return out;
@@ -58,7 +58,9 @@ TEST(Link, RoundTripAllSizes)
         ASSERT_EQ(got.size(), 1u) << "len " << len;
         EXPECT_EQ(got[0].seq, seq);
         EXPECT_EQ(got[0].len, len);
-        EXPECT_EQ(std::memcmp(got[0].payload, payload.data(), payload.size()), 0);
+        if (!payload.empty()) {
+            EXPECT_EQ(std::memcmp(got[0].payload, payload.data(), payload.size()), 0);
+        }
         ++seq;
     }
     EXPECT_EQ(p.stats.frames, SLOSH_LINK_MAX_PAYLOAD + 1);
