@@ -13,6 +13,8 @@ set(SLOSH_CORE_SOURCES
   src/slosh_ctrl.c
   src/slosh_link.c
   src/slosh_session.c
+  src/slosh_fixmath_q31.c
+  generated/slosh_cordic_table.c
 )
 
 function(slosh_add_core name real_double)

@@ -1,0 +1,136 @@
+/* slosh_fixmath_q31.c - saturating Q31 arithmetic, integer square root and
+ * CORDIC sin/cos/atan2 (see slosh_fixmath.h). */
+#include "slosh/slosh_fixmath.h"
+
+#include <stddef.h>
+
+int32_t slosh_asr32(int32_t v, int s)
+{
+    /* Bias into [0, 2^32), shift logically, remove the shifted bias: exact floor. */
+    const uint32_t biased = (uint32_t)v + 0x80000000u;
+    const int64_t r = (int64_t)(biased >> s) - (int64_t)(0x80000000u >> s);
+    return (int32_t)r;
+}
+
+int32_t slosh_sat32(int64_t v)
+{
+    if (v > INT32_MAX) return INT32_MAX;
+    if (v < INT32_MIN) return INT32_MIN;
+    return (int32_t)v;
+}
+
+slosh_q31 slosh_q31_add(slosh_q31 a, slosh_q31 b) { return slosh_sat32((int64_t)a + (int64_t)b); }
+
+slosh_q31 slosh_q31_sub(slosh_q31 a, slosh_q31 b) { return slosh_sat32((int64_t)a - (int64_t)b); }
+
+/* floor(v / 2^s) for 64-bit v, 0 <= s <= 62. */
+static int64_t asr64(int64_t v, int s)
+{
+    if (s == 0) return v; /* (the bias 2^63 itself does not fit int64) */
+    const uint64_t biased = (uint64_t)v + 0x8000000000000000u;
+    return (int64_t)(biased >> s) - (int64_t)(0x8000000000000000u >> s);
+}
+
+slosh_q31 slosh_q31_mul(slosh_q31 a, slosh_q31 b)
+{
+    const int64_t p = (int64_t)a * (int64_t)b; /* |p| <= 2^62 */
+    return slosh_sat32(asr64(p + ((int64_t)1 << 30), 31));
+}
+
+uint32_t slosh_isqrt64(uint64_t v)
+{
+    /* Digit-by-digit (binary) square root: exact floor. */
+    uint64_t rem = 0, root = 0;
+    for (int i = 0; i < 32; ++i) {
+        rem = (rem << 2) | (v >> 62);
+        v <<= 2;
+        root <<= 1;
+        const uint64_t trial = (root << 1) | 1u;
+        if (rem >= trial) {
+            rem -= trial;
+            root |= 1u;
+        }
+    }
+    return (uint32_t)root;
+}
+
+slosh_q31 slosh_q31_sqrt(slosh_q31 x)
+{
+    if (x <= 0) return 0;
+    /* sqrt(x / 2^31) * 2^31 = sqrt(x * 2^31) */
+    const uint32_t r = slosh_isqrt64((uint64_t)x << 31);
+    return r > (uint32_t)INT32_MAX ? INT32_MAX : (slosh_q31)r;
+}
+
+void slosh_q31_sincos(slosh_angle a, slosh_q31 *s, slosh_q31 *c)
+{
+    if (s == NULL || c == NULL) return;
+    /* Reduce to [-pi/2, pi/2]: rotating by pi negates both results. */
+    int64_t z = a;
+    int negate = 0;
+    if (z > SLOSH_ANGLE_HALF_PI) {
+        z -= 2147483648LL;
+        negate = 1;
+    } else if (z < -SLOSH_ANGLE_HALF_PI) {
+        z += 2147483648LL;
+        negate = 1;
+    }
+    int32_t x = slosh_cordic_gain_q30, y = 0, zz = (int32_t)z;
+    for (int i = 0; i < SLOSH_CORDIC_STEPS; ++i) {
+        const int32_t dx = slosh_asr32(y, i), dy = slosh_asr32(x, i);
+        if (zz >= 0) {
+            x -= dx;
+            y += dy;
+            zz -= slosh_cordic_atan[i];
+        } else {
+            x += dx;
+            y -= dy;
+            zz += slosh_cordic_atan[i];
+        }
+    }
+    /* Q30 -> Q31, saturating at 1 - 2^-31. */
+    int64_t cc = (int64_t)x * 2, ss = (int64_t)y * 2;
+    if (negate) {
+        cc = -cc;
+        ss = -ss;
+    }
+    *c = slosh_sat32(cc);
+    *s = slosh_sat32(ss);
+}
+
+slosh_angle slosh_q31_atan2(int32_t y, int32_t x)
+{
+    if (x == 0 && y == 0) return 0;
+    /* Normalise to |max| in [2^28, 2^29) so the CORDIC gain (1.65) cannot overflow. */
+    int64_t X = x, Y = y;
+    const int64_t m = (X < 0 ? -X : X) > (Y < 0 ? -Y : Y) ? (X < 0 ? -X : X) : (Y < 0 ? -Y : Y);
+    int shift = 0;
+    while ((m << shift) < ((int64_t)1 << 28)) ++shift;
+    int down = 0;
+    while ((m >> down) >= ((int64_t)1 << 29)) ++down;
+    X = shift ? X * ((int64_t)1 << shift) : asr64(X, down);
+    Y = shift ? Y * ((int64_t)1 << shift) : asr64(Y, down);
+    int64_t z = 0;
+    if (X < 0) { /* rotate by pi into the right half-plane */
+        X = -X;
+        Y = -Y;
+        z = 2147483648LL;
+    }
+    int32_t xi = (int32_t)X, yi = (int32_t)Y;
+    for (int i = 0; i < SLOSH_CORDIC_STEPS; ++i) {
+        const int32_t dx = slosh_asr32(yi, i), dy = slosh_asr32(xi, i);
+        if (yi > 0) {
+            xi += dx;
+            yi -= dy;
+            z += slosh_cordic_atan[i];
+        } else {
+            xi -= dx;
+            yi += dy;
+            z -= slosh_cordic_atan[i];
+        }
+    }
+    /* Wrap to [-pi, pi). */
+    while (z >= 2147483648LL) z -= 4294967296LL;
+    while (z < -2147483648LL) z += 4294967296LL;
+    return (slosh_angle)z;
+}

@@ -1,0 +1,113 @@
+// Fixed-point primitives against exact integer references and libm (long double).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <random>
+
+#include "slosh/slosh_fixmath.h"
+
+namespace {
+constexpr long double kPi = 3.141592653589793238462643383279502884L;
+long double q31(int32_t v) { return static_cast<long double>(v) / 2147483648.0L; }
+long double angle(int32_t v) { return static_cast<long double>(v) * kPi / 2147483648.0L; }
+}  // namespace
+
+TEST(Fixmath, ArithmeticShiftIsFloorDivision)
+{
+    std::mt19937_64 rng(11);
+    const int32_t edge[] = {INT32_MIN, INT32_MIN + 1, -3, -2, -1, 0, 1, 2, 3, INT32_MAX - 1, INT32_MAX};
+    for (int s = 0; s <= 31; ++s) {
+        for (int32_t v : edge)
+            EXPECT_EQ(slosh_asr32(v, s), static_cast<int32_t>(std::floor(static_cast<long double>(v) / std::ldexp(1.0L, s))))
+                << v << " >> " << s;
+        for (int k = 0; k < 2000; ++k) {
+            const int32_t v = static_cast<int32_t>(rng());
+            ASSERT_EQ(slosh_asr32(v, s), static_cast<int32_t>(std::floor(static_cast<long double>(v) / std::ldexp(1.0L, s))));
+        }
+    }
+}
+
+TEST(Fixmath, SaturatingAddSubMul)
+{
+    EXPECT_EQ(slosh_q31_add(INT32_MAX, 1), INT32_MAX);
+    EXPECT_EQ(slosh_q31_add(INT32_MIN, -1), INT32_MIN);
+    EXPECT_EQ(slosh_q31_sub(INT32_MIN, 1), INT32_MIN);
+    EXPECT_EQ(slosh_q31_sub(INT32_MAX, -5), INT32_MAX);
+    EXPECT_EQ(slosh_q31_mul(INT32_MIN, INT32_MIN), INT32_MAX);  // -1 * -1
+    EXPECT_EQ(slosh_q31_mul(INT32_MIN, INT32_MAX), -INT32_MAX);
+    EXPECT_EQ(slosh_q31_mul(1 << 30, 1 << 30), 1 << 29);        // 0.5 * 0.5
+    std::mt19937_64 rng(3);
+    for (int k = 0; k < 100000; ++k) {
+        const int32_t a = static_cast<int32_t>(rng()), b = static_cast<int32_t>(rng());
+        const long double exact = q31(a) * q31(b) * 2147483648.0L;
+        const long double want = std::min<long double>(std::floor(exact + 0.5L), INT32_MAX);
+        ASSERT_EQ(static_cast<long double>(slosh_q31_mul(a, b)), want) << a << " * " << b;
+        ASSERT_EQ(static_cast<int64_t>(slosh_q31_add(a, b)),
+                  std::clamp<int64_t>(static_cast<int64_t>(a) + b, INT32_MIN, INT32_MAX));
+    }
+}
+
+TEST(Fixmath, IntegerSquareRootIsExactFloor)
+{
+    std::mt19937_64 rng(9);
+    const uint64_t edge[] = {0, 1, 2, 3, 4, 15, 16, 17, UINT64_MAX, (uint64_t)UINT32_MAX * UINT32_MAX,
+                             (uint64_t)UINT32_MAX * UINT32_MAX - 1};
+    auto check = [](uint64_t v) {
+        const uint64_t r = slosh_isqrt64(v);
+        return r * r <= v && (r + 1 == (1ull << 32) || (r + 1) * (r + 1) > v);
+    };
+    for (uint64_t v : edge) EXPECT_TRUE(check(v)) << v;
+    for (int k = 0; k < 200000; ++k) {
+        const uint64_t v = rng() >> (rng() % 64);
+        ASSERT_TRUE(check(v)) << v;
+    }
+    for (int k = 0; k < 100000; ++k) {
+        const int32_t x = static_cast<int32_t>(rng() & 0x7FFFFFFF);
+        const long double want = std::sqrt(q31(x)) * 2147483648.0L;
+        ASSERT_LE(want - slosh_q31_sqrt(x), 1.0L);
+        ASSERT_GE(want - slosh_q31_sqrt(x), 0.0L);
+    }
+    EXPECT_EQ(slosh_q31_sqrt(-5), 0);
+    EXPECT_EQ(slosh_q31_sqrt(0), 0);
+}
+
+TEST(Fixmath, CordicSinCosAndAtan2)
+{
+    std::mt19937_64 rng(21);
+    long double worst_sc = 0, worst_at = 0;
+    int32_t wy = 0, wx = 0;
+    for (int k = 0; k < 200000; ++k) {
+        const int32_t a = static_cast<int32_t>(rng());
+        slosh_q31 s, c;
+        slosh_q31_sincos(a, &s, &c);
+        worst_sc = std::max(worst_sc, std::fabs(q31(s) - std::sin(angle(a))));
+        worst_sc = std::max(worst_sc, std::fabs(q31(c) - std::cos(angle(a))));
+        // atan2 at random scales, including tiny and full-range operands.
+        const int sh = static_cast<int>(rng() % 31);
+        const int32_t y = slosh_asr32(static_cast<int32_t>(rng()), sh), x = slosh_asr32(static_cast<int32_t>(rng()), sh);
+        if (x == 0 && y == 0) continue;
+        long double d = angle(slosh_q31_atan2(y, x)) - std::atan2(static_cast<long double>(y), static_cast<long double>(x));
+        if (d > kPi) d -= 2 * kPi;
+        if (d < -kPi) d += 2 * kPi;
+        if (std::fabs(d) > worst_at) {
+            worst_at = std::fabs(d);
+            wy = y;
+            wx = x;
+        }
+    }
+    std::printf("CORDIC worst error: sin/cos %.2Le, atan2 %.2Le rad (at y = %d, x = %d)\n", worst_sc, worst_at, wy, wx);
+    EXPECT_LT(worst_sc, 2e-8L);
+    EXPECT_LT(worst_at, 3e-8L);
+    EXPECT_EQ(slosh_q31_atan2(0, 0), 0);
+    EXPECT_LE(std::abs(slosh_q31_atan2(0, 5)), 8);  // a few LSB of 2^-31 pi
+    slosh_q31 s, c;
+    slosh_q31_sincos(0, &s, &c);
+    EXPECT_EQ(c, INT32_MAX);  // saturates at 1 - 2^-31
+    EXPECT_LT(std::abs(s), 16);
+    slosh_q31_sincos(INT32_MIN, &s, &c);  // -pi
+    EXPECT_LE(c, -INT32_MAX);
+    EXPECT_NEAR(static_cast<double>(angle(slosh_q31_atan2(INT32_MIN, INT32_MIN))), -0.75 * M_PI, 2e-8);
+    EXPECT_NEAR(std::fabs(static_cast<double>(angle(slosh_q31_atan2(1, INT32_MIN)))), M_PI, 2e-8);  // +-pi
+}
