@@ -20,19 +20,40 @@ struct Leg {
     long tick;
 };
 
+// Planners configured like the controller's, on one buffer reused by every
+// run of the calibration (thousands of them).
+class PlannerFactory {
+public:
+    explicit PlannerFactory(const slosh_ctrl_config &cfg) : cfg_(cfg), mem_(SLOSH_CTRL_LIN_CAPACITY)
+    {
+        slosh_params params;
+        slosh_params_compute(&cfg.container, 1, &params);
+        zero_period_ = cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega;
+    }
+    // Translation (dim 3, with the 2 pi/omega_1 stage) or rotation (dim 1).
+    slosh_planner make(bool rotation, const slosh_limits &lim, const slosh_real *initial)
+    {
+        const slosh_planner_config pc = {rotation ? 1 : 3, rotation ? 3 : cfg_.lin_order, cfg_.dt,
+                                         rotation ? 0.0 : zero_period_, mem_.data(), mem_.size()};
+        slosh_planner p;
+        if (slosh_planner_init(&p, &pc, initial, &lim) != SLOSH_OK) throw std::runtime_error("planner limits");
+        return p;
+    }
+    double dt() const { return cfg_.dt; }
+
+private:
+    slosh_ctrl_config cfg_;
+    std::vector<slosh_real> mem_;
+    double zero_period_ = 0;
+};
+
 // The setpoint sequence of an experiment for given limits. The corner tick
 // needs the first leg's designed duration, read from a planner.
-std::vector<Leg> legs_of(const std::string &path, const slosh_ctrl_config &cfg, const slosh_limits &lin)
+std::vector<Leg> legs_of(const std::string &path, PlannerFactory &planners, const slosh_limits &lin)
 {
     if (path == "line") return {{{0.5, 0, 0}, kPi, 0}};
-    std::vector<slosh_real> mem(SLOSH_CTRL_LIN_CAPACITY);
-    slosh_planner p;
-    slosh_params params;
-    slosh_params_compute(&cfg.container, 1, &params);
-    const slosh_planner_config pc = {3, cfg.lin_order, cfg.dt, cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega, mem.data(),
-                                     mem.size()};
-    slosh_planner_init(&p, &pc, cfg.initial_position, &lin);
-    const slosh_real first[3] = {0.3, 0, 0};
+    const slosh_real origin[3] = {0, 0, 0}, first[3] = {0.3, 0, 0};
+    slosh_planner p = planners.make(false, lin, origin);
     slosh_planner_set_target(&p, first, &lin);
     long len = 0;
     for (int j = 0; j < p.n_stages; ++j) len += p.fir.stage[j].len;
@@ -43,18 +64,12 @@ std::vector<Leg> legs_of(const std::string &path, const slosh_ctrl_config &cfg, 
 
 // Simulates one planner (dim 3 translation or dim 1 rotation) through the
 // legs; returns the duration until rest and the peak of |second derivative|.
-void planner_profile(const slosh_ctrl_config &cfg, const std::vector<Leg> &legs, bool rotation,
-                     const slosh_limits &lim, long start_tick, double *duration, double *peak)
+void planner_profile(PlannerFactory &planners, const std::vector<Leg> &legs, bool rotation, const slosh_limits &lim,
+                     long start_tick, double *duration, double *peak)
 {
-    std::vector<slosh_real> mem(SLOSH_CTRL_LIN_CAPACITY);
-    slosh_params params;
-    slosh_params_compute(&cfg.container, 1, &params);
-    const slosh_planner_config pc = {rotation ? 1 : 3, rotation ? 3 : cfg.lin_order, cfg.dt,
-                                     rotation ? 0.0 : cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega,
-                                     mem.data(), mem.size()};
-    slosh_planner p;
     const slosh_real zero3[3] = {0, 0, 0};
-    slosh_planner_init(&p, &pc, zero3, &lim);
+    slosh_planner p = planners.make(rotation, lim, zero3);
+    const int dim = rotation ? 1 : 3;
     *peak = 0;
     *duration = 0;
     size_t next = 0;
@@ -65,10 +80,10 @@ void planner_profile(const slosh_ctrl_config &cfg, const std::vector<Leg> &legs,
         }
         slosh_planner_step(&p);
         double a2 = 0;
-        for (int i = 0; i < pc.dim; ++i) a2 += p.fir.out[2][i] * p.fir.out[2][i];
+        for (int i = 0; i < dim; ++i) a2 += p.fir.out[2][i] * p.fir.out[2][i];
         *peak = std::max(*peak, std::sqrt(a2));
         if (next >= legs.size() && !slosh_planner_moving(&p)) {
-            *duration = static_cast<double>(k - start_tick) * cfg.dt;
+            *duration = static_cast<double>(k - start_tick) * planners.dt();
             return;
         }
     }
@@ -136,18 +151,19 @@ TiltResult run_tilt_experiment(const TiltExperiment &e, double radius, double fi
     // 2 pi/omega_1 stage averages it down), so the tilt bound is set wide; the
     // achieved tilt is reported.
     cfg.tilt_max = 1.4;
+    PlannerFactory planners(cfg);
     // Translation limits: duration and peak |acc| of the whole path.
     r.lin = calibrate(
-        [&](const slosh_limits &l, double *d, double *p) { planner_profile(cfg, legs_of(e.path, cfg, l), false, l, 0, d, p); },
+        [&](const slosh_limits &l, double *d, double *p) { planner_profile(planners, legs_of(e.path, planners, l), false, l, 0, d, p); },
         e.duration, e.table_acc, 0.9 * SLOSH_G0);
-    const std::vector<Leg> legs = legs_of(e.path, cfg, r.lin);
+    const std::vector<Leg> legs = legs_of(e.path, planners, r.lin);
     const long rot_start = legs.back().tick;
     const double turn = std::fabs(legs.back().gamma);
     if (e.path == "line") {
         // The turn spans the whole move and peaks at the table value.
         std::vector<Leg> rot_legs = {legs.back()};
         r.rot = calibrate(
-            [&](const slosh_limits &l, double *d, double *p) { planner_profile(cfg, rot_legs, true, l, rot_start, d, p); },
+            [&](const slosh_limits &l, double *d, double *p) { planner_profile(planners, rot_legs, true, l, rot_start, d, p); },
             e.duration, e.table_rot, 1e300);
     } else {
         // A concentrated turn at the corner (the tool x axis follows the path
