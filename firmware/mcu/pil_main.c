@@ -53,12 +53,8 @@ int main(void)
             got += n;
         }
         if (got < SLOT) break; /* end of the run */
-        for (int i = 0; i < SLOT; ++i) slosh_link_parser_push(&parser, slot[i]);
-        slosh_link_parser_idle(&parser); /* a slot ends every exchange */
-        slosh_link_frame f, extra;
-        const int have = slosh_link_parser_next(&parser, &f);
-        while (slosh_link_parser_next(&parser, &extra)) {
-        } /* at most one frame per slot counts; later ones are dropped */
+        slosh_link_frame f;
+        const int have = slosh_link_parser_take_slot(&parser, slot, SLOT, &f);
         slosh_ctrl_output o;
         slosh_session_tick(&session, have ? &f : 0, &o);
         slosh_link_frame reply;

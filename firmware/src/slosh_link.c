@@ -124,6 +124,18 @@ int slosh_link_parser_next(slosh_link_parser *p, slosh_link_frame *out)
     return 1;
 }
 
+int slosh_link_parser_take_slot(slosh_link_parser *p, const uint8_t *bytes, size_t n, slosh_link_frame *out)
+{
+    if (p == NULL || bytes == NULL || out == NULL) return 0;
+    for (size_t i = 0; i < n; ++i) slosh_link_parser_push(p, bytes[i]);
+    slosh_link_parser_idle(p);
+    const int have = slosh_link_parser_next(p, out);
+    slosh_link_frame extra;
+    while (slosh_link_parser_next(p, &extra)) {
+    }
+    return have;
+}
+
 size_t slosh_link_encode(const slosh_link_frame *f, uint8_t *out, size_t capacity)
 {
     if (f == NULL || out == NULL || f->len > SLOSH_LINK_MAX_PAYLOAD || !valid_type(f->type)) return 0;

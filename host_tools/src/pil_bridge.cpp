@@ -182,12 +182,8 @@ std::vector<CommandedSample> run_host_mirror(const slosh_ctrl_config &cfg, const
     slosh_link_parser_init(&parser);
     std::vector<CommandedSample> out;
     for (size_t k = 0; k < slots.size(); ++k) {
-        for (uint8_t b : slots[k]) slosh_link_parser_push(&parser, b);
-        slosh_link_parser_idle(&parser);
-        slosh_link_frame f, extra;
-        const int have = slosh_link_parser_next(&parser, &f);
-        while (slosh_link_parser_next(&parser, &extra)) {
-        }
+        slosh_link_frame f;
+        const int have = slosh_link_parser_take_slot(&parser, slots[k].data(), slots[k].size(), &f);
         slosh_ctrl_output o;
         slosh_session_tick(&session, have ? &f : nullptr, &o);
         out.push_back(sample_of(o, static_cast<double>(k + 1) * 1e-3));

@@ -83,6 +83,10 @@ int slosh_link_parser_next(slosh_link_parser *p, slosh_link_frame *out);
 /* The line went silent: a frame in progress is dropped (counted as truncated). */
 void slosh_link_parser_idle(slosh_link_parser *p);
 
+/* One lockstep slot: feeds n bytes, ends the slot (as idle), and takes the
+ * first accepted frame; later frames of the slot are dropped. 1 if *out was filled. */
+int slosh_link_parser_take_slot(slosh_link_parser *p, const uint8_t *bytes, size_t n, slosh_link_frame *out);
+
 /* Encodes a frame; returns its size, or 0 if it does not fit or is invalid. */
 size_t slosh_link_encode(const slosh_link_frame *f, uint8_t *out, size_t capacity);
 
