@@ -9,16 +9,24 @@
 
 namespace {
 double norm3(const double *v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+// A controller with the default configuration and a session on it.
+struct SessionTest : ::testing::Test {
+    slosh_ctrl_config cfg;
+    std::unique_ptr<slosh_ctrl> c = std::make_unique<slosh_ctrl>();
+    slosh_session s;
+    void start(unsigned long timeout_ticks)
+    {
+        slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+        ASSERT_EQ(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);
+        slosh_session_init(&s, c.get(), timeout_ticks);
+    }
+};
 }  // namespace
 
-TEST(Session, SilentHostStopsTheMoveSmoothly)
+TEST_F(SessionTest, SilentHostStopsTheMoveSmoothly)
 {
-    slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
-    auto c = std::make_unique<slosh_ctrl>();
-    ASSERT_EQ(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);
-    slosh_session s;
-    slosh_session_init(&s, c.get(), 100);
+    start(100);
     const slosh_setpoint sp{{0.8, 0, 0}, 1.0, {0.6, 2.0, 20, 0}, {3, 10, 100, 0}, 1};
     slosh_link_frame f;
     slosh_link_put_setpoint(&sp, &f);
@@ -60,14 +68,9 @@ TEST(Session, SilentHostStopsTheMoveSmoothly)
     EXPECT_NEAR(o.centre[0], 0.2, 1e-7);  // the link carries single precision
 }
 
-TEST(Session, BadFramesAndRejectedSetpointsAreCounted)
+TEST_F(SessionTest, BadFramesAndRejectedSetpointsAreCounted)
 {
-    slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
-    auto c = std::make_unique<slosh_ctrl>();
-    ASSERT_EQ(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);
-    slosh_session s;
-    slosh_session_init(&s, c.get(), 0);
+    start(0);
     EXPECT_EQ(s.timeout_ticks, 100u);  // default
     slosh_setpoint sp{{NAN, 0, 0}, 0, cfg.lin, cfg.rot, 1};
     slosh_link_frame f;
