@@ -23,18 +23,57 @@ slosh_q31 slosh_q31_add(slosh_q31 a, slosh_q31 b) { return slosh_sat32((int64_t)
 
 slosh_q31 slosh_q31_sub(slosh_q31 a, slosh_q31 b) { return slosh_sat32((int64_t)a - (int64_t)b); }
 
-/* floor(v / 2^s) for 64-bit v, 0 <= s <= 62. */
-static int64_t asr64(int64_t v, int s)
+int64_t slosh_asr64(int64_t v, int s)
 {
     if (s == 0) return v; /* (the bias 2^63 itself does not fit int64) */
     const uint64_t biased = (uint64_t)v + 0x8000000000000000u;
     return (int64_t)(biased >> s) - (int64_t)(0x8000000000000000u >> s);
 }
 
+int32_t slosh_round_shift(int64_t v, int s)
+{
+    if (s == 0) return slosh_sat32(v);
+    /* floor(v / 2^s + 1/2) without forming v + 2^(s-1), which could overflow. */
+    const int64_t q = slosh_asr64(v, s);
+    const uint64_t rem = (uint64_t)v & ((((uint64_t)1) << s) - 1u); /* v mod 2^s, in [0, 2^s) */
+    return slosh_sat32(q + (rem >= ((uint64_t)1 << (s - 1)) ? 1 : 0));
+}
+
+int32_t slosh_fx_mul(int32_t a, int32_t b, int s)
+{
+    return slosh_round_shift((int64_t)a * (int64_t)b, s); /* |a b| <= 2^62 */
+}
+
+int32_t slosh_fx_div(int32_t num, int32_t den, int s)
+{
+    if (den == 0) return num > 0 ? INT32_MAX : (num < 0 ? INT32_MIN : 0);
+    /* |num 2^s| <= 2^62; work on magnitudes so the rounding is symmetric. */
+    const int neg = (num < 0) != (den < 0);
+    const uint64_t n = (uint64_t)(num < 0 ? -(int64_t)num : (int64_t)num) << s;
+    const uint64_t d = (uint64_t)(den < 0 ? -(int64_t)den : (int64_t)den);
+    const uint64_t q = (n + d / 2u) / d;
+    const int64_t qs = q > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)q;
+    return slosh_sat32(neg ? -qs : qs);
+}
+
+int32_t slosh_fx_neg(int32_t v) { return slosh_sat32(-(int64_t)v); }
+
+int32_t slosh_fx_dot2(int32_t a0, int32_t b0, int32_t a1, int32_t b1, int s)
+{
+    const int64_t acc = slosh_asr64((int64_t)a0 * b0, 2) + slosh_asr64((int64_t)a1 * b1, 2);
+    return slosh_round_shift(acc, s - 2);
+}
+
+int32_t slosh_fx_dot3(const int32_t a[3], const int32_t b[3], int s)
+{
+    int64_t acc = 0; /* each term |.| <= 2^60 */
+    for (int i = 0; i < 3; ++i) acc += slosh_asr64((int64_t)a[i] * b[i], 2);
+    return slosh_round_shift(acc, s - 2);
+}
+
 slosh_q31 slosh_q31_mul(slosh_q31 a, slosh_q31 b)
 {
-    const int64_t p = (int64_t)a * (int64_t)b; /* |p| <= 2^62 */
-    return slosh_sat32(asr64(p + ((int64_t)1 << 30), 31));
+    return slosh_fx_mul(a, b, 31);
 }
 
 uint32_t slosh_isqrt64(uint64_t v)
@@ -108,8 +147,8 @@ slosh_angle slosh_q31_atan2(int32_t y, int32_t x)
     while ((m << shift) < ((int64_t)1 << 28)) ++shift;
     int down = 0;
     while ((m >> down) >= ((int64_t)1 << 29)) ++down;
-    X = shift ? X * ((int64_t)1 << shift) : asr64(X, down);
-    Y = shift ? Y * ((int64_t)1 << shift) : asr64(Y, down);
+    X = shift ? X * ((int64_t)1 << shift) : slosh_asr64(X, down);
+    Y = shift ? Y * ((int64_t)1 << shift) : slosh_asr64(Y, down);
     int64_t z = 0;
     if (X < 0) { /* rotate by pi into the right half-plane */
         X = -X;

@@ -7,21 +7,6 @@
 static const double k_j1p_roots[SLOSH_MAX_MODES] = {
     1.8411837813, 5.3314427735, 8.5363163663, 11.7060049025, 14.8635886339};
 
-const char *slosh_status_str(slosh_status s)
-{
-    switch (s) {
-    case SLOSH_OK: return "ok";
-    case SLOSH_WARN_UNVALIDATED_RANGE: return "h/R outside the validated range 0.6..1.6";
-    case SLOSH_E_NULL: return "null pointer";
-    case SLOSH_E_NONFINITE: return "non-finite input";
-    case SLOSH_E_RANGE: return "input out of range";
-    case SLOSH_E_UNSUPPORTED: return "unsupported model/height-formula combination";
-    case SLOSH_E_SINGULAR: return "state left the model's valid region";
-    case SLOSH_E_STATE: return "not initialised";
-    }
-    return "unknown status";
-}
-
 void slosh_container_water(slosh_container *c, slosh_real radius, slosh_real fill_height)
 {
     if (c == NULL) return;

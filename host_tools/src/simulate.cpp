@@ -6,6 +6,8 @@
 #include <memory>
 #include <sstream>
 
+#include "slosh/slosh_q31_design.h"
+
 namespace slosh {
 
 ExcitationFn sampled_excitation(const Motion &m, double g)
@@ -39,11 +41,75 @@ ExcitationFn sampled_excitation(const Motion &m, double g)
     };
 }
 
+namespace {
+
+[[noreturn]] void fail_at(const char *what, double t, slosh_status st)
+{
+    std::ostringstream os;
+    os << what << " at t = " << t << " s: " << slosh_status_str(st);
+    throw SimulationError(os.str());
+}
+
+double norm3(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+HeightTrace simulate_q31(const ExcitationFn &exc, double t0, double motion_end, long n, double dt,
+                         const slosh_params &params, const EstimateSettings &s)
+{
+    std::vector<slosh_excitation> samples(static_cast<size_t>(n + 1));
+    slosh_q31_bounds b{params.container.gravity, 0.0, 0.0};
+    for (long k = 0; k <= n; ++k) {
+        const slosh_excitation e = exc(t0 + static_cast<double>(k) * dt);
+        if (!slosh_excitation_is_finite(&e)) fail_at("excitation", t0 + static_cast<double>(k) * dt, SLOSH_E_NONFINITE);
+        b.max_specific_force = std::max(b.max_specific_force, norm3(e.f));
+        b.max_omega = std::max(b.max_omega, norm3(e.w));
+        b.max_domega = std::max(b.max_domega, norm3(e.dw));
+        samples[static_cast<size_t>(k)] = e;
+    }
+    slosh_estimator_q31_config qc;
+    slosh_q31_units units;
+    slosh_status st = slosh_q31_design_estimator(&params, &s.config, dt, &b, &qc, &units);
+    if (st != SLOSH_OK) throw SimulationError(std::string("fixed-point design: ") + slosh_status_str(st));
+    slosh_excitation_q31 q;
+    st = slosh_q31_excitation_from_real(&units, &samples[0], &q);
+    if (st == SLOSH_OK) {
+        slosh_estimator_q31 est;
+        st = slosh_estimator_q31_init(&est, &qc, &q);
+        if (st != SLOSH_OK) throw SimulationError(std::string("fixed-point estimator init: ") + slosh_status_str(st));
+        HeightTrace tr;
+        tr.motion_end = motion_end;
+        tr.mode.assign(static_cast<size_t>(params.n_modes), {});
+        for (long k = 0; k <= n; ++k) {
+            const double t = t0 + static_cast<double>(k) * dt;
+            if (k > 0) {
+                st = slosh_q31_excitation_from_real(&units, &samples[static_cast<size_t>(k)], &q);
+                if (st != SLOSH_OK) fail_at("fixed-point excitation", t, st);
+                st = slosh_estimator_q31_step(&est, &q);
+                if (st != SLOSH_OK) fail_at("fixed-point estimator step", t, st);
+            }
+            int32_t eta, eta_mode[SLOSH_MAX_MODES];
+            st = slosh_estimator_q31_height(&est, &eta, eta_mode);
+            if (st != SLOSH_OK) fail_at("fixed-point height", t, st);
+            tr.t.push_back(t);
+            tr.eta.push_back(slosh_q31_length_to_m(&units, eta));
+            for (int m = 0; m < params.n_modes; ++m)
+                tr.mode[static_cast<size_t>(m)].push_back(slosh_q31_length_to_m(&units, eta_mode[m]));
+        }
+        return tr;
+    }
+    fail_at("fixed-point excitation", t0, st);
+}
+
+}  // namespace
+
 HeightTrace simulate(const ExcitationFn &exc, double t0, double motion_end, double t_end,
                      const slosh_params &params, const EstimateSettings &s)
 {
     if (!(s.rate_hz > 0) || !std::isfinite(s.rate_hz)) throw SimulationError("rate must be positive and finite");
     const double dt = 1.0 / s.rate_hz;
+    if (s.fixed_point) {
+        const long n = static_cast<long>(std::floor((t_end - t0) * s.rate_hz + 1e-9));
+        return simulate_q31(exc, t0, motion_end, n, dt, params, s);
+    }
     slosh_estimator est;
     slosh_excitation e0 = exc(t0);
     slosh_status st = slosh_estimator_init(&est, &params, &s.config, dt, &e0);

@@ -20,6 +20,10 @@ struct EstimateSettings {
     slosh_estimator_config config{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
     double rate_hz = 1000.0;
     double rest = -1.0;  // seconds after the motion; < 0: half the motion duration
+    // Run the fixed-point twin (slosh_estimator_q31.h) instead of the double
+    // estimator; its scaling is designed from the container and the largest
+    // excitation of this motion (PMD and PEN only).
+    bool fixed_point = false;
 };
 
 struct HeightTrace {
@@ -46,6 +50,9 @@ using ExcitationFn = std::function<slosh_excitation(double t)>;
 // holds the final pose at rest after the last sample.
 ExcitationFn sampled_excitation(const Motion &m, double g);
 
+// With s.fixed_point the excitation is sampled first, its bounds feed
+// slosh_q31_design_estimator, and the fixed-point estimator runs on the
+// range-checked samples; heights are converted back to metres.
 HeightTrace simulate(const ExcitationFn &exc, double t0, double motion_end, double t_end,
                      const slosh_params &params, const EstimateSettings &s);
 

@@ -111,3 +111,30 @@ TEST(Fixmath, CordicSinCosAndAtan2)
     EXPECT_NEAR(static_cast<double>(angle(slosh_q31_atan2(INT32_MIN, INT32_MIN))), -0.75 * M_PI, 2e-8);
     EXPECT_NEAR(std::fabs(static_cast<double>(angle(slosh_q31_atan2(1, INT32_MIN)))), M_PI, 2e-8);  // +-pi
 }
+
+TEST(Fixmath, GeneralProductAndQuotientRoundToNearest)
+{
+    std::mt19937_64 rng(21);
+    for (int k = 0; k < 200000; ++k) {
+        const int32_t a = static_cast<int32_t>(rng()), b = static_cast<int32_t>(rng());
+        const int s = static_cast<int>(rng() % 63);
+        const long double exact = static_cast<long double>(a) * b / std::ldexp(1.0L, s);
+        const long double want = std::clamp<long double>(std::floor(exact + 0.5L), INT32_MIN, INT32_MAX);
+        ASSERT_EQ(static_cast<long double>(slosh_fx_mul(a, b, s)), want) << a << " * " << b << " >> " << s;
+        const int t = static_cast<int>(rng() % 32);
+        const int32_t d = static_cast<int32_t>(rng()) >> static_cast<int>(rng() % 31);
+        if (d == 0) continue;
+        const long double q = static_cast<long double>(a) * std::ldexp(1.0L, t) / d;
+        const long double qr = q < 0 ? -std::floor(-q + 0.5L) : std::floor(q + 0.5L);
+        ASSERT_EQ(static_cast<long double>(slosh_fx_div(a, d, t)), std::clamp<long double>(qr, INT32_MIN, INT32_MAX))
+            << a << " << " << t << " / " << d;
+    }
+    EXPECT_EQ(slosh_fx_div(5, 0, 3), INT32_MAX);
+    EXPECT_EQ(slosh_fx_div(-5, 0, 3), INT32_MIN);
+    EXPECT_EQ(slosh_fx_div(0, 0, 3), 0);
+    EXPECT_EQ(slosh_fx_mul(INT32_MIN, INT32_MIN, 0), INT32_MAX);
+    EXPECT_EQ(slosh_round_shift(INT64_MIN, 62), -2);
+    EXPECT_EQ(slosh_round_shift(INT64_MAX, 62), 2);
+    EXPECT_EQ(slosh_round_shift(-3, 1), -1);  // -1.5 rounds half up to -1
+    EXPECT_EQ(slosh_round_shift(3, 1), 2);
+}

@@ -40,6 +40,30 @@ int32_t slosh_sat32(int64_t v);
 slosh_q31 slosh_q31_add(slosh_q31 a, slosh_q31 b);
 slosh_q31 slosh_q31_sub(slosh_q31 a, slosh_q31 b);
 
+/* floor(v / 2^s) for 64-bit v and 0 <= s <= 62. */
+int64_t slosh_asr64(int64_t v, int s);
+
+/* round(v / 2^s) (half up) for 0 <= s <= 62, saturated to int32: the
+ * rescaling step of every fixed-point product. */
+int32_t slosh_round_shift(int64_t v, int s);
+
+/* a * b / 2^s for operands of any Q formats Qa, Qb giving Q(a+b-s): 64-bit
+ * product, rounded half up, saturating; 0 <= s <= 62. */
+int32_t slosh_fx_mul(int32_t a, int32_t b, int s);
+
+/* num * 2^s / den rounded to nearest (ties away from zero), saturating;
+ * 0 <= s <= 31; den = 0 gives the saturated value of num's sign (0 for 0). */
+int32_t slosh_fx_div(int32_t num, int32_t den, int s);
+
+/* -v, saturating (-INT32_MIN gives INT32_MAX). */
+int32_t slosh_fx_neg(int32_t v);
+
+/* round((a0 b0 + a1 b1) / 2^s) and the three-term dot product, for any int32
+ * operands and 2 <= s <= 62: each product is floored by 2^2 before the sum, so
+ * the 64-bit accumulator cannot overflow (error < 1 LSB beyond the rounding). */
+int32_t slosh_fx_dot2(int32_t a0, int32_t b0, int32_t a1, int32_t b1, int s);
+int32_t slosh_fx_dot3(const int32_t a[3], const int32_t b[3], int s);
+
 /* a * b in Q31: 64-bit product, rounded half up, saturating (-1 * -1 gives 1 - 2^-31). */
 slosh_q31 slosh_q31_mul(slosh_q31 a, slosh_q31 b);
 

@@ -23,23 +23,6 @@
 extern "C" {
 #endif
 
-typedef enum {
-    SLOSH_HEIGHT_PMSD = 0,
-    SLOSH_HEIGHT_PEN_TAN = 1,
-    SLOSH_HEIGHT_PEN_TAN_XY = 2,
-    SLOSH_HEIGHT_PEN_RAD = 3,
-    SLOSH_HEIGHT_PEN_VERT = 4,
-    SLOSH_HEIGHT_L = 5,
-    SLOSH_HEIGHT_NL = 6,
-    SLOSH_HEIGHT_LP = 7
-} slosh_height_formula;
-
-/* SLOSH_OK if the formula is defined for the model kind, else SLOSH_E_UNSUPPORTED. */
-slosh_status slosh_height_check(slosh_model_kind kind, slosh_height_formula formula);
-
-/* 1 if the total uses every mode, 0 if only mode 1. */
-int slosh_height_sums_modes(slosh_height_formula formula);
-
 /*
  * Height contribution of mode n (0-based) with coordinates q.
  * SLOSH_E_SINGULAR where a tangent formula meets a 90 deg pendulum.

@@ -22,18 +22,13 @@
 #define SLOSH_MODEL_H
 
 #include "slosh/slosh_excitation.h"
+#include "slosh/slosh_kinds.h"
 #include "slosh/slosh_params.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef enum {
-    SLOSH_MODEL_PMSD = 0, /* paraboloidal mass-spring-damper */
-    SLOSH_MODEL_PMD = 1,  /* paraboloidal mass-damper (alpha = 0) */
-    SLOSH_MODEL_LMSD = 2, /* linear (planar) mass-spring-damper */
-    SLOSH_MODEL_PEN = 3   /* spherical pendulum */
-} slosh_model_kind;
 
 /* Largest nonlinear-spring order accepted for PMSD. */
 #define SLOSH_SPRING_ORDER_MAX 6

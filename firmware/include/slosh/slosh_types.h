@@ -12,6 +12,8 @@
 
 #include <math.h>
 
+#include "slosh/slosh_status.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -43,25 +45,6 @@ typedef float slosh_real;
 #define slosh_pow powf
 #define slosh_atan2 atan2f
 #endif
-
-/* Status codes: 0 = success, negative = error (nothing was changed),
- * positive = success with a warning. */
-typedef enum {
-    SLOSH_OK = 0,
-    SLOSH_WARN_UNVALIDATED_RANGE = 1, /* h/R outside the experimentally validated 0.6..1.6 */
-    SLOSH_E_NULL = -1,                /* a required pointer is NULL */
-    SLOSH_E_NONFINITE = -2,           /* an input is NaN or infinite */
-    SLOSH_E_RANGE = -3,               /* an input is outside its allowed range */
-    SLOSH_E_UNSUPPORTED = -4,         /* model / height formula combination not defined */
-    SLOSH_E_SINGULAR = -5,            /* state left the model's valid region (e.g. pendulum at 90 deg) */
-    SLOSH_E_STATE = -6                /* object used before a successful init */
-} slosh_status;
-
-/* Short human-readable text for a status code (static storage, never NULL). */
-const char *slosh_status_str(slosh_status s);
-
-/* Maximum number of sloshing modes handled by one estimator. */
-#define SLOSH_MAX_MODES 5
 
 /* Standard gravity [m/s^2]. */
 #define SLOSH_G0 9.80665

@@ -1,0 +1,77 @@
+/*
+ * slosh_estimator_q31.h - fixed-point twin of slosh_estimator.h: PMD or PEN
+ * modes (up to SLOSH_MAX_MODES; the controller uses N <= 3) integrated with
+ * classical RK4, heights by any formula the model defines. Integers only.
+ *
+ * Units and format (designed on the host by slosh_q31_design_estimator):
+ *   length unit  R, the container radius
+ *   time unit    tau = dt 2^m: one step is exactly 2^-m time units, m chosen so
+ *                that 1/tau is the power-of-two neighbour of omega_1 (the
+ *                equations are then of order one)
+ *   values       int32 QF (F fractional bits, 16 <= F <= 28), see slosh_model_q31.h
+ * RK4 as in the float build, the excitation linear between samples (midpoint
+ * = floor of the mean). Stage states are s + k 2^-(m+1) and s + k 2^-m, the
+ * update s + (k1 + 2 k2 + 2 k3 + k4) 2^-m / 6 with 1/6 as round(2^31/6) / 2^31,
+ * all rounded half up and saturating.
+ *
+ * Range: excitations and states must stay within +-2^30 raw (half the int32
+ * range, the designed headroom). A sample outside it, or a step whose result
+ * would leave it, returns SLOSH_E_RANGE and leaves the estimator unchanged,
+ * like a singular state (SLOSH_E_SINGULAR).
+ */
+#ifndef SLOSH_ESTIMATOR_Q31_H
+#define SLOSH_ESTIMATOR_Q31_H
+
+#include "slosh/slosh_height_q31.h"
+#include "slosh/slosh_model_q31.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SLOSH_Q31_RANGE_LIMIT (1 << 30) /* |raw| allowed for states and excitations */
+
+/* Everything the estimator needs, as integers (slosh_q31_design.h fills it). */
+typedef struct {
+    slosh_model_kind model;       /* SLOSH_MODEL_PMD or SLOSH_MODEL_PEN */
+    slosh_height_formula formula; /* one the model defines */
+    slosh_q31_format fmt;
+    int step_shift;               /* m: the step is 2^-m time units, 0..24 */
+    int n_modes;                  /* 1..SLOSH_MAX_MODES */
+    slosh_mode_q31 mode[SLOSH_MAX_MODES];
+    int32_t vortex_gain;          /* LP formula's vortex factor (QF) */
+} slosh_estimator_q31_config;
+
+/* State of one mode (q0, q1, dq0, dq1), QF. */
+typedef struct {
+    int32_t s[4];
+} slosh_mode_state_q31;
+
+typedef struct {
+    slosh_estimator_q31_config cfg;
+    slosh_mode_state_q31 state[SLOSH_MAX_MODES];
+    slosh_excitation_q31 last;
+    unsigned long steps;
+    int ready;
+} slosh_estimator_q31;
+
+/*
+ * Validates the configuration and starts with the liquid at rest, `initial`
+ * the excitation at t = 0. Errors: SLOSH_E_NULL, SLOSH_E_RANGE (format,
+ * modes, non-positive lengths, excitation beyond the range limit),
+ * SLOSH_E_UNSUPPORTED (model or formula).
+ */
+slosh_status slosh_estimator_q31_init(slosh_estimator_q31 *est, const slosh_estimator_q31_config *cfg,
+                                      const slosh_excitation_q31 *initial);
+
+/* Advances one step to the sample `next`. */
+slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_excitation_q31 *next);
+
+/* Total height (QF, R units) per the formula, and per-mode values (eta_mode may be NULL). */
+slosh_status slosh_estimator_q31_height(const slosh_estimator_q31 *est, int32_t *eta, int32_t *eta_mode);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_ESTIMATOR_Q31_H */

@@ -1,0 +1,68 @@
+/*
+ * slosh_q31_design.h - host-side design of the fixed-point estimator's
+ * scaling (double precision; not part of any MCU image).
+ *
+ * From the container parameters, the estimator configuration, the sample
+ * period and bounds on the excitation it must represent, it chooses the time
+ * unit (step = 2^-m units, 1/tau next to omega_1), the fractional bits F (the
+ * largest value any constant, state or excitation may reach, times a headroom
+ * of 8, fits in 2^30) and converts every constant with a range check. The
+ * float formulas (slosh_model.c, slosh_height.c) are the source of the
+ * constants; nothing is typed in.
+ */
+#ifndef SLOSH_Q31_DESIGN_H
+#define SLOSH_Q31_DESIGN_H
+
+#include "slosh/slosh_estimator.h"
+#include "slosh/slosh_estimator_q31.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What the estimator will be fed (body frame, slosh_excitation.h). */
+typedef struct {
+    double max_specific_force; /* max |f| incl. gravity [m/s^2], >= g */
+    double max_omega;          /* max |w| [rad/s] */
+    double max_domega;         /* max |dw| [rad/s^2] */
+} slosh_q31_bounds;
+
+/* Physical value of one unit of the fixed-point estimator. */
+typedef struct {
+    int frac_bits;  /* F */
+    double length;  /* [m] (the container radius) */
+    double time;    /* [s] (tau = dt 2^m) */
+} slosh_q31_units;
+
+/* Headroom factor between the largest designed magnitude and SLOSH_Q31_RANGE_LIMIT. */
+#define SLOSH_Q31_DESIGN_HEADROOM 8.0
+
+/*
+ * Fills *out and *units. Errors: SLOSH_E_NULL, SLOSH_E_NONFINITE,
+ * SLOSH_E_UNSUPPORTED (model other than PMD/PEN, or a formula it does not
+ * define), SLOSH_E_RANGE (dt or bounds not positive, or no F in 16..28 holds
+ * the bounds and resolves the constants).
+ */
+slosh_status slosh_q31_design_estimator(const slosh_params *p, const slosh_estimator_config *cfg, double dt,
+                                        const slosh_q31_bounds *b, slosh_estimator_q31_config *out,
+                                        slosh_q31_units *units);
+
+/* round(v 2^F) with a range check: SLOSH_E_NONFINITE, or SLOSH_E_RANGE beyond +-SLOSH_Q31_RANGE_LIMIT. */
+slosh_status slosh_q31_from_real(double v, int frac_bits, int32_t *out);
+
+/* Excitation in SI units -> estimator units, range-checked. */
+slosh_status slosh_q31_excitation_from_real(const slosh_q31_units *u, const slosh_excitation *e,
+                                            slosh_excitation_q31 *out);
+
+/* A QF length (height) in metres. */
+double slosh_q31_length_to_m(const slosh_q31_units *u, int32_t raw);
+
+/* A QF mode coordinate (q, or q_d when rate = 1) in SI: metres or radians for
+ * q of PMD/PEN modes, per second for rates. */
+double slosh_q31_state_to_real(const slosh_q31_units *u, slosh_model_kind kind, int32_t raw, int rate);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_Q31_DESIGN_H */

@@ -1,0 +1,148 @@
+/* slosh_q31_design.c - fixed-point scaling designed from the float model (see header). */
+#include "slosh/slosh_q31_design.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#if !(defined(SLOSH_REAL_DOUBLE) && SLOSH_REAL_DOUBLE)
+#error "slosh_q31_design.c is a host tool: build it with SLOSH_REAL_DOUBLE=1"
+#endif
+
+slosh_status slosh_q31_from_real(double v, int frac_bits, int32_t *out)
+{
+    if (out == NULL) return SLOSH_E_NULL;
+    if (!isfinite(v)) return SLOSH_E_NONFINITE;
+    const double x = nearbyint(ldexp(v, frac_bits));
+    if (!(fabs(x) <= (double)SLOSH_Q31_RANGE_LIMIT)) return SLOSH_E_RANGE;
+    *out = (int32_t)x;
+    return SLOSH_OK;
+}
+
+/* Height-map factor of mode n in R units (slosh_height_q31.h from slosh_height.h). */
+static double height_gain(const slosh_params *p, int n, slosh_height_formula f)
+{
+    const slosh_mode_params *m = &p->mode[n];
+    const double R = p->container.radius, h = p->container.fill_height, g = p->container.gravity;
+    const double xi2m1 = m->xi * m->xi - 1.0;
+    switch (f) {
+    case SLOSH_HEIGHT_PMSD: return 2.0 * R * m->omega * m->omega / (g * xi2m1);
+    case SLOSH_HEIGHT_NL: return m->xi * m->xi * h * m->mass / (p->liquid_mass * R);
+    case SLOSH_HEIGHT_L:
+    case SLOSH_HEIGHT_LP: return 4.0 * h * m->mass / (p->liquid_mass * R);
+    case SLOSH_HEIGHT_PEN_TAN:
+    case SLOSH_HEIGHT_PEN_TAN_XY: return 1.0;
+    case SLOSH_HEIGHT_PEN_RAD:
+    case SLOSH_HEIGHT_PEN_VERT: return 2.0 / xi2m1;
+    }
+    return 0.0;
+}
+
+slosh_status slosh_q31_design_estimator(const slosh_params *p, const slosh_estimator_config *cfg, double dt,
+                                        const slosh_q31_bounds *b, slosh_estimator_q31_config *out,
+                                        slosh_q31_units *units)
+{
+    if (p == NULL || cfg == NULL || b == NULL || out == NULL || units == NULL) return SLOSH_E_NULL;
+    if (!isfinite(dt) || !isfinite(b->max_specific_force) || !isfinite(b->max_omega) || !isfinite(b->max_domega))
+        return SLOSH_E_NONFINITE;
+    if (!(dt > 0) || !(b->max_specific_force > 0) || b->max_omega < 0 || b->max_domega < 0) return SLOSH_E_RANGE;
+    if (cfg->model != SLOSH_MODEL_PMD && cfg->model != SLOSH_MODEL_PEN) return SLOSH_E_UNSUPPORTED;
+    slosh_status st = slosh_height_check(cfg->model, cfg->formula);
+    if (st != SLOSH_OK) return st;
+    if (p->n_modes < 1 || p->n_modes > SLOSH_MAX_MODES) return SLOSH_E_RANGE;
+
+    const double R = p->container.radius;
+    /* Time unit: the step is 2^-m units, 1/tau the power-of-two neighbour of omega_1. */
+    const double steps_per_rad = 1.0 / (p->mode[0].omega * dt);
+    int m = (int)lround(log2(steps_per_rad));
+    if (m < 0) m = 0;
+    if (m > 24) return SLOSH_E_RANGE;
+    const double tau = ldexp(dt, m);
+
+    /* Constants in (R, tau) units and the largest magnitude to represent. */
+    double length[SLOSH_MAX_MODES], offset[SLOSH_MAX_MODES], damping[SLOSH_MAX_MODES], gain[SLOSH_MAX_MODES];
+    double largest = b->max_specific_force * tau * tau / R;
+    if (b->max_omega * tau > largest) largest = b->max_omega * tau;
+    if (b->max_domega * tau * tau > largest) largest = b->max_domega * tau * tau;
+    for (int n = 0; n < p->n_modes; ++n) {
+        slosh_mode_model mm;
+        st = slosh_mode_model_init(&mm, p, n, cfg->model, 0.0, 1);
+        if (st != SLOSH_OK) return st;
+        length[n] = mm.length / R;
+        offset[n] = mm.offset / R;
+        damping[n] = 2.0 * mm.zeta * mm.omega * tau;
+        gain[n] = height_gain(p, n, cfg->formula);
+        /* the mass position (pivot height c0 + l), 1/l, a mode swinging at omega_n with amplitude ~ R */
+        const double cand[5] = {offset[n] + 2.0 * length[n], 1.0 / length[n], damping[n], gain[n],
+                                mm.omega * tau};
+        for (int i = 0; i < 5; ++i)
+            if (cand[i] > largest) largest = cand[i];
+    }
+    const double vortex = R / (4.0 * p->container.gravity * tau * tau);
+    if (cfg->formula == SLOSH_HEIGHT_LP && vortex > largest) largest = vortex;
+    if (!(largest > 0) || !isfinite(largest)) return SLOSH_E_RANGE;
+    int F = (int)floor(30.0 - log2(SLOSH_Q31_DESIGN_HEADROOM * largest));
+    if (F > 28) F = 28;
+    if (F < 16) return SLOSH_E_RANGE;
+
+    slosh_estimator_q31_config c;
+    c.model = cfg->model;
+    c.formula = cfg->formula;
+    c.fmt.frac_bits = F;
+    /* binary angle per raw radian: 2^(31 - F) / pi, as a multiplier in [2^29, 2^30) and a shift */
+    const double per_raw = ldexp(1.0, 31 - F) / 3.14159265358979323846;
+    int shift = 0;
+    while (ldexp(per_raw, shift + 1) < ldexp(1.0, 30)) ++shift;
+    c.fmt.rad_to_angle = (int32_t)nearbyint(ldexp(per_raw, shift));
+    c.fmt.rad_to_angle_shift = shift;
+    c.step_shift = m;
+    c.n_modes = p->n_modes;
+    for (int n = 0; n < SLOSH_MAX_MODES; ++n) {
+        slosh_mode_q31 *q = &c.mode[n];
+        q->length = q->inv_length = q->offset = q->damping = q->height_gain = 0;
+        if (n >= p->n_modes) continue;
+        const double vals[5] = {length[n], 1.0 / length[n], offset[n], damping[n], gain[n]};
+        int32_t *dst[5] = {&q->length, &q->inv_length, &q->offset, &q->damping, &q->height_gain};
+        for (int i = 0; i < 5; ++i) {
+            st = slosh_q31_from_real(vals[i], F, dst[i]);
+            if (st != SLOSH_OK) return st;
+        }
+        /* a length that rounds to nothing cannot be resolved */
+        if (q->length < 1024) return SLOSH_E_RANGE;
+    }
+    c.vortex_gain = 0;
+    if (cfg->formula == SLOSH_HEIGHT_LP) {
+        st = slosh_q31_from_real(vortex, F, &c.vortex_gain);
+        if (st != SLOSH_OK) return st;
+    }
+    *out = c;
+    units->frac_bits = F;
+    units->length = R;
+    units->time = tau;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_q31_excitation_from_real(const slosh_q31_units *u, const slosh_excitation *e,
+                                            slosh_excitation_q31 *out)
+{
+    if (u == NULL || e == NULL || out == NULL) return SLOSH_E_NULL;
+    const double acc_unit = u->length / (u->time * u->time), rate_unit = 1.0 / u->time;
+    slosh_excitation_q31 r;
+    for (int i = 0; i < 3; ++i) {
+        slosh_status st = slosh_q31_from_real(e->f[i] / acc_unit, u->frac_bits, &r.f[i]);
+        if (st == SLOSH_OK) st = slosh_q31_from_real(e->w[i] / rate_unit, u->frac_bits, &r.w[i]);
+        if (st == SLOSH_OK) st = slosh_q31_from_real(e->dw[i] / (rate_unit * rate_unit), u->frac_bits, &r.dw[i]);
+        if (st != SLOSH_OK) return st;
+    }
+    *out = r;
+    return SLOSH_OK;
+}
+
+double slosh_q31_length_to_m(const slosh_q31_units *u, int32_t raw) { return ldexp((double)raw, -u->frac_bits) * u->length; }
+
+double slosh_q31_state_to_real(const slosh_q31_units *u, slosh_model_kind kind, int32_t raw, int rate)
+{
+    double v = ldexp((double)raw, -u->frac_bits);
+    if (kind != SLOSH_MODEL_PEN) v *= u->length;
+    if (rate) v /= u->time;
+    return v;
+}
