@@ -10,6 +10,7 @@ set(SLOSH_Q31_SOURCES
   src/slosh_model_q31.c
   src/slosh_height_q31.c
   src/slosh_estimator_q31.c
+  src/slosh_fir_q31.c
 )
 
 set(SLOSH_CORE_SOURCES

@@ -44,6 +44,29 @@ int32_t slosh_fx_mul(int32_t a, int32_t b, int s)
     return slosh_round_shift((int64_t)a * (int64_t)b, s); /* |a b| <= 2^62 */
 }
 
+int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
+{
+    /* a = ah 2^32 + al with ah in [-2^31, 2^31), al in [0, 2^32): a r = P 2^32 + Q. */
+    const int64_t ah = slosh_asr64(a, 32);
+    const uint64_t al = (uint64_t)a & 0xFFFFFFFFu;
+    const int64_t P = ah * (int64_t)r; /* |P| < 2^63 */
+    const uint64_t Q = al * (uint64_t)r;
+    /* 128-bit value hi 2^64 + lo (two's complement in hi) */
+    uint64_t lo = ((uint64_t)P << 32) + Q;
+    int64_t hi = slosh_asr64(P, 32) + (lo < Q ? 1 : 0);
+    if (s > 0) {
+        const uint64_t half = (uint64_t)1 << (s - 1);
+        const uint64_t lo2 = lo + half;
+        hi += (lo2 < lo) ? 1 : 0; /* |hi| < 2^31 + 1: no overflow */
+        lo = (lo2 >> s) | ((uint64_t)hi << (64 - s));
+        hi = slosh_asr64(hi, s);
+    }
+    /* saturate the 128-bit result to int32 */
+    if (hi > 0 || (hi == 0 && lo > (uint64_t)INT32_MAX)) return INT32_MAX;
+    if (hi < -1 || (hi == -1 && lo < (uint64_t)0xFFFFFFFF80000000u)) return INT32_MIN;
+    return (int32_t)(int64_t)lo;
+}
+
 int32_t slosh_fx_div(int32_t num, int32_t den, int s)
 {
     if (den == 0) return num > 0 ? INT32_MAX : (num < 0 ? INT32_MIN : 0);

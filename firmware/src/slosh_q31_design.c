@@ -146,3 +146,38 @@ double slosh_q31_state_to_real(const slosh_q31_units *u, slosh_model_kind kind, 
     if (rate) v /= u->time;
     return v;
 }
+
+slosh_status slosh_q31_design_fir(double dt, const double *bound, int n_levels, slosh_fir_q31_format *out)
+{
+    if (bound == NULL || out == NULL) return SLOSH_E_NULL;
+    if (!isfinite(dt)) return SLOSH_E_NONFINITE;
+    if (!(dt > 0) || n_levels < 1 || n_levels > SLOSH_FIR_Q31_MAX_STAGES + 1) return SLOSH_E_RANGE;
+    slosh_fir_q31_format f;
+    for (int k = 0; k <= SLOSH_FIR_Q31_MAX_STAGES; ++k) f.level_shift[k] = 0;
+    for (int k = 0; k < n_levels; ++k) {
+        if (!isfinite(bound[k])) return SLOSH_E_NONFINITE;
+        if (!(bound[k] > 0)) return SLOSH_E_RANGE;
+        const double bits = floor(31.0 - log2(SLOSH_Q31_FIR_HEADROOM * bound[k]));
+        if (bits < 0 || bits > 40) return SLOSH_E_RANGE;
+        f.level_shift[k] = (int)bits;
+    }
+    for (int k = n_levels; k <= SLOSH_FIR_Q31_MAX_STAGES; ++k) f.level_shift[k] = f.level_shift[n_levels - 1];
+    const double rate = 1.0 / dt;
+    int shift = 0;
+    while (shift < 31 && ldexp(rate, shift + 1) < 4294967295.0) ++shift;
+    const double mant = nearbyint(ldexp(rate, shift));
+    if (!(mant >= 1.0) || mant > 4294967295.0) return SLOSH_E_RANGE;
+    f.rate_mul = (uint32_t)mant;
+    f.rate_shift = shift;
+    *out = f;
+    return SLOSH_OK;
+}
+
+int32_t slosh_q31_quantize(double v, int shift)
+{
+    if (isnan(v)) return 0;
+    const double x = nearbyint(ldexp(v, shift));
+    if (x >= 2147483647.0) return INT32_MAX;
+    if (x <= -2147483648.0) return INT32_MIN;
+    return (int32_t)x;
+}

@@ -138,3 +138,28 @@ TEST(Fixmath, GeneralProductAndQuotientRoundToNearest)
     EXPECT_EQ(slosh_round_shift(-3, 1), -1);  // -1.5 rounds half up to -1
     EXPECT_EQ(slosh_round_shift(3, 1), 2);
 }
+
+TEST(Fixmath, WideProductIsExactlyRounded)
+{
+    std::mt19937_64 rng(31);
+    auto reference = [](int64_t a, uint32_t r, int s) {
+        __int128 v = static_cast<__int128>(a) * r;
+        if (s > 0) v += static_cast<__int128>(1) << (s - 1);
+        v >>= s;  // arithmetic shift on the host compiler (floor)
+        if (v > INT32_MAX) return static_cast<int64_t>(INT32_MAX);
+        if (v < INT32_MIN) return static_cast<int64_t>(INT32_MIN);
+        return static_cast<int64_t>(v);
+    };
+    const int64_t edge_a[] = {INT64_MIN, INT64_MIN + 1, -(1ll << 40), -1, 0, 1, (1ll << 40), INT64_MAX};
+    const uint32_t edge_r[] = {0u, 1u, 3u, 0x80000000u, 0xFFFFFFFFu};
+    for (int s = 0; s <= 62; ++s) {
+        for (int64_t a : edge_a)
+            for (uint32_t r : edge_r) ASSERT_EQ(slosh_fx_mul64(a, r, s), reference(a, r, s)) << a << " " << r << " " << s;
+        for (int k = 0; k < 5000; ++k) {
+            // magnitudes spread over the whole 64-bit range
+            const int64_t a = static_cast<int64_t>(rng()) >> static_cast<int>(rng() % 63);
+            const uint32_t r = static_cast<uint32_t>(rng()) >> static_cast<int>(rng() % 32);
+            ASSERT_EQ(slosh_fx_mul64(a, r, s), reference(a, r, s)) << a << " " << r << " " << s;
+        }
+    }
+}

@@ -51,6 +51,11 @@ int32_t slosh_round_shift(int64_t v, int s);
  * product, rounded half up, saturating; 0 <= s <= 62. */
 int32_t slosh_fx_mul(int32_t a, int32_t b, int s);
 
+/* round(a * r / 2^s) (half up) for a 64-bit a and an unsigned 32-bit factor r,
+ * 0 <= s <= 62, saturated to int32: the product is formed exactly in 96 bits.
+ * Used to scale running sums (a = sum of samples, r = 2^s / N). */
+int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s);
+
 /* num * 2^s / den rounded to nearest (ties away from zero), saturating;
  * 0 <= s <= 31; den = 0 gives the saturated value of num's sign (0 for 0). */
 int32_t slosh_fx_div(int32_t num, int32_t den, int s);

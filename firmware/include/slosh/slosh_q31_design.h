@@ -15,6 +15,7 @@
 
 #include "slosh/slosh_estimator.h"
 #include "slosh/slosh_estimator_q31.h"
+#include "slosh/slosh_fir_q31.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -60,6 +61,21 @@ double slosh_q31_length_to_m(const slosh_q31_units *u, int32_t raw);
 /* A QF mode coordinate (q, or q_d when rate = 1) in SI: metres or radians for
  * q of PMD/PEN modes, per second for rates. */
 double slosh_q31_state_to_real(const slosh_q31_units *u, slosh_model_kind kind, int32_t raw, int rate);
+
+/* Headroom between a FIR level's bound and the int32 range (2^31 / 2 / bound). */
+#define SLOSH_Q31_FIR_HEADROOM 2.0
+
+/*
+ * FIR level formats: level k (0..n_levels-1) holds |value| <= bound[k] (SI)
+ * with the most fractional bits that leave SLOSH_Q31_FIR_HEADROOM, and the
+ * sample rate 1/dt as a 32-bit mantissa and shift. Errors: SLOSH_E_NULL,
+ * SLOSH_E_NONFINITE, SLOSH_E_RANGE (n_levels outside 1..SLOSH_FIR_Q31_MAX_STAGES + 1,
+ * bounds not positive, or a bound needing fewer than 0 or more than 40 bits).
+ */
+slosh_status slosh_q31_design_fir(double dt, const double *bound, int n_levels, slosh_fir_q31_format *out);
+
+/* round(v 2^shift) saturated to int32 (NaN gives 0): conversion of FIR samples. */
+int32_t slosh_q31_quantize(double v, int shift);
 
 #ifdef __cplusplus
 }

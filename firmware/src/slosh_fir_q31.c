@@ -1,0 +1,165 @@
+/* slosh_fir_q31.c - fixed-point moving-average FIR cascade (see header). */
+#include "slosh/slosh_fir_q31.h"
+
+size_t slosh_fir_q31_memory_size(const int *len, int n_stages, int dim)
+{
+    size_t total = 0;
+    if (len == NULL || n_stages < 1 || n_stages > SLOSH_FIR_Q31_MAX_STAGES || dim < 1 || dim > SLOSH_FIR_Q31_MAX_DIM)
+        return 0;
+    for (int j = 0; j < n_stages; ++j) {
+        if (len[j] < 1) return 0;
+        total += (size_t)len[j] * (size_t)(j + 1) * (size_t)dim;
+    }
+    return total;
+}
+
+static int32_t *slot(const slosh_fir_q31_stage *st, int j, int dim, int s, int l, int i)
+{
+    return st->buf + ((size_t)s * (size_t)(j + 1) + (size_t)l) * (size_t)dim + (size_t)i;
+}
+
+static int bit_length(uint32_t v)
+{
+    int n = 0;
+    while (v) {
+        ++n;
+        v >>= 1;
+    }
+    return n;
+}
+
+/* round(num 2^k / den) for num, den >= 1 and 0 <= k <= 62 (results >= 2^32 are not needed). */
+static uint64_t rounded_quotient(uint32_t num, uint32_t den, int k)
+{
+    if (k <= 31) return (((uint64_t)num << k) + den / 2u) / den;
+    const uint64_t n = (uint64_t)num << 31;
+    const uint64_t q0 = n / den, r0 = n % den;
+    const int e = k - 31; /* r0 < 2^32, e <= 31: r0 2^e < 2^63 */
+    if (q0 >> (32 - e)) return (uint64_t)1 << 32; /* >= 2^32 */
+    return (q0 << e) + (((r0 << e) + den / 2u) / den);
+}
+
+/* Mantissa in [2^31, 2^32) and shift k with mant / 2^k = num / den (rounded);
+ * -1 if k would exceed 62. Integer-only, used at init. */
+static int scaled_quotient(uint32_t num, uint32_t den, uint32_t *mant)
+{
+    int k = 31 + bit_length(den) - bit_length(num) - 1;
+    if (k < 0) k = 0;
+    for (; k <= 62; ++k) {
+        const uint64_t q = rounded_quotient(num, den, k);
+        if (q >= ((uint64_t)1 << 31)) {
+            if (q >= ((uint64_t)1 << 32)) return -1; /* only when num/den >= 2^32: not representable */
+            *mant = (uint32_t)q;
+            return k;
+        }
+    }
+    return -1;
+}
+
+static void reset_stage(slosh_fir_q31_stage *st, int j, int dim, const int32_t *value)
+{
+    for (int s = 0; s < st->len; ++s)
+        for (int l = 0; l <= j; ++l)
+            for (int i = 0; i < dim; ++i) *slot(st, j, dim, s, l, i) = (l == 0) ? value[i] : 0;
+    for (int l = 0; l < SLOSH_FIR_Q31_MAX_STAGES; ++l)
+        for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i)
+            st->sum[l][i] = (l == 0 && i < dim) ? (int64_t)st->len * value[i] : 0;
+    st->head = 0;
+    st->quiet = st->len;
+}
+
+slosh_status slosh_fir_q31_init(slosh_fir_q31 *f, int n_stages, int dim, const int *len,
+                                const slosh_fir_q31_format *fmt, int32_t *memory, size_t capacity,
+                                const int32_t *initial)
+{
+    if (f == NULL || len == NULL || fmt == NULL || memory == NULL || initial == NULL) return SLOSH_E_NULL;
+    const size_t need = slosh_fir_q31_memory_size(len, n_stages, dim);
+    if (need == 0 || need > capacity) return SLOSH_E_RANGE;
+    if (fmt->rate_mul == 0 || fmt->rate_shift < 0 || fmt->rate_shift > 31) return SLOSH_E_RANGE;
+    for (int k = 0; k <= n_stages; ++k)
+        if (fmt->level_shift[k] < 0 || fmt->level_shift[k] > 40) return SLOSH_E_RANGE;
+    slosh_fir_q31_stage stages[SLOSH_FIR_Q31_MAX_STAGES];
+    for (int j = 0; j < n_stages; ++j) {
+        slosh_fir_q31_stage *st = &stages[j];
+        st->len = len[j];
+        if (len[j] == 1) {
+            st->avg_mul = 0;
+            st->avg_shift = 0;
+        } else {
+            st->avg_shift = scaled_quotient(1u, (uint32_t)len[j], &st->avg_mul);
+            if (st->avg_shift < 0) return SLOSH_E_RANGE;
+        }
+        /* factor 2^(s_{j+1} - s_j) rate / N_j = M 2^-(k + rate_shift - ds) */
+        const int k = scaled_quotient(fmt->rate_mul, (uint32_t)len[j], &st->diff_mul);
+        if (k < 0) return SLOSH_E_RANGE;
+        st->diff_shift = k + fmt->rate_shift - (fmt->level_shift[j + 1] - fmt->level_shift[j]);
+        if (st->diff_shift < 0 || st->diff_shift > 62) return SLOSH_E_RANGE;
+    }
+    f->n_stages = n_stages;
+    f->dim = dim;
+    f->fmt = *fmt;
+    int32_t *p = memory;
+    for (int j = 0; j < n_stages; ++j) {
+        f->stage[j] = stages[j];
+        f->stage[j].buf = p;
+        p += (size_t)len[j] * (size_t)(j + 1) * (size_t)dim;
+        reset_stage(&f->stage[j], j, dim, initial);
+    }
+    for (int k = 0; k <= SLOSH_FIR_Q31_MAX_STAGES; ++k)
+        for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i) f->out[k][i] = (k == 0 && i < dim) ? initial[i] : 0;
+    f->ready = 1;
+    return SLOSH_OK;
+}
+
+const int32_t *slosh_fir_q31_oldest(const slosh_fir_q31 *f, int j, int level)
+{
+    if (f == NULL || j < 0 || j >= f->n_stages || level < 0 || level > j) return NULL;
+    const slosh_fir_q31_stage *st = &f->stage[j];
+    return slot(st, j, f->dim, st->head, level, 0);
+}
+
+int slosh_fir_q31_at_rest(const slosh_fir_q31 *f)
+{
+    for (int j = 0; j < f->n_stages; ++j)
+        if (f->stage[j].quiet < f->stage[j].len) return 0;
+    return 1;
+}
+
+slosh_status slosh_fir_q31_step(slosh_fir_q31 *f, const int32_t *input)
+{
+    if (f == NULL || input == NULL) return SLOSH_E_NULL;
+    if (!f->ready) return SLOSH_E_STATE;
+    const int dim = f->dim;
+    int32_t lv[SLOSH_FIR_Q31_MAX_STAGES + 1][SLOSH_FIR_Q31_MAX_DIM];
+    for (int i = 0; i < dim; ++i) lv[0][i] = input[i];
+    for (int j = 0; j < f->n_stages; ++j) {
+        slosh_fir_q31_stage *st = &f->stage[j];
+        const int newest = (st->head + st->len - 1) % st->len;
+        int same = 1;
+        for (int l = 0; l <= j && same; ++l)
+            for (int i = 0; i < dim; ++i)
+                if (*slot(st, j, dim, newest, l, i) != lv[l][i]) {
+                    same = 0;
+                    break;
+                }
+        int32_t top[SLOSH_FIR_Q31_MAX_DIM];
+        for (int l = 0; l <= j; ++l)
+            for (int i = 0; i < dim; ++i) {
+                int32_t *old = slot(st, j, dim, st->head, l, i);
+                const int64_t diff = (int64_t)lv[l][i] - *old;
+                if (l == j) top[i] = slosh_fx_mul64(diff, st->diff_mul, st->diff_shift);
+                st->sum[l][i] += diff; /* |sum| <= N 2^31: exact */
+                *old = lv[l][i];
+            }
+        st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
+        st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
+        if (st->quiet < st->len && st->len > 1) {
+            for (int l = 0; l <= j; ++l)
+                for (int i = 0; i < dim; ++i) lv[l][i] = slosh_fx_mul64(st->sum[l][i], st->avg_mul, st->avg_shift);
+        } /* else: a uniform window (or N = 1) averages to the input itself */
+        for (int i = 0; i < dim; ++i) lv[j + 1][i] = top[i];
+    }
+    for (int k = 0; k <= f->n_stages; ++k)
+        for (int i = 0; i < dim; ++i) f->out[k][i] = lv[k][i];
+    return SLOSH_OK;
+}
