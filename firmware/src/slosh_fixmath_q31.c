@@ -127,6 +127,11 @@ slosh_q31 slosh_q31_sqrt(slosh_q31 x)
 void slosh_q31_sincos(slosh_angle a, slosh_q31 *s, slosh_q31 *c)
 {
     if (s == NULL || c == NULL) return;
+    if (a == 0) { /* exact, so that zero angles give exact identities */
+        *s = 0;
+        *c = SLOSH_Q31_ONE_MINUS;
+        return;
+    }
     /* Reduce to [-pi/2, pi/2]: rotating by pi negates both results. */
     int64_t z = a;
     int negate = 0;

@@ -181,3 +181,38 @@ int32_t slosh_q31_quantize(double v, int shift)
     if (x <= -2147483648.0) return INT32_MIN;
     return (int32_t)x;
 }
+
+slosh_status slosh_q31_design_tilt(const slosh_fir_q31_format *lin, const slosh_fir_q31_format *rot, double g,
+                                   double beta_max, double max_omega, double max_domega,
+                                   slosh_tilt_q31_format *out)
+{
+    if (lin == NULL || rot == NULL || out == NULL) return SLOSH_E_NULL;
+    if (!isfinite(g) || !isfinite(beta_max) || !isfinite(max_omega) || !isfinite(max_domega)) return SLOSH_E_NONFINITE;
+    if (!(g > 0) || !(beta_max > 0) || !(beta_max < 0.5 * 3.14159265358979323846) || !(max_omega > 0) ||
+        !(max_domega > 0))
+        return SLOSH_E_RANGE;
+    slosh_tilt_q31_format f;
+    f.acc_shift = lin->level_shift[2];
+    f.jerk_shift = lin->level_shift[3];
+    f.snap_shift = lin->level_shift[4];
+    f.gamma_shift = rot->level_shift[0];
+    f.dgamma_shift = rot->level_shift[1];
+    f.ddgamma_shift = rot->level_shift[2];
+    f.omega_shift = (int)floor(31.0 - log2(SLOSH_Q31_FIR_HEADROOM * max_omega));
+    f.domega_shift = (int)floor(31.0 - log2(SLOSH_Q31_FIR_HEADROOM * max_domega));
+    if (f.omega_shift > 40) f.omega_shift = 40;
+    if (f.domega_shift > 40) f.domega_shift = 40;
+    if (f.omega_shift < 0 || f.domega_shift < 0) return SLOSH_E_RANGE;
+    const double graw = nearbyint(ldexp(g, f.acc_shift));
+    if (!(graw < 1073741824.0)) return SLOSH_E_RANGE; /* g must leave room for the acceleration */
+    f.gravity = (int32_t)graw;
+    f.beta_max = (slosh_angle)nearbyint(beta_max / 3.14159265358979323846 * 2147483648.0);
+    /* binary angle of gamma/2 per raw gamma: 2^(31 - gamma_shift) / (2 pi), mantissa in [2^29, 2^30) */
+    const double per_raw = ldexp(1.0, 31 - f.gamma_shift) / (2.0 * 3.14159265358979323846);
+    int shift = 0;
+    while (ldexp(per_raw, shift + 1) < ldexp(1.0, 30) && shift < 62) ++shift;
+    f.gamma_to_angle = (int32_t)nearbyint(ldexp(per_raw, shift));
+    f.gamma_to_angle_shift = shift;
+    *out = f;
+    return SLOSH_OK;
+}

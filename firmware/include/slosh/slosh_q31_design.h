@@ -16,6 +16,7 @@
 #include "slosh/slosh_estimator.h"
 #include "slosh/slosh_estimator_q31.h"
 #include "slosh/slosh_fir_q31.h"
+#include "slosh/slosh_tilt_q31.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -73,6 +74,18 @@ double slosh_q31_state_to_real(const slosh_q31_units *u, slosh_model_kind kind, 
  * bounds not positive, or a bound needing fewer than 0 or more than 40 bits).
  */
 slosh_status slosh_q31_design_fir(double dt, const double *bound, int n_levels, slosh_fir_q31_format *out);
+
+/*
+ * Tilt-law formats: inputs from the translation FIR's levels 2..4 (`lin`) and
+ * the rotation FIR's levels 0..2 (`rot`), outputs sized for |omega| <=
+ * max_omega and |domega| <= max_domega with SLOSH_Q31_FIR_HEADROOM; g and
+ * beta_max converted with range checks. Errors: SLOSH_E_NULL,
+ * SLOSH_E_NONFINITE, SLOSH_E_RANGE (a value that does not fit, beta_max
+ * outside (0, pi/2), or shifts the law cannot combine).
+ */
+slosh_status slosh_q31_design_tilt(const slosh_fir_q31_format *lin, const slosh_fir_q31_format *rot, double g,
+                                   double beta_max, double max_omega, double max_domega,
+                                   slosh_tilt_q31_format *out);
 
 /* round(v 2^shift) saturated to int32 (NaN gives 0): conversion of FIR samples. */
 int32_t slosh_q31_quantize(double v, int shift);
