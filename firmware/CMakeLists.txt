@@ -12,6 +12,7 @@ set(SLOSH_Q31_SOURCES
   src/slosh_estimator_q31.c
   src/slosh_fir_q31.c
   src/slosh_tilt_q31.c
+  src/slosh_planner_q31.c
 )
 
 set(SLOSH_CORE_SOURCES

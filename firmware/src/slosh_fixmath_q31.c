@@ -67,6 +67,43 @@ int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
     return (int32_t)(int64_t)lo;
 }
 
+int32_t slosh_fx_scale_div(int32_t v, int s, uint32_t m)
+{
+    if (m == 0) return v > 0 ? INT32_MAX : (v < 0 ? INT32_MIN : 0);
+    const uint64_t a = (uint64_t)(v < 0 ? -(int64_t)v : (int64_t)v); /* <= 2^31 */
+    uint64_t q;
+    if (s <= 32) {
+        q = ((a << s) + m / 2u) / m; /* a 2^s <= 2^63 */
+    } else {
+        /* (a 2^32 / m) 2^(s-32) + rounded remainder; a 2^32 <= 2^63 */
+        const uint64_t n = a << 32, q0 = n / m, r0 = n % m;
+        const int e = s - 32; /* r0 < 2^32, e <= 30: r0 2^e < 2^62 */
+        if (q0 >> (62 - e)) return v < 0 ? INT32_MIN : INT32_MAX;
+        q = (q0 << e) + (((r0 << e) + m / 2u) / m);
+    }
+    if (q > (uint64_t)INT32_MAX) return v < 0 ? INT32_MIN : INT32_MAX;
+    return v < 0 ? -(int32_t)q : (int32_t)q;
+}
+
+int32_t slosh_fx_log2(uint64_t x)
+{
+    if (x == 0) return INT32_MIN;
+    int e = 63;
+    while (!(x >> e)) --e;
+    /* mantissa in Q30, [1, 2) */
+    uint64_t m = (e >= 30) ? (x >> (e - 30)) : (x << (30 - e));
+    int32_t frac = 0;
+    for (int i = 0; i < SLOSH_LOG2_FRAC; ++i) {
+        m = (m * m) >> 30; /* < 2^62 */
+        frac <<= 1;
+        if (m >= ((uint64_t)1 << 31)) {
+            m >>= 1;
+            frac |= 1;
+        }
+    }
+    return (int32_t)(e * (1 << SLOSH_LOG2_FRAC)) + frac;
+}
+
 int32_t slosh_fx_div(int32_t num, int32_t den, int s)
 {
     if (den == 0) return num > 0 ? INT32_MAX : (num < 0 ? INT32_MIN : 0);

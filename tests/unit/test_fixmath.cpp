@@ -163,3 +163,28 @@ TEST(Fixmath, WideProductIsExactlyRounded)
         }
     }
 }
+
+TEST(Fixmath, ScaledDivisionAndLog2)
+{
+    std::mt19937_64 rng(41);
+    for (int k = 0; k < 200000; ++k) {
+        const int32_t v = static_cast<int32_t>(rng()) >> static_cast<int>(rng() % 31);
+        const int s = static_cast<int>(rng() % 63);
+        const uint32_t m = static_cast<uint32_t>(rng() >> static_cast<int>(32 + rng() % 32)) | 1u;
+        __int128 num = static_cast<__int128>(v < 0 ? -static_cast<int64_t>(v) : v) << s;
+        __int128 q = (num + m / 2) / m;
+        if (v < 0) q = -q;
+        const int64_t want = q > INT32_MAX ? INT32_MAX : (q < INT32_MIN ? INT32_MIN : static_cast<int64_t>(q));
+        ASSERT_EQ(slosh_fx_scale_div(v, s, m), want) << v << " << " << s << " / " << m;
+    }
+    EXPECT_EQ(slosh_fx_log2(0), INT32_MIN);
+    EXPECT_EQ(slosh_fx_log2(1), 0);
+    for (int e = 0; e < 64; ++e) EXPECT_EQ(slosh_fx_log2(1ull << e), e << SLOSH_LOG2_FRAC);
+    double worst = 0;
+    for (int k = 0; k < 100000; ++k) {
+        const uint64_t x = (rng() >> static_cast<int>(rng() % 64)) | 1u;
+        const double got = std::ldexp(static_cast<double>(slosh_fx_log2(x)), -SLOSH_LOG2_FRAC);
+        worst = std::max(worst, std::fabs(got - static_cast<double>(std::log2(static_cast<long double>(x)))));
+    }
+    EXPECT_LE(worst, std::ldexp(1.0, -22));
+}

@@ -69,6 +69,15 @@ int32_t slosh_fx_neg(int32_t v);
 int32_t slosh_fx_dot2(int32_t a0, int32_t b0, int32_t a1, int32_t b1, int s);
 int32_t slosh_fx_dot3(const int32_t a[3], const int32_t b[3], int s);
 
+/* round(v 2^s / m) for m >= 1 and 0 <= s <= 62, saturated to int32 (exact
+ * long division; the inverse of a slosh_fx_mul64 scaling). */
+int32_t slosh_fx_scale_div(int32_t v, int s, uint32_t m);
+
+/* log2(x) in Q24 for x >= 1 (bit-by-bit squaring of a Q30 mantissa; error
+ * < 2^-22); INT32_MIN for x = 0. */
+#define SLOSH_LOG2_FRAC 24
+int32_t slosh_fx_log2(uint64_t x);
+
 /* a * b in Q31: 64-bit product, rounded half up, saturating (-1 * -1 gives 1 - 2^-31). */
 slosh_q31 slosh_q31_mul(slosh_q31 a, slosh_q31 b);
 

@@ -1,0 +1,73 @@
+/*
+ * slosh_planner_q31.h - fixed-point twin of slosh_planner.h: online targets,
+ * FIR cascade (slosh_fir_q31.h) and the velocity/acceleration ball limiter.
+ *
+ * Values are in the cascade's level formats (slosh_fir_q31_format): targets
+ * and positions in level 0, limits vel/acc/jerk/snap in levels 1..4.
+ *
+ * Rest-to-rest design in integers, the same rule as the float planner:
+ * log2 T_k = log2 L_{k-1} - log2 L_k (L_{-1} = h, Q24 logarithms), adjacent
+ * violators pooled on log T (geometric means), then N_k = the smallest sample
+ * count with log2(N_k + 1e-4) >= log2(T_k f_s), i.e. ceil(T_k/dt - 1e-4) as
+ * in the float build; with logarithms good to 2^-22 a length can still differ
+ * by one sample when T_k/dt lies within about 3e-7 relative of that boundary.
+ * The extra zero-placing stage has a length fixed at configuration.
+ * Mid-motion targets go through the two-ball limiter of the float build with
+ * integer geometry: exact integer square roots, 64-bit products, quotients
+ * rounded to nearest.
+ */
+#ifndef SLOSH_PLANNER_Q31_H
+#define SLOSH_PLANNER_Q31_H
+
+#include "slosh/slosh_fir_q31.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Limits in the level formats: vel (level 1), acc (2), jerk (3), snap (4). */
+typedef struct {
+    int32_t vel, acc, jerk, snap;
+} slosh_limits_q31;
+
+/* SLOSH_OK if vel, acc, jerk > 0 and snap >= 0. */
+slosh_status slosh_limits_q31_check(const slosh_limits_q31 *l);
+
+typedef struct {
+    int dim;                  /* 1 or 3 */
+    int order;                /* 3 or 4 stages from the limits */
+    slosh_fir_q31_format fmt; /* level formats (levels 0..order + extra stage) */
+    int zero_len;             /* samples of the extra stage (0: none) */
+    int32_t range;            /* |level-0 value| allowed for targets (<= 2^30) */
+    int32_t *memory;
+    size_t capacity;
+} slosh_planner_q31_config;
+
+typedef struct {
+    slosh_planner_q31_config cfg;
+    slosh_fir_q31 fir;
+    slosh_limits_q31 active;
+    int32_t target[SLOSH_FIR_Q31_MAX_DIM];
+    int32_t input[SLOSH_FIR_Q31_MAX_DIM];
+    int n_stages;
+    int ready;
+} slosh_planner_q31;
+
+slosh_status slosh_planner_q31_init(slosh_planner_q31 *p, const slosh_planner_q31_config *cfg,
+                                    const int32_t *initial, const slosh_limits_q31 *limits);
+slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const int32_t *target,
+                                            const slosh_limits_q31 *limits);
+slosh_status slosh_planner_q31_set_target(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits);
+slosh_status slosh_planner_q31_step(slosh_planner_q31 *p);
+int slosh_planner_q31_moving(const slosh_planner_q31 *p);
+
+/* Stage lengths (longest first) the planner designs for a move of size h
+ * (level-0 raw units); exposed for tests. */
+slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint32_t h, const slosh_limits_q31 *lim,
+                                       int *len, int *n_out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_PLANNER_Q31_H */

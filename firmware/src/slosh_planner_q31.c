@@ -1,0 +1,287 @@
+/* slosh_planner_q31.c - online targets around the fixed-point FIR cascade (see header). */
+#include "slosh/slosh_planner_q31.h"
+
+#define LOG_ONE ((int64_t)1 << SLOSH_LOG2_FRAC)
+#define POS_LIMIT (1 << 30)
+
+slosh_status slosh_limits_q31_check(const slosh_limits_q31 *l)
+{
+    if (l == NULL) return SLOSH_E_NULL;
+    if (l->vel <= 0 || l->acc <= 0 || l->jerk <= 0 || l->snap < 0) return SLOSH_E_RANGE;
+    return SLOSH_OK;
+}
+
+static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
+{
+    const int64_t q = a / b;
+    return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+/* log2(N + 1e-4) in Q24: a sample count with the float build's tolerance of 1e-4 sample. */
+static int64_t log2_count(uint32_t N)
+{
+    return (int64_t)slosh_fx_log2(((uint64_t)N << 20) + 105u) - 20 * LOG_ONE; /* 105 = 1e-4 2^20 */
+}
+
+/* Smallest N >= 1 with N + 1e-4 >= 2^target (target in log2 samples, Q24), i.e.
+ * N = ceil(T/dt - 1e-4) as in the float build; -1 if N would exceed 2^30. */
+static int samples_for(int64_t target)
+{
+    if (log2_count(1) >= target) return 1;
+    const int64_t e = target >> SLOSH_LOG2_FRAC; /* target > 0 here */
+    if (e >= 30) return -1;
+    uint32_t lo = 1u << e, hi = 1u << (e + 1); /* log2_count(lo) may reach target only at lo */
+    if (log2_count(lo) >= target) return (int)lo;
+    while (hi - lo > 1) {
+        const uint32_t mid = lo + (hi - lo) / 2u;
+        if (log2_count(mid) >= target)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    return (int)hi;
+}
+
+slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint32_t h, const slosh_limits_q31 *lim,
+                                       int *len, int *n_out)
+{
+    if (cfg == NULL || lim == NULL || len == NULL || n_out == NULL) return SLOSH_E_NULL;
+    const int order = cfg->order;
+    int n = order;
+    if (h == 0) {
+        for (int j = 0; j < order; ++j) len[j] = 1;
+    } else {
+        const int32_t L[4] = {lim->vel, lim->acc, lim->jerk, lim->snap};
+        int64_t logL[5]; /* log2 of h and the limits in SI units, Q24 */
+        logL[0] = (int64_t)slosh_fx_log2(h) - cfg->fmt.level_shift[0] * LOG_ONE;
+        for (int k = 0; k < order; ++k) {
+            if (L[k] <= 0) return SLOSH_E_RANGE;
+            logL[k + 1] = (int64_t)slosh_fx_log2((uint64_t)L[k]) - cfg->fmt.level_shift[k + 1] * LOG_ONE;
+        }
+        /* pool adjacent violators on log T (float build: geometric means) */
+        int64_t bsum[SLOSH_FIR_Q31_MAX_STAGES];
+        int blen[SLOSH_FIR_Q31_MAX_STAGES], nb = 0;
+        for (int k = 0; k < order; ++k) {
+            bsum[nb] = logL[k] - logL[k + 1];
+            blen[nb] = 1;
+            ++nb;
+            while (nb > 1 && floor_div(bsum[nb - 1], blen[nb - 1]) > floor_div(bsum[nb - 2], blen[nb - 2])) {
+                bsum[nb - 2] += bsum[nb - 1];
+                blen[nb - 2] += blen[nb - 1];
+                --nb;
+            }
+        }
+        const int64_t log_rate = (int64_t)slosh_fx_log2(cfg->fmt.rate_mul) - cfg->fmt.rate_shift * LOG_ONE;
+        int k = 0;
+        for (int b = 0; b < nb; ++b) {
+            const int N = samples_for(floor_div(bsum[b], blen[b]) + log_rate);
+            if (N < 0) return SLOSH_E_RANGE;
+            for (int i = 0; i < blen[b]; ++i) len[k++] = N;
+        }
+    }
+    if (cfg->zero_len > 0) len[n++] = cfg->zero_len;
+    for (int a = 1; a < n; ++a) /* longest first */
+        for (int b = a; b > 0 && len[b] > len[b - 1]; --b) {
+            const int t = len[b];
+            len[b] = len[b - 1];
+            len[b - 1] = t;
+        }
+    while (slosh_fir_q31_memory_size(len, n, cfg->dim) > cfg->capacity) {
+        if (n < 2 || len[0] <= len[1] || len[0] <= 1) return SLOSH_E_RANGE;
+        const size_t over = slosh_fir_q31_memory_size(len, n, cfg->dim) - cfg->capacity;
+        const int cut = (int)((over + (size_t)cfg->dim - 1) / (size_t)cfg->dim);
+        len[0] = (len[0] - cut > len[1]) ? len[0] - cut : len[1];
+    }
+    *n_out = n;
+    return SLOSH_OK;
+}
+
+/* |a - b| (level-0 raw), exact floor of the integer root; values within +-2^30.
+ * Radii come from slosh_fx_scale_div and are at most 2^31 - 1, so every
+ * product below (difference <= 2^31 times radius <= 2^31) stays within 2^62. */
+static uint32_t dist(int dim, const int32_t *a, const int32_t *b)
+{
+    uint64_t s = 0;
+    for (int i = 0; i < dim; ++i) {
+        const int64_t d = (int64_t)a[i] - b[i];
+        s += (uint64_t)(d * d); /* <= 2^62 each, three < 2^64 */
+    }
+    return slosh_isqrt64(s);
+}
+
+static int32_t clamp_pos(int64_t v) { return v > POS_LIMIT ? POS_LIMIT : (v < -POS_LIMIT ? -POS_LIMIT : (int32_t)v); }
+
+/* round(num / den) for den > 0 (64-bit). */
+static int64_t div_round(int64_t num, int64_t den)
+{
+    return num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
+}
+
+static void project_ball(int dim, const int32_t *x, const int32_t *c, uint32_t r, int32_t *out)
+{
+    const uint32_t d = dist(dim, x, c);
+    for (int i = 0; i < dim; ++i)
+        out[i] = (d > r && d > 0) ? clamp_pos((int64_t)c[i] + div_round(((int64_t)x[i] - c[i]) * (int64_t)r, d)) : x[i];
+}
+
+/* Nearest point to x inside ball(c1, r1) and ball(c2, r2) (the float build's slosh_planner_project). */
+static void project(int dim, const int32_t *x, const int32_t *c1, uint32_t r1, const int32_t *c2, uint32_t r2,
+                    int32_t *out)
+{
+    const uint32_t tol = 2u + (uint32_t)(((uint64_t)r1 + r2) >> 28);
+    if (dist(dim, x, c1) <= r1 && dist(dim, x, c2) <= r2) {
+        for (int i = 0; i < dim; ++i) out[i] = x[i];
+        return;
+    }
+    int32_t p[SLOSH_FIR_Q31_MAX_DIM];
+    project_ball(dim, x, c1, r1, p);
+    if ((uint64_t)dist(dim, p, c2) <= (uint64_t)r2 + tol) {
+        for (int i = 0; i < dim; ++i) out[i] = p[i];
+        return;
+    }
+    project_ball(dim, x, c2, r2, p);
+    if ((uint64_t)dist(dim, p, c1) <= (uint64_t)r1 + tol) {
+        for (int i = 0; i < dim; ++i) out[i] = p[i];
+        return;
+    }
+    const uint32_t d = dist(dim, c1, c2);
+    if (d <= tol) {
+        project_ball(dim, x, r1 < r2 ? c1 : c2, r1 < r2 ? r1 : r2, out);
+        return;
+    }
+    /* unit axis n (Q30), the circle's centre cc and radius rc */
+    int32_t n[SLOSH_FIR_Q31_MAX_DIM], cc[SLOSH_FIR_Q31_MAX_DIM], v[SLOSH_FIR_Q31_MAX_DIM];
+    for (int i = 0; i < dim; ++i) n[i] = (int32_t)div_round(((int64_t)c2[i] - c1[i]) * ((int64_t)1 << 30), d);
+    /* a = (r1^2 - r2^2) / (2 d) + d / 2, clamped to [-r1, r1] */
+    int64_t a = div_round((int64_t)r1 * r1 - (int64_t)r2 * r2, 2 * (int64_t)d) + (int64_t)d / 2;
+    if (a > (int64_t)r1) a = r1;
+    if (a < -(int64_t)r1) a = -(int64_t)r1;
+    const uint32_t rc = slosh_isqrt64((uint64_t)((int64_t)r1 * r1 - a * a));
+    for (int i = 0; i < dim; ++i) cc[i] = clamp_pos((int64_t)c1[i] + slosh_round_shift(a * n[i], 30));
+    if (dim == 1) {
+        out[0] = cc[0];
+        return;
+    }
+    int32_t rel[SLOSH_FIR_Q31_MAX_DIM] = {0, 0, 0};
+    for (int i = 0; i < dim; ++i) rel[i] = slosh_sat32((int64_t)x[i] - cc[i]);
+    int32_t along = slosh_fx_dot3(rel, n, 30);
+    for (int i = 0; i < dim; ++i) v[i] = slosh_sat32((int64_t)rel[i] - slosh_fx_mul(along, n[i], 30));
+    const int32_t zero[SLOSH_FIR_Q31_MAX_DIM] = {0, 0, 0};
+    uint32_t vn = dist(dim, v, zero);
+    if (vn == 0) { /* x on the axis: any point of the circle is nearest */
+        for (int i = 0; i < dim; ++i) v[i] = 0;
+        v[(n[0] < 966367642 && n[0] > -966367642) ? 0 : 1] = 1 << 30; /* |n_x| < 0.9 */
+        along = slosh_fx_dot3(v, n, 30);
+        for (int i = 0; i < dim; ++i) v[i] = slosh_sat32((int64_t)v[i] - slosh_fx_mul(along, n[i], 30));
+        vn = dist(dim, v, zero);
+        if (vn == 0) vn = 1;
+    }
+    for (int i = 0; i < dim; ++i) out[i] = clamp_pos((int64_t)cc[i] + div_round((int64_t)rc * v[i], vn));
+}
+
+static slosh_status design(slosh_planner_q31 *p, uint32_t h, const slosh_limits_q31 *lim, const int32_t *from)
+{
+    int len[SLOSH_FIR_Q31_MAX_STAGES], n;
+    slosh_status st = slosh_planner_q31_lengths(&p->cfg, h, lim, len, &n);
+    if (st != SLOSH_OK) return st;
+    slosh_fir_q31 fir;
+    st = slosh_fir_q31_init(&fir, n, p->cfg.dim, len, &p->cfg.fmt, p->cfg.memory, p->cfg.capacity, from);
+    if (st != SLOSH_OK) return st;
+    p->fir = fir;
+    p->n_stages = n;
+    p->active = *lim;
+    return SLOSH_OK;
+}
+
+static int in_range(const slosh_planner_q31_config *cfg, const int32_t *x)
+{
+    for (int i = 0; i < cfg->dim; ++i)
+        if (x[i] > cfg->range || x[i] < -cfg->range) return 0;
+    return 1;
+}
+
+slosh_status slosh_planner_q31_init(slosh_planner_q31 *p, const slosh_planner_q31_config *cfg,
+                                    const int32_t *initial, const slosh_limits_q31 *limits)
+{
+    if (p == NULL || cfg == NULL || initial == NULL || limits == NULL || cfg->memory == NULL) return SLOSH_E_NULL;
+    if ((cfg->dim != 1 && cfg->dim != 3) || (cfg->order != 3 && cfg->order != 4) || cfg->zero_len < 0 ||
+        cfg->range <= 0 || cfg->range > POS_LIMIT)
+        return SLOSH_E_RANGE;
+    slosh_status st = slosh_limits_q31_check(limits);
+    if (st != SLOSH_OK) return st;
+    if (cfg->order == 4 && limits->snap <= 0) return SLOSH_E_RANGE;
+    if (!in_range(cfg, initial)) return SLOSH_E_RANGE;
+    p->cfg = *cfg;
+    st = design(p, 0, limits, initial);
+    if (st != SLOSH_OK) return st;
+    for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i) p->target[i] = p->input[i] = (i < cfg->dim) ? initial[i] : 0;
+    p->ready = 1;
+    return SLOSH_OK;
+}
+
+int slosh_planner_q31_moving(const slosh_planner_q31 *p)
+{
+    for (int i = 0; i < p->cfg.dim; ++i)
+        if (p->input[i] != p->target[i]) return 1;
+    return !slosh_fir_q31_at_rest(&p->fir);
+}
+
+slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const int32_t *target,
+                                            const slosh_limits_q31 *limits)
+{
+    if (p == NULL || target == NULL || limits == NULL) return SLOSH_E_NULL;
+    if (!p->ready) return SLOSH_E_STATE;
+    const slosh_status st = slosh_limits_q31_check(limits);
+    if (st != SLOSH_OK) return st;
+    if (p->cfg.order == 4 && limits->snap <= 0) return SLOSH_E_RANGE;
+    if (!in_range(&p->cfg, target)) return SLOSH_E_RANGE;
+    if (slosh_planner_q31_moving(p)) return SLOSH_OK;
+    int len[SLOSH_FIR_Q31_MAX_STAGES], n;
+    return slosh_planner_q31_lengths(&p->cfg, dist(p->cfg.dim, target, p->fir.out[0]), limits, len, &n);
+}
+
+slosh_status slosh_planner_q31_set_target(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits)
+{
+    slosh_status st = slosh_planner_q31_check_target(p, target, limits);
+    if (st != SLOSH_OK) return st;
+    if (!slosh_planner_q31_moving(p)) {
+        const uint32_t h = dist(p->cfg.dim, target, p->fir.out[0]);
+        if (h > 0) {
+            int32_t here[SLOSH_FIR_Q31_MAX_DIM];
+            for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
+            st = design(p, h, limits, here);
+            if (st != SLOSH_OK) return st;
+        }
+    }
+    for (int i = 0; i < p->cfg.dim; ++i) p->target[i] = target[i];
+    return SLOSH_OK;
+}
+
+slosh_status slosh_planner_q31_step(slosh_planner_q31 *p)
+{
+    if (p == NULL) return SLOSH_E_NULL;
+    if (!p->ready) return SLOSH_E_STATE;
+    const int dim = p->cfg.dim;
+    const slosh_fir_q31_stage *s0 = &p->fir.stage[0];
+    const int32_t *u_old = slosh_fir_q31_oldest(&p->fir, 0, 0);
+    int32_t c2[SLOSH_FIR_Q31_MAX_DIM], u[SLOSH_FIR_Q31_MAX_DIM];
+    uint32_t r2 = (uint32_t)INT32_MAX; /* one stage: no second ball (concentric and larger) */
+    for (int i = 0; i < dim; ++i) c2[i] = u_old[i];
+    /* r1 = v T0: the level-1 limit brought down to level 0 through stage 0's scaling */
+    const int32_t r1s = slosh_fx_scale_div(p->active.vel, s0->diff_shift, s0->diff_mul);
+    const uint32_t r1 = r1s > 0 ? (uint32_t)r1s : 0u;
+    if (p->n_stages > 1) {
+        const slosh_fir_q31_stage *s1 = &p->fir.stage[1];
+        const int32_t *v_old = slosh_fir_q31_oldest(&p->fir, 1, 1);
+        for (int i = 0; i < dim; ++i)
+            c2[i] = clamp_pos((int64_t)u_old[i] + slosh_fx_scale_div(v_old[i], s0->diff_shift, s0->diff_mul));
+        const int32_t a_t1 = slosh_fx_scale_div(p->active.acc, s1->diff_shift, s1->diff_mul);
+        const int32_t r2s = slosh_fx_scale_div(a_t1, s0->diff_shift, s0->diff_mul);
+        r2 = r2s > 0 ? (uint32_t)r2s : 0u;
+    }
+    project(dim, p->target, u_old, r1, c2, r2, u);
+    const slosh_status st = slosh_fir_q31_step(&p->fir, u);
+    if (st != SLOSH_OK) return st;
+    for (int i = 0; i < dim; ++i) p->input[i] = u[i];
+    return SLOSH_OK;
+}
