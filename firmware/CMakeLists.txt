@@ -13,6 +13,7 @@ set(SLOSH_Q31_SOURCES
   src/slosh_fir_q31.c
   src/slosh_tilt_q31.c
   src/slosh_planner_q31.c
+  src/slosh_ctrl_q31.c
 )
 
 set(SLOSH_CORE_SOURCES

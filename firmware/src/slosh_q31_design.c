@@ -216,3 +216,128 @@ slosh_status slosh_q31_design_tilt(const slosh_fir_q31_format *lin, const slosh_
     *out = f;
     return SLOSH_OK;
 }
+
+slosh_limits_q31 slosh_q31_limits(const slosh_limits *l, const slosh_fir_q31_format *fmt)
+{
+    slosh_limits_q31 q;
+    q.vel = slosh_q31_quantize(l->vel, fmt->level_shift[1]);
+    q.acc = slosh_q31_quantize(l->acc, fmt->level_shift[2]);
+    q.jerk = slosh_q31_quantize(l->jerk, fmt->level_shift[3]);
+    q.snap = slosh_q31_quantize(l->snap, fmt->level_shift[4]);
+    return q;
+}
+
+/* factor = mul / 2^shift with mul in [2^29, 2^30) (or smaller at shift 0). */
+static slosh_status mul_shift(double factor, int32_t *mul, int *shift)
+{
+    if (!isfinite(factor) || !(factor > 0)) return SLOSH_E_RANGE;
+    int s = 0;
+    while (ldexp(factor, s + 1) < ldexp(1.0, 30) && s < 62) ++s;
+    const double m = nearbyint(ldexp(factor, s));
+    if (!(m >= 1.0) || m >= 2147483647.0) return SLOSH_E_RANGE;
+    *mul = (int32_t)m;
+    *shift = s;
+    return SLOSH_OK;
+}
+
+static slosh_status design_link(const slosh_q31_units *u, const slosh_fir_q31_format *lin, const slosh_tilt_q31_format *t,
+                                slosh_ctrl_q31_estimator_link *l)
+{
+    const int F = u->frac_bits;
+    const double tau = u->time, R = u->length;
+    slosh_status st = mul_shift(tau * tau / R * ldexp(1.0, F - lin->level_shift[2]), &l->f_mul, &l->f_shift);
+    if (st == SLOSH_OK) st = mul_shift(tau * ldexp(1.0, F - t->omega_shift), &l->w_mul, &l->w_shift);
+    if (st == SLOSH_OK) st = mul_shift(tau * tau * ldexp(1.0, F - t->domega_shift), &l->dw_mul, &l->dw_shift);
+    if (st == SLOSH_OK) st = mul_shift(R * ldexp(1.0, lin->level_shift[0] - F), &l->eta_mul, &l->eta_shift);
+    return st;
+}
+
+slosh_status slosh_q31_design_ctrl(const slosh_ctrl_config *cfg, const slosh_limits *lin_ceiling,
+                                   const slosh_limits *rot_ceiling, slosh_ctrl_q31_config *out)
+{
+    if (cfg == NULL || out == NULL) return SLOSH_E_NULL;
+    /* The float controller validates the configuration (and gives the parameters). */
+    static slosh_ctrl probe; /* large (FIR buffers): not on the stack; host-only code */
+    slosh_status st = slosh_ctrl_init(&probe, cfg);
+    if (st != SLOSH_OK) return st;
+    const slosh_params *p = &probe.params;
+    const double g = cfg->container.gravity, dt = cfg->dt;
+    slosh_limits lc = cfg->lin, rc = cfg->rot;
+    lc.vel *= 2; lc.acc *= 2; lc.jerk *= 2; lc.snap *= 2;
+    rc.vel *= 2; rc.acc *= 2; rc.jerk *= 2; rc.snap *= 2;
+    if (lin_ceiling != NULL) lc = *lin_ceiling;
+    if (rot_ceiling != NULL) rc = *rot_ceiling;
+    if (slosh_limits_check(&lc) != SLOSH_OK || slosh_limits_check(&rc) != SLOSH_OK) return SLOSH_E_RANGE;
+    if (cfg->lin_order == 4 && !(lc.snap > 0)) return SLOSH_E_RANGE;
+    const double a_tilt = g * sin(cfg->tilt_max);
+    if (lc.acc > a_tilt) lc.acc = a_tilt; /* setpoints beyond it are rejected anyway */
+
+    slosh_ctrl_q31_config c;
+    /* translation levels */
+    const double zero_T = cfg->zero_mode_periods * 2.0 * 3.14159265358979323846 / p->mode[0].omega;
+    int zero_len = 0;
+    if (cfg->zero_mode_periods > 0) {
+        const double samples = zero_T / dt;
+        zero_len = (int)(samples - 1e-4);
+        if ((double)zero_len < samples - 1e-4) ++zero_len;
+        if (zero_len < 1) zero_len = 1;
+    }
+    double ext = 0, diag2 = 0;
+    for (int i = 0; i < 3; ++i) {
+        const double lo = fabs(cfg->workspace_min[i]), hi = fabs(cfg->workspace_max[i]);
+        if (lo > ext) ext = lo;
+        if (hi > ext) ext = hi;
+        diag2 += (cfg->workspace_max[i] - cfg->workspace_min[i]) * (cfg->workspace_max[i] - cfg->workspace_min[i]);
+    }
+    const double d = cfg->centre_at_pendulum ? 0.5 * cfg->container.fill_height + p->mode[0].height : cfg->centre_height;
+    double lin_bound[SLOSH_FIR_Q31_MAX_STAGES + 1];
+    const double lim_c[4] = {lc.vel, lc.acc, lc.jerk, lc.snap};
+    int nl = 1;
+    lin_bound[0] = fmax(sqrt(diag2), ext + d) + d;
+    for (int k = 0; k < cfg->lin_order; ++k) lin_bound[nl++] = 2.0 * lim_c[k] + (k == 1 ? g : 0.0);
+    if (zero_len > 0) {
+        lin_bound[nl] = lin_bound[nl - 1] / (zero_len * dt);
+        ++nl;
+    }
+    if ((st = slosh_q31_design_fir(dt, lin_bound, nl, &c.lin_fmt)) != SLOSH_OK) return st;
+    /* rotation levels (order 3, no extra stage) */
+    const double rot_bound[4] = {cfg->gamma_max * 1.01, 2.0 * rc.vel, 2.0 * rc.acc, 2.0 * rc.jerk};
+    if ((st = slosh_q31_design_fir(dt, rot_bound, 4, &c.rot_fmt)) != SLOSH_OK) return st;
+    c.lin_order = cfg->lin_order;
+    c.lin_zero_len = zero_len;
+    const int s0 = c.lin_fmt.level_shift[0];
+    for (int i = 0; i < 3; ++i) {
+        c.workspace_min[i] = slosh_q31_quantize(cfg->workspace_min[i], s0);
+        c.workspace_max[i] = slosh_q31_quantize(cfg->workspace_max[i], s0);
+        c.initial_position[i] = slosh_q31_quantize(cfg->initial_position[i], s0);
+    }
+    c.gamma_max = slosh_q31_quantize(cfg->gamma_max, c.rot_fmt.level_shift[0]);
+    c.initial_gamma = slosh_q31_quantize(cfg->initial_gamma, c.rot_fmt.level_shift[0]);
+    c.lin_ceiling = slosh_q31_limits(&lc, &c.lin_fmt);
+    c.rot_ceiling = slosh_q31_limits(&rc, &c.rot_fmt);
+    c.lin = slosh_q31_limits(&cfg->lin, &c.lin_fmt);
+    c.rot = slosh_q31_limits(&cfg->rot, &c.rot_fmt);
+    c.tilt_acc_limit = (int32_t)floor(ldexp(a_tilt, c.lin_fmt.level_shift[2]));
+    c.centre_height = slosh_q31_quantize(d, s0);
+    /* tilt law: |f| >= g - a_max; rates from jerk/|f| and snap/|f| */
+    const double f_min = g - lc.acc;
+    if (!(f_min > 0)) return SLOSH_E_RANGE;
+    const double jn = lin_bound[3] / f_min, sn = (nl > 4 ? lin_bound[4] : 0.0) / f_min;
+    const double max_w = 2.0 * jn + 2.0 * rc.vel;
+    const double max_dw = sn + 3.0 * jn * jn + 2.0 * rc.acc + 2.0 * rc.vel * jn;
+    if ((st = slosh_q31_design_tilt(&c.lin_fmt, &c.rot_fmt, g, cfg->tilt_max, max_w, max_dw, &c.tilt)) != SLOSH_OK)
+        return st;
+    /* estimators: PMD N = 3 (PMSD heights) and PEN N = 1 (PEN-tan) */
+    const slosh_q31_bounds eb = {g + lin_bound[2] + max_dw * d + max_w * max_w * d, max_w, max_dw};
+    const slosh_estimator_config pmd = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0, 1};
+    const slosh_estimator_config pen = {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 0, 1};
+    slosh_params p1 = *p;
+    p1.n_modes = 1;
+    slosh_q31_units u_pmd, u_pen;
+    if ((st = slosh_q31_design_estimator(p, &pmd, dt, &eb, &c.pmd, &u_pmd)) != SLOSH_OK) return st;
+    if ((st = slosh_q31_design_estimator(&p1, &pen, dt, &eb, &c.pen, &u_pen)) != SLOSH_OK) return st;
+    if ((st = design_link(&u_pmd, &c.lin_fmt, &c.tilt, &c.pmd_link)) != SLOSH_OK) return st;
+    if ((st = design_link(&u_pen, &c.lin_fmt, &c.tilt, &c.pen_link)) != SLOSH_OK) return st;
+    *out = c;
+    return SLOSH_OK;
+}

@@ -13,6 +13,8 @@
 #ifndef SLOSH_Q31_DESIGN_H
 #define SLOSH_Q31_DESIGN_H
 
+#include "slosh/slosh_ctrl.h"
+#include "slosh/slosh_ctrl_q31.h"
 #include "slosh/slosh_estimator.h"
 #include "slosh/slosh_estimator_q31.h"
 #include "slosh/slosh_fir_q31.h"
@@ -86,6 +88,22 @@ slosh_status slosh_q31_design_fir(double dt, const double *bound, int n_levels, 
 slosh_status slosh_q31_design_tilt(const slosh_fir_q31_format *lin, const slosh_fir_q31_format *rot, double g,
                                    double beta_max, double max_omega, double max_domega,
                                    slosh_tilt_q31_format *out);
+
+/*
+ * The fixed-point tick's configuration from the float one. lin_ceiling and
+ * rot_ceiling are the largest limits setpoints may request (the formats are
+ * sized for them; NULL: twice the configured limits). Level bounds: level 0
+ * the workspace diagonal (so that any distance inside it fits), level k the
+ * ceiling of derivative k times 2 (mid-motion retargets), level 2 also
+ * holding g, the level after the limited ones the previous bound over the
+ * zero-placing stage's duration. Errors as the float slosh_ctrl_init, plus
+ * SLOSH_E_RANGE when a format cannot hold its bound.
+ */
+slosh_status slosh_q31_design_ctrl(const slosh_ctrl_config *cfg, const slosh_limits *lin_ceiling,
+                                   const slosh_limits *rot_ceiling, slosh_ctrl_q31_config *out);
+
+/* Limits in the level formats of fmt (vel level 1 ... snap level 4), rounded. */
+slosh_limits_q31 slosh_q31_limits(const slosh_limits *l, const slosh_fir_q31_format *fmt);
 
 /* round(v 2^shift) saturated to int32 (NaN gives 0): conversion of FIR samples. */
 int32_t slosh_q31_quantize(double v, int shift);

@@ -1,0 +1,110 @@
+/*
+ * slosh_ctrl_q31.h - fixed-point twin of slosh_ctrl.h: the same 1 kHz tick
+ * (planners -> tilt law -> base pose -> PMD N = 3 and PEN-tan estimators) in
+ * integers only. Field names, flags, status codes and the order of
+ * operations are those of the float tick; values are raw integers in the
+ * formats of slosh_ctrl_q31_config:
+ *   positions, heights        translation FIR level 0 (lin_fmt.level_shift[0]) [m]
+ *   velocities                level 1 [m/s]
+ *   accelerations             level 2 [m/s^2]
+ *   gamma and its derivatives rotation FIR levels 0..2 [rad, rad/s, rad/s^2]
+ *   rot, quat                 Q30
+ *   omega, domega             tilt.omega_shift, tilt.domega_shift [rad/s, rad/s^2]
+ *   tilt                      binary angle (slosh_fixmath.h)
+ *   limits                    slosh_limits_q31 (FIR levels 1..4)
+ * The configuration is designed on the host from a float slosh_ctrl_config
+ * (slosh_q31_design_ctrl in slosh_q31_design.h) and, for an MCU image,
+ * written out as generated C. Setpoints whose limits exceed the designed
+ * ceilings are rejected with SLOSH_E_RANGE (the formats only hold those).
+ */
+#ifndef SLOSH_CTRL_Q31_H
+#define SLOSH_CTRL_Q31_H
+
+#include "slosh/slosh_estimator_q31.h"
+#include "slosh/slosh_planner_q31.h"
+#include "slosh/slosh_tilt_q31.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifndef SLOSH_CTRL_Q31_LIN_CAPACITY
+#define SLOSH_CTRL_Q31_LIN_CAPACITY 16384 /* int32 values for the translation cascade */
+#endif
+#ifndef SLOSH_CTRL_Q31_ROT_CAPACITY
+#define SLOSH_CTRL_Q31_ROT_CAPACITY 4096
+#endif
+
+/* Tick formats -> estimator units: value_est = round(value mul / 2^shift). */
+typedef struct {
+    int32_t f_mul, w_mul, dw_mul; /* specific force (level 2), omega, domega */
+    int f_shift, w_shift, dw_shift;
+    int32_t eta_mul; /* estimator height (QF, R units) -> level 0 [m] */
+    int eta_shift;
+} slosh_ctrl_q31_estimator_link;
+
+typedef struct {
+    slosh_fir_q31_format lin_fmt, rot_fmt;
+    int lin_order;                   /* 3 or 4 */
+    int lin_zero_len;                /* samples of the zero-placing stage (0: none) */
+    int32_t workspace_min[3], workspace_max[3];
+    int32_t gamma_max;
+    slosh_limits_q31 lin_ceiling, rot_ceiling;
+    int32_t tilt_acc_limit;          /* g sin(tilt_max): largest lin.acc limit accepted (level 2) */
+    int32_t centre_height;           /* d (level 0) */
+    int32_t initial_position[3], initial_gamma;
+    slosh_limits_q31 lin, rot;       /* limits until the first setpoint */
+    slosh_tilt_q31_format tilt;
+    slosh_estimator_q31_config pmd, pen;
+    slosh_ctrl_q31_estimator_link pmd_link, pen_link;
+} slosh_ctrl_q31_config;
+
+typedef struct {
+    int32_t target[3];
+    int32_t gamma;
+    slosh_limits_q31 lin, rot;
+    int tilt;
+} slosh_setpoint_q31;
+
+/* Flags: the same bits as slosh_ctrl.h. */
+enum {
+    SLOSH_CTRL_Q31_MOVING = 1u << 0,
+    SLOSH_CTRL_Q31_REJECTED = 1u << 1,
+    SLOSH_CTRL_Q31_TILT_SATURATED = 1u << 2,
+    SLOSH_CTRL_Q31_ESTIMATOR_FAULT = 1u << 3,
+    SLOSH_CTRL_Q31_TILT_PENDING = 1u << 4
+};
+
+typedef struct {
+    int32_t position[3], velocity[3], acceleration[3];
+    int32_t rot[9], quat[4];
+    int32_t omega[3], domega[3];
+    int32_t centre[3], centre_vel[3], centre_acc[3];
+    int32_t gamma, dgamma, ddgamma;
+    slosh_angle tilt;
+    int32_t eta_pmd, eta_pen;
+    unsigned flags;
+    slosh_limits_q31 lin_active, rot_active;
+} slosh_ctrl_q31_output;
+
+typedef struct {
+    slosh_ctrl_q31_config cfg;
+    slosh_planner_q31 lin, rot;
+    slosh_estimator_q31 pmd, pen;
+    int32_t eta_pmd, eta_pen;
+    int tilt_active, tilt_requested;
+    unsigned long ticks;
+    int ready;
+    int32_t lin_mem[SLOSH_CTRL_Q31_LIN_CAPACITY];
+    int32_t rot_mem[SLOSH_CTRL_Q31_ROT_CAPACITY];
+} slosh_ctrl_q31;
+
+slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config *cfg);
+slosh_status slosh_ctrl_q31_check_setpoint(const slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp);
+slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp, slosh_ctrl_q31_output *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_CTRL_Q31_H */

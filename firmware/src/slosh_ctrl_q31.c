@@ -1,0 +1,217 @@
+/* slosh_ctrl_q31.c - the controller tick in fixed point (see header). */
+#include "slosh/slosh_ctrl_q31.h"
+
+#include <stddef.h>
+
+static int limits_within(const slosh_limits_q31 *l, const slosh_limits_q31 *ceiling)
+{
+    return l->vel <= ceiling->vel && l->acc <= ceiling->acc && l->jerk <= ceiling->jerk && l->snap <= ceiling->snap;
+}
+
+slosh_status slosh_ctrl_q31_check_setpoint(const slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp)
+{
+    if (c == NULL || sp == NULL) return SLOSH_E_NULL;
+    const slosh_ctrl_q31_config *cfg = &c->cfg;
+    slosh_status st = slosh_limits_q31_check(&sp->lin);
+    if (st != SLOSH_OK) return st;
+    st = slosh_limits_q31_check(&sp->rot);
+    if (st != SLOSH_OK) return st;
+    for (int i = 0; i < 3; ++i)
+        if (sp->target[i] < cfg->workspace_min[i] || sp->target[i] > cfg->workspace_max[i]) return SLOSH_E_RANGE;
+    if (sp->gamma > cfg->gamma_max || sp->gamma < -cfg->gamma_max) return SLOSH_E_RANGE;
+    if (sp->tilt != 0 && sp->tilt != 1) return SLOSH_E_RANGE;
+    if (sp->lin.acc > cfg->tilt_acc_limit) return SLOSH_E_RANGE;
+    if (!limits_within(&sp->lin, &cfg->lin_ceiling) || !limits_within(&sp->rot, &cfg->rot_ceiling))
+        return SLOSH_E_RANGE;
+    return SLOSH_OK;
+}
+
+/* The products of the base-pose step need shifts in 2..62. */
+static int pose_shifts_ok(const slosh_ctrl_q31_config *cfg)
+{
+    const int s0 = cfg->lin_fmt.level_shift[0], s1 = cfg->lin_fmt.level_shift[1], s2 = cfg->lin_fmt.level_shift[2];
+    const int W = cfg->tilt.omega_shift, D = cfg->tilt.domega_shift;
+    const int sh[3] = {W + s0 - s1, W + s1 - s2, D + s0 - s2};
+    for (int i = 0; i < 3; ++i)
+        if (sh[i] < 2 || sh[i] > 62) return 0;
+    return 1;
+}
+
+static int link_ok(const slosh_ctrl_q31_estimator_link *l)
+{
+    const int sh[4] = {l->f_shift, l->w_shift, l->dw_shift, l->eta_shift};
+    for (int i = 0; i < 4; ++i)
+        if (sh[i] < 0 || sh[i] > 62) return 0;
+    return l->f_mul > 0 && l->w_mul > 0 && l->dw_mul > 0 && l->eta_mul > 0;
+}
+
+/* Estimator excitation at rest, upright: f = [0, 0, g] in the estimator's units. */
+static void rest_excitation(const slosh_ctrl_q31_config *cfg, const slosh_ctrl_q31_estimator_link *l,
+                            slosh_excitation_q31 *e)
+{
+    for (int i = 0; i < 3; ++i) e->f[i] = e->w[i] = e->dw[i] = 0;
+    e->f[2] = slosh_fx_mul(cfg->tilt.gravity, l->f_mul, l->f_shift);
+}
+
+slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config *cfg)
+{
+    if (c == NULL || cfg == NULL) return SLOSH_E_NULL;
+    c->ready = 0;
+    if ((cfg->lin_order != 3 && cfg->lin_order != 4) || cfg->lin_zero_len < 0 || cfg->gamma_max <= 0 ||
+        cfg->tilt_acc_limit <= 0 || cfg->centre_height < 0 || !pose_shifts_ok(cfg) || !link_ok(&cfg->pmd_link) ||
+        !link_ok(&cfg->pen_link))
+        return SLOSH_E_RANGE;
+    for (int i = 0; i < 3; ++i)
+        if (!(cfg->workspace_min[i] <= cfg->initial_position[i] && cfg->initial_position[i] <= cfg->workspace_max[i]))
+            return SLOSH_E_RANGE;
+    if (cfg->initial_gamma > cfg->gamma_max || cfg->initial_gamma < -cfg->gamma_max) return SLOSH_E_RANGE;
+    if (slosh_limits_q31_check(&cfg->lin) != SLOSH_OK || slosh_limits_q31_check(&cfg->rot) != SLOSH_OK ||
+        cfg->lin.acc > cfg->tilt_acc_limit)
+        return SLOSH_E_RANGE;
+    c->cfg = *cfg;
+    const slosh_planner_q31_config lin_cfg = {3, cfg->lin_order, cfg->lin_fmt, cfg->lin_zero_len, 1 << 30,
+                                              c->lin_mem, SLOSH_CTRL_Q31_LIN_CAPACITY};
+    const slosh_planner_q31_config rot_cfg = {1, 3, cfg->rot_fmt, 0, 1 << 30, c->rot_mem, SLOSH_CTRL_Q31_ROT_CAPACITY};
+    slosh_status st;
+    if ((st = slosh_planner_q31_init(&c->lin, &lin_cfg, cfg->initial_position, &cfg->lin)) != SLOSH_OK) return st;
+    if ((st = slosh_planner_q31_init(&c->rot, &rot_cfg, &cfg->initial_gamma, &cfg->rot)) != SLOSH_OK) return st;
+    slosh_excitation_q31 rest;
+    rest_excitation(cfg, &cfg->pmd_link, &rest);
+    if ((st = slosh_estimator_q31_init(&c->pmd, &cfg->pmd, &rest)) != SLOSH_OK) return st;
+    rest_excitation(cfg, &cfg->pen_link, &rest);
+    if ((st = slosh_estimator_q31_init(&c->pen, &cfg->pen, &rest)) != SLOSH_OK) return st;
+    c->eta_pmd = c->eta_pen = 0;
+    c->tilt_active = c->tilt_requested = 1;
+    c->ticks = 0;
+    c->ready = 1;
+    return SLOSH_OK;
+}
+
+/* o = a x b: a with A, b with B fractional bits, o with A + B - s. */
+static void cross_fx(const int32_t a[3], const int32_t b[3], int s, int32_t o[3])
+{
+    o[0] = slosh_fx_dot2(a[1], b[2], slosh_fx_neg(a[2]), b[1], s);
+    o[1] = slosh_fx_dot2(a[2], b[0], slosh_fx_neg(a[0]), b[2], s);
+    o[2] = slosh_fx_dot2(a[0], b[1], slosh_fx_neg(a[1]), b[0], s);
+}
+
+/* R^T v for R in Q30 (row-major): keeps v's format. */
+static void rotate_to_body(const int32_t rot[9], const int32_t v[3], int32_t o[3])
+{
+    for (int i = 0; i < 3; ++i) {
+        const int32_t col[3] = {rot[i], rot[3 + i], rot[6 + i]};
+        o[i] = slosh_fx_dot3(col, v, 30);
+    }
+}
+
+/* One estimator step on the commanded motion; the height (level 0) in *eta on success. */
+static int step_estimator(slosh_estimator_q31 *est, const slosh_ctrl_q31_estimator_link *l, const int32_t f[3],
+                          const int32_t wb[3], const int32_t dwb[3], int32_t *eta)
+{
+    slosh_excitation_q31 e;
+    for (int i = 0; i < 3; ++i) {
+        e.f[i] = slosh_fx_mul(f[i], l->f_mul, l->f_shift);
+        e.w[i] = slosh_fx_mul(wb[i], l->w_mul, l->w_shift);
+        e.dw[i] = slosh_fx_mul(dwb[i], l->dw_mul, l->dw_shift);
+    }
+    int32_t h;
+    if (slosh_estimator_q31_step(est, &e) != SLOSH_OK || slosh_estimator_q31_height(est, &h, NULL) != SLOSH_OK)
+        return 0;
+    *eta = slosh_fx_mul(h, l->eta_mul, l->eta_shift);
+    return 1;
+}
+
+slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp, slosh_ctrl_q31_output *out)
+{
+    if (c == NULL || out == NULL) return SLOSH_E_NULL;
+    if (!c->ready) return SLOSH_E_STATE;
+    const slosh_ctrl_q31_config *cfg = &c->cfg;
+    unsigned flags = 0;
+    slosh_status sp_status = SLOSH_OK;
+    if (sp != NULL) {
+        sp_status = slosh_ctrl_q31_check_setpoint(c, sp);
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_q31_check_target(&c->lin, sp->target, &sp->lin);
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_q31_check_target(&c->rot, &sp->gamma, &sp->rot);
+        if (sp_status == SLOSH_OK) {
+            c->tilt_requested = sp->tilt;
+            if (!slosh_planner_q31_moving(&c->lin)) c->tilt_active = sp->tilt;
+            slosh_planner_q31_set_target(&c->lin, sp->target, &sp->lin);
+            slosh_planner_q31_set_target(&c->rot, &sp->gamma, &sp->rot);
+        } else {
+            flags |= SLOSH_CTRL_Q31_REJECTED;
+        }
+    }
+    const slosh_fir_q31 *lf = &c->lin.fir;
+    if (c->tilt_requested != c->tilt_active && !slosh_planner_q31_moving(&c->lin)) c->tilt_active = c->tilt_requested;
+    slosh_planner_q31_step(&c->lin);
+    slosh_planner_q31_step(&c->rot);
+    if (c->tilt_requested != c->tilt_active) flags |= SLOSH_CTRL_Q31_TILT_PENDING;
+
+    int32_t C[3], Cd[3], Cdd[3], jerk[3], snap[3];
+    for (int i = 0; i < 3; ++i) {
+        C[i] = lf->out[0][i];
+        Cd[i] = lf->out[1][i];
+        Cdd[i] = lf->out[2][i];
+        jerk[i] = lf->out[3][i];
+        snap[i] = (lf->n_stages >= 4) ? lf->out[4][i] : 0;
+    }
+    const int32_t gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
+    slosh_tilt_q31 t;
+    if (slosh_tilt_q31_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t) != SLOSH_OK) {
+        slosh_tilt_q31_compute(0, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t);
+        flags |= SLOSH_CTRL_Q31_TILT_SATURATED;
+    }
+    if (t.saturated) flags |= SLOSH_CTRL_Q31_TILT_SATURATED;
+
+    /* Base centre from the rotation centre: S = C - r, r = R [0, 0, d]. */
+    const int s0 = cfg->lin_fmt.level_shift[0], s1 = cfg->lin_fmt.level_shift[1], s2 = cfg->lin_fmt.level_shift[2];
+    const int W = cfg->tilt.omega_shift, D = cfg->tilt.domega_shift;
+    const int32_t d = cfg->centre_height;
+    const int32_t r[3] = {slosh_fx_mul(t.rot[2], d, 30), slosh_fx_mul(t.rot[5], d, 30), slosh_fx_mul(t.rot[8], d, 30)};
+    int32_t wr[3], wwr[3], dwr[3];
+    cross_fx(t.omega, r, W + s0 - s1, wr);
+    cross_fx(t.omega, wr, W + s1 - s2, wwr);
+    cross_fx(t.domega, r, D + s0 - s2, dwr);
+    for (int i = 0; i < 3; ++i) {
+        out->position[i] = slosh_sat32((int64_t)C[i] - r[i]);
+        out->velocity[i] = slosh_sat32((int64_t)Cd[i] - wr[i]);
+        out->acceleration[i] = slosh_sat32((int64_t)Cdd[i] - dwr[i] - wwr[i]);
+        out->omega[i] = t.omega[i];
+        out->domega[i] = t.domega[i];
+        out->centre[i] = C[i];
+        out->centre_vel[i] = Cd[i];
+        out->centre_acc[i] = Cdd[i];
+    }
+    for (int i = 0; i < 9; ++i) out->rot[i] = t.rot[i];
+    for (int i = 0; i < 4; ++i) out->quat[i] = t.quat[i];
+    out->gamma = gam;
+    out->dgamma = dgam;
+    out->ddgamma = ddgam;
+    const uint32_t axis_h = slosh_isqrt64((uint64_t)((int64_t)t.rot[2] * t.rot[2]) + (uint64_t)((int64_t)t.rot[5] * t.rot[5]));
+    out->tilt = slosh_q31_atan2((int32_t)axis_h, t.rot[8]);
+
+    /* Estimators on the commanded container motion. */
+    int32_t wb[3], dwb[3], fw[3], fb[3];
+    rotate_to_body(t.rot, t.omega, wb);
+    rotate_to_body(t.rot, t.domega, dwb);
+    for (int i = 0; i < 3; ++i) fw[i] = out->acceleration[i];
+    fw[2] = slosh_sat32((int64_t)fw[2] + cfg->tilt.gravity);
+    rotate_to_body(t.rot, fw, fb);
+    int32_t eta;
+    if (step_estimator(&c->pmd, &cfg->pmd_link, fb, wb, dwb, &eta))
+        c->eta_pmd = eta;
+    else
+        flags |= SLOSH_CTRL_Q31_ESTIMATOR_FAULT;
+    if (step_estimator(&c->pen, &cfg->pen_link, fb, wb, dwb, &eta))
+        c->eta_pen = eta;
+    else
+        flags |= SLOSH_CTRL_Q31_ESTIMATOR_FAULT;
+    out->eta_pmd = c->eta_pmd;
+    out->eta_pen = c->eta_pen;
+    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot)) flags |= SLOSH_CTRL_Q31_MOVING;
+    out->flags = flags;
+    out->lin_active = c->lin.active;
+    out->rot_active = c->rot.active;
+    c->ticks++;
+    return sp_status;
+}

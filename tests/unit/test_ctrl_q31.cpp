@@ -1,0 +1,160 @@
+// The fixed-point tick (slosh_ctrl_q31.h) against the double tick on the
+// PIL line scenario and on a sequence with retargets, a tilt switch and
+// rejected setpoints: commanded pose, tilt and rates, predicted heights
+// (peak within 0.05 mm, trace within 0.1 mm), statuses and flags.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "slosh/slosh_q31_design.h"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Timed {
+    long tick;
+    slosh_setpoint sp;
+};
+
+struct Worst {
+    double pos = 0, vel = 0, acc = 0, tilt = 0, quat = 0, omega = 0, domega = 0, eta_trace = 0, eta_peak = 0;
+    double peak_pmd = 0, peak_pen = 0;
+    int flag_mismatch = 0, status_mismatch = 0;
+};
+
+slosh_setpoint_q31 to_q(const slosh_setpoint &sp, const slosh_ctrl_q31_config &c)
+{
+    slosh_setpoint_q31 q;
+    for (int i = 0; i < 3; ++i) q.target[i] = slosh_q31_quantize(sp.target[i], c.lin_fmt.level_shift[0]);
+    q.gamma = slosh_q31_quantize(sp.gamma, c.rot_fmt.level_shift[0]);
+    q.lin = slosh_q31_limits(&sp.lin, &c.lin_fmt);
+    q.rot = slosh_q31_limits(&sp.rot, &c.rot_fmt);
+    q.tilt = sp.tilt;
+    return q;
+}
+
+// The double tick gets the setpoint as the fixed tick sees it.
+slosh_setpoint from_q(const slosh_setpoint_q31 &q, const slosh_ctrl_q31_config &c, int tilt)
+{
+    slosh_setpoint sp;
+    for (int i = 0; i < 3; ++i) sp.target[i] = std::ldexp(q.target[i], -c.lin_fmt.level_shift[0]);
+    sp.gamma = std::ldexp(q.gamma, -c.rot_fmt.level_shift[0]);
+    const int *L = c.lin_fmt.level_shift, *G = c.rot_fmt.level_shift;
+    sp.lin = {std::ldexp(q.lin.vel, -L[1]), std::ldexp(q.lin.acc, -L[2]), std::ldexp(q.lin.jerk, -L[3]),
+              std::ldexp(q.lin.snap, -L[4])};
+    sp.rot = {std::ldexp(q.rot.vel, -G[1]), std::ldexp(q.rot.acc, -G[2]), std::ldexp(q.rot.jerk, -G[3]),
+              std::ldexp(q.rot.snap, -G[4])};
+    sp.tilt = tilt;
+    return sp;
+}
+
+Worst run(const slosh_ctrl_config &cfg, const std::vector<Timed> &plan, long ticks)
+{
+    slosh_ctrl_q31_config qc;
+    EXPECT_EQ(slosh_q31_design_ctrl(&cfg, nullptr, nullptr, &qc), SLOSH_OK);
+    // The double tick starts from the limits the fixed tick holds.
+    slosh_ctrl_config dcfg = cfg;
+    const slosh_setpoint lim0 = from_q({{0, 0, 0}, 0, qc.lin, qc.rot, 1}, qc, 1);
+    dcfg.lin = lim0.lin;
+    dcfg.rot = lim0.rot;
+    auto fd = std::make_unique<slosh_ctrl>();
+    auto fq = std::make_unique<slosh_ctrl_q31>();
+    EXPECT_EQ(slosh_ctrl_init(fd.get(), &dcfg), SLOSH_OK);
+    EXPECT_EQ(slosh_ctrl_q31_init(fq.get(), &qc), SLOSH_OK);
+    const int s0 = qc.lin_fmt.level_shift[0], s1 = qc.lin_fmt.level_shift[1], s2 = qc.lin_fmt.level_shift[2];
+    Worst w;
+    double peak_fd_pmd = 0, peak_fq_pmd = 0, peak_fd_pen = 0, peak_fq_pen = 0;
+    size_t next = 0;
+    for (long k = 0; k < ticks; ++k) {
+        const slosh_setpoint *spd = nullptr;
+        const slosh_setpoint_q31 *spq = nullptr;
+        slosh_setpoint d;
+        slosh_setpoint_q31 q;
+        if (next < plan.size() && plan[next].tick == k) {
+            q = to_q(plan[next].sp, qc);
+            d = from_q(q, qc, plan[next].sp.tilt);
+            spd = &d;
+            spq = &q;
+            ++next;
+        }
+        slosh_ctrl_output od;
+        slosh_ctrl_q31_output oq;
+        const slosh_status a = slosh_ctrl_step(fd.get(), spd, &od);
+        const slosh_status b = slosh_ctrl_q31_step(fq.get(), spq, &oq);
+        if (a != b) ++w.status_mismatch;
+        if (od.flags != oq.flags) ++w.flag_mismatch;
+        for (int i = 0; i < 3; ++i) {
+            w.pos = std::max(w.pos, std::fabs(std::ldexp(oq.position[i], -s0) - od.position[i]));
+            w.vel = std::max(w.vel, std::fabs(std::ldexp(oq.velocity[i], -s1) - od.velocity[i]));
+            w.acc = std::max(w.acc, std::fabs(std::ldexp(oq.acceleration[i], -s2) - od.acceleration[i]));
+            w.omega = std::max(w.omega, std::fabs(std::ldexp(oq.omega[i], -qc.tilt.omega_shift) - od.omega[i]));
+            w.domega = std::max(w.domega, std::fabs(std::ldexp(oq.domega[i], -qc.tilt.domega_shift) - od.domega[i]));
+        }
+        double qp = 0, qm = 0;
+        for (int i = 0; i < 4; ++i) {
+            qp = std::max(qp, std::fabs(std::ldexp(oq.quat[i], -30) - od.quat[i]));
+            qm = std::max(qm, std::fabs(std::ldexp(oq.quat[i], -30) + od.quat[i]));
+        }
+        w.quat = std::max(w.quat, std::min(qp, qm));
+        w.tilt = std::max(w.tilt, std::fabs(static_cast<double>(oq.tilt) * kPi / 2147483648.0 - od.tilt));
+        const double ep = std::ldexp(oq.eta_pmd, -s0), en = std::ldexp(oq.eta_pen, -s0);
+        w.eta_trace = std::max({w.eta_trace, std::fabs(ep - od.eta_pmd), std::fabs(en - od.eta_pen)});
+        peak_fd_pmd = std::max(peak_fd_pmd, od.eta_pmd);
+        peak_fq_pmd = std::max(peak_fq_pmd, ep);
+        peak_fd_pen = std::max(peak_fd_pen, od.eta_pen);
+        peak_fq_pen = std::max(peak_fq_pen, en);
+    }
+    w.eta_peak = std::max(std::fabs(peak_fd_pmd - peak_fq_pmd), std::fabs(peak_fd_pen - peak_fq_pen));
+    w.peak_pmd = peak_fd_pmd;
+    w.peak_pen = peak_fd_pen;
+    return w;
+}
+
+void report_and_check(const char *name, const Worst &w)
+{
+    std::printf("%s: position %.2e m, velocity %.2e m/s, acceleration %.2e m/s^2, tilt %.2e rad, quaternion %.2e,\n"
+                "  omega %.2e rad/s, domega %.2e rad/s^2, heights: trace %.2e mm, peak %.2e mm (peaks %.2f / %.2f mm);"
+                " flag mismatches %d\n",
+                name, w.pos, w.vel, w.acc, w.tilt, w.quat, w.omega, w.domega, w.eta_trace * 1e3, w.eta_peak * 1e3,
+                w.peak_pmd * 1e3, w.peak_pen * 1e3, w.flag_mismatch);
+    EXPECT_LE(w.pos, 1e-6) << name;
+    EXPECT_LE(w.tilt, 1e-4) << name;
+    EXPECT_LE(w.quat, 1e-4) << name;
+    EXPECT_LE(w.eta_trace, 0.1e-3) << name;
+    EXPECT_LE(w.eta_peak, 0.05e-3) << name;
+    EXPECT_EQ(w.status_mismatch, 0) << name;
+    EXPECT_EQ(w.flag_mismatch, 0) << name;
+}
+
+}  // namespace
+
+TEST(CtrlQ31, LineScenarioMatchesTheDoubleTick)
+{
+    slosh_ctrl_config cfg;
+    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    const slosh_setpoint sp = {{0.5, 0, 0}, kPi, {1.0, 3.0, 30.0, 0}, {6.0, 20.0, 300.0, 0}, 1};
+    report_and_check("line 0.5 m + 180 deg, compensated", run(cfg, {{0, sp}}, 2500));
+}
+
+TEST(CtrlQ31, RetargetsTiltSwitchAndRejectionsMatchTheDoubleTick)
+{
+    slosh_ctrl_config cfg;
+    slosh_ctrl_config_default(&cfg, 0.04, 0.06);
+    cfg.lin_order = 4;
+    cfg.zero_mode_periods = 1;
+    const slosh_limits lin = {0.8, 2.5, 40.0, 800.0}, rot = {3.0, 15.0, 200.0, 0};
+    std::vector<Timed> plan = {
+        {0, {{0.3, 0.2, 0.1}, 1.0, lin, rot, 1}},
+        {400, {{-0.2, 0.4, 0.0}, -1.0, lin, rot, 1}},             // mid-motion retarget
+        {900, {{0.0, 0.0, 0.0}, 0.0, {0.8, 9.0, 40, 800}, rot, 1}},  // acc beyond the tilt bound: rejected
+        {3500, {{0.1, -0.3, 0.05}, 0.5, lin, rot, 0}},            // tilt off at rest, then a move
+        {6000, {{0.1, -0.3, 0.05}, 0.5, lin, rot, 1}},            // tilt back on
+        {6200, {{0.4, 0.0, 0.0}, 2.0, lin, rot, 1}},
+        {6300, {{5.0, 0.0, 0.0}, 0.0, lin, rot, 1}},              // outside the workspace: rejected
+    };
+    report_and_check("retargets, tilt switch, rejections", run(cfg, plan, 9000));
+}
