@@ -1,4 +1,4 @@
-# Toolchain file: Cortex-M4F with single-precision FPU, GNU Arm Embedded
+# Toolchain file: Cortex-M4(F), GNU Arm Embedded
 # (Debian's gcc-arm-none-eabi + libnewlib-arm-none-eabi).
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
@@ -13,7 +13,11 @@ set(CMAKE_NM arm-none-eabi-nm)
 # No host executables can run the try-compile results.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
-set(SLOSH_MCU_FLAGS "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16")
+# The floating-point ABI is set per library (firmware/CMakeLists.txt): hard
+# float with the FPv4-SP unit for the float build, soft (no FP instruction) for
+# the fixed-point build. Both must not appear on one command line, or the
+# linker falls back to the ARM-mode C library.
+set(SLOSH_MCU_FLAGS "-mcpu=cortex-m4 -mthumb")
 # -fno-math-errno: sqrtf becomes the VSQRT instruction and libm never writes errno.
 set(CMAKE_C_FLAGS_INIT "${SLOSH_MCU_FLAGS} -ffunction-sections -fdata-sections -fno-common -fno-math-errno")
 set(CMAKE_CXX_FLAGS_INIT "${SLOSH_MCU_FLAGS} -ffunction-sections -fdata-sections")

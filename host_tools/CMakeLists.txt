@@ -24,6 +24,8 @@ add_library(slosh_host STATIC
   src/tilt_experiments.cpp
   src/cmd_pil.cpp
   src/pil_bridge.cpp
+  src/line_scenario.cpp
+  src/cmd_fixed_config.cpp
   src/ctrl_runner.cpp
   src/commanded_motion.cpp
 )

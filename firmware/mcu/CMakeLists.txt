@@ -1,39 +1,52 @@
-# Cortex-M4F controller image for QEMU's mps2-an386 machine.
-add_executable(slosh_controller
-  startup_mps2_an386.c
-  semihosting.c
-  controller_main.c
-)
-set_target_properties(slosh_controller PROPERTIES
-  SUFFIX ".elf"
-  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(slosh_controller PRIVATE slosh_core_f32)
-target_compile_options(slosh_controller PRIVATE -Wall -Wextra -Wdouble-promotion)
-target_link_options(slosh_controller PRIVATE
-  -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
-  -Wl,-Map=${CMAKE_BINARY_DIR}/slosh_controller.map)
-set_property(TARGET slosh_controller APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
-add_custom_command(TARGET slosh_controller POST_BUILD
-  COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller>
-  VERBATIM)
+# Cortex-M4F images for QEMU's mps2-an386 machine, each built twice:
+#   float (slosh_core_f32, hard-float ABI)    slosh_controller.elf, slosh_pil.elf, slosh_bench.elf
+#   fixed (slosh_core_q31, soft-float ABI)    slosh_controller_q31.elf, slosh_pil_q31.elf, slosh_bench_q31.elf
+# controller: SysTick 1 kHz scenario; pil: lockstep ticks over semihosting FIFOs
+# (host bridge: slosh pil); bench: instruction counts per tick and per part.
+function(slosh_add_image name build)
+  set(parts)
+  if(name MATCHES "bench")
+    set(parts bench_parts_${build}.c)
+  endif()
+  set(main ${name}_main.c)
+  set(target slosh_${name})
+  if(build STREQUAL "q31")
+    set(target slosh_${name}_q31)
+  endif()
+  add_executable(${target} startup_mps2_an386.c semihosting.c ${main} scenario_${build}.c ${parts})
+  set_target_properties(${target} PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  if(build STREQUAL "q31")
+    target_link_libraries(${target} PRIVATE slosh_core_q31)
+  else()
+    target_link_libraries(${target} PRIVATE slosh_core_f32)
+  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wdouble-promotion)
+  target_link_options(${target} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+    -Wl,-Map=${CMAKE_BINARY_DIR}/${target}.map)
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+endfunction()
 
-# Processor-in-the-loop image: lockstep ticks over semihosting FIFOs (host bridge: slosh pil).
-add_executable(slosh_pil startup_mps2_an386.c semihosting.c pil_main.c)
-set_target_properties(slosh_pil PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(slosh_pil PRIVATE slosh_core_f32)
-target_compile_options(slosh_pil PRIVATE -Wall -Wextra -Wdouble-promotion)
-target_link_options(slosh_pil PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
-
-# Instruction counts per tick and per part (run: scripts/bench.sh, or the CTest below).
-add_executable(slosh_bench startup_mps2_an386.c semihosting.c bench_main.c)
-set_target_properties(slosh_bench PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(slosh_bench PRIVATE slosh_core_f32)
-target_compile_options(slosh_bench PRIVATE -Wall -Wextra -Wdouble-promotion)
-target_link_options(slosh_bench PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+foreach(build float q31)
+  foreach(image controller pil bench)
+    slosh_add_image(${image} ${build})
+  endforeach()
+endforeach()
+add_custom_command(TARGET slosh_controller POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller> VERBATIM)
+add_custom_command(TARGET slosh_controller_q31 POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller_q31> VERBATIM)
 
 # Image checks (run on the host by CTest): no heap, no stdio, size budget.
 add_test(NAME controller_image_check
   COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_controller>)
+# The fixed-point image must also hold no floating-point instruction or call.
+add_test(NAME controller_q31_image_check
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_controller_q31>)
+add_test(NAME pil_q31_image_check
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_pil_q31>)
+# ... and the check must notice one (the float image).
+add_test(NAME no_float_check_rejects_float_image
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_controller>)
+set_tests_properties(no_float_check_rejects_float_image PROPERTIES WILL_FAIL TRUE)
 
 # The check must reject an image that uses the heap and stdio.
 add_executable(heap_probe EXCLUDE_FROM_ALL startup_mps2_an386.c ${CMAKE_SOURCE_DIR}/tests/mcu/heap_probe_main.c)
@@ -54,12 +67,23 @@ if(QEMU_SYSTEM_ARM)
             -semihosting-config enable=on,target=native -icount shift=0,sleep=off
             -kernel $<TARGET_FILE:slosh_controller>)
   set_tests_properties(controller_qemu_smoke PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "ticks [0-9]+.*, ok")
+  add_test(NAME controller_q31_qemu_smoke
+    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
+            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
+            -kernel $<TARGET_FILE:slosh_controller_q31>)
+  set_tests_properties(controller_q31_qemu_smoke PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "\\(fixed\\): ticks [0-9]+.*, ok")
   add_test(NAME controller_instruction_counts
     COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
             -semihosting-config enable=on,target=native -icount shift=0,sleep=off
             -kernel $<TARGET_FILE:slosh_bench>)
   set_tests_properties(controller_instruction_counts PROPERTIES TIMEOUT 120
     PASS_REGULAR_EXPRESSION "full tick: [0-9]+ instructions")
+  add_test(NAME controller_q31_instruction_counts
+    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
+            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
+            -kernel $<TARGET_FILE:slosh_bench_q31>)
+  set_tests_properties(controller_q31_instruction_counts PROPERTIES TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "fixed build.*\n.*\nfull tick: [0-9]+ instructions")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first).

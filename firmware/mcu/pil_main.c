@@ -9,17 +9,18 @@
  * the frame that emerged (or none), and answers with one OUTPUT frame on
  * "pil_out". A read blocks QEMU until the bridge writes, so virtual time
  * advances exactly one tick per exchange. At end of file it prints the link
- * counters and exits with code 0.
+ * counters and exits with code 0. Built float (slosh_pil.elf) and fixed
+ * point (slosh_pil_q31.elf); the OUTPUT words are SI floats or raw integers.
  */
 #include <stdint.h>
 
+#include "scenario.h"
 #include "semihosting.h"
-#include "slosh/slosh_session.h"
 
 #define SLOT 80
 
-static slosh_ctrl ctrl;
-static slosh_session session;
+static slosh_tick_ctrl ctrl;
+static slosh_tick_session session;
 static slosh_link_parser parser;
 
 void SysTick_Handler(void) {}
@@ -34,10 +35,8 @@ static void put_stat(const char *name, uint32_t v)
 
 int main(void)
 {
-    slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049f, 0.078f);
-    if (slosh_ctrl_init(&ctrl, &cfg) != SLOSH_OK) semihosting_exit(2);
-    slosh_session_init(&session, &ctrl, 100u);
+    if (scenario_init(&ctrl) != SLOSH_OK) semihosting_exit(2);
+    slosh_tick_session_init(&session, &ctrl, 100u);
     slosh_link_parser_init(&parser);
     const int in = semihosting_open("pil_in", 1);
     const int out = semihosting_open("pil_out", 5);
@@ -55,15 +54,15 @@ int main(void)
         if (got < SLOT) break; /* end of the run */
         slosh_link_frame f;
         const int have = slosh_link_parser_take_slot(&parser, slot, SLOT, &f);
-        slosh_ctrl_output o;
-        slosh_session_tick(&session, have ? &f : 0, &o);
+        slosh_tick_output o;
+        slosh_tick_session_step(&session, have ? &f : 0, &o);
         slosh_link_frame reply;
-        slosh_link_put_output(&o, tick++, &reply);
+        slosh_tick_put_output(&o, tick++, &reply);
         reply.seq = seq++;
         const size_t n = slosh_link_encode(&reply, frame_bytes, sizeof frame_bytes);
         if (semihosting_write(out, frame_bytes, (int)n) != 0) semihosting_exit(4);
     }
-    semihosting_write0("pil: ticks=");
+    semihosting_write0("pil (" SLOSH_TICK_BUILD "): ticks=");
     semihosting_write_uint(tick);
     const slosh_link_stats *s = &parser.stats;
     put_stat("frames", s->frames);

@@ -28,7 +28,8 @@ const char *const kUsage =
     "  demo       the six paper motions with PMD and PEN-tan: table and plots\n"
     "  online     one move through the 1 kHz controller tick (FIR planner, tilt compensation)\n"
     "  experiments the tilt paper's three experiments, with and without compensation\n"
-    "  pil        the Cortex-M4F controller image in the loop under QEMU, against the host build\n"
+    "  pil        the Cortex-M4F controller image (float or fixed) in the loop under QEMU\n"
+    "  fixed-config the fixed-point images' designed configuration, as C source\n"
     "exit codes: 0 success, 1 runtime failure, 2 bad input\n";
 
 }  // namespace
@@ -54,7 +55,8 @@ int main(int argc, char **argv)
                              {"demo", cmd_demo, kDemoHelp},
                              {"online", cmd_online, kOnlineHelp},
                              {"experiments", cmd_experiments, kExperimentsHelp},
-                             {"pil", cmd_pil, kPilHelp}};
+                             {"pil", cmd_pil, kPilHelp},
+                             {"fixed-config", cmd_fixed_config, kFixedConfigHelp}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;
         for (const auto &a : args)

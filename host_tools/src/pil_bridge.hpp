@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "commanded_motion.hpp"
-#include "slosh/slosh_link.h"
+#include "slosh/slosh_link_codec.h"
 #include "slosh/slosh_session.h"
 
 namespace slosh {

@@ -12,7 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "slosh/slosh_link.h"
+#include "slosh/slosh_link_codec.h"
+#include "slosh/slosh_link_codec_q31.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -36,6 +37,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             uint32_t tick;
             if (slosh_link_get_setpoint(&f, &sp) == SLOSH_OK && f.len != SLOSH_LINK_SETPOINT_SIZE) abort();
             if (slosh_link_get_output(&f, &o, &tick) == SLOSH_OK && f.len != SLOSH_LINK_OUTPUT_SIZE) abort();
+            slosh_setpoint_q31 spq;
+            slosh_ctrl_q31_output oq;
+            if (slosh_link_get_setpoint_q31(&f, &spq) == SLOSH_OK && f.len != SLOSH_LINK_SETPOINT_SIZE) abort();
+            if (slosh_link_get_output_q31(&f, &oq, &tick) == SLOSH_OK && f.len != SLOSH_LINK_OUTPUT_SIZE) abort();
         }
     }
     if (accepted != p.stats.frames) abort();

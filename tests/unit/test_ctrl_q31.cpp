@@ -9,7 +9,12 @@
 #include <memory>
 #include <vector>
 
+#include "line_scenario.hpp"
 #include "slosh/slosh_q31_design.h"
+#include "slosh/slosh_scenario_q31.h"
+
+#include <fstream>
+#include <sstream>
 
 namespace {
 
@@ -157,4 +162,17 @@ TEST(CtrlQ31, RetargetsTiltSwitchAndRejectionsMatchTheDoubleTick)
         {6300, {{5.0, 0.0, 0.0}, 0.0, lin, rot, 1}},              // outside the workspace: rejected
     };
     report_and_check("retargets, tilt switch, rejections", run(cfg, plan, 9000));
+}
+
+TEST(CtrlQ31, GeneratedScenarioDataIsTheCurrentDesign)
+{
+    // The committed source equals what the design produces now, and the data
+    // compiled from it (into this test and into the MCU images) equal it too.
+    const slosh_ctrl_q31_config c = slosh::line_scenario_config_q31();
+    const std::string want = slosh::scenario_q31_source(c, slosh::to_setpoint_q31(slosh::line_scenario_setpoint(), c));
+    std::ifstream f(std::string(SLOSH_GENERATED_DIR) + "/slosh_scenario_q31.c");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    EXPECT_EQ(ss.str(), want) << "regenerate: build/host/bin/slosh fixed-config --out firmware/generated/slosh_scenario_q31.c";
+    EXPECT_EQ(slosh::scenario_q31_source(slosh_scenario_q31_config, slosh_scenario_q31_line), want);
 }

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "slosh/slosh_link.h"
+#include "slosh/slosh_link_codec.h"
 
 namespace {
 

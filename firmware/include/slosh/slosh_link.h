@@ -20,7 +20,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "slosh/slosh_ctrl.h"
+#include "slosh/slosh_status.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -90,14 +90,9 @@ int slosh_link_parser_take_slot(slosh_link_parser *p, const uint8_t *bytes, size
 /* Encodes a frame; returns its size, or 0 if it does not fit or is invalid. */
 size_t slosh_link_encode(const slosh_link_frame *f, uint8_t *out, size_t capacity);
 
-/* Payload codecs (fixed sizes, IEEE-754 single precision, little-endian). */
+/* Payload sizes (the codecs: slosh_link_codec.h, slosh_link_codec_q31.h). */
 #define SLOSH_LINK_SETPOINT_SIZE 65u
 #define SLOSH_LINK_OUTPUT_SIZE 96u
-void slosh_link_put_setpoint(const slosh_setpoint *sp, slosh_link_frame *f);
-/* SLOSH_E_RANGE for a wrong length; the values themselves are checked by the controller. */
-slosh_status slosh_link_get_setpoint(const slosh_link_frame *f, slosh_setpoint *sp);
-void slosh_link_put_output(const slosh_ctrl_output *o, uint32_t tick, slosh_link_frame *f);
-slosh_status slosh_link_get_output(const slosh_link_frame *f, slosh_ctrl_output *o, uint32_t *tick);
 
 #ifdef __cplusplus
 }

@@ -14,7 +14,7 @@
 #ifndef SLOSH_SESSION_H
 #define SLOSH_SESSION_H
 
-#include "slosh/slosh_link.h"
+#include "slosh/slosh_link_codec.h"
 
 #ifdef __cplusplus
 extern "C" {

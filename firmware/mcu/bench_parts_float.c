@@ -1,0 +1,63 @@
+/* bench_parts_float.c - parts of the float tick for bench_main.c. */
+#include "bench_parts.h"
+#include "scenario.h"
+
+#define BENCH_G 9.80665f
+
+static slosh_ctrl ctrl;
+static slosh_tick_output out;
+static slosh_tilt tilt;
+static slosh_excitation exc;
+
+static int prepare_tick(void) { return scenario_init(&ctrl) == SLOSH_OK ? 0 : 1; }
+static void run_tick(int k) { slosh_ctrl_step(&ctrl, k == 0 ? scenario_line() : 0, &out); }
+
+static int prepare_planners(void)
+{
+    if (scenario_init(&ctrl) != SLOSH_OK) return 1;
+    const slosh_setpoint *sp = scenario_line();
+    slosh_planner_set_target(&ctrl.lin, sp->target, &sp->lin);
+    slosh_planner_set_target(&ctrl.rot, &sp->gamma, &sp->rot);
+    return 0;
+}
+static void run_planners(int k)
+{
+    (void)k;
+    slosh_planner_step(&ctrl.lin);
+    slosh_planner_step(&ctrl.rot);
+}
+
+static int prepare_none(void) { return 0; }
+static void run_tilt(int k)
+{
+    static const float acc[3] = {1.2f, 0.3f, 0.1f}, jerk[3] = {5.0f, 1.0f, 0.0f}, snap[3] = {20.0f, 3.0f, 1.0f};
+    slosh_tilt_compute(1, acc, jerk, snap, 1e-3f * (float)k, 1.0f, 2.0f, BENCH_G, 0.6f, &tilt);
+}
+
+static int prepare_estimators(void)
+{
+    static const float acc[3] = {1.2f, 0.3f, 0.1f}, jerk[3] = {5.0f, 1.0f, 0.0f}, snap[3] = {20.0f, 3.0f, 1.0f};
+    static const float w[3] = {0.1f, 0.2f, 1.0f}, dw[3] = {1.0f, 2.0f, 3.0f};
+    slosh_tilt_compute(1, acc, jerk, snap, 0.3f, 1.0f, 2.0f, BENCH_G, 0.6f, &tilt);
+    slosh_excitation_from_matrix(&exc, acc, tilt.rot, w, dw, BENCH_G);
+    return scenario_init(&ctrl) == SLOSH_OK ? 0 : 1;
+}
+static void run_pmd(int k)
+{
+    (void)k;
+    slosh_estimator_step(&ctrl.pmd, &exc);
+}
+static void run_pen(int k)
+{
+    (void)k;
+    slosh_estimator_step(&ctrl.pen, &exc);
+}
+
+const bench_part bench_parts[] = {
+    {"full tick", prepare_tick, run_tick},
+    {"FIR planners (3 axes + rotation)", prepare_planners, run_planners},
+    {"tilt law with rates", prepare_none, run_tilt},
+    {"PMD N=3 estimator step", prepare_estimators, run_pmd},
+    {"PEN N=1 estimator step", prepare_estimators, run_pen},
+};
+const int bench_part_count = (int)(sizeof bench_parts / sizeof bench_parts[0]);

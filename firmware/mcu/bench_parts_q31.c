@@ -1,0 +1,98 @@
+/* bench_parts_q31.c - parts of the fixed-point tick for bench_main.c (same inputs as the float parts). */
+#include "bench_parts.h"
+#include "scenario.h"
+
+static slosh_ctrl_q31 ctrl;
+static slosh_tick_output out;
+static slosh_tilt_q31 tilt;
+static slosh_excitation_q31 exc_pmd, exc_pen;
+
+/* v / 10 in a format with `shift` fractional bits, v an integer. */
+static int32_t tenths(int32_t v, int shift) { return (int32_t)(((int64_t)v << shift) / 10); }
+
+static int prepare_tick(void) { return scenario_init(&ctrl) == SLOSH_OK ? 0 : 1; }
+static void run_tick(int k) { slosh_ctrl_q31_step(&ctrl, k == 0 ? scenario_line() : 0, &out); }
+
+static int prepare_planners(void)
+{
+    if (scenario_init(&ctrl) != SLOSH_OK) return 1;
+    const slosh_setpoint_q31 *sp = scenario_line();
+    slosh_planner_q31_set_target(&ctrl.lin, sp->target, &sp->lin);
+    slosh_planner_q31_set_target(&ctrl.rot, &sp->gamma, &sp->rot);
+    return 0;
+}
+static void run_planners(int k)
+{
+    (void)k;
+    slosh_planner_q31_step(&ctrl.lin);
+    slosh_planner_q31_step(&ctrl.rot);
+}
+
+/* acc (1.2, 0.3, 0.1) m/s^2, jerk (5, 1, 0), snap (20, 3, 1), gamma_d 1, gamma_dd 2 */
+static void tilt_inputs(int32_t acc[3], int32_t jerk[3], int32_t snap[3], const slosh_tilt_q31_format *f)
+{
+    acc[0] = tenths(12, f->acc_shift), acc[1] = tenths(3, f->acc_shift), acc[2] = tenths(1, f->acc_shift);
+    jerk[0] = tenths(50, f->jerk_shift), jerk[1] = tenths(10, f->jerk_shift), jerk[2] = 0;
+    snap[0] = tenths(200, f->snap_shift), snap[1] = tenths(30, f->snap_shift), snap[2] = tenths(10, f->snap_shift);
+}
+
+static int prepare_tilt(void) { return scenario_init(&ctrl) == SLOSH_OK ? 0 : 1; }
+static void run_tilt(int k)
+{
+    const slosh_tilt_q31_format *f = &ctrl.cfg.tilt;
+    int32_t acc[3], jerk[3], snap[3];
+    tilt_inputs(acc, jerk, snap, f);
+    const int32_t gamma = (int32_t)(((int64_t)k << f->gamma_shift) / 1000);
+    slosh_tilt_q31_compute(1, acc, jerk, snap, gamma, (int32_t)1 << f->dgamma_shift, (int32_t)2 << f->ddgamma_shift,
+                           f, &tilt);
+}
+
+static void excitation(const slosh_ctrl_q31_estimator_link *l, const int32_t fb[3], const int32_t w[3],
+                       const int32_t dw[3], slosh_excitation_q31 *e)
+{
+    for (int i = 0; i < 3; ++i) {
+        e->f[i] = slosh_fx_mul(fb[i], l->f_mul, l->f_shift);
+        e->w[i] = slosh_fx_mul(w[i], l->w_mul, l->w_shift);
+        e->dw[i] = slosh_fx_mul(dw[i], l->dw_mul, l->dw_shift);
+    }
+}
+
+static int prepare_estimators(void)
+{
+    if (scenario_init(&ctrl) != SLOSH_OK) return 1;
+    const slosh_tilt_q31_format *f = &ctrl.cfg.tilt;
+    int32_t acc[3], jerk[3], snap[3];
+    tilt_inputs(acc, jerk, snap, f);
+    slosh_tilt_q31_compute(1, acc, jerk, snap, 0, (int32_t)1 << f->dgamma_shift, (int32_t)2 << f->ddgamma_shift, f,
+                           &tilt);
+    /* f = R^T (acc + g e_z), w = (0.1, 0.2, 1), dw = (1, 2, 3) */
+    int32_t fw[3] = {acc[0], acc[1], acc[2] + f->gravity}, fb[3];
+    for (int i = 0; i < 3; ++i) {
+        const int32_t col[3] = {tilt.rot[i], tilt.rot[3 + i], tilt.rot[6 + i]};
+        fb[i] = slosh_fx_dot3(col, fw, 30);
+    }
+    const int32_t w[3] = {tenths(1, f->omega_shift), tenths(2, f->omega_shift), tenths(10, f->omega_shift)};
+    const int32_t dw[3] = {tenths(10, f->domega_shift), tenths(20, f->domega_shift), tenths(30, f->domega_shift)};
+    excitation(&ctrl.cfg.pmd_link, fb, w, dw, &exc_pmd);
+    excitation(&ctrl.cfg.pen_link, fb, w, dw, &exc_pen);
+    return 0;
+}
+static void run_pmd(int k)
+{
+    (void)k;
+    slosh_estimator_q31_step(&ctrl.pmd, &exc_pmd);
+}
+static void run_pen(int k)
+{
+    (void)k;
+    slosh_estimator_q31_step(&ctrl.pen, &exc_pen);
+}
+
+const bench_part bench_parts[] = {
+    {"full tick", prepare_tick, run_tick},
+    {"FIR planners (3 axes + rotation)", prepare_planners, run_planners},
+    {"tilt law with rates", prepare_tilt, run_tilt},
+    {"PMD N=3 estimator step", prepare_estimators, run_pmd},
+    {"PEN N=1 estimator step", prepare_estimators, run_pen},
+};
+const int bench_part_count = (int)(sizeof bench_parts / sizeof bench_parts[0]);
