@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Processor-in-the-loop run: the Cortex-M4F controller image under QEMU in
-# lockstep with the host bridge, compared with the host build.
+# lockstep with the host bridge, compared with the host build: the float image
+# with the double build (within tolerances), the fixed-point image with the
+# host fixed-point build (bit-identical).
 # Usage: scripts/pil.sh [--build float|fixed] [--scenario line|stop] [more `slosh pil` options]
 # Builds what is missing; exits 0 only on a match.
 set -euo pipefail
@@ -13,10 +15,11 @@ while [ $# -gt 0 ]; do
     *) args+=("$1"); shift ;;
   esac
 done
-if [ "$build" != "float" ]; then
-  echo "pil.sh: --build $build: only the float build exists so far (the fixed-point twin is not written yet)" >&2
-  exit 2
-fi
+case "$build" in
+  float) elf=build/arm-m4f/slosh_pil.elf ;;
+  fixed) elf=build/arm-m4f/slosh_pil_q31.elf ;;
+  *) echo "pil.sh: --build: float or fixed" >&2; exit 2 ;;
+esac
 [ -x build/host/bin/slosh ] || { cmake --preset host >/dev/null && cmake --build --preset host; }
-[ -f build/arm-m4f/slosh_pil.elf ] || { cmake --preset arm-m4f >/dev/null && cmake --build --preset arm-m4f; }
-exec ./build/host/bin/slosh pil --elf build/arm-m4f/slosh_pil.elf "${args[@]}"
+[ -f "$elf" ] || { cmake --preset arm-m4f >/dev/null && cmake --build --preset arm-m4f; }
+exec ./build/host/bin/slosh pil --build "$build" --elf "$elf" "${args[@]}"

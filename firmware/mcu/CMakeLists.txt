@@ -86,15 +86,30 @@ if(QEMU_SYSTEM_ARM)
     PASS_REGULAR_EXPRESSION "fixed build.*\n.*\nfull tick: [0-9]+ instructions")
 endif()
 
-# Processor-in-the-loop runs (need the host tool, built by the host preset first).
+# Processor-in-the-loop runs (need the host tool, built by the host preset first):
+# the float image against the double build within tolerances, the fixed image
+# against the host fixed-point build bit for bit.
 if(QEMU_SYSTEM_ARM AND EXISTS "${SLOSH_HOST_TOOL}")
-  set(pil ${SLOSH_HOST_TOOL} pil --elf $<TARGET_FILE:slosh_pil> --qemu ${QEMU_SYSTEM_ARM})
-  add_test(NAME pil_line COMMAND ${pil} --scenario line)
-  add_test(NAME pil_stop_on_silent_host COMMAND ${pil} --scenario stop)
-  add_test(NAME pil_link_faults COMMAND ${pil} --corrupt-every 7 --repeat-every 11 --silence-from 500 --silence-ticks 150)
-  set_tests_properties(pil_line PROPERTIES PASS_REGULAR_EXPRESSION "frames=2500 .*timeouts=0.*\n.*: match")
-  set_tests_properties(pil_stop_on_silent_host PROPERTIES PASS_REGULAR_EXPRESSION "frames=300 .*timeouts=1.*\n.*: match")
-  set_tests_properties(pil_link_faults PROPERTIES
-    PASS_REGULAR_EXPRESSION "bad_crc=[1-9][0-9]* .*repeated=[1-9][0-9]* .*gaps=[1-9][0-9]* .*timeouts=1.*\n.*: match")
-  set_tests_properties(pil_line pil_stop_on_silent_host pil_link_faults PROPERTIES TIMEOUT 300)
+  foreach(build float fixed)
+    if(build STREQUAL "float")
+      set(image $<TARGET_FILE:slosh_pil>)
+      set(suffix "")
+      set(verdict ": match")
+    else()
+      set(image $<TARGET_FILE:slosh_pil_q31>)
+      set(suffix "_q31")
+      set(verdict "0 of [0-9]+ output frames differ.*bit-identical, match")
+    endif()
+    set(pil ${SLOSH_HOST_TOOL} pil --build ${build} --elf ${image} --qemu ${QEMU_SYSTEM_ARM})
+    add_test(NAME pil${suffix}_line COMMAND ${pil} --scenario line)
+    add_test(NAME pil${suffix}_stop_on_silent_host COMMAND ${pil} --scenario stop)
+    add_test(NAME pil${suffix}_link_faults
+      COMMAND ${pil} --corrupt-every 7 --repeat-every 11 --silence-from 500 --silence-ticks 150)
+    set_tests_properties(pil${suffix}_line PROPERTIES PASS_REGULAR_EXPRESSION "frames=2500 .*timeouts=0.*\n.*${verdict}")
+    set_tests_properties(pil${suffix}_stop_on_silent_host PROPERTIES
+      PASS_REGULAR_EXPRESSION "frames=300 .*timeouts=1.*\n.*${verdict}")
+    set_tests_properties(pil${suffix}_link_faults PROPERTIES
+      PASS_REGULAR_EXPRESSION "bad_crc=[1-9][0-9]* .*repeated=[1-9][0-9]* .*gaps=[1-9][0-9]* .*timeouts=1.*\n.*${verdict}")
+    set_tests_properties(pil${suffix}_line pil${suffix}_stop_on_silent_host pil${suffix}_link_faults PROPERTIES TIMEOUT 300)
+  endforeach()
 endif()

@@ -1,36 +1,75 @@
 // cmd_pil.cpp - `slosh pil`: the controller image in the loop under QEMU.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "atomic_file.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "line_scenario.hpp"
 #include "pil_bridge.hpp"
+#include "slosh/slosh_link_codec_q31.h"
 
 namespace slosh {
 
 const char *const kPilHelp =
-    "usage: slosh pil [--elf build/arm-m4f/slosh_pil.elf] [--qemu qemu-system-arm] [--scenario line|stop]\n"
+    "usage: slosh pil [--build float|fixed] [--elf IMAGE] [--qemu qemu-system-arm] [--scenario line|stop]\n"
     "                 [--ticks N] [--corrupt-every K] [--repeat-every K]\n"
     "                 [--silence-from T --silence-ticks N] [--tolerance M] [--out pil.csv]\n"
     "\n"
-    "Runs the Cortex-M4F PIL image under qemu-system-arm -M mps2-an386 (-icount shift=0,sleep=off,\n"
+    "Runs a Cortex-M4F PIL image under qemu-system-arm -M mps2-an386 (-icount shift=0,sleep=off,\n"
     "semihosting) in lockstep: one 80-byte slot per tick over a FIFO (a SETPOINT or TICK frame),\n"
     "one OUTPUT frame back. The same slots go through the host build of the parser, link session\n"
-    "and tick; the run matches when positions and heights agree within --tolerance metres\n"
-    "(default 5e-6) and quaternion components within 4x that. Scenarios: line (0.5 m, 180 deg,\n"
+    "and tick. --build float (image build/arm-m4f/slosh_pil.elf): the host reference is the double\n"
+    "build, and the run matches when positions and heights agree within --tolerance metres (default\n"
+    "5e-6) and quaternion components within 4x that. --build fixed (build/arm-m4f/slosh_pil_q31.elf):\n"
+    "the host reference is the fixed-point build with the same designed configuration, and the run\n"
+    "matches only when every OUTPUT frame is bit-identical. Scenarios: line (0.5 m, 180 deg,\n"
     "compensated about the pendulum mass), stop (the same, with the host silent from tick 300 so\n"
     "the firmware's 100 ms command timeout brakes the move). Faults: --corrupt-every K flips a\n"
     "byte in every K-th frame, --repeat-every K repeats a sequence number, --silence-* sends\n"
     "all-zero slots. --out writes the firmware's commanded motion with eta_pmd, eta_pen.\n"
     "Exit code 0 only on a match.\n";
 
+namespace {
+
+struct Diff {
+    double pos = 0, quat = 0, eta = 0;
+};
+
+Diff compare(const std::vector<CommandedSample> &x, const std::vector<CommandedSample> &y)
+{
+    Diff d;
+    for (size_t k = 0; k < x.size() && k < y.size(); ++k) {
+        const slosh_ctrl_output &a = x[k].out, &b = y[k].out;
+        for (int i = 0; i < 3; ++i) d.pos = std::max(d.pos, std::fabs(a.position[i] - b.position[i]));
+        double qp = 0, qm = 0;
+        for (int i = 0; i < 4; ++i) {
+            qp = std::max(qp, std::fabs(a.quat[i] - b.quat[i]));
+            qm = std::max(qm, std::fabs(a.quat[i] + b.quat[i]));
+        }
+        d.quat = std::max(d.quat, std::min(qp, qm));
+        d.eta = std::max(d.eta, std::max(std::fabs(a.eta_pmd - b.eta_pmd), std::fabs(a.eta_pen - b.eta_pen)));
+    }
+    return d;
+}
+
+bool same_frame(const slosh_link_frame &a, const slosh_link_frame &b)
+{
+    return a.type == b.type && a.len == b.len && std::memcmp(a.payload, b.payload, a.len) == 0;
+}
+
+}  // namespace
+
 int cmd_pil(const std::vector<std::string> &argv)
 {
     const Args a(argv,
-                 {"elf", "qemu", "scenario", "ticks", "corrupt-every", "repeat-every", "silence-from", "silence-ticks",
-                  "tolerance", "out"},
+                 {"build", "elf", "qemu", "scenario", "ticks", "corrupt-every", "repeat-every", "silence-from",
+                  "silence-ticks", "tolerance", "out"},
                  {});
+    const std::string build = a.str("build", "float");
+    if (build != "float" && build != "fixed") throw UsageError("--build: float or fixed");
+    const bool fixed = build == "fixed";
     const std::string scenario = a.str("scenario", "line");
     if (scenario != "line" && scenario != "stop") throw UsageError("--scenario: line or stop");
     PilFaults faults;
@@ -41,36 +80,46 @@ int cmd_pil(const std::vector<std::string> &argv)
     const long ticks = a.integer("ticks", 2500, 1, 10000000);
     const double tol = a.number("tolerance", 5e-6, true);  // positions and heights [m]
     const double qtol = 4 * tol;                             // quaternion components
-    slosh_ctrl_config cfg;  // must match the image's built-in configuration (firmware/mcu/pil_main.c)
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
-    const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0, 0}, {6.0, 20.0, 300.0, 0}, 1};
-    const PilResult pil =
-        run_pil(a.str("qemu", "qemu-system-arm"), a.str("elf", "build/arm-m4f/slosh_pil.elf"), {{0, sp}}, ticks, faults);
-    const std::vector<CommandedSample> host = run_host_mirror(cfg, pil.slots);
-    double dpos = 0, dq = 0, deta = 0;
-    for (size_t k = 0; k < host.size() && k < pil.samples.size(); ++k) {
-        const slosh_ctrl_output &x = pil.samples[k].out, &y = host[k].out;
-        for (int i = 0; i < 3; ++i) dpos = std::max(dpos, std::fabs(x.position[i] - y.position[i]));
-        double qp = 0, qm = 0;
-        for (int i = 0; i < 4; ++i) {
-            qp = std::max(qp, std::fabs(x.quat[i] - y.quat[i]));
-            qm = std::max(qm, std::fabs(x.quat[i] + y.quat[i]));
-        }
-        dq = std::max(dq, std::min(qp, qm));
-        deta = std::max(deta, std::max(std::fabs(x.eta_pmd - y.eta_pmd), std::fabs(x.eta_pen - y.eta_pen)));
+    const std::string elf = a.str("elf", fixed ? "build/arm-m4f/slosh_pil_q31.elf" : "build/arm-m4f/slosh_pil.elf");
+
+    // The images carry the line scenario's configuration built in (firmware/mcu/scenario.h).
+    const slosh_ctrl_config cfg = line_scenario_config();
+    const slosh_ctrl_q31_config qcfg = line_scenario_config_q31();
+    TimedFrame sp{0, {}};
+    if (fixed) {
+        const slosh_setpoint_q31 q = to_setpoint_q31(line_scenario_setpoint(), qcfg);
+        slosh_link_put_setpoint_q31(&q, &sp.frame);
+    } else {
+        const slosh_setpoint s = line_scenario_setpoint();
+        slosh_link_put_setpoint(&s, &sp.frame);
     }
-    const bool match = pil.exit_code == 0 && pil.samples.size() == host.size() && dpos <= tol && dq <= qtol && deta <= tol;
+    const std::vector<std::vector<uint8_t>> slots = build_pil_slots({sp}, ticks, faults);
+    const PilRun pil = run_pil(a.str("qemu", "qemu-system-arm"), elf, slots);
+    const std::vector<slosh_link_frame> host = fixed ? run_host_mirror_q31(qcfg, slots) : run_host_mirror(cfg, slots);
+    const std::vector<CommandedSample> pil_s = fixed ? decode_outputs_q31(pil.replies, qcfg) : decode_outputs(pil.replies);
+    const std::vector<CommandedSample> host_s = fixed ? decode_outputs_q31(host, qcfg) : decode_outputs(host);
+    const Diff d = compare(pil_s, host_s);
+    long differing = 0;
+    for (size_t k = 0; k < host.size() && k < pil.replies.size(); ++k) differing += !same_frame(host[k], pil.replies[k]);
+    const bool complete = pil.exit_code == 0 && pil.replies.size() == host.size();
+    const bool match = complete && (fixed ? differing == 0 : (d.pos <= tol && d.quat <= qtol && d.eta <= tol));
     if (a.has("out")) {
         CommandedRun run;
-        run.samples = pil.samples;
+        run.samples = pil_s;
         AtomicFile f(a.str("out", ""));
         write_commanded_csv(f.stream(), run);
         f.commit();
     }
     std::printf("firmware: %s (exit code %d)\n", pil.firmware_report.c_str(), pil.exit_code);
-    std::printf("PIL (float, Cortex-M4F) vs host build (double) over %zu ticks: position %.2e m, quaternion %.2e, "
-                "height %.2e m (tolerances %.1e m, %.1e): %s\n",
-                pil.samples.size(), dpos, dq, deta, tol, qtol, match ? "match" : "MISMATCH");
+    if (fixed)
+        std::printf("PIL (fixed point, Cortex-M4F) vs host build (fixed point) over %zu ticks: %ld of %zu output frames "
+                    "differ (position %.2e m, quaternion %.2e, height %.2e m): %s\n",
+                    pil.replies.size(), differing, host.size(), d.pos, d.quat, d.eta,
+                    match ? "bit-identical, match" : "MISMATCH");
+    else
+        std::printf("PIL (float, Cortex-M4F) vs host build (double) over %zu ticks: position %.2e m, quaternion %.2e, "
+                    "height %.2e m (tolerances %.1e m, %.1e): %s\n",
+                    pil.replies.size(), d.pos, d.quat, d.eta, tol, qtol, match ? "match" : "MISMATCH");
     return match ? 0 : 1;
 }
 

@@ -1,6 +1,9 @@
 // pil_bridge.cpp - QEMU processor-in-the-loop bridge (see header).
 #include "pil_bridge.hpp"
 
+#include "slosh/slosh_session.h"
+#include "slosh/slosh_session_q31.h"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -11,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -50,25 +54,18 @@ bool read_all(int fd, uint8_t *p, size_t n)
     return true;
 }
 
-CommandedSample sample_of(const slosh_ctrl_output &o, double t)
-{
-    CommandedSample s;
-    s.t = t;
-    s.out = o;
-    slosh_quat_to_matrix(s.out.quat, s.out.rot);
-    return s;
-}
+}  // namespace
 
-std::vector<std::vector<uint8_t>> build_slots(const std::vector<TimedSetpoint> &setpoints, long ticks,
-                                              const PilFaults &faults, std::vector<slosh_link_frame> *sent)
+std::vector<std::vector<uint8_t>> build_pil_slots(const std::vector<TimedFrame> &frames, long ticks,
+                                                  const PilFaults &faults)
 {
     std::vector<std::vector<uint8_t>> slots;
     size_t next = 0;
     uint16_t seq = 0;
     for (long k = 0; k < ticks; ++k) {
         slosh_link_frame f;
-        if (next < setpoints.size() && setpoints[next].tick == k) {
-            slosh_link_put_setpoint(&setpoints[next].sp, &f);
+        if (next < frames.size() && frames[next].tick == k) {
+            f = frames[next].frame;
             ++next;
         } else {
             f.type = SLOSH_LINK_TICK;
@@ -77,7 +74,6 @@ std::vector<std::vector<uint8_t>> build_slots(const std::vector<TimedSetpoint> &
         f.seq = seq;
         if (faults.repeat_every > 0 && k > 0 && k % faults.repeat_every == 0) f.seq = static_cast<uint16_t>(seq - 1);
         else ++seq;
-        sent->push_back(f);
         std::vector<uint8_t> slot(kSlot, 0);
         const bool silent = faults.silence_from >= 0 && k >= faults.silence_from && k < faults.silence_from + faults.silence_ticks;
         if (!silent) {
@@ -91,13 +87,10 @@ std::vector<std::vector<uint8_t>> build_slots(const std::vector<TimedSetpoint> &
     return slots;
 }
 
-}  // namespace
-
-PilResult run_pil(const std::string &qemu, const std::string &elf, const std::vector<TimedSetpoint> &setpoints,
-                  long ticks, const PilFaults &faults)
+PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vector<std::vector<uint8_t>> &slots)
 {
-    PilResult res;
-    res.slots = build_slots(setpoints, ticks, faults, &res.sent);
+    PilRun res;
+    const long ticks = static_cast<long>(slots.size());
     char tmpl[] = "/tmp/slosh_pil_XXXXXX";
     if (!::mkdtemp(tmpl)) throw std::runtime_error("pil: cannot create a temporary folder");
     const std::string dir = tmpl;
@@ -139,10 +132,9 @@ PilResult run_pil(const std::string &qemu, const std::string &elf, const std::ve
     }
     slosh_link_parser parser;
     slosh_link_parser_init(&parser);
-    const double dt = 1e-3;
     bool ok = true;
     for (long k = 0; k < ticks && ok; ++k) {
-        write_all(fin, res.slots[static_cast<size_t>(k)].data(), kSlot);
+        write_all(fin, slots[static_cast<size_t>(k)].data(), kSlot);
         uint8_t reply[kReply];
         if (!read_all(fout, reply, kReply)) {
             ok = false;
@@ -150,14 +142,12 @@ PilResult run_pil(const std::string &qemu, const std::string &elf, const std::ve
         }
         for (uint8_t b : reply) slosh_link_parser_push(&parser, b);
         slosh_link_frame f;
-        slosh_ctrl_output o{};
-        uint32_t tick = 0;
-        if (!slosh_link_parser_next(&parser, &f) || slosh_link_get_output(&f, &o, &tick) != SLOSH_OK ||
-            tick != static_cast<uint32_t>(k)) {
+        if (!slosh_link_parser_next(&parser, &f) || f.type != SLOSH_LINK_OUTPUT || f.len != SLOSH_LINK_OUTPUT_SIZE ||
+            f.seq != static_cast<uint16_t>(k)) {
             ok = false;
             break;
         }
-        res.samples.push_back(sample_of(o, static_cast<double>(k + 1) * dt));
+        res.replies.push_back(f);
     }
     ::close(fin);
     ::close(fout);
@@ -167,26 +157,95 @@ PilResult run_pil(const std::string &qemu, const std::string &elf, const std::ve
     std::ifstream lf(log);
     std::string line;
     while (std::getline(lf, line))
-        if (line.rfind("pil:", 0) == 0) res.firmware_report = line;
+        if (line.rfind("pil (", 0) == 0) res.firmware_report = line;
     if (!ok) throw std::runtime_error("pil: the firmware stopped answering (exit code " + std::to_string(res.exit_code) + ")");
     return res;
 }
 
-std::vector<CommandedSample> run_host_mirror(const slosh_ctrl_config &cfg, const std::vector<std::vector<uint8_t>> &slots)
+namespace {
+
+// Replays slots through a host parser and a session of either build.
+template <class Session, class Output, class Step, class Put>
+std::vector<slosh_link_frame> replay(Session &session, const std::vector<std::vector<uint8_t>> &slots, Step step, Put put)
+{
+    slosh_link_parser parser;
+    slosh_link_parser_init(&parser);
+    std::vector<slosh_link_frame> out;
+    for (size_t k = 0; k < slots.size(); ++k) {
+        slosh_link_frame f;
+        const int have = slosh_link_parser_take_slot(&parser, slots[k].data(), slots[k].size(), &f);
+        Output o;
+        step(&session, have ? &f : nullptr, &o);
+        slosh_link_frame reply;
+        put(&o, static_cast<uint32_t>(k), &reply);
+        reply.seq = static_cast<uint16_t>(k);
+        out.push_back(reply);
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<slosh_link_frame> run_host_mirror(const slosh_ctrl_config &cfg, const std::vector<std::vector<uint8_t>> &slots)
 {
     auto ctrl = std::make_unique<slosh_ctrl>();
     if (slosh_ctrl_init(ctrl.get(), &cfg) != SLOSH_OK) throw std::runtime_error("pil: host configuration");
     slosh_session session;
     slosh_session_init(&session, ctrl.get(), 100);
-    slosh_link_parser parser;
-    slosh_link_parser_init(&parser);
+    // The double build encodes its outputs in the same words (rounded to float).
+    return replay<slosh_session, slosh_ctrl_output>(session, slots, slosh_session_tick, slosh_link_put_output);
+}
+
+std::vector<slosh_link_frame> run_host_mirror_q31(const slosh_ctrl_q31_config &cfg,
+                                                  const std::vector<std::vector<uint8_t>> &slots)
+{
+    auto ctrl = std::make_unique<slosh_ctrl_q31>();
+    if (slosh_ctrl_q31_init(ctrl.get(), &cfg) != SLOSH_OK) throw std::runtime_error("pil: fixed-point configuration");
+    slosh_session_q31 session;
+    slosh_session_q31_init(&session, ctrl.get(), 100);
+    return replay<slosh_session_q31, slosh_ctrl_q31_output>(session, slots, slosh_session_q31_tick,
+                                                            slosh_link_put_output_q31);
+}
+
+std::vector<CommandedSample> decode_outputs(const std::vector<slosh_link_frame> &frames)
+{
     std::vector<CommandedSample> out;
-    for (size_t k = 0; k < slots.size(); ++k) {
-        slosh_link_frame f;
-        const int have = slosh_link_parser_take_slot(&parser, slots[k].data(), slots[k].size(), &f);
-        slosh_ctrl_output o;
-        slosh_session_tick(&session, have ? &f : nullptr, &o);
-        out.push_back(sample_of(o, static_cast<double>(k + 1) * 1e-3));
+    for (size_t k = 0; k < frames.size(); ++k) {
+        CommandedSample s{};
+        uint32_t tick;
+        if (slosh_link_get_output(&frames[k], &s.out, &tick) != SLOSH_OK) throw std::runtime_error("pil: bad output frame");
+        s.t = static_cast<double>(k + 1) * 1e-3;
+        slosh_quat_to_matrix(s.out.quat, s.out.rot);
+        out.push_back(s);
+    }
+    return out;
+}
+
+std::vector<CommandedSample> decode_outputs_q31(const std::vector<slosh_link_frame> &frames,
+                                                const slosh_ctrl_q31_config &cfg)
+{
+    const int *L = cfg.lin_fmt.level_shift;
+    std::vector<CommandedSample> out;
+    for (size_t k = 0; k < frames.size(); ++k) {
+        slosh_ctrl_q31_output q;
+        uint32_t tick;
+        if (slosh_link_get_output_q31(&frames[k], &q, &tick) != SLOSH_OK) throw std::runtime_error("pil: bad output frame");
+        CommandedSample s{};
+        s.t = static_cast<double>(k + 1) * 1e-3;
+        for (int i = 0; i < 3; ++i) {
+            s.out.position[i] = std::ldexp(q.position[i], -L[0]);
+            s.out.velocity[i] = std::ldexp(q.velocity[i], -L[1]);
+            s.out.acceleration[i] = std::ldexp(q.acceleration[i], -L[2]);
+            s.out.omega[i] = std::ldexp(q.omega[i], -cfg.tilt.omega_shift);
+            s.out.domega[i] = std::ldexp(q.domega[i], -cfg.tilt.domega_shift);
+        }
+        for (int i = 0; i < 4; ++i) s.out.quat[i] = std::ldexp(q.quat[i], -30);
+        slosh_quat_to_matrix(s.out.quat, s.out.rot);
+        s.out.eta_pmd = std::ldexp(q.eta_pmd, -L[0]);
+        s.out.eta_pen = std::ldexp(q.eta_pen, -L[0]);
+        s.out.tilt = static_cast<double>(q.tilt) * 3.14159265358979323846 / 2147483648.0;
+        s.out.flags = q.flags;
+        out.push_back(s);
     }
     return out;
 }

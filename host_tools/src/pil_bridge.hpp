@@ -1,18 +1,20 @@
-// pil_bridge.hpp - processor-in-the-loop bridge: runs the Cortex-M4F PIL
-// image under QEMU (mps2-an386, -icount shift=0,sleep=off, semihosting) and
-// exchanges one fixed 80-byte slot per tick with it over two FIFOs in a
-// private temporary folder: a link frame (SETPOINT or TICK) in, one OUTPUT
-// frame back. Reads block QEMU, so virtual time advances one tick per
-// exchange (lockstep), and a run is bit-for-bit repeatable. Faults can be
-// injected into the slots to exercise the firmware's link handling.
+// pil_bridge.hpp - processor-in-the-loop bridge: runs a Cortex-M4F PIL image
+// (float or fixed-point build) under QEMU (mps2-an386, -icount
+// shift=0,sleep=off, semihosting) and exchanges one fixed 80-byte slot per
+// tick with it over two FIFOs in a private temporary folder: a link frame
+// (SETPOINT or TICK) in, one OUTPUT frame back. Reads block QEMU, so virtual
+// time advances one tick per exchange (lockstep), and a run is bit-for-bit
+// repeatable. Faults can be injected into the slots to exercise the
+// firmware's link handling. The same slots can be replayed through the host
+// build of the parser, session and tick (float or fixed) for comparison.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "commanded_motion.hpp"
+#include "slosh/slosh_ctrl_q31.h"
 #include "slosh/slosh_link_codec.h"
-#include "slosh/slosh_session.h"
 
 namespace slosh {
 
@@ -23,20 +25,34 @@ struct PilFaults {
     long silence_ticks = 0;
 };
 
-struct PilResult {
-    std::vector<CommandedSample> samples;  // the firmware's outputs, one per tick
-    std::vector<slosh_link_frame> sent;    // what each slot was meant to carry
-    std::vector<std::vector<uint8_t>> slots;
-    std::string firmware_report;           // the image's closing line (link counters)
+struct TimedFrame {
+    long tick;                  // sent at this tick
+    slosh_link_frame frame;     // an encoded SETPOINT (payload filled by a codec)
+};
+
+// The slots a run sends: frames[k] at its tick, TICK frames otherwise, faults applied.
+std::vector<std::vector<uint8_t>> build_pil_slots(const std::vector<TimedFrame> &frames, long ticks,
+                                                  const PilFaults &faults);
+
+struct PilRun {
+    std::vector<slosh_link_frame> replies;  // the firmware's OUTPUT frames, one per tick
+    std::string firmware_report;            // the image's closing line (link counters)
     int exit_code = -1;
 };
 
-// Runs `ticks` ticks; setpoints[k] (if present) goes out at tick k, else a TICK frame.
-PilResult run_pil(const std::string &qemu, const std::string &elf, const std::vector<TimedSetpoint> &setpoints,
-                  long ticks, const PilFaults &faults);
+// Sends the slots to the image in lockstep and collects one OUTPUT frame per slot.
+PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vector<std::vector<uint8_t>> &slots);
 
-// The same slots through the host build (double) of the parser, session and
-// tick: the reference the PIL run is compared with.
-std::vector<CommandedSample> run_host_mirror(const slosh_ctrl_config &cfg, const std::vector<std::vector<uint8_t>> &slots);
+// The same slots through the host builds: the float session and tick in
+// double precision, or the fixed-point session and tick (the reference for a
+// bit-identical comparison). One OUTPUT frame per slot, encoded like the image's.
+std::vector<slosh_link_frame> run_host_mirror(const slosh_ctrl_config &cfg, const std::vector<std::vector<uint8_t>> &slots);
+std::vector<slosh_link_frame> run_host_mirror_q31(const slosh_ctrl_q31_config &cfg,
+                                                  const std::vector<std::vector<uint8_t>> &slots);
+
+// OUTPUT frames as commanded-motion samples in SI units (t = (k + 1) dt).
+std::vector<CommandedSample> decode_outputs(const std::vector<slosh_link_frame> &frames);
+std::vector<CommandedSample> decode_outputs_q31(const std::vector<slosh_link_frame> &frames,
+                                                const slosh_ctrl_q31_config &cfg);
 
 }  // namespace slosh
