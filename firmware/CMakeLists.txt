@@ -6,7 +6,7 @@ set(SLOSH_Q31_SOURCES
   src/slosh_status.c
   src/slosh_kinds.c
   src/slosh_fixmath_q31.c
-  generated/slosh_cordic_table.c
+  generated/slosh_fixmath_tables.c
   src/slosh_model_q31.c
   src/slosh_height_q31.c
   src/slosh_estimator_q31.c
@@ -35,13 +35,18 @@ set(SLOSH_CORE_SOURCES
 )
 
 function(slosh_add_core name real_double)
+  cmake_parse_arguments(CORE "SOFT_FLOAT" "" "" ${ARGN})
   add_library(${name} STATIC ${SLOSH_CORE_SOURCES})
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_definitions(${name} PUBLIC SLOSH_REAL_DOUBLE=${real_double})
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
     -Wno-sign-conversion $<$<EQUAL:${real_double},0>:-Wdouble-promotion> -ffp-contract=off)
   target_link_libraries(${name} PUBLIC m)
-  if(CMAKE_CROSSCOMPILING)
+  if(CMAKE_CROSSCOMPILING AND CORE_SOFT_FLOAT)
+    # The float build on an FPU-less core: every float operation emulated.
+    target_compile_options(${name} PUBLIC -mfloat-abi=soft)
+    target_link_options(${name} PUBLIC -mfloat-abi=soft)
+  elseif(CMAKE_CROSSCOMPILING)
     target_compile_options(${name} PUBLIC -mfloat-abi=hard -mfpu=fpv4-sp-d16)
     target_link_options(${name} PUBLIC -mfloat-abi=hard -mfpu=fpv4-sp-d16)
   endif()
@@ -68,6 +73,7 @@ endfunction()
 
 if(CMAKE_CROSSCOMPILING)
   slosh_add_core(slosh_core_f32 0)
+  slosh_add_core(slosh_core_f32_soft 0 SOFT_FLOAT)
   slosh_add_core_q31(slosh_core_q31)
   add_subdirectory(mcu)
 else()

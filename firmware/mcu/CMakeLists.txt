@@ -1,6 +1,7 @@
 # Cortex-M4F images for QEMU's mps2-an386 machine, each built twice:
 #   float (slosh_core_f32, hard-float ABI)    slosh_controller.elf, slosh_pil.elf, slosh_bench.elf
 #   fixed (slosh_core_q31, soft-float ABI)    slosh_controller_q31.elf, slosh_pil_q31.elf, slosh_bench_q31.elf
+# and, for comparison, slosh_bench_softfloat.elf: the float build with emulated float.
 # controller: SysTick 1 kHz scenario; pil: lockstep ticks over semihosting FIFOs
 # (host bridge: slosh pil); bench: instruction counts per tick and per part.
 function(slosh_add_image name build)
@@ -10,13 +11,21 @@ function(slosh_add_image name build)
   endif()
   set(main ${name}_main.c)
   set(target slosh_${name})
+  set(src_build ${build})
   if(build STREQUAL "q31")
     set(target slosh_${name}_q31)
+  elseif(build STREQUAL "softfloat")
+    set(target slosh_${name}_softfloat)
+    set(src_build float)
+    set(parts bench_parts_float.c)
   endif()
-  add_executable(${target} startup_mps2_an386.c semihosting.c ${main} scenario_${build}.c ${parts})
+  add_executable(${target} startup_mps2_an386.c semihosting.c ${main} scenario_${src_build}.c ${parts})
   set_target_properties(${target} PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   if(build STREQUAL "q31")
     target_link_libraries(${target} PRIVATE slosh_core_q31)
+  elseif(build STREQUAL "softfloat")
+    target_link_libraries(${target} PRIVATE slosh_core_f32_soft)
+    target_compile_definitions(${target} PRIVATE SLOSH_BENCH_SOFT_FLOAT=1)
   else()
     target_link_libraries(${target} PRIVATE slosh_core_f32)
   endif()
@@ -32,6 +41,8 @@ foreach(build float q31)
     slosh_add_image(${image} ${build})
   endforeach()
 endforeach()
+# For comparison: the float tick with every float operation emulated (an FPU-less core).
+slosh_add_image(bench softfloat)
 add_custom_command(TARGET slosh_controller POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller> VERBATIM)
 add_custom_command(TARGET slosh_controller_q31 POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller_q31> VERBATIM)
 

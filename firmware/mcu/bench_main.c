@@ -58,7 +58,12 @@ int main(void)
         nops_1000();
         nops += elapsed(t0, now());
     }
+#if defined(SLOSH_BENCH_SOFT_FLOAT) && SLOSH_BENCH_SOFT_FLOAT
+    semihosting_write0("float build, emulated float (soft-float ABI, an FPU-less core), Cortex-M4 (QEMU -icount shift=0), "
+                       "mean over 2000 calls:\n");
+#else
     semihosting_write0(SLOSH_TICK_BUILD " build, Cortex-M4F (QEMU -icount shift=0), mean over 2000 calls:\n");
+#endif
     report("calibration (1000 nops)", nops - empty, TICKS);
     for (int p = 0; p < bench_part_count; ++p) {
         const bench_part *part = &bench_parts[p];

@@ -4,48 +4,19 @@
 
 #include <stddef.h>
 
-int32_t slosh_asr32(int32_t v, int s)
-{
-    /* Bias into [0, 2^32), shift logically, remove the shifted bias: exact floor. */
-    const uint32_t biased = (uint32_t)v + 0x80000000u;
-    const int64_t r = (int64_t)(biased >> s) - (int64_t)(0x80000000u >> s);
-    return (int32_t)r;
-}
 
-int32_t slosh_sat32(int64_t v)
-{
-    if (v > INT32_MAX) return INT32_MAX;
-    if (v < INT32_MIN) return INT32_MIN;
-    return (int32_t)v;
-}
-
-slosh_q31 slosh_q31_add(slosh_q31 a, slosh_q31 b) { return slosh_sat32((int64_t)a + (int64_t)b); }
-
-slosh_q31 slosh_q31_sub(slosh_q31 a, slosh_q31 b) { return slosh_sat32((int64_t)a - (int64_t)b); }
-
-int64_t slosh_asr64(int64_t v, int s)
-{
-    if (s == 0) return v; /* (the bias 2^63 itself does not fit int64) */
-    const uint64_t biased = (uint64_t)v + 0x8000000000000000u;
-    return (int64_t)(biased >> s) - (int64_t)(0x8000000000000000u >> s);
-}
-
-int32_t slosh_round_shift(int64_t v, int s)
-{
-    if (s == 0) return slosh_sat32(v);
-    /* floor(v / 2^s + 1/2) without forming v + 2^(s-1), which could overflow. */
-    const int64_t q = slosh_asr64(v, s);
-    const uint64_t rem = (uint64_t)v & ((((uint64_t)1) << s) - 1u); /* v mod 2^s, in [0, 2^s) */
-    return slosh_sat32(q + (rem >= ((uint64_t)1 << (s - 1)) ? 1 : 0));
-}
-
-int32_t slosh_fx_mul(int32_t a, int32_t b, int s)
-{
-    return slosh_round_shift((int64_t)a * (int64_t)b, s); /* |a b| <= 2^62 */
-}
 
 int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
 {
+    if (s >= 17 && a < ((int64_t)1 << 46) && a > -((int64_t)1 << 46)) {
+        /* Fast exact path (running sums of up to 2^15 int32 samples): a = ah 2^16 + al,
+         * t = floor(a r / 2^16) = ah r + floor(al r / 2^16) (|ah r| < 2^62), and since
+         * 2^(s-1) is a multiple of 2^16, round(a r / 2^s) = floor((t + 2^(s-17)) / 2^(s-16)). */
+        const int64_t ah = slosh_asr64(a, 16);
+        const uint64_t al = (uint64_t)a & 0xFFFFu;
+        const int64_t t = ah * (int64_t)r + (int64_t)((al * r) >> 16);
+        return slosh_sat32(slosh_asr64(t + ((int64_t)1 << (s - 17)), s - 16));
+    }
     /* a = ah 2^32 + al with ah in [-2^31, 2^31), al in [0, 2^32): a r = P 2^32 + Q. */
     const int64_t ah = slosh_asr64(a, 32);
     const uint64_t al = (uint64_t)a & 0xFFFFFFFFu;
@@ -116,31 +87,18 @@ int32_t slosh_fx_div(int32_t num, int32_t den, int s)
     return slosh_sat32(neg ? -qs : qs);
 }
 
-int32_t slosh_fx_neg(int32_t v) { return slosh_sat32(-(int64_t)v); }
-
-int32_t slosh_fx_dot2(int32_t a0, int32_t b0, int32_t a1, int32_t b1, int s)
-{
-    const int64_t acc = slosh_asr64((int64_t)a0 * b0, 2) + slosh_asr64((int64_t)a1 * b1, 2);
-    return slosh_round_shift(acc, s - 2);
-}
-
-int32_t slosh_fx_dot3(const int32_t a[3], const int32_t b[3], int s)
-{
-    int64_t acc = 0; /* each term |.| <= 2^60 */
-    for (int i = 0; i < 3; ++i) acc += slosh_asr64((int64_t)a[i] * b[i], 2);
-    return slosh_round_shift(acc, s - 2);
-}
-
-slosh_q31 slosh_q31_mul(slosh_q31 a, slosh_q31 b)
-{
-    return slosh_fx_mul(a, b, 31);
-}
 
 uint32_t slosh_isqrt64(uint64_t v)
 {
-    /* Digit-by-digit (binary) square root: exact floor. */
+    /* Digit-by-digit (binary) square root: exact floor. Leading zero bit pairs
+     * contribute nothing and are skipped. */
     uint64_t rem = 0, root = 0;
-    for (int i = 0; i < 32; ++i) {
+    int pairs = 32;
+    while (pairs > 0 && (v >> 62) == 0) {
+        v <<= 2;
+        --pairs;
+    }
+    for (int i = 0; i < pairs; ++i) {
         rem = (rem << 2) | (v >> 62);
         v <<= 2;
         root <<= 1;
@@ -164,42 +122,47 @@ slosh_q31 slosh_q31_sqrt(slosh_q31 x)
 void slosh_q31_sincos(slosh_angle a, slosh_q31 *s, slosh_q31 *c)
 {
     if (s == NULL || c == NULL) return;
-    if (a == 0) { /* exact, so that zero angles give exact identities */
-        *s = 0;
-        *c = SLOSH_Q31_ONE_MINUS;
-        return;
+    /* a = q pi/2 + r with r in [-pi/4, pi/4): q from the top bits (mod 2^32) */
+    const uint32_t shifted = (uint32_t)a + 0x20000000u;
+    const unsigned q = (unsigned)(shifted >> 30);
+    const int32_t r = (int32_t)((int64_t)(shifted & 0x3FFFFFFFu) - 0x20000000); /* |r| <= 2^29 */
+    /* x = r pi / 2^31 rad in Q31 (|x| <= pi/4) */
+    const int32_t x = slosh_fx_mul(r, slosh_pi_q29, 29);
+    const int32_t x2 = slosh_fx_mul(x, x, 31); /* Q31 */
+    int32_t ps = slosh_sin_poly_q30[SLOSH_SIN_TERMS - 1], pc = slosh_cos_poly_q30[SLOSH_COS_TERMS - 1];
+    for (int i = SLOSH_SIN_TERMS - 2; i >= 0; --i) ps = slosh_sat32((int64_t)slosh_sin_poly_q30[i] + slosh_fx_mul(x2, ps, 31));
+    for (int i = SLOSH_COS_TERMS - 2; i >= 0; --i) pc = slosh_sat32((int64_t)slosh_cos_poly_q30[i] + slosh_fx_mul(x2, pc, 31));
+    const int32_t sr = slosh_fx_mul(x, ps, 30);                 /* Q31 */
+    const int32_t cr = slosh_sat32((int64_t)pc * 2);            /* Q30 -> Q31, cos(0) saturates */
+    switch (q & 3u) {
+    case 0: *s = sr; *c = cr; break;
+    case 1: *s = cr; *c = slosh_fx_neg(sr); break;
+    case 2: *s = slosh_fx_neg(sr); *c = slosh_fx_neg(cr); break;
+    default: *s = slosh_fx_neg(cr); *c = sr; break;
     }
-    /* Reduce to [-pi/2, pi/2]: rotating by pi negates both results. */
-    int64_t z = a;
-    int negate = 0;
-    if (z > SLOSH_ANGLE_HALF_PI) {
-        z -= 2147483648LL;
-        negate = 1;
-    } else if (z < -SLOSH_ANGLE_HALF_PI) {
-        z += 2147483648LL;
-        negate = 1;
+}
+
+uint32_t slosh_fx_recip(uint32_t d, int *shift)
+{
+    if (d == 0) {
+        *shift = 0;
+        return 0;
     }
-    int32_t x = slosh_cordic_gain_q30, y = 0, zz = (int32_t)z;
-    for (int i = 0; i < SLOSH_CORDIC_STEPS; ++i) {
-        const int32_t dx = slosh_asr32(y, i), dy = slosh_asr32(x, i);
-        if (zz >= 0) {
-            x -= dx;
-            y += dy;
-            zz -= slosh_cordic_atan[i];
-        } else {
-            x += dx;
-            y -= dy;
-            zz += slosh_cordic_atan[i];
-        }
+    int z = 0;
+    while (!(d & (0x80000000u >> z))) ++z;
+    const uint64_t D = (uint64_t)(d << z); /* d 2^z in [2^31, 2^32): d_n = D / 2^32 in [1/2, 1) */
+    /* y ~ 2^30 / d_n: start from 48/17 - 32/17 d_n (error < 1/17), three Newton steps
+     * y <- y (2 - d_n y) square the error each time. */
+    uint64_t y = 3031741620u - ((2021161080u * D) >> 32);
+    for (int i = 0; i < 3; ++i) {
+        const uint64_t dy = (D * y) >> 32;             /* d_n y in Q30, < 2^31 */
+        const uint64_t e = ((uint64_t)1 << 31) - dy;   /* 2 - d_n y in Q30, > 0 */
+        y = (y * e) >> 30;
     }
-    /* Q30 -> Q31, saturating at 1 - 2^-31. */
-    int64_t cc = (int64_t)x * 2, ss = (int64_t)y * 2;
-    if (negate) {
-        cc = -cc;
-        ss = -ss;
-    }
-    *c = slosh_sat32(cc);
-    *s = slosh_sat32(ss);
+    if (y > ((uint64_t)1 << 31)) y = (uint64_t)1 << 31;
+    /* 1/d = (y / 2^30) / (d_n 2^(32 - z)) = y / 2^(62 - z) */
+    *shift = 62 - z;
+    return (uint32_t)y;
 }
 
 slosh_angle slosh_q31_atan2(int32_t y, int32_t x)

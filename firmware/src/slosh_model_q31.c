@@ -19,18 +19,27 @@ static void cross_fx(const int32_t a[3], const int32_t b[3], int F, int32_t out[
     out[2] = slosh_fx_dot2(a[0], b[1], slosh_fx_neg(a[1]), b[0], F);
 }
 
+/* a b floored by 2^3: a term of a Q(2F - 3) accumulator (|term| <= 2^59). */
+static int64_t acc_term(int32_t a, int32_t b) { return slosh_asr64((int64_t)a * b, 3); }
+
 /* A = f + dw x p + w x (w x p) + 2 w x v_rel + jdqd: the relative acceleration
- * the constraint must cancel (slosh_model.c), QF. */
+ * the constraint must cancel (slosh_model.c), QF. Each component is summed in
+ * one 64-bit accumulator (eight product terms and two scaled values, < 2^63
+ * for any int32 inputs) and rounded once. */
 static void frame_accel(const slosh_excitation_q31 *e, const int32_t p[3], const int32_t vrel[3],
                         const int32_t jdqd[3], int F, int32_t A[3])
 {
-    int32_t t1[3], t2[3], t3[3], t4[3];
-    cross_fx(e->dw, p, F, t1);
-    cross_fx(e->w, p, F, t3);
-    cross_fx(e->w, t3, F, t2);
-    cross_fx(e->w, vrel, F, t4);
-    for (int i = 0; i < 3; ++i)
-        A[i] = slosh_sat32((int64_t)e->f[i] + t1[i] + t2[i] + 2 * (int64_t)t4[i] + jdqd[i]);
+    int32_t wp[3];
+    cross_fx(e->w, p, F, wp);
+    const int64_t one = (int64_t)1 << (F - 3); /* a QF value times this is Q(2F - 3) */
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const int64_t acc = (int64_t)e->f[i] * one + (int64_t)jdqd[i] * one +
+                            acc_term(e->dw[j], p[k]) - acc_term(e->dw[k], p[j]) +
+                            acc_term(e->w[j], wp[k]) - acc_term(e->w[k], wp[j]) +
+                            2 * (acc_term(e->w[j], vrel[k]) - acc_term(e->w[k], vrel[j]));
+        A[i] = slosh_round_shift(acc, F - 3);
+    }
 }
 
 static slosh_status pmd_accel(const slosh_mode_q31 *m, int F, const int32_t q[2], const int32_t qd[2],
@@ -48,7 +57,9 @@ static slosh_status pmd_accel(const slosh_mode_q31 *m, int F, const int32_t q[2]
      * intermediate exceeds the size of A: -A_xy + u (u.A_xy - A_z) / (1 + |u|^2). */
     const int32_t den = slosh_sat32(((int64_t)1 << F) + slosh_fx_dot2(u0, u0, u1, u1, F)); /* >= 1 */
     const int32_t num = slosh_sat32((int64_t)slosh_fx_dot2(u0, A[0], u1, A[1], F) - A[2]);
-    const int32_t corr = slosh_fx_div(num, den, F);
+    int sh;
+    const uint32_t inv_den = slosh_fx_recip((uint32_t)den, &sh);
+    const int32_t corr = slosh_fx_mul_recip(num, inv_den, sh, F);
     qdd[0] = slosh_sat32(-(int64_t)A[0] + slosh_fx_mul(u0, corr, F) - slosh_fx_mul(m->damping, a, F));
     qdd[1] = slosh_sat32(-(int64_t)A[1] + slosh_fx_mul(u1, corr, F) - slosh_fx_mul(m->damping, b, F));
     return SLOSH_OK;
@@ -82,7 +93,9 @@ static slosh_status pen_accel(const slosh_mode_q31 *m, const slosh_q31_format *f
     const int32_t n0 = slosh_fx_mul(slosh_fx_dot2(cy, A[0], slosh_fx_neg(sy), A[2], 31), m->inv_length, F);
     const int32_t trig1[3] = {sxsy, cx, sxcy};
     const int32_t n1 = slosh_fx_mul(slosh_fx_dot3(trig1, A, 31), m->inv_length, F);
-    qdd[0] = slosh_sat32((int64_t)slosh_fx_div(n0, cx, 31) - slosh_fx_mul(m->damping, a, F));
+    int sh;
+    const uint32_t inv_cx = slosh_fx_recip((uint32_t)cx, &sh);
+    qdd[0] = slosh_sat32((int64_t)slosh_fx_mul_recip(n0, inv_cx, sh, 31) - slosh_fx_mul(m->damping, a, F));
     qdd[1] = slosh_sat32(-(int64_t)n1 - slosh_fx_mul(m->damping, b, F));
     return SLOSH_OK;
 }

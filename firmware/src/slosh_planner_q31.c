@@ -109,6 +109,20 @@ static uint32_t dist(int dim, const int32_t *a, const int32_t *b)
     return slosh_isqrt64(s);
 }
 
+/* |a - b|^2 (exact, < 2^64 for values within +-2^30). */
+static uint64_t dist2(int dim, const int32_t *a, const int32_t *b)
+{
+    uint64_t s = 0;
+    for (int i = 0; i < dim; ++i) {
+        const int64_t d = (int64_t)a[i] - b[i];
+        s += (uint64_t)(d * d);
+    }
+    return s;
+}
+
+/* floor(sqrt(d2)) <= r exactly when d2 <= (r + 1)^2 - 1: the test without a root. */
+static int within(uint64_t d2, uint64_t r) { return d2 <= (r + 1u) * (r + 1u) - 1u; }
+
 static int32_t clamp_pos(int64_t v) { return v > POS_LIMIT ? POS_LIMIT : (v < -POS_LIMIT ? -POS_LIMIT : (int32_t)v); }
 
 /* round(num / den) for den > 0 (64-bit). */
@@ -119,7 +133,12 @@ static int64_t div_round(int64_t num, int64_t den)
 
 static void project_ball(int dim, const int32_t *x, const int32_t *c, uint32_t r, int32_t *out)
 {
-    const uint32_t d = dist(dim, x, c);
+    const uint64_t d2 = dist2(dim, x, c);
+    if (within(d2, r)) {
+        for (int i = 0; i < dim; ++i) out[i] = x[i];
+        return;
+    }
+    const uint32_t d = slosh_isqrt64(d2);
     for (int i = 0; i < dim; ++i)
         out[i] = (d > r && d > 0) ? clamp_pos((int64_t)c[i] + div_round(((int64_t)x[i] - c[i]) * (int64_t)r, d)) : x[i];
 }
@@ -129,18 +148,18 @@ static void project(int dim, const int32_t *x, const int32_t *c1, uint32_t r1, c
                     int32_t *out)
 {
     const uint32_t tol = 2u + (uint32_t)(((uint64_t)r1 + r2) >> 28);
-    if (dist(dim, x, c1) <= r1 && dist(dim, x, c2) <= r2) {
+    if (within(dist2(dim, x, c1), r1) && within(dist2(dim, x, c2), r2)) {
         for (int i = 0; i < dim; ++i) out[i] = x[i];
         return;
     }
     int32_t p[SLOSH_FIR_Q31_MAX_DIM];
     project_ball(dim, x, c1, r1, p);
-    if ((uint64_t)dist(dim, p, c2) <= (uint64_t)r2 + tol) {
+    if (within(dist2(dim, p, c2), (uint64_t)r2 + tol)) {
         for (int i = 0; i < dim; ++i) out[i] = p[i];
         return;
     }
     project_ball(dim, x, c2, r2, p);
-    if ((uint64_t)dist(dim, p, c1) <= (uint64_t)r1 + tol) {
+    if (within(dist2(dim, p, c1), (uint64_t)r1 + tol)) {
         for (int i = 0; i < dim; ++i) out[i] = p[i];
         return;
     }
@@ -190,6 +209,18 @@ static slosh_status design(slosh_planner_q31 *p, uint32_t h, const slosh_limits_
     p->fir = fir;
     p->n_stages = n;
     p->active = *lim;
+    /* Limiter radii of this move (slosh_planner_q31_step): r1 = v T0 and r2 = a T0 T1,
+     * the limits brought down to level 0 through the stages' scalings. */
+    const slosh_fir_q31_stage *s0 = &p->fir.stage[0];
+    const int32_t r1 = slosh_fx_scale_div(lim->vel, s0->diff_shift, s0->diff_mul);
+    p->radius[0] = r1 > 0 ? (uint32_t)r1 : 0u;
+    p->radius[1] = (uint32_t)INT32_MAX; /* one stage: no second ball (concentric and larger) */
+    if (n > 1) {
+        const slosh_fir_q31_stage *s1 = &p->fir.stage[1];
+        const int32_t a_t1 = slosh_fx_scale_div(lim->acc, s1->diff_shift, s1->diff_mul);
+        const int32_t r2 = slosh_fx_scale_div(a_t1, s0->diff_shift, s0->diff_mul);
+        p->radius[1] = r2 > 0 ? (uint32_t)r2 : 0u;
+    }
     return SLOSH_OK;
 }
 
@@ -265,20 +296,13 @@ slosh_status slosh_planner_q31_step(slosh_planner_q31 *p)
     const slosh_fir_q31_stage *s0 = &p->fir.stage[0];
     const int32_t *u_old = slosh_fir_q31_oldest(&p->fir, 0, 0);
     int32_t c2[SLOSH_FIR_Q31_MAX_DIM], u[SLOSH_FIR_Q31_MAX_DIM];
-    uint32_t r2 = (uint32_t)INT32_MAX; /* one stage: no second ball (concentric and larger) */
     for (int i = 0; i < dim; ++i) c2[i] = u_old[i];
-    /* r1 = v T0: the level-1 limit brought down to level 0 through stage 0's scaling */
-    const int32_t r1s = slosh_fx_scale_div(p->active.vel, s0->diff_shift, s0->diff_mul);
-    const uint32_t r1 = r1s > 0 ? (uint32_t)r1s : 0u;
     if (p->n_stages > 1) {
-        const slosh_fir_q31_stage *s1 = &p->fir.stage[1];
         const int32_t *v_old = slosh_fir_q31_oldest(&p->fir, 1, 1);
         for (int i = 0; i < dim; ++i)
             c2[i] = clamp_pos((int64_t)u_old[i] + slosh_fx_scale_div(v_old[i], s0->diff_shift, s0->diff_mul));
-        const int32_t a_t1 = slosh_fx_scale_div(p->active.acc, s1->diff_shift, s1->diff_mul);
-        const int32_t r2s = slosh_fx_scale_div(a_t1, s0->diff_shift, s0->diff_mul);
-        r2 = r2s > 0 ? (uint32_t)r2s : 0u;
     }
+    const uint32_t r1 = p->radius[0], r2 = p->radius[1];
     project(dim, p->target, u_old, r1, c2, r2, u);
     const slosh_status st = slosh_fir_q31_step(&p->fir, u);
     if (st != SLOSH_OK) return st;

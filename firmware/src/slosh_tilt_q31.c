@@ -108,10 +108,12 @@ slosh_status slosh_tilt_q31_compute(int enable, const int32_t acc[3], const int3
         t.alpha = wrap_angle((fh > 0 ? (int64_t)slosh_q31_atan2(f[1], f[0]) : 0) - 2 * (int64_t)half_gamma);
         /* unit direction and its derivatives */
         int32_t u[3], jn[3], sn[3], ud[3], udd[3];
+        int sh_n;
+        const uint32_t inv_n = slosh_fx_recip((uint32_t)n, &sh_n); /* n >= f_z > 0 */
         for (int i = 0; i < 3; ++i) {
-            u[i] = slosh_fx_div(f[i], n, 29);
-            jn[i] = slosh_fx_div(jerk[i], n, jw);
-            sn[i] = slosh_fx_div(snap[i], n, sd);
+            u[i] = slosh_fx_mul_recip(f[i], inv_n, sh_n, 29);
+            jn[i] = slosh_fx_mul_recip(jerk[i], inv_n, sh_n, jw);
+            sn[i] = slosh_fx_mul_recip(snap[i], inv_n, sh_n, sd);
         }
         const int32_t nd = slosh_fx_dot3(u, jn, 29); /* Q W */
         for (int i = 0; i < 3; ++i) ud[i] = slosh_sat32((int64_t)jn[i] - slosh_fx_mul(u[i], nd, 29));
@@ -132,23 +134,25 @@ slosh_status slosh_tilt_q31_compute(int enable, const int32_t acc[3], const int3
             t.saturated = 1;
         }
         /* shortest rotation e_z -> us (orientation) and e_z -> u (rates) */
-        const int32_t mus = mu_of(us[2]);
-        if (mus <= 0) return SLOSH_E_RANGE;
-        const int32_t qt[4] = {slosh_fx_div(slosh_sat32((int64_t)Q29_ONE + us[2]), mus, 29),
-                               slosh_fx_div(slosh_fx_neg(us[1]), mus, 29), slosh_fx_div(us[0], mus, 29), 0};
-        const int32_t mu = mu_of(u[2]);
-        const int32_t md = slosh_fx_div(ud[2], mu, 29);
-        const int32_t mdd = slosh_fx_div(slosh_sat32((int64_t)udd[2] - slosh_fx_mul(md, md, ww)), mu, 29);
+        const int32_t mus = mu_of(us[2]), mu = mu_of(u[2]);
+        if (mus <= 0 || mu <= 0) return SLOSH_E_RANGE;
+        int sh_s, sh;
+        const uint32_t inv_mus = slosh_fx_recip((uint32_t)mus, &sh_s), inv_mu = slosh_fx_recip((uint32_t)mu, &sh);
+        const int32_t qt[4] = {slosh_fx_mul_recip(slosh_sat32((int64_t)Q29_ONE + us[2]), inv_mus, sh_s, 29),
+                               slosh_fx_mul_recip(slosh_fx_neg(us[1]), inv_mus, sh_s, 29),
+                               slosh_fx_mul_recip(us[0], inv_mus, sh_s, 29), 0};
+        const int32_t md = slosh_fx_mul_recip(ud[2], inv_mu, sh, 29);
+        const int32_t mdd = slosh_fx_mul_recip(slosh_sat32((int64_t)udd[2] - slosh_fx_mul(md, md, ww)), inv_mu, sh, 29);
         const int32_t p[4] = {slosh_sat32((int64_t)Q29_ONE + u[2]), slosh_fx_neg(u[1]), u[0], 0};
         const int32_t pd[4] = {ud[2], slosh_fx_neg(ud[1]), ud[0], 0};
         const int32_t pdd[4] = {udd[2], slosh_fx_neg(udd[1]), udd[0], 0};
         int32_t qu[4], qd[4], qdd[4];
         for (int i = 0; i < 4; ++i) {
-            qu[i] = slosh_fx_div(p[i], mu, 29);
-            qd[i] = slosh_fx_div(slosh_sat32((int64_t)pd[i] - slosh_fx_mul(qu[i], md, 29)), mu, 29);
-            qdd[i] = slosh_fx_div(slosh_sat32((int64_t)pdd[i] - slosh_fx_mul(qu[i], mdd, 29) -
-                                              2 * (int64_t)slosh_fx_mul(md, qd[i], ww)),
-                                  mu, 29);
+            qu[i] = slosh_fx_mul_recip(p[i], inv_mu, sh, 29);
+            qd[i] = slosh_fx_mul_recip(slosh_sat32((int64_t)pd[i] - slosh_fx_mul(qu[i], md, 29)), inv_mu, sh, 29);
+            qdd[i] = slosh_fx_mul_recip(slosh_sat32((int64_t)pdd[i] - slosh_fx_mul(qu[i], mdd, 29) -
+                                                    2 * (int64_t)slosh_fx_mul(md, qd[i], ww)),
+                                        inv_mu, sh, 29);
         }
         int32_t wt[3], dwt[3];
         rate_of(qd, qu, wt);

@@ -73,7 +73,7 @@ TEST(Fixmath, IntegerSquareRootIsExactFloor)
     EXPECT_EQ(slosh_q31_sqrt(0), 0);
 }
 
-TEST(Fixmath, CordicSinCosAndAtan2)
+TEST(Fixmath, PolynomialSinCosAndCordicAtan2)
 {
     std::mt19937_64 rng(21);
     long double worst_sc = 0, worst_at = 0;
@@ -97,17 +97,24 @@ TEST(Fixmath, CordicSinCosAndAtan2)
             wx = x;
         }
     }
-    std::printf("CORDIC worst error: sin/cos %.2Le, atan2 %.2Le rad (at y = %d, x = %d)\n", worst_sc, worst_at, wy, wx);
-    EXPECT_LT(worst_sc, 2e-8L);
+    std::printf("worst error: sin/cos %.2Le, atan2 %.2Le rad (at y = %d, x = %d)\n", worst_sc, worst_at, wy, wx);
+    EXPECT_LT(worst_sc, 4e-9L);
     EXPECT_LT(worst_at, 3e-8L);
     EXPECT_EQ(slosh_q31_atan2(0, 0), 0);
     EXPECT_LE(std::abs(slosh_q31_atan2(0, 5)), 8);  // a few LSB of 2^-31 pi
     slosh_q31 s, c;
     slosh_q31_sincos(0, &s, &c);
     EXPECT_EQ(c, INT32_MAX);  // saturates at 1 - 2^-31
-    EXPECT_LT(std::abs(s), 16);
+    EXPECT_EQ(s, 0);
     slosh_q31_sincos(INT32_MIN, &s, &c);  // -pi
-    EXPECT_LE(c, -INT32_MAX);
+    EXPECT_EQ(c, -INT32_MAX);
+    EXPECT_EQ(s, 0);
+    slosh_q31_sincos(SLOSH_ANGLE_HALF_PI, &s, &c);  // exact at multiples of pi/2
+    EXPECT_EQ(s, INT32_MAX);
+    EXPECT_EQ(c, 0);
+    slosh_q31_sincos(-SLOSH_ANGLE_HALF_PI, &s, &c);
+    EXPECT_EQ(s, -INT32_MAX);
+    EXPECT_EQ(c, 0);
     EXPECT_NEAR(static_cast<double>(angle(slosh_q31_atan2(INT32_MIN, INT32_MIN))), -0.75 * M_PI, 2e-8);
     EXPECT_NEAR(std::fabs(static_cast<double>(angle(slosh_q31_atan2(1, INT32_MIN)))), M_PI, 2e-8);  // +-pi
 }
@@ -187,4 +194,30 @@ TEST(Fixmath, ScaledDivisionAndLog2)
         worst = std::max(worst, std::fabs(got - static_cast<double>(std::log2(static_cast<long double>(x)))));
     }
     EXPECT_LE(worst, std::ldexp(1.0, -22));
+}
+
+TEST(Fixmath, NewtonReciprocal)
+{
+    std::mt19937_64 rng(51);
+    long double worst = 0;
+    for (int k = 0; k < 200000; ++k) {
+        const uint32_t d = static_cast<uint32_t>(rng() >> static_cast<int>(32 + rng() % 32)) | 1u;
+        int shift;
+        const uint32_t y = slosh_fx_recip(d, &shift);
+        const long double got = std::ldexp(static_cast<long double>(y), -shift);
+        worst = std::max(worst, std::fabs(got * d - 1.0L));
+        // quotients within 1 LSB + relative 2^-29 of the exact rounded one
+        const int32_t x = static_cast<int32_t>(rng());
+        const int s = static_cast<int>(rng() % 20);
+        if (shift - s < 0 || d > static_cast<uint32_t>(INT32_MAX)) continue;
+        const int32_t q = slosh_fx_mul_recip(x, y, shift, s), e = slosh_fx_div(x, static_cast<int32_t>(d), s);
+        ASSERT_LE(std::fabs(static_cast<long double>(q) - e), 1.0L + std::fabs(static_cast<long double>(e)) * 4e-9L)
+            << x << " / " << d;
+    }
+    std::printf("Newton reciprocal: worst relative error %.2Le\n", worst);
+    EXPECT_LT(worst, std::ldexp(1.0L, -29));
+    int shift;
+    EXPECT_LE((1u << 31) - slosh_fx_recip(1, &shift), 2u);
+    EXPECT_EQ(shift, 31);
+    EXPECT_EQ(slosh_fx_recip(0, &shift), 0u);
 }

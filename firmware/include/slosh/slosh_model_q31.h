@@ -17,7 +17,8 @@
  *   PEN  q = (phi_y, phi_x):
  *        q_dd0 = (cy A_x - sy A_z) / (l cx) - c q_d0
  *        q_dd1 = -(sx sy A_x + cx A_y + sx cy A_z) / l - c q_d1
- * with c = 2 zeta omega. Products are 32x32 -> 64 bit, rounded half up and
+ * with c = 2 zeta omega. The divisions (by 1 + |u|^2 and by cx) use a Newton
+ * reciprocal (slosh_fx_recip). Products are 32x32 -> 64 bit, rounded half up and
  * saturated to int32 (slosh_fixmath.h); sums are formed in 64 bits and
  * saturated; there is no wrap-around and no undefined behaviour for any
  * int32 input. Accuracy is what the design range allows: states and

@@ -49,6 +49,7 @@ typedef struct {
     slosh_limits_q31 active;
     int32_t target[SLOSH_FIR_Q31_MAX_DIM];
     int32_t input[SLOSH_FIR_Q31_MAX_DIM];
+    uint32_t radius[2];       /* limiter radii of the move: v T0, a T0 T1 (level 0) */
     int n_stages;
     int ready;
 } slosh_planner_q31;
