@@ -66,6 +66,8 @@ function(slosh_add_core_q31 name)
     -Wdouble-promotion -Wfloat-conversion)
   if(CMAKE_CROSSCOMPILING)
     # No floating-point instruction can appear: soft-float ABI, checked on the image.
+    # -O2: -O3's inlining of the fixed-point primitives doubles the code for a few per cent.
+    target_compile_options(${name} PRIVATE -O2)
     target_compile_options(${name} PUBLIC -mfloat-abi=soft)
     target_link_options(${name} PUBLIC -mfloat-abi=soft)
   endif()

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite: the host preset (Release),
 # the host-asan preset (AddressSanitizer + UndefinedBehaviorSanitizer), and
-# the arm-m4f cross build (image checks and a QEMU smoke run), and a short
-# fuzz pass of the link frame parser.
+# the arm-m4f cross build (float and fixed-point images: image checks, QEMU
+# smoke runs, instruction counts, processor-in-the-loop runs of both builds),
+# and a short fuzz pass of the link frame parser.
 # Set SLOSH_SKIP_ASAN=1 to skip the sanitizer build.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -16,7 +16,7 @@ const char *const kEstimateHelp =
     "                      --out eta.csv [--plot eta.png]\n"
     "                      [--radius R] [--height H] [--model pmd|pmsd|lmsd|pen]\n"
     "                      [--height-formula pmsd|pen-tan|pen-tan-xy|pen-rad|pen-vert|l|nl|lp]\n"
-    "                      [--modes N] [--alpha A --w W] [--rate HZ] [--rest FACTOR]\n"
+    "                      [--modes N] [--alpha A --w W] [--rate HZ] [--rest FACTOR] [--fixed-point]\n"
     "\n"
     "Estimates the sloshing height at the container wall over a container motion.\n"
     "  --path P        one of the paper's Table 3 paths with the modified trapezoidal law;\n"
@@ -30,6 +30,8 @@ const char *const kEstimateHelp =
     "  --modes N       1..5 sloshing modes (default 3)\n"
     "  --rate HZ       fixed integration rate (default 1000; RK4)\n"
     "  --rest FACTOR   simulated rest after the motion, as a fraction of its duration (default 0.5)\n"
+    "  --fixed-point   run the integer-only twin (pmd or pen; Q formats designed from the container\n"
+    "                  and this motion's largest excitation) instead of the double estimator\n"
     "  --out F         CSV: t,eta,eta_1..eta_N (metres); written only if everything succeeds\n"
     "  --plot F        PNG plot of eta(t)\n"
     "Container: --radius R (0.049) --height H (0.078) [m], --density, --viscosity, --gravity.\n"
@@ -42,12 +44,15 @@ int cmd_estimate(const std::vector<std::string> &argv)
     for (const char *o : {"path", "duration", "motion", "out", "plot", "rate", "rest", "path-a", "path-b",
                           "path-d", "path-tilt-deg", "smooth-window"})
         valued.insert(o);
-    const Args a(argv, valued, {});
+    const Args a(argv, valued, {"fixed-point"});
     const std::string out = a.required("out");
     const ModelChoice mc = model_from_args(a);
     const slosh_params p = params_from_args(a, mc.n_modes);
     EstimateSettings s = mc.settings;
     s.rate_hz = a.number("rate", 1000.0, true);
+    s.fixed_point = a.has("fixed-point");
+    if (s.fixed_point && s.config.model != SLOSH_MODEL_PMD && s.config.model != SLOSH_MODEL_PEN)
+        throw UsageError("--fixed-point: the fixed-point twin covers --model pmd and pen");
     const double rest_factor = a.number("rest", 0.5, false);
     if (rest_factor < 0) throw UsageError("--rest: must be >= 0");
 
@@ -92,8 +97,9 @@ int cmd_estimate(const std::vector<std::string> &argv)
                 motion.duration(), motion.samples.size());
     std::printf("container: R = %.1f mm, h = %.1f mm (h/R = %.3f)\n", c.radius * 1e3, c.fill_height * 1e3,
                 c.fill_height / c.radius);
-    std::printf("model: %s, N = %d, height formula %s, RK4 at %.0f Hz, rest %.3f s\n", model_name(s.config.model),
-                mc.n_modes, height_formula_name(s.config.formula), s.rate_hz, s.rest);
+    std::printf("model: %s, N = %d, height formula %s, RK4 at %.0f Hz%s, rest %.3f s\n", model_name(s.config.model),
+                mc.n_modes, height_formula_name(s.config.formula), s.rate_hz, s.fixed_point ? " (fixed point)" : "",
+                s.rest);
     std::printf("max eta during motion: %.2f mm at t = %.3f s\n", sum.max_motion * 1e3, t_peak);
     std::printf("max eta at rest:       %.2f mm\n", sum.max_rest * 1e3);
     std::printf("mean eta at rest:      %.2f mm\n", sum.mean_rest * 1e3);

@@ -280,3 +280,34 @@ TEST(Cli, OnlineBadInput)
         EXPECT_FALSE(exists(out)) << c;
     }
 }
+
+TEST(Cli, EstimateFixedPointFollowsTheDoubleEstimator)
+{
+    // The fixed-point twin on a paper path: every eta sample within 0.1 mm of the double run.
+    const std::string a = tmp("te_double.csv"), b = tmp("te_fixed.csv");
+    ASSERT_EQ(slosh("estimate --path Te --model pen --out " + a).code, 0);
+    const CliRun r = slosh("estimate --path Te --model pen --fixed-point --out " + b);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("(fixed point)"), std::string::npos) << r.out;
+    std::istringstream ia(slurp(a)), ib(slurp(b));
+    std::string la, lb;
+    std::getline(ia, la);
+    std::getline(ib, lb);
+    EXPECT_EQ(la, lb);
+    size_t rows = 0;
+    double worst = 0;
+    while (std::getline(ia, la) && std::getline(ib, lb)) {
+        double ta, ea, tb, eb;
+        ASSERT_EQ(std::sscanf(la.c_str(), "%lf,%lf", &ta, &ea), 2);
+        ASSERT_EQ(std::sscanf(lb.c_str(), "%lf,%lf", &tb, &eb), 2);
+        EXPECT_DOUBLE_EQ(ta, tb);
+        worst = std::max(worst, std::fabs(ea - eb));
+        ++rows;
+    }
+    EXPECT_GT(rows, 1000u);
+    EXPECT_LE(worst, 0.1e-3);
+    const CliRun bad = slosh("estimate --path Te --model lmsd --fixed-point --out " + tmp("bad.csv"));
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("--fixed-point"), std::string::npos);
+    EXPECT_FALSE(exists(tmp("bad.csv")));
+}
