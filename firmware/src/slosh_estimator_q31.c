@@ -19,7 +19,7 @@ static slosh_status check_config(const slosh_estimator_q31_config *c)
     if (c->model != SLOSH_MODEL_PMD && c->model != SLOSH_MODEL_PEN) return SLOSH_E_UNSUPPORTED;
     const slosh_status st = slosh_height_check(c->model, c->formula);
     if (st != SLOSH_OK) return st;
-    if (c->fmt.frac_bits < 16 || c->fmt.frac_bits > 28) return SLOSH_E_RANGE;
+    if (c->fmt.frac_bits != SLOSH_Q31_FRAC) return SLOSH_E_RANGE;
     if (c->fmt.rad_to_angle <= 0 || c->fmt.rad_to_angle_shift < 0 || c->fmt.rad_to_angle_shift > 62)
         return SLOSH_E_RANGE;
     if (c->step_shift < 0 || c->step_shift > 24) return SLOSH_E_RANGE;
@@ -128,7 +128,7 @@ slosh_status slosh_estimator_q31_height(const slosh_estimator_q31 *est, int32_t 
         if (eta_mode != NULL) eta_mode[n] = e;
         if (sum || n == 0) total += e;
     }
-    if (c->formula == SLOSH_HEIGHT_LP) total += slosh_height_vortex_q31(c->vortex_gain, est->last.w[2], c->fmt.frac_bits);
+    if (c->formula == SLOSH_HEIGHT_LP) total += slosh_height_vortex_q31(c->vortex_gain, est->last.w[2]);
     *eta = slosh_sat32(total);
     return SLOSH_OK;
 }

@@ -28,7 +28,7 @@ slosh_status slosh_height_mode_q31(const slosh_mode_q31 *m, slosh_model_kind kin
     if (m == NULL || fmt == NULL || q == NULL || eta == NULL) return SLOSH_E_NULL;
     const slosh_status ok = slosh_height_check(kind, formula);
     if (ok != SLOSH_OK) return ok;
-    const int F = fmt->frac_bits;
+    const int F = SLOSH_Q31_FRAC;
     if (kind != SLOSH_MODEL_PEN) {
         *eta = slosh_fx_mul(m->height_gain, hypot_fx(q[0], q[1]), F);
         return SLOSH_OK;
@@ -69,7 +69,7 @@ slosh_status slosh_height_mode_q31(const slosh_mode_q31 *m, slosh_model_kind kin
     return SLOSH_E_UNSUPPORTED;
 }
 
-int32_t slosh_height_vortex_q31(int32_t vortex_gain, int32_t w_z, int frac_bits)
+int32_t slosh_height_vortex_q31(int32_t vortex_gain, int32_t w_z)
 {
-    return slosh_fx_mul(vortex_gain, slosh_fx_mul(w_z, w_z, frac_bits), frac_bits);
+    return slosh_fx_mul(vortex_gain, slosh_fx_mul(w_z, w_z, SLOSH_Q31_FRAC), SLOSH_Q31_FRAC);
 }

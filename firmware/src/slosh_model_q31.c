@@ -68,7 +68,7 @@ static slosh_status pmd_accel(const slosh_mode_q31 *m, int F, const int32_t q[2]
 static slosh_status pen_accel(const slosh_mode_q31 *m, const slosh_q31_format *fmt, const int32_t q[2],
                               const int32_t qd[2], const slosh_excitation_q31 *e, int32_t qdd[2])
 {
-    const int F = fmt->frac_bits;
+    const int F = SLOSH_Q31_FRAC;
     slosh_q31 sy, cy, sx, cx;
     slosh_q31_sincos(slosh_q31_angle(fmt, q[0]), &sy, &cy);
     slosh_q31_sincos(slosh_q31_angle(fmt, q[1]), &sx, &cx);
@@ -106,7 +106,7 @@ slosh_status slosh_mode_accel_q31(const slosh_mode_q31 *m, slosh_model_kind kind
 {
     if (m == NULL || fmt == NULL || q == NULL || qd == NULL || e == NULL || qdd == NULL) return SLOSH_E_NULL;
     switch (kind) {
-    case SLOSH_MODEL_PMD: return pmd_accel(m, fmt->frac_bits, q, qd, e, qdd);
+    case SLOSH_MODEL_PMD: return pmd_accel(m, SLOSH_Q31_FRAC, q, qd, e, qdd);
     case SLOSH_MODEL_PEN: return pen_accel(m, fmt, q, qd, e, qdd);
     default: return SLOSH_E_UNSUPPORTED;
     }

@@ -58,11 +58,13 @@ slosh_status slosh_q31_design_estimator(const slosh_params *p, const slosh_estim
     if (m > 24) return SLOSH_E_RANGE;
     const double tau = ldexp(dt, m);
 
-    /* Constants in (R, tau) units and the largest magnitude to represent. */
+    /* Constants in (R, tau) units and the largest magnitudes to represent: the
+     * excitation bounds (already worst cases) and the constants and state scales. */
     double length[SLOSH_MAX_MODES], offset[SLOSH_MAX_MODES], damping[SLOSH_MAX_MODES], gain[SLOSH_MAX_MODES];
-    double largest = b->max_specific_force * tau * tau / R;
-    if (b->max_omega * tau > largest) largest = b->max_omega * tau;
-    if (b->max_domega * tau * tau > largest) largest = b->max_domega * tau * tau;
+    double input = b->max_specific_force * tau * tau / R;
+    if (b->max_omega * tau > input) input = b->max_omega * tau;
+    if (b->max_domega * tau * tau > input) input = b->max_domega * tau * tau;
+    double largest = 0;
     for (int n = 0; n < p->n_modes; ++n) {
         slosh_mode_model mm;
         st = slosh_mode_model_init(&mm, p, n, cfg->model, 0.0, 1);
@@ -79,10 +81,12 @@ slosh_status slosh_q31_design_estimator(const slosh_params *p, const slosh_estim
     }
     const double vortex = R / (4.0 * p->container.gravity * tau * tau);
     if (cfg->formula == SLOSH_HEIGHT_LP && vortex > largest) largest = vortex;
-    if (!(largest > 0) || !isfinite(largest)) return SLOSH_E_RANGE;
-    int F = (int)floor(30.0 - log2(SLOSH_Q31_DESIGN_HEADROOM * largest));
-    if (F > 28) F = 28;
-    if (F < 16) return SLOSH_E_RANGE;
+    if (!(largest > 0) || !isfinite(largest) || !isfinite(input)) return SLOSH_E_RANGE;
+    /* F is fixed at compile time: each magnitude times its headroom must fit 2^30 raw. */
+    const int F = SLOSH_Q31_FRAC;
+    if (SLOSH_Q31_DESIGN_HEADROOM * largest > ldexp(1.0, 30 - F) ||
+        SLOSH_Q31_INPUT_HEADROOM * input > ldexp(1.0, 30 - F))
+        return SLOSH_E_RANGE;
 
     slosh_estimator_q31_config c;
     c.model = cfg->model;

@@ -31,17 +31,6 @@ struct Worst {
     int flag_mismatch = 0, status_mismatch = 0;
 };
 
-slosh_setpoint_q31 to_q(const slosh_setpoint &sp, const slosh_ctrl_q31_config &c)
-{
-    slosh_setpoint_q31 q;
-    for (int i = 0; i < 3; ++i) q.target[i] = slosh_q31_quantize(sp.target[i], c.lin_fmt.level_shift[0]);
-    q.gamma = slosh_q31_quantize(sp.gamma, c.rot_fmt.level_shift[0]);
-    q.lin = slosh_q31_limits(&sp.lin, &c.lin_fmt);
-    q.rot = slosh_q31_limits(&sp.rot, &c.rot_fmt);
-    q.tilt = sp.tilt;
-    return q;
-}
-
 // The double tick gets the setpoint as the fixed tick sees it.
 slosh_setpoint from_q(const slosh_setpoint_q31 &q, const slosh_ctrl_q31_config &c, int tilt)
 {
@@ -80,7 +69,7 @@ Worst run(const slosh_ctrl_config &cfg, const std::vector<Timed> &plan, long tic
         slosh_setpoint d;
         slosh_setpoint_q31 q;
         if (next < plan.size() && plan[next].tick == k) {
-            q = to_q(plan[next].sp, qc);
+            q = slosh::to_setpoint_q31(plan[next].sp, qc);
             d = from_q(q, qc, plan[next].sp.tilt);
             spd = &d;
             spq = &q;

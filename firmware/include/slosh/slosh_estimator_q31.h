@@ -8,7 +8,7 @@
  *   time unit    tau = dt 2^m: one step is exactly 2^-m time units, m chosen so
  *                that 1/tau is the power-of-two neighbour of omega_1 (the
  *                equations are then of order one)
- *   values       int32 QF (F fractional bits, 16 <= F <= 28), see slosh_model_q31.h
+ *   values       int32 QF (F = SLOSH_Q31_FRAC fractional bits), see slosh_model_q31.h
  * RK4 as in the float build, the excitation linear between samples (midpoint
  * = floor of the mean). Stage states are s + k 2^-(m+1) and s + k 2^-m, the
  * update s + (k1 + 2 k2 + 2 k3 + k4) 2^-m / 6 with 1/6 as round(2^31/6) / 2^31,

@@ -31,7 +31,7 @@ slosh_status slosh_height_mode_q31(const slosh_mode_q31 *m, slosh_model_kind kin
                                    const slosh_q31_format *fmt, const int32_t q[2], int32_t *eta);
 
 /* Forced-vortex height vortex_gain * w_z^2 (QF). */
-int32_t slosh_height_vortex_q31(int32_t vortex_gain, int32_t w_z, int frac_bits);
+int32_t slosh_height_vortex_q31(int32_t vortex_gain, int32_t w_z);
 
 #ifdef __cplusplus
 }

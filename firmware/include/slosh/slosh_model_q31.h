@@ -4,10 +4,15 @@
  * closed form, in integers only.
  *
  * Number format ("QF"): every length, velocity, acceleration, angle and rate
- * is an int32 with F fractional bits (value = raw 2^-F) in the estimator's
- * units: length unit = container radius R, time unit tau (see
- * slosh_estimator_q31.h), angles in radians. Sines and cosines are Q31.
- * F and the constants are designed on the host (slosh_q31_design.h).
+ * is an int32 with F = SLOSH_Q31_FRAC fractional bits (value = raw 2^-F) in
+ * the estimator's units: length unit = container radius R, time unit tau
+ * (see slosh_estimator_q31.h), angles in radians. Sines and cosines are Q31.
+ * F is a compile-time constant so that every product's shift is too (on a
+ * Cortex-M4 that makes a rounded product a few instructions); the host
+ * designs the units and constants for it and refuses containers or motions
+ * whose magnitudes would not fit (slosh_q31_design.h). F = 23 holds values up
+ * to 256 in R and tau units: with the designed headroom of 8, up to 32, where
+ * the largest in practice is 1/l_3 ~ xi_3 = 8.5 (three modes).
  *
  * Closed forms (equal to slosh_model.c's J^T J q_dd = ... by algebra):
  *   PMD  u = q / l, A = f + dw x p + w x (w x p) + 2 w x v_rel + J_d q_d,
@@ -52,9 +57,13 @@ typedef struct {
     int32_t height_gain; /* factor of the height map (slosh_height_q31.h) */
 } slosh_mode_q31;
 
+#ifndef SLOSH_Q31_FRAC
+#define SLOSH_Q31_FRAC 23
+#endif
+
 /* Number format shared by the estimator's modules. */
 typedef struct {
-    int frac_bits;              /* F, 16..28 */
+    int frac_bits;              /* F: must equal SLOSH_Q31_FRAC (checked at init) */
     int32_t rad_to_angle;       /* binary angle = round(phi_raw rad_to_angle / 2^rad_to_angle_shift) */
     int rad_to_angle_shift;     /* 0..62 */
 } slosh_q31_format;

@@ -4,9 +4,10 @@
  *
  * From the container parameters, the estimator configuration, the sample
  * period and bounds on the excitation it must represent, it chooses the time
- * unit (step = 2^-m units, 1/tau next to omega_1), the fractional bits F (the
- * largest value any constant, state or excitation may reach, times a headroom
- * of 8, fits in 2^30) and converts every constant with a range check. The
+ * unit (step = 2^-m units, 1/tau next to omega_1), checks that with the
+ * fixed F = SLOSH_Q31_FRAC the constants and state scales times a headroom
+ * of 8 and the excitation bounds times 2 fit in 2^30 raw, and converts every
+ * constant with a range check. The
  * float formulas (slosh_model.c, slosh_height.c) are the source of the
  * constants; nothing is typed in.
  */
@@ -38,14 +39,17 @@ typedef struct {
     double time;    /* [s] (tau = dt 2^m) */
 } slosh_q31_units;
 
-/* Headroom factor between the largest designed magnitude and SLOSH_Q31_RANGE_LIMIT. */
+/* Headroom between the largest constant or state scale (pivot height, 1/l,
+ * damping, omega_n tau, height gains) and SLOSH_Q31_RANGE_LIMIT, and between
+ * the excitation bounds (worst cases already) and the same limit. */
 #define SLOSH_Q31_DESIGN_HEADROOM 8.0
+#define SLOSH_Q31_INPUT_HEADROOM 2.0
 
 /*
  * Fills *out and *units. Errors: SLOSH_E_NULL, SLOSH_E_NONFINITE,
  * SLOSH_E_UNSUPPORTED (model other than PMD/PEN, or a formula it does not
- * define), SLOSH_E_RANGE (dt or bounds not positive, or no F in 16..28 holds
- * the bounds and resolves the constants).
+ * define), SLOSH_E_RANGE (dt or bounds not positive, or magnitudes beyond
+ * what F = SLOSH_Q31_FRAC holds with the headroom).
  */
 slosh_status slosh_q31_design_estimator(const slosh_params *p, const slosh_estimator_config *cfg, double dt,
                                         const slosh_q31_bounds *b, slosh_estimator_q31_config *out,
