@@ -72,29 +72,21 @@ set_tests_properties(controller_image_check_rejects_heap PROPERTIES WILL_FAIL TR
 # Smoke run under QEMU: boots, runs the built-in scenario at 1 kHz SysTick,
 # exits through semihosting with 0 on success. -icount makes it deterministic.
 find_program(QEMU_SYSTEM_ARM qemu-system-arm)
+# One deterministic QEMU run of an image, passing when its output matches `pattern`.
+function(slosh_qemu_test name image pattern)
+  add_test(NAME ${name}
+    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
+            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
+            -kernel $<TARGET_FILE:${image}>)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "${pattern}")
+endfunction()
 if(QEMU_SYSTEM_ARM)
-  add_test(NAME controller_qemu_smoke
-    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
-            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
-            -kernel $<TARGET_FILE:slosh_controller>)
-  set_tests_properties(controller_qemu_smoke PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "ticks [0-9]+.*, ok")
-  add_test(NAME controller_q31_qemu_smoke
-    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
-            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
-            -kernel $<TARGET_FILE:slosh_controller_q31>)
-  set_tests_properties(controller_q31_qemu_smoke PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "\\(fixed\\): ticks [0-9]+.*, ok")
-  add_test(NAME controller_instruction_counts
-    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
-            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
-            -kernel $<TARGET_FILE:slosh_bench>)
-  set_tests_properties(controller_instruction_counts PROPERTIES TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "full tick: [0-9]+ instructions")
-  add_test(NAME controller_q31_instruction_counts
-    COMMAND ${QEMU_SYSTEM_ARM} -M mps2-an386 -nographic -monitor none
-            -semihosting-config enable=on,target=native -icount shift=0,sleep=off
-            -kernel $<TARGET_FILE:slosh_bench_q31>)
-  set_tests_properties(controller_q31_instruction_counts PROPERTIES TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "fixed build.*\n.*\nfull tick: [0-9]+ instructions")
+  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks [0-9]+.*, ok")
+  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks [0-9]+.*, ok")
+  slosh_qemu_test(controller_instruction_counts slosh_bench "float build.*\n.*\nfull tick: [0-9]+ instructions")
+  slosh_qemu_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build.*\n.*\nfull tick: [0-9]+ instructions")
+  slosh_qemu_test(controller_softfloat_instruction_counts slosh_bench_softfloat
+    "emulated float.*\n.*\nfull tick: [0-9]+ instructions")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first):
