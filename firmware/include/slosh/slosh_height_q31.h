@@ -10,7 +10,7 @@
  *   PEN_RAD           eta_n = gain_n sqrt(sy^2 cx^2 + sx^2)                  (gain 2/(xi^2-1))
  *   PEN_VERT          eta_n = gain_n sqrt(2 (1 - cx cy)), 1 - cx cy from half angles
  *   LP vortex         vortex_gain w_z^2
- * Sines and cosines are Q31 from CORDIC; square roots are floors of exact
+ * Sines and cosines are Q31 (slosh_q31_sincos); square roots are floors of exact
  * integer roots; quotients round to nearest; results saturate at the QF range.
  */
 #ifndef SLOSH_HEIGHT_Q31_H

@@ -1,7 +1,7 @@
 /*
  * slosh_tilt_q31.h - fixed-point twin of slosh_tilt.h: the tilt-compensation
  * law (eqs. 12-15) with its closed-form angular velocity and acceleration, in
- * integers only (CORDIC sin/cos/atan2, exact integer square roots).
+ * integers only (polynomial sin/cos, CORDIC atan2, exact integer square roots).
  *
  * Formats (slosh_tilt_q31_format, designed on the host):
  *   inputs   acc, jerk, snap of the rotation centre in the translation FIR's
