@@ -260,8 +260,9 @@ slosh_status slosh_q31_design_ctrl(const slosh_ctrl_config *cfg, const slosh_lim
                                    const slosh_limits *rot_ceiling, slosh_ctrl_q31_config *out)
 {
     if (cfg == NULL || out == NULL) return SLOSH_E_NULL;
-    /* The float controller validates the configuration (and gives the parameters). */
-    static slosh_ctrl probe; /* large (FIR buffers): not on the stack; host-only code */
+    /* The float controller validates the configuration (and gives the parameters);
+     * its 160 KB of FIR buffers sit on the stack of this host-only function. */
+    slosh_ctrl probe;
     slosh_status st = slosh_ctrl_init(&probe, cfg);
     if (st != SLOSH_OK) return st;
     const slosh_params *p = &probe.params;
