@@ -99,8 +99,19 @@ typedef struct {
     int32_t rot_mem[SLOSH_CTRL_Q31_ROT_CAPACITY];
 } slosh_ctrl_q31;
 
+/* Validates the (designed) configuration and starts at rest, the liquid at
+ * rest. Errors: SLOSH_E_NULL, SLOSH_E_RANGE (a format or link the tick cannot
+ * combine, initial pose or limits outside the configuration), and those of
+ * the planners and estimators. */
 slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config *cfg);
+
+/* What slosh_ctrl_q31_step would reject: targets outside the workspace, |gamma|
+ * beyond gamma_max, limits not positive or above the ceilings, lin.acc above
+ * tilt_acc_limit, tilt not 0 or 1 (SLOSH_E_RANGE). */
 slosh_status slosh_ctrl_q31_check_setpoint(const slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp);
+
+/* One tick, as slosh_ctrl_step: sp may be NULL; returns the setpoint's status;
+ * the tick always runs and fills *out (integers: always defined). */
 slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp, slosh_ctrl_q31_output *out);
 
 #ifdef __cplusplus

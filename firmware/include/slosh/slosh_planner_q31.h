@@ -54,12 +54,23 @@ typedef struct {
     int ready;
 } slosh_planner_q31;
 
+/* Starts at rest at `initial` (level 0, |x| <= cfg->range) with limits for the first design.
+ * Errors: SLOSH_E_NULL, SLOSH_E_RANGE (dim, order, range, limits, a format the cascade rejects). */
 slosh_status slosh_planner_q31_init(slosh_planner_q31 *p, const slosh_planner_q31_config *cfg,
                                     const int32_t *initial, const slosh_limits_q31 *limits);
+
+/* Whether slosh_planner_q31_set_target would accept this target (level 0) and these limits. */
 slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const int32_t *target,
                                             const slosh_limits_q31 *limits);
+
+/* New target; at rest it designs the move (integer log-domain rule above). Errors change nothing. */
 slosh_status slosh_planner_q31_set_target(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits);
+
+/* One sample through the limiter and the cascade: p->fir.out[k] is then the
+ * k-th derivative in level k's format (k = 0..n_stages). */
 slosh_status slosh_planner_q31_step(slosh_planner_q31 *p);
+
+/* 1 while the output is not at rest at the target. */
 int slosh_planner_q31_moving(const slosh_planner_q31 *p);
 
 /* Stage lengths (longest first) the planner designs for a move of size h
