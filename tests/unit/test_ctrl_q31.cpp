@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "line_scenario.hpp"
@@ -164,4 +165,99 @@ TEST(CtrlQ31, GeneratedScenarioDataIsTheCurrentDesign)
     ss << f.rdbuf();
     EXPECT_EQ(ss.str(), want) << "regenerate: build/host/bin/slosh fixed-config --out firmware/generated/slosh_scenario_q31.c";
     EXPECT_EQ(slosh::scenario_q31_source(slosh_scenario_q31_config, slosh_scenario_q31_line), want);
+}
+
+// The float tick's property test for the fixed tick: 3e5 ticks in blocks of
+// 4000, each with a new random setpoint every 20 ticks on average over its
+// first 1000 ticks and then quiet (so moves end and tilt switches take
+// effect), about a third of the setpoints invalid (outside the
+// workspace, non-positive limits, gamma beyond its bound, acceleration too
+// large for the tilt bound, limits above the designed ceilings, bad tilt flag).
+// Every rejection must match the float check (except the fixed build's
+// ceilings), and the outputs stay within the active limits (1e-6 relative plus
+// one LSB) and the tilt bound, with no estimator fault.
+TEST(CtrlQ31, PropertyRandomSetpoints)
+{
+    slosh_ctrl_config cfg;
+    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    cfg.tilt_max = 0.5;
+    slosh_ctrl_q31_config qc;
+    ASSERT_EQ(slosh_q31_design_ctrl(&cfg, nullptr, nullptr, &qc), SLOSH_OK);
+    auto fq = std::make_unique<slosh_ctrl_q31>();
+    auto fd = std::make_unique<slosh_ctrl>();
+    ASSERT_EQ(slosh_ctrl_q31_init(fq.get(), &qc), SLOSH_OK);
+    ASSERT_EQ(slosh_ctrl_init(fd.get(), &cfg), SLOSH_OK);
+    const int *L = qc.lin_fmt.level_shift, *G = qc.rot_fmt.level_shift;
+    std::mt19937_64 rng(77);
+    std::uniform_real_distribution<double> u01(0, 1), ws(-1.4, 1.4);
+    const double kTol = 1e-6;
+    long rejected = 0, accepted = 0, ceiling = 0;
+    double worst_v = 0, worst_a = 0, worst_tilt = 0;
+    for (long k = 0; k < 300000; ++k) {
+        const bool send = (k % 4000) < 1000 && u01(rng) < 0.05;
+        slosh_setpoint sp;
+        for (int i = 0; i < 3; ++i) sp.target[i] = ws(rng) * 0.3;
+        sp.gamma = (u01(rng) - 0.5) * 6.0;
+        sp.lin = {0.2 + 1.5 * u01(rng), 0.5 + 4.0 * u01(rng), 5 + 70 * u01(rng), 0};
+        sp.rot = {0.5 + 5 * u01(rng), 2 + 30 * u01(rng), 50 + 500 * u01(rng), 0};
+        sp.tilt = u01(rng) < 0.7;
+        const double bad = u01(rng);
+        bool expect_bad = true, beyond_ceiling = false;
+        if (bad < 0.05) sp.target[k % 3] = 2.0 * (k % 2 ? 1 : -1);  // outside the box
+        else if (bad < 0.08) sp.lin.acc = -1;
+        else if (bad < 0.11) sp.rot.vel = 0;
+        else if (bad < 0.14) sp.gamma = 7.0;      // beyond 2 pi
+        else if (bad < 0.17) sp.lin.acc = 6.0;    // tilt atan(6/(g-6)) > 0.5
+        else if (bad < 0.19) sp.tilt = 3;
+        else if (bad < 0.21) sp.lin.snap = -5;
+        else if (bad < 0.25) sp.rot.jerk = 900, beyond_ceiling = true;  // ceiling 2 x 400
+        else if (bad < 0.28) sp.lin.vel = 2.5, beyond_ceiling = true;   // ceiling 2 x 1
+        else expect_bad = false;
+        slosh_setpoint_q31 q = slosh::to_setpoint_q31(sp, qc);
+        slosh_ctrl_q31_output o;
+        const slosh_status st = slosh_ctrl_q31_step(fq.get(), send ? &q : nullptr, &o);
+        if (send) {
+            if (expect_bad) {
+                ASSERT_LT(st, 0) << "accepted an invalid setpoint at tick " << k;
+                ASSERT_TRUE(o.flags & SLOSH_CTRL_Q31_REJECTED);
+                ++rejected;
+                ceiling += beyond_ceiling;
+            } else if (st == SLOSH_OK) {
+                ++accepted;
+            }
+            // The state-free checks agree with the float tick's (on the values the fixed tick holds).
+            if (!beyond_ceiling) {
+                slosh_setpoint d = sp;
+                for (int i = 0; i < 3; ++i) d.target[i] = std::ldexp(q.target[i], -L[0]);
+                d.gamma = std::ldexp(q.gamma, -G[0]);
+                ASSERT_EQ(slosh_ctrl_q31_check_setpoint(fq.get(), &q) == SLOSH_OK,
+                          slosh_ctrl_check_setpoint(fd.get(), &d) == SLOSH_OK)
+                    << "tick " << k;
+            }
+        }
+        ASSERT_FALSE(o.flags & SLOSH_CTRL_Q31_ESTIMATOR_FAULT) << "tick " << k;
+        double v2 = 0, a2 = 0;
+        for (int i = 0; i < 3; ++i) {
+            v2 += std::pow(std::ldexp(o.centre_vel[i], -L[1]), 2);
+            a2 += std::pow(std::ldexp(o.centre_acc[i], -L[2]), 2);
+        }
+        const double vel = std::ldexp(o.lin_active.vel, -L[1]), acc = std::ldexp(o.lin_active.acc, -L[2]);
+        const double gv = std::ldexp(o.rot_active.vel, -G[1]), ga = std::ldexp(o.rot_active.acc, -G[2]);
+        worst_v = std::max(worst_v, std::sqrt(v2) / vel);
+        worst_a = std::max(worst_a, std::sqrt(a2) / acc);
+        ASSERT_LE(std::sqrt(v2), vel * (1 + kTol) + std::ldexp(2.0, -L[1])) << "tick " << k;
+        ASSERT_LE(std::sqrt(a2), acc * (1 + kTol) + std::ldexp(2.0, -L[2])) << "tick " << k;
+        ASSERT_LE(std::fabs(std::ldexp(o.dgamma, -G[1])), gv * (1 + kTol) + std::ldexp(2.0, -G[1])) << "tick " << k;
+        ASSERT_LE(std::fabs(std::ldexp(o.ddgamma, -G[2])), ga * (1 + kTol) + std::ldexp(2.0, -G[2])) << "tick " << k;
+        const double tilt = static_cast<double>(o.tilt) * kPi / 2147483648.0;
+        worst_tilt = std::max(worst_tilt, tilt);
+        ASSERT_LE(tilt, cfg.tilt_max + kTol) << "tick " << k;
+    }
+    std::printf("fixed tick: %ld accepted, %ld rejected (%ld above the ceilings); worst ratio to the active limit: "
+                "velocity %.6f, acceleration %.6f; worst tilt %.4f rad (bound %.2f)\n",
+                accepted, rejected, ceiling, worst_v, worst_a, worst_tilt, cfg.tilt_max);
+    EXPECT_GT(accepted, 500);
+    EXPECT_GT(rejected, 250);
+    EXPECT_GT(worst_a, 0.5);
+    EXPECT_GT(worst_tilt, 0.1);  // compensation was on for part of the run
 }
