@@ -64,7 +64,10 @@ const Cfg kConfigs[] = {{"PMD N=3", SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD},
                         {"PEN-tan", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN},
                         {"PEN-rad", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_RAD},
                         {"PEN-vert", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_VERT},
-                        {"PEN-tan-xy", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN_XY}};
+                        {"PEN-tan-xy", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN_XY},
+                        {"PMD-L", SLOSH_MODEL_PMD, SLOSH_HEIGHT_L},
+                        {"PMD-NL", SLOSH_MODEL_PMD, SLOSH_HEIGHT_NL},
+                        {"PMD-LP", SLOSH_MODEL_PMD, SLOSH_HEIGHT_LP}};
 
 }  // namespace
 
