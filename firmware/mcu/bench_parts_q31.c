@@ -88,11 +88,50 @@ static void run_pen(int k)
     slosh_estimator_q31_step(&ctrl.pen, &exc_pen);
 }
 
+/* Primitives, on varying operands (the sink keeps the calls). */
+static volatile int32_t sink;
+static int prepare_none(void) { return 0; }
+static void run_isqrt(int k) { sink = (int32_t)slosh_isqrt64(((uint64_t)(uint32_t)(k + 12345) << 24) * 977u); }
+static void run_atan2(int k) { sink = slosh_q31_atan2(k * 1000 + 17, 330000000 - k * 999); }
+static void run_sincos(int k)
+{
+    slosh_q31 s, c;
+    slosh_q31_sincos(k * 1234567, &s, &c);
+    sink = s ^ c;
+}
+static void run_recip(int k)
+{
+    int sh;
+    sink = (int32_t)slosh_fx_recip((uint32_t)(k * 7919 + 1000000), &sh);
+}
+static void run_div(int k) { sink = slosh_fx_div(k * 12345 - 7, 1000003 + k, 20); }
+static void run_pmd_accel(int k)
+{
+    const int32_t q[2] = {k * 300, -k * 200}, qd[2] = {k * 500, k * 100};
+    int32_t qdd[2];
+    slosh_mode_accel_q31(&ctrl.cfg.pmd.mode[k % 3], SLOSH_MODEL_PMD, &ctrl.cfg.pmd.fmt, q, qd, &exc_pmd, qdd);
+    sink = qdd[0] ^ qdd[1];
+}
+static void run_pen_accel(int k)
+{
+    const int32_t q[2] = {k * 300, -k * 200}, qd[2] = {k * 500, k * 100};
+    int32_t qdd[2];
+    slosh_mode_accel_q31(&ctrl.cfg.pen.mode[0], SLOSH_MODEL_PEN, &ctrl.cfg.pen.fmt, q, qd, &exc_pen, qdd);
+    sink = qdd[0] ^ qdd[1];
+}
+
 const bench_part bench_parts[] = {
     {"full tick", prepare_tick, run_tick},
     {"FIR planners (3 axes + rotation)", prepare_planners, run_planners},
     {"tilt law with rates", prepare_tilt, run_tilt},
     {"PMD N=3 estimator step", prepare_estimators, run_pmd},
     {"PEN N=1 estimator step", prepare_estimators, run_pen},
+    {"PMD mode acceleration (one of 12 per step)", prepare_estimators, run_pmd_accel},
+    {"PEN mode acceleration (one of 4 per step)", prepare_estimators, run_pen_accel},
+    {"primitive: exact 64-bit square root", prepare_none, run_isqrt},
+    {"primitive: CORDIC atan2", prepare_none, run_atan2},
+    {"primitive: polynomial sin and cos", prepare_none, run_sincos},
+    {"primitive: Newton reciprocal", prepare_none, run_recip},
+    {"primitive: 64-bit division (slosh_fx_div)", prepare_none, run_div},
 };
 const int bench_part_count = (int)(sizeof bench_parts / sizeof bench_parts[0]);

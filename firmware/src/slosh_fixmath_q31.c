@@ -90,25 +90,33 @@ int32_t slosh_fx_div(int32_t num, int32_t den, int s)
 
 uint32_t slosh_isqrt64(uint64_t v)
 {
-    /* Digit-by-digit (binary) square root: exact floor. Leading zero bit pairs
-     * contribute nothing and are skipped. */
-    uint64_t rem = 0, root = 0;
-    int pairs = 32;
-    while (pairs > 0 && (v >> 62) == 0) {
+    if (v == 0) return 0;
+    /* Normalise: v 4^k in [2^62, 2^64); floor(sqrt(v)) = floor(sqrt(v 4^k)) >> k. */
+    int k = 0;
+    while (!(v >> 62)) {
         v <<= 2;
-        --pairs;
+        ++k;
     }
-    for (int i = 0; i < pairs; ++i) {
-        rem = (rem << 2) | (v >> 62);
-        v <<= 2;
+    /* Digit-by-digit root of the top 32 bits (32-bit arithmetic): r0 = root 2^16 <= sqrt(v),
+     * short of it by less than 2^17. */
+    uint32_t top = (uint32_t)(v >> 32), rem = 0, root = 0;
+    for (int i = 0; i < 16; ++i) {
+        rem = (rem << 2) | (top >> 30);
+        top <<= 2;
         root <<= 1;
-        const uint64_t trial = (root << 1) | 1u;
+        const uint32_t trial = (root << 1) | 1u;
         if (rem >= trial) {
             rem -= trial;
             root |= 1u;
         }
     }
-    return (uint32_t)root;
+    /* One Newton step lands within a few units above the root; then the exact floor. */
+    uint64_t r = (uint64_t)root << 16;
+    r = (r + v / r) >> 1;
+    if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
+    while (r * r > v) --r; /* r < 2^32: r^2 < 2^64 */
+    while (r < 0xFFFFFFFFu && (r + 1u) * (r + 1u) <= v) ++r;
+    return (uint32_t)(r >> k);
 }
 
 slosh_q31 slosh_q31_sqrt(slosh_q31 x)
