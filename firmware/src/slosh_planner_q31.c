@@ -138,9 +138,8 @@ static void project_ball(int dim, const int32_t *x, const int32_t *c, uint32_t r
         for (int i = 0; i < dim; ++i) out[i] = x[i];
         return;
     }
-    const uint32_t d = slosh_isqrt64(d2);
-    for (int i = 0; i < dim; ++i)
-        out[i] = (d > r && d > 0) ? clamp_pos((int64_t)c[i] + div_round(((int64_t)x[i] - c[i]) * (int64_t)r, d)) : x[i];
+    const uint32_t d = slosh_isqrt64(d2); /* > r >= 0 here */
+    for (int i = 0; i < dim; ++i) out[i] = clamp_pos((int64_t)c[i] + div_round(((int64_t)x[i] - c[i]) * (int64_t)r, d));
 }
 
 /* Nearest point to x inside ball(c1, r1) and ball(c2, r2) (the float build's slosh_planner_project). */

@@ -71,32 +71,30 @@ HeightTrace simulate_q31(const ExcitationFn &exc, double t0, double motion_end, 
     if (st != SLOSH_OK) throw SimulationError(std::string("fixed-point design: ") + slosh_status_str(st));
     slosh_excitation_q31 q;
     st = slosh_q31_excitation_from_real(&units, &samples[0], &q);
-    if (st == SLOSH_OK) {
-        slosh_estimator_q31 est;
-        st = slosh_estimator_q31_init(&est, &qc, &q);
-        if (st != SLOSH_OK) throw SimulationError(std::string("fixed-point estimator init: ") + slosh_status_str(st));
-        HeightTrace tr;
-        tr.motion_end = motion_end;
-        tr.mode.assign(static_cast<size_t>(params.n_modes), {});
-        for (long k = 0; k <= n; ++k) {
-            const double t = t0 + static_cast<double>(k) * dt;
-            if (k > 0) {
-                st = slosh_q31_excitation_from_real(&units, &samples[static_cast<size_t>(k)], &q);
-                if (st != SLOSH_OK) fail_at("fixed-point excitation", t, st);
-                st = slosh_estimator_q31_step(&est, &q);
-                if (st != SLOSH_OK) fail_at("fixed-point estimator step", t, st);
-            }
-            int32_t eta, eta_mode[SLOSH_MAX_MODES];
-            st = slosh_estimator_q31_height(&est, &eta, eta_mode);
-            if (st != SLOSH_OK) fail_at("fixed-point height", t, st);
-            tr.t.push_back(t);
-            tr.eta.push_back(slosh_q31_length_to_m(&units, eta));
-            for (int m = 0; m < params.n_modes; ++m)
-                tr.mode[static_cast<size_t>(m)].push_back(slosh_q31_length_to_m(&units, eta_mode[m]));
+    if (st != SLOSH_OK) fail_at("fixed-point excitation", t0, st);
+    slosh_estimator_q31 est;
+    st = slosh_estimator_q31_init(&est, &qc, &q);
+    if (st != SLOSH_OK) throw SimulationError(std::string("fixed-point estimator init: ") + slosh_status_str(st));
+    HeightTrace tr;
+    tr.motion_end = motion_end;
+    tr.mode.assign(static_cast<size_t>(params.n_modes), {});
+    for (long k = 0; k <= n; ++k) {
+        const double t = t0 + static_cast<double>(k) * dt;
+        if (k > 0) {
+            st = slosh_q31_excitation_from_real(&units, &samples[static_cast<size_t>(k)], &q);
+            if (st != SLOSH_OK) fail_at("fixed-point excitation", t, st);
+            st = slosh_estimator_q31_step(&est, &q);
+            if (st != SLOSH_OK) fail_at("fixed-point estimator step", t, st);
         }
-        return tr;
+        int32_t eta, eta_mode[SLOSH_MAX_MODES];
+        st = slosh_estimator_q31_height(&est, &eta, eta_mode);
+        if (st != SLOSH_OK) fail_at("fixed-point height", t, st);
+        tr.t.push_back(t);
+        tr.eta.push_back(slosh_q31_length_to_m(&units, eta));
+        for (int m = 0; m < params.n_modes; ++m)
+            tr.mode[static_cast<size_t>(m)].push_back(slosh_q31_length_to_m(&units, eta_mode[m]));
     }
-    fail_at("fixed-point excitation", t0, st);
+    return tr;
 }
 
 }  // namespace
