@@ -119,6 +119,7 @@ const slosh_ctrl_q31_config slosh_scenario_q31_config = {
         .eta_mul = 841813590,
         .eta_shift = 30,
     },
+    .eta_limit = 10468983,
 };
 
 const slosh_setpoint_q31 slosh_scenario_q31_line = {

@@ -21,6 +21,7 @@ void slosh_ctrl_config_default(slosh_ctrl_config *cfg, slosh_real radius, slosh_
     cfg->lin_order = 3;
     cfg->centre_at_pendulum = 1;
     cfg->centre_height = SLOSH_R(0);
+    cfg->rim_height = SLOSH_R(0);
     cfg->initial_gamma = SLOSH_R(0);
     cfg->lin.vel = SLOSH_R(1.0);
     cfg->lin.acc = SLOSH_R(3.0);
@@ -62,7 +63,8 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
     if (c == NULL || cfg == NULL) return SLOSH_E_NULL;
     c->ready = 0;
     if (!slosh_isfinite(cfg->dt) || !slosh_isfinite(cfg->gamma_max) || !slosh_isfinite(cfg->tilt_max) ||
-        !slosh_isfinite(cfg->centre_height) || !slosh_isfinite(cfg->initial_gamma))
+        !slosh_isfinite(cfg->centre_height) || !slosh_isfinite(cfg->initial_gamma) ||
+        !slosh_isfinite(cfg->rim_height))
         return SLOSH_E_NONFINITE;
     if (!(cfg->dt > SLOSH_R(0)) || !(cfg->gamma_max > SLOSH_R(0)) || !(cfg->tilt_max > SLOSH_R(0)) ||
         !(cfg->tilt_max < SLOSH_R(0.5) * CTRL_PI) || cfg->zero_mode_periods < 0 || cfg->zero_mode_periods > 8 ||
@@ -76,11 +78,13 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
             return SLOSH_E_RANGE;
     }
     if (slosh_fabs(cfg->initial_gamma) > cfg->gamma_max) return SLOSH_E_RANGE;
+    if (cfg->rim_height != SLOSH_R(0) && !(cfg->rim_height > cfg->container.fill_height)) return SLOSH_E_RANGE;
     slosh_status st = slosh_params_compute(&cfg->container, 3, &c->params);
     if (st < 0) return st;
     if (slosh_limits_check(&cfg->lin) != SLOSH_OK || slosh_limits_check(&cfg->rot) != SLOSH_OK) return SLOSH_E_RANGE;
     if (!acc_fits_tilt(cfg->lin.acc, cfg->container.gravity, cfg->tilt_max)) return SLOSH_E_RANGE;
     c->cfg = *cfg;
+    c->eta_limit = slosh_height_limit(&c->params, cfg->rim_height);
     c->centre_height = cfg->centre_at_pendulum
                            ? SLOSH_R(0.5) * cfg->container.fill_height + c->params.mode[0].height
                            : cfg->centre_height;
@@ -205,6 +209,7 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
         flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
+    if (c->eta_pmd > c->eta_limit || c->eta_pen > c->eta_limit) flags |= SLOSH_CTRL_HEIGHT_RANGE;
     if (slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot)) flags |= SLOSH_CTRL_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;

@@ -58,7 +58,7 @@ slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config 
     if (c == NULL || cfg == NULL) return SLOSH_E_NULL;
     c->ready = 0;
     if ((cfg->lin_order != 3 && cfg->lin_order != 4) || cfg->lin_zero_len < 0 || cfg->gamma_max <= 0 ||
-        cfg->tilt_acc_limit <= 0 || cfg->centre_height < 0 || !pose_shifts_ok(cfg) || !link_ok(&cfg->pmd_link) ||
+        cfg->tilt_acc_limit <= 0 || cfg->centre_height < 0 || cfg->eta_limit <= 0 || !pose_shifts_ok(cfg) || !link_ok(&cfg->pmd_link) ||
         !link_ok(&cfg->pen_link))
         return SLOSH_E_RANGE;
     for (int i = 0; i < 3; ++i)
@@ -208,6 +208,7 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
         flags |= SLOSH_CTRL_Q31_ESTIMATOR_FAULT;
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
+    if (c->eta_pmd > cfg->eta_limit || c->eta_pen > cfg->eta_limit) flags |= SLOSH_CTRL_Q31_HEIGHT_RANGE;
     if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot)) flags |= SLOSH_CTRL_Q31_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;

@@ -109,6 +109,7 @@ slosh_status slosh_estimator_height(const slosh_estimator *est, slosh_real *eta,
         if (sum || n == 0) total += e;
     }
     if (f == SLOSH_HEIGHT_LP) total += slosh_height_vortex(&est->params, est->last.w[2]);
+    if (!slosh_isfinite(total)) return SLOSH_E_SINGULAR; /* a sum of finite modes can still overflow */
     *eta = total;
     return SLOSH_OK;
 }

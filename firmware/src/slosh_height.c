@@ -3,15 +3,15 @@
 
 #include <stddef.h>
 
-slosh_status slosh_height_mode(const slosh_params *p, int n, slosh_height_formula formula,
-                               const slosh_real q[2], slosh_real *eta)
+static slosh_status height_of_mode(const slosh_params *p, int n, slosh_height_formula formula,
+                                   const slosh_real q[2], slosh_real *eta)
 {
     if (p == NULL || q == NULL || eta == NULL) return SLOSH_E_NULL;
     if (n < 0 || n >= p->n_modes) return SLOSH_E_RANGE;
     const slosh_mode_params *m = &p->mode[n];
     const slosh_real R = p->container.radius, h = p->container.fill_height;
     const slosh_real xi2m1 = m->xi * m->xi - SLOSH_R(1);
-    const slosh_real r = slosh_sqrt(q[0] * q[0] + q[1] * q[1]);
+    const slosh_real r = slosh_hypot(q[0], q[1]); /* no overflow of the squares */
     switch (formula) {
     case SLOSH_HEIGHT_PMSD:
         *eta = SLOSH_R(2) * R * m->omega * m->omega / (p->container.gravity * xi2m1) * r;
@@ -48,13 +48,32 @@ slosh_status slosh_height_mode(const slosh_params *p, int n, slosh_height_formul
     }
     case SLOSH_HEIGHT_PEN_TAN_XY: {
         if (!(slosh_fabs(cx) > SLOSH_R(1e-6)) || !(slosh_fabs(cy) > SLOSH_R(1e-6))) return SLOSH_E_SINGULAR;
-        const slosh_real tx = sx / cx, ty = sy / cy;
-        *eta = R * slosh_sqrt(tx * tx + ty * ty);
+        *eta = R * slosh_hypot(sx / cx, sy / cy);
         return SLOSH_OK;
     }
     default: break;
     }
     return SLOSH_E_UNSUPPORTED;
+}
+
+slosh_status slosh_height_mode(const slosh_params *p, int n, slosh_height_formula formula,
+                               const slosh_real q[2], slosh_real *eta)
+{
+    slosh_real e;
+    const slosh_status st = height_of_mode(p, n, formula, q, &e);
+    if (st != SLOSH_OK) return st;
+    /* A finite state can still map beyond the number range (x ~ 1e30 in float):
+     * such a state is far outside every model, and no infinity leaves here. */
+    if (!slosh_isfinite(e)) return SLOSH_E_SINGULAR;
+    *eta = e;
+    return SLOSH_OK;
+}
+
+slosh_real slosh_height_limit(const slosh_params *p, slosh_real rim_height)
+{
+    const slosh_real h = p->container.fill_height;
+    const slosh_real freeboard = rim_height - h;
+    return (rim_height > SLOSH_R(0) && freeboard < h) ? freeboard : h;
 }
 
 slosh_real slosh_height_vortex(const slosh_params *p, slosh_real w_z)

@@ -23,17 +23,20 @@ slosh_real slosh_bessel_j1p_root(int n)
     return (slosh_real)k_j1p_roots[n - 1];
 }
 
-static int positive_finite(slosh_real x) { return slosh_isfinite(x) && x > SLOSH_R(0); }
+static int within(slosh_real x, double lo, double hi) { return x >= (slosh_real)lo && x <= (slosh_real)hi; }
 
 slosh_status slosh_params_compute(const slosh_container *c, int n_modes, slosh_params *out)
 {
     if (c == NULL || out == NULL) return SLOSH_E_NULL;
     const slosh_real vals[5] = {c->radius, c->fill_height, c->density, c->kinematic_viscosity,
                                 c->gravity};
-    for (int i = 0; i < 5; ++i) {
+    for (int i = 0; i < 5; ++i)
         if (!slosh_isfinite(vals[i])) return SLOSH_E_NONFINITE;
-        if (!positive_finite(vals[i])) return SLOSH_E_RANGE;
-    }
+    if (!within(c->radius, SLOSH_RADIUS_MIN, SLOSH_RADIUS_MAX) ||
+        !within(c->density, SLOSH_DENSITY_MIN, SLOSH_DENSITY_MAX) ||
+        !within(c->kinematic_viscosity, SLOSH_KINEMATIC_VISCOSITY_MIN, SLOSH_KINEMATIC_VISCOSITY_MAX) ||
+        !within(c->gravity, SLOSH_GRAVITY_MIN, SLOSH_GRAVITY_MAX))
+        return SLOSH_E_RANGE;
     if (n_modes < 1 || n_modes > SLOSH_MAX_MODES) return SLOSH_E_RANGE;
     const slosh_real R = c->radius, h = c->fill_height, g = c->gravity;
     const slosh_real ratio = h / R;

@@ -96,6 +96,8 @@ static slosh_status plan_lengths(const slosh_planner_config *cfg, slosh_real h, 
          * 1e-4 of a sample as that sample: float and double then agree on N
          * (the peak exceeds its limit by at most 1e-4/N relative). */
         const slosh_real samples = T[j] / cfg->dt;
+        /* Range first: the conversion below is defined only for values an int holds. */
+        if (!(samples - SLOSH_R(1e-4) < (slosh_real)SLOSH_FIR_MAX_STAGE_SAMPLES)) return SLOSH_E_RANGE;
         int N = (int)(samples - SLOSH_R(1e-4));
         if ((slosh_real)N < samples - SLOSH_R(1e-4)) ++N;
         len[j] = N < 1 ? 1 : N;

@@ -324,6 +324,7 @@ slosh_status slosh_q31_design_ctrl(const slosh_ctrl_config *cfg, const slosh_lim
     c.rot = slosh_q31_limits(&cfg->rot, &c.rot_fmt);
     c.tilt_acc_limit = (int32_t)floor(ldexp(a_tilt, c.lin_fmt.level_shift[2]));
     c.centre_height = slosh_q31_quantize(d, s0);
+    c.eta_limit = slosh_q31_quantize(slosh_height_limit(p, cfg->rim_height), s0);
     /* tilt law: |f| >= g - a_max; rates from jerk/|f| and snap/|f| */
     const double f_min = g - lc.acc;
     if (!(f_min > 0)) return SLOSH_E_RANGE;

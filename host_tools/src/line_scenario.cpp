@@ -168,6 +168,7 @@ std::string scenario_q31_source(const slosh_ctrl_q31_config &c, const slosh_setp
     estimator(w, "pen", c.pen);
     link(w, "pmd_link", c.pmd_link);
     link(w, "pen_link", c.pen_link);
+    w.field("eta_limit", c.eta_limit);
     w.os << "};\n\nconst slosh_setpoint_q31 slosh_scenario_q31_line = {\n";
     w.array("target", line.target, 3);
     w.field("gamma", line.gamma);

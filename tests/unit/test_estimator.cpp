@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "slosh/slosh_estimator.h"
@@ -119,4 +120,53 @@ TEST_F(Fixture, HeightsPerModeAndTotal)
     est.last.w[2] = 5;
     ASSERT_EQ(slosh_estimator_height(&est, &eta, m), SLOSH_OK);
     EXPECT_NEAR(eta, m[0] + 0.049 * 0.049 * 25 / (4 * SLOSH_G0), 1e-15);
+}
+
+// One absurd excitation sample (up to 1e200 m/s^2, or a spin of 1e160 rad/s)
+// through every model and map: a
+// step either refuses the sample or keeps a finite state, and a height is a
+// finite number or a status, never an infinity.
+TEST_F(Fixture, AbsurdExcitationNeverYieldsANonFiniteHeight)
+{
+    const slosh_model_kind models[] = {SLOSH_MODEL_PMSD, SLOSH_MODEL_PMD, SLOSH_MODEL_LMSD, SLOSH_MODEL_PEN};
+    const slosh_height_formula all[] = {SLOSH_HEIGHT_PMSD,    SLOSH_HEIGHT_NL,      SLOSH_HEIGHT_L,
+                                        SLOSH_HEIGHT_LP,      SLOSH_HEIGHT_PEN_TAN, SLOSH_HEIGHT_PEN_TAN_XY,
+                                        SLOSH_HEIGHT_PEN_RAD, SLOSH_HEIGHT_PEN_VERT};
+    int refused_heights = 0, huge_heights = 0;
+    for (slosh_model_kind m : models)
+        for (slosh_height_formula f : all) {
+            if (slosh_height_check(m, f) != SLOSH_OK) continue;
+            const double cases[][2] = {{1e6, 0}, {1e30, 0}, {1e200, 0}, {0, 1e160}};  // (a, dtheta)
+            for (const auto &ca : cases) {
+                const double a = ca[0];
+                slosh_estimator_config c = cfg;
+                c.model = m;
+                c.formula = f;
+                c.spring_alpha = (m == SLOSH_MODEL_PMSD) ? 0.58 : 0.0;
+                c.spring_order = (m == SLOSH_MODEL_PMSD) ? 2 : 1;
+                slosh_estimator est;
+                ASSERT_EQ(slosh_estimator_init(&est, &p, &c, 1e-3, &rest), SLOSH_OK);
+                const double acc[3] = {a, 0, 0};
+                slosh_excitation e;
+                slosh_excitation_scara(&e, acc, 0, ca[1], 0, SLOSH_G0);
+                for (int k = 0; k < 3; ++k) {
+                    const slosh_status st = slosh_estimator_step(&est, k == 0 ? &e : &rest);
+                    if (st != SLOSH_OK) break;
+                    double eta = -42, modes[SLOSH_MAX_MODES];
+                    const slosh_status hs = slosh_estimator_height(&est, &eta, modes);
+                    if (hs == SLOSH_OK) {
+                        ASSERT_TRUE(std::isfinite(eta)) << "model " << m << " formula " << f << " a = " << a;
+                        if (eta > 1e150) ++huge_heights;
+                    } else {
+                        ASSERT_EQ(eta, -42);
+                        ++refused_heights;
+                    }
+                }
+            }
+        }
+    // LMSD at 1e200 m/s^2 reaches x ~ 1e194 in one step: its root no longer
+    // overflows (it used to give inf), the height is finite and absurd, for
+    // the caller to flag against slosh_height_limit.
+    EXPECT_GT(huge_heights, 0);
+    std::printf("absurd excitation: %d finite heights above 1e150 m, %d refused\n", huge_heights, refused_heights);
 }

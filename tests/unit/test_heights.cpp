@@ -131,3 +131,37 @@ TEST(Heights, FormulaModelCompatibility)
     EXPECT_EQ(eta, -1);
     EXPECT_EQ(slosh_height_mode(&p, 3, SLOSH_HEIGHT_PMSD, q90, &eta), SLOSH_E_RANGE);
 }
+
+// No map returns a non-finite height as a success, whatever finite state it is
+// given: the squares of a surface model's x, y overflow from 1.4e154 on, its
+// scaled height from about 1e308, and a tangent map meets cos -> 0. A refused
+// height leaves *eta alone.
+TEST(Heights, EveryMapIsFiniteOrRefusedOverTheWholeNumberRange)
+{
+    const slosh_params p = container();
+    const double mags[] = {0.0, 1e-300, 1e-3, 0.7, 1.5707963, 3.0, 1e3, 1e20, 1e154, 1e200, 1e306, 1.7e308};
+    const slosh_height_formula all[] = {SLOSH_HEIGHT_PMSD,    SLOSH_HEIGHT_NL,      SLOSH_HEIGHT_L,
+                                        SLOSH_HEIGHT_LP,      SLOSH_HEIGHT_PEN_TAN, SLOSH_HEIGHT_PEN_TAN_XY,
+                                        SLOSH_HEIGHT_PEN_RAD, SLOSH_HEIGHT_PEN_VERT};
+    int refused = 0, finite_large = 0;
+    for (slosh_height_formula f : all)
+        for (double a : mags)
+            for (double b : mags)
+                for (int sign = 0; sign < 4; ++sign) {
+                    const double q[2] = {(sign & 1) ? -a : a, (sign & 2) ? -b : b};
+                    for (int n = 0; n < p.n_modes; ++n) {
+                        double eta = -42;
+                        const slosh_status st = slosh_height_mode(&p, n, f, q, &eta);
+                        if (st == SLOSH_OK) {
+                            ASSERT_TRUE(std::isfinite(eta)) << "formula " << f << " q = " << q[0] << ", " << q[1];
+                            if (eta > 1e150) ++finite_large;
+                        } else {
+                            ASSERT_EQ(st, SLOSH_E_SINGULAR) << "formula " << f;
+                            ASSERT_EQ(eta, -42);
+                            ++refused;
+                        }
+                    }
+                }
+    EXPECT_GT(refused, 0);       // 1e306 and up overflow the scaled surface maps
+    EXPECT_GT(finite_large, 0);  // 1e154 .. 1e200 no longer overflow the root
+}

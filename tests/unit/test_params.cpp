@@ -123,3 +123,47 @@ TEST(Params, WarnsOutsideValidatedRange)
     EXPECT_EQ(slosh_params_compute(&c, 3, &p), SLOSH_OK);
     EXPECT_STRNE(slosh_status_str(SLOSH_E_RANGE), "");
 }
+
+// Physical ranges: values beyond them are refused (a gravity of 1e-300 m/s^2,
+// a 1e-300 m or 1e300 m container), the ends themselves are accepted, and
+// every accepted container gives finite parameters.
+TEST(Params, PhysicalRangesAreEnforced)
+{
+    slosh_container c;
+    slosh_params p;
+    p.n_modes = 42;
+    const auto with = [](double R, double h, double rho, double nu, double g) {
+        slosh_container k;
+        k.radius = R;
+        k.fill_height = h;
+        k.density = rho;
+        k.kinematic_viscosity = nu;
+        k.gravity = g;
+        return k;
+    };
+    const double rho = SLOSH_WATER_DENSITY, nu = SLOSH_WATER_KINEMATIC_VISCOSITY, g = SLOSH_G0;
+    const slosh_container refused[] = {
+        with(1e-300, 1e-300, rho, nu, g), with(1e300, 1e300, rho, nu, g), with(0.049, 0.078, rho, nu, 1e-300),
+        with(0.049, 0.078, rho, nu, 0.99), with(0.049, 0.078, rho, nu, 100.1), with(0.049, 0.078, 99.0, nu, g),
+        with(0.049, 0.078, 3.01e4, nu, g), with(0.049, 0.078, rho, 0.99e-8, g), with(0.049, 0.078, rho, 1.01e-2, g),
+        with(0.99e-3, 0.99e-3, rho, nu, g), with(10.01, 10.0, rho, nu, g)};
+    for (const slosh_container &k : refused) EXPECT_EQ(slosh_params_compute(&k, 3, &p), SLOSH_E_RANGE);
+    EXPECT_EQ(p.n_modes, 42);
+    const slosh_container ends[] = {with(SLOSH_RADIUS_MIN, SLOSH_RADIUS_MIN, SLOSH_DENSITY_MIN,
+                                         SLOSH_KINEMATIC_VISCOSITY_MIN, SLOSH_GRAVITY_MIN),
+                                    with(SLOSH_RADIUS_MAX, 3 * SLOSH_RADIUS_MAX, SLOSH_DENSITY_MAX,
+                                         SLOSH_KINEMATIC_VISCOSITY_MAX, SLOSH_GRAVITY_MAX),
+                                    with(SLOSH_RADIUS_MIN, 0.3 * SLOSH_RADIUS_MIN, SLOSH_DENSITY_MAX,
+                                         SLOSH_KINEMATIC_VISCOSITY_MAX, SLOSH_GRAVITY_MIN)};
+    for (const slosh_container &k : ends) {
+        c = k;
+        ASSERT_GE(slosh_params_compute(&c, 5, &p), SLOSH_OK);
+        EXPECT_TRUE(std::isfinite(p.liquid_mass) && p.liquid_mass > 0);
+        for (int n = 0; n < 5; ++n) {
+            const slosh_mode_params &m = p.mode[n];
+            for (double v : {m.omega, m.length, m.mass, m.height, m.zeta}) EXPECT_TRUE(std::isfinite(v));
+            EXPECT_GT(m.omega, 0);
+            EXPECT_GT(m.mass, 0);
+        }
+    }
+}

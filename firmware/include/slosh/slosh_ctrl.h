@@ -49,6 +49,7 @@ typedef struct {
     int lin_order;                   /* translation stages from limits: 3 (v, a, j) or 4 (+ snap) */
     int centre_at_pendulum;          /* 1: rotation centre at the first-mode mass */
     slosh_real centre_height;        /* d when centre_at_pendulum = 0 [m] */
+    slosh_real rim_height;           /* container wall height above its base [m], > fill height; 0: unknown */
     slosh_real initial_position[3];  /* rotation centre at start [m] */
     slosh_real initial_gamma;        /* [rad] */
     slosh_limits lin, rot;           /* limits until the first setpoint */
@@ -67,7 +68,8 @@ enum {
     SLOSH_CTRL_REJECTED = 1u << 1,        /* this tick's setpoint was rejected */
     SLOSH_CTRL_TILT_SATURATED = 1u << 2,  /* tilt limited to tilt_max */
     SLOSH_CTRL_ESTIMATOR_FAULT = 1u << 3, /* an estimator step failed; heights held */
-    SLOSH_CTRL_TILT_PENDING = 1u << 4     /* tilt on/off change waits for rest */
+    SLOSH_CTRL_TILT_PENDING = 1u << 4,    /* tilt on/off change waits for rest */
+    SLOSH_CTRL_HEIGHT_RANGE = 1u << 5     /* a predicted height is above slosh_height_limit (models' range, rim) */
 };
 
 typedef struct {
@@ -96,6 +98,7 @@ typedef struct {
     slosh_planner lin, rot;
     slosh_estimator pmd, pen;
     slosh_real eta_pmd, eta_pen;
+    slosh_real eta_limit;     /* slosh_height_limit of the container and rim */
     int tilt_active, tilt_requested;
     unsigned long ticks;
     int ready;

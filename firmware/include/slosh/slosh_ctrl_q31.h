@@ -57,6 +57,7 @@ typedef struct {
     slosh_tilt_q31_format tilt;
     slosh_estimator_q31_config pmd, pen;
     slosh_ctrl_q31_estimator_link pmd_link, pen_link;
+    int32_t eta_limit;               /* slosh_height_limit (level 0): higher heights set HEIGHT_RANGE */
 } slosh_ctrl_q31_config;
 
 typedef struct {
@@ -72,7 +73,8 @@ enum {
     SLOSH_CTRL_Q31_REJECTED = 1u << 1,
     SLOSH_CTRL_Q31_TILT_SATURATED = 1u << 2,
     SLOSH_CTRL_Q31_ESTIMATOR_FAULT = 1u << 3,
-    SLOSH_CTRL_Q31_TILT_PENDING = 1u << 4
+    SLOSH_CTRL_Q31_TILT_PENDING = 1u << 4,
+    SLOSH_CTRL_Q31_HEIGHT_RANGE = 1u << 5
 };
 
 typedef struct {

@@ -25,10 +25,23 @@ extern "C" {
 
 /*
  * Height contribution of mode n (0-based) with coordinates q.
- * SLOSH_E_SINGULAR where a tangent formula meets a 90 deg pendulum.
+ * SLOSH_E_SINGULAR where a tangent formula meets a 90 deg pendulum, or where
+ * the state is so far out that its height is not a finite number; *eta is
+ * then left unchanged.
  */
 slosh_status slosh_height_mode(const slosh_params *p, int n, slosh_height_formula formula,
                                const slosh_real q[2], slosh_real *eta);
+
+/*
+ * Largest wall height an estimate stands for: the fill height h, since above
+ * it the tilted free surface would uncover the base at the opposite wall (for
+ * a planar surface the two wall heights are +-eta), which none of the
+ * equivalent mechanical models represents; and, when the container's wall
+ * height rim_height (> h, measured from the base) is known, the freeboard
+ * rim_height - h if that is smaller: above it the liquid spills. rim_height
+ * 0 means unknown. Heights above the limit are reported as out of range.
+ */
+slosh_real slosh_height_limit(const slosh_params *p, slosh_real rim_height);
 
 /* Forced-vortex height R^2 w_z^2 / (4 g) of a liquid spinning at w_z. */
 slosh_real slosh_height_vortex(const slosh_params *p, slosh_real w_z);

@@ -42,6 +42,21 @@ typedef struct {
 #define SLOSH_FILL_RATIO_VALIDATED_MIN 0.6
 #define SLOSH_FILL_RATIO_VALIDATED_MAX 1.6
 
+/* Physical ranges accepted for a container and its liquid (SI units): from a
+ * 1 mm vial to a 10 m tank, liquids from light hydrocarbons to mercury and
+ * from liquid metals to glycerol, gravity from the Moon's to ten g. Values
+ * outside them are refused: the models were never meant for them, and at the
+ * extremes (1e-300, 1e300) the parameter formulas themselves underflow or
+ * overflow. The fill height is bounded through h/R below. */
+#define SLOSH_RADIUS_MIN 1e-3
+#define SLOSH_RADIUS_MAX 10.0
+#define SLOSH_DENSITY_MIN 100.0
+#define SLOSH_DENSITY_MAX 3.0e4
+#define SLOSH_KINEMATIC_VISCOSITY_MIN 1e-8
+#define SLOSH_KINEMATIC_VISCOSITY_MAX 1e-2
+#define SLOSH_GRAVITY_MIN 1.0
+#define SLOSH_GRAVITY_MAX 100.0
+
 /* Parameters of one sloshing mode. */
 typedef struct {
     slosh_real xi;     /* n-th root of J1'(x) = 0 */
@@ -70,7 +85,8 @@ slosh_real slosh_bessel_j1p_root(int n);
  * Computes the parameters of n_modes modes.
  * Returns SLOSH_OK, SLOSH_WARN_UNVALIDATED_RANGE (parameters valid, h/R outside
  * 0.6..1.6), or an error (SLOSH_E_NULL, SLOSH_E_NONFINITE, SLOSH_E_RANGE for
- * non-positive values, h/R outside 0.3..3, or n_modes outside 1..5); on error
+ * values outside the physical ranges above, h/R outside 0.3..3, or n_modes
+ * outside 1..5); on error
  * *out is left untouched.
  */
 slosh_status slosh_params_compute(const slosh_container *c, int n_modes, slosh_params *out);

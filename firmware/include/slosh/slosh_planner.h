@@ -21,7 +21,10 @@
  * Since later stages only average, the output keeps |v| <= v_max and
  * |a| <= a_max, and stays C^(n-1) as a linear filter of a bounded input.
  * If the longest stage would not fit in the caller's memory it is shortened;
- * the limiter then spreads the move out, still within the limits.
+ * the limiter then spreads the move out, still within the limits. A target
+ * whose other stages do not fit, or any of whose stages would exceed
+ * SLOSH_FIR_MAX_STAGE_SAMPLES, is refused (SLOSH_E_RANGE) by
+ * slosh_planner_check_target before any length is converted to an integer.
  */
 #ifndef SLOSH_PLANNER_H
 #define SLOSH_PLANNER_H

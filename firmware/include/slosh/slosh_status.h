@@ -28,6 +28,11 @@ const char *slosh_status_str(slosh_status s);
 /* Maximum number of sloshing modes handled by one estimator. */
 #define SLOSH_MAX_MODES 5
 
+/* Longest FIR stage either planner designs, in samples (12.4 days at 1 kHz):
+ * a move whose stages would be longer is refused with SLOSH_E_RANGE before
+ * any conversion to an integer length. */
+#define SLOSH_FIR_MAX_STAGE_SAMPLES (1L << 30)
+
 #ifdef __cplusplus
 }
 #endif

@@ -31,6 +31,7 @@ typedef double slosh_real;
 #define slosh_fabs fabs
 #define slosh_pow pow
 #define slosh_atan2 atan2
+#define slosh_hypot hypot
 #else
 typedef float slosh_real;
 #define SLOSH_R(x) ((float)(x))
@@ -44,6 +45,7 @@ typedef float slosh_real;
 #define slosh_fabs fabsf
 #define slosh_pow powf
 #define slosh_atan2 atan2f
+#define slosh_hypot hypotf
 #endif
 
 /* Standard gravity [m/s^2]. */
