@@ -3,6 +3,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(SLOSH_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+add_subdirectory(golden)
 
 # Float build of the estimator, run as a separate program so that the float
 # and double libraries (same C symbols) never meet in one binary.
@@ -53,3 +54,11 @@ slosh_add_test(test_planner_q31)
 slosh_add_test(test_ctrl_q31)
 target_link_libraries(test_ctrl_q31 PRIVATE slosh_scenario_q31_data)
 target_compile_definitions(test_ctrl_q31 PRIVATE SLOSH_GENERATED_DIR="${CMAKE_SOURCE_DIR}/firmware/generated")
+slosh_add_test(test_golden)
+add_dependencies(test_golden golden_tick_f64 golden_tick_f32 golden_tick_q31 golden_estimator)
+target_compile_definitions(test_golden PRIVATE
+  SLOSH_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  SLOSH_GOLDEN_TICK_F64="$<TARGET_FILE:golden_tick_f64>"
+  SLOSH_GOLDEN_TICK_F32="$<TARGET_FILE:golden_tick_f32>"
+  SLOSH_GOLDEN_TICK_Q31="$<TARGET_FILE:golden_tick_q31>"
+  SLOSH_GOLDEN_ESTIMATOR="$<TARGET_FILE:golden_estimator>")
