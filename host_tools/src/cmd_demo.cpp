@@ -45,6 +45,7 @@ int cmd_demo(const std::vector<std::string> &argv)
     md << buf;
     md << "| motion | kind | T [s] | PMD N=3 peak [mm] | PMD rest max [mm] | PMD rest mean [mm] | PEN-tan peak [mm] "
           "| PEN-tan rest max [mm] | PEN-tan rest mean [mm] |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    bool any_beyond = false;
     for (PaperPath path : all_paper_paths()) {
         const double T = paper_path_duration(path);
         const Motion m = PaperPathMotion(path, T).sample(1000.0, T);
@@ -70,11 +71,16 @@ int cmd_demo(const std::vector<std::string> &argv)
         plot_png(base + ".png", plot);
         csv.commit();
         const TraceSummary sa = summarize(a_tr), sb = summarize(b_tr);
-        std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(),
-                      rotation_kind_name(m.kind), T, sa.max_motion * 1e3, sa.max_rest * 1e3, sa.mean_rest * 1e3,
-                      sb.max_motion * 1e3, sb.max_rest * 1e3, sb.mean_rest * 1e3);
+        std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | %.2f%s | %.2f | %.2f | %.2f%s | %.2f | %.2f |\n",
+                      name.c_str(), rotation_kind_name(m.kind), T, sa.max_motion * 1e3, sa.beyond ? " †" : "",
+                      sa.max_rest * 1e3, sa.mean_rest * 1e3, sb.max_motion * 1e3, sb.beyond ? " †" : "",
+                      sb.max_rest * 1e3, sb.mean_rest * 1e3);
         md << buf;
+        any_beyond = any_beyond || sa.beyond || sb.beyond;
     }
+    if (any_beyond)
+        md << "\n† the height exceeds the fill height h during the run: no model here holds there, so the "
+              "figure is not physical (the estimate CSV's out_of_range column).\n";
     const std::string summary = (std::filesystem::path(dir) / "summary.md").string();
     write_file_atomic(summary, md.str());
     std::fputs(md.str().c_str(), stdout);

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "cli_args.hpp"
 #include "commands.hpp"
@@ -32,17 +33,33 @@ const char *const kEstimateHelp =
     "  --rest FACTOR   simulated rest after the motion, as a fraction of its duration (default 0.5)\n"
     "  --fixed-point   run the integer-only twin (pmd or pen; Q formats designed from the container\n"
     "                  and this motion's largest excitation) instead of the double estimator\n"
-    "  --out F         CSV: t,eta,eta_1..eta_N (metres); written only if everything succeeds\n"
+    "  --rim H         container wall height above its base [m] (> --height): heights above the\n"
+    "                  freeboard H - h are flagged as well as those above h itself\n"
+    "  --out F         CSV: t,eta,eta_1..eta_N (metres), out_of_range (1 where eta is above h, or\n"
+    "                  above the freeboard: no model stands for it); written only if everything succeeds\n"
     "  --plot F        PNG plot of eta(t)\n"
     "Container: --radius R (0.049) --height H (0.078) [m], --density, --viscosity, --gravity.\n"
     "Prints max eta during the motion and max/mean eta at rest.\n";
+
+namespace {
+
+// A height in mm for the summary: two decimals, or three significant digits
+// in exponent form for the absurd figures of a motion far out of range.
+std::string mm(double eta_m)
+{
+    char buf[40];
+    std::snprintf(buf, sizeof buf, std::fabs(eta_m) < 1e3 ? "%.2f" : "%.3e", eta_m * 1e3);
+    return buf;
+}
+
+}  // namespace
 
 int cmd_estimate(const std::vector<std::string> &argv)
 {
     std::set<std::string> valued = kContainerOptions;
     valued.insert(kModelOptions.begin(), kModelOptions.end());
     for (const char *o : {"path", "duration", "motion", "out", "plot", "rate", "rest", "path-a", "path-b",
-                          "path-d", "path-tilt-deg", "smooth-window"})
+                          "path-d", "path-tilt-deg", "smooth-window", "rim"})
         valued.insert(o);
     const Args a(argv, valued, {"fixed-point"});
     const std::string out = a.required("out");
@@ -53,6 +70,9 @@ int cmd_estimate(const std::vector<std::string> &argv)
     s.fixed_point = a.has("fixed-point");
     if (s.fixed_point && s.config.model != SLOSH_MODEL_PMD && s.config.model != SLOSH_MODEL_PEN)
         throw UsageError("--fixed-point: the fixed-point twin covers --model pmd and pen");
+    s.rim_height = a.number("rim", 0.0, false);
+    if (a.has("rim") && !(s.rim_height > p.container.fill_height))
+        throw UsageError("--rim: the container wall must stand above the liquid (--height)");
     const double rest_factor = a.number("rest", 0.5, false);
     if (rest_factor < 0) throw UsageError("--rest: must be >= 0");
 
@@ -100,9 +120,18 @@ int cmd_estimate(const std::vector<std::string> &argv)
     std::printf("model: %s, N = %d, height formula %s, RK4 at %.0f Hz%s, rest %.3f s\n", model_name(s.config.model),
                 mc.n_modes, height_formula_name(s.config.formula), s.rate_hz, s.fixed_point ? " (fixed point)" : "",
                 s.rest);
-    std::printf("max eta during motion: %.2f mm at t = %.3f s\n", sum.max_motion * 1e3, t_peak);
-    std::printf("max eta at rest:       %.2f mm\n", sum.max_rest * 1e3);
-    std::printf("mean eta at rest:      %.2f mm\n", sum.mean_rest * 1e3);
+    std::printf("max eta during motion: %s mm at t = %.3f s\n", mm(sum.max_motion).c_str(), t_peak);
+    std::printf("max eta at rest:       %s mm\n", mm(sum.max_rest).c_str());
+    std::printf("mean eta at rest:      %s mm\n", mm(sum.mean_rest).c_str());
+    if (sum.beyond > 0) {
+        const bool rim = tr.limit < c.fill_height;
+        std::printf("out of range: %zu samples above %.2f mm (%s), first at t = %.3f s\n", sum.beyond,
+                    tr.limit * 1e3, rim ? "the rim's freeboard" : "the fill height", sum.first_beyond);
+        std::fprintf(stderr,
+                     "warning: the predicted height exceeds %.2f mm (%s) on %zu samples from t = %.3f s: %s\n",
+                     tr.limit * 1e3, rim ? "the rim's freeboard" : "the fill height", sum.beyond, sum.first_beyond,
+                     rim ? "the liquid would spill" : "no model here holds there; the figures are not physical");
+    }
     std::printf("wrote %s%s%s\n", out.c_str(), a.has("plot") ? " and " : "", a.str("plot", "").c_str());
     return 0;
 }

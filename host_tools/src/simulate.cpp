@@ -149,7 +149,9 @@ HeightTrace simulate_motion(const Motion &m, const slosh_params &params, const E
     if (m.samples.size() < 2) throw SimulationError("motion needs at least two samples");
     const double t0 = m.samples.front().t, t1 = m.samples.back().t;
     const double rest = s.rest < 0 ? 0.5 * (t1 - t0) : s.rest;
-    return simulate(sampled_excitation(m, params.container.gravity), t0, t1, t1 + rest, params, s);
+    HeightTrace tr = simulate(sampled_excitation(m, params.container.gravity), t0, t1, t1 + rest, params, s);
+    tr.limit = slosh_height_limit(&params, s.rim_height);
+    return tr;
 }
 
 TraceSummary summarize(const HeightTrace &tr)
@@ -158,6 +160,7 @@ TraceSummary summarize(const HeightTrace &tr)
     double sum = 0;
     size_t n = 0;
     for (size_t i = 0; i < tr.t.size(); ++i) {
+        if (out_of_range(tr, i) && s.beyond++ == 0) s.first_beyond = tr.t[i];
         if (tr.t[i] <= tr.motion_end + 1e-12) {
             s.max_motion = std::max(s.max_motion, tr.eta[i]);
         } else {

@@ -24,6 +24,9 @@ struct EstimateSettings {
     // estimator; its scaling is designed from the container and the largest
     // excitation of this motion (PMD and PEN only).
     bool fixed_point = false;
+    // Container wall height above its base [m] (> fill height), 0 if unknown:
+    // with the fill height it sets the trace's height limit (slosh_height_limit).
+    double rim_height = 0.0;
 };
 
 struct HeightTrace {
@@ -31,12 +34,15 @@ struct HeightTrace {
     std::vector<double> eta;                // total height [m]
     std::vector<std::vector<double>> mode;  // [mode][sample] per-mode map values [m]
     double motion_end = 0;                  // time the motion ends (rest begins)
+    double limit = 0;                       // slosh_height_limit: heights above it are out of range [m]
 };
 
 struct TraceSummary {
     double max_motion = 0;  // max eta for t <= motion_end
     double max_rest = 0;    // max eta for t > motion_end
     double mean_rest = 0;
+    size_t beyond = 0;        // samples with eta above tr.limit (out of the models' range or above the rim)
+    double first_beyond = 0;  // time of the first of them [s]
 };
 
 struct SimulationError : std::runtime_error {
@@ -55,6 +61,9 @@ ExcitationFn sampled_excitation(const Motion &m, double g);
 // range-checked samples; heights are converted back to metres.
 HeightTrace simulate(const ExcitationFn &exc, double t0, double motion_end, double t_end,
                      const slosh_params &params, const EstimateSettings &s);
+
+// True where a height is above the trace's limit (an estimate no model stands for).
+inline bool out_of_range(const HeightTrace &tr, size_t i) { return tr.limit > 0 && tr.eta[i] > tr.limit; }
 
 // Convenience: a sampled motion with s.rest after it.
 HeightTrace simulate_motion(const Motion &m, const slosh_params &params, const EstimateSettings &s);

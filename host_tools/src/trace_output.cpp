@@ -11,7 +11,7 @@ void write_trace_csv(std::ostream &out, const HeightTrace &tr)
 {
     out << "t,eta";
     for (size_t m = 0; m < tr.mode.size(); ++m) out << ",eta_" << (m + 1);
-    out << "\n";
+    out << ",out_of_range\n";
     char buf[64];
     for (size_t i = 0; i < tr.t.size(); ++i) {
         std::snprintf(buf, sizeof buf, "%.6f,%.9g", tr.t[i], tr.eta[i]);
@@ -20,7 +20,7 @@ void write_trace_csv(std::ostream &out, const HeightTrace &tr)
             std::snprintf(buf, sizeof buf, ",%.9g", col[i]);
             out << buf;
         }
-        out << "\n";
+        out << (out_of_range(tr, i) ? ",1\n" : ",0\n");
     }
 }
 

@@ -1,4 +1,4 @@
-// trace_output.hpp - height traces to CSV (t,eta,eta_1..eta_N in metres) and PNG.
+// trace_output.hpp - height traces to CSV (t,eta,eta_1..eta_N in metres, out_of_range 0/1) and PNG.
 #pragma once
 
 #include <ostream>

@@ -111,7 +111,7 @@ TEST(Cli, EstimateWritesCsvPlotAndSummary)
     std::istringstream in(slurp(csv));
     std::string line;
     std::getline(in, line);
-    EXPECT_EQ(line, "t,eta,eta_1,eta_2,eta_3");
+    EXPECT_EQ(line, "t,eta,eta_1,eta_2,eta_3,out_of_range");
     size_t rows = 0;
     double peak = 0;
     while (std::getline(in, line)) {
