@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "slosh/slosh_ctrl.h"
 
@@ -28,11 +29,41 @@ bool all_finite(const slosh_ctrl_output &o)
     return true;
 }
 
+// Whether the setpoint's moves, from where the planners are now, would be
+// accepted by the same planners with 16 times their buffers.
+bool fits_with_larger_buffers(const slosh_ctrl &c, const slosh_setpoint &sp)
+{
+    for (const slosh_planner *p : {&c.lin, &c.rot}) {
+        std::vector<double> mem(16 * p->cfg.capacity);
+        slosh_planner_config pc = p->cfg;
+        pc.memory = mem.data();
+        pc.capacity = mem.size();
+        slosh_planner big;
+        if (slosh_planner_init(&big, &pc, p->fir.out[0], &p->active) != SLOSH_OK) return false;
+        const bool lin = p == &c.lin;
+        if (slosh_planner_check_target(&big, lin ? sp.target : &sp.gamma, lin ? &sp.lin : &sp.rot) != SLOSH_OK)
+            return false;
+    }
+    return true;
+}
+
 }  // namespace
 
-// >= 10^6 setpoints, about a third of them invalid (NaN/Inf, outside the
-// workspace, non-positive limits, gamma beyond its bound, acceleration too
-// large for the tilt bound). Tolerance on the limits: 1e-6 relative.
+// 2 x 10^6 ticks with random setpoints in bursts separated by rest windows
+// (14 323 setpoints, 28.2 % of them invalid: NaN/Inf, outside the workspace,
+// non-positive limits, gamma beyond its bound, acceleration too large for the
+// tilt bound, bad tilt flag). Each burst lasts 1..1000 ticks and opens with a
+// setpoint; during it a new setpoint arrives with probability 0.05 per tick.
+// Then nothing is sent until both planners are at rest, and for 1..200 ticks
+// more, so new limits (which apply only at rest) and tilt switches (only with
+// the translation at rest) are exercised hundreds of times, not once.
+// Checked on every tick: finite outputs, |v|, |a|, |gamma'|, |gamma''| within
+// the active limits (1e-6 relative), the tilt bound, continuity, and exact
+// stillness at rest. Counted and checked: no invalid setpoint accepted, no
+// valid one rejected (except moves too long for the FIR buffers, counted
+// apart); a setpoint accepted with a planner at rest makes its limits that
+// planner's active ones, one accepted mid-motion leaves them unchanged; tilt
+// switches only at rest; every limit is reached (to 1e-3).
 TEST(Ctrl, PropertyRandomSetpoints)
 {
     slosh_ctrl_config cfg;
@@ -42,13 +73,35 @@ TEST(Ctrl, PropertyRandomSetpoints)
     std::mt19937_64 rng(2024);
     std::uniform_real_distribution<double> u01(0, 1), ws(-1.4, 1.4);
     const double kTol = 1e-6;
-    long rejected = 0, accepted = 0, moving = 0;
+    const long kTicks = 2000000;
+    long sent = 0, invalid_sent = 0, accepted = 0, rejected = 0, accepted_invalid = 0, rejected_valid = 0;
+    long rejected_for_buffers = 0, rest_not_still = 0;
+    long rest_ticks = 0, rest_setpoints = 0, lin_applied = 0, rot_applied = 0, kept_mid_motion = 0;
+    long limit_mismatch = 0, tilt_on_ticks = 0, tilt_switches = 0, tilt_switch_moving = 0, moving = 0, bursts = 0;
     double worst_v = 0, worst_a = 0, worst_w = 0, worst_dw = 0, worst_tilt = 0;
     double prev_pos[3] = {0, 0, 0}, prev_vel[3] = {0, 0, 0};
-    for (long k = 0; k < 1000000; ++k) {
+    slosh_limits prev_lin = cfg.lin, prev_rot = cfg.rot;
+    long burst_left = 0, rest_left = 0;
+    bool prev_moving = false;
+    auto same = [](const slosh_limits &a, const slosh_limits &b) {
+        return a.vel == b.vel && a.acc == b.acc && a.jerk == b.jerk && a.snap == b.snap;
+    };
+    for (long k = 0; k < kTicks; ++k) {
+        bool send = false;
+        if (burst_left > 0) {
+            send = u01(rng) < 0.05;
+            --burst_left;
+        } else if (!prev_moving) {
+            ++rest_ticks;
+            if (rest_left == 0) {
+                rest_left = 1 + static_cast<long>(u01(rng) * 200);
+            } else if (--rest_left == 0) {
+                burst_left = 1 + static_cast<long>(u01(rng) * 1000);
+                send = true;
+                ++bursts;
+            }
+        }
         slosh_setpoint sp;
-        // Mostly hold the last target; new ones arrive every few ticks to tens of ticks.
-        const bool send = u01(rng) < 0.05;
         for (int i = 0; i < 3; ++i) sp.target[i] = ws(rng) * 0.3;
         sp.gamma = (u01(rng) - 0.5) * 6.0;
         sp.lin = {0.2 + 1.5 * u01(rng), 0.5 + 4.0 * u01(rng), 5 + 80 * u01(rng), 0};
@@ -67,19 +120,64 @@ TEST(Ctrl, PropertyRandomSetpoints)
         else if (bad < 0.27) sp.tilt = 3;
         else if (bad < 0.28) sp.lin.snap = -INFINITY;
         else expect_bad = false;
+        const bool lin_at_rest = !slosh_planner_moving(&c->lin), rot_at_rest = !slosh_planner_moving(&c->rot);
+        const int tilt_before = c->tilt_active;
         slosh_ctrl_output o;
         const slosh_status st = slosh_ctrl_step(c.get(), send ? &sp : nullptr, &o);
         if (send) {
-            if (expect_bad) {
-                ASSERT_LT(st, 0) << "accepted an invalid setpoint at tick " << k;
-                ASSERT_TRUE(o.flags & SLOSH_CTRL_REJECTED);
-                ++rejected;
-            } else if (st == SLOSH_OK) {
+            ++sent;
+            invalid_sent += expect_bad;
+            if (st == SLOSH_OK) {
                 ++accepted;
+                if (expect_bad) ++accepted_invalid;
+                EXPECT_FALSE(o.flags & SLOSH_CTRL_REJECTED) << "tick " << k;
+                if (lin_at_rest && rot_at_rest) ++rest_setpoints;
+                // Limits: the new ones where the planner was at rest (and the target moved), else the old ones.
+                if (lin_at_rest) {
+                    ++lin_applied;
+                    limit_mismatch += !same(o.lin_active, sp.lin);
+                } else {
+                    limit_mismatch += !same(o.lin_active, prev_lin);
+                }
+                if (rot_at_rest) {
+                    ++rot_applied;
+                    limit_mismatch += !same(o.rot_active, sp.rot);
+                } else {
+                    limit_mismatch += !same(o.rot_active, prev_rot);
+                }
+                kept_mid_motion += !lin_at_rest || !rot_at_rest;
+            } else {
+                ++rejected;
+                if (!expect_bad && st == SLOSH_E_RANGE && lin_at_rest && rot_at_rest &&
+                    fits_with_larger_buffers(*c, sp)) {
+                    ++rejected_for_buffers;  // the move's stages would not fit the FIR buffers
+                } else if (!expect_bad) {
+                    ++rejected_valid;
+                    ADD_FAILURE() << "rejected a valid setpoint at tick " << k << " (status " << st << ")";
+                }
+                EXPECT_TRUE(o.flags & SLOSH_CTRL_REJECTED) << "tick " << k;
+                limit_mismatch += !same(o.lin_active, prev_lin) + !same(o.rot_active, prev_rot);
             }
+        } else {
+            limit_mismatch += !same(o.lin_active, prev_lin) + !same(o.rot_active, prev_rot);
         }
+        prev_lin = o.lin_active;
+        prev_rot = o.rot_active;
         ASSERT_TRUE(all_finite(o)) << "tick " << k;
-        if (o.flags & SLOSH_CTRL_MOVING) ++moving;
+        const bool was_moving = prev_moving;
+        prev_moving = o.flags & SLOSH_CTRL_MOVING;
+        moving += prev_moving;
+        if (!prev_moving && !was_moving) {  // at rest means at rest: no velocity, no acceleration, no drift
+            rest_not_still += norm3(o.centre_vel) != 0 || norm3(o.centre_acc) != 0 || o.dgamma != 0 ||
+                              o.ddgamma != 0 || o.centre[0] != prev_pos[0] || o.centre[1] != prev_pos[1] ||
+                              o.centre[2] != prev_pos[2];
+        }
+        // Tilt compensation switches on or off only with the translation at rest.
+        if (c->tilt_active != tilt_before) {
+            ++tilt_switches;
+            if (!lin_at_rest) ++tilt_switch_moving;
+        }
+        tilt_on_ticks += o.tilt > 1e-6;
         worst_v = std::max(worst_v, norm3(o.centre_vel) / o.lin_active.vel);
         worst_a = std::max(worst_a, norm3(o.centre_acc) / o.lin_active.acc);
         worst_w = std::max(worst_w, std::fabs(o.dgamma) / o.rot_active.vel);
@@ -97,13 +195,36 @@ TEST(Ctrl, PropertyRandomSetpoints)
         ASSERT_LE(norm3(dv), 1e-3 * 4.5 * (1 + kTol)) << "tick " << k;
         for (int i = 0; i < 3; ++i) prev_pos[i] = o.centre[i], prev_vel[i] = o.centre_vel[i];
     }
-    std::printf("setpoints: %ld accepted, %ld rejected; moving %.1f %% of ticks\n", accepted, rejected, moving / 1e4);
+    std::printf("float tick: %ld setpoints in %ld bursts, %ld invalid (%.1f %%): %ld accepted, %ld rejected; "
+                "accepted invalid %ld, rejected valid %ld, valid but too long for the FIR buffers %ld\n",
+                sent, bursts, invalid_sent, 100.0 * invalid_sent / sent, accepted, rejected, accepted_invalid,
+                rejected_valid, rejected_for_buffers);
+    std::printf("at rest on %ld ticks (%.1f %%), moving on %.1f %%; accepted with the translation at rest %ld, "
+                "rotation at rest %ld, both %ld, mid-motion %ld; active-limit mismatches %ld; at rest but not still %ld\n",
+                rest_ticks, 100.0 * rest_ticks / kTicks, 100.0 * moving / kTicks, lin_applied, rot_applied, rest_setpoints,
+                kept_mid_motion, limit_mismatch, rest_not_still);
     std::printf("worst ratio to the active limit: velocity %.6f, acceleration %.6f, gamma rate %.6f, gamma acc %.6f; "
-                "worst tilt %.4f rad (bound %.2f)\n",
-                worst_v, worst_a, worst_w, worst_dw, worst_tilt, cfg.tilt_max);
-    EXPECT_GT(accepted, 10000);
-    EXPECT_GT(rejected, 5000);
-    EXPECT_GT(worst_a, 0.5);  // the limits were actually exercised
+                "worst tilt %.4f rad (bound %.2f), tilted on %.1f %% of ticks; %ld tilt switches, %ld with the translation moving\n",
+                worst_v, worst_a, worst_w, worst_dw, worst_tilt, cfg.tilt_max, 100.0 * tilt_on_ticks / kTicks, tilt_switches, tilt_switch_moving);
+    EXPECT_EQ(accepted_invalid, 0);
+    EXPECT_EQ(rejected_valid, 0);
+    EXPECT_EQ(limit_mismatch, 0);
+    EXPECT_EQ(accepted + rejected, sent);
+    EXPECT_LE(rejected_for_buffers, sent / 100);
+    EXPECT_GT(sent, 10000);
+    EXPECT_GT(invalid_sent, sent / 5);
+    EXPECT_EQ(rest_not_still, 0);
+    EXPECT_GT(lin_applied, 400);  // measured 518
+    EXPECT_GT(rot_applied, 400);
+    EXPECT_GT(kept_mid_motion, 5000);
+    EXPECT_GT(rest_ticks, 40000);  // measured 54 053
+    EXPECT_GT(worst_v, 0.999);  // the limits were actually reached
+    EXPECT_GT(worst_a, 0.999);
+    EXPECT_GT(worst_w, 0.999);
+    EXPECT_GT(worst_dw, 0.999);
+    EXPECT_EQ(tilt_switch_moving, 0);
+    EXPECT_GT(tilt_switches, 300);  // measured 425
+    EXPECT_GT(worst_tilt, 0.3);     // compensation was on (measured 0.345; a 4.5 m/s^2 limit allows 0.476)
 }
 
 namespace {
@@ -189,6 +310,30 @@ TEST(Ctrl, RejectedSetpointKeepsTheLastTarget)
     bc = cfg;
     bc.dt = NAN;
     EXPECT_EQ(slosh_ctrl_init(&tmp, &bc), SLOSH_E_NONFINITE);
+}
+
+// A move whose equal longest stages cannot fit the FIR buffers (here the
+// rotation: 4.72 rad at 2.26 rad/s^2 needs two 1446-sample stages, 4398 of
+// the 4096 values) is rejected with SLOSH_E_RANGE and leaves the tick at rest;
+// a larger acceleration limit makes the same target fit. (The property test
+// below counts such setpoints apart from the invalid ones.)
+TEST(Ctrl, MoveTooLongForTheBuffersIsRejected)
+{
+    slosh_ctrl_config cfg;
+    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    cfg.initial_gamma = 2.695423815676067;
+    auto c = make_ctrl(cfg);
+    slosh_setpoint sp{{0, 0, 0}, -2.0288429551508487, cfg.lin, {3.7711480798130967, 2.2563604799623009, 110.81939604122329, 0}, 1};
+    EXPECT_TRUE(fits_with_larger_buffers(*c, sp));
+    slosh_ctrl_output o;
+    EXPECT_EQ(slosh_ctrl_check_setpoint(c.get(), &sp), SLOSH_OK);  // the state-free checks pass
+    EXPECT_EQ(slosh_ctrl_step(c.get(), &sp, &o), SLOSH_E_RANGE);
+    EXPECT_TRUE(o.flags & SLOSH_CTRL_REJECTED);
+    EXPECT_FALSE(o.flags & SLOSH_CTRL_MOVING);
+    EXPECT_EQ(o.gamma, cfg.initial_gamma);
+    sp.rot.acc = 4.0;
+    EXPECT_EQ(slosh_ctrl_step(c.get(), &sp, &o), SLOSH_OK);
+    EXPECT_TRUE(o.flags & SLOSH_CTRL_MOVING);
 }
 
 // With the rotation centre at the first-mode mass, a compensated move leaves
