@@ -1,7 +1,9 @@
 // Validation against the measured heights in tests/data/validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "json.hpp"
@@ -36,7 +38,21 @@ TEST(Validation, IndicesOfAnalyticTraces)
     EXPECT_NEAR(idx.peak_measured, b, 1e-12);
 }
 
-TEST(Validation, MeasuredDataSupportsThePapersFindings)
+// What the 24 measured runs (h/R = 80/49 = 1.63) show, against the paper's
+// h/R = 1.6 tables. Where they agree: more modes give a higher estimate
+// (section 7.3.1), and R tan(beta) bounds the x-y formula. Where they depart:
+//  - PMD N=3: eps spans -13.15 % (RD_2D_0.3m_6.5s_720deg) to 34.30 %, mean |eps|
+//    11.45 %, wider on both sides than the paper's -6.65 ... 24.55 % (Table 9;
+//    -15.39 ... 24.55 % over N = 1..3, Table 5);
+//  - PEN-tan: eps spans -7.53 % to 34.26 %, mean |eps| 11.39 %, and it does not
+//    over-estimate on 5 of the 24 runs (the three RD 720 deg runs,
+//    Tilt_RD_2D_0.3m_7.5s_30deg, Tilt_TRD_2D_0.3m_3s_30deg), where the paper
+//    finds eps > 0 in all cases (1.20 ... 25.38 %, Table 7; at h/R = 0.6 and 1
+//    its Tables 11 and 13 have negative values too).
+// The bounds sit about one percentage point outside the measured values, so
+// a model change that moves any of them fails here (the golden test below
+// pins every run to 0.01).
+TEST(Validation, MeasuredDataAgainstThePapersFindings)
 {
     const std::vector<std::string> runs = list_validation_runs(kData);
     ASSERT_EQ(runs.size(), 24u);
@@ -46,6 +62,8 @@ TEST(Validation, MeasuredDataSupportsThePapersFindings)
     for (const auto &c : cfgs)
         for (const auto &r : runs) eps[c.label].push_back(validate_run(r, c).idx.eps);
     double mean_abs_pmd3 = 0, mean_abs_pen = 0;
+    double min_pmd3 = 1e9, max_pmd3 = -1e9, min_pen = 1e9, max_pen = -1e9;
+    int pen_under = 0;
     for (size_t i = 0; i < runs.size(); ++i) {
         SCOPED_TRACE(runs[i]);
         // More modes, higher estimate (paper, section 7.3.1).
@@ -53,14 +71,25 @@ TEST(Validation, MeasuredDataSupportsThePapersFindings)
         EXPECT_LE(eps["PMD N=2"][i], eps["PMD N=3"][i]);
         // R tan(beta) >= R sqrt(tan^2 phi_y + tan^2 phi_x) pointwise, so its peak is too.
         EXPECT_GE(eps["PEN-tan"][i], eps["PEN-tan-xy"][i] - 1e-9);
-        // Within the accuracy band the paper reports for these models.
-        EXPECT_GT(eps["PMD N=3"][i], -25.0);
-        EXPECT_LT(eps["PMD N=3"][i], 40.0);
-        mean_abs_pmd3 += std::fabs(eps["PMD N=3"][i]) / static_cast<double>(runs.size());
-        mean_abs_pen += std::fabs(eps["PEN-tan"][i]) / static_cast<double>(runs.size());
+        const double pmd3 = eps["PMD N=3"][i], pen = eps["PEN-tan"][i];
+        min_pmd3 = std::min(min_pmd3, pmd3);
+        max_pmd3 = std::max(max_pmd3, pmd3);
+        min_pen = std::min(min_pen, pen);
+        max_pen = std::max(max_pen, pen);
+        pen_under += pen < 0;
+        mean_abs_pmd3 += std::fabs(pmd3) / static_cast<double>(runs.size());
+        mean_abs_pen += std::fabs(pen) / static_cast<double>(runs.size());
     }
-    EXPECT_LT(mean_abs_pmd3, 15.0);
-    EXPECT_LT(mean_abs_pen, 15.0);
+    std::printf("eps over 24 runs: PMD N=3 %.2f ... %.2f %% (mean |eps| %.2f %%), PEN-tan %.2f ... %.2f %% "
+                "(mean |eps| %.2f %%, negative on %d runs)\n",
+                min_pmd3, max_pmd3, mean_abs_pmd3, min_pen, max_pen, mean_abs_pen, pen_under);
+    EXPECT_GT(min_pmd3, -14.5);  // measured -13.15
+    EXPECT_LT(max_pmd3, 35.5);   // measured 34.30
+    EXPECT_GT(min_pen, -8.5);    // measured -7.53
+    EXPECT_LT(max_pen, 35.5);    // measured 34.26
+    EXPECT_NEAR(mean_abs_pmd3, 11.45, 0.5);
+    EXPECT_NEAR(mean_abs_pen, 11.39, 0.5);
+    EXPECT_EQ(pen_under, 5);  // the paper: none
 }
 
 // Regression guard: every run's eps and lambda stay within 0.01 percentage
