@@ -116,11 +116,25 @@ void report_and_check(const char *name, const Worst &w)
                 " flag mismatches %d\n",
                 name, w.pos, w.vel, w.acc, w.tilt, w.quat, w.omega, w.domega, w.eta_trace * 1e3, w.eta_peak * 1e3,
                 w.peak_pmd * 1e3, w.peak_pen * 1e3, w.flag_mismatch);
+    // Requirements: 1 um, 1e-4 rad, 0.1 mm (trace) and 0.05 mm (peak).
     EXPECT_LE(w.pos, 1e-6) << name;
     EXPECT_LE(w.tilt, 1e-4) << name;
     EXPECT_LE(w.quat, 1e-4) << name;
     EXPECT_LE(w.eta_trace, 0.1e-3) << name;
     EXPECT_LE(w.eta_peak, 0.05e-3) << name;
+    // Regression guards, 3-4 x the worst measured over both scenarios (line; retargets):
+    // position 7.95e-9 / 1.02e-8 m, velocity 2.61e-8 / 3.31e-8 m/s, acceleration 1.53e-6 / 1.31e-6 m/s^2,
+    // tilt 1.26e-8 / 1.73e-8 rad, quaternion 4.93e-9 / 5.46e-9, omega 3.19e-7 / 3.63e-7 rad/s,
+    // domega 3.05e-5 / 3.50e-5 rad/s^2, height trace 6.98e-8 / 7.02e-7 m, peak 1.67e-8 / 5.57e-8 m.
+    EXPECT_LE(w.pos, 4e-8) << name;
+    EXPECT_LE(w.vel, 1.2e-7) << name;
+    EXPECT_LE(w.acc, 6e-6) << name;
+    EXPECT_LE(w.tilt, 6e-8) << name;
+    EXPECT_LE(w.quat, 2e-8) << name;
+    EXPECT_LE(w.omega, 1.2e-6) << name;
+    EXPECT_LE(w.domega, 1.2e-4) << name;
+    EXPECT_LE(w.eta_trace, 2.5e-6) << name;
+    EXPECT_LE(w.eta_peak, 2e-7) << name;
     EXPECT_EQ(w.status_mismatch, 0) << name;
     EXPECT_EQ(w.flag_mismatch, 0) << name;
 }

@@ -152,6 +152,8 @@ TEST(EstimatorQ31, PaperPathsWithinBoundsOfTheDoubleBuild)
         }
     std::printf("paper paths: worst |peak diff| %.3e mm (bound 0.05), worst trace diff %.3e mm (bound 0.1)\n",
                 worst_peak * 1e3, worst_trace * 1e3);
+    // Regression guard on the peak, about 3 x the measured 1.82e-3 mm (the trace's 1.75e-2 mm is within 6 x of its bound).
+    EXPECT_LE(worst_peak, 6e-6);
 }
 
 TEST(EstimatorQ31, ValidationMotionsWithinBoundsOfTheDoubleBuild)
@@ -176,6 +178,9 @@ TEST(EstimatorQ31, ValidationMotionsWithinBoundsOfTheDoubleBuild)
         }
     std::printf("validation motions (24 runs, PMD N=3 and PEN-tan): worst |peak diff| %.3e mm, worst trace diff %.3e mm\n",
                 worst_peak * 1e3, worst_trace * 1e3);
+    // Regression guards, about 4 x the measured 2.36e-4 mm (peak) and 1.07e-3 mm (trace).
+    EXPECT_LE(worst_peak, 1e-6);
+    EXPECT_LE(worst_trace, 4e-6);
 }
 
 namespace {

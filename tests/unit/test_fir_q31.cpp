@@ -122,6 +122,8 @@ TEST(FirQ31, EveryLevelHasSnrAbove100dB)
         EXPECT_TRUE(s.rest_exact) << c.name;
     }
     std::printf("worst FIR level SNR: %.1f dB (bound 100 dB)\n", worst);
+    // Regression guard: measured 159.3 dB (order 4 + zero stage, level 4); 150 dB is 3 x that error in amplitude.
+    EXPECT_GE(worst, 150.0);
 }
 
 TEST(FirQ31, RejectsBadConfiguration)

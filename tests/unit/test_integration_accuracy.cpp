@@ -1,6 +1,7 @@
 // The fixed-step estimator (RK4 at 1 kHz on 1 kHz samples) against an
 // adaptive Dormand-Prince reference (rtol 1e-10) that evaluates the paper
-// paths exactly at every stage time. Requirement: peak-height error <= 0.5 %.
+// paths exactly at every stage time. Requirement: peak-height error <= 0.5 %;
+// regression guards near the measured errors (peak 0.01 %, trace 0.025 mm).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,7 +86,7 @@ TEST(IntegrationAccuracy, FixedStepMatchesAdaptiveReferenceOnPaperPaths)
     };
     const Cfg cfgs[] = {{"PMD", SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD}, {"PEN-tan", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN},
                         {"PEN-vert", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_VERT}};
-    double worst = 0;
+    double worst = 0, worst_trace = 0;
     for (const Cfg &c : cfgs)
         for (PaperPath path : all_paper_paths()) {
             const Result r = compare(path, c.m, c.f);
@@ -95,6 +96,10 @@ TEST(IntegrationAccuracy, FixedStepMatchesAdaptiveReferenceOnPaperPaths)
                         r.trace_err * 1e3);
             EXPECT_LE(peak_err, 0.005) << c.name << " " << paper_path_name(path);
             worst = std::max(worst, peak_err);
+            worst_trace = std::max(worst_trace, r.trace_err);
         }
-    std::printf("worst peak-height error: %.2e %%\n", worst * 100);
+    std::printf("worst peak-height error: %.2e %%, worst trace error %.2e mm\n", worst * 100, worst_trace * 1e3);
+    // Regression guards, about 4 x the measured worst: peak 2.52e-3 % (PEN-tan Se), trace 6.03e-3 mm (PMD Sc).
+    EXPECT_LE(worst, 1e-4);
+    EXPECT_LE(worst_trace, 2.5e-5);
 }

@@ -92,7 +92,8 @@ TEST(PlannerQ31, DesignedLengthsMatchTheFloatRule)
         }
     }
     std::printf("stage lengths: %d of %d differ from the float rule, by one sample\n", differ, total);
-    EXPECT_LE(differ, total / 200);
+    // Requirement: at most one sample apart (checked above); regression guard: none differ (measured 0 of 12 000).
+    EXPECT_EQ(differ, 0);
 }
 
 TEST(PlannerQ31, FollowsTheFloatPlannerThroughRetargets)
@@ -165,6 +166,8 @@ TEST(PlannerQ31, FollowsTheFloatPlannerThroughRetargets)
         EXPECT_EQ(rejected_same, 0);
     }
     std::printf("planner: worst level SNR %.1f dB\n", worst_db);
+    // Regression guard: measured 150.8 dB (order 4, level 4); 141 dB is 3 x that error in amplitude.
+    EXPECT_GE(worst_db, 141.0);
 }
 
 TEST(PlannerQ31, RejectsBadTargetsAndLimits)

@@ -1,7 +1,8 @@
 // Fixed-point tilt law (slosh_tilt_q31.h) against the double law: angles
 // within 1e-4 rad (tilt, alpha, and the rotation between the two orientations),
 // angular velocity and acceleration within 1e-4 of their scale, over random
-// planned states including saturated tilts and the law switched off.
+// planned states including saturated tilts and the law switched off; and, as a
+// regression guard, within about 4 x the errors measured now.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -87,9 +88,14 @@ TEST(TiltQ31, MatchesTheDoubleLaw)
     }
     std::printf("tilt law: worst angle error %.2e rad (bound 1e-4), omega %.2e, domega %.2e of scale; %d saturated\n",
                 worst_angle, worst_rate, worst_acc, saturated);
+    // Requirement: 1e-4 (rad, and of the rate scale).
     EXPECT_LE(worst_angle, 1e-4);
     EXPECT_LE(worst_rate, 1e-4);
     EXPECT_LE(worst_acc, 1e-4);
+    // Regression guards, about 4 x the measured values (2.66e-8 rad, 8.73e-8, 1.11e-6).
+    EXPECT_LE(worst_angle, 1e-7);
+    EXPECT_LE(worst_rate, 3.5e-7);
+    EXPECT_LE(worst_acc, 4.5e-6);
     EXPECT_GT(saturated, 100);
 }
 
