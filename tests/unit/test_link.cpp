@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <cstring>
 #include <random>
@@ -77,27 +78,43 @@ TEST(Link, RoundTripAllSizes)
     EXPECT_EQ(slosh_link_encode(&big, out, 11), 0u);  // capacity too small
 }
 
-// Every single-byte corruption of a frame is rejected, and the good frame
-// right behind it still arrives.
+// Every single-byte corruption of a frame (each of its 18 positions replaced
+// by each of the 255 other values) is rejected, and the good frame right
+// behind it still arrives. A corrupted LEN that claims more bytes than the
+// two frames hold keeps the parser waiting, so the good frame arrives only
+// once enough later bytes follow: here zero padding, as in the PIL slots
+// (at most SLOSH_LINK_MAX_FRAME bytes are needed). Those cases are counted.
 TEST(Link, CorruptedBytesAreRejectedAndTheNextFrameSurvives)
 {
     const std::vector<uint8_t> payload = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
     const auto good = frame_bytes(SLOSH_LINK_TICK, 7, payload);
+    int tried = 0, needed_padding = 0;
     for (size_t i = 0; i < good.size(); ++i)
-        for (uint8_t flip : {0x01, 0x80, 0xFF}) {
+        for (int f = 1; f < 256; ++f) {
+            const uint8_t flip = static_cast<uint8_t>(f);
+            ++tried;
             slosh_link_parser p;
             slosh_link_parser_init(&p);
             auto bad = frame_bytes(SLOSH_LINK_TICK, 6, payload);
             bad[i] ^= flip;
             auto stream = bad;
             stream.insert(stream.end(), good.begin(), good.end());
-            const auto got = feed(p, stream);
+            auto got = feed(p, stream);
+            if (got.empty()) {
+                ++needed_padding;
+                got = feed(p, std::vector<uint8_t>(SLOSH_LINK_MAX_FRAME, 0));
+            }
             ASSERT_EQ(got.size(), 1u) << "byte " << i << " flip " << int(flip);
             EXPECT_EQ(got[0].seq, 7);
             EXPECT_EQ(std::memcmp(got[0].payload, payload.data(), payload.size()), 0);
             const slosh_link_stats &s = p.stats;
-            EXPECT_GT(s.bad_crc + s.oversized + s.bad_type + s.truncated + s.skipped, 0u);
+            ASSERT_GT(s.bad_crc + s.oversized + s.bad_type + s.truncated + s.skipped, 0u)
+                << "byte " << i << " flip " << int(flip);
         }
+    std::printf("%d single-byte corruptions rejected; in %d of them (a longer LEN) the good frame behind waited "
+                "for later bytes\n", tried, needed_padding);
+    EXPECT_EQ(tried, 18 * 255);
+    EXPECT_EQ(needed_padding, 72);  // LEN 29..100: a frame longer than the 36 bytes present
 }
 
 TEST(Link, TruncatedOversizedRepeatedAndOutOfOrder)
