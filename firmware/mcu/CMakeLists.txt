@@ -46,14 +46,17 @@ slosh_add_image(bench softfloat)
 add_custom_command(TARGET slosh_controller POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller> VERBATIM)
 add_custom_command(TARGET slosh_controller_q31 POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller_q31> VERBATIM)
 
-# Image checks (run on the host by CTest): no heap, no stdio, size budget.
-add_test(NAME controller_image_check
-  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_controller>)
-# The fixed-point image must also hold no floating-point instruction or call.
-add_test(NAME controller_q31_image_check
-  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_controller_q31>)
-add_test(NAME pil_q31_image_check
-  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_pil_q31>)
+# Image checks (run on the host by CTest), for every image: no heap, no stdio,
+# size budget. The fixed-point images must also hold no floating-point
+# instruction or call.
+foreach(image controller pil bench)
+  add_test(NAME ${image}_image_check
+    COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_${image}>)
+  add_test(NAME ${image}_q31_image_check
+    COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_${image}_q31>)
+endforeach()
+add_test(NAME bench_softfloat_image_check
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_bench_softfloat>)
 # ... and the check must notice one (the float image).
 add_test(NAME no_float_check_rejects_float_image
   COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_controller>)
@@ -70,8 +73,23 @@ add_test(NAME controller_image_check_rejects_heap
 set_tests_properties(controller_image_check_rejects_heap PROPERTIES WILL_FAIL TRUE FIXTURES_REQUIRED heap_probe)
 
 # Smoke run under QEMU: boots, runs the built-in scenario at 1 kHz SysTick,
-# exits through semihosting with 0 on success. -icount makes it deterministic.
+# exits through semihosting with 0 on success. -icount makes it deterministic,
+# so the tick count and the peak heights (the README's figures) are matched exactly.
 find_program(QEMU_SYSTEM_ARM qemu-system-arm)
+option(SLOSH_ALLOW_NO_QEMU "Configure without qemu-system-arm (a warning; the QEMU and PIL tests are then not registered)" OFF)
+set(slosh_have_qemu FALSE)
+if(QEMU_SYSTEM_ARM AND EXISTS "${QEMU_SYSTEM_ARM}")
+  set(slosh_have_qemu TRUE)
+elseif(SLOSH_ALLOW_NO_QEMU)
+  message(WARNING "\n*** qemu-system-arm not found (QEMU_SYSTEM_ARM='${QEMU_SYSTEM_ARM}'): the QEMU smoke runs, "
+                  "instruction-count guards and PIL tests are NOT registered and will NOT run "
+                  "(SLOSH_ALLOW_NO_QEMU=ON). ***\n")
+else()
+  message(FATAL_ERROR "qemu-system-arm not found (QEMU_SYSTEM_ARM='${QEMU_SYSTEM_ARM}'): the QEMU smoke runs, "
+                      "instruction-count guards and PIL tests need it. Install it (scripts/setup.sh), pass "
+                      "-DQEMU_SYSTEM_ARM=/path/to/qemu-system-arm, or configure with -DSLOSH_ALLOW_NO_QEMU=ON to "
+                      "build the images without those tests.")
+endif()
 # One deterministic QEMU run of an image, passing when its output matches `pattern`.
 function(slosh_qemu_test name image pattern)
   add_test(NAME ${name}
@@ -80,19 +98,44 @@ function(slosh_qemu_test name image pattern)
             -kernel $<TARGET_FILE:${image}>)
   set_tests_properties(${name} PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "${pattern}")
 endfunction()
-if(QEMU_SYSTEM_ARM)
-  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks [0-9]+.*, ok")
-  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks [0-9]+.*, ok")
-  slosh_qemu_test(controller_instruction_counts slosh_bench "float build.*\n.*\nfull tick: [0-9]+ instructions")
-  slosh_qemu_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build.*\n.*\nfull tick: [0-9]+ instructions")
-  slosh_qemu_test(controller_softfloat_instruction_counts slosh_bench_softfloat
-    "emulated float.*\n.*\nfull tick: [0-9]+ instructions")
+# Instruction counts of a bench image, each within SLOSH_COUNT_BAND_PERCENT of
+# the value measured when the reference was set (the README's table). The
+# counts are deterministic under -icount; the band lets small intended changes
+# through and catches regressions. "label=count|label=count|...".
+set(SLOSH_COUNT_BAND_PERCENT 5)
+function(slosh_count_test name image header counts)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DQEMU=${QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:${image}> "-DHEADER=${header}"
+            -DBAND_PERCENT=${SLOSH_COUNT_BAND_PERCENT} "-DEXPECT=${counts}"
+            -P ${CMAKE_SOURCE_DIR}/tests/mcu/check_counts.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 150)
+endfunction()
+if(slosh_have_qemu)
+  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
+  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
+  slosh_count_test(controller_instruction_counts slosh_bench "float build, Cortex-M4F"
+    "full tick=9691|FIR planners (3 axes + rotation)=2541|tilt law with rates=829|PMD N=3 estimator step=3336|PEN N=1 estimator step=1940")
+  slosh_count_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build, Cortex-M4F"
+    "full tick=46387|FIR planners (3 axes + rotation)=5704|tilt law with rates=8005|PMD N=3 estimator step=17091|PEN N=1 estimator step=10849|PMD mode acceleration (one of 12 per step)=1220|PEN mode acceleration (one of 4 per step)=2432|primitive: exact 64-bit square root=372|primitive: CORDIC atan2=560|primitive: polynomial sin and cos=397|primitive: Newton reciprocal=108|primitive: 64-bit division (slosh_fx_div)=98")
+  slosh_count_test(controller_softfloat_instruction_counts slosh_bench_softfloat "float build, emulated float"
+    "full tick=127799|FIR planners (3 axes + rotation)=10768|tilt law with rates=19211|PMD N=3 estimator step=67165|PEN N=1 estimator step=36473")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first):
 # the float image against the double build within tolerances, the fixed image
-# against the host fixed-point build bit for bit.
-if(QEMU_SYSTEM_ARM AND EXISTS "${SLOSH_HOST_TOOL}")
+# against the host fixed-point build bit for bit. The runs are lockstep and
+# QEMU runs with -icount, so the firmware's link counters are exact.
+if(slosh_have_qemu AND NOT SLOSH_HOST_TOOL)
+  message(WARNING "SLOSH_HOST_TOOL is not set: the PIL tests are replaced by the failing placeholder pil_tests_not_registered")
+  add_test(NAME pil_tests_not_registered
+    COMMAND ${CMAKE_COMMAND} "-DMESSAGE=SLOSH_HOST_TOOL (the host build's slosh) was not set at configure time: the PIL tests were not registered"
+            -P ${CMAKE_SOURCE_DIR}/tests/mcu/fail_with_message.cmake)
+elseif(slosh_have_qemu)
+  # Registered even when the tool is not built yet: CTest then reports the runs as failed, not absent.
+  if(NOT EXISTS "${SLOSH_HOST_TOOL}")
+    message(WARNING "SLOSH_HOST_TOOL '${SLOSH_HOST_TOOL}' does not exist yet: build the host preset before running the PIL tests")
+  endif()
+  set(zero "oversized=0 bad_type=0 truncated=0 repeated=0 out_of_order=0 gaps=0 rejected_setpoints=0")
   foreach(build float fixed)
     if(build STREQUAL "float")
       set(image $<TARGET_FILE:slosh_pil>)
@@ -101,18 +144,19 @@ if(QEMU_SYSTEM_ARM AND EXISTS "${SLOSH_HOST_TOOL}")
     else()
       set(image $<TARGET_FILE:slosh_pil_q31>)
       set(suffix "_q31")
-      set(verdict "0 of [0-9]+ output frames differ.*bit-identical, match")
+      set(verdict "0 of 2500 output frames differ.*bit-identical, match")
     endif()
     set(pil ${SLOSH_HOST_TOOL} pil --build ${build} --elf ${image} --qemu ${QEMU_SYSTEM_ARM})
     add_test(NAME pil${suffix}_line COMMAND ${pil} --scenario line)
     add_test(NAME pil${suffix}_stop_on_silent_host COMMAND ${pil} --scenario stop)
     add_test(NAME pil${suffix}_link_faults
       COMMAND ${pil} --corrupt-every 7 --repeat-every 11 --silence-from 500 --silence-ticks 150)
-    set_tests_properties(pil${suffix}_line PROPERTIES PASS_REGULAR_EXPRESSION "frames=2500 .*timeouts=0.*\n.*${verdict}")
+    set_tests_properties(pil${suffix}_line PROPERTIES
+      PASS_REGULAR_EXPRESSION "ticks=2500 frames=2500 bad_crc=0 ${zero} timeouts=0 .*\n.*${verdict}")
     set_tests_properties(pil${suffix}_stop_on_silent_host PROPERTIES
-      PASS_REGULAR_EXPRESSION "frames=300 .*timeouts=1.*\n.*${verdict}")
+      PASS_REGULAR_EXPRESSION "ticks=2500 frames=300 bad_crc=0 ${zero} timeouts=1 .*\n.*${verdict}")
     set_tests_properties(pil${suffix}_link_faults PROPERTIES
-      PASS_REGULAR_EXPRESSION "bad_crc=[1-9][0-9]* .*repeated=[1-9][0-9]* .*gaps=[1-9][0-9]* .*timeouts=1.*\n.*${verdict}")
+      PASS_REGULAR_EXPRESSION "ticks=2500 frames=1861 bad_crc=224 oversized=0 bad_type=56 truncated=56 repeated=153 out_of_order=0 gaps=276 rejected_setpoints=0 timeouts=1 .*\n.*${verdict}")
     set_tests_properties(pil${suffix}_line pil${suffix}_stop_on_silent_host pil${suffix}_link_faults PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
