@@ -236,13 +236,32 @@ TEST(Cli, ValidateWritesJson)
     EXPECT_NE(slurp(js).find("\"runs\""), std::string::npos);
 }
 
+// --realtime runs the tick against the wall clock and reports the misses it
+// counted; how many depends on the machine's load, so only the report is checked.
+TEST(Cli, OnlineRealtimeReportsWallClockMisses)
+{
+    const std::string out = tmp("online_rt.csv");
+    const CliRun r = slosh("online --to 0.2,0,0 --realtime --out " + out);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const size_t at = r.out.find("wall clock at 1000 Hz: ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    long misses = -1;
+    const size_t m = r.out.find("deadline misses ", at);
+    ASSERT_NE(m, std::string::npos) << r.out;
+    misses = std::stol(r.out.substr(m + 16));
+    std::printf("realtime run: %ld deadline misses\n", misses);
+    EXPECT_GE(misses, 0);
+}
+
 TEST(Cli, OnlineWritesCommandedMotionThatEstimatesAgain)
 {
     const std::string out = tmp("online.csv"), png = tmp("online.png"), eta = tmp("online_eta.csv");
     std::remove(out.c_str());
     CliRun r = slosh("online --to 0.5,0,0 --rotate 180 --pivot-at-pendulum --out " + out + " --plot " + png);
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.out.find("deadline misses 0"), std::string::npos) << r.out;
+    // The default run is on the simulated clock, where no deadline is timed, so its
+    // "deadline misses 0" proves nothing: the miss path is tested in test_ctrl_runner.
+    EXPECT_NE(r.out.find("simulated clock at 1000 Hz"), std::string::npos) << r.out;
     EXPECT_NE(slurp(out).find("qw,qx,qy,qz,wx,wy,wz,dwx,dwy,dwz,eta_pmd,eta_pen"), std::string::npos);
     int w, h, distinct;
     EXPECT_TRUE(read_png(png, &w, &h, &distinct));
