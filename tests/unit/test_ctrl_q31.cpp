@@ -272,6 +272,7 @@ TEST(CtrlQ31, PropertyRandomSetpoints)
                 accepted, rejected, ceiling, worst_v, worst_a, worst_tilt, cfg.tilt_max);
     EXPECT_GT(accepted, 500);
     EXPECT_GT(rejected, 250);
-    EXPECT_GT(worst_a, 0.5);
-    EXPECT_GT(worst_tilt, 0.1);  // compensation was on for part of the run
+    EXPECT_GT(worst_v, 1 - 1e-6);  // the velocity limit is reached (measured 1.000000)
+    EXPECT_GT(worst_a, 0.95);      // measured 0.980
+    EXPECT_GT(worst_tilt, 0.2);    // compensation was on for part of the run (measured 0.226)
 }
