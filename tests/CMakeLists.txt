@@ -64,3 +64,4 @@ target_compile_definitions(test_golden PRIVATE
   SLOSH_GOLDEN_TICK_F32="$<TARGET_FILE:golden_tick_f32>"
   SLOSH_GOLDEN_TICK_Q31="$<TARGET_FILE:golden_tick_q31>"
   SLOSH_GOLDEN_ESTIMATOR="$<TARGET_FILE:golden_estimator>")
+slosh_add_test(test_ctrl_runner)
