@@ -4,8 +4,13 @@
 #         -DBAND_PERCENT=<band> -DEXPECT="<label>=<count>|<label>=<count>|..." -P check_counts.cmake
 # <label> is the text before ": N instructions per call" in the image's output.
 # Every count is printed with its reference; any count outside
-# reference * (1 +- BAND_PERCENT/100), a missing label, a calibration other
-# than 1000 or a non-zero exit fails the test. QEMU is killed after 120 s.
+# reference * (1 +- BAND_PERCENT/100), widened to at least +-40 instructions,
+# a missing label, a calibration other than 1000 or a non-zero exit fails the
+# test. QEMU is killed after 120 s. The 40: the image reads SysTick, one count
+# per 40 instructions, so a part whose loop costs close to a multiple of 40
+# can read one count high or low on every call depending on where the code
+# and its start phase land (seen: CORDIC atan2 560 or 600 after an unrelated
+# change elsewhere in the image).
 foreach(v QEMU ELF HEADER BAND_PERCENT EXPECT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "check_counts.cmake: -D${v}=... is required")
@@ -54,6 +59,9 @@ foreach(pair IN LISTS pairs)
   endif()
   math(EXPR lhs "${diff} * 100")
   math(EXPR rhs "${ref} * ${BAND_PERCENT}")
+  if(rhs LESS 4000)
+    set(rhs 4000)  # one SysTick count: 40 instructions
+  endif()
   math(EXPR lo "${ref} - ${rhs} / 100")
   math(EXPR hi "${ref} + ${rhs} / 100")
   if(lhs GREATER rhs)
