@@ -9,6 +9,9 @@ add_library(slosh_host STATIC
   src/motion_csv.cpp
   src/simulate.cpp
   src/json.cpp
+  src/signal_cleanup.cpp
+  src/temp_dir.cpp
+  src/file_names.cpp
   src/atomic_file.cpp
   src/plot.cpp
   src/trace_output.cpp
