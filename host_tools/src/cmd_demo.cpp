@@ -29,9 +29,8 @@ int cmd_demo(const std::vector<std::string> &argv)
     valued.insert("out-dir");
     const Args a(argv, valued, {});
     const std::string dir = a.str("out-dir", "out/demo");
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw UsageError("--out-dir: cannot create " + dir + ": " + ec.message());
+    OutputTransaction txn;  // every file of the demo, written together at the end
+    txn.folder("--out-dir", dir);
     const slosh_params p3 = params_from_args(a, 3), p1 = params_from_args(a, 1);
     EstimateSettings pmd, pen;
     pmd.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
@@ -52,11 +51,11 @@ int cmd_demo(const std::vector<std::string> &argv)
         const HeightTrace a_tr = simulate_motion(m, p3, pmd), b_tr = simulate_motion(m, p1, pen);
         const std::string name = paper_path_name(path);
         const std::string base = (std::filesystem::path(dir) / name).string();
-        AtomicFile csv(base + ".csv");
-        csv.stream() << "t,eta_pmd,eta_pen_tan\n";
+        std::ostream &csv = txn.stream("--out-dir", base + ".csv");
+        csv << "t,eta_pmd,eta_pen_tan\n";
         for (size_t i = 0; i < a_tr.t.size(); ++i) {
             std::snprintf(buf, sizeof buf, "%.6f,%.9g,%.9g\n", a_tr.t[i], a_tr.eta[i], b_tr.eta[i]);
-            csv.stream() << buf;
+            csv << buf;
         }
         PlotSpec plot;
         plot.title = "Path " + name + " (Table 3), T = " + std::to_string(T).substr(0, 3) + " s";
@@ -67,8 +66,7 @@ int cmd_demo(const std::vector<std::string> &argv)
         for (double e : a_tr.eta) s1.y.push_back(e * 1e3);
         for (double e : b_tr.eta) s2.y.push_back(e * 1e3);
         plot.series = {s1, s2};
-        plot_png(base + ".png", plot);
-        csv.commit();
+        plot_png(txn.file("--out-dir", base + ".png"), plot);
         const TraceSummary sa = summarize(a_tr), sb = summarize(b_tr);
         std::snprintf(buf, sizeof buf, "| %s | %s | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |\n", name.c_str(),
                       rotation_kind_name(m.kind), T, sa.max_motion * 1e3, sa.max_rest * 1e3, sa.mean_rest * 1e3,
@@ -76,7 +74,8 @@ int cmd_demo(const std::vector<std::string> &argv)
         md << buf;
     }
     const std::string summary = (std::filesystem::path(dir) / "summary.md").string();
-    write_file_atomic(summary, md.str());
+    txn.stream("--out-dir", summary) << md.str();
+    txn.commit();
     std::fputs(md.str().c_str(), stdout);
     std::printf("\nwrote %s, <path>.csv and <path>.png for Se Sc Sg Te Tc Tg in %s\n", summary.c_str(), dir.c_str());
     return 0;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "atomic_file.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "motion_csv.hpp"
@@ -32,8 +33,10 @@ const char *const kEstimateHelp =
     "  --rest FACTOR   simulated rest after the motion, as a fraction of its duration (default 0.5)\n"
     "  --fixed-point   run the integer-only twin (pmd or pen; Q formats designed from the container\n"
     "                  and this motion's largest excitation) instead of the double estimator\n"
-    "  --out F         CSV: t,eta,eta_1..eta_N (metres); written only if everything succeeds\n"
+    "  --out F         CSV: t,eta,eta_1..eta_N (metres)\n"
     "  --plot F        PNG plot of eta(t)\n"
+    "Outputs are written together, only if everything succeeds; an output that is an input,\n"
+    "a symbolic link or a folder is refused (exit code 2).\n"
     "Container: --radius R (0.049) --height H (0.078) [m], --density, --viscosity, --gravity.\n"
     "Prints max eta during the motion and max/mean eta at rest.\n";
 
@@ -60,6 +63,11 @@ int cmd_estimate(const std::vector<std::string> &argv)
     std::string what;
     const bool by_path = a.has("path"), by_file = a.has("motion");
     if (by_path == by_file) throw UsageError("give exactly one of --path or --motion");
+    // Outputs are staged before any work and written together at the end.
+    OutputTransaction txn;
+    if (by_file) txn.input(a.required("motion"));
+    std::ostream &csv = txn.stream("--out", out);
+    const std::string png = a.has("plot") ? txn.file("--plot", a.required("plot")) : "";
     if (by_path) {
         PaperPath path;
         const std::string name = a.required("path");
@@ -86,7 +94,8 @@ int cmd_estimate(const std::vector<std::string> &argv)
     const HeightTrace tr = simulate_motion(motion, p, s);
     const std::string title = what + ", " + model_name(s.config.model) + " N=" + std::to_string(mc.n_modes) + ", " +
                               height_formula_name(s.config.formula);
-    write_trace_outputs(tr, out, a.str("plot", ""), title);
+    write_trace_outputs(tr, csv, png, title);
+    txn.commit();
 
     const TraceSummary sum = summarize(tr);
     double t_peak = 0, best = -1;

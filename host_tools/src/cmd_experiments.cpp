@@ -26,6 +26,8 @@ int cmd_experiments(const std::vector<std::string> &argv)
     valued.insert("markdown");
     const Args a(argv, valued, {});
     const slosh_params p = params_from_args(a, 3);
+    OutputTransaction txn;
+    std::ostream *table = a.has("markdown") ? &txn.stream("--markdown", a.required("markdown")) : nullptr;
     std::string md;
     char buf[1024];
     std::snprintf(buf, sizeof buf,
@@ -60,7 +62,10 @@ int cmd_experiments(const std::vector<std::string> &argv)
                   100 * worst_pmd, 100 * worst_pen, 100 * worst_pmd_base, 100 * worst_pen_base);
     md += buf;
     std::fputs(buf, stdout);
-    if (a.has("markdown")) write_file_atomic(a.str("markdown", ""), md);
+    if (table) {
+        *table << md;
+        txn.commit();
+    }
     return 0;
 }
 

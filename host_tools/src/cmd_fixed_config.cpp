@@ -23,7 +23,7 @@ int cmd_fixed_config(const std::vector<std::string> &argv)
     const slosh_ctrl_q31_config c = line_scenario_config_q31();
     const std::string src = scenario_q31_source(c, to_setpoint_q31(line_scenario_setpoint(), c));
     if (a.has("out")) {
-        AtomicFile f(a.str("out", ""));
+        AtomicFile f(a.str("out", ""), "--out");
         f.stream() << src;
         f.commit();
     } else {

@@ -97,12 +97,14 @@ int cmd_online(const std::vector<std::string> &argv)
            << "--amax must keep the tilt within " << cfg.tilt_max << " rad)";
         throw UsageError(os.str());
     }
+    OutputTransaction txn;  // both outputs or neither
+    std::ostream &csv = txn.stream("--out", out);
+    const std::string png = a.has("plot") ? txn.file("--plot", a.required("plot")) : "";
     const ClockMode mode = a.flag("realtime") ? ClockMode::WallClock : ClockMode::Simulated;
     const CommandedRun run = run_scenario(cfg, {{0, sp}}, rest, mode);
 
-    AtomicFile csv(out);
-    write_commanded_csv(csv.stream(), run);
-    if (a.has("plot")) {
+    write_commanded_csv(csv, run);
+    if (!png.empty()) {
         PlotSpec plot;
         plot.title = "slosh online: tilt " + tilt + (cfg.centre_at_pendulum ? ", centre at pendulum mass" : ", centre at base");
         plot.xlabel = "t [s]";
@@ -116,9 +118,9 @@ int cmd_online(const std::vector<std::string> &argv)
             pen.y.push_back(s.out.eta_pen * 1e3);
         }
         plot.series = {pmd, pen};
-        plot_png(a.str("plot", ""), plot);
+        plot_png(png, plot);
     }
-    csv.commit();
+    txn.commit();
 
     double peak_pmd = 0, peak_pen = 0, res_pmd = 0, res_pen = 0, acc = 0, tilt_max = 0;
     for (const auto &s : run.samples) {

@@ -81,6 +81,9 @@ int cmd_pil(const std::vector<std::string> &argv)
     const double tol = a.number("tolerance", 5e-6, true);  // positions and heights [m]
     const double qtol = 4 * tol;                             // quaternion components
     const std::string elf = a.str("elf", fixed ? "build/arm-m4f/slosh_pil_q31.elf" : "build/arm-m4f/slosh_pil.elf");
+    OutputTransaction txn;
+    txn.input(elf);
+    std::ostream *out = a.has("out") ? &txn.stream("--out", a.required("out")) : nullptr;
 
     // The images carry the line scenario's configuration built in (firmware/mcu/scenario.h).
     const slosh_ctrl_config cfg = line_scenario_config();
@@ -103,12 +106,11 @@ int cmd_pil(const std::vector<std::string> &argv)
     for (size_t k = 0; k < host.size() && k < pil.replies.size(); ++k) differing += !same_frame(host[k], pil.replies[k]);
     const bool complete = pil.exit_code == 0 && pil.replies.size() == host.size();
     const bool match = complete && (fixed ? differing == 0 : (d.pos <= tol && d.quat <= qtol && d.eta <= tol));
-    if (a.has("out")) {
+    if (out) {
         CommandedRun run;
         run.samples = pil_s;
-        AtomicFile f(a.str("out", ""));
-        write_commanded_csv(f.stream(), run);
-        f.commit();
+        write_commanded_csv(*out, run);
+        txn.commit();
     }
     std::printf("firmware: %s (exit code %d)\n", pil.firmware_report.c_str(), pil.exit_code);
     if (fixed)

@@ -26,7 +26,10 @@ const char *const kValidateHelp =
     "  --standard     evaluate the paper's configurations: PMD N=1,2,3, PEN-tan, PEN-tan-xy\n"
     "                 (instead of the one given by --model ...)\n"
     "  --json FILE    write every index and the summary as JSON\n"
-    "  --plot-dir D   one PNG per run: model against measured eta(t)\n"
+    "  --plot-dir D   one PNG per run: model against measured eta(t), <run>_<config>.png\n"
+    "                 (created if missing; other files in D are left alone)\n"
+    "The JSON file and all plots are written together, only if every run succeeds: a failed\n"
+    "run leaves D and the JSON file as they were.\n"
     "  --markdown     print the tables as Markdown\n";
 
 namespace {
@@ -56,7 +59,7 @@ Summary summarize_runs(const std::vector<ValidationRun> &runs)
     return s;
 }
 
-void plot_run(const std::string &dir, const ValidationRun &r, const std::string &label)
+void plot_run(OutputTransaction &txn, const std::string &dir, const ValidationRun &r, const std::string &label)
 {
     PlotSpec p = trace_plot(r.trace, r.name + ": " + label + " against measured", false);
     p.series[0].label = label;
@@ -75,7 +78,7 @@ void plot_run(const std::string &dir, const ValidationRun &r, const std::string 
     std::string fname = label;
     for (char &c : fname)
         if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    plot_png((std::filesystem::path(dir) / (r.name + "_" + fname + ".png")).string(), clipped);
+    plot_png(txn.file("--plot-dir", (std::filesystem::path(dir) / (r.name + "_" + fname + ".png")).string()), clipped);
 }
 
 }  // namespace
@@ -100,18 +103,19 @@ int cmd_validate(const std::vector<std::string> &argv)
                   height_formula_name(mc.settings.config.formula);
         configs.push_back(c);
     }
-    const std::string plot_dir = a.str("plot-dir", "");
-    if (!plot_dir.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(plot_dir, ec);
-        if (ec) throw UsageError("--plot-dir: cannot create " + plot_dir + ": " + ec.message());
-    }
+    // Every output (JSON and all plots) is staged and written together at the end.
+    OutputTransaction txn;
     const std::vector<std::string> dirs = list_validation_runs(data);
+    for (const auto &d : dirs)
+        for (const char *f : {"meta.json", "motion.csv", "measured.csv"}) txn.input(d + "/" + f);
+    std::ostream *json = a.has("json") ? &txn.stream("--json", a.required("json")) : nullptr;
+    const std::string plot_dir = a.str("plot-dir", "");
+    if (!plot_dir.empty()) txn.folder("--plot-dir", plot_dir);
     std::vector<std::vector<ValidationRun>> results(configs.size());
     for (size_t c = 0; c < configs.size(); ++c)
         for (const auto &d : dirs) {
             ValidationRun r = validate_run(d, configs[c]);
-            if (!plot_dir.empty()) plot_run(plot_dir, r, configs[c].label);
+            if (!plot_dir.empty()) plot_run(txn, plot_dir, r, configs[c].label);
             r.trace = HeightTrace();  // keep memory bounded
             results[c].push_back(std::move(r));
         }
@@ -162,7 +166,7 @@ int cmd_validate(const std::vector<std::string> &argv)
                     s.mean_eps, sep, s.mean_abs_eps, sep, s.min_eps, sep, s.max_eps, sep, s.mean_lambda, sep,
                     s.mean_abs_lambda, row_end());
     }
-    if (a.has("json")) {
+    if (json) {
         std::ostringstream js;
         js.precision(10);
         js << "{\n  \"data\": \"" << json_escape(data) << "\",\n  \"configs\": [\n";
@@ -184,8 +188,9 @@ int cmd_validate(const std::vector<std::string> &argv)
             js << "     ]}" << (c + 1 < configs.size() ? "," : "") << "\n";
         }
         js << "  ]\n}\n";
-        write_file_atomic(a.required("json"), js.str());
+        *json << js.str();
     }
+    txn.commit();
     return 0;
 }
 

@@ -30,7 +30,9 @@ const char *const kUsage =
     "  experiments the tilt paper's three experiments, with and without compensation\n"
     "  pil        the Cortex-M4F controller image (float or fixed) in the loop under QEMU\n"
     "  fixed-config the fixed-point images' designed configuration, as C source\n"
-    "exit codes: 0 success, 1 runtime failure, 2 bad input\n";
+    "exit codes: 0 success, 1 runtime failure, 2 bad input\n"
+    "outputs: all of a command's files are written together, only if it succeeds; an output that\n"
+    "is an input, a folder or a symbolic link (never written through) is refused with exit code 2\n";
 
 }  // namespace
 

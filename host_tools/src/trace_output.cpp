@@ -3,7 +3,6 @@
 
 #include <cstdio>
 
-#include "atomic_file.hpp"
 
 namespace slosh {
 
@@ -43,13 +42,11 @@ PlotSpec trace_plot(const HeightTrace &tr, const std::string &title, bool per_mo
     return p;
 }
 
-void write_trace_outputs(const HeightTrace &tr, const std::string &csv_path, const std::string &plot_path,
+void write_trace_outputs(const HeightTrace &tr, std::ostream &csv, const std::string &png_file,
                          const std::string &title)
 {
-    AtomicFile csv(csv_path);
-    write_trace_csv(csv.stream(), tr);
-    if (!plot_path.empty()) plot_png(plot_path, trace_plot(tr, title, true));
-    csv.commit();
+    write_trace_csv(csv, tr);
+    if (!png_file.empty()) plot_png(png_file, trace_plot(tr, title, true));
 }
 
 }  // namespace slosh

@@ -14,9 +14,9 @@ void write_trace_csv(std::ostream &out, const HeightTrace &tr);
 // Plot of eta(t) in mm (total and each mode), with the motion end marked.
 PlotSpec trace_plot(const HeightTrace &tr, const std::string &title, bool per_mode);
 
-// Writes the CSV and, if plot_path is not empty, the PNG; nothing is left
-// behind if either fails.
-void write_trace_outputs(const HeightTrace &tr, const std::string &csv_path, const std::string &plot_path,
+// Writes the CSV and, if png_file is not empty, the PNG (both typically
+// staged by an OutputTransaction the caller commits).
+void write_trace_outputs(const HeightTrace &tr, std::ostream &csv, const std::string &png_file,
                          const std::string &title);
 
 }  // namespace slosh

@@ -1,0 +1,287 @@
+// Robustness of the `slosh` tool against hostile file names, a target that
+// never answers, signals and failing runs: every command ends within a bounded
+// time with the documented exit code, runs nothing it was not asked to, and
+// leaves no partial output, temporary file or process behind.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "plot.hpp"
+
+extern char **environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const std::string &p)
+{
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream os;
+    os << f.rdbuf();
+    return os.str();
+}
+
+void write(const std::string &path, const std::string &text) { std::ofstream(path, std::ios::binary) << text; }
+
+bool exists(const std::string &p)
+{
+    struct stat st;
+    return ::lstat(p.c_str(), &st) == 0;
+}
+
+
+// A private folder per test, removed with everything in it.
+struct Scratch {
+    std::string dir;
+    Scratch()
+    {
+        std::string t = ::testing::TempDir() + "/slosh_robust_XXXXXX";
+        if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp");
+        dir = t;
+    }
+    ~Scratch()
+    {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+    }
+    std::string operator()(const std::string &name) const { return dir + "/" + name; }
+};
+
+// The names in a folder (empty if it does not exist).
+std::set<std::string> listing(const std::string &dir)
+{
+    std::set<std::string> names;
+    std::error_code ec;
+    for (const auto &e : fs::directory_iterator(dir, ec)) names.insert(e.path().filename().string());
+    return names;
+}
+
+// Processes a test must end on every path: killed by pid when the guard goes.
+struct PidGuard {
+    std::vector<pid_t> pids;
+    ~PidGuard()
+    {
+        for (pid_t p : pids)
+            if (p > 0) ::kill(p, SIGKILL);
+    }
+};
+
+struct CliRun {
+    int code = -1;    // exit code, -1 if ended by a signal
+    int signal = 0;   // the signal that ended it
+    bool timed_out = false;
+    double seconds = 0;
+    std::string out, err;
+};
+
+// Runs the tool with argv (no shell), extra environment entries and a hard
+// time limit; a run over the limit is killed by its pid. `on_start` is called
+// with the pid while it runs (e.g. to send it a signal).
+template <class OnStart>
+CliRun run_cli(const Scratch &s, const std::vector<std::string> &args, const std::vector<std::string> &env,
+               double limit, OnStart on_start)
+{
+    std::vector<std::string> a = {SLOSH_CLI_PATH};
+    a.insert(a.end(), args.begin(), args.end());
+    std::vector<char *> argv;
+    for (auto &x : a) argv.push_back(x.data());
+    argv.push_back(nullptr);
+    std::vector<std::string> e;
+    for (char **p = environ; *p; ++p) {
+        const std::string v = *p;
+        bool replaced = false;
+        for (const auto &x : env)
+            if (v.substr(0, v.find('=') + 1) == x.substr(0, x.find('=') + 1)) replaced = true;
+        if (!replaced) e.push_back(v);
+    }
+    e.insert(e.end(), env.begin(), env.end());
+    std::vector<char *> envp;
+    for (auto &x : e) envp.push_back(x.data());
+    envp.push_back(nullptr);
+    const std::string o = s("cli.stdout"), er = s("cli.stderr");
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, o.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_addopen(&fa, 2, er.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_addchdir_np(&fa, s.dir.c_str());
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
+    posix_spawn_file_actions_destroy(&fa);
+    CliRun r;
+    if (rc != 0) return r;
+    PidGuard guard{{pid}};
+    const auto t0 = std::chrono::steady_clock::now();
+    int status = 0;
+    bool started = false;
+    for (;;) {
+        const pid_t w = ::waitpid(pid, &status, WNOHANG);
+        if (w == pid) break;
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (r.seconds > limit) {
+            r.timed_out = true;
+            ::kill(pid, SIGKILL);
+            ::waitpid(pid, &status, 0);
+            break;
+        }
+        if (!started) started = on_start(pid);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    guard.pids.clear();
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+    r.out = slurp(o);
+    r.err = slurp(er);
+    ::unlink(o.c_str());
+    ::unlink(er.c_str());
+    return r;
+}
+
+CliRun run_cli(const Scratch &s, const std::vector<std::string> &args, const std::vector<std::string> &env = {},
+               double limit = 60)
+{
+    return run_cli(s, args, env, limit, [](pid_t) { return true; });
+}
+
+void expect_one_line(const CliRun &r)
+{
+    EXPECT_FALSE(r.err.empty());
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one-line message expected:\n" << r.err;
+}
+
+
+
+
+
+const char *const kMotion = "t,x,y,z,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n"
+                            "0,0,0,0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0.1,0,0,0,0,0\n"
+                            "0.002,0,0,0,0,0,0,0,0,0,0,0,0\n";
+
+}  // namespace
+
+
+
+// ---- outputs: all or nothing, never over an input or through a link ----
+
+TEST(CliRobustness, NoPlotIsLeftWhenTheCsvCannotBeWritten)
+{
+    Scratch s;
+    fs::create_directories(s("out/csv_is_a_folder"));
+    const CliRun r = run_cli(s, {"estimate", "--path", "Se", "--out", s("out/csv_is_a_folder"), "--plot", s("out/p.png")});
+    EXPECT_EQ(r.code, 2) << r.err;
+    expect_one_line(r);
+    EXPECT_EQ(listing(s("out")), std::set<std::string>{"csv_is_a_folder"});
+    EXPECT_TRUE(listing(s("out/csv_is_a_folder")).empty());
+}
+
+TEST(CliRobustness, AnOutputThatIsAnInputIsRefused)
+{
+    Scratch s;
+    write(s("m.csv"), kMotion);
+    ::link(s("m.csv").c_str(), s("hard.csv").c_str());
+    fs::create_directory(s("sub"));
+    for (const std::string &out : std::vector<std::string>{s("m.csv"), s("sub/../m.csv"), s("hard.csv"), "m.csv", "./m.csv"}) {
+        for (const std::string opt : {"--out", "--plot"}) {
+            std::vector<std::string> args = {"estimate", "--motion", s("m.csv"), "--rest", "0"};
+            if (opt == "--plot") args.insert(args.end(), {"--out", s("e.csv")});
+            args.insert(args.end(), {opt, out});
+            const CliRun r = run_cli(s, args);
+            EXPECT_EQ(r.code, 2) << opt << " " << out << "\n" << r.err;
+            expect_one_line(r);
+            EXPECT_NE(r.err.find("input"), std::string::npos) << r.err;
+            EXPECT_EQ(slurp(s("m.csv")), kMotion) << "input overwritten by " << opt << " " << out;
+            EXPECT_FALSE(exists(s("e.csv")));
+        }
+    }
+    // Two outputs of one command on the same file.
+    const CliRun r = run_cli(s, {"estimate", "--path", "Se", "--out", s("x.png"), "--plot", s("sub/../x.png")});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_FALSE(exists(s("x.png")));
+}
+
+TEST(CliRobustness, ASymlinkedOutputIsRefusedAndKept)
+{
+    Scratch s;
+    write(s("target.csv"), "keep\n");
+    ::symlink(s("target.csv").c_str(), s("link.csv").c_str());
+    ::symlink(s("nowhere.csv").c_str(), s("dangling.csv").c_str());
+    for (const std::string link : {"link.csv", "dangling.csv"}) {
+        const CliRun r = run_cli(s, {"estimate", "--path", "Se", "--out", s(link)});
+        EXPECT_EQ(r.code, 2) << link << "\n" << r.err;
+        expect_one_line(r);
+        EXPECT_NE(r.err.find("symbolic link"), std::string::npos) << r.err;
+        struct stat st;
+        ASSERT_EQ(::lstat(s(link).c_str(), &st), 0);
+        EXPECT_TRUE(S_ISLNK(st.st_mode)) << link << " replaced";
+    }
+    EXPECT_EQ(slurp(s("target.csv")), "keep\n");
+    EXPECT_FALSE(exists(s("nowhere.csv")));
+    EXPECT_EQ(listing(s.dir), (std::set<std::string>{"target.csv", "link.csv", "dangling.csv"}));
+}
+
+TEST(CliRobustness, LongOutputNamesWork)
+{
+    Scratch s;
+    const std::string name(255 - 4, 'n');
+    const CliRun r = run_cli(s, {"online", "--to", "0.1,0,0", "--rest", "0", "--out", s(name + ".csv")});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(slurp(s(name + ".csv")).find("eta_pmd"), std::string::npos);
+    EXPECT_EQ(listing(s.dir), std::set<std::string>{name + ".csv"});
+}
+
+TEST(CliRobustness, ValidatePlotsAreWrittenTogetherOrNotAtAll)
+{
+    Scratch s;
+    const std::string src = std::string(SLOSH_TEST_DATA_DIR) + "/validation/";
+    for (const char *run : {"a", "b"}) {
+        fs::create_directories(s("data/") + run);
+        for (const char *f : {"meta.json", "motion.csv", "measured.csv"})
+            fs::copy_file(src + "LE_2D_0m_5s_900deg/" + f, s("data/") + run + "/" + f);
+    }
+    const std::vector<std::string> cmd = {"validate", "--data", s("data"), "--modes", "1", "--plot-dir", s("plots"),
+                                          "--json", s("v.json")};
+    // A failing run (b's measured heights are broken) writes nothing, not even the folder.
+    write(s("data/b/measured.csv"), "t,eta\n0,zero\n");
+    CliRun r = run_cli(s, cmd);
+    EXPECT_EQ(r.code, 2) << r.err;
+    expect_one_line(r);
+    EXPECT_FALSE(exists(s("plots")));
+    EXPECT_FALSE(exists(s("v.json")));
+    // A good run writes both plots; a later failing one leaves exactly them.
+    fs::copy_file(src + "LE_2D_0m_5s_900deg/measured.csv", s("data/b/measured.csv"), fs::copy_options::overwrite_existing);
+    r = run_cli(s, cmd);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::set<std::string> plots = listing(s("plots"));
+    ASSERT_EQ(plots.size(), 2u);
+    std::vector<std::string> before;
+    for (const auto &p : plots) before.push_back(slurp(s("plots/") + p));
+    const std::string json = slurp(s("v.json"));
+    fs::copy_file(src + "LE_2D_0m_4.8s_900deg/meta.json", s("data/a/meta.json"), fs::copy_options::overwrite_existing);
+    write(s("data/b/measured.csv"), "t,eta\n0,zero\n");
+    r = run_cli(s, cmd);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(listing(s("plots")), plots);
+    size_t i = 0;
+    for (const auto &p : plots) EXPECT_EQ(slurp(s("plots/") + p), before[i++]) << p << " replaced by a failed run";
+    EXPECT_EQ(slurp(s("v.json")), json);
+}
