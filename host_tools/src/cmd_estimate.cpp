@@ -6,6 +6,7 @@
 #include "atomic_file.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "file_names.hpp"
 #include "motion_csv.hpp"
 #include "paper_paths.hpp"
 #include "trace_output.hpp"
@@ -65,7 +66,10 @@ int cmd_estimate(const std::vector<std::string> &argv)
     if (by_path == by_file) throw UsageError("give exactly one of --path or --motion");
     // Outputs are staged before any work and written together at the end.
     OutputTransaction txn;
-    if (by_file) txn.input(a.required("motion"));
+    if (by_file) {
+        check_file_name("--motion", a.required("motion"));
+        txn.input(a.required("motion"));
+    }
     std::ostream &csv = txn.stream("--out", out);
     const std::string png = a.has("plot") ? txn.file("--plot", a.required("plot")) : "";
     if (by_path) {

@@ -9,6 +9,7 @@
 #include "atomic_file.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "file_names.hpp"
 #include "json.hpp"
 #include "trace_output.hpp"
 #include "validation.hpp"
@@ -105,9 +106,12 @@ int cmd_validate(const std::vector<std::string> &argv)
     }
     // Every output (JSON and all plots) is staged and written together at the end.
     OutputTransaction txn;
+    check_file_name("--data", data);
     const std::vector<std::string> dirs = list_validation_runs(data);
-    for (const auto &d : dirs)
+    for (const auto &d : dirs) {
+        check_file_name("--data", d);
         for (const char *f : {"meta.json", "motion.csv", "measured.csv"}) txn.input(d + "/" + f);
+    }
     std::ostream *json = a.has("json") ? &txn.stream("--json", a.required("json")) : nullptr;
     const std::string plot_dir = a.str("plot-dir", "");
     if (!plot_dir.empty()) txn.folder("--plot-dir", plot_dir);

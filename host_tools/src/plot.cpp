@@ -1,31 +1,37 @@
 // plot.cpp - gnuplot driver (see header).
 #include "plot.hpp"
 
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "atomic_file.hpp"
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 
-extern char **environ;
+#include "signal_cleanup.hpp"
+#include "temp_dir.hpp"
 
 namespace slosh {
 namespace {
 
+// Text as a gnuplot string expression: single-quoted pieces (nothing is
+// expanded inside them, no backquotes, no macros) joined by "'" where the
+// text has a quote (the '' escape fails at the start of a string); a control
+// character (a newline would end the command) becomes '?'.
 std::string quote(const std::string &s)
 {
-    std::string out = "'";
-    for (char c : s) out += (c == '\'') ? std::string("''") : std::string(1, c);
-    return out + "'";
-}
-
-std::string temp_name(const std::string &base, const char *suffix)
-{
-    return base + ".plot." + std::to_string(static_cast<long>(::getpid())) + suffix;
+    std::string out = "('";
+    for (char c : s) {
+        const unsigned char u = static_cast<unsigned char>(c);
+        if (c == '\'') out += "'.\"'\".'";
+        else if (u < 0x20 || u == 0x7f) out += '?';
+        else out += c;
+    }
+    return out + "')";
 }
 
 }  // namespace
@@ -33,15 +39,8 @@ std::string temp_name(const std::string &base, const char *suffix)
 void plot_png(const std::string &path, const PlotSpec &spec)
 {
     if (spec.series.empty()) throw PlotError("plot: no data series");
-    const std::string data = temp_name(path, ".dat"), script = temp_name(path, ".gp"),
-                      png = temp_name(path, ".png");
-    struct Cleanup {
-        std::vector<std::string> files;
-        ~Cleanup()
-        {
-            for (auto &f : files) std::remove(f.c_str());
-        }
-    } cleanup{{data, script, png}};
+    TempDir tmp("slosh_plot_");
+    const std::string data = tmp.file("data.dat"), script = tmp.file("plot.gp"), png = tmp.file("plot.png");
     {
         std::ofstream d(data);
         d.precision(9);
@@ -50,12 +49,12 @@ void plot_png(const std::string &path, const PlotSpec &spec)
                 if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) d << s.x[i] << ' ' << s.y[i] << '\n';
             d << "\n\n";  // gnuplot data-set separator
         }
-        if (!d) throw PlotError(path + ": cannot write plot data");
+        if (!d) throw PlotError("plot: cannot write plot data");
     }
     {
         std::ofstream g(script);
         g << "set terminal pngcairo size " << spec.width << "," << spec.height << " font 'sans,10'\n";
-        g << "set output " << quote(png) << "\n";
+        g << "set output 'plot.png'\n";
         g << "set title " << quote(spec.title) << " noenhanced\n";
         g << "set xlabel " << quote(spec.xlabel) << " noenhanced\n";
         g << "set ylabel " << quote(spec.ylabel) << " noenhanced\n";
@@ -66,21 +65,35 @@ void plot_png(const std::string &path, const PlotSpec &spec)
         g << "plot ";
         for (size_t i = 0; i < spec.series.size(); ++i) {
             if (i) g << ", ";
-            g << quote(data) << " index " << i << " using 1:2 with " << spec.series[i].style << " title "
+            g << "'data.dat' index " << i << " using 1:2 with " << spec.series[i].style << " title "
               << quote(spec.series[i].label);
         }
         g << "\n";
-        if (!g) throw PlotError(path + ": cannot write plot script");
+        if (!g) throw PlotError("plot: cannot write plot script");
     }
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addchdir_np(&fa, tmp.path().c_str());
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     pid_t pid;
-    std::string prog = "gnuplot";
-    char *argv[] = {prog.data(), const_cast<char *>(script.c_str()), nullptr};
-    if (posix_spawnp(&pid, "gnuplot", nullptr, nullptr, argv, environ) != 0)
-        throw PlotError("plot: cannot run gnuplot (install gnuplot-nox; scripts/setup.sh does)");
+    std::string prog = "gnuplot", arg = "plot.gp";
+    char *argv[] = {prog.data(), arg.data(), nullptr};
+    int handle;
+    const int sp = spawn_tracked(&pid, &handle, "gnuplot", &fa, argv);
+    posix_spawn_file_actions_destroy(&fa);
+    if (sp != 0) throw PlotError("plot: cannot run gnuplot (install gnuplot-nox; scripts/setup.sh does)");
     int status = 0;
-    if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw PlotError("plot: gnuplot failed for " + path);
-    if (std::rename(png.c_str(), path.c_str()) != 0) throw PlotError(path + ": cannot write PNG");
+    pid_t w;
+    while ((w = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+    }
+    cleanup_forget(handle);
+    if (w < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) throw PlotError("plot: gnuplot failed");
+    std::ifstream in(png, std::ios::binary);
+    if (!in.is_open()) throw PlotError("plot: gnuplot wrote no image");
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << in.rdbuf();
+    out.flush();
+    if (!out) throw PlotError("plot: cannot write the PNG");
 }
 
 }  // namespace slosh

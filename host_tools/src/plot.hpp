@@ -1,6 +1,8 @@
 // plot.hpp - line plots rendered to PNG by gnuplot (Debian's gnuplot-nox,
-// pngcairo terminal). Data and script go to temporary files; the PNG is
-// written atomically.
+// pngcairo terminal). gnuplot runs in a private temporary folder on data,
+// script and image files with fixed names, so no file name ever enters the
+// script; titles and labels enter it as single-quoted strings with control
+// characters replaced, so they cannot end a command either.
 #pragma once
 
 #include <limits>
@@ -27,6 +29,7 @@ struct PlotSpec {
     int width = 1100, height = 500;
 };
 
+// Writes the PNG to `path` (typically a file staged by an OutputTransaction).
 void plot_png(const std::string &path, const PlotSpec &spec);
 
 }  // namespace slosh

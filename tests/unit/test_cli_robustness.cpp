@@ -48,6 +48,14 @@ bool exists(const std::string &p)
     return ::lstat(p.c_str(), &st) == 0;
 }
 
+// Running (not gone, not a zombie waiting for a parent that does not reap).
+bool alive(pid_t pid)
+{
+    if (pid <= 0 || (::kill(pid, 0) != 0 && errno == ESRCH)) return false;
+    const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+    const size_t paren = stat.rfind(')');
+    return paren == std::string::npos || paren + 2 >= stat.size() || stat[paren + 2] != 'Z';
+}
 
 // A private folder per test, removed with everything in it.
 struct Scratch {
@@ -169,9 +177,23 @@ void expect_one_line(const CliRun &r)
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one-line message expected:\n" << r.err;
 }
 
+// An executable shell script.
+void script(const std::string &path, const std::string &body)
+{
+    write(path, "#!/bin/sh\n" + body);
+    ::chmod(path.c_str(), 0700);
+}
 
 
 
+
+pid_t read_pid(const std::string &path)
+{
+    std::ifstream f(path);
+    long p = -1;
+    f >> p;
+    return static_cast<pid_t>(p);
+}
 
 const char *const kMotion = "t,x,y,z,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n"
                             "0,0,0,0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0.1,0,0,0,0,0\n"
@@ -180,6 +202,56 @@ const char *const kMotion = "t,x,y,z,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n"
 }  // namespace
 
 
+// ---- gnuplot: names, titles and labels are data, never commands ----
+
+TEST(CliRobustness, PlotTitlesAndLabelsCannotRunCommands)
+{
+    Scratch s;
+    const std::string mark = s("INJECTED");
+    const std::string evil = "x'\nsystem \"touch " + mark + "\"\nset title '`touch " + mark + "`";
+    slosh::PlotSpec p;
+    p.title = evil;
+    p.xlabel = evil;
+    p.ylabel = "y\r\nsystem \"touch " + mark + "\" #";
+    p.series.push_back({evil, {0, 1, 2}, {0, 1, 0}, "lines"});
+    p.series.push_back({"'\nsystem \"touch " + mark + "\"\n", {0, 1, 2}, {1, 0, 1}, "lines"});
+    fs::create_directory(s("out"));
+    slosh::plot_png(s("out/p.png"), p);
+    EXPECT_FALSE(exists(mark)) << "a title or label ran a command";
+    EXPECT_EQ(slurp(s("out/p.png")).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    EXPECT_EQ(listing(s("out")), std::set<std::string>{"p.png"});
+}
+
+TEST(CliRobustness, NamesWithControlCharactersAreRefused)
+{
+    Scratch s;
+    // The tool runs in s.dir, so a command that gets through creates s.dir/INJECTED.
+    const std::string mark = s("INJECTED");
+    const std::string evil = "\nsystem \"touch INJECTED\"\n";
+    // A --plot path, a --motion file and a validation run folder whose names break a gnuplot line.
+    write(s("m" + evil + ".csv"), kMotion);
+    const std::string src = std::string(SLOSH_TEST_DATA_DIR) + "/validation/LE_2D_0m_5s_900deg";
+    fs::create_directories(s("data/r" + evil + "x"));
+    for (const char *f : {"meta.json", "motion.csv", "measured.csv"})
+        fs::copy_file(src + "/" + f, s("data/r" + evil + "x/") + f);
+    fs::create_directory(s("out"));
+    const std::vector<std::vector<std::string>> cases = {
+        {"estimate", "--path", "Se", "--out", s("out/a.csv"), "--plot", s("out/p" + evil + ".png")},
+        {"estimate", "--motion", s("m" + evil + ".csv"), "--out", s("out/a.csv"), "--plot", s("out/a.png")},
+        {"estimate", "--path", "Se", "--out", s("out/a" + evil + ".csv")},
+        {"validate", "--data", s("data"), "--modes", "1", "--plot-dir", s("out/plots")},
+        {"online", "--to", "0.1,0,0", "--out", s("out/a.csv"), "--plot", s("out/\t.png")},
+    };
+    for (const auto &c : cases) {
+        const CliRun r = run_cli(s, c);
+        EXPECT_EQ(r.code, 2) << c[0] << " " << c[1] << "\n" << r.err;
+        expect_one_line(r);
+        EXPECT_NE(r.err.find("control character"), std::string::npos) << r.err;
+        EXPECT_FALSE(exists(mark)) << "a file name ran a command: " << c[0] << " " << c[1];
+        EXPECT_TRUE(listing(s("out")).empty()) << "output written: " << c[0] << " " << c[1];
+        ::unlink(mark.c_str());
+    }
+}
 
 // ---- outputs: all or nothing, never over an input or through a link ----
 
@@ -247,6 +319,34 @@ TEST(CliRobustness, LongOutputNamesWork)
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(slurp(s(name + ".csv")).find("eta_pmd"), std::string::npos);
     EXPECT_EQ(listing(s.dir), std::set<std::string>{name + ".csv"});
+}
+
+TEST(CliRobustness, InterruptLeavesNoTemporaryFiles)
+{
+    Scratch s;
+    fs::create_directories(s("bin"));
+    fs::create_directories(s("tmp"));
+    fs::create_directories(s("out"));
+    // A gnuplot that hangs: the CSV is staged when the signal comes.
+    script(s("bin/gnuplot"), "echo $$ > " + s("gnuplot.pid") + "\nexec sleep 60\n");
+    const std::string path = "PATH=" + s("bin") + ":" + std::getenv("PATH");
+    for (int sig : {SIGINT, SIGTERM}) {
+        PidGuard g;
+        const CliRun r = run_cli(s, {"estimate", "--path", "Se", "--out", s("out/a.csv"), "--plot", s("out/a.png")},
+                                 {path, "TMPDIR=" + s("tmp")}, 20, [&](pid_t pid) {
+                                     if (!exists(s("gnuplot.pid"))) return false;
+                                     ::kill(pid, sig);
+                                     return true;
+                                 });
+        g.pids.push_back(read_pid(s("gnuplot.pid")));
+        EXPECT_FALSE(r.timed_out);
+        EXPECT_EQ(r.signal, sig) << "exit code " << r.code << "\n" << r.err;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        EXPECT_FALSE(alive(g.pids[0])) << "gnuplot still running";
+        EXPECT_TRUE(listing(s("out")).empty()) << "left behind: " << *listing(s("out")).begin();
+        EXPECT_TRUE(listing(s("tmp")).empty()) << "temporary folder left behind";
+        ::unlink(s("gnuplot.pid").c_str());
+    }
 }
 
 TEST(CliRobustness, ValidatePlotsAreWrittenTogetherOrNotAtAll)
