@@ -6,6 +6,7 @@
 #include "atomic_file.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "file_names.hpp"
 #include "line_scenario.hpp"
 #include "pil_bridge.hpp"
 #include "slosh/slosh_link_codec_q31.h"
@@ -15,7 +16,7 @@ namespace slosh {
 const char *const kPilHelp =
     "usage: slosh pil [--build float|fixed] [--elf IMAGE] [--qemu qemu-system-arm] [--scenario line|stop]\n"
     "                 [--ticks N] [--corrupt-every K] [--repeat-every K]\n"
-    "                 [--silence-from T --silence-ticks N] [--tolerance M] [--out pil.csv]\n"
+    "                 [--silence-from T --silence-ticks N] [--tolerance M] [--timeout S] [--out pil.csv]\n"
     "\n"
     "Runs a Cortex-M4F PIL image under qemu-system-arm -M mps2-an386 (-icount shift=0,sleep=off,\n"
     "semihosting) in lockstep: one 80-byte slot per tick over a FIFO (a SETPOINT or TICK frame),\n"
@@ -29,7 +30,11 @@ const char *const kPilHelp =
     "the firmware's 100 ms command timeout brakes the move). Faults: --corrupt-every K flips a\n"
     "byte in every K-th frame, --repeat-every K repeats a sequence number, --silence-* sends\n"
     "all-zero slots. --out writes the firmware's commanded motion with eta_pmd, eta_pen.\n"
-    "Exit code 0 only on a match.\n";
+    "Every wait on QEMU (opening the link, each tick's answer, its exit) gives up after --timeout\n"
+    "seconds (default 10) or as soon as QEMU exits; QEMU is then killed and the temporary folder\n"
+    "(under $TMPDIR, default /tmp) removed, as on SIGINT/SIGTERM.\n"
+    "Exit code 0 only on a match; 2 for a missing or invalid image (checked before QEMU starts)\n"
+    "or bad options; 1 if QEMU cannot start, exits early or does not answer in time.\n";
 
 namespace {
 
@@ -65,7 +70,7 @@ int cmd_pil(const std::vector<std::string> &argv)
 {
     const Args a(argv,
                  {"build", "elf", "qemu", "scenario", "ticks", "corrupt-every", "repeat-every", "silence-from",
-                  "silence-ticks", "tolerance", "out"},
+                  "silence-ticks", "tolerance", "timeout", "out"},
                  {});
     const std::string build = a.str("build", "float");
     if (build != "float" && build != "fixed") throw UsageError("--build: float or fixed");
@@ -80,7 +85,15 @@ int cmd_pil(const std::vector<std::string> &argv)
     const long ticks = a.integer("ticks", 2500, 1, 10000000);
     const double tol = a.number("tolerance", 5e-6, true);  // positions and heights [m]
     const double qtol = 4 * tol;                             // quaternion components
+    const double timeout = a.number("timeout", 10.0, true);
+    if (timeout > 86400) throw UsageError("--timeout: at most 86400 s");
     const std::string elf = a.str("elf", fixed ? "build/arm-m4f/slosh_pil_q31.elf" : "build/arm-m4f/slosh_pil.elf");
+    check_file_name("--elf", elf);
+    const std::string problem = pil_image_problem(elf);
+    if (!problem.empty())
+        throw UsageError("--elf: " + elf + ": " + problem +
+                         " (the images build with cmake --preset arm-m4f && cmake --build --preset arm-m4f)");
+    check_file_name("--qemu", a.str("qemu", "qemu-system-arm"));
     OutputTransaction txn;
     txn.input(elf);
     std::ostream *out = a.has("out") ? &txn.stream("--out", a.required("out")) : nullptr;
@@ -97,7 +110,7 @@ int cmd_pil(const std::vector<std::string> &argv)
         slosh_link_put_setpoint(&s, &sp.frame);
     }
     const std::vector<std::vector<uint8_t>> slots = build_pil_slots({sp}, ticks, faults);
-    const PilRun pil = run_pil(a.str("qemu", "qemu-system-arm"), elf, slots);
+    const PilRun pil = run_pil(a.str("qemu", "qemu-system-arm"), elf, slots, timeout);
     const std::vector<slosh_link_frame> host = fixed ? run_host_mirror_q31(qcfg, slots) : run_host_mirror(cfg, slots);
     const std::vector<CommandedSample> pil_s = fixed ? decode_outputs_q31(pil.replies, qcfg) : decode_outputs(pil.replies);
     const std::vector<CommandedSample> host_s = fixed ? decode_outputs_q31(host, qcfg) : decode_outputs(host);

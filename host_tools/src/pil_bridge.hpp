@@ -7,6 +7,9 @@
 // repeatable. Faults can be injected into the slots to exercise the
 // firmware's link handling. The same slots can be replayed through the host
 // build of the parser, session and tick (float or fixed) for comparison.
+// Every wait on QEMU (opening the link, each exchange, its exit) is bounded
+// by a timeout and watches whether QEMU is still running; QEMU is killed and
+// the folder removed on every way out, including SIGINT/SIGTERM/SIGHUP.
 #pragma once
 
 #include <string>
@@ -40,8 +43,15 @@ struct PilRun {
     int exit_code = -1;
 };
 
-// Sends the slots to the image in lockstep and collects one OUTPUT frame per slot.
-PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vector<std::vector<uint8_t>> &slots);
+// Why `path` cannot be a PIL image ("" if it can): readable regular file,
+// a 32-bit little-endian ARM ELF executable with its program headers.
+std::string pil_image_problem(const std::string &path);
+
+// Sends the slots to the image in lockstep and collects one OUTPUT frame per
+// slot; throws std::runtime_error if QEMU cannot start, exits early or does
+// not answer within `timeout` seconds (per wait).
+PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vector<std::vector<uint8_t>> &slots,
+               double timeout);
 
 // The same slots through the host builds: the float session and tick in
 // double precision, or the fixed-point session and tick (the reference for a

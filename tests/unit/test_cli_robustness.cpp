@@ -184,8 +184,24 @@ void script(const std::string &path, const std::string &body)
     ::chmod(path.c_str(), 0700);
 }
 
-
-
+// The smallest file that passes for a Cortex-M executable: an ELF32
+// little-endian ARM header and one program header.
+std::string tiny_arm_elf()
+{
+    std::string b(52 + 32, '\0');
+    const unsigned char ident[] = {0x7f, 'E', 'L', 'F', 1, 1, 1};
+    std::memcpy(&b[0], ident, sizeof ident);
+    auto put16 = [&](size_t at, unsigned v) { b[at] = char(v & 0xff), b[at + 1] = char(v >> 8); };
+    auto put32 = [&](size_t at, unsigned v) { put16(at, v & 0xffff), put16(at + 2, v >> 16); };
+    put16(16, 2);   // ET_EXEC
+    put16(18, 40);  // EM_ARM
+    put32(20, 1);   // EV_CURRENT
+    put32(28, 52);  // e_phoff
+    put16(40, 52);  // e_ehsize
+    put16(42, 32);  // e_phentsize
+    put16(44, 1);   // e_phnum
+    return b;
+}
 
 pid_t read_pid(const std::string &path)
 {
@@ -195,12 +211,111 @@ pid_t read_pid(const std::string &path)
     return static_cast<pid_t>(p);
 }
 
+// A fake qemu-system-arm that records its pid, then runs `rest`.
+std::string fake_qemu(const Scratch &s, const std::string &rest)
+{
+    const std::string q = s("qemu-system-arm");
+    script(q, "echo $$ > " + s("qemu.pid") + "\n" + rest);
+    return q;
+}
+
 const char *const kMotion = "t,x,y,z,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n"
                             "0,0,0,0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0.1,0,0,0,0,0\n"
                             "0.002,0,0,0,0,0,0,0,0,0,0,0,0\n";
 
 }  // namespace
 
+// ---- slosh pil: bad images and a target that dies or never answers ----
+
+TEST(CliRobustness, PilRefusesAMissingOrInvalidImageQuickly)
+{
+    Scratch s;
+    fs::create_directory(s("tmp"));
+    const std::string q = fake_qemu(s, "exit 0\n");
+    write(s("text.elf"), "this is not an executable\n");
+    const std::vector<std::string> bad = {s("missing.elf"), s("text.elf"), SLOSH_CLI_PATH /* a host ELF */, s("tmp")};
+    for (const auto &elf : bad) {
+        const CliRun r = run_cli(s, {"pil", "--elf", elf, "--qemu", q, "--ticks", "10"}, {"TMPDIR=" + s("tmp")}, 10);
+        EXPECT_FALSE(r.timed_out) << elf;
+        EXPECT_EQ(r.code, 2) << elf << "\n" << r.err;
+        expect_one_line(r);
+        EXPECT_NE(r.err.find("--elf"), std::string::npos) << r.err;
+        EXPECT_FALSE(exists(s("qemu.pid"))) << "QEMU started for a bad image: " << elf;
+        EXPECT_TRUE(listing(s("tmp")).empty()) << "temporary folder left behind";
+    }
+}
+
+TEST(CliRobustness, PilFailsWhenQemuExitsEarly)
+{
+    Scratch s;
+    fs::create_directory(s("tmp"));
+    write(s("image.elf"), tiny_arm_elf());
+    // QEMU refusing the image, and QEMU dying after the first slot.
+    const std::vector<std::string> bodies = {
+        "echo 'qemu-system-arm: could not load kernel' >&2\nexit 1\n",
+        "exec 3<pil_in 4>pil_out\nhead -c 80 <&3 >/dev/null\nexit 3\n",
+    };
+    for (const auto &body : bodies) {
+        const std::string q = fake_qemu(s, body);
+        PidGuard g;
+        const CliRun r = run_cli(s, {"pil", "--elf", s("image.elf"), "--qemu", q, "--ticks", "50"},
+                                 {"TMPDIR=" + s("tmp")}, 15);
+        g.pids.push_back(read_pid(s("qemu.pid")));
+        EXPECT_FALSE(r.timed_out) << body;
+        EXPECT_LT(r.seconds, 5.0) << body;
+        EXPECT_EQ(r.code, 1) << body << "\n" << r.err;
+        expect_one_line(r);
+        EXPECT_NE(r.err.find("exit"), std::string::npos) << r.err;
+        EXPECT_FALSE(alive(g.pids[0])) << "QEMU still running";
+        EXPECT_TRUE(listing(s("tmp")).empty()) << "temporary folder left behind";
+        ::unlink(s("qemu.pid").c_str());
+    }
+}
+
+TEST(CliRobustness, PilTimesOutWhenTheTargetNeverAnswers)
+{
+    Scratch s;
+    fs::create_directory(s("tmp"));
+    write(s("image.elf"), tiny_arm_elf());
+    // Never opens the link, and opens it but never answers.
+    for (const std::string body : {"exec sleep 60\n", "exec 3<pil_in 4>pil_out\nexec sleep 60\n"}) {
+        const std::string q = fake_qemu(s, body);
+        PidGuard g;
+        const CliRun r = run_cli(s, {"pil", "--elf", s("image.elf"), "--qemu", q, "--timeout", "1"},
+                                 {"TMPDIR=" + s("tmp")}, 15);
+        g.pids.push_back(read_pid(s("qemu.pid")));
+        EXPECT_FALSE(r.timed_out) << body;
+        EXPECT_LT(r.seconds, 5.0) << body;
+        EXPECT_EQ(r.code, 1) << body << "\n" << r.err;
+        expect_one_line(r);
+        EXPECT_NE(r.err.find("1 s"), std::string::npos) << r.err;
+        EXPECT_FALSE(alive(g.pids[0])) << "QEMU still running";
+        EXPECT_TRUE(listing(s("tmp")).empty()) << "temporary folder left behind";
+        ::unlink(s("qemu.pid").c_str());
+    }
+}
+
+TEST(CliRobustness, PilCleansUpOnSigterm)
+{
+    Scratch s;
+    fs::create_directory(s("tmp"));
+    write(s("image.elf"), tiny_arm_elf());
+    const std::string q = fake_qemu(s, "exec sleep 60\n");
+    PidGuard g;
+    const CliRun r = run_cli(s, {"pil", "--elf", s("image.elf"), "--qemu", q}, {"TMPDIR=" + s("tmp")}, 15,
+                             [&](pid_t pid) {
+                                 if (!exists(s("qemu.pid"))) return false;
+                                 std::this_thread::sleep_for(std::chrono::milliseconds(200));
+                                 ::kill(pid, SIGTERM);
+                                 return true;
+                             });
+    g.pids.push_back(read_pid(s("qemu.pid")));
+    EXPECT_FALSE(r.timed_out);
+    EXPECT_EQ(r.signal, SIGTERM) << "exit code " << r.code << "\n" << r.err;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // init reaps the killed child
+    EXPECT_FALSE(alive(g.pids[0])) << "QEMU still running";
+    EXPECT_TRUE(listing(s("tmp")).empty()) << "temporary folder left behind";
+}
 
 // ---- gnuplot: names, titles and labels are data, never commands ----
 
