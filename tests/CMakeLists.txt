@@ -43,6 +43,8 @@ slosh_add_test(test_cli)
 add_dependencies(test_cli slosh)
 slosh_add_test(test_cli_height_range)
 add_dependencies(test_cli_height_range slosh)
+slosh_add_test(test_cli_robustness)
+add_dependencies(test_cli_robustness slosh)
 add_dependencies(test_float_build float_trace_dump)
 
 find_package(PkgConfig REQUIRED)

@@ -4,8 +4,10 @@
 #include <iostream>
 #include <string>
 
+#include "atomic_file.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
+#include "file_names.hpp"
 #include "motion_csv.hpp"
 #include "paper_paths.hpp"
 #include "trace_output.hpp"
@@ -36,8 +38,10 @@ const char *const kEstimateHelp =
     "  --rim H         container wall height above its base [m] (> --height): heights above the\n"
     "                  freeboard H - h are flagged as well as those above h itself\n"
     "  --out F         CSV: t,eta,eta_1..eta_N (metres), out_of_range (1 where eta is above h, or\n"
-    "                  above the freeboard: no model stands for it); written only if everything succeeds\n"
+    "                  above the freeboard: no model stands for it)\n"
     "  --plot F        PNG plot of eta(t)\n"
+    "Outputs are written together, only if everything succeeds; an output that is an input,\n"
+    "a symbolic link or a folder is refused (exit code 2).\n"
     "Container: --radius R (0.049) --height H (0.078) [m], --density, --viscosity, --gravity.\n"
     "Prints max eta during the motion and max/mean eta at rest.\n";
 
@@ -80,6 +84,14 @@ int cmd_estimate(const std::vector<std::string> &argv)
     std::string what;
     const bool by_path = a.has("path"), by_file = a.has("motion");
     if (by_path == by_file) throw UsageError("give exactly one of --path or --motion");
+    // Outputs are staged before any work and written together at the end.
+    OutputTransaction txn;
+    if (by_file) {
+        check_file_name("--motion", a.required("motion"));
+        txn.input(a.required("motion"));
+    }
+    std::ostream &csv = txn.stream("--out", out);
+    const std::string png = a.has("plot") ? txn.file("--plot", a.required("plot")) : "";
     if (by_path) {
         PaperPath path;
         const std::string name = a.required("path");
@@ -106,7 +118,8 @@ int cmd_estimate(const std::vector<std::string> &argv)
     const HeightTrace tr = simulate_motion(motion, p, s);
     const std::string title = what + ", " + model_name(s.config.model) + " N=" + std::to_string(mc.n_modes) + ", " +
                               height_formula_name(s.config.formula);
-    write_trace_outputs(tr, out, a.str("plot", ""), title);
+    write_trace_outputs(tr, csv, png, title);
+    txn.commit();
 
     const TraceSummary sum = summarize(tr);
     double t_peak = 0, best = -1;
