@@ -1,14 +1,20 @@
 // motion_csv.cpp - motion CSV parser with strict checks (see header).
 #include "motion_csv.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <cstring>
 #include <map>
 #include <sstream>
 
 #include "differentiate.hpp"
+#include "limits.hpp"
+#include "text_escape.hpp"
 
 namespace slosh {
 namespace {
@@ -40,7 +46,7 @@ std::vector<std::string> split(const std::string &line)
 [[noreturn]] void fail(const std::string &name, size_t line, const std::string &what)
 {
     std::ostringstream os;
-    os << name;
+    os << printable(name);
     if (line > 0) os << ":" << line;
     os << ": " << what;
     throw CsvError(os.str());
@@ -60,20 +66,65 @@ int CsvTable::column(const std::string &name) const
     return -1;
 }
 
+NumberParse parse_double(const std::string &text, double *out)
+{
+    const char *s = text.c_str();
+    char *end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s, &end);
+    // The whole field must be the number: a NUL byte inside it ends the C
+    // string early, so compare against the field's length, not '\0'.
+    if (text.empty() || end == s || end != s + text.size()) return NumberParse::NotANumber;
+    if (!std::isfinite(v)) return errno == ERANGE ? NumberParse::OutOfRange : NumberParse::NonFinite;
+    // ERANGE with a finite result is an underflow: a subnormal or zero, which
+    // is the correctly rounded value of the text.
+    *out = v;
+    return NumberParse::Ok;
+}
+
 std::string read_text_file(const std::string &path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw CsvError(path + ": cannot open for reading");
-    std::ostringstream os;
-    os << in.rdbuf();
-    if (in.bad()) throw CsvError(path + ": read error");
-    return os.str();
+    const std::string name = printable(path);
+    // O_NONBLOCK: opening a FIFO must not wait for a writer.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+    if (fd < 0) throw CsvError(name + ": cannot open for reading: " + std::strerror(errno));
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st;
+    if (::fstat(fd, &st) != 0) throw CsvError(name + ": cannot stat: " + std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) throw CsvError(name + ": is a directory, not a file");
+    if (!S_ISREG(st.st_mode)) throw CsvError(name + ": not a regular file (devices, FIFOs and sockets are not read)");
+    auto too_large = [&]() {
+        std::ostringstream os;
+        os << name << ": file too large (more than " << kMaxInputBytes << " bytes, the limit for input files)";
+        return CsvError(os.str());
+    };
+    if (static_cast<std::uintmax_t>(st.st_size) > kMaxInputBytes) throw too_large();
+    std::string text;
+    text.reserve(static_cast<size_t>(st.st_size));
+    char buf[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            throw CsvError(name + ": read error: " + std::strerror(errno));
+        }
+        if (n == 0) break;
+        // A file that grows while read (or reports no size) is bounded too.
+        if (text.size() + static_cast<size_t>(n) > kMaxInputBytes) throw too_large();
+        text.append(buf, static_cast<size_t>(n));
+    }
+    return text;
 }
 
 CsvTable parse_numeric_csv(const std::string &text, const std::string &name)
 {
     CsvTable tab;
-    std::istringstream in(text);
+    // A UTF-8 byte-order mark (as spreadsheet programs write) before the header.
+    const bool bom = text.compare(0, 3, "\xEF\xBB\xBF") == 0;
+    std::istringstream in(bom ? text.substr(3) : text);
     std::string line;
     size_t lineno = 0;
     bool have_header = false;
@@ -85,7 +136,7 @@ CsvTable parse_numeric_csv(const std::string &text, const std::string &name)
             std::map<std::string, int> seen;
             for (const auto &h : f) {
                 if (h.empty()) fail(name, lineno, "empty column name in header");
-                if (seen[h]++) fail(name, lineno, "duplicated column '" + h + "'");
+                if (seen[h]++) fail(name, lineno, "duplicated column '" + printable(h) + "'");
             }
             tab.header = f;
             have_header = true;
@@ -98,14 +149,15 @@ CsvTable parse_numeric_csv(const std::string &text, const std::string &name)
         }
         std::vector<double> row(f.size());
         for (size_t i = 0; i < f.size(); ++i) {
-            const char *s = f[i].c_str();
-            char *end = nullptr;
-            errno = 0;
-            const double v = std::strtod(s, &end);
-            if (f[i].empty() || end == s || *end != '\0')
-                fail(name, lineno, "column '" + tab.header[i] + "': not a number: '" + f[i] + "'");
-            if (!std::isfinite(v) || errno == ERANGE)
-                fail(name, lineno, "column '" + tab.header[i] + "': non-finite value '" + f[i] + "'");
+            double v = 0;
+            const std::string col = "column '" + printable(tab.header[i]) + "': ";
+            switch (parse_double(f[i], &v)) {
+            case NumberParse::Ok: break;
+            case NumberParse::NotANumber: fail(name, lineno, col + "not a number: '" + printable(f[i]) + "'");
+            case NumberParse::NonFinite: fail(name, lineno, col + "non-finite value '" + printable(f[i]) + "'");
+            case NumberParse::OutOfRange:
+                fail(name, lineno, col + "out of range '" + printable(f[i]) + "' (beyond +/-1.8e308)");
+            }
             row[i] = v;
         }
         tab.rows.push_back(std::move(row));
@@ -196,6 +248,21 @@ Motion parse_motion_csv(const std::string &text, const std::string &name, const 
     if (position_only) {
         std::vector<double> t(m.samples.size()), v(m.samples.size()), d1, d2;
         for (size_t r = 0; r < t.size(); ++r) t[r] = m.samples[r].t;
+        // The cubic fit visits every sample of every window: bound the window.
+        const double w = opt.smooth_half_width;
+        if (!(w > 0) || !std::isfinite(w)) fail(name, 0, "smoothing window (--smooth-window) must be positive and finite");
+        for (size_t i = 0, lo = 0, hi = 0; i < t.size(); ++i) {
+            while (t[i] - t[lo] > w) ++lo;
+            if (hi < i + 1) hi = i + 1;
+            while (hi < t.size() && t[hi] - t[i] <= w) ++hi;
+            if (hi - lo > kMaxSmoothSamples) {
+                std::ostringstream os;
+                os << "smoothing window (--smooth-window) of +/-" << w << " s holds " << (hi - lo)
+                   << " samples around t = " << t[i] << " s, above the limit of " << kMaxSmoothSamples
+                   << " per window; give a smaller window";
+                fail(name, 0, os.str());
+            }
+        }
         for (int axis = 0; axis < 4; ++axis) {
             for (size_t r = 0; r < t.size(); ++r) v[r] = axis < 3 ? m.samples[r].pos[axis] : m.samples[r].angle;
             differentiate(t, v, opt.smooth_half_width, &d1, &d2);

@@ -9,8 +9,12 @@
 // Position-only form: t,x,y,z plus theta or psi; velocities and accelerations
 // are then computed by local cubic least squares (see differentiate.hpp).
 // Columns may come in any order; unknown columns are ignored. Missing or
-// duplicated columns, two rotation blocks, non-numeric or non-finite values,
-// ragged rows and non-increasing time are errors (CsvError, with file:line).
+// duplicated columns, two rotation blocks, non-numeric, non-finite or
+// out-of-range values (beyond +/-1.8e308; subnormals are numbers), a NUL
+// byte in a field, ragged rows and non-increasing time are errors (CsvError,
+// with file:line; echoed text escaped with printable()). A UTF-8 byte-order
+// mark before the header is skipped. Files are read only if they are regular
+// files of at most kMaxInputBytes (limits.hpp).
 #pragma once
 
 #include <stdexcept>
@@ -42,6 +46,13 @@ struct CsvTable {
     int column(const std::string &name) const;  // -1 if absent
 };
 CsvTable parse_numeric_csv(const std::string &text, const std::string &name);
+// The whole of a regular file of at most kMaxInputBytes; CsvError otherwise
+// (directory, device, FIFO, socket, too large, unreadable).
 std::string read_text_file(const std::string &path);
+
+// strtod over the whole of `text` (no trailing bytes, NUL included); *out is
+// set only on Ok. Subnormal results (and underflow to zero) are Ok.
+enum class NumberParse { Ok, NotANumber, NonFinite, OutOfRange };
+NumberParse parse_double(const std::string &text, double *out);
 
 }  // namespace slosh

@@ -2,16 +2,29 @@
 // its differentiation, and every malformed-input case.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "differentiate.hpp"
+#include "limits.hpp"
 #include "motion_csv.hpp"
 #include "paper_paths.hpp"
 
 using namespace slosh;
 
 namespace {
+
+// A string literal with its embedded NUL bytes.
+template <size_t N>
+std::string bytes(const char (&s)[N])
+{
+    return std::string(s, N - 1);
+}
 
 void expect_error(const std::string &text, const std::string &fragment)
 {
@@ -72,7 +85,8 @@ TEST(MotionCsv, RejectsMalformedInput)
     std::string s = kScara;
     expect_error(s + "0.002,nan,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "non-finite");
     expect_error(s + "0.002,inf,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "non-finite");
-    expect_error(s + "0.002,1e999,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "non-finite");
+    expect_error(s + "0.002,1e999,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "column 'x': out of range '1e999'");
+    expect_error(s + "0.002,-1e999,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "out of range");
     expect_error(s + "0.002,abc,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "not a number");
     expect_error(s + "0.002,,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "not a number");
     expect_error(s + "0.002,0,0,0,0,0,0,1,2,3,0.1,0.2\n", "expected 13 fields, found 12");
@@ -130,4 +144,83 @@ TEST(Differentiate, ExactForCubicsOnNonUniformGrid)
         EXPECT_NEAR(d1[i], -1 + 6 * t[i] - 1.5 * t[i] * t[i], 1e-8);
         EXPECT_NEAR(d2[i], 6 - 3 * t[i], 1e-6);
     }
+}
+
+// Bytes the strict reader must not misread: a NUL inside a field, a UTF-8
+// byte-order mark, subnormal and out-of-range numbers.
+TEST(MotionCsv, NulBomAndNumberRange)
+{
+    const std::string s = kScara;
+    expect_error(s + bytes("0.002,1\0" "5,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n"), "not a number: '1\\x005'");
+    expect_error(s + bytes("0.002,\0,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n"), "not a number: '\\x00'");
+    expect_error(bytes("t,x,y,z\0,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n"), "missing column 'z'");
+    expect_error(s + "0.002,\x1b[2J,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "not a number: '\\x1b[2J'");
+
+    // A leading byte-order mark is skipped; one anywhere else is not a BOM.
+    Motion m = parse_motion_csv("\xEF\xBB\xBF" + s, "bom");
+    EXPECT_EQ(m.samples.size(), 2u);
+    expect_error("\xEF\xBB\xBF\xEF\xBB\xBF" + s, "missing column 't'");
+    expect_error(s + "\xEF\xBB\xBF" "0.002,0,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "not a number");
+    const CsvTable tab = parse_numeric_csv("\xEF\xBB\xBFt,eta\n0,1\n", "measured");
+    EXPECT_EQ(tab.column("t"), 0);
+
+    // Subnormals are finite numbers and are read as such; values below the
+    // smallest subnormal round to zero; beyond the largest double is an error.
+    m = parse_motion_csv(s + "0.002,4.9406564584124654e-324,-2.2e-310,1e-400,0,0,0,1,2,3,0.1,0.2,0.3\n", "sub");
+    ASSERT_EQ(m.samples.size(), 3u);
+    EXPECT_EQ(m.samples[2].pos[0], 4.9406564584124654e-324);
+    EXPECT_GT(m.samples[2].pos[0], 0.0);
+    EXPECT_EQ(m.samples[2].pos[1], -2.2e-310);
+    EXPECT_EQ(m.samples[2].pos[2], 0.0);
+    expect_error(s + "0.002,1.8e308,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "out of range");
+    expect_error(s + "0.002,nan,0,0,0,0,0,1,2,3,0.1,0.2,0.3\n", "column 'x': non-finite value 'nan'");
+}
+
+// The position-only form fits a cubic over every window: the samples inside
+// one window are bounded so that a huge --smooth-window cannot take hours.
+TEST(MotionCsv, SmoothingWindowSampleCountIsBounded)
+{
+    std::ostringstream os;
+    os << "t,x,y,z,theta\n";
+    const size_t n = kMaxSmoothSamples + 10;
+    for (size_t k = 0; k < n; ++k) os << static_cast<double>(k) * 1e-3 << ",0,0,0,0\n";
+    MotionCsvOptions wide;
+    wide.smooth_half_width = 1e9;
+    try {
+        parse_motion_csv(os.str(), "pos", wide);
+        ADD_FAILURE() << "accepted";
+    } catch (const CsvError &e) {
+        EXPECT_NE(std::string(e.what()).find("--smooth-window"), std::string::npos) << e.what();
+    }
+    MotionCsvOptions narrow;  // 51 samples per window
+    EXPECT_EQ(parse_motion_csv(os.str(), "pos", narrow).samples.size(), n);
+}
+
+// Only regular files are read, and at most kMaxInputBytes of them.
+TEST(MotionCsv, ReadsOnlyBoundedRegularFiles)
+{
+    namespace fs = std::filesystem;
+    const std::string d = ::testing::TempDir() + "/slosh_csv_files_" + std::to_string(static_cast<long>(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    auto message = [](const std::string &path) {
+        try {
+            read_text_file(path);
+        } catch (const CsvError &e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_NE(message(d).find("is a directory"), std::string::npos) << message(d);
+    EXPECT_NE(message("/dev/zero").find("not a regular file"), std::string::npos) << message("/dev/zero");
+    ASSERT_EQ(::mkfifo((d + "/fifo").c_str(), 0600), 0);
+    EXPECT_NE(message(d + "/fifo").find("not a regular file"), std::string::npos);
+    EXPECT_NE(message(d + "/missing.csv").find("cannot open"), std::string::npos);
+    const std::string big = d + "/big.csv";
+    std::ofstream(big) << "t,x\n";
+    fs::resize_file(big, kMaxInputBytes + 1);
+    EXPECT_NE(message(big).find("too large"), std::string::npos) << message(big);
+    fs::resize_file(big, 1000);
+    EXPECT_EQ(read_text_file(big).size(), 1000u);
+    fs::remove_all(d);
 }
