@@ -103,7 +103,7 @@ int cmd_bench(const std::vector<std::string> &argv)
     const double seconds = a.number("seconds", 10.0, true);
     const double rate = 1000.0;
     const PaperPathMotion path(PaperPath::Se, 5.0);
-    const long n = static_cast<long>(seconds * rate);
+    const long n = checked_sample_count(seconds, rate, "--seconds");
     std::vector<slosh_excitation> exc(static_cast<size_t>(n + 1));
     for (long k = 0; k <= n; ++k) motion_excitation(path.kind(), path.at(static_cast<double>(k) / rate), SLOSH_G0, &exc[static_cast<size_t>(k)]);
 

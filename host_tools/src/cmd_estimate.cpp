@@ -1,4 +1,5 @@
 // cmd_estimate.cpp - `slosh estimate`: sloshing height over a motion.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -6,7 +7,9 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "motion_csv.hpp"
+#include "limits.hpp"
 #include "paper_paths.hpp"
+#include "text_escape.hpp"
 #include "trace_output.hpp"
 
 namespace slosh {
@@ -22,20 +25,26 @@ const char *const kEstimateHelp =
     "  --path P        one of the paper's Table 3 paths with the modified trapezoidal law;\n"
     "                  --duration T [s] defaults to the experiment's (Table 4);\n"
     "                  --path-a, --path-b, --path-d [m], --path-tilt-deg override the constants\n"
+    "                  the path uses (Se: a, b; Te: a, b, tilt; Sc, Sg: b, d; Tc, Tg: b, d, tilt)\n"
     "  --motion F      a motion CSV (see README: t,x,y,z,vx..az + theta/psi/quaternion block,\n"
     "                  or t,x,y,z,theta|psi, differentiated by local cubic least squares\n"
-    "                  over +/- --smooth-window seconds, default 0.025)\n"
+    "                  over +/- --smooth-window seconds, default 0.025, at most 10000 samples\n"
+    "                  per window); a regular file of at most 64 MiB, UTF-8 BOM allowed\n"
     "  --model         pmd (default), pmsd (--alpha, default 0.58, --w, default 2), lmsd, pen\n"
     "  --height-formula default pmsd for surface models, pen-tan for pen\n"
     "  --modes N       1..5 sloshing modes (default 3)\n"
     "  --rate HZ       fixed integration rate (default 1000; RK4)\n"
     "  --rest FACTOR   simulated rest after the motion, as a fraction of its duration (default 0.5)\n"
+    "                  limit: (motion + rest) x rate at most 1e7 samples (10^4 s at 1 kHz)\n"
     "  --fixed-point   run the integer-only twin (pmd or pen; Q formats designed from the container\n"
     "                  and this motion's largest excitation) instead of the double estimator\n"
     "  --out F         CSV: t,eta,eta_1..eta_N (metres); written only if everything succeeds\n"
     "  --plot F        PNG plot of eta(t)\n"
     "Container: --radius R (0.049) --height H (0.078) [m], --density, --viscosity, --gravity.\n"
     "Prints max eta during the motion and max/mean eta at rest.\n";
+
+static_assert(kMaxSamples == 1e7 && kMaxInputBytes == (64u << 20) && kMaxSmoothSamples == 10000,
+              "the limits are quoted in kEstimateHelp");
 
 int cmd_estimate(const std::vector<std::string> &argv)
 {
@@ -50,6 +59,7 @@ int cmd_estimate(const std::vector<std::string> &argv)
     const slosh_params p = params_from_args(a, mc.n_modes);
     EstimateSettings s = mc.settings;
     s.rate_hz = a.number("rate", 1000.0, true);
+    if (!std::isfinite(1.0 / s.rate_hz)) throw UsageError("--rate: too small for a finite step 1/rate, got " + a.str("rate", ""));
     s.fixed_point = a.has("fixed-point");
     if (s.fixed_point && s.config.model != SLOSH_MODEL_PMD && s.config.model != SLOSH_MODEL_PEN)
         throw UsageError("--fixed-point: the fixed-point twin covers --model pmd and pen");
@@ -64,7 +74,19 @@ int cmd_estimate(const std::vector<std::string> &argv)
         PaperPath path;
         const std::string name = a.required("path");
         if (!paper_path_from_name(name, &path))
-            throw UsageError("--path: unknown path '" + name + "' (Se, Sc, Sg, Te, Tc, Tg)");
+            throw UsageError("--path: unknown path '" + printable(name) + "' (Se, Sc, Sg, Te, Tc, Tg)");
+        // An override the path's geometry does not use would be ignored silently.
+        const std::vector<PathConstant> used = paper_path_constants(path);
+        const std::pair<PathConstant, const char *> options[] = {{PathConstant::A, "path-a"},
+                                                                 {PathConstant::B, "path-b"},
+                                                                 {PathConstant::D, "path-d"},
+                                                                 {PathConstant::Tilt, "path-tilt-deg"}};
+        std::string uses;
+        for (const auto &o : options)
+            if (std::find(used.begin(), used.end(), o.first) != used.end()) uses += std::string(uses.empty() ? "" : ", ") + "--" + o.second;
+        for (const auto &o : options)
+            if (a.has(o.second) && std::find(used.begin(), used.end(), o.first) == used.end())
+                throw UsageError(std::string("--") + o.second + " does not apply to path " + name + " (it uses " + uses + ")");
         const double T = a.number("duration", paper_path_duration(path), true);
         PathConstants k;
         k.a = a.number("path-a", k.a, true);
@@ -80,7 +102,7 @@ int cmd_estimate(const std::vector<std::string> &argv)
         mo.smooth_half_width = a.number("smooth-window", mo.smooth_half_width, true);
         bool diff = false;
         motion = read_motion_csv(a.required("motion"), mo, &diff);
-        what = "motion " + a.required("motion") + (diff ? " (differentiated)" : "");
+        what = "motion " + printable(a.required("motion")) + (diff ? " (differentiated)" : "");
     }
     s.rest = rest_factor * motion.duration();
     const HeightTrace tr = simulate_motion(motion, p, s);
@@ -103,7 +125,8 @@ int cmd_estimate(const std::vector<std::string> &argv)
     std::printf("max eta during motion: %.2f mm at t = %.3f s\n", sum.max_motion * 1e3, t_peak);
     std::printf("max eta at rest:       %.2f mm\n", sum.max_rest * 1e3);
     std::printf("mean eta at rest:      %.2f mm\n", sum.mean_rest * 1e3);
-    std::printf("wrote %s%s%s\n", out.c_str(), a.has("plot") ? " and " : "", a.str("plot", "").c_str());
+    std::printf("wrote %s%s%s\n", printable(out).c_str(), a.has("plot") ? " and " : "",
+                printable(a.str("plot", "")).c_str());
     return 0;
 }
 

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "simulate.hpp"
+
 namespace slosh {
 namespace {
 
@@ -117,6 +119,19 @@ double paper_path_duration(PaperPath p)
     return 0;
 }
 
+std::vector<PathConstant> paper_path_constants(PaperPath p)
+{
+    switch (p) {
+    case PaperPath::Se: return {PathConstant::A, PathConstant::B};
+    case PaperPath::Te: return {PathConstant::A, PathConstant::B, PathConstant::Tilt};
+    case PaperPath::Sc:
+    case PaperPath::Sg: return {PathConstant::B, PathConstant::D};
+    case PaperPath::Tc:
+    case PaperPath::Tg: return {PathConstant::B, PathConstant::D, PathConstant::Tilt};
+    }
+    return {};
+}
+
 RotationKind paper_path_kind(PaperPath p)
 {
     return (p == PaperPath::Se || p == PaperPath::Sc || p == PaperPath::Sg) ? RotationKind::Scara
@@ -145,7 +160,7 @@ Motion PaperPathMotion::sample(double rate_hz, double t_end) const
 {
     Motion m;
     m.kind = kind();
-    const long n = static_cast<long>(std::floor(t_end * rate_hz + 1e-9));
+    const long n = checked_sample_count(t_end, rate_hz, std::string("path ") + paper_path_name(path_));
     m.samples.reserve(static_cast<size_t>(n + 1));
     for (long i = 0; i <= n; ++i) m.samples.push_back(at(static_cast<double>(i) / rate_hz));
     return m;

@@ -32,6 +32,10 @@ std::vector<PaperPath> all_paper_paths();
 // Duration used in the experiments (Table 4).
 double paper_path_duration(PaperPath p);
 RotationKind paper_path_kind(PaperPath p);
+// The constants a path's geometry uses (Se: a, b; Te: a, b, tilt; Sc, Sg: b, d;
+// Tc, Tg: b, d, tilt); the others have no effect on it.
+enum class PathConstant { A, B, D, Tilt };
+std::vector<PathConstant> paper_path_constants(PaperPath p);
 
 class PaperPathMotion {
 public:
@@ -40,7 +44,8 @@ public:
     double duration() const { return law_.duration(); }
     // Exact sample at any time (rest before 0 and after T).
     MotionSample at(double t) const;
-    // Samples at t = i/rate for t in [0, t_end].
+    // Samples at t = i/rate for t in [0, t_end]; SimulationError beyond
+    // kMaxSamples (checked_sample_count).
     Motion sample(double rate_hz, double t_end) const;
 
 private:

@@ -6,9 +6,32 @@
 #include <memory>
 #include <sstream>
 
+#include "limits.hpp"
 #include "slosh/slosh_q31_design.h"
 
 namespace slosh {
+
+long checked_sample_count(double span, double rate_hz, const std::string &what)
+{
+    std::ostringstream os;
+    os.precision(6);
+    if (!(rate_hz > 0) || !std::isfinite(rate_hz) || !std::isfinite(1.0 / rate_hz)) {
+        os << what << ": rate " << rate_hz << " Hz must be positive with a finite step";
+        throw SimulationError(os.str());
+    }
+    if (!(span >= 0) || !std::isfinite(span)) {
+        os << what << ": time span " << span << " s must be finite and non-negative";
+        throw SimulationError(os.str());
+    }
+    // In double, before any integer cast: span x rate may be far beyond long.
+    const double steps = std::floor(span * rate_hz + 1e-9);
+    if (!(steps + 1.0 <= kMaxSamples)) {
+        os << what << ": " << span << " s at " << rate_hz << " Hz needs " << steps + 1.0
+           << " samples, above the limit of " << kMaxSamples << " samples (span x rate) per run";
+        throw SimulationError(os.str());
+    }
+    return static_cast<long>(steps);
+}
 
 ExcitationFn sampled_excitation(const Motion &m, double g)
 {
@@ -55,7 +78,8 @@ double norm3(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v
 HeightTrace simulate_q31(const ExcitationFn &exc, double t0, double motion_end, long n, double dt,
                          const slosh_params &params, const EstimateSettings &s)
 {
-    std::vector<slosh_excitation> samples(static_cast<size_t>(n + 1));
+    // First pass: the excitation's bounds for the design (not stored: the
+    // excitation is evaluated again in the second pass).
     slosh_q31_bounds b{params.container.gravity, 0.0, 0.0};
     for (long k = 0; k <= n; ++k) {
         const slosh_excitation e = exc(t0 + static_cast<double>(k) * dt);
@@ -63,14 +87,14 @@ HeightTrace simulate_q31(const ExcitationFn &exc, double t0, double motion_end, 
         b.max_specific_force = std::max(b.max_specific_force, norm3(e.f));
         b.max_omega = std::max(b.max_omega, norm3(e.w));
         b.max_domega = std::max(b.max_domega, norm3(e.dw));
-        samples[static_cast<size_t>(k)] = e;
     }
     slosh_estimator_q31_config qc;
     slosh_q31_units units;
     slosh_status st = slosh_q31_design_estimator(&params, &s.config, dt, &b, &qc, &units);
     if (st != SLOSH_OK) throw SimulationError(std::string("fixed-point design: ") + slosh_status_str(st));
     slosh_excitation_q31 q;
-    st = slosh_q31_excitation_from_real(&units, &samples[0], &q);
+    const slosh_excitation e0 = exc(t0);
+    st = slosh_q31_excitation_from_real(&units, &e0, &q);
     if (st != SLOSH_OK) fail_at("fixed-point excitation", t0, st);
     slosh_estimator_q31 est;
     st = slosh_estimator_q31_init(&est, &qc, &q);
@@ -78,10 +102,14 @@ HeightTrace simulate_q31(const ExcitationFn &exc, double t0, double motion_end, 
     HeightTrace tr;
     tr.motion_end = motion_end;
     tr.mode.assign(static_cast<size_t>(params.n_modes), {});
+    tr.t.reserve(static_cast<size_t>(n + 1));
+    tr.eta.reserve(static_cast<size_t>(n + 1));
+    for (auto &v : tr.mode) v.reserve(static_cast<size_t>(n + 1));
     for (long k = 0; k <= n; ++k) {
         const double t = t0 + static_cast<double>(k) * dt;
         if (k > 0) {
-            st = slosh_q31_excitation_from_real(&units, &samples[static_cast<size_t>(k)], &q);
+            const slosh_excitation e = exc(t);
+            st = slosh_q31_excitation_from_real(&units, &e, &q);
             if (st != SLOSH_OK) fail_at("fixed-point excitation", t, st);
             st = slosh_estimator_q31_step(&est, &q);
             if (st != SLOSH_OK) fail_at("fixed-point estimator step", t, st);
@@ -102,12 +130,9 @@ HeightTrace simulate_q31(const ExcitationFn &exc, double t0, double motion_end, 
 HeightTrace simulate(const ExcitationFn &exc, double t0, double motion_end, double t_end,
                      const slosh_params &params, const EstimateSettings &s)
 {
-    if (!(s.rate_hz > 0) || !std::isfinite(s.rate_hz)) throw SimulationError("rate must be positive and finite");
+    const long n = checked_sample_count(t_end - t0, s.rate_hz, "simulation");
     const double dt = 1.0 / s.rate_hz;
-    if (s.fixed_point) {
-        const long n = static_cast<long>(std::floor((t_end - t0) * s.rate_hz + 1e-9));
-        return simulate_q31(exc, t0, motion_end, n, dt, params, s);
-    }
+    if (s.fixed_point) return simulate_q31(exc, t0, motion_end, n, dt, params, s);
     slosh_estimator est;
     slosh_excitation e0 = exc(t0);
     slosh_status st = slosh_estimator_init(&est, &params, &s.config, dt, &e0);
@@ -115,7 +140,6 @@ HeightTrace simulate(const ExcitationFn &exc, double t0, double motion_end, doub
     HeightTrace tr;
     tr.motion_end = motion_end;
     tr.mode.assign(static_cast<size_t>(params.n_modes), {});
-    const long n = static_cast<long>(std::floor((t_end - t0) * s.rate_hz + 1e-9));
     tr.t.reserve(static_cast<size_t>(n + 1));
     tr.eta.reserve(static_cast<size_t>(n + 1));
     for (auto &v : tr.mode) v.reserve(static_cast<size_t>(n + 1));
@@ -149,6 +173,9 @@ HeightTrace simulate_motion(const Motion &m, const slosh_params &params, const E
     if (m.samples.size() < 2) throw SimulationError("motion needs at least two samples");
     const double t0 = m.samples.front().t, t1 = m.samples.back().t;
     const double rest = s.rest < 0 ? 0.5 * (t1 - t0) : s.rest;
+    // Bound the motion's span first (its samples are precomputed), then with the rest.
+    checked_sample_count(t1 - t0, s.rate_hz, "motion");
+    checked_sample_count((t1 - t0) + rest, s.rate_hz, "motion with its rest");
     return simulate(sampled_excitation(m, params.container.gravity), t0, t1, t1 + rest, params, s);
 }
 

@@ -43,6 +43,12 @@ struct SimulationError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// Steps of a run over `span` seconds at `rate_hz` (samples = steps + 1),
+// checked in double before any cast: SimulationError naming `what` when the
+// rate is not positive with a finite step, the span not finite and >= 0, or
+// the samples beyond kMaxSamples (limits.hpp).
+long checked_sample_count(double span, double rate_hz, const std::string &what);
+
 // Excitation at any time t in [t0, t1] (the caller interpolates as it likes).
 using ExcitationFn = std::function<slosh_excitation(double t)>;
 

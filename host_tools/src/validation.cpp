@@ -109,7 +109,11 @@ ValidationRun validate_run(const std::string &run_dir, const ValidationConfig &c
     EstimateSettings s = cfg.settings;
     const double t_last = motion.samples.back().t;
     s.rest = std::max(0.0, 1.5 * run.duration - t_last) + 0.01;
-    run.trace = simulate_motion(motion, p, s);
+    try {
+        run.trace = simulate_motion(motion, p, s);
+    } catch (const SimulationError &e) {
+        throw SimulationError(run_dir + " (duration " + std::to_string(run.duration) + " s in meta.json): " + e.what());
+    }
     run.idx = accuracy_indices(run.trace, run.meas_t, run.meas_eta, run.duration);
     return run;
 }
