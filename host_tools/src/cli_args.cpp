@@ -7,6 +7,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "motion_csv.hpp"
+#include "text_escape.hpp"
+
 namespace slosh {
 
 Args::Args(const std::vector<std::string> &argv, const std::set<std::string> &valued,
@@ -14,7 +17,7 @@ Args::Args(const std::vector<std::string> &argv, const std::set<std::string> &va
 {
     for (size_t i = 0; i < argv.size(); ++i) {
         const std::string &a = argv[i];
-        if (a.size() < 3 || a.compare(0, 2, "--") != 0) throw UsageError("unexpected argument '" + a + "'");
+        if (a.size() < 3 || a.compare(0, 2, "--") != 0) throw UsageError("unexpected argument '" + printable(a) + "'");
         std::string name = a.substr(2), value;
         const size_t eq = name.find('=');
         bool inline_value = false;
@@ -23,7 +26,7 @@ Args::Args(const std::vector<std::string> &argv, const std::set<std::string> &va
             name = name.substr(0, eq);
             inline_value = true;
         }
-        if (values_.count(name) || flags_.count(name)) throw UsageError("option --" + name + " given twice");
+        if (values_.count(name) || flags_.count(name)) throw UsageError("option --" + printable(name) + " given twice");
         if (valued.count(name)) {
             if (!inline_value) {
                 if (i + 1 >= argv.size()) throw UsageError("option --" + name + " needs a value");
@@ -31,10 +34,10 @@ Args::Args(const std::vector<std::string> &argv, const std::set<std::string> &va
             }
             values_[name] = value;
         } else if (flags.count(name)) {
-            if (inline_value) throw UsageError("option --" + name + " takes no value");
+            if (inline_value) throw UsageError("option --" + printable(name) + " takes no value");
             flags_.insert(name);
         } else {
-            throw UsageError("unknown option --" + name + " (see --help)");
+            throw UsageError("unknown option --" + printable(name) + " (see --help)");
         }
     }
 }
@@ -61,13 +64,38 @@ std::string Args::required(const std::string &name) const
 
 double parse_number(const std::string &name, const std::string &text)
 {
-    const char *s = text.c_str();
-    char *end = nullptr;
-    errno = 0;
-    const double v = std::strtod(s, &end);
-    if (text.empty() || end == s || *end != '\0') throw UsageError("--" + name + ": not a number: '" + text + "'");
-    if (!std::isfinite(v) || errno == ERANGE) throw UsageError("--" + name + ": must be finite, got '" + text + "'");
+    double v = 0;
+    switch (parse_double(text, &v)) {
+    case NumberParse::Ok: return v;
+    case NumberParse::NotANumber: throw UsageError("--" + name + ": not a number: '" + printable(text) + "'");
+    case NumberParse::NonFinite: throw UsageError("--" + name + ": must be finite, got '" + printable(text) + "'");
+    case NumberParse::OutOfRange:
+        throw UsageError("--" + name + ": out of range (beyond +/-1.8e308): '" + printable(text) + "'");
+    }
     return v;
+}
+
+std::vector<double> parse_number_list(const std::string &name, const std::string &text, size_t count,
+                                      const char *shape)
+{
+    std::vector<double> out;
+    size_t start = 0;
+    for (;;) {
+        const size_t comma = text.find(',', start);
+        const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (item.empty())
+            throw UsageError("--" + name + ": empty element in '" + printable(text) + "' (expected " + shape + ")");
+        out.push_back(parse_number(name, item));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    if (out.size() != count) {
+        std::ostringstream os;
+        os << "--" << name << ": expected " << shape << " (" << count << " numbers), got " << out.size() << " in '"
+           << printable(text) << "'";
+        throw UsageError(os.str());
+    }
+    return out;
 }
 
 double Args::number(const std::string &name, double def, bool positive) const
@@ -75,7 +103,7 @@ double Args::number(const std::string &name, double def, bool positive) const
     auto o = opt(name);
     if (!o) return def;
     const double v = parse_number(name, *o);
-    if (positive && !(v > 0)) throw UsageError("--" + name + ": must be positive, got " + *o);
+    if (positive && !(v > 0)) throw UsageError("--" + name + ": must be positive, got " + printable(*o));
     return v;
 }
 
@@ -87,8 +115,8 @@ int Args::integer(const std::string &name, int def, int lo, int hi) const
     char *end = nullptr;
     errno = 0;
     const long v = std::strtol(s, &end, 10);
-    if (o->empty() || end == s || *end != '\0' || errno == ERANGE)
-        throw UsageError("--" + name + ": not an integer: '" + *o + "'");
+    if (o->empty() || end == s || end != s + o->size() || errno == ERANGE)
+        throw UsageError("--" + name + ": not an integer: '" + printable(*o) + "'");
     if (v < lo || v > hi) {
         std::ostringstream os;
         os << "--" << name << ": must be in " << lo << ".." << hi << ", got " << v;
@@ -110,14 +138,14 @@ slosh_model_kind parse_model(const std::string &s)
 {
     for (const auto &m : kModels)
         if (s == m.first) return m.second;
-    throw UsageError("--model: unknown model '" + s + "' (pmd, pmsd, lmsd, pen)");
+    throw UsageError("--model: unknown model '" + printable(s) + "' (pmd, pmsd, lmsd, pen)");
 }
 
 slosh_height_formula parse_height_formula(const std::string &s)
 {
     for (const auto &f : kFormulas)
         if (s == f.first) return f.second;
-    throw UsageError("--height-formula: unknown formula '" + s + "' (pmsd, pen-tan, pen-tan-xy, pen-rad, pen-vert, l, nl, lp)");
+    throw UsageError("--height-formula: unknown formula '" + printable(s) + "' (pmsd, pen-tan, pen-tan-xy, pen-rad, pen-vert, l, nl, lp)");
 }
 
 const char *model_name(slosh_model_kind k)

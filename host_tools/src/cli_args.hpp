@@ -38,7 +38,12 @@ private:
     std::set<std::string> flags_;
 };
 
+// A finite number (subnormals included); UsageError naming --name otherwise.
 double parse_number(const std::string &name, const std::string &text);
+// Exactly `count` comma-separated numbers, no empty element (leading,
+// trailing or doubled commas are errors); `shape` names them ("X,Y,Z").
+std::vector<double> parse_number_list(const std::string &name, const std::string &text, size_t count,
+                                      const char *shape);
 
 // Model/formula names <-> enums.
 slosh_model_kind parse_model(const std::string &s);

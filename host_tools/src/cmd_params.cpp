@@ -29,17 +29,22 @@ int cmd_params(const std::vector<std::string> &argv)
     const slosh_params p = params_from_args(a, n);
     const slosh_container &c = p.container;
     if (a.flag("json")) {
-        std::printf("{\n  \"radius\": %.9g,\n  \"height\": %.9g,\n  \"density\": %.9g,\n"
-                    "  \"kinematic_viscosity\": %.9g,\n  \"gravity\": %.9g,\n  \"liquid_mass\": %.9g,\n"
-                    "  \"modes\": [\n",
-                    c.radius, c.fill_height, c.density, c.kinematic_viscosity, c.gravity, p.liquid_mass);
+        // Built whole first: a non-finite value stops the command before any output.
+        auto num = [](double v, const char *key, int digits) { return json_number(v, key, digits); };
+        std::string js = "{\n  \"radius\": " + num(c.radius, "radius", 9) + ",\n  \"height\": " +
+                         num(c.fill_height, "height", 9) + ",\n  \"density\": " + num(c.density, "density", 9) +
+                         ",\n  \"kinematic_viscosity\": " + num(c.kinematic_viscosity, "kinematic_viscosity", 9) +
+                         ",\n  \"gravity\": " + num(c.gravity, "gravity", 9) + ",\n  \"liquid_mass\": " +
+                         num(p.liquid_mass, "liquid_mass", 9) + ",\n  \"modes\": [\n";
         for (int i = 0; i < n; ++i) {
             const slosh_mode_params &m = p.mode[i];
-            std::printf("    {\"n\": %d, \"xi\": %.10g, \"omega\": %.10g, \"length\": %.10g, \"mass\": %.10g, "
-                        "\"height\": %.10g, \"zeta\": %.10g}%s\n",
-                        i + 1, m.xi, m.omega, m.length, m.mass, m.height, m.zeta, i + 1 < n ? "," : "");
+            js += "    {\"n\": " + std::to_string(i + 1) + ", \"xi\": " + num(m.xi, "xi", 10) +
+                  ", \"omega\": " + num(m.omega, "omega", 10) + ", \"length\": " + num(m.length, "length", 10) +
+                  ", \"mass\": " + num(m.mass, "mass", 10) + ", \"height\": " + num(m.height, "height", 10) +
+                  ", \"zeta\": " + num(m.zeta, "zeta", 10) + "}" + (i + 1 < n ? "," : "") + "\n";
         }
-        std::printf("  ]\n}\n");
+        js += "  ]\n}\n";
+        std::fputs(js.c_str(), stdout);
         return 0;
     }
     std::printf("container: R = %.1f mm, h = %.1f mm, h/R = %.3f, m_F = %.4f kg\n", c.radius * 1e3,

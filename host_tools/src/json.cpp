@@ -188,4 +188,17 @@ std::string json_escape(const std::string &s)
     return out;
 }
 
+std::string json_number(double v, const std::string &key, int digits)
+{
+    if (!std::isfinite(v)) {
+        std::ostringstream os;
+        os << "'" << json_escape(key) << "' is " << v << ", which JSON cannot hold (the inputs are beyond the range "
+           << "the formulas can represent)";
+        throw JsonError(os.str());
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    return buf;
+}
+
 }  // namespace slosh

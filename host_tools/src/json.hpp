@@ -30,5 +30,8 @@ struct JsonValue {
 
 JsonValue parse_json(const std::string &text, const std::string &name);
 std::string json_escape(const std::string &s);
+// A JSON number with `digits` significant digits; JSON has no inf or nan, so
+// a non-finite value is a JsonError naming `key` (nothing is written then).
+std::string json_number(double v, const std::string &key, int digits = 10);
 
 }  // namespace slosh

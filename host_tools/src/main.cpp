@@ -13,6 +13,7 @@
 #include "motion_csv.hpp"
 #include "plot.hpp"
 #include "simulate.hpp"
+#include "text_escape.hpp"
 
 namespace {
 
@@ -67,22 +68,22 @@ int main(int argc, char **argv)
         try {
             return e.fn(args);
         } catch (const UsageError &x) {
-            std::fprintf(stderr, "slosh %s: %s\n", e.name, x.what());
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, printable(x.what()).c_str());
             return 2;
         } catch (const CsvError &x) {
-            std::fprintf(stderr, "slosh %s: %s\n", e.name, x.what());
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, printable(x.what()).c_str());
             return 2;
         } catch (const JsonError &x) {
-            std::fprintf(stderr, "slosh %s: %s\n", e.name, x.what());
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, printable(x.what()).c_str());
             return 2;
         } catch (const SimulationError &x) {
-            std::fprintf(stderr, "slosh %s: %s\n", e.name, x.what());
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, printable(x.what()).c_str());
             return 2;
         } catch (const std::exception &x) {
-            std::fprintf(stderr, "slosh %s: error: %s\n", e.name, x.what());
+            std::fprintf(stderr, "slosh %s: error: %s\n", e.name, printable(x.what()).c_str());
             return 1;
         }
     }
-    std::fprintf(stderr, "slosh: unknown command '%s'\n%s", cmd.c_str(), kUsage);
+    std::fprintf(stderr, "slosh: unknown command '%s' (slosh --help lists them)\n", printable(cmd).c_str());
     return 2;
 }
