@@ -2,13 +2,16 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <sstream>
 
 #include "atomic_file.hpp"
 #include "cli_args.hpp"
 #include "commanded_motion.hpp"
 #include "commands.hpp"
+#include "limits.hpp"
 #include "plot.hpp"
+#include "text_escape.hpp"
 
 namespace slosh {
 
@@ -31,26 +34,24 @@ const char *const kOnlineHelp =
     "  --zero-stages K          FIR stages of k 2 pi/omega_1 (default 1; 0: none)\n"
     "  --order 3|4              translation stages from limits: v, a, j (default) or also snap\n"
     "                           (--smax, default 800 m/s^4)\n"
-    "  --rest S                 rest simulated after the move (default 1 s)\n"
+    "  --rest S                 rest simulated after the move (default 1 s, at most 120 s)\n"
     "  --realtime               run against the wall clock (absolute-deadline sleeps);\n"
     "                           default: simulated clock, as fast as possible\n"
-    "Prints peak heights, durations and the tick timing (compute time, deadline misses).\n";
+    "Prints peak heights, durations and the tick timing (compute time, deadline misses).\n"
+    "Fails with nothing written when the tick rejects the setpoint (exit 2, with the\n"
+    "controller's reason) or the move has not come to rest after 120 s (exit 1).\n";
 
 namespace {
 
 void parse_vec3(const std::string &name, const std::string &s, double out[3])
 {
-    std::stringstream ss(s);
-    std::string item;
-    int n = 0;
-    while (std::getline(ss, item, ',')) {
-        if (n >= 3) throw UsageError("--" + name + ": expected X,Y,Z");
-        out[n++] = parse_number(name, item);
-    }
-    if (n != 3) throw UsageError("--" + name + ": expected X,Y,Z");
+    const std::vector<double> v = parse_number_list(name, s, 3, "X,Y,Z");
+    for (int i = 0; i < 3; ++i) out[i] = v[static_cast<size_t>(i)];
 }
 
 }  // namespace
+
+static_assert(kOnlineMaxMoveSeconds == 120 && kOnlineMaxRestSeconds == 120, "the limits are quoted in kOnlineHelp");
 
 int cmd_online(const std::vector<std::string> &argv)
 {
@@ -72,7 +73,7 @@ int cmd_online(const std::vector<std::string> &argv)
     parse_vec3("to", a.required("to"), to);
     for (int i = 0; i < 3; ++i) cfg.initial_position[i] = from[i];
     const std::string tilt = a.str("tilt", "on");
-    if (tilt != "on" && tilt != "off") throw UsageError("--tilt: expected on or off, got '" + tilt + "'");
+    if (tilt != "on" && tilt != "off") throw UsageError("--tilt: expected on or off, got '" + printable(tilt) + "'");
     slosh_setpoint sp;
     for (int i = 0; i < 3; ++i) sp.target[i] = to[i];
     sp.gamma = a.number("rotate", 0.0, false) * 3.14159265358979323846 / 180.0;
@@ -84,6 +85,11 @@ int cmd_online(const std::vector<std::string> &argv)
     cfg.rot = sp.rot;
     const double rest = a.number("rest", 1.0, false);
     if (rest < 0) throw UsageError("--rest: must be >= 0");
+    if (rest > kOnlineMaxRestSeconds) {
+        std::ostringstream os;
+        os << "--rest: at most " << kOnlineMaxRestSeconds << " s, got " << rest;
+        throw UsageError(os.str());
+    }
     auto probe = std::make_unique<slosh_ctrl>();  // large: the FIR buffers live inside
     slosh_status st = slosh_ctrl_init(probe.get(), &cfg);
     if (st != SLOSH_OK)
@@ -98,7 +104,21 @@ int cmd_online(const std::vector<std::string> &argv)
         throw UsageError(os.str());
     }
     const ClockMode mode = a.flag("realtime") ? ClockMode::WallClock : ClockMode::Simulated;
-    const CommandedRun run = run_scenario(cfg, {{0, sp}}, rest, mode);
+    const CommandedRun run = run_scenario(cfg, {{0, sp}}, rest, mode, kOnlineMaxMoveSeconds + rest);
+    // A run that did not do what was asked fails, with nothing written.
+    if (run.rejected)
+        throw UsageError(std::string("setpoint rejected by the controller tick: ") + slosh_status_str(run.reject_status));
+    if (!run.finished) {
+        const slosh_ctrl_output &o = run.samples.back().out;
+        double d2 = 0;
+        for (int i = 0; i < 3; ++i) d2 += (o.centre[i] - to[i]) * (o.centre[i] - to[i]);
+        std::ostringstream os;
+        os << "time limit reached: the move has not come to rest after " << kOnlineMaxMoveSeconds
+           << " s; distance to the target " << std::sqrt(d2) << " m, rotation left "
+           << std::fabs(sp.gamma - o.gamma) * 180 / 3.14159265358979 << " deg (raise --vmax/--amax/--jmax or "
+           << "--wmax/--dwmax/--ddwmax)";
+        throw std::runtime_error(os.str());
+    }
 
     AtomicFile csv(out);
     write_commanded_csv(csv.stream(), run);
@@ -135,7 +155,8 @@ int cmd_online(const std::vector<std::string> &argv)
     std::printf("predicted peak during the move: PMD N=3 %.2f mm, PEN-tan %.2f mm\n", peak_pmd * 1e3, peak_pen * 1e3);
     std::printf("predicted max after the move:   PMD N=3 %.2f mm, PEN-tan %.2f mm\n", res_pmd * 1e3, res_pen * 1e3);
     std::printf("%s\n", format_stats(run.stats, mode, 1.0 / cfg.dt).c_str());
-    std::printf("wrote %s%s%s\n", out.c_str(), a.has("plot") ? " and " : "", a.str("plot", "").c_str());
+    std::printf("wrote %s%s%s\n", printable(out).c_str(), a.has("plot") ? " and " : "",
+                printable(a.str("plot", "")).c_str());
     return 0;
 }
 

@@ -1,6 +1,7 @@
 // commanded_motion.cpp - scenario runner and commanded-motion CSV.
 #include "commanded_motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -34,13 +35,21 @@ CommandedRun run_scenario(const slosh_ctrl_config &cfg, const std::vector<TimedS
     size_t next = 0;
     long last_issue = 0, rest_ticks = 0;
     for (const auto &s : setpoints) last_issue = std::max(last_issue, s.tick);
-    const long rest_needed = static_cast<long>(std::ceil(rest / cfg.dt));
-    run.stats = run_ticks(mode, 1.0 / cfg.dt, static_cast<long>(max_seconds / cfg.dt), [&](long k) {
+    // Tick counts in double first: rest and max_seconds may be far beyond long.
+    const double max_ticks_d = std::floor(max_seconds / cfg.dt);
+    if (!(max_ticks_d >= 1) || !(max_ticks_d <= 1e10))
+        throw std::invalid_argument("run_scenario: max_seconds gives no tick or too many");
+    const long max_ticks = static_cast<long>(max_ticks_d);
+    const double rest_d = std::ceil(rest / cfg.dt);
+    const long rest_needed = rest_d >= 0 ? static_cast<long>(std::min(rest_d, max_ticks_d + 1.0)) : 0;
+    run.stats = run_ticks(mode, 1.0 / cfg.dt, max_ticks, [&](long k) {
         const slosh_setpoint *sp = nullptr;
         if (next < setpoints.size() && setpoints[next].tick == k) sp = &setpoints[next++].sp;
         CommandedSample s;
         s.t = static_cast<double>(k + 1) * cfg.dt;
-        if (slosh_ctrl_step(ctrl.get(), sp, &s.out) != SLOSH_OK && sp) ++run.rejected;
+        const slosh_status step = slosh_ctrl_step(ctrl.get(), sp, &s.out);
+        if (sp && (step != SLOSH_OK || (s.out.flags & SLOSH_CTRL_REJECTED)) && run.rejected++ == 0)
+            run.reject_status = step != SLOSH_OK ? step : SLOSH_E_RANGE;
         const bool moving = (s.out.flags & SLOSH_CTRL_MOVING) != 0;
         if (moving || k <= last_issue) {
             run.motion_end = s.t;
@@ -51,6 +60,7 @@ CommandedRun run_scenario(const slosh_ctrl_config &cfg, const std::vector<TimedS
         run.samples.push_back(s);
         return next < setpoints.size() || moving || rest_ticks < rest_needed;
     });
+    run.finished = run.stats.completed;
     return run;
 }
 

@@ -26,10 +26,14 @@ struct CommandedRun {
     std::vector<CommandedSample> samples;
     double motion_end = 0;  // time the planners came to rest for good
     RunnerStats stats;
-    long rejected = 0;
+    long rejected = 0;                      // setpoints the tick refused
+    slosh_status reject_status = SLOSH_OK;  // the tick's status for the first of them
+    bool finished = false;                  // false: stopped at max_seconds, not at rest
+
 };
 
-// Runs until every setpoint was issued and the planners rested for `rest` s.
+// Runs until every setpoint was issued and the planners rested for `rest` s,
+// or until max_seconds of simulated time (then `finished` is false).
 CommandedRun run_scenario(const slosh_ctrl_config &cfg, const std::vector<TimedSetpoint> &setpoints, double rest,
                           ClockMode mode = ClockMode::Simulated, double max_seconds = 120);
 

@@ -47,7 +47,10 @@ RunnerStats run_ticks(ClockMode mode, double rate_hz, long max_ticks, const std:
                                     1.0 / rate_hz;
             if (t1 > deadline) ++s.deadline_misses;
         }
-        if (!more) break;
+        if (!more) {
+            s.completed = true;
+            break;
+        }
     }
     s.wall_s = now_s() - t_start;
     if (!us.empty()) {

@@ -18,10 +18,12 @@ struct RunnerStats {
     long deadline_misses = 0;
     double mean_us = 0, p50_us = 0, p99_us = 0, max_us = 0;  // compute time per tick
     double wall_s = 0;                                        // elapsed wall time
+    bool completed = false;  // tick() returned false; false: stopped at max_ticks
 };
 
-// Calls tick(k) for k = 0, 1, ... at rate_hz until it returns false or
-// max_ticks ticks have run.
+// Calls tick(k) for k = 0, 1, ... at rate_hz until it returns false
+// (completed) or max_ticks ticks have run (not completed: the caller's run
+// did not finish).
 RunnerStats run_ticks(ClockMode mode, double rate_hz, long max_ticks, const std::function<bool(long)> &tick);
 
 std::string format_stats(const RunnerStats &s, ClockMode mode, double rate_hz);
