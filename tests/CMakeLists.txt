@@ -39,6 +39,8 @@ slosh_add_test(test_link)
 slosh_add_test(test_session)
 slosh_add_test(test_cli)
 add_dependencies(test_cli slosh)
+slosh_add_test(test_cli_input)
+add_dependencies(test_cli_input slosh)
 add_dependencies(test_float_build float_trace_dump)
 
 find_package(PkgConfig REQUIRED)
