@@ -71,6 +71,7 @@ int cmd_estimate(const std::vector<std::string> &argv)
     const bool by_path = a.has("path"), by_file = a.has("motion");
     if (by_path == by_file) throw UsageError("give exactly one of --path or --motion");
     if (by_path) {
+        if (a.has("smooth-window")) throw UsageError("--smooth-window goes with --motion (position-only files)");
         PaperPath path;
         const std::string name = a.required("path");
         if (!paper_path_from_name(name, &path))
@@ -81,12 +82,14 @@ int cmd_estimate(const std::vector<std::string> &argv)
                                                                  {PathConstant::B, "path-b"},
                                                                  {PathConstant::D, "path-d"},
                                                                  {PathConstant::Tilt, "path-tilt-deg"}};
-        std::string uses;
+        auto uses = [&](PathConstant c) { return std::find(used.begin(), used.end(), c) != used.end(); };
+        std::string list;
         for (const auto &o : options)
-            if (std::find(used.begin(), used.end(), o.first) != used.end()) uses += std::string(uses.empty() ? "" : ", ") + "--" + o.second;
+            if (uses(o.first)) list += std::string(list.empty() ? "--" : ", --") + o.second;
         for (const auto &o : options)
-            if (a.has(o.second) && std::find(used.begin(), used.end(), o.first) == used.end())
-                throw UsageError(std::string("--") + o.second + " does not apply to path " + name + " (it uses " + uses + ")");
+            if (a.has(o.second) && !uses(o.first))
+                throw UsageError(std::string("--") + o.second + " does not apply to path " + name + " (it uses " +
+                                 list + ")");
         const double T = a.number("duration", paper_path_duration(path), true);
         PathConstants k;
         k.a = a.number("path-a", k.a, true);

@@ -10,6 +10,7 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "json.hpp"
+#include "text_escape.hpp"
 #include "trace_output.hpp"
 #include "validation.hpp"
 
@@ -144,7 +145,7 @@ int cmd_validate(const std::vector<std::string> &argv)
     }
     for (size_t r = 0; r < dirs.size(); ++r) {
         const ValidationRun &v = results[0][r];
-        std::printf("%s%-28s%s%-5s%s%5.1f%s%9.2f", row_start(), v.name.c_str(), sep, v.kind.c_str(), sep, v.duration, sep,
+        std::printf("%s%-28s%s%-5s%s%5.1f%s%9.2f", row_start(), printable(v.name).c_str(), sep, printable(v.kind).c_str(), sep, v.duration, sep,
                     v.idx.peak_measured * 1e3);
         for (size_t c = 0; c < configs.size(); ++c)
             std::printf("%s%14.2f%s%14.2f", sep, results[c][r].idx.eps, sep, results[c][r].idx.lambda);

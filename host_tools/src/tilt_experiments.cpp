@@ -182,7 +182,9 @@ TiltResult run_tilt_experiment(const TiltExperiment &e, double radius, double fi
             sps.push_back({l.tick, sp});
         }
         const CommandedRun run = run_scenario(cfg, sps, 1.0);
-        if (run.rejected) throw std::runtime_error("experiment setpoint rejected: " + e.path);
+        if (run.rejected)
+            throw std::runtime_error("experiment setpoint rejected: " + e.path + ": " + slosh_status_str(run.reject_status));
+        if (!run.finished) throw std::runtime_error("experiment did not come to rest within the time limit: " + e.path);
         for (const auto &s : run.samples) {
             const bool during = s.t <= run.motion_end;
             double *pmd = during ? &r.pmd_peak[mode] : &r.pmd_residual[mode];

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "json.hpp"
 #include "motion_csv.hpp"
@@ -112,7 +113,9 @@ ValidationRun validate_run(const std::string &run_dir, const ValidationConfig &c
     try {
         run.trace = simulate_motion(motion, p, s);
     } catch (const SimulationError &e) {
-        throw SimulationError(run_dir + " (duration " + std::to_string(run.duration) + " s in meta.json): " + e.what());
+        std::ostringstream os;
+        os << run_dir << " (duration " << run.duration << " s in meta.json): " << e.what();
+        throw SimulationError(os.str());
     }
     run.idx = accuracy_indices(run.trace, run.meas_t, run.meas_eta, run.duration);
     return run;

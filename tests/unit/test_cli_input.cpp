@@ -242,27 +242,44 @@ TEST(CliInput, OnlineRestIsBounded)
 // ---------------------------------------------------------------------------
 // A run that cannot do what was asked says so and fails.
 
-TEST(CliInput, OnlineThatCannotReachItsTargetFails)
+namespace {
+
+// Either the setpoint is rejected (exit 2) or the move runs into the time
+// limit (exit 1); never exit 0 short of the target, never an output file.
+void expect_online_fails(const std::vector<std::string> &limits)
 {
     const std::string out = tmp("slow.csv");
-    // Either the setpoint is rejected (exit 2) or the move runs into the time
-    // limit (exit 1); never exit 0 short of the target.
-    for (const std::vector<std::string> &limits :
-         {std::vector<std::string>{"--vmax", "1e-9"}, {"--vmax", "1e-3"}, {"--rotate", "90", "--wmax", "1e-12"}}) {
-        std::vector<std::string> args = {"online", "--to", "0.3,0,0", "--out", out};
-        args.insert(args.end(), limits.begin(), limits.end());
-        fs::remove(out);
-        const CliRun r = run_tool(args, 60);
-        EXPECT_TRUE(r.code == 1 || r.code == 2) << show(args) << " exit " << r.code;
-        EXPECT_TRUE(one_printable_line(r.err)) << show(args) << "\n" << slosh::printable(r.err);
-        if (r.code == 1)
-            EXPECT_NE(r.err.find("time limit"), std::string::npos) << r.err;
-        else
-            EXPECT_NE(r.err.find("rejected"), std::string::npos) << r.err;
-        EXPECT_FALSE(exists(out)) << show(args);
-    }
+    std::vector<std::string> args = {"online", "--to", "0.3,0,0", "--out", out};
+    args.insert(args.end(), limits.begin(), limits.end());
+    fs::remove(out);
+    const CliRun r = run_tool(args, 60);
+    EXPECT_TRUE(r.code == 1 || r.code == 2) << show(args) << " exit " << r.code << "\n" << slosh::printable(r.err);
+    EXPECT_TRUE(one_printable_line(r.err)) << show(args) << "\n" << slosh::printable(r.err);
+    if (r.code == 1)
+        EXPECT_NE(r.err.find("time limit"), std::string::npos) << r.err;
+    else
+        EXPECT_NE(r.err.find("rejected"), std::string::npos) << r.err;
+    EXPECT_FALSE(exists(out)) << show(args);
+}
+
+}  // namespace
+
+TEST(CliInput, OnlineThatCannotReachItsTargetFails)
+{
+    // 0.3 m at 1 mm/s: valid limits, but 300 s of motion.
+    expect_online_fails({"--vmax", "1e-3"});
     // The tick refuses this one (the configuration check lets it through).
+    const std::string out = tmp("jerk.csv");
     expect_refused({"online", "--to", "0.3,0,0", "--jmax", "1e-12", "--out", out}, 2, "rejected", out);
+}
+
+// Limits whose FIR stage lengths are far beyond any buffer (h/v = 3e8 s):
+// setpoint validation in the firmware must reject them before the stage
+// lengths are cast to integers (the sanitizer build flags that cast otherwise).
+TEST(CliInput, OnlineLimitsBeyondThePlannerBuffersFail)
+{
+    expect_online_fails({"--vmax", "1e-9"});
+    expect_online_fails({"--rotate", "90", "--wmax", "1e-12"});
 }
 
 TEST(CliInput, ScenarioRunnerReportsUnfinishedAndRejected)
@@ -371,6 +388,7 @@ TEST(CliInput, PathOptionsThePathDoesNotUseAreRefused)
     expect_refused({"estimate", "--path", "Se", "--path-d", "0.2", "--out", out}, 2, "--path-d", out);
     expect_refused({"estimate", "--path", "Sg", "--path-tilt-deg", "20", "--out", out}, 2, "--path-tilt-deg", out);
     expect_refused({"estimate", "--path", "Se", "--path-tilt-deg", "20", "--out", out}, 2, "Se", out);
+    expect_refused({"estimate", "--path", "Sg", "--smooth-window", "0.01", "--out", out}, 2, "--smooth-window", out);
     for (const std::vector<std::string> &ok : {std::vector<std::string>{"--path", "Se", "--path-a", "0.4"},
                                               {"--path", "Te", "--path-tilt-deg", "20", "--path-b", "1.2"},
                                               {"--path", "Tg", "--path-d", "0.25"},
