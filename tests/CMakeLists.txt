@@ -45,6 +45,8 @@ slosh_add_test(test_cli_height_range)
 add_dependencies(test_cli_height_range slosh)
 slosh_add_test(test_cli_robustness)
 add_dependencies(test_cli_robustness slosh)
+slosh_add_test(test_cli_input)
+add_dependencies(test_cli_input slosh)
 add_dependencies(test_float_build float_trace_dump)
 
 find_package(PkgConfig REQUIRED)

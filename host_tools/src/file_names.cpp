@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cli_args.hpp"
+#include "text_escape.hpp"
 
 namespace slosh {
 
@@ -15,8 +16,8 @@ void check_file_name(const std::string &what, const std::string &name)
         if (c < 0x20 || c == 0x7f) {
             char code[8];
             std::snprintf(code, sizeof code, "0x%02x", c);
-            throw UsageError(what + ": the file name holds a control character (" + code + " at byte " +
-                             std::to_string(i) + "); rename it");
+            throw UsageError(what + ": the file name '" + printable(name) + "' holds a control character (" +
+                             code + " at byte " + std::to_string(i) + "); rename it");
         }
     }
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "json.hpp"
 #include "motion_csv.hpp"
@@ -109,7 +110,13 @@ ValidationRun validate_run(const std::string &run_dir, const ValidationConfig &c
     EstimateSettings s = cfg.settings;
     const double t_last = motion.samples.back().t;
     s.rest = std::max(0.0, 1.5 * run.duration - t_last) + 0.01;
-    run.trace = simulate_motion(motion, p, s);
+    try {
+        run.trace = simulate_motion(motion, p, s);
+    } catch (const SimulationError &e) {
+        std::ostringstream os;
+        os << run_dir << " (duration " << run.duration << " s in meta.json): " << e.what();
+        throw SimulationError(os.str());
+    }
     run.idx = accuracy_indices(run.trace, run.meas_t, run.meas_eta, run.duration);
     return run;
 }
