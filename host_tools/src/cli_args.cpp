@@ -194,6 +194,22 @@ slosh_params params_from_args(const Args &a, int n_modes)
     c.density = a.number("density", SLOSH_WATER_DENSITY, true);
     c.kinematic_viscosity = a.number("viscosity", SLOSH_WATER_KINEMATIC_VISCOSITY, true);
     c.gravity = a.number("gravity", SLOSH_G0, true);
+    struct Range {
+        const char *option, *unit;
+        double value, lo, hi;
+    };
+    const Range ranges[] = {{"radius", "m", c.radius, SLOSH_RADIUS_MIN, SLOSH_RADIUS_MAX},
+                            {"density", "kg/m^3", c.density, SLOSH_DENSITY_MIN, SLOSH_DENSITY_MAX},
+                            {"viscosity", "m^2/s", c.kinematic_viscosity, SLOSH_KINEMATIC_VISCOSITY_MIN,
+                             SLOSH_KINEMATIC_VISCOSITY_MAX},
+                            {"gravity", "m/s^2", c.gravity, SLOSH_GRAVITY_MIN, SLOSH_GRAVITY_MAX}};
+    for (const Range &r : ranges)
+        if (!(r.value >= r.lo && r.value <= r.hi)) {
+            std::ostringstream os;
+            os << "--" << r.option << " " << r.value << " is outside the physical range " << r.lo << ".." << r.hi
+               << " " << r.unit;
+            throw UsageError(os.str());
+        }
     const double ratio = c.fill_height / c.radius;
     if (ratio < SLOSH_FILL_RATIO_MIN || ratio > SLOSH_FILL_RATIO_MAX) {
         std::ostringstream os;
