@@ -1,40 +1,55 @@
-# Host tools (C++17): the `slosh` command-line tool and the library behind it.
+# Host tools (C++17). One target per folder; the link lines are the rules:
+#   lib/     slosh_host_lib      motion, CSV, paper paths, estimate runs, validation, plots, atomic
+#                                outputs, the tick runner: uses the double firmware and the designer
+#   target/  slosh_host_target   the PIL bridge to a controller image under QEMU: uses lib
+#   cli/     slosh (executable)  the only place with argv, usage errors and exit codes: uses all
+# Each folder's headers are visible only to the targets that link it, so lib
+# cannot include cli or target code, and firmware sees none of it.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(SLOSH_HOST_WARNINGS -Wall -Wextra -Wpedantic)
 
-add_library(slosh_host STATIC
-  src/motion_law.cpp
-  src/motion.cpp
-  src/paper_paths.cpp
-  src/differentiate.cpp
-  src/motion_csv.cpp
-  src/simulate.cpp
-  src/json.cpp
-  src/signal_cleanup.cpp
-  src/temp_dir.cpp
-  src/file_names.cpp
-  src/atomic_file.cpp
-  src/plot.cpp
-  src/trace_output.cpp
-  src/validation.cpp
-  src/cli_args.cpp
-  src/cmd_params.cpp
-  src/cmd_estimate.cpp
-  src/cmd_validate.cpp
-  src/cmd_bench.cpp
-  src/cmd_demo.cpp
-  src/cmd_online.cpp
-  src/cmd_experiments.cpp
-  src/tilt_experiments.cpp
-  src/cmd_pil.cpp
-  src/pil_bridge.cpp
-  src/line_scenario.cpp
-  src/cmd_fixed_config.cpp
-  src/ctrl_runner.cpp
-  src/commanded_motion.cpp
+add_library(slosh_host_lib STATIC
+  lib/motion_law.cpp
+  lib/motion.cpp
+  lib/paper_paths.cpp
+  lib/differentiate.cpp
+  lib/motion_csv.cpp
+  lib/estimate_run.cpp
+  lib/json.cpp
+  lib/signal_cleanup.cpp
+  lib/temp_dir.cpp
+  lib/file_names.cpp
+  lib/atomic_file.cpp
+  lib/plot.cpp
+  lib/trace_output.cpp
+  lib/validation.cpp
+  lib/tilt_experiments.cpp
+  lib/line_scenario.cpp
+  lib/ctrl_runner.cpp
+  lib/commanded_motion.cpp
 )
-target_include_directories(slosh_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(slosh_host PUBLIC slosh_core_f64 Eigen3::Eigen)
-target_compile_options(slosh_host PRIVATE -Wall -Wextra -Wpedantic)
+target_include_directories(slosh_host_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_link_libraries(slosh_host_lib PUBLIC slosh_fw_design Eigen3::Eigen)
+target_compile_options(slosh_host_lib PRIVATE ${SLOSH_HOST_WARNINGS})
 
-add_executable(slosh src/main.cpp)
-target_link_libraries(slosh PRIVATE slosh_host)
+add_library(slosh_host_target STATIC target/pil_bridge.cpp)
+target_include_directories(slosh_host_target PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/target)
+target_link_libraries(slosh_host_target PUBLIC slosh_host_lib)
+target_compile_options(slosh_host_target PRIVATE ${SLOSH_HOST_WARNINGS})
+
+add_executable(slosh
+  cli/main.cpp
+  cli/cli_args.cpp
+  cli/cmd_params.cpp
+  cli/cmd_estimate.cpp
+  cli/cmd_validate.cpp
+  cli/cmd_bench.cpp
+  cli/cmd_demo.cpp
+  cli/cmd_online.cpp
+  cli/cmd_experiments.cpp
+  cli/cmd_pil.cpp
+  cli/cmd_fixed_config.cpp
+)
+target_include_directories(slosh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(slosh PRIVATE slosh_host_target slosh_host_lib)
+target_compile_options(slosh PRIVATE ${SLOSH_HOST_WARNINGS})

@@ -1,6 +1,6 @@
 # Cortex-M4F images for QEMU's mps2-an386 machine, each built twice:
-#   float (slosh_core_f32, hard-float ABI)    slosh_controller.elf, slosh_pil.elf, slosh_bench.elf
-#   fixed (slosh_core_q31, soft-float ABI)    slosh_controller_q31.elf, slosh_pil_q31.elf, slosh_bench_q31.elf
+#   float (slosh_fw_f32, hard-float ABI)    slosh_controller.elf, slosh_pil.elf, slosh_bench.elf
+#   fixed (slosh_fw_q31, soft-float ABI)    slosh_controller_q31.elf, slosh_pil_q31.elf, slosh_bench_q31.elf
 # and, for comparison, slosh_bench_softfloat.elf: the float build with emulated float.
 # controller: SysTick 1 kHz scenario; pil: lockstep ticks over semihosting FIFOs
 # (host bridge: slosh pil); bench: instruction counts per tick and per part.
@@ -22,12 +22,13 @@ function(slosh_add_image name build)
   add_executable(${target} startup_mps2_an386.c semihosting.c ${main} scenario_${src_build}.c ${parts})
   set_target_properties(${target} PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   if(build STREQUAL "q31")
-    target_link_libraries(${target} PRIVATE slosh_core_q31)
+    target_link_libraries(${target} PRIVATE slosh_fw_scenario_q31)
+    target_compile_definitions(${target} PRIVATE SLOSH_TICK_FIXED=1)
   elseif(build STREQUAL "softfloat")
-    target_link_libraries(${target} PRIVATE slosh_core_f32_soft)
+    target_link_libraries(${target} PRIVATE slosh_fw_f32_soft)
     target_compile_definitions(${target} PRIVATE SLOSH_BENCH_SOFT_FLOAT=1)
   else()
-    target_link_libraries(${target} PRIVATE slosh_core_f32)
+    target_link_libraries(${target} PRIVATE slosh_fw_f32)
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wdouble-promotion)

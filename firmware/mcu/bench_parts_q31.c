@@ -91,12 +91,12 @@ static void run_pen(int k)
 /* Primitives, on varying operands (the sink keeps the calls). */
 static volatile int32_t sink;
 static int prepare_none(void) { return 0; }
-static void run_isqrt(int k) { sink = (int32_t)slosh_isqrt64(((uint64_t)(uint32_t)(k + 12345) << 24) * 977u); }
-static void run_atan2(int k) { sink = slosh_q31_atan2(k * 1000 + 17, 330000000 - k * 999); }
+static void run_isqrt(int k) { sink = (int32_t)slosh_fx_isqrt64(((uint64_t)(uint32_t)(k + 12345) << 24) * 977u); }
+static void run_atan2(int k) { sink = slosh_fx_atan2(k * 1000 + 17, 330000000 - k * 999); }
 static void run_sincos(int k)
 {
     slosh_q31 s, c;
-    slosh_q31_sincos(k * 1234567, &s, &c);
+    slosh_fx_sincos(k * 1234567, &s, &c);
     sink = s ^ c;
 }
 static void run_recip(int k)
@@ -109,14 +109,14 @@ static void run_pmd_accel(int k)
 {
     const int32_t q[2] = {k * 300, -k * 200}, qd[2] = {k * 500, k * 100};
     int32_t qdd[2];
-    slosh_mode_accel_q31(&ctrl.cfg.pmd.mode[k % 3], SLOSH_MODEL_PMD, &ctrl.cfg.pmd.fmt, q, qd, &exc_pmd, qdd);
+    slosh_mode_q31_accel(&ctrl.cfg.pmd.mode[k % 3], SLOSH_MODEL_PMD, &ctrl.cfg.pmd.fmt, q, qd, &exc_pmd, qdd);
     sink = qdd[0] ^ qdd[1];
 }
 static void run_pen_accel(int k)
 {
     const int32_t q[2] = {k * 300, -k * 200}, qd[2] = {k * 500, k * 100};
     int32_t qdd[2];
-    slosh_mode_accel_q31(&ctrl.cfg.pen.mode[0], SLOSH_MODEL_PEN, &ctrl.cfg.pen.fmt, q, qd, &exc_pen, qdd);
+    slosh_mode_q31_accel(&ctrl.cfg.pen.mode[0], SLOSH_MODEL_PEN, &ctrl.cfg.pen.fmt, q, qd, &exc_pen, qdd);
     sink = qdd[0] ^ qdd[1];
 }
 

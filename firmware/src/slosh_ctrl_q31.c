@@ -173,9 +173,9 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     cross_fx(t.omega, wr, W + s1 - s2, wwr);
     cross_fx(t.domega, r, D + s0 - s2, dwr);
     for (int i = 0; i < 3; ++i) {
-        out->position[i] = slosh_sat32((int64_t)C[i] - r[i]);
-        out->velocity[i] = slosh_sat32((int64_t)Cd[i] - wr[i]);
-        out->acceleration[i] = slosh_sat32((int64_t)Cdd[i] - dwr[i] - wwr[i]);
+        out->position[i] = slosh_fx_sat32((int64_t)C[i] - r[i]);
+        out->velocity[i] = slosh_fx_sat32((int64_t)Cd[i] - wr[i]);
+        out->acceleration[i] = slosh_fx_sat32((int64_t)Cdd[i] - dwr[i] - wwr[i]);
         out->omega[i] = t.omega[i];
         out->domega[i] = t.domega[i];
         out->centre[i] = C[i];
@@ -187,15 +187,15 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     out->gamma = gam;
     out->dgamma = dgam;
     out->ddgamma = ddgam;
-    const uint32_t axis_h = slosh_isqrt64((uint64_t)((int64_t)t.rot[2] * t.rot[2]) + (uint64_t)((int64_t)t.rot[5] * t.rot[5]));
-    out->tilt = slosh_q31_atan2((int32_t)axis_h, t.rot[8]);
+    const uint32_t axis_h = slosh_fx_isqrt64((uint64_t)((int64_t)t.rot[2] * t.rot[2]) + (uint64_t)((int64_t)t.rot[5] * t.rot[5]));
+    out->tilt = slosh_fx_atan2((int32_t)axis_h, t.rot[8]);
 
     /* Estimators on the commanded container motion. */
     int32_t wb[3], dwb[3], fw[3], fb[3];
     rotate_to_body(t.rot, t.omega, wb);
     rotate_to_body(t.rot, t.domega, dwb);
     for (int i = 0; i < 3; ++i) fw[i] = out->acceleration[i];
-    fw[2] = slosh_sat32((int64_t)fw[2] + cfg->tilt.gravity);
+    fw[2] = slosh_fx_sat32((int64_t)fw[2] + cfg->tilt.gravity);
     rotate_to_body(t.rot, fw, fb);
     int32_t eta;
     if (step_estimator(&c->pmd, &cfg->pmd_link, fb, wb, dwb, &eta))

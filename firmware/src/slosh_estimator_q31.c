@@ -52,20 +52,20 @@ static void excitation_midpoint(const slosh_excitation_q31 *a, const slosh_excit
                                 slosh_excitation_q31 *mid)
 {
     for (int i = 0; i < 3; ++i) {
-        mid->f[i] = (int32_t)slosh_asr64((int64_t)a->f[i] + b->f[i], 1);
-        mid->w[i] = (int32_t)slosh_asr64((int64_t)a->w[i] + b->w[i], 1);
-        mid->dw[i] = (int32_t)slosh_asr64((int64_t)a->dw[i] + b->dw[i], 1);
+        mid->f[i] = (int32_t)slosh_fx_asr64((int64_t)a->f[i] + b->f[i], 1);
+        mid->w[i] = (int32_t)slosh_fx_asr64((int64_t)a->w[i] + b->w[i], 1);
+        mid->dw[i] = (int32_t)slosh_fx_asr64((int64_t)a->dw[i] + b->dw[i], 1);
     }
 }
 
-static slosh_status derivative(const slosh_estimator_q31 *est, const slosh_mode_state_q31 *state,
-                               const slosh_excitation_q31 *e, slosh_mode_state_q31 *ds)
+static slosh_status derivative(const slosh_estimator_q31 *est, const slosh_mode_q31_state *state,
+                               const slosh_excitation_q31 *e, slosh_mode_q31_state *ds)
 {
     const slosh_estimator_q31_config *c = &est->cfg;
     for (int n = 0; n < c->n_modes; ++n) {
         int32_t qdd[2];
         const slosh_status st =
-            slosh_mode_accel_q31(&c->mode[n], c->model, &c->fmt, &state[n].s[0], &state[n].s[2], e, qdd);
+            slosh_mode_q31_accel(&c->mode[n], c->model, &c->fmt, &state[n].s[0], &state[n].s[2], e, qdd);
         if (st != SLOSH_OK) return st;
         ds[n].s[0] = state[n].s[2];
         ds[n].s[1] = state[n].s[3];
@@ -83,17 +83,17 @@ slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_exci
     const int nm = est->cfg.n_modes, m = est->cfg.step_shift;
     slosh_excitation_q31 mid;
     excitation_midpoint(&est->last, next, &mid);
-    slosh_mode_state_q31 k[4][SLOSH_MAX_MODES], tmp[SLOSH_MAX_MODES];
+    slosh_mode_q31_state k[4][SLOSH_MAX_MODES], tmp[SLOSH_MAX_MODES];
     /* Stage j evaluates at state + c_j h k[j-1]: c_j h = 2^-(m+1), 2^-(m+1), 2^-m. */
     static const int half_step[4] = {0, 1, 1, 0};
     for (int j = 0; j < 4; ++j) {
         const slosh_excitation_q31 *ej = (j == 0) ? &est->last : (j == 3) ? next : &mid;
-        const slosh_mode_state_q31 *at = est->state;
+        const slosh_mode_q31_state *at = est->state;
         if (j > 0) {
             for (int n = 0; n < nm; ++n)
                 for (int i = 0; i < 4; ++i)
-                    tmp[n].s[i] = slosh_sat32((int64_t)est->state[n].s[i] +
-                                              slosh_round_shift(k[j - 1][n].s[i], m + half_step[j]));
+                    tmp[n].s[i] = slosh_fx_sat32((int64_t)est->state[n].s[i] +
+                                              slosh_fx_round_shift(k[j - 1][n].s[i], m + half_step[j]));
             at = tmp;
         }
         const slosh_status st = derivative(est, at, ej, k[j]);
@@ -103,7 +103,7 @@ slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_exci
         for (int i = 0; i < 4; ++i) {
             const int64_t sum = (int64_t)k[0][n].s[i] + 2 * ((int64_t)k[1][n].s[i] + k[2][n].s[i]) + k[3][n].s[i];
             /* |sum| <= 6 2^31, times 2^28.4: < 2^63 */
-            const int64_t v = (int64_t)est->state[n].s[i] + slosh_round_shift(sum * ONE_SIXTH_Q31, 31 + m);
+            const int64_t v = (int64_t)est->state[n].s[i] + slosh_fx_round_shift(sum * ONE_SIXTH_Q31, 31 + m);
             if (v > SLOSH_Q31_RANGE_LIMIT || v < -SLOSH_Q31_RANGE_LIMIT) return SLOSH_E_RANGE;
             tmp[n].s[i] = (int32_t)v;
         }
@@ -122,13 +122,13 @@ slosh_status slosh_estimator_q31_height(const slosh_estimator_q31 *est, int32_t 
     int64_t total = 0;
     for (int n = 0; n < c->n_modes; ++n) {
         int32_t e;
-        const slosh_status st = slosh_height_mode_q31(&c->mode[n], c->model, c->formula, &c->fmt,
+        const slosh_status st = slosh_height_q31_mode(&c->mode[n], c->model, c->formula, &c->fmt,
                                                       &est->state[n].s[0], &e);
         if (st != SLOSH_OK) return st;
         if (eta_mode != NULL) eta_mode[n] = e;
         if (sum || n == 0) total += e;
     }
-    if (c->formula == SLOSH_HEIGHT_LP) total += slosh_height_vortex_q31(c->vortex_gain, est->last.w[2]);
-    *eta = slosh_sat32(total);
+    if (c->formula == SLOSH_HEIGHT_LP) total += slosh_height_q31_vortex(c->vortex_gain, est->last.w[2]);
+    *eta = slosh_fx_sat32(total);
     return SLOSH_OK;
 }

@@ -14,7 +14,7 @@ static int32_t get_i32(const uint8_t *p)
     return u <= (uint32_t)INT32_MAX ? (int32_t)u : (int32_t)((int64_t)u - ((int64_t)1 << 32));
 }
 
-void slosh_link_put_setpoint_q31(const slosh_setpoint_q31 *sp, slosh_link_frame *f)
+void slosh_link_q31_put_setpoint(const slosh_setpoint_q31 *sp, slosh_link_frame *f)
 {
     uint8_t *p = f->payload;
     const int32_t v[16] = {sp->target[0], sp->target[1], sp->target[2], sp->gamma,    sp->lin.vel, sp->lin.acc,
@@ -26,7 +26,7 @@ void slosh_link_put_setpoint_q31(const slosh_setpoint_q31 *sp, slosh_link_frame 
     f->len = SLOSH_LINK_SETPOINT_SIZE;
 }
 
-slosh_status slosh_link_get_setpoint_q31(const slosh_link_frame *f, slosh_setpoint_q31 *sp)
+slosh_status slosh_link_q31_get_setpoint(const slosh_link_frame *f, slosh_setpoint_q31 *sp)
 {
     if (f == NULL || sp == NULL) return SLOSH_E_NULL;
     if (f->type != SLOSH_LINK_SETPOINT || f->len != SLOSH_LINK_SETPOINT_SIZE) return SLOSH_E_RANGE;
@@ -38,7 +38,7 @@ slosh_status slosh_link_get_setpoint_q31(const slosh_link_frame *f, slosh_setpoi
     return SLOSH_OK;
 }
 
-void slosh_link_put_output_q31(const slosh_ctrl_q31_output *o, uint32_t tick, slosh_link_frame *f)
+void slosh_link_q31_put_output(const slosh_ctrl_q31_output *o, uint32_t tick, slosh_link_frame *f)
 {
     uint8_t *p = f->payload;
     const int32_t v[22] = {o->position[0], o->position[1], o->position[2], o->quat[0],         o->quat[1],
@@ -53,7 +53,7 @@ void slosh_link_put_output_q31(const slosh_ctrl_q31_output *o, uint32_t tick, sl
     f->len = SLOSH_LINK_OUTPUT_SIZE;
 }
 
-slosh_status slosh_link_get_output_q31(const slosh_link_frame *f, slosh_ctrl_q31_output *o, uint32_t *tick)
+slosh_status slosh_link_q31_get_output(const slosh_link_frame *f, slosh_ctrl_q31_output *o, uint32_t *tick)
 {
     if (f == NULL || o == NULL || tick == NULL) return SLOSH_E_NULL;
     if (f->type != SLOSH_LINK_OUTPUT || f->len != SLOSH_LINK_OUTPUT_SIZE) return SLOSH_E_RANGE;

@@ -106,7 +106,7 @@ static uint32_t dist(int dim, const int32_t *a, const int32_t *b)
         const int64_t d = (int64_t)a[i] - b[i];
         s += (uint64_t)(d * d); /* <= 2^62 each, three < 2^64 */
     }
-    return slosh_isqrt64(s);
+    return slosh_fx_isqrt64(s);
 }
 
 /* |a - b|^2 (exact, < 2^64 for values within +-2^30). */
@@ -138,7 +138,7 @@ static void project_ball(int dim, const int32_t *x, const int32_t *c, uint32_t r
         for (int i = 0; i < dim; ++i) out[i] = x[i];
         return;
     }
-    const uint32_t d = slosh_isqrt64(d2); /* > r >= 0 here */
+    const uint32_t d = slosh_fx_isqrt64(d2); /* > r >= 0 here */
     for (int i = 0; i < dim; ++i) out[i] = clamp_pos((int64_t)c[i] + div_round(((int64_t)x[i] - c[i]) * (int64_t)r, d));
 }
 
@@ -174,23 +174,23 @@ static void project(int dim, const int32_t *x, const int32_t *c1, uint32_t r1, c
     int64_t a = div_round((int64_t)r1 * r1 - (int64_t)r2 * r2, 2 * (int64_t)d) + (int64_t)d / 2;
     if (a > (int64_t)r1) a = r1;
     if (a < -(int64_t)r1) a = -(int64_t)r1;
-    const uint32_t rc = slosh_isqrt64((uint64_t)((int64_t)r1 * r1 - a * a));
-    for (int i = 0; i < dim; ++i) cc[i] = clamp_pos((int64_t)c1[i] + slosh_round_shift(a * n[i], 30));
+    const uint32_t rc = slosh_fx_isqrt64((uint64_t)((int64_t)r1 * r1 - a * a));
+    for (int i = 0; i < dim; ++i) cc[i] = clamp_pos((int64_t)c1[i] + slosh_fx_round_shift(a * n[i], 30));
     if (dim == 1) {
         out[0] = cc[0];
         return;
     }
     int32_t rel[SLOSH_FIR_Q31_MAX_DIM] = {0, 0, 0};
-    for (int i = 0; i < dim; ++i) rel[i] = slosh_sat32((int64_t)x[i] - cc[i]);
+    for (int i = 0; i < dim; ++i) rel[i] = slosh_fx_sat32((int64_t)x[i] - cc[i]);
     int32_t along = slosh_fx_dot3(rel, n, 30);
-    for (int i = 0; i < dim; ++i) v[i] = slosh_sat32((int64_t)rel[i] - slosh_fx_mul(along, n[i], 30));
+    for (int i = 0; i < dim; ++i) v[i] = slosh_fx_sat32((int64_t)rel[i] - slosh_fx_mul(along, n[i], 30));
     const int32_t zero[SLOSH_FIR_Q31_MAX_DIM] = {0, 0, 0};
     uint32_t vn = dist(dim, v, zero);
     if (vn == 0) { /* x on the axis: any point of the circle is nearest */
         for (int i = 0; i < dim; ++i) v[i] = 0;
         v[(n[0] < 966367642 && n[0] > -966367642) ? 0 : 1] = 1 << 30; /* |n_x| < 0.9 */
         along = slosh_fx_dot3(v, n, 30);
-        for (int i = 0; i < dim; ++i) v[i] = slosh_sat32((int64_t)v[i] - slosh_fx_mul(along, n[i], 30));
+        for (int i = 0; i < dim; ++i) v[i] = slosh_fx_sat32((int64_t)v[i] - slosh_fx_mul(along, n[i], 30));
         vn = dist(dim, v, zero);
         if (vn == 0) vn = 1;
     }

@@ -18,7 +18,7 @@ static int64_t braking_offset(int64_t num, int32_t acc, int e)
     if (acc <= 0) return 0;
     const int64_t den = 2 * (int64_t)acc;
     int64_t q = num / den; /* |num| <= 2^62 */
-    if (e < 0) return slosh_asr64(q, e < -62 ? 62 : -e);
+    if (e < 0) return slosh_fx_asr64(q, e < -62 ? 62 : -e);
     if (e > 30) e = 30;
     if (q > ((int64_t)1 << 32) || q < -((int64_t)1 << 32)) return q > 0 ? INT32_MAX : INT32_MIN;
     return q * ((int64_t)1 << e);
@@ -33,7 +33,7 @@ static void stop_setpoint(const slosh_session_q31 *s, slosh_setpoint_q31 *sp)
     const slosh_fir_q31 *lf = &c->lin.fir;
     uint64_t v2 = 0;
     for (int i = 0; i < 3; ++i) v2 += (uint64_t)((int64_t)lf->out[1][i] * lf->out[1][i]);
-    const int64_t speed = slosh_isqrt64(v2);
+    const int64_t speed = slosh_fx_isqrt64(v2);
     const int *L = cfg->lin_fmt.level_shift, *G = cfg->rot_fmt.level_shift;
     for (int i = 0; i < 3; ++i) {
         const int64_t x = lf->out[0][i] + braking_offset(lf->out[1][i] * speed, c->lin.active.acc, L[0] + L[2] - 2 * L[1]);
@@ -54,7 +54,7 @@ slosh_status slosh_session_q31_tick(slosh_session_q31 *s, const slosh_link_frame
     const slosh_setpoint_q31 *use = NULL;
     int valid = 0;
     if (frame != NULL) {
-        if (frame->type == SLOSH_LINK_SETPOINT && slosh_link_get_setpoint_q31(frame, &sp) == SLOSH_OK) {
+        if (frame->type == SLOSH_LINK_SETPOINT && slosh_link_q31_get_setpoint(frame, &sp) == SLOSH_OK) {
             use = &sp;
             valid = 1;
         } else if (frame->type == SLOSH_LINK_TICK && frame->len == 0) {

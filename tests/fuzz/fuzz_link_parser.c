@@ -39,8 +39,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (slosh_link_get_output(&f, &o, &tick) == SLOSH_OK && f.len != SLOSH_LINK_OUTPUT_SIZE) abort();
             slosh_setpoint_q31 spq;
             slosh_ctrl_q31_output oq;
-            if (slosh_link_get_setpoint_q31(&f, &spq) == SLOSH_OK && f.len != SLOSH_LINK_SETPOINT_SIZE) abort();
-            if (slosh_link_get_output_q31(&f, &oq, &tick) == SLOSH_OK && f.len != SLOSH_LINK_OUTPUT_SIZE) abort();
+            if (slosh_link_q31_get_setpoint(&f, &spq) == SLOSH_OK && f.len != SLOSH_LINK_SETPOINT_SIZE) abort();
+            if (slosh_link_q31_get_output(&f, &oq, &tick) == SLOSH_OK && f.len != SLOSH_LINK_OUTPUT_SIZE) abort();
         }
     }
     if (accepted != p.stats.frames) abort();

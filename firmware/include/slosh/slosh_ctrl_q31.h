@@ -10,10 +10,10 @@
  *   gamma and its derivatives rotation FIR levels 0..2 [rad, rad/s, rad/s^2]
  *   rot, quat                 Q30
  *   omega, domega             tilt.omega_shift, tilt.domega_shift [rad/s, rad/s^2]
- *   tilt                      binary angle (slosh_fixmath.h)
+ *   tilt                      binary angle (slosh_fx.h)
  *   limits                    slosh_limits_q31 (FIR levels 1..4)
  * The configuration is designed on the host from a float slosh_ctrl_config
- * (slosh_q31_design_ctrl in slosh_q31_design.h) and, for an MCU image,
+ * (slosh_qdesign_ctrl in slosh_qdesign.h) and, for an MCU image,
  * written out as generated C. Setpoints whose limits exceed the designed
  * ceilings are rejected with SLOSH_E_RANGE (the formats only hold those).
  */

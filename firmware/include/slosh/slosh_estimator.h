@@ -9,7 +9,7 @@
  * midpoint value feeds the two half-step stages). The local error is O(dt^5)
  * in the state and O(dt^3) from the excitation interpolation; at 1 kHz on the
  * paper's motions the peak height differs from a tight adaptive reference by
- * far less than 0.5 % (tests/unit/test_integration_accuracy.cpp).
+ * far less than 0.5 % (tests/host/test_integration_accuracy.cpp).
  *
  * A step that meets a non-finite input or a singular state returns an error
  * and leaves the estimator exactly as it was.
@@ -18,7 +18,7 @@
 #define SLOSH_ESTIMATOR_H
 
 #include "slosh/slosh_height.h"
-#include "slosh/slosh_model.h"
+#include "slosh/slosh_mode.h"
 
 #ifdef __cplusplus
 extern "C" {

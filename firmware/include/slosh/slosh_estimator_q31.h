@@ -3,12 +3,12 @@
  * modes (up to SLOSH_MAX_MODES; the controller uses N <= 3) integrated with
  * classical RK4, heights by any formula the model defines. Integers only.
  *
- * Units and format (designed on the host by slosh_q31_design_estimator):
+ * Units and format (designed on the host by slosh_qdesign_estimator):
  *   length unit  R, the container radius
  *   time unit    tau = dt 2^m: one step is exactly 2^-m time units, m chosen so
  *                that 1/tau is the power-of-two neighbour of omega_1 (the
  *                equations are then of order one)
- *   values       int32 QF (F = SLOSH_Q31_FRAC fractional bits), see slosh_model_q31.h
+ *   values       int32 QF (F = SLOSH_Q31_FRAC fractional bits), see slosh_mode_q31.h
  * RK4 as in the float build, the excitation linear between samples (midpoint
  * = floor of the mean). Stage states are s + k 2^-(m+1) and s + k 2^-m, the
  * update s + (k1 + 2 k2 + 2 k3 + k4) 2^-m / 6 with 1/6 as round(2^31/6) / 2^31,
@@ -23,7 +23,7 @@
 #define SLOSH_ESTIMATOR_Q31_H
 
 #include "slosh/slosh_height_q31.h"
-#include "slosh/slosh_model_q31.h"
+#include "slosh/slosh_mode_q31.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -31,11 +31,11 @@ extern "C" {
 
 #define SLOSH_Q31_RANGE_LIMIT (1 << 30) /* |raw| allowed for states and excitations */
 
-/* Everything the estimator needs, as integers (slosh_q31_design.h fills it). */
+/* Everything the estimator needs, as integers (slosh_qdesign.h fills it). */
 typedef struct {
     slosh_model_kind model;       /* SLOSH_MODEL_PMD or SLOSH_MODEL_PEN */
     slosh_height_formula formula; /* one the model defines */
-    slosh_q31_format fmt;
+    slosh_mode_q31_format fmt;
     int step_shift;               /* m: the step is 2^-m time units, 0..24 */
     int n_modes;                  /* 1..SLOSH_MAX_MODES */
     slosh_mode_q31 mode[SLOSH_MAX_MODES];
@@ -45,11 +45,11 @@ typedef struct {
 /* State of one mode (q0, q1, dq0, dq1), QF. */
 typedef struct {
     int32_t s[4];
-} slosh_mode_state_q31;
+} slosh_mode_q31_state;
 
 typedef struct {
     slosh_estimator_q31_config cfg;
-    slosh_mode_state_q31 state[SLOSH_MAX_MODES];
+    slosh_mode_q31_state state[SLOSH_MAX_MODES];
     slosh_excitation_q31 last;
     unsigned long steps;
     int ready;

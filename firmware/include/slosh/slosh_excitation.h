@@ -2,7 +2,7 @@
  * slosh_excitation.h - the container motion as the sloshing modes feel it.
  *
  * With the container motion prescribed, every mode is driven only by three
- * body-frame vectors (see slosh_model.h):
+ * body-frame vectors (see slosh_mode.h):
  *   f  = R^T (S_dd + g e_z)   specific force of the base centre (includes gravity)
  *   w  = body angular velocity
  *   dw = body angular acceleration

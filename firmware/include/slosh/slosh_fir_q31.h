@@ -5,7 +5,7 @@
  * Formats: level k (the k-th derivative, k = 0..n_stages) is an int32 with
  * level_shift[k] fractional bits in SI units (m, m/s, ... or rad, rad/s, ...),
  * designed on the host from the workspace and the limits (slosh_fir_q31_design
- * in slosh_q31_design.h). The sample rate is rate_mul / 2^rate_shift Hz.
+ * in slosh_qdesign.h). The sample rate is rate_mul / 2^rate_shift Hz.
  *
  * Arithmetic per stage j of length N_j (same structure as the float build):
  *   running sums   int64, exact (sums of int32 samples; no drift, no rounding)
@@ -25,7 +25,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "slosh/slosh_fixmath.h"
+#include "slosh/slosh_fx.h"
 #include "slosh/slosh_status.h"
 
 #ifdef __cplusplus

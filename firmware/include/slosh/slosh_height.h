@@ -17,7 +17,7 @@
 #ifndef SLOSH_HEIGHT_H
 #define SLOSH_HEIGHT_H
 
-#include "slosh/slosh_model.h"
+#include "slosh/slosh_mode.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -14,10 +14,10 @@
 extern "C" {
 #endif
 
-void slosh_link_put_setpoint_q31(const slosh_setpoint_q31 *sp, slosh_link_frame *f);
-slosh_status slosh_link_get_setpoint_q31(const slosh_link_frame *f, slosh_setpoint_q31 *sp);
-void slosh_link_put_output_q31(const slosh_ctrl_q31_output *o, uint32_t tick, slosh_link_frame *f);
-slosh_status slosh_link_get_output_q31(const slosh_link_frame *f, slosh_ctrl_q31_output *o, uint32_t *tick);
+void slosh_link_q31_put_setpoint(const slosh_setpoint_q31 *sp, slosh_link_frame *f);
+slosh_status slosh_link_q31_get_setpoint(const slosh_link_frame *f, slosh_setpoint_q31 *sp);
+void slosh_link_q31_put_output(const slosh_ctrl_q31_output *o, uint32_t tick, slosh_link_frame *f);
+slosh_status slosh_link_q31_get_output(const slosh_link_frame *f, slosh_ctrl_q31_output *o, uint32_t *tick);
 
 #ifdef __cplusplus
 }

@@ -26,7 +26,7 @@ typedef slosh_session_q31 slosh_tick_session;
 #define slosh_tick_step slosh_ctrl_q31_step
 #define slosh_tick_session_init slosh_session_q31_init
 #define slosh_tick_session_step slosh_session_q31_tick
-#define slosh_tick_put_output slosh_link_put_output_q31
+#define slosh_tick_put_output slosh_link_q31_put_output
 #define SLOSH_TICK_MOVING SLOSH_CTRL_Q31_MOVING
 #define SLOSH_TICK_BUILD "fixed"
 #else

@@ -25,7 +25,7 @@
 
 #include <stdint.h>
 
-#include "slosh/slosh_fixmath.h"
+#include "slosh/slosh_fx.h"
 #include "slosh/slosh_status.h"
 
 #ifdef __cplusplus

@@ -1,0 +1,164 @@
+/*
+ * slosh_fx.h - fixed-point arithmetic for the fixed-point build: no
+ * float, no libm, no undefined or implementation-defined behaviour.
+ *
+ * Formats:
+ *   slosh_q31    value = raw / 2^31, range [-1, 1)
+ *   slosh_angle  binary angle: angle = raw * pi / 2^31; wraps at +-pi like the angle itself
+ *   "Qn"         any int32 with n fractional bits; products state their shift
+ * Every function states its rounding and what it saturates. Right shifts of
+ * negative numbers use slosh_fx_asr32/slosh_fx_asr64 (floor division by 2^s through
+ * unsigned arithmetic), never >> on a negative signed value.
+ * sin/cos: octant reduction and Taylor polynomials in Q30; atan2: 30 CORDIC
+ * steps on Q30 operands. Constant tables: generated/slosh_fx_tables.c
+ * (written by tools/gen_fx_tables.py).
+ * The small primitives are inline: with constant shifts they compile to a
+ * multiply-long and a few shifts.
+ */
+#ifndef SLOSH_FX_H
+#define SLOSH_FX_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef int32_t slosh_q31;
+typedef int32_t slosh_angle;
+
+#define SLOSH_Q31_ONE_MINUS INT32_MAX /* largest Q31 value, 1 - 2^-31 */
+#define SLOSH_ANGLE_HALF_PI 1073741824 /* pi/2 */
+#define SLOSH_CORDIC_STEPS 30
+#define SLOSH_SIN_TERMS 5
+#define SLOSH_COS_TERMS 6
+
+extern const int32_t slosh_cordic_atan[SLOSH_CORDIC_STEPS];
+extern const int32_t slosh_cordic_gain_q30;
+extern const int32_t slosh_sin_poly_q30[SLOSH_SIN_TERMS];
+extern const int32_t slosh_cos_poly_q30[SLOSH_COS_TERMS];
+extern const int32_t slosh_pi_q29;
+
+/* floor(v / 2^s) for 0 <= s <= 31 (an arithmetic right shift, defined for negative v). */
+static inline int32_t slosh_fx_asr32(int32_t v, int s)
+{
+    /* Bias into [0, 2^32), shift logically, remove the shifted bias: exact floor. */
+    const uint32_t biased = (uint32_t)v + 0x80000000u;
+    return (int32_t)((int64_t)(biased >> s) - (int64_t)(0x80000000u >> s));
+}
+
+/* floor(v / 2^s) for 64-bit v and 0 <= s <= 62. */
+static inline int64_t slosh_fx_asr64(int64_t v, int s)
+{
+    /* floor(v / 2^s) = ~(~v >> s) for negative v: shift the one's complement
+     * (non-negative) logically, with m = all ones for v < 0, zero otherwise. */
+    const uint64_t m = (uint64_t)0 - ((uint64_t)v >> 63);
+    const uint64_t r = (((uint64_t)v ^ m) >> s) ^ m;
+    return r >> 63 ? -(int64_t)(~r) - 1 : (int64_t)r; /* two's complement back, without a cast of a large value */
+}
+
+/* v clamped to [INT32_MIN, INT32_MAX]. */
+static inline int32_t slosh_fx_sat32(int64_t v)
+{
+    if (v > INT32_MAX) return INT32_MAX;
+    if (v < INT32_MIN) return INT32_MIN;
+    return (int32_t)v;
+}
+
+/* round(v / 2^s) (half up) for 0 <= s <= 62, saturated to int32: the
+ * rescaling step of every fixed-point product. */
+static inline int32_t slosh_fx_round_shift(int64_t v, int s)
+{
+    if (s == 0) return slosh_fx_sat32(v);
+    /* floor(v / 2^s + 1/2) without forming v + 2^(s-1), which could overflow:
+     * floor(v / 2^s) plus bit s-1 of v (set exactly when v mod 2^s >= 2^(s-1)). */
+    return slosh_fx_sat32(slosh_fx_asr64(v, s) + (int64_t)(((uint64_t)v >> (s - 1)) & 1u));
+}
+
+/* a * b / 2^s for operands of any Q formats Qa, Qb giving Q(a+b-s): 64-bit
+ * product, rounded half up, saturating; 0 <= s <= 62. (|a b| <= 2^62, so
+ * adding 2^(s-1) cannot overflow: the same result as slosh_fx_round_shift.) */
+static inline int32_t slosh_fx_mul(int32_t a, int32_t b, int s)
+{
+    const int64_t p = (int64_t)a * (int64_t)b;
+    if (s == 0) return slosh_fx_sat32(p);
+    return slosh_fx_sat32(slosh_fx_asr64(p + ((int64_t)1 << (s - 1)), s));
+}
+
+/* -v, saturating (-INT32_MIN gives INT32_MAX). */
+static inline int32_t slosh_fx_neg(int32_t v) { return v == INT32_MIN ? INT32_MAX : -v; }
+
+/* round((a0 b0 + a1 b1) / 2^s) and the three-term dot product, for any int32
+ * operands and 2 <= s <= 62: each product is floored by 2^2 before the sum, so
+ * the 64-bit accumulator cannot overflow (error < 1 LSB beyond the rounding). */
+static inline int32_t slosh_fx_dot2(int32_t a0, int32_t b0, int32_t a1, int32_t b1, int s)
+{
+    const int64_t acc = slosh_fx_asr64((int64_t)a0 * b0, 2) + slosh_fx_asr64((int64_t)a1 * b1, 2);
+    return slosh_fx_round_shift(acc, s - 2);
+}
+
+static inline int32_t slosh_fx_dot3(const int32_t a[3], const int32_t b[3], int s)
+{
+    const int64_t acc = slosh_fx_asr64((int64_t)a[0] * b[0], 2) + slosh_fx_asr64((int64_t)a[1] * b[1], 2) +
+                        slosh_fx_asr64((int64_t)a[2] * b[2], 2); /* each term |.| <= 2^60 */
+    return slosh_fx_round_shift(acc, s - 2);
+}
+
+/* a + b and a - b, saturating (64-bit intermediate). */
+static inline slosh_q31 slosh_fx_add(slosh_q31 a, slosh_q31 b) { return slosh_fx_sat32((int64_t)a + (int64_t)b); }
+static inline slosh_q31 slosh_fx_sub(slosh_q31 a, slosh_q31 b) { return slosh_fx_sat32((int64_t)a - (int64_t)b); }
+
+/* a * b in Q31: 64-bit product, rounded half up, saturating (-1 * -1 gives 1 - 2^-31). */
+static inline slosh_q31 slosh_fx_mul31(slosh_q31 a, slosh_q31 b) { return slosh_fx_mul(a, b, 31); }
+
+/* round(a * r / 2^s) (half up) for a 64-bit a and an unsigned 32-bit factor r,
+ * 0 <= s <= 62, saturated to int32: the product is formed exactly in 96 bits.
+ * Used to scale running sums (a = sum of samples, r = 2^s / N). */
+int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s);
+
+/* num * 2^s / den rounded to nearest (ties away from zero), saturating;
+ * 0 <= s <= 31; den = 0 gives the saturated value of num's sign (0 for 0).
+ * Exact (a 64-bit division); see slosh_fx_recip for repeated divisors. */
+int32_t slosh_fx_div(int32_t num, int32_t den, int s);
+
+/* Reciprocal of d >= 1 by Newton's iteration (multiplications only):
+ * 1/d = y / 2^(*shift) with y in (2^30, 2^31], relative error < 2^-29.
+ * d = 0 gives y = 0. */
+uint32_t slosh_fx_recip(uint32_t d, int *shift);
+
+/* x * 2^s / d from a reciprocal (y, shift) of d: round(x y / 2^(shift - s)),
+ * saturating; needs 0 <= shift - s <= 62. Within 1 LSB of slosh_fx_div plus the
+ * reciprocal's relative error. */
+static inline int32_t slosh_fx_mul_recip(int32_t x, uint32_t y, int shift, int s)
+{
+    return slosh_fx_round_shift((int64_t)x * (int64_t)y, shift - s); /* |x y| <= 2^62 */
+}
+
+/* round(v 2^s / m) for m >= 1 and 0 <= s <= 62, saturated to int32 (exact
+ * long division; the inverse of a slosh_fx_mul64 scaling). */
+int32_t slosh_fx_scale_div(int32_t v, int s, uint32_t m);
+
+/* log2(x) in Q24 for x >= 1 (bit-by-bit squaring of a Q30 mantissa; error
+ * < 2^-22); INT32_MIN for x = 0. */
+#define SLOSH_LOG2_FRAC 24
+int32_t slosh_fx_log2(uint64_t x);
+
+/* floor(sqrt(v)), exact for every 64-bit v. */
+uint32_t slosh_fx_isqrt64(uint64_t v);
+
+/* sqrt(x) in Q31 for x >= 0 (floor, error < 1 LSB); 0 for x <= 0. */
+slosh_q31 slosh_fx_sqrt(slosh_q31 x);
+
+/* sin and cos of a binary angle in Q31 (|error| < 4e-9; cos(0) saturates to
+ * 1 - 2^-31; exact at multiples of pi/2). */
+void slosh_fx_sincos(slosh_angle a, slosh_q31 *s, slosh_q31 *c);
+
+/* atan2(y, x) as a binary angle for any common scale of x and y (|error| < 3e-8 rad);
+ * atan2(0, 0) = 0. */
+slosh_angle slosh_fx_atan2(int32_t y, int32_t x);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_FX_H */

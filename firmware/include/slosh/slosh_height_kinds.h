@@ -1,0 +1,43 @@
+/*
+ * slosh_height_kinds.h - model kinds and height formulations, shared by the float
+ * and the fixed-point builds (no floating-point types here).
+ * The formulas themselves are documented in slosh_height.h.
+ */
+#ifndef SLOSH_HEIGHT_KINDS_H
+#define SLOSH_HEIGHT_KINDS_H
+
+#include "slosh/slosh_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+    SLOSH_MODEL_PMSD = 0, /* paraboloidal mass-spring-damper */
+    SLOSH_MODEL_PMD = 1,  /* paraboloidal mass-damper (alpha = 0) */
+    SLOSH_MODEL_LMSD = 2, /* linear (planar) mass-spring-damper */
+    SLOSH_MODEL_PEN = 3   /* spherical pendulum */
+} slosh_model_kind;
+
+typedef enum {
+    SLOSH_HEIGHT_PMSD = 0,
+    SLOSH_HEIGHT_PEN_TAN = 1,
+    SLOSH_HEIGHT_PEN_TAN_XY = 2,
+    SLOSH_HEIGHT_PEN_RAD = 3,
+    SLOSH_HEIGHT_PEN_VERT = 4,
+    SLOSH_HEIGHT_L = 5,
+    SLOSH_HEIGHT_NL = 6,
+    SLOSH_HEIGHT_LP = 7
+} slosh_height_formula;
+
+/* SLOSH_OK if the formula is defined for the model kind, else SLOSH_E_UNSUPPORTED. */
+slosh_status slosh_height_check(slosh_model_kind kind, slosh_height_formula formula);
+
+/* 1 if the total uses every mode, 0 if only mode 1. */
+int slosh_height_sums_modes(slosh_height_formula formula);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_HEIGHT_KINDS_H */

@@ -1,0 +1,211 @@
+/* slosh_fx.c - saturating Q31 arithmetic, integer square root and
+ * CORDIC sin/cos/atan2 (see slosh_fx.h). */
+#include "slosh/slosh_fx.h"
+
+#include <stddef.h>
+
+
+
+int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
+{
+    if (s >= 17 && a < ((int64_t)1 << 46) && a > -((int64_t)1 << 46)) {
+        /* Fast exact path (running sums of up to 2^15 int32 samples): a = ah 2^16 + al,
+         * t = floor(a r / 2^16) = ah r + floor(al r / 2^16) (|ah r| < 2^62), and since
+         * 2^(s-1) is a multiple of 2^16, round(a r / 2^s) = floor((t + 2^(s-17)) / 2^(s-16)). */
+        const int64_t ah = slosh_fx_asr64(a, 16);
+        const uint64_t al = (uint64_t)a & 0xFFFFu;
+        const int64_t t = ah * (int64_t)r + (int64_t)((al * r) >> 16);
+        return slosh_fx_sat32(slosh_fx_asr64(t + ((int64_t)1 << (s - 17)), s - 16));
+    }
+    /* a = ah 2^32 + al with ah in [-2^31, 2^31), al in [0, 2^32): a r = P 2^32 + Q. */
+    const int64_t ah = slosh_fx_asr64(a, 32);
+    const uint64_t al = (uint64_t)a & 0xFFFFFFFFu;
+    const int64_t P = ah * (int64_t)r; /* |P| < 2^63 */
+    const uint64_t Q = al * (uint64_t)r;
+    /* 128-bit value hi 2^64 + lo (two's complement in hi) */
+    uint64_t lo = ((uint64_t)P << 32) + Q;
+    int64_t hi = slosh_fx_asr64(P, 32) + (lo < Q ? 1 : 0);
+    if (s > 0) {
+        const uint64_t half = (uint64_t)1 << (s - 1);
+        const uint64_t lo2 = lo + half;
+        hi += (lo2 < lo) ? 1 : 0; /* |hi| < 2^31 + 1: no overflow */
+        lo = (lo2 >> s) | ((uint64_t)hi << (64 - s));
+        hi = slosh_fx_asr64(hi, s);
+    }
+    /* saturate the 128-bit result to int32 */
+    if (hi > 0 || (hi == 0 && lo > (uint64_t)INT32_MAX)) return INT32_MAX;
+    if (hi < -1 || (hi == -1 && lo < (uint64_t)0xFFFFFFFF80000000u)) return INT32_MIN;
+    return (int32_t)(int64_t)lo;
+}
+
+int32_t slosh_fx_scale_div(int32_t v, int s, uint32_t m)
+{
+    if (m == 0) return v > 0 ? INT32_MAX : (v < 0 ? INT32_MIN : 0);
+    const uint64_t a = (uint64_t)(v < 0 ? -(int64_t)v : (int64_t)v); /* <= 2^31 */
+    uint64_t q;
+    if (s <= 32) {
+        q = ((a << s) + m / 2u) / m; /* a 2^s <= 2^63 */
+    } else {
+        /* (a 2^32 / m) 2^(s-32) + rounded remainder; a 2^32 <= 2^63 */
+        const uint64_t n = a << 32, q0 = n / m, r0 = n % m;
+        const int e = s - 32; /* r0 < 2^32, e <= 30: r0 2^e < 2^62 */
+        if (q0 >> (62 - e)) return v < 0 ? INT32_MIN : INT32_MAX;
+        q = (q0 << e) + (((r0 << e) + m / 2u) / m);
+    }
+    if (q > (uint64_t)INT32_MAX) return v < 0 ? INT32_MIN : INT32_MAX;
+    return v < 0 ? -(int32_t)q : (int32_t)q;
+}
+
+int32_t slosh_fx_log2(uint64_t x)
+{
+    if (x == 0) return INT32_MIN;
+    int e = 63;
+    while (!(x >> e)) --e;
+    /* mantissa in Q30, [1, 2) */
+    uint64_t m = (e >= 30) ? (x >> (e - 30)) : (x << (30 - e));
+    int32_t frac = 0;
+    for (int i = 0; i < SLOSH_LOG2_FRAC; ++i) {
+        m = (m * m) >> 30; /* < 2^62 */
+        frac <<= 1;
+        if (m >= ((uint64_t)1 << 31)) {
+            m >>= 1;
+            frac |= 1;
+        }
+    }
+    return (int32_t)(e * (1 << SLOSH_LOG2_FRAC)) + frac;
+}
+
+int32_t slosh_fx_div(int32_t num, int32_t den, int s)
+{
+    if (den == 0) return num > 0 ? INT32_MAX : (num < 0 ? INT32_MIN : 0);
+    /* |num 2^s| <= 2^62; work on magnitudes so the rounding is symmetric. */
+    const int neg = (num < 0) != (den < 0);
+    const uint64_t n = (uint64_t)(num < 0 ? -(int64_t)num : (int64_t)num) << s;
+    const uint64_t d = (uint64_t)(den < 0 ? -(int64_t)den : (int64_t)den);
+    const uint64_t q = (n + d / 2u) / d;
+    const int64_t qs = q > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)q;
+    return slosh_fx_sat32(neg ? -qs : qs);
+}
+
+
+uint32_t slosh_fx_isqrt64(uint64_t v)
+{
+    if (v == 0) return 0;
+    /* Normalise: v 4^k in [2^62, 2^64); floor(sqrt(v)) = floor(sqrt(v 4^k)) >> k. */
+    int k = 0;
+    while (!(v >> 62)) {
+        v <<= 2;
+        ++k;
+    }
+    /* Digit-by-digit root of the top 32 bits (32-bit arithmetic): r0 = root 2^16 <= sqrt(v),
+     * short of it by less than 2^17. */
+    uint32_t top = (uint32_t)(v >> 32), rem = 0, root = 0;
+    for (int i = 0; i < 16; ++i) {
+        rem = (rem << 2) | (top >> 30);
+        top <<= 2;
+        root <<= 1;
+        const uint32_t trial = (root << 1) | 1u;
+        if (rem >= trial) {
+            rem -= trial;
+            root |= 1u;
+        }
+    }
+    /* One Newton step lands within a few units above the root; then the exact floor. */
+    uint64_t r = (uint64_t)root << 16;
+    r = (r + v / r) >> 1;
+    if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
+    while (r * r > v) --r; /* r < 2^32: r^2 < 2^64 */
+    while (r < 0xFFFFFFFFu && (r + 1u) * (r + 1u) <= v) ++r;
+    return (uint32_t)(r >> k);
+}
+
+slosh_q31 slosh_fx_sqrt(slosh_q31 x)
+{
+    if (x <= 0) return 0;
+    /* sqrt(x / 2^31) * 2^31 = sqrt(x * 2^31) */
+    const uint32_t r = slosh_fx_isqrt64((uint64_t)x << 31);
+    return r > (uint32_t)INT32_MAX ? INT32_MAX : (slosh_q31)r;
+}
+
+void slosh_fx_sincos(slosh_angle a, slosh_q31 *s, slosh_q31 *c)
+{
+    if (s == NULL || c == NULL) return;
+    /* a = q pi/2 + r with r in [-pi/4, pi/4): q from the top bits (mod 2^32) */
+    const uint32_t shifted = (uint32_t)a + 0x20000000u;
+    const unsigned q = (unsigned)(shifted >> 30);
+    const int32_t r = (int32_t)((int64_t)(shifted & 0x3FFFFFFFu) - 0x20000000); /* |r| <= 2^29 */
+    /* x = r pi / 2^31 rad in Q31 (|x| <= pi/4) */
+    const int32_t x = slosh_fx_mul(r, slosh_pi_q29, 29);
+    const int32_t x2 = slosh_fx_mul(x, x, 31); /* Q31 */
+    int32_t ps = slosh_sin_poly_q30[SLOSH_SIN_TERMS - 1], pc = slosh_cos_poly_q30[SLOSH_COS_TERMS - 1];
+    for (int i = SLOSH_SIN_TERMS - 2; i >= 0; --i) ps = slosh_fx_sat32((int64_t)slosh_sin_poly_q30[i] + slosh_fx_mul(x2, ps, 31));
+    for (int i = SLOSH_COS_TERMS - 2; i >= 0; --i) pc = slosh_fx_sat32((int64_t)slosh_cos_poly_q30[i] + slosh_fx_mul(x2, pc, 31));
+    const int32_t sr = slosh_fx_mul(x, ps, 30);                 /* Q31 */
+    const int32_t cr = slosh_fx_sat32((int64_t)pc * 2);            /* Q30 -> Q31, cos(0) saturates */
+    switch (q & 3u) {
+    case 0: *s = sr; *c = cr; break;
+    case 1: *s = cr; *c = slosh_fx_neg(sr); break;
+    case 2: *s = slosh_fx_neg(sr); *c = slosh_fx_neg(cr); break;
+    default: *s = slosh_fx_neg(cr); *c = sr; break;
+    }
+}
+
+uint32_t slosh_fx_recip(uint32_t d, int *shift)
+{
+    if (d == 0) {
+        *shift = 0;
+        return 0;
+    }
+    int z = 0;
+    while (!(d & (0x80000000u >> z))) ++z;
+    const uint64_t D = (uint64_t)(d << z); /* d 2^z in [2^31, 2^32): d_n = D / 2^32 in [1/2, 1) */
+    /* y ~ 2^30 / d_n: start from 48/17 - 32/17 d_n (error < 1/17), three Newton steps
+     * y <- y (2 - d_n y) square the error each time. */
+    uint64_t y = 3031741620u - ((2021161080u * D) >> 32);
+    for (int i = 0; i < 3; ++i) {
+        const uint64_t dy = (D * y) >> 32;             /* d_n y in Q30, < 2^31 */
+        const uint64_t e = ((uint64_t)1 << 31) - dy;   /* 2 - d_n y in Q30, > 0 */
+        y = (y * e) >> 30;
+    }
+    if (y > ((uint64_t)1 << 31)) y = (uint64_t)1 << 31;
+    /* 1/d = (y / 2^30) / (d_n 2^(32 - z)) = y / 2^(62 - z) */
+    *shift = 62 - z;
+    return (uint32_t)y;
+}
+
+slosh_angle slosh_fx_atan2(int32_t y, int32_t x)
+{
+    if (x == 0 && y == 0) return 0;
+    /* Normalise to |max| in [2^28, 2^29) so the CORDIC gain (1.65) cannot overflow. */
+    int64_t X = x, Y = y;
+    const int64_t m = (X < 0 ? -X : X) > (Y < 0 ? -Y : Y) ? (X < 0 ? -X : X) : (Y < 0 ? -Y : Y);
+    int shift = 0;
+    while ((m << shift) < ((int64_t)1 << 28)) ++shift;
+    int down = 0;
+    while ((m >> down) >= ((int64_t)1 << 29)) ++down;
+    X = shift ? X * ((int64_t)1 << shift) : slosh_fx_asr64(X, down);
+    Y = shift ? Y * ((int64_t)1 << shift) : slosh_fx_asr64(Y, down);
+    int64_t z = 0;
+    if (X < 0) { /* rotate by pi into the right half-plane */
+        X = -X;
+        Y = -Y;
+        z = 2147483648LL;
+    }
+    int32_t xi = (int32_t)X, yi = (int32_t)Y;
+    for (int i = 0; i < SLOSH_CORDIC_STEPS; ++i) {
+        const int32_t dx = slosh_fx_asr32(yi, i), dy = slosh_fx_asr32(xi, i);
+        if (yi > 0) {
+            xi += dx;
+            yi -= dy;
+            z += slosh_cordic_atan[i];
+        } else {
+            xi -= dx;
+            yi += dy;
+            z -= slosh_cordic_atan[i];
+        }
+    }
+    /* Wrap to [-pi, pi). */
+    while (z >= 2147483648LL) z -= 4294967296LL;
+    while (z < -2147483648LL) z += 4294967296LL;
+    return (slosh_angle)z;
+}

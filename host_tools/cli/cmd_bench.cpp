@@ -1,0 +1,154 @@
+// cmd_bench.cpp - `slosh bench`: estimator throughput on one core.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "paper_paths.hpp"
+#include "estimate_run.hpp"
+#include "slosh/slosh_ctrl.h"
+#include <memory>
+
+namespace slosh {
+
+const char *const kBenchHelp =
+    "usage: slosh bench [--repeat K] [--seconds S]\n"
+    "\n"
+    "Times the estimator (double build, RK4 at 1 kHz) on the Se path padded with rest to\n"
+    "S seconds (default 10), best of K runs (default 20), and prints mode-steps per second\n"
+    "and the time for the whole motion for PMD and PEN with N = 1 and 3.\n"
+    "Only the estimator loop is timed (excitations are precomputed).\n"
+    "Then times the 1 kHz controller tick (translation FIR 3 axes + rotation FIR, tilt law,\n"
+    "PMD N = 3 and PEN estimators) and its parts on the straight-line move with a 180 deg turn.\n";
+
+namespace {
+
+// ns per call of fn over `ticks` calls, best of `repeat` runs; `reset` runs untimed before each run.
+template <class Reset, class Fn>
+double best_ns(int repeat, long ticks, Reset reset, Fn fn)
+{
+    double best = 1e300;
+    for (int r = 0; r < repeat; ++r) {
+        reset();
+        const auto t0 = std::chrono::steady_clock::now();
+        for (long k = 0; k < ticks; ++k) fn(k);
+        const auto t1 = std::chrono::steady_clock::now();
+        best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+    }
+    return best / static_cast<double>(ticks) * 1e9;
+}
+
+void bench_tick(int repeat)
+{
+    slosh_ctrl_config cfg;
+    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    auto c = std::make_unique<slosh_ctrl>();
+    const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0, 0}, {6.0, 20.0, 300.0, 0}, 1};
+    const long ticks = 2000;  // the move and some rest
+    slosh_ctrl_output out;
+    volatile double sink = 0;
+    const double full = best_ns(
+        repeat, ticks, [&] { slosh_ctrl_init(c.get(), &cfg); },
+        [&](long k) {
+            slosh_ctrl_step(c.get(), k == 0 ? &sp : nullptr, &out);
+            sink = sink + out.eta_pmd;
+        });
+    // Parts, on the same move.
+    const double fir = best_ns(
+        repeat, ticks,
+        [&] {
+            slosh_ctrl_init(c.get(), &cfg);
+            slosh_planner_set_target(&c->lin, sp.target, &sp.lin);
+            slosh_planner_set_target(&c->rot, &sp.gamma, &sp.rot);
+        },
+        [&](long) {
+            slosh_planner_step(&c->lin);
+            slosh_planner_step(&c->rot);
+        });
+    slosh_tilt t;
+    const double acc[3] = {1.2, 0.3, 0.1}, jerk[3] = {5, 1, 0}, snap[3] = {20, 3, 1};
+    const double tilt = best_ns(
+        repeat, ticks, [] {},
+        [&](long k) {
+            slosh_tilt_compute(1, acc, jerk, snap, 1e-3 * static_cast<double>(k), 1, 2, SLOSH_G0, 0.6, &t);
+            sink = sink + t.rot[0];
+        });
+    slosh_excitation e;
+    const double a3[3] = {1.2, 0.3, 0.1}, w[3] = {0.1, 0.2, 1.0}, dw[3] = {1, 2, 3};
+    slosh_excitation_from_matrix(&e, a3, t.rot, w, dw, SLOSH_G0);
+    const double pmd = best_ns(
+        repeat, ticks, [&] { slosh_ctrl_init(c.get(), &cfg); },
+        [&](long) { slosh_estimator_step(&c->pmd, &e); });
+    const double pen = best_ns(
+        repeat, ticks, [&] { slosh_ctrl_init(c.get(), &cfg); },
+        [&](long) { slosh_estimator_step(&c->pen, &e); });
+    std::printf("\ncontroller tick (%s build), best of %d runs of %ld ticks:\n", sizeof(slosh_real) == 8 ? "double" : "float",
+                repeat, ticks);
+    std::printf("  full tick                              %8.1f ns\n", full);
+    std::printf("  FIR planners (3 axes + rotation)       %8.1f ns\n", fir);
+    std::printf("  tilt law with rates                    %8.1f ns\n", tilt);
+    std::printf("  PMD N=3 estimator step                 %8.1f ns\n", pmd);
+    std::printf("  PEN N=1 estimator step                 %8.1f ns\n", pen);
+    std::printf("  budget at 1 kHz: %.2f %% of one core\n", full / 1e6 * 100);
+}
+
+}  // namespace
+
+int cmd_bench(const std::vector<std::string> &argv)
+{
+    const Args a(argv, {"repeat", "seconds"}, {});
+    const int repeat = a.integer("repeat", 20, 1, 100000);
+    const double seconds = a.number("seconds", 10.0, true);
+    const double rate = 1000.0;
+    const PaperPathMotion path(PaperPath::Se, 5.0);
+    const long n = checked_sample_count(seconds, rate, "--seconds");
+    std::vector<slosh_excitation> exc(static_cast<size_t>(n + 1));
+    for (long k = 0; k <= n; ++k) motion_excitation(path.kind(), path.at(static_cast<double>(k) / rate), SLOSH_G0, &exc[static_cast<size_t>(k)]);
+
+    struct Case {
+        const char *name;
+        slosh_model_kind model;
+        slosh_height_formula formula;
+        int modes;
+    };
+    const Case cases[] = {{"PMD", SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 1},
+                          {"PMD", SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 3},
+                          {"PEN", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 1},
+                          {"PEN", SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 3}};
+    std::printf("estimator throughput, %s build, %.0f s motion at %.0f Hz, best of %d\n",
+                sizeof(slosh_real) == 8 ? "double" : "float", seconds, rate, repeat);
+    std::printf("%-5s %2s %14s %16s %14s\n", "model", "N", "motion [ms]", "mode-steps/s", "ns/mode-step");
+    volatile double sink = 0;
+    for (const Case &c : cases) {
+        slosh_container ct;
+        slosh_container_water(&ct, 0.049, 0.078);
+        slosh_params p;
+        slosh_params_compute(&ct, c.modes, &p);
+        const slosh_estimator_config cfg{c.model, c.formula, 0.0, 1};
+        double best = 1e300;
+        for (int r = 0; r < repeat; ++r) {
+            slosh_estimator est;
+            slosh_estimator_init(&est, &p, &cfg, 1.0 / rate, &exc[0]);
+            const auto t0 = std::chrono::steady_clock::now();
+            double acc = 0;
+            for (long k = 1; k <= n; ++k) {
+                slosh_estimator_step(&est, &exc[static_cast<size_t>(k)]);
+                double eta;
+                slosh_estimator_height(&est, &eta, nullptr);
+                acc += eta;
+            }
+            const auto t1 = std::chrono::steady_clock::now();
+            sink = sink + acc;
+            best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+        }
+        const double mode_steps = static_cast<double>(n) * c.modes;
+        std::printf("%-5s %2d %14.3f %16.3e %14.1f\n", c.name, c.modes, best * 1e3, mode_steps / best,
+                    best / mode_steps * 1e9);
+    }
+    bench_tick(repeat);
+    return 0;
+}
+
+}  // namespace slosh

@@ -1,0 +1,78 @@
+// main.cpp - the `slosh` command-line tool.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "input_error.hpp"
+#include "text_escape.hpp"
+
+namespace {
+
+const char *const kUsage =
+    "usage: slosh <command> [options]    (slosh <command> --help for details)\n"
+    "\n"
+    "Sloshing-height estimation for open cylindrical containers carried by a robot.\n"
+    "commands:\n"
+    "  params     equivalent-model parameters of a container (omega_n, l_n, m_n, h_n, zeta_n)\n"
+    "  estimate   sloshing height over a motion (paper path or motion CSV) -> CSV and PNG\n"
+    "  validate   estimators against measured heights; accuracy indices eps and lambda\n"
+    "  bench      estimator throughput\n"
+    "  demo       the six paper motions with PMD and PEN-tan: table and plots\n"
+    "  online     one move through the 1 kHz controller tick (FIR planner, tilt compensation)\n"
+    "  experiments the tilt paper's three experiments, with and without compensation\n"
+    "  pil        the Cortex-M4F controller image (float or fixed) in the loop under QEMU\n"
+    "  fixed-config the fixed-point images' designed configuration, as C source\n"
+    "exit codes: 0 success, 1 runtime failure, 2 bad input\n"
+    "outputs: all of a command's files are written together, only if it succeeds; an output that\n"
+    "is an input, a folder or a symbolic link (never written through) is refused with exit code 2\n";
+
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    using namespace slosh;
+    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+        std::fputs(kUsage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    const std::string cmd = argv[1];
+    const std::vector<std::string> args(argv + 2, argv + argc);
+    struct Entry {
+        const char *name;
+        int (*fn)(const std::vector<std::string> &);
+        const char *help;
+    };
+    const Entry entries[] = {{"params", cmd_params, kParamsHelp},
+                             {"estimate", cmd_estimate, kEstimateHelp},
+                             {"validate", cmd_validate, kValidateHelp},
+                             {"bench", cmd_bench, kBenchHelp},
+                             {"demo", cmd_demo, kDemoHelp},
+                             {"online", cmd_online, kOnlineHelp},
+                             {"experiments", cmd_experiments, kExperimentsHelp},
+                             {"pil", cmd_pil, kPilHelp},
+                             {"fixed-config", cmd_fixed_config, kFixedConfigHelp}};
+    for (const Entry &e : entries) {
+        if (cmd != e.name) continue;
+        for (const auto &a : args)
+            if (a == "--help" || a == "-h") {
+                std::fputs(e.help, stdout);
+                return 0;
+            }
+        try {
+            return e.fn(args);
+        } catch (const InputError &x) {  // usage, CSV, JSON, estimate and output errors: bad input
+            std::fprintf(stderr, "slosh %s: %s\n", e.name, printable(x.what()).c_str());
+            return 2;
+        } catch (const std::exception &x) {
+            std::fprintf(stderr, "slosh %s: error: %s\n", e.name, printable(x.what()).c_str());
+            return 1;
+        }
+    }
+    std::fprintf(stderr, "slosh: unknown command '%s' (slosh --help lists them)\n", printable(cmd).c_str());
+    return 2;
+}

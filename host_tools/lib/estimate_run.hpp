@@ -1,0 +1,81 @@
+// estimate_run.hpp - runs the firmware estimator over a whole container motion.
+//
+// The estimator steps at a fixed rate. Motion samples are turned into
+// body-frame excitations (slosh_excitation.h); between two samples the
+// excitation is interpolated linearly, and after the last sample the
+// container is held at rest in its final pose for `rest` seconds.
+#pragma once
+
+#include "input_error.hpp"
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "motion.hpp"
+#include "slosh/slosh_estimator.h"
+
+namespace slosh {
+
+struct EstimateSettings {
+    slosh_estimator_config config{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    double rate_hz = 1000.0;
+    double rest = -1.0;  // seconds after the motion; < 0: half the motion duration
+    // Run the fixed-point twin (slosh_estimator_q31.h) instead of the double
+    // estimator; its scaling is designed from the container and the largest
+    // excitation of this motion (PMD and PEN only).
+    bool fixed_point = false;
+    // Container wall height above its base [m] (> fill height), 0 if unknown:
+    // with the fill height it sets the trace's height limit (slosh_height_limit).
+    double rim_height = 0.0;
+};
+
+struct HeightTrace {
+    std::vector<double> t;
+    std::vector<double> eta;                // total height [m]
+    std::vector<std::vector<double>> mode;  // [mode][sample] per-mode map values [m]
+    double motion_end = 0;                  // time the motion ends (rest begins)
+    double limit = 0;                       // slosh_height_limit: heights above it are out of range [m]
+};
+
+struct TraceSummary {
+    double max_motion = 0;  // max eta for t <= motion_end
+    double max_rest = 0;    // max eta for t > motion_end
+    double mean_rest = 0;
+    size_t beyond = 0;        // samples with eta above tr.limit (out of the models' range or above the rim)
+    double first_beyond = 0;  // time of the first of them [s]
+};
+
+struct EstimateError : InputError {
+    using InputError::InputError;
+};
+
+// Steps of a run over `span` seconds at `rate_hz` (samples = steps + 1),
+// checked in double before any cast: EstimateError naming `what` when the
+// rate is not positive with a finite step, the span not finite and >= 0, or
+// the samples beyond kMaxSamples (limits.hpp).
+long checked_sample_count(double span, double rate_hz, const std::string &what);
+
+// Excitation at any time t in [t0, t1] (the caller interpolates as it likes).
+using ExcitationFn = std::function<slosh_excitation(double t)>;
+
+// Precomputes the excitation of every sample and interpolates linearly;
+// holds the final pose at rest after the last sample.
+ExcitationFn sampled_excitation(const Motion &m, double g);
+
+// With s.fixed_point the excitation is sampled first, its bounds feed
+// slosh_qdesign_estimator, and the fixed-point estimator runs on the
+// range-checked samples; heights are converted back to metres.
+HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end, double t_end,
+                     const slosh_params &params, const EstimateSettings &s);
+
+// True where a height is above the trace's limit (an estimate no model stands for).
+inline bool out_of_range(const HeightTrace &tr, size_t i) { return tr.limit > 0 && tr.eta[i] > tr.limit; }
+
+// Convenience: a sampled motion with s.rest after it.
+HeightTrace estimate_motion(const Motion &m, const slosh_params &params, const EstimateSettings &s);
+
+TraceSummary summarize(const HeightTrace &tr);
+
+}  // namespace slosh

@@ -1,0 +1,189 @@
+// Fixed-point online planner (slosh_planner_q31.h) against the double planner:
+// designed stage lengths, whole output sequences with mid-motion retargets
+// (SNR per level), the limits, exact rest, rejected targets.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "slosh/slosh_planner.h"
+#include "slosh/slosh_planner_q31.h"
+#include "slosh/slosh_qdesign.h"
+
+namespace {
+
+constexpr double kDt = 1e-3;
+
+struct Pair {
+    slosh_planner fd;
+    slosh_planner_q31 fq;
+    std::vector<double> mem_d;
+    std::vector<int32_t> mem_q;
+    slosh_fir_q31_format fmt;
+    slosh_limits lim;
+    slosh_limits_q31 limq;
+    int dim;
+};
+
+slosh_limits_q31 to_q(const slosh_limits &l, const slosh_fir_q31_format &f)
+{
+    return {slosh_qdesign_quantize(l.vel, f.level_shift[1]), slosh_qdesign_quantize(l.acc, f.level_shift[2]),
+            slosh_qdesign_quantize(l.jerk, f.level_shift[3]), slosh_qdesign_quantize(l.snap, f.level_shift[4])};
+}
+
+// Limits as the fixed planner sees them (quantized), for both planners.
+slosh_limits from_q(const slosh_limits_q31 &l, const slosh_fir_q31_format &f)
+{
+    return {std::ldexp(l.vel, -f.level_shift[1]), std::ldexp(l.acc, -f.level_shift[2]),
+            std::ldexp(l.jerk, -f.level_shift[3]), std::ldexp(l.snap, -f.level_shift[4])};
+}
+
+void make(Pair &p, int dim, int order, double zero_period, const slosh_limits &lim)
+{
+    p.dim = dim;
+    const double bound[6] = {5.2, lim.vel, lim.acc + 9.81, lim.jerk, std::max(lim.snap, 1000.0), 1e5};
+    ASSERT_EQ(slosh_qdesign_fir(kDt, bound, 6, &p.fmt), SLOSH_OK);
+    p.limq = to_q(lim, p.fmt);
+    p.lim = from_q(p.limq, p.fmt);
+    p.mem_d.assign(20000, 0.0);
+    p.mem_q.assign(20000, 0);
+    const slosh_planner_config cd{dim, order, kDt, zero_period, p.mem_d.data(), p.mem_d.size()};
+    const int zero_len = zero_period > 0 ? static_cast<int>(std::ceil(zero_period / kDt - 1e-4)) : 0;
+    const slosh_planner_q31_config cq{dim, order, p.fmt, zero_len, 1 << 30, p.mem_q.data(), p.mem_q.size()};
+    const double x0[3] = {0, 0, 0};
+    const int32_t q0[3] = {0, 0, 0};
+    ASSERT_EQ(slosh_planner_init(&p.fd, &cd, x0, &p.lim), SLOSH_OK);
+    ASSERT_EQ(slosh_planner_q31_init(&p.fq, &cq, q0, &p.limq), SLOSH_OK);
+}
+
+}  // namespace
+
+TEST(PlannerQ31, DesignedLengthsMatchTheFloatRule)
+{
+    Pair p;
+    make(p, 3, 4, 0.0, {1.0, 3.0, 40.0, 800.0});
+    std::mt19937_64 rng(3);
+    int differ = 0, total = 0;
+    for (int k = 0; k < 3000; ++k) {
+        const double h = std::exp(std::uniform_real_distribution<double>(std::log(1e-4), std::log(3.0))(rng));
+        const uint32_t hq = static_cast<uint32_t>(std::llround(std::ldexp(h, p.fmt.level_shift[0])));
+        const double hd = std::ldexp(static_cast<double>(hq), -p.fmt.level_shift[0]);
+        const double L[4] = {p.lim.vel, p.lim.acc, p.lim.jerk, p.lim.snap};
+        double T[6];
+        ASSERT_EQ(slosh_fir_design(hd, L, 4, T), SLOSH_OK);
+        std::vector<int> ref;
+        for (int j = 0; j < 4; ++j) {
+            const double s = T[j] / kDt;
+            int N = static_cast<int>(s - 1e-4);
+            if (N < s - 1e-4) ++N;
+            ref.push_back(std::max(N, 1));
+        }
+        std::sort(ref.rbegin(), ref.rend());
+        int len[6], n;
+        ASSERT_EQ(slosh_planner_q31_lengths(&p.fq.cfg, hq, &p.limq, len, &n), SLOSH_OK);
+        ASSERT_EQ(n, 4);
+        for (int j = 0; j < 4; ++j) {
+            ++total;
+            if (len[j] != ref[static_cast<size_t>(j)]) ++differ;
+            ASSERT_LE(std::abs(len[j] - ref[static_cast<size_t>(j)]), 1) << "h " << hd << " stage " << j;
+        }
+    }
+    std::printf("stage lengths: %d of %d differ from the float rule, by one sample\n", differ, total);
+    // Requirement: at most one sample apart (checked above); regression guard: none differ (measured 0 of 12 000).
+    EXPECT_EQ(differ, 0);
+}
+
+TEST(PlannerQ31, FollowsTheFloatPlannerThroughRetargets)
+{
+    struct Case {
+        const char *name;
+        int dim, order;
+        double zero;
+        slosh_limits lim;
+    };
+    const Case cases[] = {{"translation, order 3 + zero stage", 3, 3, 0.33, {1.0, 3.0, 40.0, 800.0}},
+                          {"translation, order 4", 3, 4, 0.0, {0.8, 2.0, 30.0, 600.0}},
+                          {"rotation, order 3", 1, 3, 0.0, {4.0, 20.0, 400.0, 0.0}}};
+    double worst_db = 1e9;
+    for (const Case &c : cases) {
+        Pair p;
+        make(p, c.dim, c.order, c.zero, c.lim);
+        std::mt19937_64 rng(11);
+        std::uniform_real_distribution<double> u(-1.2, 1.2);
+        std::vector<double> sig(8, 0.0), err(8, 0.0);
+        double vmax = 0, amax = 0;
+        int rejected_same = 0;
+        for (int k = 0; k < 40000; ++k) {
+            if (k % 1500 == 0 || (k % 1500 == 700 && k % 3000 == 700)) {  // rest-to-rest and mid-motion targets
+                double t[3] = {u(rng), c.dim > 1 ? u(rng) : 0, c.dim > 1 ? u(rng) : 0};
+                int32_t tq[3];
+                for (int i = 0; i < c.dim; ++i) {
+                    tq[i] = slosh_qdesign_quantize(t[i], p.fmt.level_shift[0]);
+                    t[i] = std::ldexp(tq[i], -p.fmt.level_shift[0]);
+                }
+                const slosh_status a = slosh_planner_set_target(&p.fd, t, &p.lim);
+                const slosh_status b = slosh_planner_q31_set_target(&p.fq, tq, &p.limq);
+                ASSERT_EQ(a, b);
+                rejected_same += (a != SLOSH_OK);
+                for (int j = 0; j < p.fd.n_stages; ++j) EXPECT_EQ(p.fd.fir.stage[j].len, p.fq.fir.stage[j].len);
+            }
+            ASSERT_EQ(slosh_planner_step(&p.fd), SLOSH_OK);
+            ASSERT_EQ(slosh_planner_q31_step(&p.fq), SLOSH_OK);
+            const int levels = p.fd.n_stages + 1;
+            ASSERT_EQ(p.fd.n_stages, p.fq.n_stages);
+            double v2 = 0, a2 = 0;
+            for (int l = 0; l < levels; ++l)
+                for (int i = 0; i < c.dim; ++i) {
+                    const double ref = p.fd.fir.out[l][i];
+                    const double got = std::ldexp(p.fq.fir.out[l][i], -p.fmt.level_shift[l]);
+                    sig[static_cast<size_t>(l)] += ref * ref;
+                    err[static_cast<size_t>(l)] += (got - ref) * (got - ref);
+                    if (l == 1) v2 += got * got;
+                    if (l == 2) a2 += got * got;
+                }
+            vmax = std::max(vmax, std::sqrt(v2));
+            amax = std::max(amax, std::sqrt(a2));
+        }
+        for (int k = 0; k < 20000 && (slosh_planner_moving(&p.fd) || slosh_planner_q31_moving(&p.fq)); ++k) {
+            ASSERT_EQ(slosh_planner_step(&p.fd), SLOSH_OK);
+            ASSERT_EQ(slosh_planner_q31_step(&p.fq), SLOSH_OK);
+        }
+        std::printf("%-34s SNR per level [dB]:", c.name);
+        for (int l = 0; l <= p.fd.n_stages; ++l) {
+            const double db = 10 * std::log10(sig[static_cast<size_t>(l)] / std::max(err[static_cast<size_t>(l)], 1e-300));
+            std::printf(" %6.1f", db);
+            worst_db = std::min(worst_db, db);
+            EXPECT_GE(db, 100.0) << c.name << " level " << l;
+        }
+        std::printf("  |v| max %.6f (limit %.6f), |a| max %.6f (limit %.6f)\n", vmax, p.lim.vel, amax, p.lim.acc);
+        EXPECT_LE(vmax, p.lim.vel * (1 + 1e-6) + 1e-8);
+        EXPECT_LE(amax, p.lim.acc * (1 + 1e-6) + 1e-6);
+        EXPECT_FALSE(slosh_planner_q31_moving(&p.fq));
+        for (int i = 0; i < c.dim; ++i) EXPECT_EQ(p.fq.fir.out[0][i], p.fq.target[i]);
+        EXPECT_EQ(rejected_same, 0);
+    }
+    std::printf("planner: worst level SNR %.1f dB\n", worst_db);
+    // Regression guard: measured 150.8 dB (order 4, level 4); 141 dB is 3 x that error in amplitude.
+    EXPECT_GE(worst_db, 141.0);
+}
+
+TEST(PlannerQ31, RejectsBadTargetsAndLimits)
+{
+    Pair p;
+    make(p, 3, 3, 0.0, {1.0, 3.0, 40.0, 0.0});
+    const int32_t far[3] = {(1 << 30) + 1, 0, 0};
+    const slosh_planner_q31 before = p.fq;
+    EXPECT_EQ(slosh_planner_q31_set_target(&p.fq, far, &p.limq), SLOSH_E_RANGE);
+    slosh_limits_q31 bad = p.limq;
+    bad.acc = 0;
+    const int32_t ok[3] = {1000, 0, 0};
+    EXPECT_EQ(slosh_planner_q31_set_target(&p.fq, ok, &bad), SLOSH_E_RANGE);
+    EXPECT_EQ(p.fq.target[0], before.target[0]);
+    EXPECT_EQ(p.fq.n_stages, before.n_stages);
+    EXPECT_EQ(slosh_planner_q31_set_target(&p.fq, nullptr, &p.limq), SLOSH_E_NULL);
+    slosh_planner_q31 q{};
+    EXPECT_EQ(slosh_planner_q31_step(&q), SLOSH_E_STATE);
+}
