@@ -3,7 +3,8 @@
 # the host-asan preset (AddressSanitizer + UndefinedBehaviorSanitizer), and
 # the arm-m4f cross build (float and fixed-point images: image checks, QEMU
 # smoke runs, instruction counts, processor-in-the-loop runs of both builds),
-# and a short fuzz pass of the link frame parser.
+# and a short fuzz pass of both fuzz targets (link frame parser, motion CSV
+# and estimate pipeline).
 # Set SLOSH_SKIP_ASAN=1 to skip the sanitizer build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,7 +20,8 @@ for p in "${presets[@]}"; do
   echo "=== preset $p: tests"
   ctest --preset "$p" -j "$jobs"
 done
-echo "=== short fuzz pass of the link frame parser (scripts/fuzz.sh for the long one)"
-bash scripts/fuzz.sh 200000
+echo "=== short fuzz pass of both targets (scripts/fuzz.sh for the long one)"
+bash scripts/fuzz.sh 200000 link
+bash scripts/fuzz.sh 20000 motion_csv
 echo "=== benchmark (figures only, not a test)"
 bash scripts/bench.sh --repeat 10
