@@ -22,29 +22,24 @@ build_link() {
 }
 
 build_motion_csv() {
-  # The double core with the fixed-point twin and its designer, and the host
-  # library's parser, differentiation and simulation (objects in build/fuzz/obj).
-  local obj=build/fuzz/obj_motion_csv objs=()
+  # The double firmware (float sources, the fixed-point twin and its designer)
+  # and the host library's parser, differentiation and estimate runs
+  # (objects in build/fuzz/obj_motion_csv).
+  local obj=build/fuzz/obj_motion_csv objs=() f
+  local cflags=("${flags[@]/-fsanitize=fuzzer,/-fsanitize=fuzzer-no-link,}")
+  local inc=(-Ifirmware/include -Ifirmware/design/include -DSLOSH_REAL_DOUBLE=1)
   mkdir -p "$obj"
-  local f
-  for f in firmware/src/*.c; do
-    f=$(basename "$f" .c)
-    clang "${flags[@]/-fsanitize=fuzzer,/-fsanitize=fuzzer-no-link,}" -std=c11 -Ifirmware/include \
-      -DSLOSH_REAL_DOUBLE=1 -ffp-contract=off -c "firmware/src/$f.c" -o "$obj/$f.o"
+  for f in firmware/src/*.c firmware/design/slosh_qdesign.c firmware/generated/slosh_fx_tables.c; do
+    clang "${cflags[@]}" -std=c11 "${inc[@]}" -ffp-contract=off -c "$f" -o "$obj/$(basename "$f" .c).o"
+    objs+=("$obj/$(basename "$f" .c).o")
+  done
+  for f in motion motion_csv differentiate estimate_run; do
+    clang++ "${cflags[@]}" -std=c++17 "${inc[@]}" -Ihost_tools/lib -I/usr/include/eigen3 \
+      -c "host_tools/lib/$f.cpp" -o "$obj/$f.o"
     objs+=("$obj/$f.o")
   done
-  clang "${flags[@]/-fsanitize=fuzzer,/-fsanitize=fuzzer-no-link,}" -std=c11 -Ifirmware/include \
-    -DSLOSH_REAL_DOUBLE=1 -c firmware/generated/slosh_fixmath_tables.c -o "$obj/tables.o"
-  objs+=("$obj/tables.o")
-  for f in motion motion_csv differentiate simulate; do
-    clang++ "${flags[@]/-fsanitize=fuzzer,/-fsanitize=fuzzer-no-link,}" -std=c++17 -Ifirmware/include \
-      -Ihost_tools/src -I/usr/include/eigen3 -DSLOSH_REAL_DOUBLE=1 -c "host_tools/src/$f.cpp" -o "$obj/$f.o"
-    objs+=("$obj/$f.o")
-  done
-  # SLOSH_FUZZ_KNOWN_LMSD_OVERFLOW: LMSD heights may still overflow to inf on
-  # absurd accelerations (see the target); drop it once the estimator refuses them.
-  clang++ "${flags[@]}" -std=c++17 -Ifirmware/include -Ihost_tools/src -I/usr/include/eigen3 -DSLOSH_REAL_DOUBLE=1 \
-    -DSLOSH_FUZZ_KNOWN_LMSD_OVERFLOW=1 tests/fuzz/fuzz_motion_csv.cpp "${objs[@]}" -lm -o build/fuzz/fuzz_motion_csv
+  clang++ "${flags[@]}" -std=c++17 "${inc[@]}" -Ihost_tools/lib -I/usr/include/eigen3 \
+    tests/fuzz/fuzz_motion_csv.cpp "${objs[@]}" -lm -o build/fuzz/fuzz_motion_csv
 }
 
 # run NAME MAX_LEN SEED_CORPUS

@@ -7,7 +7,7 @@
 // that motion then runs through the estimator for every model and height
 // formula (double build, and the fixed-point twin for PMD and PEN) on a
 // bounded sample count (at most kSamples: the rate is lowered for long
-// spans), where it must either be refused with a SimulationError or give a
+// spans), where it must either be refused with a EstimateError or give a
 // trace of the expected length whose heights are all finite.
 #include <cmath>
 #include <cstddef>
@@ -16,7 +16,7 @@
 #include <string>
 
 #include "motion_csv.hpp"
-#include "simulate.hpp"
+#include "estimate_run.hpp"
 
 namespace {
 
@@ -58,16 +58,6 @@ const Case kCases[] = {
     {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, true},      {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, true},
 };
 
-// The LMSD model lets a height overflow to inf on huge accelerations (one
-// sample at 1e200 m/s^2) where the other models refuse the state; until the
-// estimator refuses it too, scripts/fuzz.sh builds with this exemption
-// (-DSLOSH_FUZZ_KNOWN_LMSD_OVERFLOW=1). Every other case must stay finite.
-#ifdef SLOSH_FUZZ_KNOWN_LMSD_OVERFLOW
-constexpr bool known_lmsd_overflow = true;
-#else
-constexpr bool known_lmsd_overflow = false;
-#endif
-
 const slosh_params &params()
 {
     static const slosh_params p = [] {
@@ -102,14 +92,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         s.rate_hz = std::fmin(1000.0, 0.8 * kSamples / (1.25 * span));
         slosh::HeightTrace tr;
         try {
-            tr = slosh::simulate_motion(m, params(), s);
-        } catch (const slosh::SimulationError &) {
+            tr = slosh::estimate_motion(m, params(), s);
+        } catch (const slosh::EstimateError &) {
             continue;
         }
         if (tr.t.empty() || static_cast<double>(tr.t.size()) > kSamples + 2) std::abort();
         if (tr.eta.size() != tr.t.size() || tr.mode.size() != 2) std::abort();
         for (size_t i = 0; i < tr.t.size(); ++i) {
-            if (!std::isfinite(tr.eta[i]) && !(known_lmsd_overflow && c.model == SLOSH_MODEL_LMSD)) std::abort();
+            if (!std::isfinite(tr.eta[i])) std::abort();
             if (tr.mode[0].size() != tr.t.size() || tr.mode[1].size() != tr.t.size()) std::abort();
         }
         (void)slosh::summarize(tr);
