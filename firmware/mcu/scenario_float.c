@@ -1,22 +1,16 @@
 /* scenario_float.c - built-in scenario of the float images (see scenario.h). */
 #include "scenario.h"
 
-static const slosh_setpoint line = {
-    {0.5f, 0.0f, 0.0f}, 3.14159265f, {1.0f, 3.0f, 30.0f, 0.0f}, {6.0f, 20.0f, 300.0f, 0.0f}, 1};
+#include "slosh/slosh_scenario_f32.h"
 
-slosh_status scenario_init(slosh_tick_ctrl *c)
-{
-    slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049f, 0.078f);
-    return slosh_ctrl_init(c, &cfg);
-}
+slosh_status scenario_init(slosh_tick_ctrl *c) { return slosh_ctrl_init(c, &slosh_scenario_f32_config); }
 
-const slosh_tick_setpoint *scenario_line(void) { return &line; }
+const slosh_tick_setpoint *scenario_line(void) { return &slosh_scenario_f32_line; }
 
 int scenario_output_ok(const slosh_tick_output *o)
 {
-    const float *p = &o->position[0];
-    const float *end = &o->eta_pen + 1;
+    const slosh_real *p = &o->position[0];
+    const slosh_real *end = &o->eta_pen + 1;
     for (; p < end; ++p)
         if (!slosh_isfinite(*p)) return 0;
     return 1;
@@ -24,8 +18,8 @@ int scenario_output_ok(const slosh_tick_output *o)
 
 int scenario_at_target(const slosh_tick_output *o)
 {
-    const float err = o->centre[0] - line.target[0];
-    return err < 1e-5f && err > -1e-5f;
+    const float err = o->centre[0] - slosh_scenario_f32_line.target[0];
+    return err < SLOSH_R(1e-5) && err > SLOSH_R(-1e-5);
 }
 
 uint32_t scenario_eta_um(const slosh_tick_output *o, int pen)

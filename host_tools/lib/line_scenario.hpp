@@ -1,6 +1,7 @@
 // line_scenario.hpp - the straight-line scenario the MCU images carry built in
-// (firmware/mcu/scenario.h): one definition for the PIL bridge, the
-// fixed-point configuration generator and the tests.
+// (firmware/mcu/scenario.h): the one definition, from which the float and the
+// fixed images' data are generated (firmware/generated/slosh_scenario_*.c),
+// and which the PIL bridge and the tests use.
 #pragma once
 
 #include <string>
@@ -19,6 +20,10 @@ slosh_setpoint line_scenario_setpoint();
 // its formats. Throws std::runtime_error if the design fails.
 slosh_ctrl_q31_config line_scenario_config_q31();
 slosh_setpoint_q31 to_setpoint_q31(const slosh_setpoint &sp, const slosh_ctrl_q31_config &c);
+
+// The C source of firmware/generated/slosh_scenario_f32.c (the float images'
+// configuration and setpoint; exact in the double build too) for these values.
+std::string scenario_f32_source(const slosh_ctrl_config &c, const slosh_setpoint &line);
 
 // The C source of firmware/generated/slosh_scenario_q31.c for these values.
 std::string scenario_q31_source(const slosh_ctrl_q31_config &c, const slosh_setpoint_q31 &line);

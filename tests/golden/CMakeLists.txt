@@ -5,14 +5,14 @@
 set(SLOSH_MCU_DIR ${CMAKE_SOURCE_DIR}/firmware/mcu)
 
 function(slosh_add_golden_tick name core scenario)
-  add_executable(${name} tick_trace.c ${SLOSH_MCU_DIR}/${scenario})
+  add_executable(${name} tick_trace.c ${SLOSH_MCU_DIR}/${scenario} ${ARGN})
   target_include_directories(${name} PRIVATE ${SLOSH_MCU_DIR})
-  target_link_libraries(${name} PRIVATE ${core} ${ARGN})
+  target_link_libraries(${name} PRIVATE ${core})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 
-slosh_add_golden_tick(golden_tick_f64 slosh_fw_f64 scenario_float.c)
-slosh_add_golden_tick(golden_tick_f32 slosh_fw_f32 scenario_float.c)
+slosh_add_golden_tick(golden_tick_f64 slosh_fw_f64 scenario_float.c ${CMAKE_SOURCE_DIR}/firmware/generated/slosh_scenario_f32.c)
+slosh_add_golden_tick(golden_tick_f32 slosh_fw_f32 scenario_float.c ${CMAKE_SOURCE_DIR}/firmware/generated/slosh_scenario_f32.c)
 slosh_add_golden_tick(golden_tick_q31 slosh_fw_scenario_q31 scenario_q31.c)
 target_compile_definitions(golden_tick_q31 PRIVATE SLOSH_TICK_FIXED=1)
 

@@ -20,3 +20,16 @@ TEST(LineScenario, GeneratedFixedPointDataIsTheCurrentDesign)
     EXPECT_EQ(ss.str(), want) << "regenerate: build/host/bin/slosh fixed-config --out firmware/generated/slosh_scenario_q31.c";
     EXPECT_EQ(slosh::scenario_q31_source(slosh_scenario_q31_config, slosh_scenario_q31_line), want);
 }
+
+// The float images' data (firmware/generated/slosh_scenario_f32.c) are the
+// same one definition written out: the committed source equals what the
+// generator writes now.
+TEST(LineScenario, GeneratedFloatDataIsTheCurrentDefinition)
+{
+    const std::string want = slosh::scenario_f32_source(slosh::line_scenario_config(), slosh::line_scenario_setpoint());
+    std::ifstream f(std::string(SLOSH_GENERATED_DIR) + "/slosh_scenario_f32.c");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    EXPECT_EQ(ss.str(), want) << "regenerate: build/host/bin/slosh fixed-config --out "
+                                 "firmware/generated/slosh_scenario_q31.c --float-out firmware/generated/slosh_scenario_f32.c";
+}

@@ -36,6 +36,11 @@ typedef struct {
 #define SLOSH_WATER_DENSITY 998.2
 #define SLOSH_WATER_KINEMATIC_VISCOSITY 1.0e-6
 
+/* The papers' experimental container (R = 49 mm, filled to h = 78 mm): the
+ * tools' default and the MCU images' built-in scenario. */
+#define SLOSH_PAPER_RADIUS 0.049
+#define SLOSH_PAPER_FILL_HEIGHT 0.078
+
 /* Accepted h/R range of the model, and the experimentally validated one. */
 #define SLOSH_FILL_RATIO_MIN 0.3
 #define SLOSH_FILL_RATIO_MAX 3.0
