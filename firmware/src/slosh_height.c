@@ -3,6 +3,14 @@
 
 #include <stddef.h>
 
+/* sqrt(a^2 + b^2): the plain root where the squares do not overflow (the
+ * tick's case, and cheaper than hypot), hypot where they do. */
+static slosh_real norm2(slosh_real a, slosh_real b)
+{
+    const slosh_real s = a * a + b * b;
+    return slosh_isfinite(s) ? slosh_sqrt(s) : slosh_hypot(a, b);
+}
+
 static slosh_status height_of_mode(const slosh_params *p, int n, slosh_height_formula formula,
                                    const slosh_real q[2], slosh_real *eta)
 {
@@ -11,7 +19,7 @@ static slosh_status height_of_mode(const slosh_params *p, int n, slosh_height_fo
     const slosh_mode_params *m = &p->mode[n];
     const slosh_real R = p->container.radius, h = p->container.fill_height;
     const slosh_real xi2m1 = m->xi * m->xi - SLOSH_R(1);
-    const slosh_real r = slosh_hypot(q[0], q[1]); /* no overflow of the squares */
+    const slosh_real r = norm2(q[0], q[1]);
     switch (formula) {
     case SLOSH_HEIGHT_PMSD:
         *eta = SLOSH_R(2) * R * m->omega * m->omega / (p->container.gravity * xi2m1) * r;
@@ -48,7 +56,7 @@ static slosh_status height_of_mode(const slosh_params *p, int n, slosh_height_fo
     }
     case SLOSH_HEIGHT_PEN_TAN_XY: {
         if (!(slosh_fabs(cx) > SLOSH_R(1e-6)) || !(slosh_fabs(cy) > SLOSH_R(1e-6))) return SLOSH_E_SINGULAR;
-        *eta = R * slosh_hypot(sx / cx, sy / cy);
+        *eta = R * norm2(sx / cx, sy / cy);
         return SLOSH_OK;
     }
     default: break;
