@@ -1,6 +1,8 @@
 /* slosh_excitation.c - body-frame excitation from container motion samples. */
 #include "slosh/slosh_excitation.h"
 
+#include "slosh/slosh_rotation.h"
+
 #include <stddef.h>
 
 void slosh_excitation_rest(slosh_excitation *e, slosh_real g)
@@ -84,10 +86,8 @@ slosh_status slosh_excitation_6dof(slosh_excitation *e, const slosh_real acc[3],
     const slosh_real n2 = quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3];
     if (!(n2 > SLOSH_R(1e-12))) return SLOSH_E_RANGE;
     const slosh_real inv = SLOSH_R(1) / slosh_sqrt(n2);
-    const slosh_real qw = quat[0] * inv, qx = quat[1] * inv, qy = quat[2] * inv, qz = quat[3] * inv;
-    const slosh_real rot[9] = {
-        1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qw * qz),     2 * (qx * qz + qw * qy),
-        2 * (qx * qy + qw * qz),     1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qw * qx),
-        2 * (qx * qz - qw * qy),     2 * (qy * qz + qw * qx),     1 - 2 * (qx * qx + qy * qy)};
+    const slosh_real unit[4] = {quat[0] * inv, quat[1] * inv, quat[2] * inv, quat[3] * inv};
+    slosh_real rot[9];
+    slosh_rotation_from_quat(unit, rot);
     return slosh_excitation_from_matrix(e, acc, rot, w, dw, g);
 }

@@ -3,14 +3,6 @@
 
 #include <stddef.h>
 
-void slosh_quat_to_matrix(const slosh_real q[4], slosh_real r[9])
-{
-    const slosh_real w = q[0], x = q[1], y = q[2], z = q[3];
-    r[0] = 1 - 2 * (y * y + z * z); r[1] = 2 * (x * y - w * z);     r[2] = 2 * (x * z + w * y);
-    r[3] = 2 * (x * y + w * z);     r[4] = 1 - 2 * (x * x + z * z); r[5] = 2 * (y * z - w * x);
-    r[6] = 2 * (x * z - w * y);     r[7] = 2 * (y * z + w * x);     r[8] = 1 - 2 * (x * x + y * y);
-}
-
 static void quat_mul(const slosh_real a[4], const slosh_real b[4], slosh_real o[4])
 {
     o[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
@@ -107,7 +99,7 @@ slosh_status slosh_tilt_compute(int enable, const slosh_real acc[3], const slosh
     }
     if (t.quat[0] < SLOSH_R(0))
         for (int i = 0; i < 4; ++i) t.quat[i] = -t.quat[i];
-    slosh_quat_to_matrix(t.quat, t.rot);
+    slosh_rotation_from_quat(t.quat, t.rot);
     *out = t;
     return SLOSH_OK;
 }

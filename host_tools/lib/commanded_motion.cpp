@@ -24,7 +24,7 @@ CommandedRun run_scenario(const slosh_ctrl_config &cfg, const std::vector<TimedS
         const double g0 = cfg.initial_gamma, d = ctrl->centre_height;
         o.quat[0] = std::cos(0.5 * g0);
         o.quat[3] = std::sin(0.5 * g0);
-        slosh_quat_to_matrix(o.quat, o.rot);
+        slosh_rotation_from_quat(o.quat, o.rot);
         for (int i = 0; i < 3; ++i) o.centre[i] = o.position[i] = cfg.initial_position[i];
         o.position[2] -= d;
         o.gamma = g0;

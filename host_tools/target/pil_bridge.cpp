@@ -368,7 +368,7 @@ std::vector<CommandedSample> decode_outputs(const std::vector<slosh_link_frame> 
         uint32_t tick;
         if (slosh_link_get_output(&frames[k], &s.out, &tick) != SLOSH_OK) throw std::runtime_error("pil: bad output frame");
         s.t = static_cast<double>(k + 1) * 1e-3;
-        slosh_quat_to_matrix(s.out.quat, s.out.rot);
+        slosh_rotation_from_quat(s.out.quat, s.out.rot);
         out.push_back(s);
     }
     return out;
@@ -393,7 +393,7 @@ std::vector<CommandedSample> decode_outputs_q31(const std::vector<slosh_link_fra
             s.out.domega[i] = std::ldexp(q.domega[i], -cfg.tilt.domega_shift);
         }
         for (int i = 0; i < 4; ++i) s.out.quat[i] = std::ldexp(q.quat[i], -30);
-        slosh_quat_to_matrix(s.out.quat, s.out.rot);
+        slosh_rotation_from_quat(s.out.quat, s.out.rot);
         s.out.eta_pmd = std::ldexp(q.eta_pmd, -L[0]);
         s.out.eta_pen = std::ldexp(q.eta_pen, -L[0]);
         s.out.tilt = static_cast<double>(q.tilt) * 3.14159265358979323846 / 2147483648.0;

@@ -16,7 +16,7 @@
 #ifndef SLOSH_TILT_H
 #define SLOSH_TILT_H
 
-#include "slosh/slosh_types.h"
+#include "slosh/slosh_rotation.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -43,8 +43,6 @@ slosh_status slosh_tilt_compute(int enable, const slosh_real acc[3], const slosh
                                 const slosh_real snap[3], slosh_real gamma, slosh_real dgamma,
                                 slosh_real ddgamma, slosh_real g, slosh_real beta_max, slosh_tilt *out);
 
-/* Rotation matrix (row-major) of a unit quaternion (w, x, y, z). */
-void slosh_quat_to_matrix(const slosh_real q[4], slosh_real rot[9]);
 
 #ifdef __cplusplus
 }
