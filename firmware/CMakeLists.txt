@@ -26,6 +26,7 @@ set(SLOSH_FLOAT_SOURCES
   src/slosh_height.c
   src/slosh_estimator.c
   src/slosh_fir.c
+  src/slosh_limits.c
   src/slosh_planner.c
   src/slosh_tilt.c
   src/slosh_ctrl.c
@@ -41,6 +42,7 @@ set(SLOSH_Q31_SOURCES
   src/slosh_estimator_q31.c
   src/slosh_fir_q31.c
   src/slosh_tilt_q31.c
+  src/slosh_limits_q31.c
   src/slosh_planner_q31.c
   src/slosh_ctrl_q31.c
   src/slosh_link_codec_q31.c

@@ -4,13 +4,6 @@
 #define LOG_ONE ((int64_t)1 << SLOSH_LOG2_FRAC)
 #define POS_LIMIT (1 << 30)
 
-slosh_status slosh_limits_q31_check(const slosh_limits_q31 *l)
-{
-    if (l == NULL) return SLOSH_E_NULL;
-    if (l->vel <= 0 || l->acc <= 0 || l->jerk <= 0 || l->snap < 0) return SLOSH_E_RANGE;
-    return SLOSH_OK;
-}
-
 static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
 {
     const int64_t q = a / b;

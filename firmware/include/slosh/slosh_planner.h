@@ -30,19 +30,11 @@
 #define SLOSH_PLANNER_H
 
 #include "slosh/slosh_fir.h"
+#include "slosh/slosh_limits.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Limits on the derivatives (norms for vectors). vel, acc, jerk > 0; snap is
- * used by planners of order 4 (> 0 there) and may be 0 for order 3. */
-typedef struct {
-    slosh_real vel, acc, jerk, snap;
-} slosh_limits;
-
-/* SLOSH_OK if vel, acc, jerk are finite and positive and snap finite and >= 0. */
-slosh_status slosh_limits_check(const slosh_limits *l);
 
 typedef struct {
     int dim;                /* 1 (rotation) or 3 (translation) */

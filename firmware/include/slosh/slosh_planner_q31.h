@@ -20,18 +20,11 @@
 #define SLOSH_PLANNER_Q31_H
 
 #include "slosh/slosh_fir_q31.h"
+#include "slosh/slosh_limits_q31.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Limits in the level formats: vel (level 1), acc (2), jerk (3), snap (4). */
-typedef struct {
-    int32_t vel, acc, jerk, snap;
-} slosh_limits_q31;
-
-/* SLOSH_OK if vel, acc, jerk > 0 and snap >= 0. */
-slosh_status slosh_limits_q31_check(const slosh_limits_q31 *l);
 
 typedef struct {
     int dim;                  /* 1 or 3 */
