@@ -3,15 +3,6 @@
 
 #include <stddef.h>
 
-void slosh_estimator_config_default(slosh_estimator_config *cfg)
-{
-    if (cfg == NULL) return;
-    cfg->model = SLOSH_MODEL_PMD;
-    cfg->formula = SLOSH_HEIGHT_PMSD;
-    cfg->spring_alpha = SLOSH_R(0);
-    cfg->spring_order = 1;
-}
-
 slosh_status slosh_estimator_init(slosh_estimator *est, const slosh_params *params,
                                   const slosh_estimator_config *cfg, slosh_real dt,
                                   const slosh_excitation *initial)

@@ -17,12 +17,6 @@ void slosh_container_water(slosh_container *c, slosh_real radius, slosh_real fil
     c->gravity = SLOSH_R(SLOSH_G0);
 }
 
-slosh_real slosh_bessel_j1p_root(int n)
-{
-    if (n < 1 || n > SLOSH_MAX_MODES) return SLOSH_R(0);
-    return (slosh_real)k_j1p_roots[n - 1];
-}
-
 static int within(slosh_real x, double lo, double hi) { return x >= (slosh_real)lo && x <= (slosh_real)hi; }
 
 slosh_status slosh_params_compute(const slosh_container *c, int n_modes, slosh_params *out)

@@ -19,7 +19,7 @@ struct Fixture : ::testing::Test {
         slosh_container c;
         slosh_container_water(&c, 0.049, 0.078);
         slosh_params_compute(&c, 3, &p);
-        slosh_estimator_config_default(&cfg);
+        cfg = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
         slosh_excitation_rest(&rest, SLOSH_G0);
     }
 };

@@ -33,8 +33,6 @@ TEST(Fixmath, SaturatingAddSubMul)
 {
     EXPECT_EQ(slosh_fx_add(INT32_MAX, 1), INT32_MAX);
     EXPECT_EQ(slosh_fx_add(INT32_MIN, -1), INT32_MIN);
-    EXPECT_EQ(slosh_fx_sub(INT32_MIN, 1), INT32_MIN);
-    EXPECT_EQ(slosh_fx_sub(INT32_MAX, -5), INT32_MAX);
     EXPECT_EQ(slosh_fx_mul31(INT32_MIN, INT32_MIN), INT32_MAX);  // -1 * -1
     EXPECT_EQ(slosh_fx_mul31(INT32_MIN, INT32_MAX), -INT32_MAX);
     EXPECT_EQ(slosh_fx_mul31(1 << 30, 1 << 30), 1 << 29);        // 0.5 * 0.5

@@ -53,17 +53,19 @@ TEST(Params, ReproducesTable2ToEveryPrintedDigit)
 
 TEST(Params, BesselRootsAreZerosOfJ1Prime)
 {
-    for (int n = 1; n <= SLOSH_MAX_MODES; ++n) {
-        const double x = slosh_bessel_j1p_root(n);
+    slosh_container c;
+    slosh_container_water(&c, 0.05, 0.06);
+    slosh_params p;
+    ASSERT_EQ(slosh_params_compute(&c, SLOSH_MAX_MODES, &p), SLOSH_OK);
+    for (int n = 0; n < SLOSH_MAX_MODES; ++n) {
+        const double x = p.mode[n].xi;
         // J1'(x) = (J0(x) - J2(x)) / 2, evaluated independently by the C++17 library.
         const double d = 0.5 * (std::cyl_bessel_j(0.0, x) - std::cyl_bessel_j(2.0, x));
-        EXPECT_NEAR(d, 0.0, 1e-9) << "root " << n;
-        if (n > 1) {
-            EXPECT_GT(x, slosh_bessel_j1p_root(n - 1) + 3.0);
+        EXPECT_NEAR(d, 0.0, 1e-9) << "root " << n + 1;
+        if (n > 0) {
+            EXPECT_GT(x, p.mode[n - 1].xi + 3.0);
         }
     }
-    EXPECT_EQ(slosh_bessel_j1p_root(0), 0.0);
-    EXPECT_EQ(slosh_bessel_j1p_root(6), 0.0);
 }
 
 TEST(Params, PendulumLengthMatchesEq29)

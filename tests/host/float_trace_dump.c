@@ -48,7 +48,8 @@ int main(int argc, char **argv)
         return 2;
     }
     slosh_estimator_config cfg;
-    slosh_estimator_config_default(&cfg);
+    cfg.spring_alpha = 0.0f;
+    cfg.spring_order = 1;
     cfg.model = (slosh_model_kind)atoi(argv[1]);
     cfg.formula = (slosh_height_formula)atoi(argv[2]);
     slosh_container c;

@@ -47,9 +47,6 @@ typedef struct {
     int ready;
 } slosh_estimator;
 
-/* Default configuration: PMD with the PMSD height formula. */
-void slosh_estimator_config_default(slosh_estimator_config *cfg);
-
 /*
  * Initialises the estimator with the liquid at rest relative to the container
  * and `initial` as the excitation at t = 0. dt > 0 is the sample period [s].

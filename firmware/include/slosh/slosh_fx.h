@@ -106,7 +106,6 @@ static inline int32_t slosh_fx_dot3(const int32_t a[3], const int32_t b[3], int 
 
 /* a + b and a - b, saturating (64-bit intermediate). */
 static inline slosh_q31 slosh_fx_add(slosh_q31 a, slosh_q31 b) { return slosh_fx_sat32((int64_t)a + (int64_t)b); }
-static inline slosh_q31 slosh_fx_sub(slosh_q31 a, slosh_q31 b) { return slosh_fx_sat32((int64_t)a - (int64_t)b); }
 
 /* a * b in Q31: 64-bit product, rounded half up, saturating (-1 * -1 gives 1 - 2^-31). */
 static inline slosh_q31 slosh_fx_mul31(slosh_q31 a, slosh_q31 b) { return slosh_fx_mul(a, b, 31); }

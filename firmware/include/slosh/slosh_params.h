@@ -83,9 +83,6 @@ typedef struct {
 /* Fills *c with water at 20 degC, standard gravity, and the given geometry. */
 void slosh_container_water(slosh_container *c, slosh_real radius, slosh_real fill_height);
 
-/* n-th root (n = 1..SLOSH_MAX_MODES) of J1', or 0 for n out of range. */
-slosh_real slosh_bessel_j1p_root(int n);
-
 /*
  * Computes the parameters of n_modes modes.
  * Returns SLOSH_OK, SLOSH_WARN_UNVALIDATED_RANGE (parameters valid, h/R outside
