@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev
+  nlohmann-json3-dev
   libgtest-dev libgmock-dev
   libpng-dev
   gnuplot-nox

@@ -30,21 +30,25 @@ int cmd_params(const std::vector<std::string> &argv)
     const slosh_container &c = p.container;
     if (a.flag("json")) {
         // Built whole first: a non-finite value stops the command before any output.
-        auto num = [](double v, const char *key, int digits) { return json_number(v, key, digits); };
-        std::string js = "{\n  \"radius\": " + num(c.radius, "radius", 9) + ",\n  \"height\": " +
-                         num(c.fill_height, "height", 9) + ",\n  \"density\": " + num(c.density, "density", 9) +
-                         ",\n  \"kinematic_viscosity\": " + num(c.kinematic_viscosity, "kinematic_viscosity", 9) +
-                         ",\n  \"gravity\": " + num(c.gravity, "gravity", 9) + ",\n  \"liquid_mass\": " +
-                         num(p.liquid_mass, "liquid_mass", 9) + ",\n  \"modes\": [\n";
+        Json js;
+        js["radius"] = json_number(c.radius, "radius", 9);
+        js["height"] = json_number(c.fill_height, "height", 9);
+        js["density"] = json_number(c.density, "density", 9);
+        js["kinematic_viscosity"] = json_number(c.kinematic_viscosity, "kinematic_viscosity", 9);
+        js["gravity"] = json_number(c.gravity, "gravity", 9);
+        js["liquid_mass"] = json_number(p.liquid_mass, "liquid_mass", 9);
+        js["modes"] = Json::array();
         for (int i = 0; i < n; ++i) {
             const slosh_mode_params &m = p.mode[i];
-            js += "    {\"n\": " + std::to_string(i + 1) + ", \"xi\": " + num(m.xi, "xi", 10) +
-                  ", \"omega\": " + num(m.omega, "omega", 10) + ", \"length\": " + num(m.length, "length", 10) +
-                  ", \"mass\": " + num(m.mass, "mass", 10) + ", \"height\": " + num(m.height, "height", 10) +
-                  ", \"zeta\": " + num(m.zeta, "zeta", 10) + "}" + (i + 1 < n ? "," : "") + "\n";
+            js["modes"].push_back({{"n", i + 1},
+                                   {"xi", json_number(m.xi, "xi")},
+                                   {"omega", json_number(m.omega, "omega")},
+                                   {"length", json_number(m.length, "length")},
+                                   {"mass", json_number(m.mass, "mass")},
+                                   {"height", json_number(m.height, "height")},
+                                   {"zeta", json_number(m.zeta, "zeta")}});
         }
-        js += "  ]\n}\n";
-        std::fputs(js.c_str(), stdout);
+        std::fputs(json_text(js).c_str(), stdout);
         return 0;
     }
     std::printf("container: R = %.1f mm, h = %.1f mm, h/R = %.3f, m_F = %.4f kg\n", c.radius * 1e3,

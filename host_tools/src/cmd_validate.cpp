@@ -172,28 +172,34 @@ int cmd_validate(const std::vector<std::string> &argv)
                     s.mean_abs_lambda, row_end());
     }
     if (json) {
-        std::ostringstream js;
-        js.precision(10);
-        js << "{\n  \"data\": \"" << json_escape(data) << "\",\n  \"configs\": [\n";
+        Json js;
+        js["data"] = data;
+        js["configs"] = Json::array();
         for (size_t c = 0; c < configs.size(); ++c) {
             const Summary &s = sums[c];
-            js << "    {\"label\": \"" << json_escape(configs[c].label) << "\", \"model\": \""
-               << model_name(configs[c].settings.config.model) << "\", \"height_formula\": \""
-               << height_formula_name(configs[c].settings.config.formula) << "\", \"modes\": " << configs[c].n_modes
-               << ",\n     \"summary\": {\"mean_eps\": " << s.mean_eps << ", \"mean_abs_eps\": " << s.mean_abs_eps
-               << ", \"min_eps\": " << s.min_eps << ", \"max_eps\": " << s.max_eps << ", \"mean_lambda\": "
-               << s.mean_lambda << ", \"mean_abs_lambda\": " << s.mean_abs_lambda << "},\n     \"runs\": [\n";
-            for (size_t r = 0; r < results[c].size(); ++r) {
-                const ValidationRun &v = results[c][r];
-                js << "       {\"name\": \"" << json_escape(v.name) << "\", \"kind\": \"" << json_escape(v.kind)
-                   << "\", \"duration\": " << v.duration << ", \"peak_measured\": " << v.idx.peak_measured
-                   << ", \"peak_model\": " << v.idx.peak_model << ", \"eps\": " << v.idx.eps
-                   << ", \"lambda\": " << v.idx.lambda << "}" << (r + 1 < results[c].size() ? "," : "") << "\n";
-            }
-            js << "     ]}" << (c + 1 < configs.size() ? "," : "") << "\n";
+            Json runs = Json::array();
+            for (const ValidationRun &v : results[c])
+                runs.push_back({{"name", v.name},
+                                {"kind", v.kind},
+                                {"duration", json_number(v.duration, "duration")},
+                                {"peak_measured", json_number(v.idx.peak_measured, "peak_measured")},
+                                {"peak_model", json_number(v.idx.peak_model, "peak_model")},
+                                {"eps", json_number(v.idx.eps, "eps")},
+                                {"lambda", json_number(v.idx.lambda, "lambda")}});
+            js["configs"].push_back({{"label", configs[c].label},
+                                     {"model", model_name(configs[c].settings.config.model)},
+                                     {"height_formula", height_formula_name(configs[c].settings.config.formula)},
+                                     {"modes", configs[c].n_modes},
+                                     {"summary",
+                                      {{"mean_eps", json_number(s.mean_eps, "mean_eps")},
+                                       {"mean_abs_eps", json_number(s.mean_abs_eps, "mean_abs_eps")},
+                                       {"min_eps", json_number(s.min_eps, "min_eps")},
+                                       {"max_eps", json_number(s.max_eps, "max_eps")},
+                                       {"mean_lambda", json_number(s.mean_lambda, "mean_lambda")},
+                                       {"mean_abs_lambda", json_number(s.mean_abs_lambda, "mean_abs_lambda")}}},
+                                     {"runs", std::move(runs)}});
         }
-        js << "  ]\n}\n";
-        *json << js.str();
+        *json << json_text(js);
     }
     txn.commit();
     return 0;

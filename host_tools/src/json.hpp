@@ -1,12 +1,11 @@
-// json.hpp - a small JSON reader (objects, arrays, strings, numbers, true,
-// false, null) for the validation metadata, and string escaping for writers.
+// json.hpp - JSON for the slosh tool on nlohmann::json: input files (meta.json,
+// golden files) whose errors name the file, and numbers JSON can hold.
 #pragma once
 
-#include <map>
-#include <memory>
 #include <stdexcept>
 #include <string>
-#include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace slosh {
 
@@ -14,24 +13,21 @@ struct JsonError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-struct JsonValue {
-    enum class Type { Null, Bool, Number, String, Array, Object } type = Type::Null;
-    bool boolean = false;
-    double number = 0;
-    std::string string;
-    std::vector<JsonValue> array;
-    std::map<std::string, JsonValue> object;
+// Objects keep their keys in insertion order, so written files read as built.
+using Json = nlohmann::ordered_json;
 
-    const JsonValue *find(const std::string &key) const;
-    // Typed accessors that throw JsonError naming the key.
-    double number_at(const std::string &key) const;
-    std::string string_at(const std::string &key) const;
-};
-
-JsonValue parse_json(const std::string &text, const std::string &name);
-std::string json_escape(const std::string &s);
-// A JSON number with `digits` significant digits; JSON has no inf or nan, so
-// a non-finite value is a JsonError naming `key` (nothing is written then).
-std::string json_number(double v, const std::string &key, int digits = 10);
+// The JSON document in `text` (the contents of file `name`). Malformed JSON,
+// a duplicated key or a number beyond the double range is a JsonError that
+// names `name`.
+Json parse_json(const std::string &text, const std::string &name);
+// Members of an object, typed; a JsonError naming the key otherwise.
+double json_number_at(const Json &object, const std::string &key);
+std::string json_string_at(const Json &object, const std::string &key);
+// `v` rounded to `digits` significant digits, for writing; JSON has no inf or
+// nan, so a non-finite value is a JsonError naming `key` (nothing is written then).
+double json_number(double v, const std::string &key, int digits = 10);
+// The document as text: two-space indentation and a final newline; bytes that
+// are not UTF-8 (from file names) are written as U+FFFD.
+std::string json_text(const Json &document);
 
 }  // namespace slosh

@@ -81,12 +81,12 @@ ValidationRun validate_run(const std::string &run_dir, const ValidationConfig &c
     const fs::path dir(run_dir);
     ValidationRun run;
     run.name = dir.filename().string();
-    const JsonValue meta = parse_json(read_text_file((dir / "meta.json").string()), (dir / "meta.json").string());
+    const Json meta = parse_json(read_text_file((dir / "meta.json").string()), (dir / "meta.json").string());
     try {
-        run.kind = meta.string_at("kind");
-        run.duration = meta.number_at("duration");
-        run.radius = meta.number_at("radius");
-        run.height = meta.number_at("height");
+        run.kind = json_string_at(meta, "kind");
+        run.duration = json_number_at(meta, "duration");
+        run.radius = json_number_at(meta, "radius");
+        run.height = json_number_at(meta, "height");
     } catch (const JsonError &e) {
         throw CsvError((dir / "meta.json").string() + ": " + e.what());
     }

@@ -99,24 +99,24 @@ TEST(Validation, MeasuredDataAgainstThePapersFindings)
 TEST(Validation, MatchesCommittedGoldenIndices)
 {
     const std::string path = std::string(SLOSH_TEST_DATA_DIR) + "/validation_golden.json";
-    const JsonValue golden = parse_json(read_text_file(path), path);
-    const JsonValue *configs = golden.find("configs");
-    ASSERT_NE(configs, nullptr);
+    const slosh::Json golden = parse_json(read_text_file(path), path);
+    ASSERT_TRUE(golden.contains("configs"));
+    const slosh::Json &configs = golden["configs"];
     const std::vector<ValidationConfig> cfgs = standard_validation_configs();
-    ASSERT_EQ(configs->array.size(), cfgs.size());
+    ASSERT_EQ(configs.size(), cfgs.size());
     const std::vector<std::string> runs = list_validation_runs(kData);
     for (size_t c = 0; c < cfgs.size(); ++c) {
-        const JsonValue &gc = configs->array[c];
-        ASSERT_EQ(gc.string_at("label"), cfgs[c].label);
-        const JsonValue *gruns = gc.find("runs");
-        ASSERT_NE(gruns, nullptr);
-        ASSERT_EQ(gruns->array.size(), runs.size());
+        const slosh::Json &gc = configs[c];
+        ASSERT_EQ(json_string_at(gc, "label"), cfgs[c].label);
+        ASSERT_TRUE(gc.contains("runs"));
+        const slosh::Json &gruns = gc["runs"];
+        ASSERT_EQ(gruns.size(), runs.size());
         for (size_t r = 0; r < runs.size(); ++r) {
             const ValidationRun v = validate_run(runs[r], cfgs[c]);
-            const JsonValue &g = gruns->array[r];
-            ASSERT_EQ(g.string_at("name"), v.name);
-            EXPECT_NEAR(v.idx.eps, g.number_at("eps"), 0.01) << cfgs[c].label << " " << v.name;
-            EXPECT_NEAR(v.idx.lambda, g.number_at("lambda"), 0.01) << cfgs[c].label << " " << v.name;
+            const slosh::Json &g = gruns[r];
+            ASSERT_EQ(json_string_at(g, "name"), v.name);
+            EXPECT_NEAR(v.idx.eps, json_number_at(g, "eps"), 0.01) << cfgs[c].label << " " << v.name;
+            EXPECT_NEAR(v.idx.lambda, json_number_at(g, "lambda"), 0.01) << cfgs[c].label << " " << v.name;
         }
     }
 }
