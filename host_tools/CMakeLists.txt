@@ -1,6 +1,7 @@
 # Host tools (C++17): the `slosh` command-line tool and the library behind it.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 
 add_library(slosh_host STATIC
   src/motion_law.cpp
@@ -34,7 +35,7 @@ add_library(slosh_host STATIC
   src/commanded_motion.cpp
 )
 target_include_directories(slosh_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(slosh_host PUBLIC slosh_core_f64 Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(slosh_host PUBLIC slosh_core_f64 Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(slosh_host PRIVATE -Wall -Wextra -Wpedantic)
 
 add_executable(slosh src/main.cpp)

@@ -4,63 +4,164 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <sstream>
+
+#include <CLI/CLI.hpp>
 
 #include "motion_csv.hpp"
 #include "text_escape.hpp"
 
 namespace slosh {
 
-Args::Args(const std::vector<std::string> &argv, const std::set<std::string> &valued,
-           const std::set<std::string> &flags)
+CommandLine::CommandLine(const char *help) : app_(std::make_unique<CLI::App>()), help_(help)
 {
-    for (size_t i = 0; i < argv.size(); ++i) {
-        const std::string &a = argv[i];
-        if (a.size() < 3 || a.compare(0, 2, "--") != 0) throw UsageError("unexpected argument '" + printable(a) + "'");
-        std::string name = a.substr(2), value;
-        const size_t eq = name.find('=');
-        bool inline_value = false;
-        if (eq != std::string::npos) {
-            value = name.substr(eq + 1);
-            name = name.substr(0, eq);
-            inline_value = true;
+    app_->set_help_flag();  // --help prints help_ and the option list (parse())
+    app_->allow_extras(false);
+}
+
+CommandLine::~CommandLine() = default;
+
+namespace {
+
+std::string shown(double v)
+{
+    std::ostringstream os;
+    os << v;
+    return os.str();
+}
+
+}  // namespace
+
+CLI::Option *CommandLine::valued(const std::string &name, const std::string &value_name,
+                                 const std::string &default_text, std::function<void(const std::string &)> store)
+{
+    // CLI11 only collects the text; it is converted after the whole command
+    // line has been checked, so a typo is reported before a bad number.
+    raw_.emplace_back();
+    std::string &raw = raw_.back();
+    CLI::Option *o = app_->add_option("--" + name, raw)->type_name(value_name)->default_str(default_text);
+    convert_.push_back([o, &raw, store] {
+        if (o->count()) store(raw);
+    });
+    return o;
+}
+
+CLI::Option *CommandLine::number(const std::string &name, double &value, const std::string &value_name,
+                                 bool positive, const std::string &default_text)
+{
+    auto store = [&value, name, positive](const std::string &s) {
+        const double v = parse_number(name, s);
+        if (positive && !(v > 0)) throw UsageError("--" + name + ": must be positive, got " + printable(s));
+        value = v;
+    };
+    return valued(name, value_name, default_text.empty() ? shown(value) : default_text, store);
+}
+
+CLI::Option *CommandLine::integer(const std::string &name, int &value, int lo, int hi, const std::string &value_name,
+                                  const std::string &default_text)
+{
+    auto store = [&value, name, lo, hi](const std::string &s) {
+        const char *b = s.c_str();
+        char *end = nullptr;
+        errno = 0;
+        const long v = std::strtol(b, &end, 10);
+        if (s.empty() || end == b || end != b + s.size() || errno == ERANGE)
+            throw UsageError("--" + name + ": not an integer: '" + printable(s) + "'");
+        if (v < lo || v > hi) {
+            std::ostringstream os;
+            os << "--" << name << ": must be in " << lo << ".." << hi << ", got " << v;
+            throw UsageError(os.str());
         }
-        if (values_.count(name) || flags_.count(name)) throw UsageError("option --" + printable(name) + " given twice");
-        if (valued.count(name)) {
-            if (!inline_value) {
-                if (i + 1 >= argv.size()) throw UsageError("option --" + name + " needs a value");
-                value = argv[++i];
-            }
-            values_[name] = value;
-        } else if (flags.count(name)) {
-            if (inline_value) throw UsageError("option --" + printable(name) + " takes no value");
-            flags_.insert(name);
-        } else {
-            throw UsageError("unknown option --" + printable(name) + " (see --help)");
-        }
+        value = static_cast<int>(v);
+    };
+    return valued(name, value_name, default_text.empty() ? std::to_string(value) : default_text, store);
+}
+
+CLI::Option *CommandLine::text(const std::string &name, std::string &value, const std::string &value_name,
+                               const std::string &default_text)
+{
+    auto store = [&value, name](const std::string &s) {
+        if (s.empty()) throw UsageError("option --" + name + " needs a value");
+        value = s;
+    };
+    return valued(name, value_name, !default_text.empty() ? default_text : !value.empty() ? value : "none", store);
+}
+
+CLI::Option *CommandLine::required(const std::string &name, std::string &value, const std::string &value_name)
+{
+    CLI::Option *o = text(name, value, value_name, "required");
+    required_.push_back(o);
+    return o;
+}
+
+CLI::Option *CommandLine::flag(const std::string &name, bool &value)
+{
+    return app_->add_flag("--" + name, value)->default_str("off");
+}
+
+std::string CommandLine::help() const
+{
+    std::string out = help_;
+    out += "\noptions (default):\n";
+    for (const CLI::Option *o : app_->get_options()) {
+        std::string left = "  " + o->get_name();
+        if (o->get_expected_max() > 0) left += " " + o->get_type_name();
+        if (left.size() < 26) left.resize(26, ' ');
+        out += left + " " + o->get_default_str() + "\n";
     }
+    return out;
 }
 
-std::string Args::str(const std::string &name, const std::string &def) const
+void CommandLine::parse(const std::vector<std::string> &argv)
 {
-    auto it = values_.find(name);
-    return it == values_.end() ? def : it->second;
+    for (const auto &a : argv)
+        if (a == "--help" || a == "-h") throw HelpRequested{help()};
+    // What CLI11 would let through: a value given to a flag ("--json=false"),
+    // a bare "--" (the end of the options: nothing may follow here).
+    bool value_next = false;
+    for (const auto &a : argv) {
+        if (value_next) {
+            value_next = false;
+            continue;
+        }
+        if (a == "--") throw UsageError("unexpected argument '--'");
+        if (a.compare(0, 2, "--") != 0) continue;
+        const size_t eq = a.find('=');
+        const CLI::Option *o = app_->get_option_no_throw(a.substr(0, eq));
+        if (!o) continue;
+        const bool is_flag = o->get_expected_max() == 0;
+        if (is_flag && eq != std::string::npos) throw UsageError("option " + o->get_name() + " takes no value");
+        value_next = !is_flag && eq == std::string::npos;
+    }
+    std::vector<std::string> reversed(argv.rbegin(), argv.rend());  // CLI11 takes them from the back
+    try {
+        app_->parse(reversed);
+    } catch (const CLI::ExtrasError &) {
+        const std::vector<std::string> rest = app_->remaining();
+        const std::string first = rest.empty() ? std::string() : rest.front();
+        if (first.size() > 2 && first.compare(0, 2, "--") == 0)
+            throw UsageError("unknown option " + printable(first.substr(0, first.find('='))) + " (see --help)");
+        throw UsageError("unexpected argument '" + printable(first) + "'");
+    } catch (const CLI::ArgumentMismatch &e) {
+        // "--name: ..." : the option was given twice, or without its value.
+        const std::string what = e.what();
+        const std::string name = what.substr(0, what.find(':'));
+        const CLI::Option *o = name.compare(0, 2, "--") == 0 ? app_->get_option_no_throw(name) : nullptr;
+        if (!o) throw UsageError(printable(what));
+        throw UsageError("option " + name + (o->count() > 1 ? " given twice" : " needs a value"));
+    } catch (const CLI::ParseError &e) {
+        throw UsageError(printable(e.what()));
+    }
+    for (const CLI::Option *o : app_->get_options())
+        if (o->count() > 1) throw UsageError("option " + o->get_name() + " given twice");
+    for (const CLI::Option *o : required_)
+        if (!o->count()) throw UsageError("missing required option " + o->get_name());
+    for (const auto &convert : convert_) convert();
 }
 
-std::optional<std::string> Args::opt(const std::string &name) const
-{
-    auto it = values_.find(name);
-    if (it == values_.end()) return std::nullopt;
-    return it->second;
-}
-
-std::string Args::required(const std::string &name) const
-{
-    auto it = values_.find(name);
-    if (it == values_.end() || it->second.empty()) throw UsageError("missing required option --" + name);
-    return it->second;
-}
+bool given(const CLI::Option *option) { return option->count() > 0; }
 
 double parse_number(const std::string &name, const std::string &text)
 {
@@ -96,33 +197,6 @@ std::vector<double> parse_number_list(const std::string &name, const std::string
         throw UsageError(os.str());
     }
     return out;
-}
-
-double Args::number(const std::string &name, double def, bool positive) const
-{
-    auto o = opt(name);
-    if (!o) return def;
-    const double v = parse_number(name, *o);
-    if (positive && !(v > 0)) throw UsageError("--" + name + ": must be positive, got " + printable(*o));
-    return v;
-}
-
-int Args::integer(const std::string &name, int def, int lo, int hi) const
-{
-    auto o = opt(name);
-    if (!o) return def;
-    const char *s = o->c_str();
-    char *end = nullptr;
-    errno = 0;
-    const long v = std::strtol(s, &end, 10);
-    if (o->empty() || end == s || end != s + o->size() || errno == ERANGE)
-        throw UsageError("--" + name + ": not an integer: '" + printable(*o) + "'");
-    if (v < lo || v > hi) {
-        std::ostringstream os;
-        os << "--" << name << ": must be in " << lo << ".." << hi << ", got " << v;
-        throw UsageError(os.str());
-    }
-    return static_cast<int>(v);
 }
 
 namespace {
@@ -162,38 +236,59 @@ const char *height_formula_name(slosh_height_formula f)
     return "?";
 }
 
-const std::set<std::string> kModelOptions = {"model", "height-formula", "modes", "alpha", "w"};
-const std::set<std::string> kContainerOptions = {"radius", "height", "density", "viscosity", "gravity"};
+ModelOptions::ModelOptions(CommandLine &cl)
+{
+    options_ = {cl.text("model", model_, "M"), cl.text("height-formula", formula_, "F", "pmsd; pen-tan for --model pen"),
+                cl.integer("modes", modes_, 1, SLOSH_MAX_MODES, "N"),
+                cl.number("alpha", alpha_, "A", false, "0.58 (--model pmsd)"),
+                cl.integer("w", w_, 1, SLOSH_SPRING_ORDER_MAX, "W", "2 (--model pmsd)")};
+}
 
-ModelChoice model_from_args(const Args &a)
+std::string ModelOptions::first_given() const
+{
+    for (const CLI::Option *o : options_)
+        if (given(o)) return o->get_name();
+    return "";
+}
+
+ModelChoice ModelOptions::choice() const
 {
     ModelChoice c;
     slosh_estimator_config &cfg = c.settings.config;
-    cfg.model = parse_model(a.str("model", "pmd"));
+    cfg.model = parse_model(model_);
     const bool pen = cfg.model == SLOSH_MODEL_PEN;
-    cfg.formula = parse_height_formula(a.str("height-formula", pen ? "pen-tan" : "pmsd"));
+    cfg.formula = parse_height_formula(formula_.empty() ? (pen ? "pen-tan" : "pmsd") : formula_);
     if (slosh_height_check(cfg.model, cfg.formula) != SLOSH_OK)
         throw UsageError(std::string("--height-formula ") + height_formula_name(cfg.formula) +
                          " is not defined for --model " + model_name(cfg.model) +
                          (pen ? " (use pen-tan, pen-tan-xy, pen-rad or pen-vert)" : " (use pmsd, l, nl or lp)"));
-    c.n_modes = a.integer("modes", 3, 1, SLOSH_MAX_MODES);
+    c.n_modes = modes_;
     if (cfg.model == SLOSH_MODEL_PMSD) {
-        cfg.spring_alpha = a.number("alpha", 0.58, false);
-        if (cfg.spring_alpha < 0) throw UsageError("--alpha: must be >= 0");
-        cfg.spring_order = a.integer("w", 2, 1, SLOSH_SPRING_ORDER_MAX);
-    } else if (a.has("alpha") || a.has("w")) {
+        if (alpha_ < 0) throw UsageError("--alpha: must be >= 0");
+        cfg.spring_alpha = alpha_;
+        cfg.spring_order = w_;
+    } else if (given(options_[3]) || given(options_[4])) {
         throw UsageError("--alpha and --w apply to --model pmsd only");
     }
     return c;
 }
 
-slosh_params params_from_args(const Args &a, int n_modes)
+ContainerOptions::ContainerOptions(CommandLine &cl)
+{
+    cl.number("radius", radius_, "R", true);
+    cl.number("height", height_, "H", true);
+    cl.number("density", density_, "RHO", true);
+    cl.number("viscosity", viscosity_, "NU", true);
+    cl.number("gravity", gravity_, "G", true);
+}
+
+slosh_params ContainerOptions::params(int n_modes) const
 {
     slosh_container c;
-    slosh_container_water(&c, a.number("radius", 0.049, true), a.number("height", 0.078, true));
-    c.density = a.number("density", SLOSH_WATER_DENSITY, true);
-    c.kinematic_viscosity = a.number("viscosity", SLOSH_WATER_KINEMATIC_VISCOSITY, true);
-    c.gravity = a.number("gravity", SLOSH_G0, true);
+    slosh_container_water(&c, radius_, height_);
+    c.density = density_;
+    c.kinematic_viscosity = viscosity_;
+    c.gravity = gravity_;
     struct Range {
         const char *option, *unit;
         double value, lo, hi;

@@ -1,15 +1,21 @@
-// cli_args.hpp - option parsing and shared option groups for the slosh tool.
+// cli_args.hpp - the slosh commands' command lines (on CLI11) and the option
+// groups they share.
 #pragma once
 
-#include <map>
-#include <optional>
-#include <set>
+#include <deque>
+#include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "simulate.hpp"
 #include "slosh/slosh_params.h"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace slosh {
 
@@ -18,25 +24,54 @@ struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// "--name value" options and "--flag" switches; everything is checked
-// against the declared names so a typo is an error, not a silent default.
-class Args {
+// `slosh <command> --help` (or -h anywhere): `text` goes to standard output, exit code 0.
+struct HelpRequested {
+    std::string text;
+};
+
+// One command's options: "--name value", "--name=value" and "--flag", each at
+// most once, long names only; anything undeclared is an error, not a silent
+// default. Every registration stores into `value`, which holds the default
+// until the option is given, and returns the option for given().
+class CommandLine {
 public:
-    Args(const std::vector<std::string> &argv, const std::set<std::string> &valued,
-         const std::set<std::string> &flags);
-    bool has(const std::string &name) const { return values_.count(name) || flags_.count(name); }
-    std::string str(const std::string &name, const std::string &def) const;
-    std::optional<std::string> opt(const std::string &name) const;
-    std::string required(const std::string &name) const;
-    // Finite number; `positive` also demands > 0.
-    double number(const std::string &name, double def, bool positive) const;
-    int integer(const std::string &name, int def, int lo, int hi) const;
-    bool flag(const std::string &name) const { return flags_.count(name) > 0; }
+    // `help`: the command's usage and description; --help prints it followed
+    // by every registered option with its default.
+    explicit CommandLine(const char *help);
+    ~CommandLine();
+    CommandLine(const CommandLine &) = delete;
+    CommandLine &operator=(const CommandLine &) = delete;
+
+    // A finite number (subnormals included); `positive` also demands > 0.
+    // `default_text` stands for the default in --help when `value` does not.
+    CLI::Option *number(const std::string &name, double &value, const std::string &value_name, bool positive,
+                        const std::string &default_text = "");
+    CLI::Option *integer(const std::string &name, int &value, int lo, int hi, const std::string &value_name,
+                         const std::string &default_text = "");
+    // A non-empty text (a name, a file, a comma list).
+    CLI::Option *text(const std::string &name, std::string &value, const std::string &value_name,
+                      const std::string &default_text = "");
+    // As text(), and missing is an error.
+    CLI::Option *required(const std::string &name, std::string &value, const std::string &value_name);
+    CLI::Option *flag(const std::string &name, bool &value);
+
+    // Throws HelpRequested or UsageError.
+    void parse(const std::vector<std::string> &argv);
+    std::string help() const;
 
 private:
-    std::map<std::string, std::string> values_;
-    std::set<std::string> flags_;
+    CLI::Option *valued(const std::string &name, const std::string &value_name, const std::string &default_text,
+                        std::function<void(const std::string &)> store);
+
+    std::unique_ptr<CLI::App> app_;
+    const char *help_;
+    std::deque<std::string> raw_;                 // the options' texts as given
+    std::vector<std::function<void()>> convert_;  // raw_ -> the commands' values, in registration order
+    std::vector<const CLI::Option *> required_;
 };
+
+// The option was on the command line.
+bool given(const CLI::Option *option);
 
 // A finite number (subnormals included); UsageError naming --name otherwise.
 double parse_number(const std::string &name, const std::string &text);
@@ -51,18 +86,40 @@ slosh_height_formula parse_height_formula(const std::string &s);
 const char *model_name(slosh_model_kind k);
 const char *height_formula_name(slosh_height_formula f);
 
-// The options every estimating command shares.
-extern const std::set<std::string> kModelOptions;     // --model --height-formula --modes --alpha --w
-extern const std::set<std::string> kContainerOptions; // --radius --height --density --viscosity --gravity
-
 struct ModelChoice {
     EstimateSettings settings;
     int n_modes = 3;
 };
-ModelChoice model_from_args(const Args &a);
 
-// Container parameters from --radius/--height (defaults: the paper's 49 mm /
-// 78 mm) and liquid options. Warns on stderr outside the validated h/R range.
-slosh_params params_from_args(const Args &a, int n_modes);
+// --model --height-formula --modes --alpha --w, shared by the estimating commands.
+class ModelOptions {
+public:
+    explicit ModelOptions(CommandLine &cl);
+    // The first of these options given, as "--model", or "" if none was.
+    std::string first_given() const;
+    // The model they choose; UsageError for a combination that does not exist.
+    ModelChoice choice() const;
+
+private:
+    std::string model_ = "pmd", formula_;
+    int modes_ = 3, w_ = 2;
+    double alpha_ = 0.58;
+    std::vector<const CLI::Option *> options_;
+};
+
+// --radius --height (the paper's 49 mm / 78 mm) --density --viscosity --gravity
+// (water at 20 degC, standard gravity).
+class ContainerOptions {
+public:
+    explicit ContainerOptions(CommandLine &cl);
+    // The container's parameters for `n_modes` modes; UsageError outside the
+    // physical ranges or the model's h/R range, a warning on stderr outside
+    // the validated h/R range.
+    slosh_params params(int n_modes) const;
+
+private:
+    double radius_ = 0.049, height_ = 0.078, density_ = SLOSH_WATER_DENSITY,
+           viscosity_ = SLOSH_WATER_KINEMATIC_VISCOSITY, gravity_ = SLOSH_G0;
+};
 
 }  // namespace slosh

@@ -98,9 +98,12 @@ void bench_tick(int repeat)
 
 int cmd_bench(const std::vector<std::string> &argv)
 {
-    const Args a(argv, {"repeat", "seconds"}, {});
-    const int repeat = a.integer("repeat", 20, 1, 100000);
-    const double seconds = a.number("seconds", 10.0, true);
+    CommandLine cl(kBenchHelp);
+    int repeat = 20;
+    double seconds = 10.0;
+    cl.integer("repeat", repeat, 1, 100000, "K");
+    cl.number("seconds", seconds, "S", true);
+    cl.parse(argv);
     const double rate = 1000.0;
     const PaperPathMotion path(PaperPath::Se, 5.0);
     const long n = checked_sample_count(seconds, rate, "--seconds");

@@ -25,13 +25,14 @@ const char *const kDemoHelp =
 
 int cmd_demo(const std::vector<std::string> &argv)
 {
-    std::set<std::string> valued = kContainerOptions;
-    valued.insert("out-dir");
-    const Args a(argv, valued, {});
-    const std::string dir = a.str("out-dir", "out/demo");
+    CommandLine cl(kDemoHelp);
+    const ContainerOptions container(cl);
+    std::string dir = "out/demo";
+    cl.text("out-dir", dir, "DIR");
+    cl.parse(argv);
     OutputTransaction txn;  // every file of the demo, written together at the end
     txn.folder("--out-dir", dir);
-    const slosh_params p3 = params_from_args(a, 3), p1 = params_from_args(a, 1);
+    const slosh_params p3 = container.params(3), p1 = container.params(1);
     EstimateSettings pmd, pen;
     pmd.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
     pen.config = {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 0.0, 1};

@@ -65,85 +65,106 @@ std::string mm(double eta_m)
     return buf;
 }
 
+// A number as the user would have typed it.
+std::string shown_number(double v)
+{
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
 }  // namespace
 
 int cmd_estimate(const std::vector<std::string> &argv)
 {
-    std::set<std::string> valued = kContainerOptions;
-    valued.insert(kModelOptions.begin(), kModelOptions.end());
-    for (const char *o : {"path", "duration", "motion", "out", "plot", "rate", "rest", "path-a", "path-b",
-                          "path-d", "path-tilt-deg", "smooth-window", "rim"})
-        valued.insert(o);
-    const Args a(argv, valued, {"fixed-point"});
-    const std::string out = a.required("out");
-    const ModelChoice mc = model_from_args(a);
-    const slosh_params p = params_from_args(a, mc.n_modes);
+    CommandLine cl(kEstimateHelp);
+    const ContainerOptions container(cl);
+    const ModelOptions model(cl);
+    std::string path_name, motion_file, out, png;
+    double duration = 0, rate = 1000.0, rest_factor = 0.5, rim = 0;
+    bool fixed_point = false;
+    PathConstants k;
+    double tilt_deg = k.tilt * 180.0 / 3.14159265358979323846;
+    MotionCsvOptions mo;
+    const CLI::Option *by_path = cl.text("path", path_name, "P");
+    const CLI::Option *has_duration = cl.number("duration", duration, "T", true, "the path's (Table 4)");
+    const CLI::Option *by_file = cl.text("motion", motion_file, "FILE");
+    const CLI::Option *has_smooth = cl.number("smooth-window", mo.smooth_half_width, "S", true);
+    cl.required("out", out, "FILE");
+    cl.text("plot", png, "FILE");
+    cl.number("rate", rate, "HZ", true);
+    cl.number("rest", rest_factor, "FACTOR", false);
+    cl.flag("fixed-point", fixed_point);
+    const CLI::Option *has_rim = cl.number("rim", rim, "H", false, "none");
+    // The path constants an override may replace (which ones depends on the path).
+    struct Override {
+        PathConstant constant;
+        const char *name;
+        const CLI::Option *option;
+    };
+    const Override overrides[] = {{PathConstant::A, "--path-a", cl.number("path-a", k.a, "A", true)},
+                                  {PathConstant::B, "--path-b", cl.number("path-b", k.b, "B", true)},
+                                  {PathConstant::D, "--path-d", cl.number("path-d", k.d, "D", true)},
+                                  {PathConstant::Tilt, "--path-tilt-deg",
+                                   cl.number("path-tilt-deg", tilt_deg, "DEG", false)}};
+    cl.parse(argv);
+    const ModelChoice mc = model.choice();
+    const slosh_params p = container.params(mc.n_modes);
     EstimateSettings s = mc.settings;
-    s.rate_hz = a.number("rate", 1000.0, true);
-    if (!std::isfinite(1.0 / s.rate_hz)) throw UsageError("--rate: too small for a finite step 1/rate, got " + a.str("rate", ""));
-    s.fixed_point = a.has("fixed-point");
+    s.rate_hz = rate;
+    if (!std::isfinite(1.0 / s.rate_hz))
+        throw UsageError("--rate: too small for a finite step 1/rate, got " + shown_number(rate));
+    s.fixed_point = fixed_point;
     if (s.fixed_point && s.config.model != SLOSH_MODEL_PMD && s.config.model != SLOSH_MODEL_PEN)
         throw UsageError("--fixed-point: the fixed-point twin covers --model pmd and pen");
-    s.rim_height = a.number("rim", 0.0, false);
-    if (a.has("rim") && !(s.rim_height > p.container.fill_height))
+    s.rim_height = rim;
+    if (given(has_rim) && !(s.rim_height > p.container.fill_height))
         throw UsageError("--rim: the container wall must stand above the liquid (--height)");
-    const double rest_factor = a.number("rest", 0.5, false);
     if (rest_factor < 0) throw UsageError("--rest: must be >= 0");
 
     Motion motion;
     std::string what;
-    const bool by_path = a.has("path"), by_file = a.has("motion");
-    if (by_path == by_file) throw UsageError("give exactly one of --path or --motion");
+    if (given(by_path) == given(by_file)) throw UsageError("give exactly one of --path or --motion");
     // Outputs are staged before any work and written together at the end.
     OutputTransaction txn;
-    if (by_file) {
-        check_file_name("--motion", a.required("motion"));
-        txn.input(a.required("motion"));
+    if (given(by_file)) {
+        check_file_name("--motion", motion_file);
+        txn.input(motion_file);
     }
     std::ostream &csv = txn.stream("--out", out);
-    const std::string png = a.has("plot") ? txn.file("--plot", a.required("plot")) : "";
-    if (by_path) {
-        if (a.has("smooth-window")) throw UsageError("--smooth-window goes with --motion (position-only files)");
+    const std::string png_file = png.empty() ? "" : txn.file("--plot", png);
+    if (given(by_path)) {
+        if (given(has_smooth)) throw UsageError("--smooth-window goes with --motion (position-only files)");
         PaperPath path;
-        const std::string name = a.required("path");
-        if (!paper_path_from_name(name, &path))
-            throw UsageError("--path: unknown path '" + printable(name) + "' (Se, Sc, Sg, Te, Tc, Tg)");
+        if (!paper_path_from_name(path_name, &path))
+            throw UsageError("--path: unknown path '" + printable(path_name) + "' (Se, Sc, Sg, Te, Tc, Tg)");
         // An override the path's geometry does not use would be ignored silently.
         const std::vector<PathConstant> used = paper_path_constants(path);
-        const std::pair<PathConstant, const char *> options[] = {{PathConstant::A, "path-a"},
-                                                                 {PathConstant::B, "path-b"},
-                                                                 {PathConstant::D, "path-d"},
-                                                                 {PathConstant::Tilt, "path-tilt-deg"}};
         auto uses = [&](PathConstant c) { return std::find(used.begin(), used.end(), c) != used.end(); };
         std::string list;
-        for (const auto &o : options)
-            if (uses(o.first)) list += std::string(list.empty() ? "--" : ", --") + o.second;
-        for (const auto &o : options)
-            if (a.has(o.second) && !uses(o.first))
-                throw UsageError(std::string("--") + o.second + " does not apply to path " + name + " (it uses " +
-                                 list + ")");
-        const double T = a.number("duration", paper_path_duration(path), true);
-        PathConstants k;
-        k.a = a.number("path-a", k.a, true);
-        k.b = a.number("path-b", k.b, true);
-        k.d = a.number("path-d", k.d, true);
-        k.tilt = a.number("path-tilt-deg", k.tilt * 180.0 / 3.14159265358979323846, false) * 3.14159265358979323846 / 180.0;
+        for (const auto &o : overrides)
+            if (uses(o.constant)) list += std::string(list.empty() ? "" : ", ") + o.name;
+        for (const auto &o : overrides)
+            if (given(o.option) && !uses(o.constant))
+                throw UsageError(std::string(o.name) + " does not apply to path " + path_name + " (it uses " + list +
+                                 ")");
+        const double T = given(has_duration) ? duration : paper_path_duration(path);
+        k.tilt = tilt_deg * 3.14159265358979323846 / 180.0;
         motion = PaperPathMotion(path, T, k).sample(s.rate_hz, T);
-        what = std::string("path ") + name;
+        what = std::string("path ") + path_name;
     } else {
-        if (a.has("duration") || a.has("path-a") || a.has("path-b") || a.has("path-d") || a.has("path-tilt-deg"))
-            throw UsageError("--duration and --path-* go with --path");
-        MotionCsvOptions mo;
-        mo.smooth_half_width = a.number("smooth-window", mo.smooth_half_width, true);
+        bool any_override = given(has_duration);
+        for (const auto &o : overrides) any_override = any_override || given(o.option);
+        if (any_override) throw UsageError("--duration and --path-* go with --path");
         bool diff = false;
-        motion = read_motion_csv(a.required("motion"), mo, &diff);
-        what = "motion " + printable(a.required("motion")) + (diff ? " (differentiated)" : "");
+        motion = read_motion_csv(motion_file, mo, &diff);
+        what = "motion " + printable(motion_file) + (diff ? " (differentiated)" : "");
     }
     s.rest = rest_factor * motion.duration();
     const HeightTrace tr = simulate_motion(motion, p, s);
     const std::string title = what + ", " + model_name(s.config.model) + " N=" + std::to_string(mc.n_modes) + ", " +
                               height_formula_name(s.config.formula);
-    write_trace_outputs(tr, csv, png, title);
+    write_trace_outputs(tr, csv, png_file, title);
     txn.commit();
 
     const TraceSummary sum = summarize(tr);
@@ -170,8 +191,7 @@ int cmd_estimate(const std::vector<std::string> &argv)
                      tr.limit * 1e3, rim ? "the rim's freeboard" : "the fill height", sum.beyond, sum.first_beyond,
                      rim ? "the liquid would spill" : "no model here holds there; the figures are not physical");
     }
-    std::printf("wrote %s%s%s\n", printable(out).c_str(), a.has("plot") ? " and " : "",
-                printable(a.str("plot", "")).c_str());
+    std::printf("wrote %s%s%s\n", printable(out).c_str(), png.empty() ? "" : " and ", printable(png).c_str());
     return 0;
 }
 

@@ -22,12 +22,14 @@ const char *const kExperimentsHelp =
 
 int cmd_experiments(const std::vector<std::string> &argv)
 {
-    std::set<std::string> valued = kContainerOptions;
-    valued.insert("markdown");
-    const Args a(argv, valued, {});
-    const slosh_params p = params_from_args(a, 3);
+    CommandLine cl(kExperimentsHelp);
+    const ContainerOptions container(cl);
+    std::string markdown;
+    cl.text("markdown", markdown, "FILE");
+    cl.parse(argv);
+    const slosh_params p = container.params(3);
     OutputTransaction txn;
-    std::ostream *table = a.has("markdown") ? &txn.stream("--markdown", a.required("markdown")) : nullptr;
+    std::ostream *table = markdown.empty() ? nullptr : &txn.stream("--markdown", markdown);
     std::string md;
     char buf[1024];
     std::snprintf(buf, sizeof buf,

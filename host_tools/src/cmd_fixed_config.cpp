@@ -19,11 +19,14 @@ const char *const kFixedConfigHelp =
 
 int cmd_fixed_config(const std::vector<std::string> &argv)
 {
-    const Args a(argv, {"out"}, {});
+    CommandLine cl(kFixedConfigHelp);
+    std::string out;
+    const CLI::Option *to_file = cl.text("out", out, "FILE", "standard output");
+    cl.parse(argv);
     const slosh_ctrl_q31_config c = line_scenario_config_q31();
     const std::string src = scenario_q31_source(c, to_setpoint_q31(line_scenario_setpoint(), c));
-    if (a.has("out")) {
-        AtomicFile f(a.str("out", ""), "--out");
+    if (given(to_file)) {
+        AtomicFile f(out, "--out");
         f.stream() << src;
         f.commit();
     } else {

@@ -55,35 +55,52 @@ static_assert(kOnlineMaxMoveSeconds == 120 && kOnlineMaxRestSeconds == 120, "the
 
 int cmd_online(const std::vector<std::string> &argv)
 {
-    std::set<std::string> valued = kContainerOptions;
-    for (const char *o : {"to", "from", "rotate", "vmax", "amax", "jmax", "wmax", "dwmax", "ddwmax", "tilt", "out",
-                          "plot", "rest", "zero-stages", "order", "smax"})
-        valued.insert(o);
-    const Args a(argv, valued, {"pivot-at-pendulum", "realtime"});
-    const std::string out = a.required("out");
-    const slosh_params p = params_from_args(a, 3);
+    CommandLine cl(kOnlineHelp);
+    const ContainerOptions container(cl);
+    std::string to_text, from_text = "0,0,0", tilt = "on", out, plot;
+    double rotate_deg = 0, rest = 1.0;
+    double vmax = 1.0, amax = 3.0, jmax = 40.0, smax = 800.0, wmax = 4.0, dwmax = 20.0, ddwmax = 400.0;
+    int zero_stages = 1, order = 3;
+    bool pivot_at_pendulum = false, realtime = false;
+    cl.required("to", to_text, "X,Y,Z");
+    cl.text("from", from_text, "X,Y,Z");
+    cl.number("rotate", rotate_deg, "DEG", false);
+    cl.number("vmax", vmax, "V", true);
+    cl.number("amax", amax, "A", true);
+    cl.number("jmax", jmax, "J", true);
+    cl.number("smax", smax, "S", true);
+    cl.number("wmax", wmax, "W", true);
+    cl.number("dwmax", dwmax, "DW", true);
+    cl.number("ddwmax", ddwmax, "DDW", true);
+    cl.text("tilt", tilt, "on|off");
+    cl.flag("pivot-at-pendulum", pivot_at_pendulum);
+    cl.integer("zero-stages", zero_stages, 0, 8, "K");
+    cl.integer("order", order, 3, 4, "3|4");
+    cl.number("rest", rest, "S", false);
+    cl.flag("realtime", realtime);
+    cl.required("out", out, "FILE");
+    cl.text("plot", plot, "FILE");
+    cl.parse(argv);
+    const slosh_params p = container.params(3);
     slosh_ctrl_config cfg;
     slosh_ctrl_config_default(&cfg, p.container.radius, p.container.fill_height);
     cfg.container = p.container;
-    cfg.centre_at_pendulum = a.flag("pivot-at-pendulum") ? 1 : 0;
-    cfg.zero_mode_periods = a.integer("zero-stages", 1, 0, 8);
-    cfg.lin_order = a.integer("order", 3, 3, 4);
-    double from[3] = {0, 0, 0}, to[3];
-    if (a.has("from")) parse_vec3("from", a.str("from", ""), from);
-    parse_vec3("to", a.required("to"), to);
+    cfg.centre_at_pendulum = pivot_at_pendulum ? 1 : 0;
+    cfg.zero_mode_periods = zero_stages;
+    cfg.lin_order = order;
+    double from[3], to[3];
+    parse_vec3("from", from_text, from);
+    parse_vec3("to", to_text, to);
     for (int i = 0; i < 3; ++i) cfg.initial_position[i] = from[i];
-    const std::string tilt = a.str("tilt", "on");
     if (tilt != "on" && tilt != "off") throw UsageError("--tilt: expected on or off, got '" + printable(tilt) + "'");
     slosh_setpoint sp;
     for (int i = 0; i < 3; ++i) sp.target[i] = to[i];
-    sp.gamma = a.number("rotate", 0.0, false) * 3.14159265358979323846 / 180.0;
-    sp.lin = {a.number("vmax", 1.0, true), a.number("amax", 3.0, true), a.number("jmax", 40.0, true),
-              a.number("smax", 800.0, true)};
-    sp.rot = {a.number("wmax", 4.0, true), a.number("dwmax", 20.0, true), a.number("ddwmax", 400.0, true), 0};
+    sp.gamma = rotate_deg * 3.14159265358979323846 / 180.0;
+    sp.lin = {vmax, amax, jmax, smax};
+    sp.rot = {wmax, dwmax, ddwmax, 0};
     sp.tilt = tilt == "on";
     cfg.lin = sp.lin;
     cfg.rot = sp.rot;
-    const double rest = a.number("rest", 1.0, false);
     if (rest < 0) throw UsageError("--rest: must be >= 0");
     if (rest > kOnlineMaxRestSeconds) {
         std::ostringstream os;
@@ -105,8 +122,8 @@ int cmd_online(const std::vector<std::string> &argv)
     }
     OutputTransaction txn;  // both outputs or neither
     std::ostream &csv = txn.stream("--out", out);
-    const std::string png = a.has("plot") ? txn.file("--plot", a.required("plot")) : "";
-    const ClockMode mode = a.flag("realtime") ? ClockMode::WallClock : ClockMode::Simulated;
+    const std::string png = plot.empty() ? "" : txn.file("--plot", plot);
+    const ClockMode mode = realtime ? ClockMode::WallClock : ClockMode::Simulated;
     const CommandedRun run = run_scenario(cfg, {{0, sp}}, rest, mode, kOnlineMaxMoveSeconds + rest);
     // A run that did not do what was asked fails, with nothing written.
     if (run.rejected)
@@ -157,8 +174,7 @@ int cmd_online(const std::vector<std::string> &argv)
     std::printf("predicted peak during the move: PMD N=3 %.2f mm, PEN-tan %.2f mm\n", peak_pmd * 1e3, peak_pen * 1e3);
     std::printf("predicted max after the move:   PMD N=3 %.2f mm, PEN-tan %.2f mm\n", res_pmd * 1e3, res_pen * 1e3);
     std::printf("%s\n", format_stats(run.stats, mode, 1.0 / cfg.dt).c_str());
-    std::printf("wrote %s%s%s\n", printable(out).c_str(), a.has("plot") ? " and " : "",
-                printable(a.str("plot", "")).c_str());
+    std::printf("wrote %s%s%s\n", printable(out).c_str(), plot.empty() ? "" : " and ", printable(plot).c_str());
     return 0;
 }
 

@@ -22,13 +22,16 @@ const char *const kParamsHelp =
 
 int cmd_params(const std::vector<std::string> &argv)
 {
-    std::set<std::string> valued = kContainerOptions;
-    valued.insert("modes");
-    const Args a(argv, valued, {"json"});
-    const int n = a.integer("modes", 3, 1, SLOSH_MAX_MODES);
-    const slosh_params p = params_from_args(a, n);
+    CommandLine cl(kParamsHelp);
+    const ContainerOptions container(cl);
+    int n = 3;
+    bool json = false;
+    cl.integer("modes", n, 1, SLOSH_MAX_MODES, "N");
+    cl.flag("json", json);
+    cl.parse(argv);
+    const slosh_params p = container.params(n);
     const slosh_container &c = p.container;
-    if (a.flag("json")) {
+    if (json) {
         // Built whole first: a non-finite value stops the command before any output.
         Json js;
         js["radius"] = json_number(c.radius, "radius", 9);

@@ -68,35 +68,43 @@ bool same_frame(const slosh_link_frame &a, const slosh_link_frame &b)
 
 int cmd_pil(const std::vector<std::string> &argv)
 {
-    const Args a(argv,
-                 {"build", "elf", "qemu", "scenario", "ticks", "corrupt-every", "repeat-every", "silence-from",
-                  "silence-ticks", "tolerance", "timeout", "out"},
-                 {});
-    const std::string build = a.str("build", "float");
+    CommandLine cl(kPilHelp);
+    std::string build = "float", elf, qemu = "qemu-system-arm", scenario = "line", out;
+    PilFaults faults;
+    int ticks = 2500, silence_from = -1, silence_ticks = 0;  // silence: the scenario's unless given
+    double tol = 5e-6, timeout = 10.0;  // tol: positions and heights [m]
+    cl.text("build", build, "float|fixed");
+    cl.text("elf", elf, "IMAGE", "build/arm-m4f/slosh_pil.elf, slosh_pil_q31.elf for --build fixed");
+    cl.text("qemu", qemu, "PROGRAM");
+    cl.text("scenario", scenario, "line|stop");
+    cl.integer("ticks", ticks, 1, 10000000, "N");
+    cl.integer("corrupt-every", faults.corrupt_every, 0, 1000000, "K", "0 (never)");
+    cl.integer("repeat-every", faults.repeat_every, 0, 1000000, "K", "0 (never)");
+    const CLI::Option *has_silence_from =
+        cl.integer("silence-from", silence_from, -1, 100000000, "T", "-1 (never); 300 for --scenario stop");
+    const CLI::Option *has_silence_ticks =
+        cl.integer("silence-ticks", silence_ticks, 0, 100000000, "N", "0; 100000 for --scenario stop");
+    cl.number("tolerance", tol, "M", true);
+    cl.number("timeout", timeout, "S", true);
+    cl.text("out", out, "FILE");
+    cl.parse(argv);
     if (build != "float" && build != "fixed") throw UsageError("--build: float or fixed");
     const bool fixed = build == "fixed";
-    const std::string scenario = a.str("scenario", "line");
     if (scenario != "line" && scenario != "stop") throw UsageError("--scenario: line or stop");
-    PilFaults faults;
-    faults.corrupt_every = a.integer("corrupt-every", 0, 0, 1000000);
-    faults.repeat_every = a.integer("repeat-every", 0, 0, 1000000);
-    faults.silence_from = a.integer("silence-from", scenario == "stop" ? 300 : -1, -1, 100000000);
-    faults.silence_ticks = a.integer("silence-ticks", scenario == "stop" ? 100000 : 0, 0, 100000000);
-    const long ticks = a.integer("ticks", 2500, 1, 10000000);
-    const double tol = a.number("tolerance", 5e-6, true);  // positions and heights [m]
-    const double qtol = 4 * tol;                             // quaternion components
-    const double timeout = a.number("timeout", 10.0, true);
+    faults.silence_from = given(has_silence_from) ? silence_from : scenario == "stop" ? 300 : -1;
+    faults.silence_ticks = given(has_silence_ticks) ? silence_ticks : scenario == "stop" ? 100000 : 0;
+    const double qtol = 4 * tol;  // quaternion components
     if (timeout > 86400) throw UsageError("--timeout: at most 86400 s");
-    const std::string elf = a.str("elf", fixed ? "build/arm-m4f/slosh_pil_q31.elf" : "build/arm-m4f/slosh_pil.elf");
+    if (elf.empty()) elf = fixed ? "build/arm-m4f/slosh_pil_q31.elf" : "build/arm-m4f/slosh_pil.elf";
     check_file_name("--elf", elf);
     const std::string problem = pil_image_problem(elf);
     if (!problem.empty())
         throw UsageError("--elf: " + elf + ": " + problem +
                          " (the images build with cmake --preset arm-m4f && cmake --build --preset arm-m4f)");
-    check_file_name("--qemu", a.str("qemu", "qemu-system-arm"));
+    check_file_name("--qemu", qemu);
     OutputTransaction txn;
     txn.input(elf);
-    std::ostream *out = a.has("out") ? &txn.stream("--out", a.required("out")) : nullptr;
+    std::ostream *csv = out.empty() ? nullptr : &txn.stream("--out", out);
 
     // The images carry the line scenario's configuration built in (firmware/mcu/scenario.h).
     const slosh_ctrl_config cfg = line_scenario_config();
@@ -110,7 +118,7 @@ int cmd_pil(const std::vector<std::string> &argv)
         slosh_link_put_setpoint(&s, &sp.frame);
     }
     const std::vector<std::vector<uint8_t>> slots = build_pil_slots({sp}, ticks, faults);
-    const PilRun pil = run_pil(a.str("qemu", "qemu-system-arm"), elf, slots, timeout);
+    const PilRun pil = run_pil(qemu, elf, slots, timeout);
     const std::vector<slosh_link_frame> host = fixed ? run_host_mirror_q31(qcfg, slots) : run_host_mirror(cfg, slots);
     const std::vector<CommandedSample> pil_s = fixed ? decode_outputs_q31(pil.replies, qcfg) : decode_outputs(pil.replies);
     const std::vector<CommandedSample> host_s = fixed ? decode_outputs_q31(host, qcfg) : decode_outputs(host);
@@ -119,10 +127,10 @@ int cmd_pil(const std::vector<std::string> &argv)
     for (size_t k = 0; k < host.size() && k < pil.replies.size(); ++k) differing += !same_frame(host[k], pil.replies[k]);
     const bool complete = pil.exit_code == 0 && pil.replies.size() == host.size();
     const bool match = complete && (fixed ? differing == 0 : (d.pos <= tol && d.quat <= qtol && d.eta <= tol));
-    if (out) {
+    if (csv) {
         CommandedRun run;
         run.samples = pil_s;
-        write_commanded_csv(*out, run);
+        write_commanded_csv(*csv, run);
         txn.commit();
     }
     std::printf("firmware: %s (exit code %d)\n", pil.firmware_report.c_str(), pil.exit_code);

@@ -87,17 +87,23 @@ void plot_run(OutputTransaction &txn, const std::string &dir, const ValidationRu
 
 int cmd_validate(const std::vector<std::string> &argv)
 {
-    std::set<std::string> valued = kModelOptions;
-    for (const char *o : {"data", "json", "plot-dir"}) valued.insert(o);
-    const Args a(argv, valued, {"standard", "markdown"});
-    const std::string data = a.required("data");
+    CommandLine cl(kValidateHelp);
+    const ModelOptions model(cl);
+    std::string data, json_file, plot_dir;
+    bool standard = false, md = false;
+    cl.required("data", data, "DIR");
+    cl.flag("standard", standard);
+    cl.text("json", json_file, "FILE");
+    cl.text("plot-dir", plot_dir, "DIR");
+    cl.flag("markdown", md);
+    cl.parse(argv);
     std::vector<ValidationConfig> configs;
-    if (a.flag("standard")) {
-        for (const auto &o : kModelOptions)
-            if (a.has(o)) throw UsageError("--standard fixes the models; drop --" + o);
+    if (standard) {
+        const std::string o = model.first_given();
+        if (!o.empty()) throw UsageError("--standard fixes the models; drop " + o);
         configs = standard_validation_configs();
     } else {
-        const ModelChoice mc = model_from_args(a);
+        const ModelChoice mc = model.choice();
         ValidationConfig c;
         c.settings = mc.settings;
         c.n_modes = mc.n_modes;
@@ -113,8 +119,7 @@ int cmd_validate(const std::vector<std::string> &argv)
         check_file_name("--data", d);
         for (const char *f : {"meta.json", "motion.csv", "measured.csv"}) txn.input(d + "/" + f);
     }
-    std::ostream *json = a.has("json") ? &txn.stream("--json", a.required("json")) : nullptr;
-    const std::string plot_dir = a.str("plot-dir", "");
+    std::ostream *json = json_file.empty() ? nullptr : &txn.stream("--json", json_file);
     if (!plot_dir.empty()) txn.folder("--plot-dir", plot_dir);
     std::vector<std::vector<ValidationRun>> results(configs.size());
     for (size_t c = 0; c < configs.size(); ++c)
@@ -138,7 +143,6 @@ int cmd_validate(const std::vector<std::string> &argv)
     if (outside)
         std::fprintf(stderr, "warning: %d of %zu runs have h/R in %.3f..%.3f, outside the experimentally validated %.1f..%.1f\n",
                      outside, results[0].size(), lo, hi, SLOSH_FILL_RATIO_VALIDATED_MIN, SLOSH_FILL_RATIO_VALIDATED_MAX);
-    const bool md = a.flag("markdown");
     const char *sep = md ? " | " : "  ";
     auto row_start = [&]() { return md ? "| " : ""; };
     auto row_end = [&]() { return md ? " |" : ""; };

@@ -1,5 +1,6 @@
 // commands.hpp - the slosh tool's sub-commands. Each returns the exit code
-// (0 success) and throws UsageError / CsvError for bad input (exit 2).
+// (0 success) and throws UsageError / CsvError for bad input (exit 2), or
+// HelpRequested for --help (the text goes to standard output, exit 0).
 #pragma once
 
 #include <string>

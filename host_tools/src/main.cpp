@@ -49,26 +49,17 @@ int main(int argc, char **argv)
     struct Entry {
         const char *name;
         int (*fn)(const std::vector<std::string> &);
-        const char *help;
     };
-    const Entry entries[] = {{"params", cmd_params, kParamsHelp},
-                             {"estimate", cmd_estimate, kEstimateHelp},
-                             {"validate", cmd_validate, kValidateHelp},
-                             {"bench", cmd_bench, kBenchHelp},
-                             {"demo", cmd_demo, kDemoHelp},
-                             {"online", cmd_online, kOnlineHelp},
-                             {"experiments", cmd_experiments, kExperimentsHelp},
-                             {"pil", cmd_pil, kPilHelp},
-                             {"fixed-config", cmd_fixed_config, kFixedConfigHelp}};
+    const Entry entries[] = {{"params", cmd_params},       {"estimate", cmd_estimate}, {"validate", cmd_validate},
+                             {"bench", cmd_bench},         {"demo", cmd_demo},         {"online", cmd_online},
+                             {"experiments", cmd_experiments}, {"pil", cmd_pil},   {"fixed-config", cmd_fixed_config}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;
-        for (const auto &a : args)
-            if (a == "--help" || a == "-h") {
-                std::fputs(e.help, stdout);
-                return 0;
-            }
         try {
             return e.fn(args);
+        } catch (const HelpRequested &h) {
+            std::fputs(h.text.c_str(), stdout);
+            return 0;
         } catch (const UsageError &x) {
             std::fprintf(stderr, "slosh %s: %s\n", e.name, printable(x.what()).c_str());
             return 2;
