@@ -6,6 +6,8 @@
 # Each folder's headers are visible only to the targets that link it, so lib
 # cannot include cli or target code, and firmware sees none of it.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 set(SLOSH_HOST_WARNINGS -Wall -Wextra -Wpedantic)
 
 add_library(slosh_host_lib STATIC
@@ -29,7 +31,7 @@ add_library(slosh_host_lib STATIC
   lib/commanded_motion.cpp
 )
 target_include_directories(slosh_host_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(slosh_host_lib PUBLIC slosh_fw_design Eigen3::Eigen)
+target_link_libraries(slosh_host_lib PUBLIC slosh_fw_design Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(slosh_host_lib PRIVATE ${SLOSH_HOST_WARNINGS})
 
 add_library(slosh_host_target STATIC target/pil_bridge.cpp)
@@ -51,5 +53,5 @@ add_executable(slosh
   cli/cmd_fixed_config.cpp
 )
 target_include_directories(slosh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(slosh PRIVATE slosh_host_target slosh_host_lib)
+target_link_libraries(slosh PRIVATE slosh_host_target slosh_host_lib CLI11::CLI11)
 target_compile_options(slosh PRIVATE ${SLOSH_HOST_WARNINGS})

@@ -87,17 +87,23 @@ void plot_run(OutputTransaction &txn, const std::string &dir, const ValidationRu
 
 int cmd_validate(const std::vector<std::string> &argv)
 {
-    std::set<std::string> valued = kModelOptions;
-    for (const char *o : {"data", "json", "plot-dir"}) valued.insert(o);
-    const Args a(argv, valued, {"standard", "markdown"});
-    const std::string data = a.required("data");
+    CommandLine cl(kValidateHelp);
+    const ModelOptions model(cl);
+    std::string data, json_file, plot_dir;
+    bool standard = false, md = false;
+    cl.required("data", data, "DIR");
+    cl.flag("standard", standard);
+    cl.text("json", json_file, "FILE");
+    cl.text("plot-dir", plot_dir, "DIR");
+    cl.flag("markdown", md);
+    cl.parse(argv);
     std::vector<ValidationConfig> configs;
-    if (a.flag("standard")) {
-        for (const auto &o : kModelOptions)
-            if (a.has(o)) throw UsageError("--standard fixes the models; drop --" + o);
+    if (standard) {
+        const std::string o = model.first_given();
+        if (!o.empty()) throw UsageError("--standard fixes the models; drop " + o);
         configs = standard_validation_configs();
     } else {
-        const ModelChoice mc = model_from_args(a);
+        const ModelChoice mc = model.choice();
         ValidationConfig c;
         c.settings = mc.settings;
         c.n_modes = mc.n_modes;
@@ -113,8 +119,7 @@ int cmd_validate(const std::vector<std::string> &argv)
         check_file_name("--data", d);
         for (const char *f : {"meta.json", "motion.csv", "measured.csv"}) txn.input(d + "/" + f);
     }
-    std::ostream *json = a.has("json") ? &txn.stream("--json", a.required("json")) : nullptr;
-    const std::string plot_dir = a.str("plot-dir", "");
+    std::ostream *json = json_file.empty() ? nullptr : &txn.stream("--json", json_file);
     if (!plot_dir.empty()) txn.folder("--plot-dir", plot_dir);
     std::vector<std::vector<ValidationRun>> results(configs.size());
     for (size_t c = 0; c < configs.size(); ++c)
@@ -138,7 +143,6 @@ int cmd_validate(const std::vector<std::string> &argv)
     if (outside)
         std::fprintf(stderr, "warning: %d of %zu runs have h/R in %.3f..%.3f, outside the experimentally validated %.1f..%.1f\n",
                      outside, results[0].size(), lo, hi, SLOSH_FILL_RATIO_VALIDATED_MIN, SLOSH_FILL_RATIO_VALIDATED_MAX);
-    const bool md = a.flag("markdown");
     const char *sep = md ? " | " : "  ";
     auto row_start = [&]() { return md ? "| " : ""; };
     auto row_end = [&]() { return md ? " |" : ""; };
@@ -172,28 +176,34 @@ int cmd_validate(const std::vector<std::string> &argv)
                     s.mean_abs_lambda, row_end());
     }
     if (json) {
-        std::ostringstream js;
-        js.precision(10);
-        js << "{\n  \"data\": \"" << json_escape(data) << "\",\n  \"configs\": [\n";
+        Json js;
+        js["data"] = data;
+        js["configs"] = Json::array();
         for (size_t c = 0; c < configs.size(); ++c) {
             const Summary &s = sums[c];
-            js << "    {\"label\": \"" << json_escape(configs[c].label) << "\", \"model\": \""
-               << model_name(configs[c].settings.config.model) << "\", \"height_formula\": \""
-               << height_formula_name(configs[c].settings.config.formula) << "\", \"modes\": " << configs[c].n_modes
-               << ",\n     \"summary\": {\"mean_eps\": " << s.mean_eps << ", \"mean_abs_eps\": " << s.mean_abs_eps
-               << ", \"min_eps\": " << s.min_eps << ", \"max_eps\": " << s.max_eps << ", \"mean_lambda\": "
-               << s.mean_lambda << ", \"mean_abs_lambda\": " << s.mean_abs_lambda << "},\n     \"runs\": [\n";
-            for (size_t r = 0; r < results[c].size(); ++r) {
-                const ValidationRun &v = results[c][r];
-                js << "       {\"name\": \"" << json_escape(v.name) << "\", \"kind\": \"" << json_escape(v.kind)
-                   << "\", \"duration\": " << v.duration << ", \"peak_measured\": " << v.idx.peak_measured
-                   << ", \"peak_model\": " << v.idx.peak_model << ", \"eps\": " << v.idx.eps
-                   << ", \"lambda\": " << v.idx.lambda << "}" << (r + 1 < results[c].size() ? "," : "") << "\n";
-            }
-            js << "     ]}" << (c + 1 < configs.size() ? "," : "") << "\n";
+            Json runs = Json::array();
+            for (const ValidationRun &v : results[c])
+                runs.push_back({{"name", v.name},
+                                {"kind", v.kind},
+                                {"duration", json_number(v.duration, "duration")},
+                                {"peak_measured", json_number(v.idx.peak_measured, "peak_measured")},
+                                {"peak_model", json_number(v.idx.peak_model, "peak_model")},
+                                {"eps", json_number(v.idx.eps, "eps")},
+                                {"lambda", json_number(v.idx.lambda, "lambda")}});
+            js["configs"].push_back({{"label", configs[c].label},
+                                     {"model", model_name(configs[c].settings.config.model)},
+                                     {"height_formula", height_formula_name(configs[c].settings.config.formula)},
+                                     {"modes", configs[c].n_modes},
+                                     {"summary",
+                                      {{"mean_eps", json_number(s.mean_eps, "mean_eps")},
+                                       {"mean_abs_eps", json_number(s.mean_abs_eps, "mean_abs_eps")},
+                                       {"min_eps", json_number(s.min_eps, "min_eps")},
+                                       {"max_eps", json_number(s.max_eps, "max_eps")},
+                                       {"mean_lambda", json_number(s.mean_lambda, "mean_lambda")},
+                                       {"mean_abs_lambda", json_number(s.mean_abs_lambda, "mean_abs_lambda")}}},
+                                     {"runs", std::move(runs)}});
         }
-        js << "  ]\n}\n";
-        *json << js.str();
+        *json << json_text(js);
     }
     txn.commit();
     return 0;
