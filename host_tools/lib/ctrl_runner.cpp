@@ -70,10 +70,12 @@ std::string format_stats(const RunnerStats &s, ClockMode mode, double rate_hz)
     char buf[320];
     std::snprintf(buf, sizeof buf,
                   "%s clock at %.0f Hz: %ld ticks in %.3f s wall; compute per tick mean %.2f us, median %.2f us, "
-                  "p99 %.2f us, max %.2f us; deadline misses %ld",
+                  "p99 %.2f us, max %.2f us; ",
                   mode == ClockMode::Simulated ? "simulated" : "wall", rate_hz, s.ticks, s.wall_s, s.mean_us, s.p50_us,
-                  s.p99_us, s.max_us, s.deadline_misses);
-    return buf;
+                  s.p99_us, s.max_us);
+    // On the simulated clock no deadline is timed: a count there would say nothing.
+    return buf + (mode == ClockMode::Simulated ? std::string("no deadlines (simulated clock; --realtime times them)")
+                                               : "deadline misses " + std::to_string(s.deadline_misses));
 }
 
 }  // namespace slosh

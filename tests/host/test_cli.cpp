@@ -259,9 +259,11 @@ TEST(Cli, OnlineWritesCommandedMotionThatEstimatesAgain)
     std::remove(out.c_str());
     CliRun r = slosh("online --to 0.5,0,0 --rotate 180 --pivot-at-pendulum --out " + out + " --plot " + png);
     ASSERT_EQ(r.code, 0) << r.err;
-    // The default run is on the simulated clock, where no deadline is timed, so its
-    // "deadline misses 0" proves nothing: the miss path is tested in test_ctrl_runner.
+    // The default run is on the simulated clock, where no deadline is timed: it says
+    // so instead of counting misses (the miss path is tested in test_ctrl_runner).
     EXPECT_NE(r.out.find("simulated clock at 1000 Hz"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("no deadlines (simulated clock"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("deadline misses"), std::string::npos) << r.out;
     EXPECT_NE(slurp(out).find("qw,qx,qy,qz,wx,wy,wz,dwx,dwy,dwz,eta_pmd,eta_pen"), std::string::npos);
     int w, h, distinct;
     EXPECT_TRUE(read_png(png, &w, &h, &distinct));
