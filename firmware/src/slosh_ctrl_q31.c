@@ -138,14 +138,14 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
             slosh_planner_q31_set_target(&c->lin, sp->target, &sp->lin);
             slosh_planner_q31_set_target(&c->rot, &sp->gamma, &sp->rot);
         } else {
-            flags |= SLOSH_CTRL_Q31_REJECTED;
+            flags |= SLOSH_CTRL_REJECTED;
         }
     }
     const slosh_fir_q31 *lf = &c->lin.fir;
     if (c->tilt_requested != c->tilt_active && !slosh_planner_q31_moving(&c->lin)) c->tilt_active = c->tilt_requested;
     slosh_planner_q31_step(&c->lin);
     slosh_planner_q31_step(&c->rot);
-    if (c->tilt_requested != c->tilt_active) flags |= SLOSH_CTRL_Q31_TILT_PENDING;
+    if (c->tilt_requested != c->tilt_active) flags |= SLOSH_CTRL_TILT_PENDING;
 
     int32_t C[3], Cd[3], Cdd[3], jerk[3], snap[3];
     for (int i = 0; i < 3; ++i) {
@@ -159,9 +159,9 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     slosh_tilt_q31 t;
     if (slosh_tilt_q31_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t) != SLOSH_OK) {
         slosh_tilt_q31_compute(0, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t);
-        flags |= SLOSH_CTRL_Q31_TILT_SATURATED;
+        flags |= SLOSH_CTRL_TILT_SATURATED;
     }
-    if (t.saturated) flags |= SLOSH_CTRL_Q31_TILT_SATURATED;
+    if (t.saturated) flags |= SLOSH_CTRL_TILT_SATURATED;
 
     /* Base centre from the rotation centre: S = C - r, r = R [0, 0, d]. */
     const int s0 = cfg->lin_fmt.level_shift[0], s1 = cfg->lin_fmt.level_shift[1], s2 = cfg->lin_fmt.level_shift[2];
@@ -201,15 +201,15 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     if (step_estimator(&c->pmd, &cfg->pmd_link, fb, wb, dwb, &eta))
         c->eta_pmd = eta;
     else
-        flags |= SLOSH_CTRL_Q31_ESTIMATOR_FAULT;
+        flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
     if (step_estimator(&c->pen, &cfg->pen_link, fb, wb, dwb, &eta))
         c->eta_pen = eta;
     else
-        flags |= SLOSH_CTRL_Q31_ESTIMATOR_FAULT;
+        flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
-    if (c->eta_pmd > cfg->eta_limit || c->eta_pen > cfg->eta_limit) flags |= SLOSH_CTRL_Q31_HEIGHT_RANGE;
-    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot)) flags |= SLOSH_CTRL_Q31_MOVING;
+    if (c->eta_pmd > cfg->eta_limit || c->eta_pen > cfg->eta_limit) flags |= SLOSH_CTRL_HEIGHT_RANGE;
+    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot)) flags |= SLOSH_CTRL_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;
     out->rot_active = c->rot.active;

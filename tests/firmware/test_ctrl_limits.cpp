@@ -53,7 +53,7 @@ RangeRun run_line(const slosh_ctrl_config &cfg)
         slosh_ctrl_q31_output oq;
         EXPECT_EQ(slosh_ctrl_step(fd.get(), k == 0 ? &sp : nullptr, &od), SLOSH_OK);
         EXPECT_EQ(slosh_ctrl_q31_step(fq.get(), k == 0 ? &spq : nullptr, &oq), SLOSH_OK);
-        const bool a = (od.flags & SLOSH_CTRL_HEIGHT_RANGE) != 0, b = (oq.flags & SLOSH_CTRL_Q31_HEIGHT_RANGE) != 0;
+        const bool a = (od.flags & SLOSH_CTRL_HEIGHT_RANGE) != 0, b = (oq.flags & SLOSH_CTRL_HEIGHT_RANGE) != 0;
         r.flagged_float += a;
         r.flagged_fixed += b;
         r.flag_mismatch += (a != b);
@@ -113,7 +113,7 @@ TEST(CtrlLimits, FixedTickRefusesTheSameStages)
     spq.lin.vel = 1;  // one LSB: 2^-28 m/s, a first stage of 8e10 samples
     slosh_ctrl_q31_output oq;
     EXPECT_EQ(slosh_ctrl_q31_step(fq.get(), &spq, &oq), SLOSH_E_RANGE);
-    EXPECT_TRUE(oq.flags & SLOSH_CTRL_Q31_REJECTED);
+    EXPECT_TRUE(oq.flags & SLOSH_CTRL_REJECTED);
     // The float tick, given the same limit, refuses it too.
     auto fd = std::make_unique<slosh_ctrl>();
     ASSERT_EQ(slosh_ctrl_init(fd.get(), &cfg), SLOSH_OK);

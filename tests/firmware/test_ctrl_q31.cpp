@@ -218,7 +218,7 @@ TEST(CtrlQ31, PropertyRandomSetpoints)
         if (send) {
             if (expect_bad) {
                 ASSERT_LT(st, 0) << "accepted an invalid setpoint at tick " << k;
-                ASSERT_TRUE(o.flags & SLOSH_CTRL_Q31_REJECTED);
+                ASSERT_TRUE(o.flags & SLOSH_CTRL_REJECTED);
                 ++rejected;
                 ceiling += beyond_ceiling;
             } else if (st == SLOSH_OK) {
@@ -234,7 +234,7 @@ TEST(CtrlQ31, PropertyRandomSetpoints)
                     << "tick " << k;
             }
         }
-        ASSERT_FALSE(o.flags & SLOSH_CTRL_Q31_ESTIMATOR_FAULT) << "tick " << k;
+        ASSERT_FALSE(o.flags & SLOSH_CTRL_ESTIMATOR_FAULT) << "tick " << k;
         double v2 = 0, a2 = 0;
         for (int i = 0; i < 3; ++i) {
             v2 += std::pow(std::ldexp(o.centre_vel[i], -L[1]), 2);

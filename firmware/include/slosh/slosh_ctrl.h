@@ -23,6 +23,7 @@
 #ifndef SLOSH_CTRL_H
 #define SLOSH_CTRL_H
 
+#include "slosh/slosh_ctrl_flags.h"
 #include "slosh/slosh_estimator.h"
 #include "slosh/slosh_planner.h"
 #include "slosh/slosh_tilt.h"
@@ -63,15 +64,6 @@ typedef struct {
     int tilt;             /* 1: tilt compensation on (switches when the translation is at rest) */
 } slosh_setpoint;
 
-enum {
-    SLOSH_CTRL_MOVING = 1u << 0,          /* a planner is not at rest at its target */
-    SLOSH_CTRL_REJECTED = 1u << 1,        /* this tick's setpoint was rejected */
-    SLOSH_CTRL_TILT_SATURATED = 1u << 2,  /* tilt limited to tilt_max */
-    SLOSH_CTRL_ESTIMATOR_FAULT = 1u << 3, /* an estimator step failed; heights held */
-    SLOSH_CTRL_TILT_PENDING = 1u << 4,    /* tilt on/off change waits for rest */
-    SLOSH_CTRL_HEIGHT_RANGE = 1u << 5     /* a predicted height is above slosh_height_limit (models' range, rim) */
-};
-
 typedef struct {
     slosh_real position[3];     /* container base centre, world [m] */
     slosh_real velocity[3];
@@ -87,7 +79,7 @@ typedef struct {
     slosh_real tilt;            /* angle between container axis and vertical [rad] */
     slosh_real eta_pmd;         /* predicted height, PMD N = 3 [m] */
     slosh_real eta_pen;         /* predicted height, PEN-tan [m] */
-    unsigned flags;
+    unsigned flags;             /* SLOSH_CTRL_* (slosh_ctrl_flags.h) */
     slosh_limits lin_active, rot_active;
 } slosh_ctrl_output;
 

@@ -20,6 +20,7 @@
 #ifndef SLOSH_CTRL_Q31_H
 #define SLOSH_CTRL_Q31_H
 
+#include "slosh/slosh_ctrl_flags.h"
 #include "slosh/slosh_estimator_q31.h"
 #include "slosh/slosh_planner_q31.h"
 #include "slosh/slosh_tilt_q31.h"
@@ -67,16 +68,6 @@ typedef struct {
     int tilt;
 } slosh_setpoint_q31;
 
-/* Flags: the same bits as slosh_ctrl.h. */
-enum {
-    SLOSH_CTRL_Q31_MOVING = 1u << 0,
-    SLOSH_CTRL_Q31_REJECTED = 1u << 1,
-    SLOSH_CTRL_Q31_TILT_SATURATED = 1u << 2,
-    SLOSH_CTRL_Q31_ESTIMATOR_FAULT = 1u << 3,
-    SLOSH_CTRL_Q31_TILT_PENDING = 1u << 4,
-    SLOSH_CTRL_Q31_HEIGHT_RANGE = 1u << 5
-};
-
 typedef struct {
     int32_t position[3], velocity[3], acceleration[3];
     int32_t rot[9], quat[4];
@@ -85,7 +76,7 @@ typedef struct {
     int32_t gamma, dgamma, ddgamma;
     slosh_angle tilt;
     int32_t eta_pmd, eta_pen;
-    unsigned flags;
+    unsigned flags; /* SLOSH_CTRL_* (slosh_ctrl_flags.h), as the float tick */
     slosh_limits_q31 lin_active, rot_active;
 } slosh_ctrl_q31_output;
 

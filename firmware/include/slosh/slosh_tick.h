@@ -27,7 +27,6 @@ typedef slosh_session_q31 slosh_tick_session;
 #define slosh_tick_session_init slosh_session_q31_init
 #define slosh_tick_session_step slosh_session_q31_tick
 #define slosh_tick_put_output slosh_link_q31_put_output
-#define SLOSH_TICK_MOVING SLOSH_CTRL_Q31_MOVING
 #define SLOSH_TICK_BUILD "fixed"
 #else
 #include "slosh/slosh_session.h"
@@ -39,8 +38,9 @@ typedef slosh_session slosh_tick_session;
 #define slosh_tick_session_init slosh_session_init
 #define slosh_tick_session_step slosh_session_tick
 #define slosh_tick_put_output slosh_link_put_output
-#define SLOSH_TICK_MOVING SLOSH_CTRL_MOVING
 #define SLOSH_TICK_BUILD "float"
 #endif
+
+#define SLOSH_TICK_MOVING SLOSH_CTRL_MOVING /* one flag set for both builds (slosh_ctrl_flags.h) */
 
 #endif /* SLOSH_TICK_H */

@@ -1,0 +1,18 @@
+/*
+ * slosh_ctrl_flags.h - the flags of a controller tick's output, the same bits
+ * for the float tick (slosh_ctrl.h) and the fixed tick (slosh_ctrl_q31.h).
+ * No float types: shared by both builds.
+ */
+#ifndef SLOSH_CTRL_FLAGS_H
+#define SLOSH_CTRL_FLAGS_H
+
+enum {
+    SLOSH_CTRL_MOVING = 1u << 0,          /* a planner is not at rest at its target */
+    SLOSH_CTRL_REJECTED = 1u << 1,        /* this tick's setpoint was rejected */
+    SLOSH_CTRL_TILT_SATURATED = 1u << 2,  /* tilt limited to tilt_max */
+    SLOSH_CTRL_ESTIMATOR_FAULT = 1u << 3, /* an estimator step failed; heights held */
+    SLOSH_CTRL_TILT_PENDING = 1u << 4,    /* tilt on/off change waits for rest */
+    SLOSH_CTRL_HEIGHT_RANGE = 1u << 5     /* a predicted height is above slosh_height_limit (models' range, rim) */
+};
+
+#endif /* SLOSH_CTRL_FLAGS_H */
