@@ -7,7 +7,9 @@ static const slosh_setpoint line = {
 slosh_status scenario_init(slosh_tick_ctrl *c)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049f, 0.078f);
+    slosh_container water;
+    slosh_container_water(&water, 0.049f, 0.078f);
+    slosh_ctrl_config_default(&cfg, &water);
     return slosh_ctrl_init(c, &cfg);
 }
 

@@ -5,11 +5,11 @@
 
 #define CTRL_PI SLOSH_R(3.14159265358979323846)
 
-void slosh_ctrl_config_default(slosh_ctrl_config *cfg, slosh_real radius, slosh_real fill_height)
+void slosh_ctrl_config_default(slosh_ctrl_config *cfg, const slosh_container *container)
 {
-    if (cfg == NULL) return;
+    if (cfg == NULL || container == NULL) return;
     cfg->dt = SLOSH_R(1e-3);
-    slosh_container_water(&cfg->container, radius, fill_height);
+    cfg->container = *container;
     for (int i = 0; i < 3; ++i) {
         cfg->workspace_min[i] = SLOSH_R(-1.5);
         cfg->workspace_max[i] = SLOSH_R(1.5);

@@ -43,7 +43,9 @@ double best_ns(int repeat, long ticks, Reset reset, Fn fn)
 void bench_tick(int repeat)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     auto c = std::make_unique<slosh_ctrl>();
     const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0, 0}, {6.0, 20.0, 300.0, 0}, 1};
     const long ticks = 2000;  // the move and some rest

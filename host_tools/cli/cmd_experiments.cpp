@@ -38,7 +38,7 @@ int cmd_experiments(const std::vector<std::string> &argv)
     md += buf;
     double worst_pmd = 0, worst_pen = 0, worst_pmd_base = 0, worst_pen_base = 0;
     for (const TiltExperiment &e : tilt_paper_experiments()) {
-        const TiltResult r = run_tilt_experiment(e, p.container.radius, p.container.fill_height);
+        const TiltResult r = run_tilt_experiment(e, p.container);
         const double q1 = r.pmd_peak[1] / r.pmd_peak[0], q2 = r.pmd_peak[2] / r.pmd_peak[0];
         const double e1 = r.pen_peak[1] / r.pen_peak[0], e2 = r.pen_peak[2] / r.pen_peak[0];
         worst_pmd = std::max(worst_pmd, q1);

@@ -63,8 +63,7 @@ int cmd_online(const std::vector<std::string> &argv)
     const std::string out = a.required("out");
     const slosh_params p = params_from_args(a, 3);
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, p.container.radius, p.container.fill_height);
-    cfg.container = p.container;
+    slosh_ctrl_config_default(&cfg, &p.container);
     cfg.centre_at_pendulum = a.flag("pivot-at-pendulum") ? 1 : 0;
     cfg.zero_mode_periods = a.integer("zero-stages", 1, 0, 8);
     cfg.lin_order = a.integer("order", 3, 3, 4);

@@ -9,7 +9,9 @@ namespace slosh {
 slosh_ctrl_config line_scenario_config()
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     return cfg;
 }
 

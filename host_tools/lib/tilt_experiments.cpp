@@ -141,12 +141,12 @@ std::vector<TiltExperiment> tilt_paper_experiments()
     };
 }
 
-TiltResult run_tilt_experiment(const TiltExperiment &e, double radius, double fill_height)
+TiltResult run_tilt_experiment(const TiltExperiment &e, const slosh_container &container)
 {
     TiltResult r;
     r.exp = e;
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, radius, fill_height);
+    slosh_ctrl_config_default(&cfg, &container);
     // The calibrated acceleration limit can exceed the achieved peak (the
     // 2 pi/omega_1 stage averages it down), so the tilt bound is set wide; the
     // achieved tilt is reported.

@@ -45,7 +45,7 @@ struct TiltResult {
     double max_tilt = 0;
 };
 
-// Runs one experiment for a container of radius R, fill h.
-TiltResult run_tilt_experiment(const TiltExperiment &e, double radius, double fill_height);
+// Runs one experiment for a container (liquid and geometry, e.g. slosh_container_water).
+TiltResult run_tilt_experiment(const TiltExperiment &e, const slosh_container &container);
 
 }  // namespace slosh

@@ -67,7 +67,9 @@ bool fits_with_larger_buffers(const slosh_ctrl &c, const slosh_setpoint &sp)
 TEST(Ctrl, PropertyRandomSetpoints)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     cfg.tilt_max = 0.5;
     auto c = make_ctrl(cfg);
     std::mt19937_64 rng(2024);
@@ -233,7 +235,9 @@ namespace {
 void move_heights(int zero_periods, const slosh_limits &lim, double *peak, double *residual)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     cfg.zero_mode_periods = zero_periods;
     auto c = make_ctrl(cfg);
     slosh_setpoint sp{{0.4, 0, 0}, 0, lim, cfg.rot, 0};
@@ -278,7 +282,9 @@ TEST(Ctrl, FirstModeStageRemovesResidualSloshing)
 TEST(Ctrl, RejectedSetpointKeepsTheLastTarget)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     auto c = make_ctrl(cfg);
     slosh_setpoint sp{{0.3, 0.1, 0.0}, 1.0, cfg.lin, cfg.rot, 1};
     slosh_ctrl_output o;
@@ -320,7 +326,9 @@ TEST(Ctrl, RejectedSetpointKeepsTheLastTarget)
 TEST(Ctrl, MoveTooLongForTheBuffersIsRejected)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     cfg.initial_gamma = 2.695423815676067;
     auto c = make_ctrl(cfg);
     slosh_setpoint sp{{0, 0, 0}, -2.0288429551508487, cfg.lin, {3.7711480798130967, 2.2563604799623009, 110.81939604122329, 0}, 1};
@@ -344,7 +352,9 @@ TEST(Ctrl, CompensationAboutThePendulumMassCancelsTheFirstMode)
         double peak[2] = {0, 0};
         for (int tilt = 0; tilt <= 1; ++tilt) {
             slosh_ctrl_config cfg;
-            slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+            slosh_container water;
+            slosh_container_water(&water, 0.049, 0.078);
+            slosh_ctrl_config_default(&cfg, &water);
             cfg.centre_at_pendulum = centre;
             auto c = make_ctrl(cfg);
             slosh_setpoint sp{{0.5, 0, 0}, 3.14159265, {1.2, 3.0, 30, 0}, {6, 20, 300, 0}, tilt};

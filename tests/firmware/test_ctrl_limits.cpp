@@ -20,7 +20,9 @@ constexpr double kR = 0.049, kH = 0.078;
 slosh_ctrl_config paper_config()
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, kR, kH);
+    slosh_container water;
+    slosh_container_water(&water, kR, kH);
+    slosh_ctrl_config_default(&cfg, &water);
     return cfg;
 }
 

@@ -141,7 +141,9 @@ void report_and_check(const char *name, const Worst &w)
 TEST(CtrlQ31, LineScenarioMatchesTheDoubleTick)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     const slosh_setpoint sp = {{0.5, 0, 0}, kPi, {1.0, 3.0, 30.0, 0}, {6.0, 20.0, 300.0, 0}, 1};
     report_and_check("line 0.5 m + 180 deg, compensated", run(cfg, {{0, sp}}, 2500));
 }
@@ -149,7 +151,9 @@ TEST(CtrlQ31, LineScenarioMatchesTheDoubleTick)
 TEST(CtrlQ31, RetargetsTiltSwitchAndRejectionsMatchTheDoubleTick)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.04, 0.06);
+    slosh_container water;
+    slosh_container_water(&water, 0.04, 0.06);
+    slosh_ctrl_config_default(&cfg, &water);
     cfg.lin_order = 4;
     cfg.zero_mode_periods = 1;
     const slosh_limits lin = {0.8, 2.5, 40.0, 800.0}, rot = {3.0, 15.0, 200.0, 0};
@@ -177,7 +181,9 @@ TEST(CtrlQ31, RetargetsTiltSwitchAndRejectionsMatchTheDoubleTick)
 TEST(CtrlQ31, PropertyRandomSetpoints)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     cfg.tilt_max = 0.5;
     slosh_ctrl_q31_config qc;
     ASSERT_EQ(slosh_qdesign_ctrl(&cfg, nullptr, nullptr, &qc), SLOSH_OK);

@@ -17,7 +17,9 @@ struct SessionTest : ::testing::Test {
     slosh_session s;
     void start(unsigned long timeout_ticks)
     {
-        slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+        slosh_container water;
+        slosh_container_water(&water, 0.049, 0.078);
+        slosh_ctrl_config_default(&cfg, &water);
         ASSERT_EQ(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);
         slosh_session_init(&s, c.get(), timeout_ticks);
     }

@@ -22,7 +22,9 @@ static slosh_ctrl ctrl;
 static int run_ctrl(int tilt, int centre, const char *path)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049f, 0.078f);
+    slosh_container water;
+    slosh_container_water(&water, 0.049f, 0.078f);
+    slosh_ctrl_config_default(&cfg, &water);
     cfg.centre_at_pendulum = centre;
     if (slosh_ctrl_init(&ctrl, &cfg) != SLOSH_OK) return 2;
     const slosh_setpoint sp = {{0.5f, 0.0f, 0.0f}, 3.14159265358979f, {1.0f, 3.0f, 30.0f, 0.0f}, {6.0f, 20.0f, 300.0f, 0.0f}, tilt};

@@ -285,7 +285,9 @@ TEST(CliInput, OnlineLimitsBeyondThePlannerBuffersFail)
 TEST(CliInput, ScenarioRunnerReportsUnfinishedAndRejected)
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
     slosh_setpoint sp{};
     sp.target[0] = 0.3;
     sp.lin = cfg.lin;

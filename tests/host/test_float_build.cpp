@@ -99,7 +99,9 @@ TEST(FloatBuild, ControllerTickAgreesWithDoubleBuild)
                                     std::to_string(centre) + " " + out;
             ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
             slosh_ctrl_config cfg;
-            slosh_ctrl_config_default(&cfg, 0.049, 0.078);
+            slosh_container water;
+            slosh_container_water(&water, 0.049, 0.078);
+            slosh_ctrl_config_default(&cfg, &water);
             cfg.centre_at_pendulum = centre;
             auto c = std::make_unique<slosh_ctrl>();
             ASSERT_EQ(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);

@@ -12,8 +12,10 @@ using namespace slosh;
 TEST(TiltExperiments, CalibrationAndCompensation)
 {
     double worst_pmd = 0;
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
     for (const TiltExperiment &e : tilt_paper_experiments()) {
-        const TiltResult r = run_tilt_experiment(e, 0.049, 0.078);
+        const TiltResult r = run_tilt_experiment(e, water);
         SCOPED_TRACE(e.path + " " + std::to_string(e.duration));
         EXPECT_NEAR(r.peak_acc, e.table_acc, 0.10 * e.table_acc);
         EXPECT_NEAR(r.peak_rot, e.table_rot, 0.10 * e.table_rot);

@@ -98,8 +98,10 @@ typedef struct {
     slosh_real rot_mem[SLOSH_CTRL_ROT_CAPACITY];
 } slosh_ctrl;
 
-/* Fills a configuration with sensible defaults for a container of radius R and fill h. */
-void slosh_ctrl_config_default(slosh_ctrl_config *cfg, slosh_real radius, slosh_real fill_height);
+/* Fills a configuration with sensible defaults around a container (liquid and
+ * geometry, e.g. from slosh_container_water); the controller derives its mode
+ * parameters from it once, in slosh_ctrl_init. */
+void slosh_ctrl_config_default(slosh_ctrl_config *cfg, const slosh_container *container);
 
 /* Validates the configuration and starts at rest. */
 slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg);
