@@ -217,3 +217,65 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     c->ticks++;
     return sp_status;
 }
+
+slosh_status slosh_ctrl_stop_setpoint(const slosh_ctrl *c, slosh_setpoint *out)
+{
+    if (c == NULL || out == NULL) return SLOSH_E_NULL;
+    if (!c->ready) return SLOSH_E_STATE;
+    /* Where the rotation centre stops when braking at the acceleration limit
+     * from its current velocity: x + v |v| / (2 a), inside the workspace. */
+    const slosh_fir *lf = &c->lin.fir;
+    slosh_real v2 = SLOSH_R(0);
+    for (int i = 0; i < 3; ++i) v2 += lf->out[1][i] * lf->out[1][i];
+    const slosh_real k = slosh_sqrt(v2) / (SLOSH_R(2) * c->lin.active.acc);
+    for (int i = 0; i < 3; ++i) {
+        slosh_real x = lf->out[0][i] + k * lf->out[1][i];
+        if (x < c->cfg.workspace_min[i]) x = c->cfg.workspace_min[i];
+        if (x > c->cfg.workspace_max[i]) x = c->cfg.workspace_max[i];
+        out->target[i] = x;
+    }
+    const slosh_real w = c->rot.fir.out[1][0];
+    slosh_real g = c->rot.fir.out[0][0] + w * slosh_fabs(w) / (SLOSH_R(2) * c->rot.active.acc);
+    if (g > c->cfg.gamma_max) g = c->cfg.gamma_max;
+    if (g < -c->cfg.gamma_max) g = -c->cfg.gamma_max;
+    out->gamma = g;
+    out->lin = c->lin.active;
+    out->rot = c->rot.active;
+    out->tilt = c->tilt_active;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_ctrl_rest_output(const slosh_ctrl *c, slosh_ctrl_output *out)
+{
+    if (c == NULL || out == NULL) return SLOSH_E_NULL;
+    if (!c->ready) return SLOSH_E_STATE;
+    /* At rest both laws give R = Rz(gamma); the base centre is d below the rotation centre. */
+    const slosh_real gam = c->rot.fir.out[0][0], d = c->centre_height;
+    for (int i = 0; i < 4; ++i) out->quat[i] = SLOSH_R(0);
+    out->quat[0] = slosh_cos(SLOSH_R(0.5) * gam);
+    out->quat[3] = slosh_sin(SLOSH_R(0.5) * gam);
+    slosh_quat_to_matrix(out->quat, out->rot);
+    for (int i = 0; i < 3; ++i) {
+        out->centre[i] = out->position[i] = c->lin.fir.out[0][i];
+        out->velocity[i] = out->acceleration[i] = out->omega[i] = out->domega[i] = SLOSH_R(0);
+        out->centre_vel[i] = out->centre_acc[i] = SLOSH_R(0);
+    }
+    out->position[2] -= d;
+    out->gamma = gam;
+    out->dgamma = out->ddgamma = SLOSH_R(0);
+    out->tilt = SLOSH_R(0);
+    out->eta_pmd = c->eta_pmd;
+    out->eta_pen = c->eta_pen;
+    out->flags = (c->eta_pmd > c->eta_limit || c->eta_pen > c->eta_limit) ? SLOSH_CTRL_HEIGHT_RANGE : 0u;
+    out->lin_active = c->lin.active;
+    out->rot_active = c->rot.active;
+    return SLOSH_OK;
+}
+
+const slosh_planner *slosh_ctrl_planner(const slosh_ctrl *c, int rotation)
+{
+    if (c == NULL) return NULL;
+    return rotation ? &c->rot : &c->lin;
+}
+
+int slosh_ctrl_tilt_active(const slosh_ctrl *c) { return c != NULL && c->tilt_active; }

@@ -216,3 +216,40 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     c->ticks++;
     return sp_status;
 }
+
+/* v |v| / (2 a) brought from (level 1, level 2) to level 0: num 2^(s0 + s2 - 2 s1) / (2 a). */
+static int64_t braking_offset(int64_t num, int32_t acc, int e)
+{
+    if (acc <= 0) return 0;
+    const int64_t den = 2 * (int64_t)acc;
+    int64_t q = num / den; /* |num| <= 2^62 */
+    if (e < 0) return slosh_fx_asr64(q, e < -62 ? 62 : -e);
+    if (e > 30) e = 30;
+    if (q > ((int64_t)1 << 32) || q < -((int64_t)1 << 32)) return q > 0 ? INT32_MAX : INT32_MIN;
+    return q * ((int64_t)1 << e);
+}
+
+static int32_t clamp(int64_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : (int32_t)v); }
+
+slosh_status slosh_ctrl_q31_stop_setpoint(const slosh_ctrl_q31 *c, slosh_setpoint_q31 *out)
+{
+    if (c == NULL || out == NULL) return SLOSH_E_NULL;
+    if (!c->ready) return SLOSH_E_STATE;
+    const slosh_ctrl_q31_config *cfg = &c->cfg;
+    const slosh_fir_q31 *lf = &c->lin.fir;
+    uint64_t v2 = 0;
+    for (int i = 0; i < 3; ++i) v2 += (uint64_t)((int64_t)lf->out[1][i] * lf->out[1][i]);
+    const int64_t speed = slosh_fx_isqrt64(v2);
+    const int *L = cfg->lin_fmt.level_shift, *G = cfg->rot_fmt.level_shift;
+    for (int i = 0; i < 3; ++i) {
+        const int64_t x = lf->out[0][i] + braking_offset(lf->out[1][i] * speed, c->lin.active.acc, L[0] + L[2] - 2 * L[1]);
+        out->target[i] = clamp(x, cfg->workspace_min[i], cfg->workspace_max[i]);
+    }
+    const int64_t w = c->rot.fir.out[1][0];
+    const int64_t g = c->rot.fir.out[0][0] + braking_offset(w * (w < 0 ? -w : w), c->rot.active.acc, G[0] + G[2] - 2 * G[1]);
+    out->gamma = clamp(g, -cfg->gamma_max, cfg->gamma_max);
+    out->lin = c->lin.active;
+    out->rot = c->rot.active;
+    out->tilt = c->tilt_active;
+    return SLOSH_OK;
+}

@@ -18,20 +18,9 @@ CommandedRun run_scenario(const slosh_ctrl_config &cfg, const std::vector<TimedS
     CommandedRun run;
     // t = 0: the state before the first tick (at rest at the start); tick k
     // then gives the state at t = (k + 1) dt, as the estimators inside see it.
-    {
-        CommandedSample s0{};
-        slosh_ctrl_output &o = s0.out;
-        const double g0 = cfg.initial_gamma, d = ctrl->centre_height;
-        o.quat[0] = std::cos(0.5 * g0);
-        o.quat[3] = std::sin(0.5 * g0);
-        slosh_quat_to_matrix(o.quat, o.rot);
-        for (int i = 0; i < 3; ++i) o.centre[i] = o.position[i] = cfg.initial_position[i];
-        o.position[2] -= d;
-        o.gamma = g0;
-        o.lin_active = cfg.lin;
-        o.rot_active = cfg.rot;
-        run.samples.push_back(s0);
-    }
+    CommandedSample s0{};
+    slosh_ctrl_rest_output(ctrl.get(), &s0.out);
+    run.samples.push_back(s0);
     size_t next = 0;
     long last_issue = 0, rest_ticks = 0;
     for (const auto &s : setpoints) last_issue = std::max(last_issue, s.tick);

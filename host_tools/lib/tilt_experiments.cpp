@@ -20,31 +20,34 @@ struct Leg {
     long tick;
 };
 
-// Planners configured like the controller's, on one buffer reused by every
-// run of the calibration (thousands of them).
+// Planners configured as the controller configures its own (read from a
+// controller built on the configuration), on one buffer reused by every run
+// of the calibration (thousands of them).
 class PlannerFactory {
 public:
-    explicit PlannerFactory(const slosh_ctrl_config &cfg) : cfg_(cfg), mem_(SLOSH_CTRL_LIN_CAPACITY)
+    explicit PlannerFactory(const slosh_ctrl_config &cfg) : dt_(cfg.dt), mem_(SLOSH_CTRL_LIN_CAPACITY)
     {
-        slosh_params params;
-        slosh_params_compute(&cfg.container, 1, &params);
-        zero_period_ = cfg.zero_mode_periods * 2 * kPi / params.mode[0].omega;
+        auto ctrl = std::make_unique<slosh_ctrl>();  // large: the FIR buffers live inside
+        if (slosh_ctrl_init(ctrl.get(), &cfg) != SLOSH_OK) throw std::runtime_error("controller configuration");
+        lin_ = slosh_ctrl_planner(ctrl.get(), 0)->cfg;
+        rot_ = slosh_ctrl_planner(ctrl.get(), 1)->cfg;
     }
     // Translation (dim 3, with the 2 pi/omega_1 stage) or rotation (dim 1).
     slosh_planner make(bool rotation, const slosh_limits &lim, const slosh_real *initial)
     {
-        const slosh_planner_config pc = {rotation ? 1 : 3, rotation ? 3 : cfg_.lin_order, cfg_.dt,
-                                         rotation ? 0.0 : zero_period_, mem_.data(), mem_.size()};
+        slosh_planner_config pc = rotation ? rot_ : lin_;
+        pc.memory = mem_.data();
+        pc.capacity = mem_.size();
         slosh_planner p;
         if (slosh_planner_init(&p, &pc, initial, &lim) != SLOSH_OK) throw std::runtime_error("planner limits");
         return p;
     }
-    double dt() const { return cfg_.dt; }
+    double dt() const { return dt_; }
 
 private:
-    slosh_ctrl_config cfg_;
+    double dt_;
     std::vector<slosh_real> mem_;
-    double zero_period_ = 0;
+    slosh_planner_config lin_{}, rot_{};
 };
 
 // The setpoint sequence of an experiment for given limits. The corner tick

@@ -33,15 +33,19 @@ bool all_finite(const slosh_ctrl_output &o)
 // accepted by the same planners with 16 times their buffers.
 bool fits_with_larger_buffers(const slosh_ctrl &c, const slosh_setpoint &sp)
 {
-    for (const slosh_planner *p : {&c.lin, &c.rot}) {
+    slosh_ctrl_output here;  // where the planners are, and their active limits
+    if (slosh_ctrl_rest_output(&c, &here) != SLOSH_OK) return false;
+    for (int rotation = 0; rotation < 2; ++rotation) {
+        const slosh_planner *p = slosh_ctrl_planner(&c, rotation);
         std::vector<double> mem(16 * p->cfg.capacity);
         slosh_planner_config pc = p->cfg;
         pc.memory = mem.data();
         pc.capacity = mem.size();
         slosh_planner big;
-        if (slosh_planner_init(&big, &pc, p->fir.out[0], &p->active) != SLOSH_OK) return false;
-        const bool lin = p == &c.lin;
-        if (slosh_planner_check_target(&big, lin ? sp.target : &sp.gamma, lin ? &sp.lin : &sp.rot) != SLOSH_OK)
+        if (slosh_planner_init(&big, &pc, rotation ? &here.gamma : here.centre,
+                               rotation ? &here.rot_active : &here.lin_active) != SLOSH_OK)
+            return false;
+        if (slosh_planner_check_target(&big, rotation ? &sp.gamma : sp.target, rotation ? &sp.rot : &sp.lin) != SLOSH_OK)
             return false;
     }
     return true;
@@ -122,8 +126,9 @@ TEST(Ctrl, PropertyRandomSetpoints)
         else if (bad < 0.27) sp.tilt = 3;
         else if (bad < 0.28) sp.lin.snap = -INFINITY;
         else expect_bad = false;
-        const bool lin_at_rest = !slosh_planner_moving(&c->lin), rot_at_rest = !slosh_planner_moving(&c->rot);
-        const int tilt_before = c->tilt_active;
+        const bool lin_at_rest = !slosh_planner_moving(slosh_ctrl_planner(c.get(), 0)),
+                   rot_at_rest = !slosh_planner_moving(slosh_ctrl_planner(c.get(), 1));
+        const int tilt_before = slosh_ctrl_tilt_active(c.get());
         slosh_ctrl_output o;
         const slosh_status st = slosh_ctrl_step(c.get(), send ? &sp : nullptr, &o);
         if (send) {
@@ -175,7 +180,7 @@ TEST(Ctrl, PropertyRandomSetpoints)
                               o.centre[2] != prev_pos[2];
         }
         // Tilt compensation switches on or off only with the translation at rest.
-        if (c->tilt_active != tilt_before) {
+        if (slosh_ctrl_tilt_active(c.get()) != tilt_before) {
             ++tilt_switches;
             if (!lin_at_rest) ++tilt_switch_moving;
         }

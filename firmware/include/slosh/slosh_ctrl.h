@@ -116,6 +116,29 @@ slosh_status slosh_ctrl_check_setpoint(const slosh_ctrl *c, const slosh_setpoint
  */
 slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl_output *out);
 
+/*
+ * The setpoint that brings the controller to a controlled stop within its
+ * active limits: the rotation centre's target x + v |v| / (2 a) (where it
+ * would come to rest braking at the acceleration limit from its planned
+ * velocity), clamped to the workspace; gamma likewise, clamped to gamma_max;
+ * the active limits and tilt mode unchanged. What a session commands on a
+ * command timeout. SLOSH_E_NULL, SLOSH_E_STATE before a successful init.
+ */
+slosh_status slosh_ctrl_stop_setpoint(const slosh_ctrl *c, slosh_setpoint *out);
+
+/* The output the tick gives at rest where the planners are now: the rotation
+ * centre at its planned position, R = Rz(gamma), the base centre d below it,
+ * no velocity or acceleration, the last predicted heights (0 before the first
+ * tick), the active limits. What the state before the first tick looks like. */
+slosh_status slosh_ctrl_rest_output(const slosh_ctrl *c, slosh_ctrl_output *out);
+
+/* The translation (rotation = 0) or rotation (1) planner, read-only: whether it
+ * is at rest (slosh_planner_moving), its configuration and active limits. */
+const slosh_planner *slosh_ctrl_planner(const slosh_ctrl *c, int rotation);
+
+/* 1 while the tilt-compensation law is in force (it switches only with the translation at rest). */
+int slosh_ctrl_tilt_active(const slosh_ctrl *c);
+
 #ifdef __cplusplus
 }
 #endif

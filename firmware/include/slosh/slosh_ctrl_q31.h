@@ -107,6 +107,13 @@ slosh_status slosh_ctrl_q31_check_setpoint(const slosh_ctrl_q31 *c, const slosh_
  * the tick always runs and fills *out (integers: always defined). */
 slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp, slosh_ctrl_q31_output *out);
 
+/* The stop setpoint of slosh_ctrl_stop_setpoint in integers: target
+ * x + v |v| / (2 a) per axis (|v| the exact integer square root of the 64-bit
+ * sum of squares, the quotient truncated, then shifted from levels 1 and 2 to
+ * level 0 with saturation), clamped to the workspace; gamma likewise, clamped
+ * to gamma_max; active limits and tilt mode unchanged. */
+slosh_status slosh_ctrl_q31_stop_setpoint(const slosh_ctrl_q31 *c, slosh_setpoint_q31 *out);
+
 #ifdef __cplusplus
 }
 #endif
