@@ -1,5 +1,5 @@
 # Firmware core (C11, no heap, no global mutable state), one library per build:
-#   slosh_fw_common  type-free: status codes, model kinds and height rules, link framing (every build)
+#   slosh_fw_common  type-free: status codes, model kinds and height rules, link framing, session timeout (every build)
 #   slosh_fw_f64     the float sources with slosh_real = double: the host reference the tools use
 #   slosh_fw_f32     the same sources with slosh_real = float: the MCU build (also built on the host)
 #   slosh_fw_q31     the fixed-point twin: integers only (no float type, no libm)
@@ -16,6 +16,7 @@ set(SLOSH_COMMON_SOURCES
   src/slosh_status.c
   src/slosh_height_kinds.c
   src/slosh_link.c
+  src/slosh_session_link.c
 )
 
 set(SLOSH_FLOAT_SOURCES

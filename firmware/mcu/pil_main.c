@@ -73,8 +73,8 @@ int main(void)
     put_stat("repeated", s->repeated);
     put_stat("out_of_order", s->out_of_order);
     put_stat("gaps", s->gaps);
-    put_stat("rejected_setpoints", session.rejected_setpoints);
-    put_stat("timeouts", session.timeouts);
+    put_stat("rejected_setpoints", session.link.rejected_setpoints);
+    put_stat("timeouts", session.link.timeouts);
     semihosting_write0("\n");
     semihosting_exit(0);
 }

@@ -1,12 +1,14 @@
 /*
  * slosh_session_q31.h - fixed-point twin of slosh_session.h: link frames to
- * ticks of the fixed tick, with the same command timeout and braking stop
- * (target x + v |v| / (2 a) in integers, clamped to the workspace).
+ * ticks of the fixed tick, with the same command timeout and counters
+ * (slosh_session_link.h) and the fixed controller's stop setpoint
+ * (slosh_ctrl_q31_stop_setpoint).
  */
 #ifndef SLOSH_SESSION_Q31_H
 #define SLOSH_SESSION_Q31_H
 
 #include "slosh/slosh_link_codec_q31.h"
+#include "slosh/slosh_session_link.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -14,13 +16,8 @@ extern "C" {
 
 /* The fields of slosh_session (slosh_session.h), for the fixed tick. */
 typedef struct {
-    slosh_ctrl_q31 *ctrl;         /* initialised controller, caller-owned */
-    unsigned long timeout_ticks;  /* command timeout */
-    unsigned long silent_ticks;   /* ticks since the last valid frame */
-    int stopped;                  /* 1 once the timeout stop was commanded */
-    uint32_t rejected_setpoints;  /* decoded but refused by the controller */
-    uint32_t bad_frames;          /* wrong type or payload length */
-    uint32_t timeouts;
+    slosh_ctrl_q31 *ctrl;    /* initialised controller, caller-owned */
+    slosh_session_link link; /* timeout and counters */
 } slosh_session_q31;
 
 /* timeout_ticks 0 gives the default of 100 ticks (100 ms at 1 kHz). */
