@@ -378,3 +378,186 @@ TEST(Ctrl, CompensationAboutThePendulumMassCancelsTheFirstMode)
         }
     }
 }
+
+namespace {
+
+// The braking target the link session computed itself before the controller
+// had slosh_ctrl_stop_setpoint, from the last output (planned centre,
+// velocity, gamma, its rate, active limits): x + v |v| / (2 a), clamped.
+slosh_setpoint session_braking_target(const slosh_ctrl_config &cfg, const slosh_ctrl_output &o, int tilt_active)
+{
+    slosh_setpoint sp;
+    double v2 = 0;
+    for (int i = 0; i < 3; ++i) v2 += o.centre_vel[i] * o.centre_vel[i];
+    const double k = std::sqrt(v2) / (2.0 * o.lin_active.acc);
+    for (int i = 0; i < 3; ++i) {
+        double x = o.centre[i] + k * o.centre_vel[i];
+        if (x < cfg.workspace_min[i]) x = cfg.workspace_min[i];
+        if (x > cfg.workspace_max[i]) x = cfg.workspace_max[i];
+        sp.target[i] = x;
+    }
+    const double w = o.dgamma;
+    double g = o.gamma + w * std::fabs(w) / (2.0 * o.rot_active.acc);
+    if (g > cfg.gamma_max) g = cfg.gamma_max;
+    if (g < -cfg.gamma_max) g = -cfg.gamma_max;
+    sp.gamma = g;
+    sp.lin = o.lin_active;
+    sp.rot = o.rot_active;
+    sp.tilt = tilt_active;
+    return sp;
+}
+
+bool same_setpoint(const slosh_setpoint &a, const slosh_setpoint &b)
+{
+    auto same_limits = [](const slosh_limits &x, const slosh_limits &y) {
+        return x.vel == y.vel && x.acc == y.acc && x.jerk == y.jerk && x.snap == y.snap;
+    };
+    return a.target[0] == b.target[0] && a.target[1] == b.target[1] && a.target[2] == b.target[2] &&
+           a.gamma == b.gamma && same_limits(a.lin, b.lin) && same_limits(a.rot, b.rot) && a.tilt == b.tilt;
+}
+
+bool same_output(const slosh_ctrl_output &a, const slosh_ctrl_output &b)
+{
+    auto same = [](const double *x, const double *y, int n) {
+        for (int i = 0; i < n; ++i)
+            if (!(x[i] == y[i])) return false;
+        return true;
+    };
+    const double *pa = &a.position[0], *pb = &b.position[0];
+    const int n = static_cast<int>(&a.eta_pen + 1 - pa);  // every double before the flags
+    const slosh_limits *la[2] = {&a.lin_active, &a.rot_active}, *lb[2] = {&b.lin_active, &b.rot_active};
+    for (int j = 0; j < 2; ++j)
+        if (!same(&la[j]->vel, &lb[j]->vel, 1) || !same(&la[j]->acc, &lb[j]->acc, 1) ||
+            !same(&la[j]->jerk, &lb[j]->jerk, 1) || !same(&la[j]->snap, &lb[j]->snap, 1))
+            return false;
+    return same(pa, pb, n) && a.flags == b.flags;
+}
+
+}  // namespace
+
+// A move (with a turn) interrupted at several
+// ticks by the stop setpoint: the setpoint is the braking target the session
+// used to compute, the tick accepts it, brakes within the active limits
+// (velocity, acceleration, rotation rate and acceleration, tilt bound) and
+// comes to rest at it, inside the workspace.
+TEST(Ctrl, StopSetpointBringsTheTickToRestWithinTheLimits)
+{
+    slosh_ctrl_config cfg;
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
+    const slosh_setpoint sp{{0.9, 0.3, 0.1}, 2.5, {0.8, 2.5, 30, 0}, {3, 10, 100, 0}, 1};
+    const double kTol = 1e-6;
+    for (int stop_at : {1, 60, 200, 450, 700, 900}) {
+        SCOPED_TRACE(stop_at);
+        auto c = make_ctrl(cfg);
+        slosh_ctrl_output o;
+        ASSERT_EQ(slosh_ctrl_step(c.get(), &sp, &o), SLOSH_OK);
+        for (int k = 1; k < stop_at; ++k) slosh_ctrl_step(c.get(), nullptr, &o);
+        ASSERT_TRUE(o.flags & SLOSH_CTRL_MOVING);
+        slosh_setpoint stop;
+        ASSERT_EQ(slosh_ctrl_stop_setpoint(c.get(), &stop), SLOSH_OK);
+        EXPECT_TRUE(same_setpoint(stop, session_braking_target(cfg, o, slosh_ctrl_tilt_active(c.get()))));
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_GE(stop.target[i], cfg.workspace_min[i]);
+            EXPECT_LE(stop.target[i], cfg.workspace_max[i]);
+        }
+        EXPECT_EQ(slosh_ctrl_check_setpoint(c.get(), &stop), SLOSH_OK);
+        ASSERT_EQ(slosh_ctrl_step(c.get(), &stop, &o), SLOSH_OK);
+        int k = 0;
+        for (; k < 6000 && (o.flags & SLOSH_CTRL_MOVING); ++k) {
+            slosh_ctrl_step(c.get(), nullptr, &o);
+            ASSERT_LE(norm3(o.centre_vel), sp.lin.vel * (1 + kTol)) << "tick " << k;
+            ASSERT_LE(norm3(o.centre_acc), sp.lin.acc * (1 + kTol)) << "tick " << k;
+            ASSERT_LE(std::fabs(o.dgamma), sp.rot.vel * (1 + kTol)) << "tick " << k;
+            ASSERT_LE(std::fabs(o.ddgamma), sp.rot.acc * (1 + kTol)) << "tick " << k;
+            ASSERT_LE(o.tilt, cfg.tilt_max + kTol) << "tick " << k;
+            ASSERT_FALSE(o.flags & SLOSH_CTRL_REJECTED);
+        }
+        EXPECT_FALSE(o.flags & SLOSH_CTRL_MOVING) << "did not come to rest";
+        for (int i = 0; i < 3; ++i) EXPECT_NEAR(o.centre[i], stop.target[i], 1e-9);
+        EXPECT_NEAR(o.gamma, stop.gamma, 1e-9);
+    }
+}
+
+TEST(Ctrl, StopSetpointAtRestIsWhereItIs)
+{
+    slosh_ctrl_config cfg;
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
+    cfg.initial_position[1] = 0.2;
+    cfg.initial_gamma = -0.5;
+    auto c = make_ctrl(cfg);
+    slosh_setpoint stop;
+    ASSERT_EQ(slosh_ctrl_stop_setpoint(c.get(), &stop), SLOSH_OK);
+    EXPECT_EQ(stop.target[0], 0.0);
+    EXPECT_EQ(stop.target[1], 0.2);
+    EXPECT_EQ(stop.gamma, -0.5);
+    EXPECT_EQ(stop.tilt, 1);
+    slosh_ctrl_output o;
+    ASSERT_EQ(slosh_ctrl_step(c.get(), &stop, &o), SLOSH_OK);
+    EXPECT_FALSE(o.flags & SLOSH_CTRL_MOVING);
+    EXPECT_EQ(slosh_ctrl_stop_setpoint(nullptr, &stop), SLOSH_E_NULL);
+    EXPECT_EQ(slosh_ctrl_stop_setpoint(c.get(), nullptr), SLOSH_E_NULL);
+    cfg.dt = -1;  // a failed init leaves the controller not ready
+    EXPECT_NE(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);
+    EXPECT_EQ(slosh_ctrl_stop_setpoint(c.get(), &stop), SLOSH_E_STATE);
+}
+
+// Before the first tick: exactly the state the commanded-motion runner used
+// to build by hand (base centre d below the start point, R = Rz(gamma_0),
+// start limits); after a move has come to rest: the tick's own output there.
+TEST(Ctrl, RestOutputIsTheOutputAtRest)
+{
+    for (int centre : {0, 1}) {
+        SCOPED_TRACE(centre);
+        slosh_ctrl_config cfg;
+        slosh_container water;
+        slosh_container_water(&water, 0.049, 0.078);
+        slosh_ctrl_config_default(&cfg, &water);
+        cfg.centre_at_pendulum = centre;
+        cfg.centre_height = 0.02;
+        cfg.initial_position[0] = 0.1;
+        cfg.initial_position[2] = -0.3;
+        cfg.initial_gamma = 0.7;
+        auto c = make_ctrl(cfg);
+        slosh_ctrl_output r;
+        ASSERT_EQ(slosh_ctrl_rest_output(c.get(), &r), SLOSH_OK);
+        slosh_ctrl_output h{};  // the runner's former hand-built sample
+        slosh_params p;
+        ASSERT_GE(slosh_params_compute(&cfg.container, 3, &p), 0);
+        const double d = centre ? 0.5 * cfg.container.fill_height + p.mode[0].height : cfg.centre_height;
+        h.quat[0] = std::cos(0.5 * cfg.initial_gamma);
+        h.quat[3] = std::sin(0.5 * cfg.initial_gamma);
+        slosh_quat_to_matrix(h.quat, h.rot);
+        for (int i = 0; i < 3; ++i) h.centre[i] = h.position[i] = cfg.initial_position[i];
+        h.position[2] -= d;
+        h.gamma = cfg.initial_gamma;
+        h.lin_active = cfg.lin;
+        h.rot_active = cfg.rot;
+        EXPECT_TRUE(same_output(r, h));
+
+        const slosh_setpoint sp{{0.4, -0.2, 0.1}, -1.0, cfg.lin, cfg.rot, 1};
+        slosh_ctrl_output o;
+        ASSERT_EQ(slosh_ctrl_step(c.get(), &sp, &o), SLOSH_OK);
+        for (int k = 0; k < 5000 && (o.flags & SLOSH_CTRL_MOVING); ++k) slosh_ctrl_step(c.get(), nullptr, &o);
+        ASSERT_FALSE(o.flags & SLOSH_CTRL_MOVING);
+        slosh_ctrl_step(c.get(), nullptr, &o);
+        ASSERT_EQ(slosh_ctrl_rest_output(c.get(), &r), SLOSH_OK);
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_EQ(r.centre[i], o.centre[i]);
+            EXPECT_NEAR(r.position[i], o.position[i], 1e-15);
+            EXPECT_EQ(r.velocity[i], 0.0);
+            EXPECT_EQ(r.acceleration[i], 0.0);
+            EXPECT_EQ(r.omega[i], 0.0);
+        }
+        for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.quat[i], o.quat[i], 1e-15);
+        for (int i = 0; i < 9; ++i) EXPECT_NEAR(r.rot[i], o.rot[i], 1e-15);
+        EXPECT_EQ(r.gamma, o.gamma);
+        EXPECT_NEAR(r.tilt, o.tilt, 1e-15);
+        EXPECT_EQ(r.eta_pmd, o.eta_pmd);  // the last predicted heights
+        EXPECT_EQ(r.eta_pen, o.eta_pen);
+        EXPECT_EQ(r.flags, o.flags);
+    }
+}
