@@ -277,5 +277,3 @@ const slosh_planner *slosh_ctrl_planner(const slosh_ctrl *c, int rotation)
     if (c == NULL) return NULL;
     return rotation ? &c->rot : &c->lin;
 }
-
-int slosh_ctrl_tilt_active(const slosh_ctrl *c) { return c != NULL && c->tilt_active; }

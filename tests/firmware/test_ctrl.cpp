@@ -89,6 +89,7 @@ TEST(Ctrl, PropertyRandomSetpoints)
     slosh_limits prev_lin = cfg.lin, prev_rot = cfg.rot;
     long burst_left = 0, rest_left = 0;
     bool prev_moving = false;
+    int tilt_requested = 1, tilt_active = 1;  // the controller starts with tilt compensation on
     auto same = [](const slosh_limits &a, const slosh_limits &b) {
         return a.vel == b.vel && a.acc == b.acc && a.jerk == b.jerk && a.snap == b.snap;
     };
@@ -128,7 +129,7 @@ TEST(Ctrl, PropertyRandomSetpoints)
         else expect_bad = false;
         const bool lin_at_rest = !slosh_planner_moving(slosh_ctrl_planner(c.get(), 0)),
                    rot_at_rest = !slosh_planner_moving(slosh_ctrl_planner(c.get(), 1));
-        const int tilt_before = slosh_ctrl_tilt_active(c.get());
+        const int tilt_before = tilt_active;
         slosh_ctrl_output o;
         const slosh_status st = slosh_ctrl_step(c.get(), send ? &sp : nullptr, &o);
         if (send) {
@@ -180,7 +181,10 @@ TEST(Ctrl, PropertyRandomSetpoints)
                               o.centre[2] != prev_pos[2];
         }
         // Tilt compensation switches on or off only with the translation at rest.
-        if (slosh_ctrl_tilt_active(c.get()) != tilt_before) {
+        // The law in force, from the outputs: the requested one unless a change is pending.
+        if (send && st == SLOSH_OK) tilt_requested = sp.tilt;
+        tilt_active = (o.flags & SLOSH_CTRL_TILT_PENDING) ? !tilt_requested : tilt_requested;
+        if (tilt_active != tilt_before) {
             ++tilt_switches;
             if (!lin_at_rest) ++tilt_switch_moving;
         }
@@ -457,7 +461,7 @@ TEST(Ctrl, StopSetpointBringsTheTickToRestWithinTheLimits)
         ASSERT_TRUE(o.flags & SLOSH_CTRL_MOVING);
         slosh_setpoint stop;
         ASSERT_EQ(slosh_ctrl_stop_setpoint(c.get(), &stop), SLOSH_OK);
-        EXPECT_TRUE(same_setpoint(stop, session_braking_target(cfg, o, slosh_ctrl_tilt_active(c.get()))));
+        EXPECT_TRUE(same_setpoint(stop, session_braking_target(cfg, o, sp.tilt)));  // no tilt change pending
         for (int i = 0; i < 3; ++i) {
             EXPECT_GE(stop.target[i], cfg.workspace_min[i]);
             EXPECT_LE(stop.target[i], cfg.workspace_max[i]);

@@ -136,9 +136,6 @@ slosh_status slosh_ctrl_rest_output(const slosh_ctrl *c, slosh_ctrl_output *out)
  * is at rest (slosh_planner_moving), its configuration and active limits. */
 const slosh_planner *slosh_ctrl_planner(const slosh_ctrl *c, int rotation);
 
-/* 1 while the tilt-compensation law is in force (it switches only with the translation at rest). */
-int slosh_ctrl_tilt_active(const slosh_ctrl *c);
-
 #ifdef __cplusplus
 }
 #endif
