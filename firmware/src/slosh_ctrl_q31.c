@@ -138,14 +138,14 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
             slosh_planner_q31_set_target(&c->lin, sp->target, &sp->lin);
             slosh_planner_q31_set_target(&c->rot, &sp->gamma, &sp->rot);
         } else {
-            flags |= SLOSH_CTRL_Q31_REJECTED;
+            flags |= SLOSH_CTRL_REJECTED;
         }
     }
     const slosh_fir_q31 *lf = &c->lin.fir;
     if (c->tilt_requested != c->tilt_active && !slosh_planner_q31_moving(&c->lin)) c->tilt_active = c->tilt_requested;
     slosh_planner_q31_step(&c->lin);
     slosh_planner_q31_step(&c->rot);
-    if (c->tilt_requested != c->tilt_active) flags |= SLOSH_CTRL_Q31_TILT_PENDING;
+    if (c->tilt_requested != c->tilt_active) flags |= SLOSH_CTRL_TILT_PENDING;
 
     int32_t C[3], Cd[3], Cdd[3], jerk[3], snap[3];
     for (int i = 0; i < 3; ++i) {
@@ -159,9 +159,9 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     slosh_tilt_q31 t;
     if (slosh_tilt_q31_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t) != SLOSH_OK) {
         slosh_tilt_q31_compute(0, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t);
-        flags |= SLOSH_CTRL_Q31_TILT_SATURATED;
+        flags |= SLOSH_CTRL_TILT_SATURATED;
     }
-    if (t.saturated) flags |= SLOSH_CTRL_Q31_TILT_SATURATED;
+    if (t.saturated) flags |= SLOSH_CTRL_TILT_SATURATED;
 
     /* Base centre from the rotation centre: S = C - r, r = R [0, 0, d]. */
     const int s0 = cfg->lin_fmt.level_shift[0], s1 = cfg->lin_fmt.level_shift[1], s2 = cfg->lin_fmt.level_shift[2];
@@ -201,18 +201,55 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     if (step_estimator(&c->pmd, &cfg->pmd_link, fb, wb, dwb, &eta))
         c->eta_pmd = eta;
     else
-        flags |= SLOSH_CTRL_Q31_ESTIMATOR_FAULT;
+        flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
     if (step_estimator(&c->pen, &cfg->pen_link, fb, wb, dwb, &eta))
         c->eta_pen = eta;
     else
-        flags |= SLOSH_CTRL_Q31_ESTIMATOR_FAULT;
+        flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
-    if (c->eta_pmd > cfg->eta_limit || c->eta_pen > cfg->eta_limit) flags |= SLOSH_CTRL_Q31_HEIGHT_RANGE;
-    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot)) flags |= SLOSH_CTRL_Q31_MOVING;
+    if (c->eta_pmd > cfg->eta_limit || c->eta_pen > cfg->eta_limit) flags |= SLOSH_CTRL_HEIGHT_RANGE;
+    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot)) flags |= SLOSH_CTRL_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;
     out->rot_active = c->rot.active;
     c->ticks++;
     return sp_status;
+}
+
+/* v |v| / (2 a) brought from (level 1, level 2) to level 0: num 2^(s0 + s2 - 2 s1) / (2 a). */
+static int64_t braking_offset(int64_t num, int32_t acc, int e)
+{
+    if (acc <= 0) return 0;
+    const int64_t den = 2 * (int64_t)acc;
+    int64_t q = num / den; /* |num| <= 2^62 */
+    if (e < 0) return slosh_fx_asr64(q, e < -62 ? 62 : -e);
+    if (e > 30) e = 30;
+    if (q > ((int64_t)1 << 32) || q < -((int64_t)1 << 32)) return q > 0 ? INT32_MAX : INT32_MIN;
+    return q * ((int64_t)1 << e);
+}
+
+static int32_t clamp(int64_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (v > hi ? hi : (int32_t)v); }
+
+slosh_status slosh_ctrl_q31_stop_setpoint(const slosh_ctrl_q31 *c, slosh_setpoint_q31 *out)
+{
+    if (c == NULL || out == NULL) return SLOSH_E_NULL;
+    if (!c->ready) return SLOSH_E_STATE;
+    const slosh_ctrl_q31_config *cfg = &c->cfg;
+    const slosh_fir_q31 *lf = &c->lin.fir;
+    uint64_t v2 = 0;
+    for (int i = 0; i < 3; ++i) v2 += (uint64_t)((int64_t)lf->out[1][i] * lf->out[1][i]);
+    const int64_t speed = slosh_fx_isqrt64(v2);
+    const int *L = cfg->lin_fmt.level_shift, *G = cfg->rot_fmt.level_shift;
+    for (int i = 0; i < 3; ++i) {
+        const int64_t x = lf->out[0][i] + braking_offset(lf->out[1][i] * speed, c->lin.active.acc, L[0] + L[2] - 2 * L[1]);
+        out->target[i] = clamp(x, cfg->workspace_min[i], cfg->workspace_max[i]);
+    }
+    const int64_t w = c->rot.fir.out[1][0];
+    const int64_t g = c->rot.fir.out[0][0] + braking_offset(w * (w < 0 ? -w : w), c->rot.active.acc, G[0] + G[2] - 2 * G[1]);
+    out->gamma = clamp(g, -cfg->gamma_max, cfg->gamma_max);
+    out->lin = c->lin.active;
+    out->rot = c->rot.active;
+    out->tilt = c->tilt_active;
+    return SLOSH_OK;
 }

@@ -83,8 +83,7 @@ int cmd_online(const std::vector<std::string> &argv)
     cl.parse(argv);
     const slosh_params p = container.params(3);
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, p.container.radius, p.container.fill_height);
-    cfg.container = p.container;
+    slosh_ctrl_config_default(&cfg, &p.container);
     cfg.centre_at_pendulum = pivot_at_pendulum ? 1 : 0;
     cfg.zero_mode_periods = zero_stages;
     cfg.lin_order = order;

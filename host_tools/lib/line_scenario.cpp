@@ -10,7 +10,9 @@ namespace slosh {
 slosh_ctrl_config line_scenario_config()
 {
     slosh_ctrl_config cfg;
-    slosh_ctrl_config_default(&cfg, SLOSH_PAPER_RADIUS, SLOSH_PAPER_FILL_HEIGHT);
+    slosh_container water;
+    slosh_container_water(&water, SLOSH_PAPER_RADIUS, SLOSH_PAPER_FILL_HEIGHT);
+    slosh_ctrl_config_default(&cfg, &water);
     return cfg;
 }
 

@@ -23,6 +23,7 @@
 #ifndef SLOSH_CTRL_H
 #define SLOSH_CTRL_H
 
+#include "slosh/slosh_ctrl_flags.h"
 #include "slosh/slosh_estimator.h"
 #include "slosh/slosh_planner.h"
 #include "slosh/slosh_tilt.h"
@@ -63,15 +64,6 @@ typedef struct {
     int tilt;             /* 1: tilt compensation on (switches when the translation is at rest) */
 } slosh_setpoint;
 
-enum {
-    SLOSH_CTRL_MOVING = 1u << 0,          /* a planner is not at rest at its target */
-    SLOSH_CTRL_REJECTED = 1u << 1,        /* this tick's setpoint was rejected */
-    SLOSH_CTRL_TILT_SATURATED = 1u << 2,  /* tilt limited to tilt_max */
-    SLOSH_CTRL_ESTIMATOR_FAULT = 1u << 3, /* an estimator step failed; heights held */
-    SLOSH_CTRL_TILT_PENDING = 1u << 4,    /* tilt on/off change waits for rest */
-    SLOSH_CTRL_HEIGHT_RANGE = 1u << 5     /* a predicted height is above slosh_height_limit (models' range, rim) */
-};
-
 typedef struct {
     slosh_real position[3];     /* container base centre, world [m] */
     slosh_real velocity[3];
@@ -87,7 +79,7 @@ typedef struct {
     slosh_real tilt;            /* angle between container axis and vertical [rad] */
     slosh_real eta_pmd;         /* predicted height, PMD N = 3 [m] */
     slosh_real eta_pen;         /* predicted height, PEN-tan [m] */
-    unsigned flags;
+    unsigned flags;             /* SLOSH_CTRL_* (slosh_ctrl_flags.h) */
     slosh_limits lin_active, rot_active;
 } slosh_ctrl_output;
 
@@ -106,8 +98,10 @@ typedef struct {
     slosh_real rot_mem[SLOSH_CTRL_ROT_CAPACITY];
 } slosh_ctrl;
 
-/* Fills a configuration with sensible defaults for a container of radius R and fill h. */
-void slosh_ctrl_config_default(slosh_ctrl_config *cfg, slosh_real radius, slosh_real fill_height);
+/* Fills a configuration with sensible defaults around a container (liquid and
+ * geometry, e.g. from slosh_container_water); the controller derives its mode
+ * parameters from it once, in slosh_ctrl_init. */
+void slosh_ctrl_config_default(slosh_ctrl_config *cfg, const slosh_container *container);
 
 /* Validates the configuration and starts at rest. */
 slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg);
@@ -121,6 +115,26 @@ slosh_status slosh_ctrl_check_setpoint(const slosh_ctrl *c, const slosh_setpoint
  * fills *out with finite values.
  */
 slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl_output *out);
+
+/*
+ * The setpoint that brings the controller to a controlled stop within its
+ * active limits: the rotation centre's target x + v |v| / (2 a) (where it
+ * would come to rest braking at the acceleration limit from its planned
+ * velocity), clamped to the workspace; gamma likewise, clamped to gamma_max;
+ * the active limits and tilt mode unchanged. What a session commands on a
+ * command timeout. SLOSH_E_NULL, SLOSH_E_STATE before a successful init.
+ */
+slosh_status slosh_ctrl_stop_setpoint(const slosh_ctrl *c, slosh_setpoint *out);
+
+/* The output the tick gives at rest where the planners are now: the rotation
+ * centre at its planned position, R = Rz(gamma), the base centre d below it,
+ * no velocity or acceleration, the last predicted heights (0 before the first
+ * tick), the active limits. What the state before the first tick looks like. */
+slosh_status slosh_ctrl_rest_output(const slosh_ctrl *c, slosh_ctrl_output *out);
+
+/* The translation (rotation = 0) or rotation (1) planner, read-only: whether it
+ * is at rest (slosh_planner_moving), its configuration and active limits. */
+const slosh_planner *slosh_ctrl_planner(const slosh_ctrl *c, int rotation);
 
 #ifdef __cplusplus
 }
