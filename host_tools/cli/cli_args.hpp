@@ -121,7 +121,7 @@ public:
     slosh_params params(int n_modes) const;
 
 private:
-    double radius_ = 0.049, height_ = 0.078, density_ = SLOSH_WATER_DENSITY,
+    double radius_ = SLOSH_PAPER_RADIUS, height_ = SLOSH_PAPER_FILL_HEIGHT, density_ = SLOSH_WATER_DENSITY,
            viscosity_ = SLOSH_WATER_KINEMATIC_VISCOSITY, gravity_ = SLOSH_G0;
 };
 

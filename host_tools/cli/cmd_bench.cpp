@@ -44,7 +44,7 @@ void bench_tick(int repeat)
 {
     slosh_ctrl_config cfg;
     slosh_container water;
-    slosh_container_water(&water, 0.049, 0.078);
+    slosh_container_water(&water, SLOSH_PAPER_RADIUS, SLOSH_PAPER_FILL_HEIGHT);
     slosh_ctrl_config_default(&cfg, &water);
     auto c = std::make_unique<slosh_ctrl>();
     const slosh_setpoint sp = {{0.5, 0, 0}, 3.14159265358979, {1.0, 3.0, 30.0, 0}, {6.0, 20.0, 300.0, 0}, 1};
@@ -128,7 +128,7 @@ int cmd_bench(const std::vector<std::string> &argv)
     volatile double sink = 0;
     for (const Case &c : cases) {
         slosh_container ct;
-        slosh_container_water(&ct, 0.049, 0.078);
+        slosh_container_water(&ct, SLOSH_PAPER_RADIUS, SLOSH_PAPER_FILL_HEIGHT);
         slosh_params p;
         slosh_params_compute(&ct, c.modes, &p);
         const slosh_estimator_config cfg{c.model, c.formula, 0.0, 1};

@@ -48,7 +48,8 @@ const char *const kEstimateHelp =
     "  --plot F        PNG plot of eta(t)\n"
     "Outputs are written together, only if everything succeeds; an output that is an input,\n"
     "a symbolic link or a folder is refused (exit code 2).\n"
-    "Container: --radius R (0.049) --height H (0.078) [m], --density, --viscosity, --gravity.\n"
+    "Container: --radius R --height H [m] (the papers' container by default), --density, --viscosity,\n"
+    "--gravity (see the defaults below).\n"
     "Prints max eta during the motion and max/mean eta at rest.\n";
 
 static_assert(kMaxSamples == 1e7 && kMaxInputBytes == (64u << 20) && kMaxSmoothSamples == 10000,

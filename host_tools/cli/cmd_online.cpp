@@ -26,17 +26,18 @@ const char *const kOnlineHelp =
     "0,0,0) to --to [m] with a rotation of --rotate degrees about z, and writes the commanded\n"
     "container base-centre motion as a motion CSV (theta block without tilt, 6-DOF block\n"
     "with it) plus the predicted heights eta_pmd (PMD N=3) and eta_pen (PEN-tan) [m].\n"
-    "  --vmax/--amax/--jmax     translation limits (default 1.0 m/s, 3.0 m/s^2, 40 m/s^3)\n"
-    "  --wmax/--dwmax/--ddwmax  rotation limits (default 4 rad/s, 20 rad/s^2, 400 rad/s^3)\n"
+    "  --vmax/--amax/--jmax     translation limits [m/s, m/s^2, m/s^3]\n"
+    "  --wmax/--dwmax/--ddwmax  rotation limits [rad/s, rad/s^2, rad/s^3]\n"
     "  --tilt on|off            tilt compensation (default on)\n"
     "  --pivot-at-pendulum      rotation centre at the first-mode pendulum mass (h/2 + h_1\n"
     "                           above the base); default: at the base centre (tool point)\n"
-    "  --zero-stages K          FIR stages of k 2 pi/omega_1 (default 1; 0: none)\n"
-    "  --order 3|4              translation stages from limits: v, a, j (default) or also snap\n"
-    "                           (--smax, default 800 m/s^4)\n"
+    "  --zero-stages K          FIR stages of k 2 pi/omega_1 (0: none)\n"
+    "  --order 3|4              translation stages from limits: v, a, j or also snap (--smax, m/s^4)\n"
     "  --rest S                 rest simulated after the move (default 1 s, at most 120 s)\n"
     "  --realtime               run against the wall clock (absolute-deadline sleeps);\n"
     "                           default: simulated clock, as fast as possible\n"
+    "Defaults of the limits, stages and order are the controller's (slosh_ctrl_config_default),\n"
+    "listed below.\n"
     "Prints peak heights, durations and the tick timing (compute time, deadline misses).\n"
     "Fails with nothing written when the tick rejects the setpoint (exit 2, with the\n"
     "controller's reason) or the move has not come to rest after 120 s (exit 1).\n";
@@ -59,8 +60,14 @@ int cmd_online(const std::vector<std::string> &argv)
     const ContainerOptions container(cl);
     std::string to_text, from_text = "0,0,0", tilt = "on", out, plot;
     double rotate_deg = 0, rest = 1.0;
-    double vmax = 1.0, amax = 3.0, jmax = 40.0, smax = 800.0, wmax = 4.0, dwmax = 20.0, ddwmax = 400.0;
-    int zero_stages = 1, order = 3;
+    // Defaults: the controller's own (slosh_ctrl_config_default), listed by --help.
+    slosh_ctrl_config defaults;
+    slosh_container water;
+    slosh_container_water(&water, SLOSH_PAPER_RADIUS, SLOSH_PAPER_FILL_HEIGHT);
+    slosh_ctrl_config_default(&defaults, &water);
+    double vmax = defaults.lin.vel, amax = defaults.lin.acc, jmax = defaults.lin.jerk, smax = defaults.lin.snap;
+    double wmax = defaults.rot.vel, dwmax = defaults.rot.acc, ddwmax = defaults.rot.jerk;
+    int zero_stages = defaults.zero_mode_periods, order = defaults.lin_order;
     bool pivot_at_pendulum = false, realtime = false;
     cl.required("to", to_text, "X,Y,Z");
     cl.text("from", from_text, "X,Y,Z");

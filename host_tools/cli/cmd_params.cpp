@@ -16,9 +16,9 @@ const char *const kParamsHelp =
     "for a cylindrical container of radius R [m] filled to height H [m]:\n"
     "natural frequency omega_n, length l_n, mass m_n, height h_n above the undisturbed\n"
     "centre of mass, and damping ratio zeta_n, for N = 1..5 modes (default 3).\n"
-    "Defaults: R = 0.049, H = 0.078, water at 20 degC (rho = 998.2 kg/m^3,\n"
-    "nu = 1e-6 m^2/s), g = 9.80665 m/s^2. h/R must lie in 0.3..3 (warning outside\n"
-    "the validated 0.6..1.6).\n";
+    "Defaults: the papers' container, water at 20 degC and standard gravity (listed below).\n"
+    "h/R must lie in 0.3..3 (warning outside the validated 0.6..1.6); R, rho, nu and g in\n"
+    "their physical ranges (slosh_params.h).\n";
 
 int cmd_params(const std::vector<std::string> &argv)
 {
