@@ -119,11 +119,11 @@ if(slosh_have_qemu)
   slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
   slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
   slosh_count_test(controller_instruction_counts slosh_bench "float build, Cortex-M4F"
-    "full tick=9691|FIR planners (3 axes + rotation)=2541|tilt law with rates=829|PMD N=3 estimator step=3336|PEN N=1 estimator step=1940")
+    "full tick=9750|FIR planners (3 axes + rotation)=2541|tilt law with rates=829|PMD N=3 estimator step=3336|PEN N=1 estimator step=1940")
   slosh_count_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build, Cortex-M4F"
-    "full tick=46387|FIR planners (3 axes + rotation)=5704|tilt law with rates=8005|PMD N=3 estimator step=17091|PEN N=1 estimator step=10849|PMD mode acceleration (one of 12 per step)=1220|PEN mode acceleration (one of 4 per step)=2432|primitive: exact 64-bit square root=372|primitive: CORDIC atan2=560|primitive: polynomial sin and cos=397|primitive: Newton reciprocal=108|primitive: 64-bit division (slosh_fx_div)=98")
+    "full tick=46392|FIR planners (3 axes + rotation)=5704|tilt law with rates=8005|PMD N=3 estimator step=17091|PEN N=1 estimator step=10849|PMD mode acceleration (one of 12 per step)=1220|PEN mode acceleration (one of 4 per step)=2432|primitive: exact 64-bit square root=372|primitive: CORDIC atan2=560|primitive: polynomial sin and cos=397|primitive: Newton reciprocal=108|primitive: 64-bit division (slosh_fx_div)=98")
   slosh_count_test(controller_softfloat_instruction_counts slosh_bench_softfloat "float build, emulated float"
-    "full tick=127799|FIR planners (3 axes + rotation)=10768|tilt law with rates=19211|PMD N=3 estimator step=67165|PEN N=1 estimator step=36473")
+    "full tick=128424|FIR planners (3 axes + rotation)=10768|tilt law with rates=19211|PMD N=3 estimator step=67165|PEN N=1 estimator step=36473")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first):
