@@ -332,3 +332,19 @@ TEST(Cli, EstimateFixedPointFollowsTheDoubleEstimator)
     EXPECT_NE(bad.err.find("--fixed-point"), std::string::npos);
     EXPECT_FALSE(exists(tmp("bad.csv")));
 }
+
+// `slosh fixed-config` writes exactly the committed generated data of both builds.
+TEST(Cli, FixedConfigWritesTheCommittedScenarioData)
+{
+    const std::string q = tmp("scenario_q31.c"), f = tmp("scenario_f32.c");
+    std::remove(q.c_str());
+    std::remove(f.c_str());
+    const CliRun r = slosh("fixed-config --out " + q + " --float-out " + f);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string generated = std::string(SLOSH_TEST_DATA_DIR) + "/../../firmware/generated/";
+    EXPECT_EQ(slurp(q), slurp(generated + "slosh_scenario_q31.c"));
+    EXPECT_EQ(slurp(f), slurp(generated + "slosh_scenario_f32.c"));
+    EXPECT_FALSE(slurp(f).empty());
+    std::remove(q.c_str());
+    std::remove(f.c_str());
+}
