@@ -119,6 +119,12 @@ static void cross(const slosh_real a[3], const slosh_real b[3], slosh_real o[3])
     o[2] = a[0] * b[1] - a[1] * b[0];
 }
 
+/* HEIGHT_RANGE when a predicted height is above the container's limit. */
+static unsigned height_flags(const slosh_ctrl *c)
+{
+    return (c->eta_pmd > c->eta_limit || c->eta_pen > c->eta_limit) ? (unsigned)SLOSH_CTRL_HEIGHT_RANGE : 0u;
+}
+
 slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl_output *out)
 {
     if (c == NULL || out == NULL) return SLOSH_E_NULL;
@@ -209,7 +215,7 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
         flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
-    if (c->eta_pmd > c->eta_limit || c->eta_pen > c->eta_limit) flags |= SLOSH_CTRL_HEIGHT_RANGE;
+    flags |= height_flags(c);
     if (slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot)) flags |= SLOSH_CTRL_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;
@@ -266,7 +272,7 @@ slosh_status slosh_ctrl_rest_output(const slosh_ctrl *c, slosh_ctrl_output *out)
     out->tilt = SLOSH_R(0);
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
-    out->flags = (c->eta_pmd > c->eta_limit || c->eta_pen > c->eta_limit) ? SLOSH_CTRL_HEIGHT_RANGE : 0u;
+    out->flags = height_flags(c);
     out->lin_active = c->lin.active;
     out->rot_active = c->rot.active;
     return SLOSH_OK;
