@@ -75,6 +75,19 @@ namespace {
 
 double norm3(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
+// A trace with room for n + 1 samples, its motion end and the container's height limit.
+HeightTrace empty_trace(double motion_end, long n, const slosh_params &params, const EstimateSettings &s)
+{
+    HeightTrace tr;
+    tr.motion_end = motion_end;
+    tr.limit = slosh_height_limit(&params, s.rim_height);
+    tr.mode.assign(static_cast<size_t>(params.n_modes), {});
+    tr.t.reserve(static_cast<size_t>(n + 1));
+    tr.eta.reserve(static_cast<size_t>(n + 1));
+    for (auto &v : tr.mode) v.reserve(static_cast<size_t>(n + 1));
+    return tr;
+}
+
 HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, long n, double dt,
                          const slosh_params &params, const EstimateSettings &s)
 {
@@ -99,12 +112,7 @@ HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, 
     slosh_estimator_q31 est;
     st = slosh_estimator_q31_init(&est, &qc, &q);
     if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point estimator init: ") + slosh_status_str(st));
-    HeightTrace tr;
-    tr.motion_end = motion_end;
-    tr.mode.assign(static_cast<size_t>(params.n_modes), {});
-    tr.t.reserve(static_cast<size_t>(n + 1));
-    tr.eta.reserve(static_cast<size_t>(n + 1));
-    for (auto &v : tr.mode) v.reserve(static_cast<size_t>(n + 1));
+    HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
         const double t = t0 + static_cast<double>(k) * dt;
         if (k > 0) {
@@ -128,7 +136,7 @@ HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, 
 }  // namespace
 
 HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end, double t_end,
-                     const slosh_params &params, const EstimateSettings &s)
+                          const slosh_params &params, const EstimateSettings &s)
 {
     const long n = checked_sample_count(t_end - t0, s.rate_hz, "simulation");
     const double dt = 1.0 / s.rate_hz;
@@ -137,12 +145,7 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
     slosh_excitation e0 = exc(t0);
     slosh_status st = slosh_estimator_init(&est, &params, &s.config, dt, &e0);
     if (st != SLOSH_OK) throw EstimateError(std::string("estimator init: ") + slosh_status_str(st));
-    HeightTrace tr;
-    tr.motion_end = motion_end;
-    tr.mode.assign(static_cast<size_t>(params.n_modes), {});
-    tr.t.reserve(static_cast<size_t>(n + 1));
-    tr.eta.reserve(static_cast<size_t>(n + 1));
-    for (auto &v : tr.mode) v.reserve(static_cast<size_t>(n + 1));
+    HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
         const double t = t0 + static_cast<double>(k) * dt;
         if (k > 0) {
@@ -176,9 +179,7 @@ HeightTrace estimate_motion(const Motion &m, const slosh_params &params, const E
     // Bound the motion's span first (its samples are precomputed), then with the rest.
     checked_sample_count(t1 - t0, s.rate_hz, "motion");
     checked_sample_count((t1 - t0) + rest, s.rate_hz, "motion with its rest");
-    HeightTrace tr = run_estimator(sampled_excitation(m, params.container.gravity), t0, t1, t1 + rest, params, s);
-    tr.limit = slosh_height_limit(&params, s.rim_height);
-    return tr;
+    return run_estimator(sampled_excitation(m, params.container.gravity), t0, t1, t1 + rest, params, s);
 }
 
 TraceSummary summarize(const HeightTrace &tr)
