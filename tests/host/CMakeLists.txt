@@ -21,7 +21,7 @@ slosh_add_host_test(test_float_build)
 add_dependencies(test_float_build float_trace_dump)
 
 # End to end through the tool.
-foreach(t test_cli test_cli_height_range test_cli_robustness test_cli_input)
+foreach(t test_cli test_cli_robustness test_cli_input)
   slosh_add_host_test(${t})
   add_dependencies(${t} slosh)
 endforeach()

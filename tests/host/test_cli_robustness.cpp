@@ -223,6 +223,27 @@ const char *const kMotion = "t,x,y,z,vx,vy,vz,ax,ay,az,theta,dtheta,ddtheta\n"
                             "0,0,0,0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0.1,0,0,0,0,0\n"
                             "0.002,0,0,0,0,0,0,0,0,0,0,0,0\n";
 
+// `slosh pil` against the fake QEMU `body`: exit 1 within 5 s with one line
+// naming `fragment`, QEMU ended, no temporary folder left.
+void expect_pil_failure(const Scratch &s, const std::string &body, const std::vector<std::string> &extra,
+                        const std::string &fragment)
+{
+    const std::string q = fake_qemu(s, body);
+    PidGuard g;
+    std::vector<std::string> args = {"pil", "--elf", s("image.elf"), "--qemu", q};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = run_cli(s, args, {"TMPDIR=" + s("tmp")}, 15);
+    g.pids.push_back(read_pid(s("qemu.pid")));
+    EXPECT_FALSE(r.timed_out) << body;
+    EXPECT_LT(r.seconds, 5.0) << body;
+    EXPECT_EQ(r.code, 1) << body << "\n" << r.err;
+    expect_one_line(r);
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+    EXPECT_FALSE(alive(g.pids[0])) << "QEMU still running";
+    EXPECT_TRUE(listing(s("tmp")).empty()) << "temporary folder left behind";
+    ::unlink(s("qemu.pid").c_str());
+}
+
 }  // namespace
 
 // ---- slosh pil: bad images and a target that dies or never answers ----
@@ -255,21 +276,8 @@ TEST(CliRobustness, PilFailsWhenQemuExitsEarly)
         "echo 'qemu-system-arm: could not load kernel' >&2\nexit 1\n",
         "exec 3<pil_in 4>pil_out\nhead -c 80 <&3 >/dev/null\nexit 3\n",
     };
-    for (const auto &body : bodies) {
-        const std::string q = fake_qemu(s, body);
-        PidGuard g;
-        const CliRun r = run_cli(s, {"pil", "--elf", s("image.elf"), "--qemu", q, "--ticks", "50"},
-                                 {"TMPDIR=" + s("tmp")}, 15);
-        g.pids.push_back(read_pid(s("qemu.pid")));
-        EXPECT_FALSE(r.timed_out) << body;
-        EXPECT_LT(r.seconds, 5.0) << body;
-        EXPECT_EQ(r.code, 1) << body << "\n" << r.err;
-        expect_one_line(r);
-        EXPECT_NE(r.err.find("exit"), std::string::npos) << r.err;
-        EXPECT_FALSE(alive(g.pids[0])) << "QEMU still running";
-        EXPECT_TRUE(listing(s("tmp")).empty()) << "temporary folder left behind";
-        ::unlink(s("qemu.pid").c_str());
-    }
+    for (const auto &body : bodies)
+        expect_pil_failure(s, body, {"--ticks", "50"}, "exit");
 }
 
 TEST(CliRobustness, PilTimesOutWhenTheTargetNeverAnswers)
@@ -278,21 +286,8 @@ TEST(CliRobustness, PilTimesOutWhenTheTargetNeverAnswers)
     fs::create_directory(s("tmp"));
     write(s("image.elf"), tiny_arm_elf());
     // Never opens the link, and opens it but never answers.
-    for (const std::string body : {"exec sleep 60\n", "exec 3<pil_in 4>pil_out\nexec sleep 60\n"}) {
-        const std::string q = fake_qemu(s, body);
-        PidGuard g;
-        const CliRun r = run_cli(s, {"pil", "--elf", s("image.elf"), "--qemu", q, "--timeout", "1"},
-                                 {"TMPDIR=" + s("tmp")}, 15);
-        g.pids.push_back(read_pid(s("qemu.pid")));
-        EXPECT_FALSE(r.timed_out) << body;
-        EXPECT_LT(r.seconds, 5.0) << body;
-        EXPECT_EQ(r.code, 1) << body << "\n" << r.err;
-        expect_one_line(r);
-        EXPECT_NE(r.err.find("1 s"), std::string::npos) << r.err;
-        EXPECT_FALSE(alive(g.pids[0])) << "QEMU still running";
-        EXPECT_TRUE(listing(s("tmp")).empty()) << "temporary folder left behind";
-        ::unlink(s("qemu.pid").c_str());
-    }
+    for (const std::string body : {"exec sleep 60\n", "exec 3<pil_in 4>pil_out\nexec sleep 60\n"})
+        expect_pil_failure(s, body, {"--timeout", "1"}, "1 s");
 }
 
 TEST(CliRobustness, PilCleansUpOnSigterm)
