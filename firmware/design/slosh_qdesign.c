@@ -3,6 +3,9 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
+
+#include "slosh/slosh_rotation.h"
 
 #if !(defined(SLOSH_REAL_DOUBLE) && SLOSH_REAL_DOUBLE)
 #error "slosh_qdesign.c is a host tool: build it with SLOSH_REAL_DOUBLE=1"
@@ -238,6 +241,43 @@ void slosh_qdesign_setpoint(const slosh_setpoint *sp, const slosh_ctrl_q31_confi
     out->lin = slosh_qdesign_limits(&sp->lin, &c->lin_fmt);
     out->rot = slosh_qdesign_limits(&sp->rot, &c->rot_fmt);
     out->tilt = sp->tilt;
+}
+
+static void limits_to_real(const slosh_limits_q31 *q, const slosh_fir_q31_format *f, slosh_limits *out)
+{
+    out->vel = ldexp((double)q->vel, -f->level_shift[1]);
+    out->acc = ldexp((double)q->acc, -f->level_shift[2]);
+    out->jerk = ldexp((double)q->jerk, -f->level_shift[3]);
+    out->snap = ldexp((double)q->snap, -f->level_shift[4]);
+}
+
+void slosh_qdesign_output_to_real(const slosh_ctrl_q31_config *c, const slosh_ctrl_q31_output *q,
+                                  slosh_ctrl_output *out)
+{
+    const int *L = c->lin_fmt.level_shift;
+    const int *G = c->rot_fmt.level_shift;
+    memset(out, 0, sizeof *out);
+    for (int i = 0; i < 3; ++i) {
+        out->position[i] = ldexp((double)q->position[i], -L[0]);
+        out->velocity[i] = ldexp((double)q->velocity[i], -L[1]);
+        out->acceleration[i] = ldexp((double)q->acceleration[i], -L[2]);
+        out->omega[i] = ldexp((double)q->omega[i], -c->tilt.omega_shift);
+        out->domega[i] = ldexp((double)q->domega[i], -c->tilt.domega_shift);
+        out->centre[i] = ldexp((double)q->centre[i], -L[0]);
+        out->centre_vel[i] = ldexp((double)q->centre_vel[i], -L[1]);
+        out->centre_acc[i] = ldexp((double)q->centre_acc[i], -L[2]);
+    }
+    for (int i = 0; i < 4; ++i) out->quat[i] = ldexp((double)q->quat[i], -30);
+    slosh_rotation_from_quat(out->quat, out->rot);
+    out->gamma = ldexp((double)q->gamma, -G[0]);
+    out->dgamma = ldexp((double)q->dgamma, -G[1]);
+    out->ddgamma = ldexp((double)q->ddgamma, -G[2]);
+    out->tilt = (double)q->tilt * 3.14159265358979323846 / 2147483648.0;
+    out->eta_pmd = ldexp((double)q->eta_pmd, -L[0]);
+    out->eta_pen = ldexp((double)q->eta_pen, -L[0]);
+    out->flags = q->flags;
+    limits_to_real(&q->lin_active, &c->lin_fmt, &out->lin_active);
+    limits_to_real(&q->rot_active, &c->rot_fmt, &out->rot_active);
 }
 
 /* factor = mul / 2^shift with mul in [2^29, 2^30) (or smaller at shift 0). */

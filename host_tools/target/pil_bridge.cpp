@@ -2,6 +2,7 @@
 #include "pil_bridge.hpp"
 
 #include "slosh/slosh_session.h"
+#include "slosh/slosh_qdesign.h"
 #include "slosh/slosh_session_q31.h"
 
 #include "signal_cleanup.hpp"
@@ -377,7 +378,6 @@ std::vector<CommandedSample> decode_outputs(const std::vector<slosh_link_frame> 
 std::vector<CommandedSample> decode_outputs_q31(const std::vector<slosh_link_frame> &frames,
                                                 const slosh_ctrl_q31_config &cfg)
 {
-    const int *L = cfg.lin_fmt.level_shift;
     std::vector<CommandedSample> out;
     for (size_t k = 0; k < frames.size(); ++k) {
         slosh_ctrl_q31_output q;
@@ -385,19 +385,7 @@ std::vector<CommandedSample> decode_outputs_q31(const std::vector<slosh_link_fra
         if (slosh_link_q31_get_output(&frames[k], &q, &tick) != SLOSH_OK) throw std::runtime_error("pil: bad output frame");
         CommandedSample s{};
         s.t = static_cast<double>(k + 1) * 1e-3;
-        for (int i = 0; i < 3; ++i) {
-            s.out.position[i] = std::ldexp(q.position[i], -L[0]);
-            s.out.velocity[i] = std::ldexp(q.velocity[i], -L[1]);
-            s.out.acceleration[i] = std::ldexp(q.acceleration[i], -L[2]);
-            s.out.omega[i] = std::ldexp(q.omega[i], -cfg.tilt.omega_shift);
-            s.out.domega[i] = std::ldexp(q.domega[i], -cfg.tilt.domega_shift);
-        }
-        for (int i = 0; i < 4; ++i) s.out.quat[i] = std::ldexp(q.quat[i], -30);
-        slosh_rotation_from_quat(s.out.quat, s.out.rot);
-        s.out.eta_pmd = std::ldexp(q.eta_pmd, -L[0]);
-        s.out.eta_pen = std::ldexp(q.eta_pen, -L[0]);
-        s.out.tilt = static_cast<double>(q.tilt) * 3.14159265358979323846 / 2147483648.0;
-        s.out.flags = q.flags;
+        slosh_qdesign_output_to_real(&cfg, &q, &s.out);
         out.push_back(s);
     }
     return out;

@@ -114,6 +114,12 @@ slosh_limits_q31 slosh_qdesign_limits(const slosh_limits *l, const slosh_fir_q31
  * slosh_qdesign_limits, tilt copied. */
 void slosh_qdesign_setpoint(const slosh_setpoint *sp, const slosh_ctrl_q31_config *c, slosh_setpoint_q31 *out);
 
+/* A fixed tick's output in SI units (the float tick's output struct): pose,
+ * rates, centre and gamma levels, heights, tilt, flags and active limits from
+ * the formats of the designed configuration c; rot from the quaternion. */
+void slosh_qdesign_output_to_real(const slosh_ctrl_q31_config *c, const slosh_ctrl_q31_output *q,
+                                  slosh_ctrl_output *out);
+
 /* round(v 2^shift) saturated to int32 (NaN gives 0): conversion of FIR samples. */
 int32_t slosh_qdesign_quantize(double v, int shift);
 
