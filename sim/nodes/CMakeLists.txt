@@ -1,0 +1,18 @@
+# LCM nodes of the simulation: the only code that includes LCM headers.
+#   slosh_sim_node_common   URL rules, waiting, message content checks (C, generated C types)
+#   slosh-ctrl-node-double / -float / -fixed   the controller tick of one build (C)
+add_library(slosh_sim_node_common STATIC node_common.c msg_check.c)
+target_include_directories(slosh_sim_node_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(slosh_sim_node_common PUBLIC slosh_lcm_c m)
+target_compile_options(slosh_sim_node_common PRIVATE -Wall -Wextra)
+
+# One controller node per build, from the same sources.
+function(slosh_add_ctrl_node name)
+  add_executable(${name} ctrl_node_main.c ctrl_node.c)
+  target_link_libraries(${name} PRIVATE slosh_sim_node_common ${ARGN})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
+slosh_add_ctrl_node(slosh-ctrl-node-double slosh_fw_f64)
+slosh_add_ctrl_node(slosh-ctrl-node-float slosh_fw_f32)
+slosh_add_ctrl_node(slosh-ctrl-node-fixed slosh_fw_design)
+target_compile_definitions(slosh-ctrl-node-fixed PRIVATE SLOSH_NODE_FIXED=1)
