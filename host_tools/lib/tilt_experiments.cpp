@@ -144,11 +144,18 @@ std::vector<TiltExperiment> tilt_paper_experiments()
     };
 }
 
-TiltResult run_tilt_experiment(const TiltExperiment &e, const slosh_container &container)
-{
-    TiltResult r;
-    r.exp = e;
+namespace {
+
+// The calibrated configuration and legs of an experiment (limits in cfg.lin, cfg.rot).
+struct Calibrated {
     slosh_ctrl_config cfg;
+    std::vector<Leg> legs;
+};
+
+Calibrated calibrate_experiment(const TiltExperiment &e, const slosh_container &container)
+{
+    Calibrated c;
+    slosh_ctrl_config &cfg = c.cfg;
     slosh_ctrl_config_default(&cfg, &container);
     // The calibrated acceleration limit can exceed the achieved peak (the
     // 2 pi/omega_1 stage averages it down), so the tilt bound is set wide; the
@@ -156,35 +163,61 @@ TiltResult run_tilt_experiment(const TiltExperiment &e, const slosh_container &c
     cfg.tilt_max = 1.4;
     PlannerFactory planners(cfg);
     // Translation limits: duration and peak |acc| of the whole path.
-    r.lin = calibrate(
+    const slosh_limits lin = calibrate(
         [&](const slosh_limits &l, double *d, double *p) { planner_profile(planners, legs_of(e.path, planners, l), false, l, 0, d, p); },
         e.duration, e.table_acc, 0.9 * SLOSH_G0);
-    const std::vector<Leg> legs = legs_of(e.path, planners, r.lin);
-    const long rot_start = legs.back().tick;
-    const double turn = std::fabs(legs.back().gamma);
+    c.legs = legs_of(e.path, planners, lin);
+    const long rot_start = c.legs.back().tick;
+    const double turn = std::fabs(c.legs.back().gamma);
+    slosh_limits rot;
     if (e.path == "line") {
         // The turn spans the whole move and peaks at the table value.
-        std::vector<Leg> rot_legs = {legs.back()};
-        r.rot = calibrate(
+        std::vector<Leg> rot_legs = {c.legs.back()};
+        rot = calibrate(
             [&](const slosh_limits &l, double *d, double *p) { planner_profile(planners, rot_legs, true, l, rot_start, d, p); },
             e.duration, e.table_rot, 1e300);
     } else {
         // A concentrated turn at the corner (the tool x axis follows the path
         // tangent): stages T1 = 2D, T2 = T3 = D with peak turn / (T1 T2) = table.
         const double D = std::sqrt(turn / (2 * e.table_rot));
-        r.rot = {turn / (2 * D), e.table_rot, e.table_rot / D, 0};
+        rot = {turn / (2 * D), e.table_rot, e.table_rot / D, 0};
     }
-    cfg.lin = r.lin;
-    cfg.rot = r.rot;
+    cfg.lin = lin;
+    cfg.rot = rot;
+    return c;
+}
+
+TiltScenario scenario_of(const Calibrated &c, TiltMode mode)
+{
+    TiltScenario s;
+    s.cfg = c.cfg;
+    s.cfg.centre_at_pendulum = (mode == TiltMode::pendulum);
+    s.cfg.centre_height = 0;
+    for (const Leg &l : c.legs) {
+        const slosh_setpoint sp{{l.target[0], l.target[1], l.target[2]}, l.gamma, c.cfg.lin, c.cfg.rot,
+                                mode == TiltMode::off ? 0 : 1};
+        s.setpoints.push_back({l.tick, sp});
+    }
+    return s;
+}
+
+}  // namespace
+
+TiltScenario tilt_experiment_scenario(const TiltExperiment &e, const slosh_container &container, TiltMode mode)
+{
+    return scenario_of(calibrate_experiment(e, container), mode);
+}
+
+TiltResult run_tilt_experiment(const TiltExperiment &e, const slosh_container &container)
+{
+    TiltResult r;
+    r.exp = e;
+    const Calibrated c = calibrate_experiment(e, container);
+    r.lin = c.cfg.lin;
+    r.rot = c.cfg.rot;
     for (int mode = 0; mode < 3; ++mode) {
-        cfg.centre_at_pendulum = (mode == 1);
-        cfg.centre_height = 0;
-        std::vector<TimedSetpoint> sps;
-        for (const Leg &l : legs) {
-            const slosh_setpoint sp{{l.target[0], l.target[1], l.target[2]}, l.gamma, r.lin, r.rot, mode == 0 ? 0 : 1};
-            sps.push_back({l.tick, sp});
-        }
-        const CommandedRun run = run_scenario(cfg, sps, 1.0);
+        const TiltScenario sc = scenario_of(c, static_cast<TiltMode>(mode));
+        const CommandedRun run = run_scenario(sc.cfg, sc.setpoints, 1.0);
         if (run.rejected)
             throw std::runtime_error("experiment setpoint rejected: " + e.path + ": " + slosh_status_str(run.reject_status));
         if (!run.finished) throw std::runtime_error("experiment did not come to rest within the time limit: " + e.path);

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "commanded_motion.hpp"
 #include "slosh/slosh_ctrl.h"
 
 namespace slosh {
@@ -44,6 +45,17 @@ struct TiltResult {
     double pmd_residual[3] = {0, 0, 0}, pen_residual[3] = {0, 0, 0};
     double max_tilt = 0;
 };
+
+// Uncompensated, compensated about the pendulum mass, compensated about the base centre.
+enum class TiltMode { off = 0, pendulum = 1, base = 2 };
+
+// One experiment's calibrated controller configuration and its timed
+// setpoints in one of the three modes (what run_tilt_experiment runs).
+struct TiltScenario {
+    slosh_ctrl_config cfg;
+    std::vector<TimedSetpoint> setpoints;
+};
+TiltScenario tilt_experiment_scenario(const TiltExperiment &e, const slosh_container &container, TiltMode mode);
 
 // Runs one experiment for a container (liquid and geometry, e.g. slosh_container_water).
 TiltResult run_tilt_experiment(const TiltExperiment &e, const slosh_container &container);
