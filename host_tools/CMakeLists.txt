@@ -26,6 +26,9 @@ add_library(slosh_host_lib STATIC
   lib/trace_output.cpp
   lib/validation.cpp
   lib/tilt_experiments.cpp
+  lib/sim_scenario.cpp
+  lib/child_process.cpp
+  lib/lcm_relay.cpp
   lib/line_scenario.cpp
   lib/ctrl_runner.cpp
   lib/commanded_motion.cpp

@@ -16,3 +16,11 @@ slosh_add_ctrl_node(slosh-ctrl-node-double slosh_fw_f64)
 slosh_add_ctrl_node(slosh-ctrl-node-float slosh_fw_f32)
 slosh_add_ctrl_node(slosh-ctrl-node-fixed slosh_fw_design)
 target_compile_definitions(slosh-ctrl-node-fixed PRIVATE SLOSH_NODE_FIXED=1)
+
+# The simulator: arm, tray, plant and the lockstep clock (C++, generated C types).
+add_library(slosh_sim_arm_node STATIC arm_sim_node.cpp)
+target_include_directories(slosh_sim_arm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(slosh_sim_arm_node PUBLIC slosh_sim_node_common slosh_sim_arm slosh_sim_plant slosh_host_lib)
+target_compile_options(slosh_sim_arm_node PRIVATE -Wall -Wextra)
+add_executable(slosh-arm-sim arm_sim_main.cpp)
+target_link_libraries(slosh-arm-sim PRIVATE slosh_sim_arm_node)
