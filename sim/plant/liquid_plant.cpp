@@ -223,7 +223,8 @@ PlantStatus LiquidPlant::integrate(size_t i, const slosh_excitation &ex1, double
         const double hs = last ? rest : h;
         if (hs < cfg_.h_min && !last) return fail;
         if (!have_k1) {
-            if (!rhs(tau, y, k1)) return eval_status == SLOSH_E_SINGULAR ? PlantStatus::Singular : PlantStatus::NonFinite;
+            // The committed state is finite: a failing derivative means it is out of the model's region.
+            if (!rhs(tau, y, k1)) return PlantStatus::Singular;
             have_k1 = true;
         }
         bool ok = true;
