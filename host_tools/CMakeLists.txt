@@ -29,6 +29,7 @@ add_library(slosh_host_lib STATIC
   lib/sim_scenario.cpp
   lib/child_process.cpp
   lib/lcm_relay.cpp
+  lib/sim_report.cpp
   lib/line_scenario.cpp
   lib/ctrl_runner.cpp
   lib/commanded_motion.cpp
@@ -46,6 +47,7 @@ add_executable(slosh
   cli/main.cpp
   cli/cli_args.cpp
   cli/cmd_params.cpp
+  cli/cmd_sim.cpp
   cli/cmd_estimate.cpp
   cli/cmd_validate.cpp
   cli/cmd_bench.cpp

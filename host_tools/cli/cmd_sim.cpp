@@ -1,0 +1,168 @@
+// cmd_sim.cpp - `slosh sim`: one run of the LCM simulation (relay, controller
+// node, arm simulator), its log, summary and plots.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "atomic_file.hpp"
+#include "child_process.hpp"
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "json.hpp"
+#include "lcm_relay.hpp"
+#include "motion_csv.hpp"
+#include "sim_report.hpp"
+#include "sim_scenario.hpp"
+#include "temp_dir.hpp"
+
+namespace slosh {
+
+const char *const kSimHelp =
+    "usage: slosh sim [--scenario line|planar|3d] [--build float|double|fixed] [--tilt on|off]\n"
+    "                 [--pivot-at-pendulum] [--containers N --spacing D] [--plant pmsd|pmd|pen]\n"
+    "                 [--batch K] [--realtime] [--fault NAME@TICK] --out-dir DIR\n"
+    "\n"
+    "Runs the simulation as separate processes talking LCM through the relay\n"
+    "(java lcm.lcm.TCPService on tcpq://127.0.0.1:PORT, a free port, loopback only):\n"
+    "the controller tick of the chosen build (slosh-ctrl-node-BUILD) and the simulated\n"
+    "Comau Smart-Six with the tray and the reference liquid plant (slosh-arm-sim: servo\n"
+    "dynamics, IK, PMSD N = 5 with an adaptive step at the actual tray motion, every\n"
+    "container), in lockstep (the simulator owns the clock). Scenarios: the tilt paper's\n"
+    "experiments (first row of each table): line (0.5 m with a 180 deg turn), planar, 3d.\n"
+    "Writes DIR/run.lcmlog (every message, simulation times), DIR/scenario.json,\n"
+    "DIR/summary.json, DIR/summary.md, and DIR/*.csv + plots (as `slosh log`).\n"
+    "\n"
+    "--tilt on compensates about the base centre, with --pivot-at-pendulum about the\n"
+    "first-mode pendulum mass. --batch K lets the controller stream K open-loop ticks\n"
+    "per step message (the arm state comes back per batch). --realtime paces the ticks\n"
+    "to the wall clock (latency figures in the summary). --fault ctrl-freeze@TICK stops\n"
+    "the controller process at TICK (the simulator must brake the arm and report it);\n"
+    "sim-vanish@TICK ends the simulator at TICK (the controller must brake to rest on its\n"
+    "own clock). With a fault the run succeeds when that response happened.\n"
+    "Every process started is ended by its pid on success, failure and Ctrl-C.\n"
+    "exit: 0 run finished (or the fault's response seen), 1 run failed, 2 bad input,\n"
+    "      3 run finished with a joint limit, unreachable pose or speed violation flagged\n";
+
+namespace {
+
+std::string exe_dir()
+{
+    std::error_code ec;
+    const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (ec) throw std::runtime_error("sim: cannot find the tool's own folder");
+    return p.parent_path().string();
+}
+
+std::string read_file(const std::string &path)
+{
+    std::ifstream f(path, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+}  // namespace
+
+int cmd_sim(const std::vector<std::string> &argv)
+{
+    CommandLine cl(kSimHelp);
+    std::string scenario_name = "line", build = "float", tilt = "on", out_dir, plant = "pmsd", fault;
+    bool pivot = false, realtime = false;
+    int containers = 1, batch = 1;
+    double spacing = 0.15;
+    cl.text("scenario", scenario_name, "NAME");
+    cl.text("build", build, "BUILD");
+    cl.text("tilt", tilt, "on|off");
+    cl.flag("pivot-at-pendulum", pivot);
+    cl.integer("containers", containers, 1, kSimMaxContainers, "N");
+    cl.number("spacing", spacing, "D", false);
+    cl.text("plant", plant, "MODEL");
+    cl.integer("batch", batch, 1, 100, "K");
+    cl.flag("realtime", realtime);
+    cl.text("fault", fault, "NAME@TICK");
+    cl.required("out-dir", out_dir, "DIR");
+    cl.parse(argv);
+    if (build != "float" && build != "double" && build != "fixed") throw UsageError("--build must be float, double or fixed");
+    if (tilt != "on" && tilt != "off") throw UsageError("--tilt must be on or off");
+    if (plant != "pmsd" && plant != "pmd" && plant != "pen") throw UsageError("--plant must be pmsd, pmd or pen");
+    if (!(spacing >= 0.0 && spacing <= 1.0)) throw UsageError("--spacing must be in 0..1 m");
+    if (scenario_name != "line" && scenario_name != "planar" && scenario_name != "3d")
+        throw UsageError("--scenario must be line, planar or 3d");
+    if (pivot && tilt == "off") throw UsageError("--pivot-at-pendulum needs --tilt on");
+    std::string fault_name;
+    long fault_tick = -1;
+    if (!fault.empty()) {
+        const size_t at = fault.find('@');
+        fault_name = fault.substr(0, at);
+        if (at == std::string::npos || (fault_name != "ctrl-freeze" && fault_name != "sim-vanish"))
+            throw UsageError("--fault must be ctrl-freeze@TICK or sim-vanish@TICK");
+        fault_tick = static_cast<long>(parse_number("fault", fault.substr(at + 1)));
+        if (fault_tick < 0 || fault_tick > 10000000) throw UsageError("--fault: TICK must be in 0..1e7");
+    }
+
+    SimScenario s = tilt_paper_sim_scenario(scenario_name, tilt == "on", pivot);
+    s.containers = containers;
+    s.spacing = spacing;
+    s.plant_model = plant;
+    s.batch = batch;
+    s.realtime = realtime;
+
+    OutputTransaction txn;
+    txn.folder("--out-dir", out_dir);
+    TempDir dir("slosh_sim_");
+    const std::string scen = dir.file("scenario.json"), report = dir.file("report.json"), log = dir.file("run.lcmlog");
+    write_file_atomic(scen, json_text(sim_scenario_json(s)));
+
+    const std::string bin = exe_dir();
+    const std::string shim = std::filesystem::weakly_canonical(bin + "/../lib/libslosh_relay_shim.so").string();
+    const std::string ctrl_exe = bin + "/slosh-ctrl-node-" + build, sim_exe = bin + "/slosh-arm-sim";
+    for (const std::string &p : {shim, ctrl_exe, sim_exe})
+        if (::access(p.c_str(), R_OK) != 0) throw std::runtime_error("sim: " + p + " missing (build the project)");
+
+    LcmRelay relay(shim, dir.file("relay.log"));
+    ChildProcess ctrl({ctrl_exe, "--url", relay.url(), "--start-timeout-s", "30"}, dir.file("ctrl.log"));
+    std::vector<std::string> sim_args = {sim_exe, "--url", relay.url(), "--scenario", scen, "--report", report, "--log", log};
+    if (fault_name == "ctrl-freeze") {
+        sim_args.insert(sim_args.end(), {"--freeze-ctrl-pid", std::to_string(ctrl.pid()), "--freeze-at-tick", std::to_string(fault_tick)});
+    } else if (fault_name == "sim-vanish") {
+        sim_args.insert(sim_args.end(), {"--vanish-at-tick", std::to_string(fault_tick)});
+    }
+    ChildProcess sim(sim_args, dir.file("sim.log"));
+    const double budget = 60.0 + 20.0 * s.max_seconds;
+    if (!sim.wait(budget)) {
+        sim.stop();
+        throw std::runtime_error("sim: the simulator did not finish within " + std::to_string(static_cast<int>(budget)) + " s");
+    }
+    // The controller ends by itself: DONE after the finish step, or its braked
+    // stop when the simulator vanished (silence + braking: a few seconds).
+    if (!ctrl.wait(fault_name == "sim-vanish" ? 60.0 : 10.0)) ctrl.stop();
+    const int sim_code = sim.exit_code(), ctrl_code = ctrl.exit_code();
+
+    if (::access(report.c_str(), R_OK) != 0)
+        throw std::runtime_error("sim: the simulator wrote no report (exit " + std::to_string(sim_code) + "): " + sim.log_tail(3));
+    SimRunInfo info;
+    info.scenario = s;
+    info.build = build;
+    info.tilt = tilt == "on";
+    info.pivot_at_pendulum = pivot;
+    info.fault = fault;
+    info.sim_exit = sim_code;
+    info.ctrl_exit = ctrl_code;
+    info.ctrl_log = ctrl.log_tail(4);
+    info.report = parse_json(read_file(report), "report.json");
+    const SimOutcome outcome = sim_outcome(info);
+
+    write_sim_outputs(txn, out_dir, info, outcome, log, scen);
+    txn.commit();
+    std::fputs(sim_summary_text(info, outcome).c_str(), stdout);
+    if (!outcome.ok) {
+        std::fprintf(stderr, "slosh sim: %s\n", outcome.message.c_str());
+        return 1;
+    }
+    return outcome.limits_flagged ? 3 : 0;
+}
+
+}  // namespace slosh
