@@ -3,12 +3,14 @@
 #                                outputs, the tick runner: uses the double firmware and the designer
 #   target/  slosh_host_target   the PIL bridge to a controller image under QEMU: uses lib
 #   cli/     slosh (executable)  the only place with argv, usage errors and exit codes: uses all
+#   robot/   slosh_robot         Comau Smart-Six kinematics and limits: Eigen only (robot/CMakeLists.txt)
 # Each folder's headers are visible only to the targets that link it, so lib
 # cannot include cli or target code, and firmware sees none of it.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 set(SLOSH_HOST_WARNINGS -Wall -Wextra -Wpedantic)
+add_subdirectory(robot)
 
 add_library(slosh_host_lib STATIC
   lib/motion_law.cpp

@@ -38,3 +38,6 @@ target_compile_definitions(test_golden PRIVATE
   SLOSH_GOLDEN_TICK_F32="$<TARGET_FILE:golden_tick_f32>"
   SLOSH_GOLDEN_TICK_Q31="$<TARGET_FILE:golden_tick_q31>"
   SLOSH_GOLDEN_ESTIMATOR="$<TARGET_FILE:golden_estimator>")
+
+# The arm kinematics library alone (Eigen only).
+slosh_add_gtest(test_robot_kinematics slosh_robot)
