@@ -3,6 +3,7 @@
 #   host/        the host library, the slosh tool end to end, the float build through its dump program
 #   golden/      committed output traces and their generators (diffed by host/test_golden)
 #   boundaries/  build-time checks that the folder rules hold (a wrong include fails)
+#   sim/         the simulation libraries (arm servo and the simulated arm)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -21,3 +22,4 @@ add_subdirectory(firmware)
 add_subdirectory(golden)
 add_subdirectory(host)
 add_subdirectory(boundaries)
+add_subdirectory(sim)

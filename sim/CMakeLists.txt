@@ -1,0 +1,2 @@
+# Simulation libraries (C++17, plain structs, no LCM), one folder per target.
+add_subdirectory(arm)
