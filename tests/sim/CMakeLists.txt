@@ -1,3 +1,5 @@
-# Simulation tests: the reference liquid plant against the double estimator
-# (paper paths from the host library) and analytic solutions.
+# Simulation tests: one program per module (arm servo, arm, liquid plant), and
+# the LCM nodes end to end.
+slosh_add_gtest(test_joint_servo slosh_sim_arm)
+slosh_add_gtest(test_arm_sim slosh_sim_arm)
 slosh_add_gtest(test_liquid_plant slosh_sim_plant slosh_host_lib)
