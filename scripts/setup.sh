@@ -6,6 +6,10 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev
+  liblcm-dev liblcm-bin liblcm-java default-jre-headless
+  libnlopt-dev libnlopt-cxx-dev
+  libosmesa6-dev
+  iproute2 util-linux
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   libpng-dev

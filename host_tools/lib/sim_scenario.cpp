@@ -1,6 +1,7 @@
 // sim_scenario.cpp - the simulation run description and its JSON form.
 #include "sim_scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tilt_experiments.hpp"
@@ -69,6 +70,18 @@ slosh_limits read_limits(const Json &o, const std::string &key, const std::strin
 
 }  // namespace
 
+void centre_workspace(SimScenario &s)
+{
+    double lo[3], hi[3];
+    for (int i = 0; i < 3; ++i) lo[i] = hi[i] = s.ctrl.initial_position[i];
+    for (const TimedSetpoint &t : s.setpoints)
+        for (int i = 0; i < 3; ++i) {
+            lo[i] = std::min(lo[i], t.sp.target[i]);
+            hi[i] = std::max(hi[i], t.sp.target[i]);
+        }
+    for (int i = 0; i < 3; ++i) s.workspace_origin[i] = kSimWorkspaceCentre[i] - 0.5 * (lo[i] + hi[i]);
+}
+
 SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool pivot_at_pendulum)
 {
     for (const TiltExperiment &e : tilt_paper_experiments()) {
@@ -81,6 +94,7 @@ SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool piv
         s.name = path;
         s.ctrl = t.cfg;
         s.setpoints = t.setpoints;
+        centre_workspace(s);
         return s;
     }
     throw InputError("no tilt-paper experiment on path " + path + " (line, planar, 3d)");
@@ -137,7 +151,8 @@ Json sim_scenario_json(const SimScenario &s)
                 {"answer_timeout", json_number(s.answer_timeout, "answer_timeout", 17)},
                 {"workspace_origin", vec(s.workspace_origin, 3)},
                 {"servo_bandwidth_hz", json_number(s.servo_bandwidth_hz, "servo_bandwidth_hz", 17)},
-                {"servo_delay_ticks", s.servo_delay_ticks}};
+                {"servo_delay_ticks", s.servo_delay_ticks},
+                {"servo_accel_time", json_number(s.servo_accel_time, "servo_accel_time", 17)}};
 }
 
 SimScenario sim_scenario_from_json(const Json &j, const std::string &name)
@@ -206,6 +221,9 @@ SimScenario sim_scenario_from_json(const Json &j, const std::string &name)
     if (!(s.servo_bandwidth_hz >= 0.5 && s.servo_bandwidth_hz <= 100))
         throw InputError(name + ": \"servo_bandwidth_hz\" must be in 0.5..100");
     s.servo_delay_ticks = static_cast<int>(integer(j, "servo_delay_ticks", name, 0, 50));
+    s.servo_accel_time = number(j, "servo_accel_time", name);
+    if (!(s.servo_accel_time >= 0.01 && s.servo_accel_time <= 2))
+        throw InputError(name + ": \"servo_accel_time\" must be in 0.01..2 s");
     return s;
 }
 

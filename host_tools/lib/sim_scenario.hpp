@@ -31,12 +31,21 @@ struct SimScenario {
     double workspace_origin[3] = {1.0, 0.0, 0.4};  // the controller's origin in the robot base frame [m]
     double servo_bandwidth_hz = 10.0;   // joint position loops (natural frequency)
     int servo_delay_ticks = 3;          // transport delay of the joint commands
+    double servo_accel_time = 0.1;      // s from rest to the published joint speed at the acceleration limit
 };
 
 // The tilt paper's experiment `path` (line, planar, 3d: its first row) as a
 // run, compensated about the pendulum mass (tilt on, pivot at pendulum),
 // about the base centre (tilt on, pivot off) or uncompensated (tilt off).
 SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool pivot_at_pendulum);
+
+// Where the arm reaches a 0.5 x 0.5 x 0.3 m box with the tray level at any
+// rotation about the vertical (robot base frame) [m].
+constexpr double kSimWorkspaceCentre[3] = {1.0, 0.0, 0.4};
+
+// Places the controller's origin so that the box around its initial position
+// and targets is centred on kSimWorkspaceCentre.
+void centre_workspace(SimScenario &s);
 
 // Container offsets in the tray frame, relative to the controlled container
 // (the first, at the tray origin): i * spacing along x.

@@ -280,6 +280,9 @@ private:
         ac.servo.delay_ticks = s_.servo_delay_ticks;
         ac.servo.dt = dt_;
         for (double &w : ac.servo.wn) w = 2 * M_PI * s_.servo_bandwidth_hz;
+        const auto &lim = robot::SmartSix::standard().limits();
+        for (size_t j = 0; j < 6; ++j) ac.servo.amax[j] = lim[j].vmax / s_.servo_accel_time;
+        cmd_pose_ = start;
         try {
             arm_ = std::make_unique<ArmSim>(robot::SmartSix::standard(), ac, start);
         } catch (const std::exception &e) {
@@ -403,7 +406,7 @@ private:
     }
 
     bool braking_ = false;
-    robot::Pose cmd_pose_;
+    robot::Pose cmd_pose_ = robot::Pose();
     Joints prev_cmd_{};
 
     // One tick of the arm and the plant with the commanded tray pose.
@@ -461,7 +464,7 @@ private:
             for (double v : a.actual.qd) vmax = std::max(vmax, std::fabs(v));
             r_.arm_stop_max_speed = std::max(r_.arm_stop_max_speed, vmax);
             if (i > s_.servo_delay_ticks + 2 && vmax < kAtRestSpeed) break;
-            robot::Pose hold = a.tray.pose;  // the actual pose: IK gives the actual joints back
+            const robot::Pose hold = cmd_pose_;  // the last command: the servo decelerates onto it
             advance(k + i, hold);
             ++r_.arm_stop_ticks;
             publish_states(k + i + 1);
@@ -481,6 +484,7 @@ private:
             if (opt_.vanish_at_tick >= 0 && k >= opt_.vanish_at_tick) {
                 fail(4, "stopped at tick " + std::to_string(k) + " (fault injection: simulator vanishes)");
                 r_.ticks = k;
+                r_.wall_seconds = slosh_node_now() - wall0;
                 return;
             }
             if (opt_.freeze_ctrl_at_tick >= 0 && k >= opt_.freeze_ctrl_at_tick && opt_.ctrl_pid > 0) {
@@ -506,8 +510,9 @@ private:
             slosh_step_t_publish(lcm_, SLOSH_CH_STEP, &step);
             if (log_) slosh_step_t_publish(log_, SLOSH_CH_STEP, &step);
             if (!wait_for([&] { return static_cast<long>(in_.outputs.size()) == count; }, s_.answer_timeout)) {
-                if (r_.failure.empty()) brake_arm(k);
                 r_.ticks = k;
+                r_.wall_seconds = slosh_node_now() - wall0;
+                if (r_.failure.empty()) brake_arm(k);
                 return;
             }
             latencies_.push_back(slosh_node_now() - sent);

@@ -1,0 +1,161 @@
+// test_sim_e2e.cpp - the LCM simulation end to end: `slosh sim` starts the
+// relay, a controller node and the simulator inside a fresh network namespace
+// (unshare -n, loopback only), and the summary's figures are checked against
+// the independent plant; two runs give the same decoded message sequence; the
+// fault runs give their documented responses.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+std::string out_root()
+{
+    char tmpl[] = "/tmp/slosh_sim_e2e_XXXXXX";
+    const char *d = ::mkdtemp(tmpl);
+    return d ? d : "/tmp";
+}
+
+// Runs `slosh sim ARGS --out-dir DIR` in a new network namespace; returns the exit code.
+int run_sim(const std::string &args, const std::string &dir)
+{
+    const std::string cmd = "unshare -n sh -c 'ip link set lo up && exec \"" SLOSH_CLI_PATH "\" sim " + args +
+                            " --out-dir \"" + dir + "\"' > \"" + dir + ".out\" 2>&1";
+    const int st = std::system(cmd.c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+nlohmann::json summary(const std::string &dir)
+{
+    std::ifstream f(dir + "/summary.json");
+    std::stringstream s;
+    s << f.rdbuf();
+    return nlohmann::json::parse(s.str());
+}
+
+std::string text_of(const std::string &path)
+{
+    std::ifstream f(path);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+// The (channel, payload) sequence of an LCM event log (format: sync 0xEDA1DA01,
+// event number, timestamp, channel length, data length, channel, data; all
+// big-endian). Receive times are left out: they are not part of a message.
+std::vector<std::pair<std::string, std::string>> decoded_events(const std::string &path)
+{
+    std::ifstream f(path, std::ios::binary);
+    std::vector<std::pair<std::string, std::string>> ev;
+    auto be = [&](int n) {
+        uint64_t v = 0;
+        for (int i = 0; i < n; ++i) v = (v << 8) | static_cast<uint8_t>(f.get());
+        return v;
+    };
+    while (f.peek() != EOF) {
+        if (be(4) != 0xEDA1DA01u) break;
+        be(8);
+        be(8);
+        const uint64_t cl = be(4), dl = be(4);
+        std::string ch(cl, '\0'), data(dl, '\0');
+        f.read(&ch[0], static_cast<std::streamsize>(cl));
+        f.read(&data[0], static_cast<std::streamsize>(dl));
+        if (!f) break;
+        ev.emplace_back(ch, data);
+    }
+    return ev;
+}
+
+class SimE2e : public ::testing::Test {
+protected:
+    static void SetUpTestSuite()
+    {
+        if (std::system("unshare -n true > /dev/null 2>&1") != 0) GTEST_SKIP() << "unshare -n is not available (needs root)";
+        if (::access("/usr/share/java/lcm.jar", R_OK) != 0) GTEST_SKIP() << "liblcm-java missing";
+    }
+};
+
+// The tilt paper's straight line (0.5 m, 180 deg) judged by the plant, not by
+// the controller's own prediction: compensated about the pendulum mass, the
+// plant's peak is at most 10 % of the uncompensated plant peak (the paper's
+// measured ratio is 2.8 / 12.1 = 23 %; the prediction gives 2.3 %).
+TEST_F(SimE2e, LineCompensationJudgedByThePlant)
+{
+    const std::string root = out_root();
+    ASSERT_EQ(run_sim("--scenario line --build float --tilt off", root + "/nc"), 0) << text_of(root + "/nc.out");
+    ASSERT_EQ(run_sim("--scenario line --build float --tilt on --pivot-at-pendulum", root + "/c"), 0) << text_of(root + "/c.out");
+    const auto nc = summary(root + "/nc"), c = summary(root + "/c");
+    const double plant_nc = nc["containers"][0]["plant_peak_m"], plant_c = c["containers"][0]["plant_peak_m"];
+    const double pred_nc = nc["containers"][0]["predicted_peak_m"];
+    EXPECT_GT(plant_nc, 0.015);  // the uncompensated move sloshes (prediction ~25 mm)
+    EXPECT_LE(plant_c, 0.10 * plant_nc) << plant_c << " vs " << plant_nc;
+    // The plant (PMSD N = 5, adaptive step, actual arm motion) and the float
+    // controller's PMD N = 3 on the commanded motion agree to 1 mm at the
+    // peak of the uncompensated move (measured 0.06 mm).
+    EXPECT_NEAR(plant_nc, pred_nc, 1e-3);
+    EXPECT_GT(nc["ticks"].get<long>(), 2000);
+    EXPECT_GT(nc["ticks_per_second"].get<double>(), 0);
+    // The arm follows: tracking error below 10 mm, no event flagged.
+    EXPECT_LT(nc["tracking"]["max_position_m"].get<double>(), 0.010);
+    EXPECT_EQ(nc["events"]["first_unreachable_tick"].get<long>(), -1);
+    EXPECT_EQ(nc["events"]["first_speed_over_tick"].get<long>(), -1);
+    EXPECT_EQ(nc["messages_rejected"].get<long>(), 0);
+}
+
+// Two runs of the same scenario give the same decoded message sequence.
+TEST_F(SimE2e, TwoRunsGiveTheSameMessages)
+{
+    const std::string root = out_root();
+    ASSERT_EQ(run_sim("--scenario line --build double --containers 2 --spacing 0.12", root + "/a"), 0) << text_of(root + "/a.out");
+    ASSERT_EQ(run_sim("--scenario line --build double --containers 2 --spacing 0.12", root + "/b"), 0) << text_of(root + "/b.out");
+    const auto a = decoded_events(root + "/a/run.lcmlog"), b = decoded_events(root + "/b/run.lcmlog");
+    ASSERT_GT(a.size(), 10000u);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].first, b[i].first) << "event " << i;
+        ASSERT_EQ(a[i].second, b[i].second) << "event " << i << " on " << a[i].first;
+    }
+    const auto s = summary(root + "/a");
+    ASSERT_EQ(s["containers"].size(), 2u);
+    EXPECT_GT(s["containers"][1]["plant_peak_m"].get<double>(), 0);
+    EXPECT_GT(s["containers"][1]["predicted_peak_m"].get<double>(), 0);
+}
+
+// A frozen controller (SIGSTOP at tick 600, mid-move): the simulator reports
+// it and brakes the arm; a vanished simulator: the controller's session times
+// out into its braked stop and the node exits 4. `slosh sim` exits 0 when the
+// documented response happened.
+TEST_F(SimE2e, FaultsGetTheirResponses)
+{
+    const std::string root = out_root();
+    ASSERT_EQ(run_sim("--scenario line --fault ctrl-freeze@600", root + "/f"), 0) << text_of(root + "/f.out");
+    const auto f = summary(root + "/f");
+    EXPECT_EQ(f["events"]["controller_silent_tick"].get<long>(), 600);
+    EXPECT_GT(f["events"]["arm_stop_ticks"].get<long>(), 0);
+    ASSERT_EQ(run_sim("--scenario line --fault sim-vanish@600", root + "/v"), 0) << text_of(root + "/v.out");
+    EXPECT_EQ(summary(root + "/v")["controller_exit"].get<int>(), 4);
+}
+
+TEST_F(SimE2e, BadInputIsRefused)
+{
+    const std::string root = out_root();
+    EXPECT_EQ(run_sim("--scenario moon", root + "/x"), 2);
+    EXPECT_EQ(run_sim("--containers 9", root + "/y"), 2);
+    EXPECT_EQ(run_sim("--fault ctrl-freeze@-3", root + "/z"), 2);
+    EXPECT_NE(::access((root + "/x/summary.json").c_str(), F_OK), 0);
+}
+
+}  // namespace
