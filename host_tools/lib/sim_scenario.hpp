@@ -41,7 +41,7 @@ SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool piv
 
 // Where the arm reaches a 0.5 x 0.5 x 0.3 m box with the tray level at any
 // rotation about the vertical (robot base frame) [m].
-constexpr double kSimWorkspaceCentre[3] = {1.0, 0.0, 0.4};
+constexpr double kSimWorkspaceCentre[3] = {0.925, 0.0, 0.70};
 
 // Places the controller's origin so that the box around its initial position
 // and targets is centred on kSimWorkspaceCentre.
