@@ -32,6 +32,7 @@ add_library(slosh_host_lib STATIC
   lib/child_process.cpp
   lib/lcm_relay.cpp
   lib/sim_report.cpp
+  lib/sim_plots.cpp
   lib/line_scenario.cpp
   lib/ctrl_runner.cpp
   lib/commanded_motion.cpp
@@ -50,6 +51,7 @@ add_executable(slosh
   cli/cli_args.cpp
   cli/cmd_params.cpp
   cli/cmd_sim.cpp
+  cli/cmd_log.cpp
   cli/cmd_estimate.cpp
   cli/cmd_validate.cpp
   cli/cmd_bench.cpp
@@ -60,5 +62,5 @@ add_executable(slosh
   cli/cmd_fixed_config.cpp
 )
 target_include_directories(slosh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(slosh PRIVATE slosh_host_target slosh_host_lib CLI11::CLI11)
+target_link_libraries(slosh PRIVATE slosh_host_target slosh_host_lib slosh_robot CLI11::CLI11)
 target_compile_options(slosh PRIVATE ${SLOSH_HOST_WARNINGS})

@@ -21,7 +21,7 @@
 namespace slosh {
 
 const char *const kSimHelp =
-    "usage: slosh sim [--scenario line|planar|3d] [--build float|double|fixed] [--tilt on|off]\n"
+    "usage: slosh sim [--scenario line|planar|3d] [--row 1..4] [--build float|double|fixed] [--tilt on|off]\n"
     "                 [--pivot-at-pendulum] [--containers N --spacing D] [--plant pmsd|pmd|pen]\n"
     "                 [--batch K] [--realtime] [--fault NAME@TICK] --out-dir DIR\n"
     "\n"
@@ -31,7 +31,8 @@ const char *const kSimHelp =
     "Comau Smart-Six with the tray and the reference liquid plant (slosh-arm-sim: servo\n"
     "dynamics, IK, PMSD N = 5 with an adaptive step at the actual tray motion, every\n"
     "container), in lockstep (the simulator owns the clock). Scenarios: the tilt paper's\n"
-    "experiments (first row of each table): line (0.5 m with a 180 deg turn), planar, 3d.\n"
+    "experiments: line (0.5 m with a 180 deg turn), planar, 3d; --row picks the table row\n"
+    "(1 the fastest, default; the fixed build's formats hold line rows 2-4, 3d rows 2-4).\n"
     "Writes DIR/run.lcmlog (every message, simulation times), DIR/scenario.json,\n"
     "DIR/summary.json, DIR/summary.md, and DIR/*.csv + plots (as `slosh log`).\n"
     "\n"
@@ -48,14 +49,6 @@ const char *const kSimHelp =
 
 namespace {
 
-std::string exe_dir()
-{
-    std::error_code ec;
-    const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (ec) throw std::runtime_error("sim: cannot find the tool's own folder");
-    return p.parent_path().string();
-}
-
 std::string read_file(const std::string &path)
 {
     std::ifstream f(path, std::ios::binary);
@@ -71,9 +64,10 @@ int cmd_sim(const std::vector<std::string> &argv)
     CommandLine cl(kSimHelp);
     std::string scenario_name = "line", build = "float", tilt = "on", out_dir, plant = "pmsd", fault;
     bool pivot = false, realtime = false;
-    int containers = 1, batch = 1;
+    int containers = 1, batch = 1, row = 1;
     double spacing = 0.15;
     cl.text("scenario", scenario_name, "NAME");
+    cl.integer("row", row, 1, 4, "ROW");
     cl.text("build", build, "BUILD");
     cl.text("tilt", tilt, "on|off");
     cl.flag("pivot-at-pendulum", pivot);
@@ -103,7 +97,7 @@ int cmd_sim(const std::vector<std::string> &argv)
         if (fault_tick < 0 || fault_tick > 10000000) throw UsageError("--fault: TICK must be in 0..1e7");
     }
 
-    SimScenario s = tilt_paper_sim_scenario(scenario_name, tilt == "on", pivot);
+    SimScenario s = tilt_paper_sim_scenario(scenario_name, tilt == "on", pivot, row);
     s.containers = containers;
     s.spacing = spacing;
     s.plant_model = plant;
@@ -116,7 +110,7 @@ int cmd_sim(const std::vector<std::string> &argv)
     const std::string scen = dir.file("scenario.json"), report = dir.file("report.json"), log = dir.file("run.lcmlog");
     write_file_atomic(scen, json_text(sim_scenario_json(s)));
 
-    const std::string bin = exe_dir();
+    const std::string bin = sim_tool_dir();
     const std::string shim = std::filesystem::weakly_canonical(bin + "/../lib/libslosh_relay_shim.so").string();
     const std::string ctrl_exe = bin + "/slosh-ctrl-node-" + build, sim_exe = bin + "/slosh-arm-sim";
     for (const std::string &p : {shim, ctrl_exe, sim_exe})
@@ -156,6 +150,7 @@ int cmd_sim(const std::vector<std::string> &argv)
     const SimOutcome outcome = sim_outcome(info);
 
     write_sim_outputs(txn, out_dir, info, outcome, log, scen);
+    if (info.report.value("ticks", 0L) > 0) export_run_tables(txn, "--out-dir", out_dir, log);
     txn.commit();
     std::fputs(sim_summary_text(info, outcome).c_str(), stdout);
     if (!outcome.ok) {

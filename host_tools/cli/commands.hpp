@@ -18,6 +18,7 @@ int cmd_experiments(const std::vector<std::string> &args);
 int cmd_pil(const std::vector<std::string> &args);
 int cmd_fixed_config(const std::vector<std::string> &args);
 int cmd_sim(const std::vector<std::string> &args);
+int cmd_log(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
@@ -29,5 +30,12 @@ extern const char *const kExperimentsHelp;
 extern const char *const kPilHelp;
 extern const char *const kFixedConfigHelp;
 extern const char *const kSimHelp;
+extern const char *const kLogHelp;
+
+class OutputTransaction;
+// The folder of the slosh executable (and of the node executables beside it).
+std::string sim_tool_dir();
+// Stages DIR/{heights,tracking,joints}.{csv,png} from a simulation log.
+void export_run_tables(OutputTransaction &txn, const std::string &what, const std::string &dir, const std::string &log);
 
 }  // namespace slosh

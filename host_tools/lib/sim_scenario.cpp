@@ -82,10 +82,11 @@ void centre_workspace(SimScenario &s)
     for (int i = 0; i < 3; ++i) s.workspace_origin[i] = kSimWorkspaceCentre[i] - 0.5 * (lo[i] + hi[i]);
 }
 
-SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool pivot_at_pendulum)
+SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool pivot_at_pendulum, int row)
 {
+    int seen = 0;
     for (const TiltExperiment &e : tilt_paper_experiments()) {
-        if (e.path != path) continue;
+        if (e.path != path || ++seen != row) continue;
         slosh_container c;
         slosh_container_water(&c, SLOSH_PAPER_RADIUS, SLOSH_PAPER_FILL_HEIGHT);
         const TiltMode mode = !tilt ? TiltMode::off : pivot_at_pendulum ? TiltMode::pendulum : TiltMode::base;
@@ -97,7 +98,8 @@ SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool piv
         centre_workspace(s);
         return s;
     }
-    throw InputError("no tilt-paper experiment on path " + path + " (line, planar, 3d)");
+    throw InputError("no tilt-paper experiment on path " + path + " row " + std::to_string(row) +
+                     " (paths line, planar, 3d; rows 1..4)");
 }
 
 std::vector<std::array<double, 3>> sim_container_offsets(const SimScenario &s)

@@ -34,10 +34,10 @@ struct SimScenario {
     double servo_accel_time = 0.1;      // s from rest to the published joint speed at the acceleration limit
 };
 
-// The tilt paper's experiment `path` (line, planar, 3d: its first row) as a
-// run, compensated about the pendulum mass (tilt on, pivot at pendulum),
+// The tilt paper's experiment `path` (line, planar, 3d) in table row `row`
+// (1..4, fastest first) as a run, compensated about the pendulum mass (tilt on, pivot at pendulum),
 // about the base centre (tilt on, pivot off) or uncompensated (tilt off).
-SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool pivot_at_pendulum);
+SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool pivot_at_pendulum, int row = 1);
 
 // Where the arm reaches a 0.5 x 0.5 x 0.3 m box with the tray level at any
 // rotation about the vertical (robot base frame) [m].

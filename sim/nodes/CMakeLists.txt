@@ -24,3 +24,8 @@ target_link_libraries(slosh_sim_arm_node PUBLIC slosh_sim_node_common slosh_sim_
 target_compile_options(slosh_sim_arm_node PRIVATE -Wall -Wextra)
 add_executable(slosh-arm-sim arm_sim_main.cpp)
 target_link_libraries(slosh-arm-sim PRIVATE slosh_sim_arm_node)
+
+# An LCM log of a run as CSV tables (used by `slosh log` and `slosh sim`).
+add_executable(slosh-log-export log_export_main.cpp)
+target_link_libraries(slosh-log-export PRIVATE slosh_sim_node_common)
+target_compile_options(slosh-log-export PRIVATE -Wall -Wextra)

@@ -8,4 +8,4 @@ slosh_add_gtest(test_liquid_plant slosh_sim_plant slosh_host_lib)
 slosh_add_gtest(test_sim_e2e)
 target_compile_definitions(test_sim_e2e PRIVATE SLOSH_CLI_PATH="$<TARGET_FILE:slosh>")
 add_dependencies(test_sim_e2e slosh slosh-arm-sim slosh-ctrl-node-double slosh-ctrl-node-float slosh-ctrl-node-fixed
-                 slosh_relay_shim)
+                 slosh_relay_shim slosh-log-export)
