@@ -6,16 +6,20 @@ target_include_directories(slosh_sim_node_common PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(slosh_sim_node_common PUBLIC slosh_lcm_c m)
 target_compile_options(slosh_sim_node_common PRIVATE -Wall -Wextra)
 
-# One controller node per build, from the same sources.
-function(slosh_add_ctrl_node name)
-  add_executable(${name} ctrl_node_main.c ctrl_node.c)
-  target_link_libraries(${name} PRIVATE slosh_sim_node_common ${ARGN})
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
+# One controller node per build, from the same sources (the node logic is a
+# library per build, so the double one can also run in-process over memq).
+function(slosh_add_ctrl_node build fw)
+  add_library(slosh_ctrl_node_${build} STATIC ctrl_node.c)
+  target_link_libraries(slosh_ctrl_node_${build} PUBLIC slosh_sim_node_common ${fw})
+  target_compile_options(slosh_ctrl_node_${build} PRIVATE -Wall -Wextra)
+  add_executable(slosh-ctrl-node-${build} ctrl_node_main.c)
+  target_link_libraries(slosh-ctrl-node-${build} PRIVATE slosh_ctrl_node_${build})
+  target_compile_options(slosh-ctrl-node-${build} PRIVATE -Wall -Wextra)
 endfunction()
-slosh_add_ctrl_node(slosh-ctrl-node-double slosh_fw_f64)
-slosh_add_ctrl_node(slosh-ctrl-node-float slosh_fw_f32)
-slosh_add_ctrl_node(slosh-ctrl-node-fixed slosh_fw_design)
-target_compile_definitions(slosh-ctrl-node-fixed PRIVATE SLOSH_NODE_FIXED=1)
+slosh_add_ctrl_node(double slosh_fw_f64)
+slosh_add_ctrl_node(float slosh_fw_f32)
+slosh_add_ctrl_node(fixed slosh_fw_design)
+target_compile_definitions(slosh_ctrl_node_fixed PRIVATE SLOSH_NODE_FIXED=1)
 
 # The simulator: arm, tray, plant and the lockstep clock (C++, generated C types).
 add_library(slosh_sim_arm_node STATIC arm_sim_node.cpp)
@@ -29,3 +33,7 @@ target_link_libraries(slosh-arm-sim PRIVATE slosh_sim_arm_node)
 add_executable(slosh-log-export log_export_main.cpp)
 target_link_libraries(slosh-log-export PRIVATE slosh_sim_node_common)
 target_compile_options(slosh-log-export PRIVATE -Wall -Wextra)
+
+# Where the simulation's time goes (figures, not a test).
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE slosh_sim_arm_node slosh_ctrl_node_double)
