@@ -2,8 +2,9 @@
 # Builds and runs the libFuzzer targets (clang, ASan + UBSan):
 #   link        the link frame parser and both payload codecs (fuzz_link_parser.c)
 #   motion_csv  the motion-CSV parser and the estimate pipeline (fuzz_motion_csv.cpp)
+#   lcm         decode + validate of every LCM message type of the simulation (fuzz_lcm_messages.c)
 # Usage: scripts/fuzz.sh [RUNS] [TARGET]   (RUNS default 10000000, TARGET link,
-# motion_csv or all, default all). Extra libFuzzer flags: FUZZ_FLAGS="...".
+# motion_csv, lcm or all, default all). Extra libFuzzer flags: FUZZ_FLAGS="...".
 # The committed seed corpora are tests/fuzz/corpus (link) and
 # tests/fuzz/corpus_motion_csv; new inputs go to build/fuzz/corpus_<target>
 # (merge them back with -merge=1 when they add coverage).
@@ -11,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 runs="${1:-10000000}"
 target="${2:-all}"
-case "$target" in link|motion_csv|all) ;; *) echo "unknown target '$target' (link, motion_csv, all)" >&2; exit 2;; esac
+case "$target" in link|motion_csv|lcm|all) ;; *) echo "unknown target '$target' (link, motion_csv, lcm, all)" >&2; exit 2;; esac
 flags=(-g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
 mkdir -p build/fuzz
 
@@ -42,6 +43,15 @@ build_motion_csv() {
     tests/fuzz/fuzz_motion_csv.cpp "${objs[@]}" -lm -o build/fuzz/fuzz_motion_csv
 }
 
+build_lcm() {
+  # The message types' C code from lcm-gen (as the CMake build generates it).
+  local gen=build/fuzz/lcm_gen
+  mkdir -p "$gen/lcmtypes"
+  lcm-gen -c --c-cpath "$gen" --c-hpath "$gen/lcmtypes" --cinclude lcmtypes lcm_types/*.lcm
+  clang "${flags[@]}" -std=c11 -I"$gen" -Isim/nodes tests/fuzz/fuzz_lcm_messages.c sim/nodes/msg_check.c \
+    "$gen"/slosh_*.c -llcm -lm -o build/fuzz/fuzz_lcm_messages
+}
+
 # run NAME MAX_LEN SEED_CORPUS
 run() {
   mkdir -p "build/fuzz/corpus_$1"
@@ -59,4 +69,9 @@ if [ "$target" = motion_csv ] || [ "$target" = all ]; then
   echo "=== fuzz_motion_csv, $runs runs"
   build_motion_csv
   run motion_csv motion_csv 4096 tests/fuzz/corpus_motion_csv
+fi
+if [ "$target" = lcm ] || [ "$target" = all ]; then
+  echo "=== fuzz_lcm_messages, $runs runs"
+  build_lcm
+  run lcm lcm_messages 50000 tests/fuzz/corpus_lcm
 fi

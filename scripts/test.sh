@@ -23,5 +23,6 @@ done
 echo "=== short fuzz pass of both targets (scripts/fuzz.sh for the long one)"
 bash scripts/fuzz.sh 200000 link
 bash scripts/fuzz.sh 20000 motion_csv
+bash scripts/fuzz.sh 200000 lcm
 echo "=== benchmark (figures only, not a test)"
 bash scripts/bench.sh --repeat 10
