@@ -17,6 +17,9 @@
 #include "sim_report.hpp"
 #include "sim_scenario.hpp"
 #include "temp_dir.hpp"
+#include "tilt_experiments.hpp"
+
+#include <cmath>
 
 namespace slosh {
 
@@ -43,6 +46,11 @@ const char *const kSimHelp =
     "the controller process at TICK (the simulator must brake the arm and report it);\n"
     "sim-vanish@TICK ends the simulator at TICK (the controller must brake to rest on its\n"
     "own clock). With a fault the run succeeds when that response happened.\n"
+    "--experiments runs the tilt paper's twelve experiments, each uncompensated and\n"
+    "compensated about the pendulum mass and about the base, through the simulation and\n"
+    "writes DIR/experiments.md|json: the controller's predicted peaks beside the plant's.\n"
+    "--relay-as-shipped starts the relay without the project's socket shim (Nagle's\n"
+    "algorithm on, all interfaces): for measuring it, inside `unshare -n` only.\n"
     "Every process started is ended by its pid on success, failure and Ctrl-C.\n"
     "exit: 0 run finished (or the fault's response seen), 1 run failed, 2 bad input,\n"
     "      3 run finished with a joint limit, unreachable pose or speed violation flagged\n";
@@ -55,6 +63,129 @@ std::string read_file(const std::string &path)
     std::stringstream s;
     s << f.rdbuf();
     return s.str();
+}
+
+}  // namespace
+
+namespace {
+
+// The executables of a run, beside the slosh tool.
+struct SimPrograms {
+    std::string shim, ctrl, sim;
+    explicit SimPrograms(const std::string &build, bool shim_on)
+    {
+        const std::string bin = sim_tool_dir();
+        shim = shim_on ? std::filesystem::weakly_canonical(bin + "/../lib/libslosh_relay_shim.so").string() : "";
+        ctrl = bin + "/slosh-ctrl-node-" + build;
+        sim = bin + "/slosh-arm-sim";
+        for (const std::string &p : {shim, ctrl, sim})
+            if (!p.empty() && ::access(p.c_str(), R_OK) != 0) throw std::runtime_error("sim: " + p + " missing (build the project)");
+    }
+};
+
+// One run through the relay: the controller node and the simulator started,
+// waited for and ended by pid; the log and scenario left in `dir`.
+SimRunInfo run_once(const SimScenario &s, const std::string &build, const std::string &fault, const SimPrograms &prog,
+                    const LcmRelay &relay, TempDir &dir, std::string *log_path, std::string *scenario_path)
+{
+    const std::string scen = dir.file("scenario.json"), report = dir.file("report.json"), log = dir.file("run.lcmlog");
+    ::unlink(report.c_str());
+    ::unlink(log.c_str());
+    write_file_atomic(scen, json_text(sim_scenario_json(s)));
+    const size_t at = fault.find('@');
+    const std::string fault_name = fault.substr(0, at), fault_tick = at == std::string::npos ? "" : fault.substr(at + 1);
+    ChildProcess ctrl({prog.ctrl, "--url", relay.url(), "--start-timeout-s", "30"}, dir.file("ctrl.log"));
+    std::vector<std::string> sim_args = {prog.sim, "--url", relay.url(), "--scenario", scen, "--report", report, "--log", log};
+    if (fault_name == "ctrl-freeze") {
+        sim_args.insert(sim_args.end(), {"--freeze-ctrl-pid", std::to_string(ctrl.pid()), "--freeze-at-tick", fault_tick});
+    } else if (fault_name == "sim-vanish") {
+        sim_args.insert(sim_args.end(), {"--vanish-at-tick", fault_tick});
+    }
+    ChildProcess sim(sim_args, dir.file("sim.log"));
+    const double budget = 60.0 + 20.0 * s.max_seconds;
+    if (!sim.wait(budget)) {
+        sim.stop();
+        throw std::runtime_error("sim: the simulator did not finish within " + std::to_string(static_cast<int>(budget)) + " s");
+    }
+    // The controller ends by itself: DONE after the finish step, or its braked
+    // stop when the simulator vanished (silence + braking: a few seconds).
+    if (!ctrl.wait(fault_name == "sim-vanish" ? 60.0 : 10.0)) ctrl.stop();
+    if (::access(report.c_str(), R_OK) != 0)
+        throw std::runtime_error("sim: the simulator wrote no report (exit " + std::to_string(sim.exit_code()) +
+                                 "): " + sim.log_tail(3));
+    SimRunInfo info;
+    info.scenario = s;
+    info.build = build;
+    info.tilt = !s.setpoints.empty() && s.setpoints.front().sp.tilt == 1;
+    info.pivot_at_pendulum = s.ctrl.centre_at_pendulum == 1;
+    info.fault = fault;
+    info.sim_exit = sim.exit_code();
+    info.ctrl_exit = ctrl.exit_code();
+    info.ctrl_log = ctrl.log_tail(4);
+    info.report = parse_json(read_file(report), "report.json");
+    *log_path = log;
+    *scenario_path = scen;
+    return info;
+}
+
+double plant_peak(const SimRunInfo &i) { return i.report["containers"][0]["plant_peak_m"].get<double>(); }
+double predicted_peak(const SimRunInfo &i) { return i.report["containers"][0]["predicted_peak_m"].get<double>(); }
+
+// The tilt paper's twelve experiments, uncompensated and compensated about the
+// pendulum mass and about the base centre, each through the simulation:
+// the controller's predicted peak beside the reference plant's.
+int run_experiments(const std::string &build, int batch, const std::string &out_dir, const SimPrograms &prog)
+{
+    OutputTransaction txn;
+    txn.folder("--out-dir", out_dir);
+    TempDir dir("slosh_sim_");
+    LcmRelay relay(prog.shim, dir.file("relay.log"));
+    std::string md =
+        "| path | T_e [s] | NC predicted / plant [mm] | C-pen predicted / plant [mm] | C-pen plant / NC plant | "
+        "C-base predicted / plant [mm] | C-base plant / NC plant | measured NC / C [mm] |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    Json rows = Json::array();
+    bool ok = true;
+    int row = 0;
+    std::string last_path;
+    for (const TiltExperiment &e : tilt_paper_experiments()) {
+        row = e.path == last_path ? row + 1 : 1;
+        last_path = e.path;
+        double pred[3], plant[3];
+        for (int mode = 0; mode < 3; ++mode) {
+            SimScenario s = tilt_paper_sim_scenario(e.path, mode != 0, mode == 1, row);
+            s.batch = batch;
+            std::string log, scen;
+            const SimRunInfo info = run_once(s, build, "", prog, relay, dir, &log, &scen);
+            const SimOutcome o = sim_outcome(info);
+            if (!o.ok) {
+                ok = false;
+                std::fprintf(stderr, "slosh sim: %s row %d mode %d: %s\n", e.path.c_str(), row, mode, o.message.c_str());
+                pred[mode] = plant[mode] = std::nan("");
+                continue;
+            }
+            pred[mode] = predicted_peak(info);
+            plant[mode] = plant_peak(info);
+        }
+        char b[512];
+        std::snprintf(b, sizeof b, "| %s | %.2f | %.2f / %.2f | %.2f / %.2f | %.1f %% | %.2f / %.2f | %.1f %% | %.1f / %.1f |\n",
+                      e.path.c_str(), e.duration, 1e3 * pred[0], 1e3 * plant[0], 1e3 * pred[1], 1e3 * plant[1],
+                      100 * plant[1] / plant[0], 1e3 * pred[2], 1e3 * plant[2], 100 * plant[2] / plant[0], e.table_eta_nc,
+                      e.table_eta_c);
+        md += b;
+        std::fputs(b, stdout);
+        std::fflush(stdout);
+        if (std::isfinite(plant[0]) && std::isfinite(plant[1]) && std::isfinite(plant[2]))
+            rows.push_back(Json{{"path", e.path},
+                                {"duration_s", e.duration},
+                                {"predicted_peak_m", {pred[0], pred[1], pred[2]}},
+                                {"plant_peak_m", {plant[0], plant[1], plant[2]}}});
+    }
+    txn.stream("--out-dir", out_dir + "/experiments.md") << md;
+    txn.stream("--out-dir", out_dir + "/experiments.json")
+        << json_text(Json{{"build", build}, {"modes", {"uncompensated", "pivot at the pendulum", "pivot at the base"}}, {"rows", rows}});
+    txn.commit();
+    return ok ? 0 : 1;
 }
 
 }  // namespace
@@ -77,6 +208,9 @@ int cmd_sim(const std::vector<std::string> &argv)
     cl.integer("batch", batch, 1, 100, "K");
     cl.flag("realtime", realtime);
     cl.text("fault", fault, "NAME@TICK");
+    bool experiments = false, relay_as_shipped = false;
+    cl.flag("experiments", experiments);
+    cl.flag("relay-as-shipped", relay_as_shipped);
     cl.required("out-dir", out_dir, "DIR");
     cl.parse(argv);
     if (build != "float" && build != "double" && build != "fixed") throw UsageError("--build must be float, double or fixed");
@@ -95,6 +229,7 @@ int cmd_sim(const std::vector<std::string> &argv)
             throw UsageError("--fault must be ctrl-freeze@TICK or sim-vanish@TICK");
         fault_tick = static_cast<long>(parse_number("fault", fault.substr(at + 1)));
         if (fault_tick < 0 || fault_tick > 10000000) throw UsageError("--fault: TICK must be in 0..1e7");
+        fault = fault_name + "@" + std::to_string(fault_tick);
     }
 
     SimScenario s = tilt_paper_sim_scenario(scenario_name, tilt == "on", pivot, row);
@@ -104,49 +239,14 @@ int cmd_sim(const std::vector<std::string> &argv)
     s.batch = batch;
     s.realtime = realtime;
 
+    const SimPrograms prog(build, !relay_as_shipped);
+    if (experiments) return run_experiments(build, batch, out_dir, prog);
     OutputTransaction txn;
     txn.folder("--out-dir", out_dir);
     TempDir dir("slosh_sim_");
-    const std::string scen = dir.file("scenario.json"), report = dir.file("report.json"), log = dir.file("run.lcmlog");
-    write_file_atomic(scen, json_text(sim_scenario_json(s)));
-
-    const std::string bin = sim_tool_dir();
-    const std::string shim = std::filesystem::weakly_canonical(bin + "/../lib/libslosh_relay_shim.so").string();
-    const std::string ctrl_exe = bin + "/slosh-ctrl-node-" + build, sim_exe = bin + "/slosh-arm-sim";
-    for (const std::string &p : {shim, ctrl_exe, sim_exe})
-        if (::access(p.c_str(), R_OK) != 0) throw std::runtime_error("sim: " + p + " missing (build the project)");
-
-    LcmRelay relay(shim, dir.file("relay.log"));
-    ChildProcess ctrl({ctrl_exe, "--url", relay.url(), "--start-timeout-s", "30"}, dir.file("ctrl.log"));
-    std::vector<std::string> sim_args = {sim_exe, "--url", relay.url(), "--scenario", scen, "--report", report, "--log", log};
-    if (fault_name == "ctrl-freeze") {
-        sim_args.insert(sim_args.end(), {"--freeze-ctrl-pid", std::to_string(ctrl.pid()), "--freeze-at-tick", std::to_string(fault_tick)});
-    } else if (fault_name == "sim-vanish") {
-        sim_args.insert(sim_args.end(), {"--vanish-at-tick", std::to_string(fault_tick)});
-    }
-    ChildProcess sim(sim_args, dir.file("sim.log"));
-    const double budget = 60.0 + 20.0 * s.max_seconds;
-    if (!sim.wait(budget)) {
-        sim.stop();
-        throw std::runtime_error("sim: the simulator did not finish within " + std::to_string(static_cast<int>(budget)) + " s");
-    }
-    // The controller ends by itself: DONE after the finish step, or its braked
-    // stop when the simulator vanished (silence + braking: a few seconds).
-    if (!ctrl.wait(fault_name == "sim-vanish" ? 60.0 : 10.0)) ctrl.stop();
-    const int sim_code = sim.exit_code(), ctrl_code = ctrl.exit_code();
-
-    if (::access(report.c_str(), R_OK) != 0)
-        throw std::runtime_error("sim: the simulator wrote no report (exit " + std::to_string(sim_code) + "): " + sim.log_tail(3));
-    SimRunInfo info;
-    info.scenario = s;
-    info.build = build;
-    info.tilt = tilt == "on";
-    info.pivot_at_pendulum = pivot;
-    info.fault = fault;
-    info.sim_exit = sim_code;
-    info.ctrl_exit = ctrl_code;
-    info.ctrl_log = ctrl.log_tail(4);
-    info.report = parse_json(read_file(report), "report.json");
+    LcmRelay relay(prog.shim, dir.file("relay.log"));
+    std::string log, scen;
+    const SimRunInfo info = run_once(s, build, fault, prog, relay, dir, &log, &scen);
     const SimOutcome outcome = sim_outcome(info);
 
     write_sim_outputs(txn, out_dir, info, outcome, log, scen);
