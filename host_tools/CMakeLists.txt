@@ -2,6 +2,7 @@
 #   lib/     slosh_host_lib      motion, CSV, paper paths, estimate runs, validation, plots, atomic
 #                                outputs, the tick runner: uses the double firmware and the designer
 #   target/  slosh_host_target   the PIL bridge to a controller image under QEMU: uses lib
+#   planner/ slosh_planner_lib   the offline time-optimal planner: the only NLopt user; uses lib
 #   cli/     slosh (executable)  the only place with argv, usage errors and exit codes: uses all
 # Each folder's headers are visible only to the targets that link it, so lib
 # cannot include cli or target code, and firmware sees none of it.
@@ -39,6 +40,19 @@ target_include_directories(slosh_host_target PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(slosh_host_target PUBLIC slosh_host_lib)
 target_compile_options(slosh_host_target PRIVATE ${SLOSH_HOST_WARNINGS})
 
+find_package(NLopt CONFIG REQUIRED)
+add_library(slosh_planner_lib STATIC
+  planner/planner_bspline.cpp
+  planner/planner_path.cpp
+  planner/planner_problem.cpp
+  planner/planner_verify.cpp
+  planner/planner.cpp
+  planner/planner_output.cpp
+)
+target_include_directories(slosh_planner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/planner)
+target_link_libraries(slosh_planner_lib PUBLIC slosh_host_lib PRIVATE NLopt::nlopt)
+target_compile_options(slosh_planner_lib PRIVATE ${SLOSH_HOST_WARNINGS})
+
 add_executable(slosh
   cli/main.cpp
   cli/cli_args.cpp
@@ -51,7 +65,8 @@ add_executable(slosh
   cli/cmd_experiments.cpp
   cli/cmd_pil.cpp
   cli/cmd_fixed_config.cpp
+  cli/cmd_plan.cpp
 )
 target_include_directories(slosh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(slosh PRIVATE slosh_host_target slosh_host_lib CLI11::CLI11)
+target_link_libraries(slosh PRIVATE slosh_planner_lib slosh_host_target slosh_host_lib CLI11::CLI11)
 target_compile_options(slosh PRIVATE ${SLOSH_HOST_WARNINGS})

@@ -17,6 +17,7 @@ int cmd_online(const std::vector<std::string> &args);
 int cmd_experiments(const std::vector<std::string> &args);
 int cmd_pil(const std::vector<std::string> &args);
 int cmd_fixed_config(const std::vector<std::string> &args);
+int cmd_plan(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
@@ -27,5 +28,6 @@ extern const char *const kOnlineHelp;
 extern const char *const kExperimentsHelp;
 extern const char *const kPilHelp;
 extern const char *const kFixedConfigHelp;
+extern const char *const kPlanHelp;
 
 }  // namespace slosh

@@ -27,6 +27,7 @@ const char *const kUsage =
     "  experiments the tilt paper's three experiments, with and without compensation\n"
     "  pil        the Cortex-M4F controller image (float or fixed) in the loop under QEMU\n"
     "  fixed-config the fixed-point images' designed configuration, as C source\n"
+    "  plan       offline time-optimal motion law on an assigned path (NLopt), verified by PMD N = 3\n"
     "exit codes: 0 success, 1 runtime failure, 2 bad input\n"
     "outputs: all of a command's files are written together, only if it succeeds; an output that\n"
     "is an input, a folder or a symbolic link (never written through) is refused with exit code 2\n";
@@ -48,7 +49,8 @@ int main(int argc, char **argv)
     };
     const Entry entries[] = {{"params", cmd_params},       {"estimate", cmd_estimate}, {"validate", cmd_validate},
                              {"bench", cmd_bench},         {"demo", cmd_demo},         {"online", cmd_online},
-                             {"experiments", cmd_experiments}, {"pil", cmd_pil},   {"fixed-config", cmd_fixed_config}};
+                             {"experiments", cmd_experiments}, {"pil", cmd_pil},   {"fixed-config", cmd_fixed_config},
+                             {"plan", cmd_plan}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;
         try {

@@ -1,0 +1,192 @@
+// cmd_plan.cpp - `slosh plan`: the offline time-optimal motion law on an assigned path.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "atomic_file.hpp"
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "file_names.hpp"
+#include "planner.hpp"
+#include "planner_output.hpp"
+#include "planner_verify.hpp"
+#include "text_escape.hpp"
+
+namespace slosh {
+
+const char *const kPlanHelp =
+    "usage: slosh plan --path line|arch|bspline [--length L --direction x|y|z|X,Y,Z]\n"
+    "                  [--arch-radius r --arch-gamma DEG] [--bspline FILE.json]\n"
+    "                  [--radius R --height H] --eta-max ETA [--model lp|pmd] [--jerk-weight K]\n"
+    "                  [--jerk-max U] [--containers N --spacing IC --constrain all|ec|ic-ec\n"
+    "                  --theta0-deg A --theta-end-deg B --tray-offset DX,DY] --out-dir DIR [--plot]\n"
+    "\n"
+    "Plans the time-optimal rest-to-rest law s(t) along an assigned path of the tray origin O'\n"
+    "(minimum t_end + K int jerk^2 dt, |jerk| <= U) that keeps the sloshing height of the chosen\n"
+    "containers below ETA during the motion and below 0.2 ETA after it (thesis eq. 3.13).\n"
+    "  --path line     straight line of --length L [m] from the origin along --direction\n"
+    "  --path arch     semicircle of radius r (diameter 2r on x from the origin), its plane turned\n"
+    "                  by --arch-gamma degrees about x (90: vertical)\n"
+    "  --path bspline  {\"degree\": 3..7, \"control_points\": [[x,y,z],...], \"knots\": [...] optional}\n"
+    "  --model         lp: linearised mode 1 + forced-vortex term (thesis L_p, default);\n"
+    "                  pmd: the nonlinear paraboloidal mass-damper, --pmd-modes N (default 3)\n"
+    "  --containers N  in a row on the tray's x' axis at --spacing [m], centred on O' (+ --tray-offset);\n"
+    "                  the tray turns about z from --theta0-deg to --theta-end-deg linearly in s;\n"
+    "                  --constrain ic-ec (default: containers 1 and N), ec (N only) or all\n"
+    "  --algorithm     slsqp (default), auglag-lbfgs or mma; --single-start: the quintic start only;\n"
+    "  --law-points N  control points of the law's degree-5 B-spline (8..50, default 20)\n"
+    "Every plan is re-simulated for every container by the nonlinear PMD (N = 3, RK4 at 1 kHz); if\n"
+    "a verified peak exceeds ETA (or the residual 0.2 ETA), the planning limit is tightened by the\n"
+    "ratio found and the law solved again (plan.json reports how often and by how much).\n"
+    "Writes DIR/plan.json, DIR/law.csv (t,s,ds,dds,ddds and the tray pose at 1 kHz),\n"
+    "DIR/container_<i>.csv (motion CSVs for slosh estimate --motion) and with --plot DIR/heights.png.\n"
+    "Limits no law meets within 60 s, a degenerate spline or bad numbers: exit code 2, no files.\n";
+
+namespace {
+
+planner::Vec3 parse_direction(const std::string &s)
+{
+    if (s == "x") return {1, 0, 0};
+    if (s == "y") return {0, 1, 0};
+    if (s == "z") return {0, 0, 1};
+    if (s == "-x") return {-1, 0, 0};
+    if (s == "-y") return {0, -1, 0};
+    if (s == "-z") return {0, 0, -1};
+    const std::vector<double> v = parse_number_list("direction", s, 3, "X,Y,Z");
+    return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+int cmd_plan(const std::vector<std::string> &argv)
+{
+    using namespace planner;
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    CommandLine cl(kPlanHelp);
+    const ContainerOptions container(cl);
+    std::string path_kind, direction = "x", bspline, model = "lp", constrain = "ic-ec", out_dir,
+                algorithm = "slsqp", offset = "0,0";
+    double length = 0.5, arch_radius = 0.4, arch_gamma = 90, eta_max = 0, jerk_weight = 1e-3, jerk_max = 0,
+           spacing = 0.15, theta0 = 0, theta_end = 0;
+    int containers = 1, pmd_modes = 3, law_points = 20;
+    bool plot = false, single = false;
+    cl.required("path", path_kind, "line|arch|bspline");
+    const CLI::Option *o_len = cl.number("length", length, "L", true);
+    const CLI::Option *o_dir = cl.text("direction", direction, "x|y|z|X,Y,Z");
+    const CLI::Option *o_ar = cl.number("arch-radius", arch_radius, "r", true);
+    const CLI::Option *o_ag = cl.number("arch-gamma", arch_gamma, "DEG", false);
+    const CLI::Option *o_bs = cl.text("bspline", bspline, "FILE");
+    const CLI::Option *o_eta = cl.number("eta-max", eta_max, "ETA", true, "required");
+    cl.text("model", model, "lp|pmd");
+    const CLI::Option *o_modes = cl.integer("pmd-modes", pmd_modes, 1, 5, "N");
+    cl.number("jerk-weight", jerk_weight, "K", false);
+    const CLI::Option *o_jmax = cl.number("jerk-max", jerk_max, "U", true, "none");
+    cl.integer("containers", containers, 1, 16, "N");
+    cl.number("spacing", spacing, "IC", true);
+    cl.text("constrain", constrain, "all|ec|ic-ec");
+    cl.number("theta0-deg", theta0, "A", false);
+    const CLI::Option *o_te = cl.number("theta-end-deg", theta_end, "B", false, "theta0");
+    cl.text("tray-offset", offset, "DX,DY");
+    cl.text("algorithm", algorithm, "NAME");
+    cl.integer("law-points", law_points, 8, 50, "N");
+    cl.flag("single-start", single);
+    cl.required("out-dir", out_dir, "DIR");
+    cl.flag("plot", plot);
+    cl.parse(argv);
+    if (!given(o_eta)) throw UsageError("--eta-max is required");
+
+    PlanSpec spec;
+    spec.container = container.params(3).container;
+    if (!(eta_max < spec.container.fill_height))
+        throw UsageError("--eta-max must be below the fill height --height (no model stands for more)");
+    spec.eta_max = eta_max;
+    if (model == "lp") spec.model = PlanModel::Lp;
+    else if (model == "pmd") spec.model = PlanModel::Pmd;
+    else throw UsageError("--model: lp or pmd, got '" + printable(model) + "'");
+    if (given(o_modes) && spec.model != PlanModel::Pmd) throw UsageError("--pmd-modes goes with --model pmd");
+    spec.pmd_modes = pmd_modes;
+    if (jerk_weight < 0) throw UsageError("--jerk-weight must be >= 0");
+    spec.jerk_weight = jerk_weight;
+    if (given(o_jmax)) spec.jerk_max = jerk_max;
+    spec.tray.n_containers = containers;
+    spec.tray.spacing = spacing;
+    spec.tray.theta0 = theta0 * kDeg;
+    spec.tray.theta_end = (given(o_te) ? theta_end : theta0) * kDeg;
+    const std::vector<double> off = parse_number_list("tray-offset", offset, 2, "DX,DY");
+    spec.tray.offset_x = off[0];
+    spec.tray.offset_y = off[1];
+    if (constrain == "all") spec.constrain = Constrain::All;
+    else if (constrain == "ec") spec.constrain = Constrain::Ec;
+    else if (constrain == "ic-ec") spec.constrain = Constrain::IcEc;
+    else throw UsageError("--constrain: all, ec or ic-ec, got '" + printable(constrain) + "'");
+    spec.law_points = law_points;
+    SolveOptions opt;
+    if (algorithm == "auglag-lbfgs") opt.algorithm = Algorithm::AuglagLbfgs;
+    else if (algorithm == "slsqp") opt.algorithm = Algorithm::Slsqp;
+    else if (algorithm == "mma") opt.algorithm = Algorithm::Mma;
+    else throw UsageError("--algorithm: auglag-lbfgs, slsqp or mma, got '" + printable(algorithm) + "'");
+    opt.multi_start = !single;
+
+    const bool line = path_kind == "line", arch = path_kind == "arch", spline = path_kind == "bspline";
+    if (!line && !arch && !spline) throw UsageError("--path: line, arch or bspline, got '" + printable(path_kind) + "'");
+    if ((given(o_len) || given(o_dir)) && !line) throw UsageError("--length and --direction go with --path line");
+    if ((given(o_ar) || given(o_ag)) && !arch) throw UsageError("--arch-radius and --arch-gamma go with --path arch");
+    if (given(o_bs) != spline) throw UsageError("--path bspline needs --bspline FILE (and only it)");
+
+    OutputTransaction txn;
+    if (spline) {
+        check_file_name("--bspline", bspline);
+        txn.input(bspline);
+    }
+    try {
+        if (line) spec.path = Path::line(length, parse_direction(direction));
+        else if (arch) spec.path = Path::arch(arch_radius, arch_gamma * kDeg);
+        else spec.path = read_spline_file(bspline);
+    } catch (const PathError &e) {
+        throw UsageError(std::string("--path ") + path_kind + ": " + e.what());
+    }
+
+    const PlanResult r = plan(spec, opt);
+    if (!r.verified) {
+        double worst = 0;
+        for (const auto &c : r.containers) worst = std::fmax(worst, c.verified_peak);
+        throw std::runtime_error("the plan still exceeds the limits after " + std::to_string(r.tightenings) +
+                                 " tightenings (verified peak " + std::to_string(worst * 1e3) + " mm); nothing written");
+    }
+    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
+    const double rate = opt.verify_rate;
+
+    txn.folder("--out-dir", out_dir);
+    const std::string dir = out_dir + "/";
+    txn.stream("plan.json", dir + "plan.json") << json_text(plan_json(spec, opt, r));
+    write_law_csv(txn.stream("law.csv", dir + "law.csv"), p, r.x.data(), rate);
+    for (int i = 0; i < containers; ++i) {
+        const std::string name = "container_" + std::to_string(i + 1) + ".csv";
+        write_motion_csv(txn.stream(name, dir + name), container_motion(p, r.x.data(), i, rate));
+    }
+    if (plot) plot_heights(txn.file("heights.png", dir + "heights.png"), p, r.x.data(), rate);
+    txn.commit();
+
+    std::printf("path: %s; %d container(s), model %s, eta_lim %.2f mm, k = %g\n", spec.path.describe().c_str(),
+                containers, plan_model_name(spec.model), eta_max * 1e3, jerk_weight);
+    std::printf("t_end = %.4f s, cost = %.4f, solve %.3f s, %d evaluations, %s, grid %d steps\n", r.t_end, r.cost,
+                r.solve_seconds, r.evaluations, algorithm_name(opt.algorithm), r.steps);
+    if (r.tightenings > 0)
+        std::printf("tightened %d time(s): planning limit %.2f mm (%.2f %% of eta_lim); first solve t_end = %.4f s, "
+                    "verified peak %.2f mm\n",
+                    r.tightenings, r.eta_plan * 1e3, 100.0 * r.eta_plan / eta_max, r.round_t_end[0],
+                    r.round_peak[0] * 1e3);
+    std::printf("%-9s %-5s %12s %12s %12s %12s\n", "container", "cons", "planned[mm]", "verified[mm]",
+                "margin[mm]", "residual[mm]");
+    for (size_t i = 0; i < r.containers.size(); ++i) {
+        const ContainerReport &c = r.containers[i];
+        std::printf("%-9zu %-5s %12.3f %12.3f %12.3f %12.3f\n", i + 1, c.constrained ? "yes" : "no",
+                    c.planned_peak * 1e3, c.verified_peak * 1e3, (eta_max - c.verified_peak) * 1e3,
+                    c.verified_residual * 1e3);
+    }
+    std::printf("wrote %s (plan.json, law.csv, container_1..%d.csv%s)\n", printable(out_dir).c_str(), containers,
+                plot ? ", heights.png" : "");
+    return 0;
+}
+
+}  // namespace slosh

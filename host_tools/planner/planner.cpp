@@ -1,0 +1,253 @@
+// planner.cpp - NLopt solves, multi-start and verification (see header).
+#include "planner.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "motion_law.hpp"
+#include "planner_verify.hpp"
+
+namespace slosh {
+namespace planner {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMinDuration = 0.02, kMaxDuration = 60.0;
+constexpr double kFeasibleTol = 1e-4;  // scaled constraint: 0.01 % of a limit
+
+// Initial laws s(tau), rest to rest (the thesis' s_input candidates, section 3.3.1).
+double shape_quintic(double t) { return t * t * t * (10.0 + t * (-15.0 + 6.0 * t)); }
+double shape_poly7(double t) { return t * t * t * t * (35.0 + t * (-84.0 + t * (70.0 - 20.0 * t))); }
+double shape_trapezoid(double t) { return ModifiedTrapezoid(1.0).at(t).s; }
+double shape_cycloid(double t) { return t - std::sin(2.0 * kPi * t) / (2.0 * kPi); }
+
+struct Shape {
+    const char *name;
+    double (*fn)(double);
+};
+const Shape kShapes[] = {{"poly5", shape_quintic},
+                         {"poly7", shape_poly7},
+                         {"modified-trapezoid", shape_trapezoid},
+                         {"cycloidal", shape_cycloid}};
+
+int grid_steps(double t, double step) { return std::clamp(static_cast<int>(std::ceil(t / step)), 60, 2000); }
+
+// Shortest duration at which `shape` meets every planning constraint (to 0.5 %).
+double feasible_duration(const PlanSpec &spec, double eta_plan, double res_plan, double (*shape)(double),
+                         double step)
+{
+    auto ok = [&](double T) {
+        const PlanProblem p(spec, eta_plan, res_plan, grid_steps(T, step));
+        const std::vector<double> x = p.fit(shape, T);
+        return p.max_constraint(x.data()) <= 0.0;
+    };
+    double hi = 0.25;
+    while (!ok(hi)) {
+        hi *= 2.0;
+        if (hi > kMaxDuration)
+            throw PlanInfeasible("no motion law of up to " + std::to_string(static_cast<int>(kMaxDuration)) +
+                                 " s keeps the limits on this path (eta, residual or jerk limit too tight)");
+    }
+    double lo = hi / 2.0;
+    if (hi == 0.25) lo = kMinDuration;
+    while (hi - lo > 0.005 * hi) {
+        const double mid = 0.5 * (lo + hi);
+        (ok(mid) ? hi : lo) = mid;
+    }
+    return hi;
+}
+
+struct Counted {
+    const PlanProblem *p;
+    int evals = 0;
+};
+
+double objective(unsigned, const double *x, double *grad, void *data)
+{
+    Counted *c = static_cast<Counted *>(data);
+    ++c->evals;
+    return c->p->cost(x, grad);
+}
+
+void mconstraint(unsigned, double *result, unsigned, const double *x, double *grad, void *data)
+{
+    static_cast<Counted *>(data)->p->constraints(x, result, grad);
+}
+
+const char *result_name(nlopt::result r)
+{
+    switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "stopval";
+    case nlopt::FTOL_REACHED: return "ftol";
+    case nlopt::XTOL_REACHED: return "xtol";
+    case nlopt::MAXEVAL_REACHED: return "maxeval";
+    case nlopt::MAXTIME_REACHED: return "maxtime";
+    case nlopt::ROUNDOFF_LIMITED: return "roundoff-limited";
+    case nlopt::FORCED_STOP: return "forced-stop";
+    default: return "failure";
+    }
+}
+
+StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, const SolveOptions &opt,
+                      std::vector<double> &x)
+{
+    StartReport r;
+    r.shape = shape.name;
+    r.t_start = t_start;
+    const unsigned n = static_cast<unsigned>(p.n_params());
+    x = p.fit(shape.fn, t_start);
+    const std::vector<double> x0 = x;
+    std::vector<double> lb(n, 0.0), ub(n, 1.0);
+    lb[0] = kMinDuration;
+    ub[0] = kMaxDuration;
+    Counted data{&p};
+    std::unique_ptr<nlopt::opt> o;
+    if (opt.algorithm == Algorithm::AuglagLbfgs) {
+        o = std::make_unique<nlopt::opt>(nlopt::AUGLAG, n);
+        nlopt::opt local(nlopt::LD_LBFGS, n);
+        local.set_xtol_rel(opt.xtol_rel);
+        local.set_ftol_rel(1e-12);
+        local.set_maxeval(opt.max_evals);
+        o->set_local_optimizer(local);
+    } else {
+        o = std::make_unique<nlopt::opt>(opt.algorithm == Algorithm::Slsqp ? nlopt::LD_SLSQP : nlopt::LD_MMA, n);
+    }
+    o->set_lower_bounds(lb);
+    o->set_upper_bounds(ub);
+    o->set_min_objective(objective, &data);
+    o->add_inequality_mconstraint(mconstraint, &data,
+                                  std::vector<double>(static_cast<size_t>(p.n_constraints()), 1e-7));
+    o->set_xtol_rel(opt.xtol_rel);
+    o->set_maxeval(opt.max_evals);
+    const auto t0 = std::chrono::steady_clock::now();
+    double f = 0;
+    nlopt::result res = nlopt::FAILURE;
+    try {
+        res = o->optimize(x, f);
+        r.status = result_name(res);
+    } catch (const nlopt::roundoff_limited &) {
+        r.status = "roundoff-limited";
+    } catch (const std::exception &e) {
+        r.status = std::string("failure: ") + e.what();
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.evaluations = data.evals;
+    r.max_violation = p.max_constraint(x.data());
+    r.feasible = std::isfinite(r.max_violation) && r.max_violation <= kFeasibleTol;
+    if (!r.feasible) {  // fall back to the feasible start
+        x = x0;
+        r.max_violation = p.max_constraint(x.data());
+        r.feasible = r.max_violation <= kFeasibleTol;
+        r.status += " (infeasible end; start kept)";
+    }
+    r.t_end = x[0];
+    r.cost = p.cost(x.data(), nullptr);
+    return r;
+}
+
+}  // namespace
+
+const char *algorithm_name(Algorithm a)
+{
+    return a == Algorithm::AuglagLbfgs ? "auglag-lbfgs" : (a == Algorithm::Slsqp ? "slsqp" : "mma");
+}
+
+PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    const size_t n_shapes = opt.multi_start ? sizeof kShapes / sizeof kShapes[0] : 1;
+    std::vector<double> t_feas(n_shapes);
+    for (size_t i = 0; i < n_shapes; ++i)
+        t_feas[i] = feasible_duration(spec, eta_plan, residual_plan, kShapes[i].fn, opt.step_seconds);
+    const double t_min = *std::min_element(t_feas.begin(), t_feas.end());
+    const PlanProblem p(spec, eta_plan, residual_plan, grid_steps(t_min, opt.step_seconds));
+    PlanResult best;
+    best.cost = 1e300;
+    for (size_t i = 0; i < n_shapes; ++i) {
+        std::vector<double> x;
+        // The start just above the shortest feasible duration on this grid.
+        StartReport r = run_start(p, kShapes[i], t_feas[i] * 1.01, opt, x);
+        best.evaluations += r.evaluations;
+        if (r.feasible && r.cost < best.cost) {
+            best.cost = r.cost;
+            best.x = x;
+        }
+        best.starts.push_back(r);
+    }
+    if (best.x.empty()) throw PlanInfeasible("no start led to a feasible law (limits too tight for the solver)");
+    best.control = p.control_points(best.x.data());
+    best.t_end = best.x[0];
+    best.steps = p.steps();
+    best.eta_plan = eta_plan;
+    best.residual_plan = residual_plan;
+    best.max_constraint = p.max_constraint(best.x.data());
+    best.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return best;
+}
+
+PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
+{
+    const double eta_lim = spec.eta_max, res_lim = spec.residual_fraction * spec.eta_max;
+    double eta_plan = eta_lim, res_plan = res_lim, seconds = 0;
+    int evals = 0;
+    std::vector<double> factors, round_t, round_peak;
+    for (int round = 0;; ++round) {
+        PlanResult r = solve(spec, eta_plan, res_plan, opt);
+        seconds += r.solve_seconds;
+        evals += r.evaluations;
+        const PlanProblem p(spec, eta_plan, res_plan, r.steps);
+        const std::vector<Verified> v = verify(p, r.x.data(), opt.verify_rate);
+        const int dense = static_cast<int>(std::ceil(r.t_end * opt.verify_rate));
+        const PlanProblem::Dense d = p.simulate(r.x.data(), dense);
+        const std::vector<int> which = constrained_containers(spec);
+        double worst_peak = 0, worst_res = 0;
+        double next_eta = eta_plan, next_res = res_plan;  // tightened limits, if needed
+        r.containers.clear();
+        for (int i = 0; i < spec.tray.n_containers; ++i) {
+            ContainerReport c;
+            c.constrained = std::find(which.begin(), which.end(), i) != which.end();
+            c.planned_peak = *std::max_element(d.eta[static_cast<size_t>(i)].begin(), d.eta[static_cast<size_t>(i)].end());
+            c.planned_residual = d.residual[static_cast<size_t>(i)];
+            c.verified_peak = v[static_cast<size_t>(i)].peak;
+            c.verified_residual = v[static_cast<size_t>(i)].residual;
+            worst_peak = std::max(worst_peak, c.verified_peak / eta_lim);
+            worst_res = std::max(worst_res, c.verified_residual / res_lim);
+            // The planning-model figure that would have verified at the limit (heights scale
+            // about linearly with the excitation), with 1 % to spare.
+            if (c.verified_peak > eta_lim)
+                next_eta = std::min(next_eta, std::min(eta_plan, c.planned_peak) * 0.99 * eta_lim / c.verified_peak);
+            // The residual the verifier sees also holds modes 2 and 3, which an Lp plan does not
+            // model and barely moves: that excess is taken off additively.
+            if (c.verified_residual > res_lim)
+                next_res = std::min(next_res, std::min(res_plan, c.planned_residual) -
+                                                  1.05 * (c.verified_residual - res_lim) - 0.002 * res_lim);
+            r.containers.push_back(c);
+        }
+        r.verified = worst_peak <= 1.0 && worst_res <= 1.0;
+        round_t.push_back(r.t_end);
+        round_peak.push_back(worst_peak * eta_lim);
+        if (r.verified || round >= opt.max_tightenings) {
+            r.solve_seconds = seconds;
+            r.evaluations = evals;
+            r.tightenings = round;
+            r.tightening_factors = factors;
+            r.round_t_end = round_t;
+            r.round_peak = round_peak;
+            return r;
+        }
+        if (!(next_res > 0.05 * res_lim))
+            throw PlanInfeasible("the residual limit cannot be verified: the nonlinear model's residual stays above it");
+        eta_plan = next_eta;
+        res_plan = next_res;
+        factors.push_back(eta_plan / eta_lim);
+    }
+}
+
+}  // namespace planner
+}  // namespace slosh

@@ -1,0 +1,77 @@
+// planner.hpp - the offline time-optimal planner: NLopt on PlanProblem,
+// multi-start, and every plan verified by the nonlinear PMD (N = 3, 1 kHz)
+// on every container; a plan the verifier finds above eta_lim (or above the
+// residual limit) is re-solved with the planning limit tightened by the
+// ratio found.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "input_error.hpp"
+#include "planner_problem.hpp"
+
+namespace slosh {
+namespace planner {
+
+// Limits no motion law meets (e.g. within 60 s), or a problem the solver
+// cannot start: bad input, exit code 2.
+struct PlanInfeasible : InputError {
+    using InputError::InputError;
+};
+
+enum class Algorithm { AuglagLbfgs, Slsqp, Mma };
+const char *algorithm_name(Algorithm a);
+
+struct SolveOptions {
+    Algorithm algorithm = Algorithm::Slsqp;  // measured fastest here (README)
+    double xtol_rel = 1e-6;
+    int max_evals = 3000;
+    double step_seconds = 0.008;  // planning grid: steps of about this length at the start duration
+    int max_tightenings = 6;
+    bool multi_start = true;  // all initial laws, else the quintic only
+    double verify_rate = 1000.0;
+};
+
+struct StartReport {
+    std::string shape;        // initial law
+    double t_start = 0;       // its shortest feasible duration (the starting point)
+    double t_end = 0, cost = 0, max_violation = 0;
+    int evaluations = 0;
+    double seconds = 0;
+    std::string status;       // NLopt result
+    bool feasible = false;
+};
+
+struct ContainerReport {
+    bool constrained = false;
+    double planned_peak = 0;      // planning model re-simulated at the verification rate [m]
+    double planned_residual = 0;  // its residual bound after t_end [m]
+    double verified_peak = 0;     // PMD N = 3 at 1 kHz during the motion [m]
+    double verified_residual = 0; // ... and after it
+};
+
+struct PlanResult {
+    std::vector<double> x;  // [t_end, free control points]
+    std::vector<double> control;  // all control points of s(tau)
+    double t_end = 0, cost = 0;
+    double solve_seconds = 0;  // all solves, starts and tightenings
+    int evaluations = 0;       // objective evaluations, all solves
+    int steps = 0;             // planning grid
+    double eta_plan = 0, residual_plan = 0;  // the planning limits of the final solve [m]
+    int tightenings = 0;
+    std::vector<double> tightening_factors;  // eta_plan / eta_lim after each
+    std::vector<double> round_t_end, round_peak;  // t_end and worst verified peak [m] of every solve
+    std::vector<StartReport> starts;         // of the final solve
+    std::vector<ContainerReport> containers;
+    double max_constraint = 0;  // largest scaled planning constraint at the solution
+    bool verified = false;      // every container within eta_lim and the residual limit
+};
+
+PlanResult plan(const PlanSpec &spec, const SolveOptions &opt = SolveOptions());
+
+// One solve at fixed planning limits (no verification): used by plan() and the tests.
+PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt);
+
+}  // namespace planner
+}  // namespace slosh

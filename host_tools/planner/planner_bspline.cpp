@@ -1,0 +1,110 @@
+// planner_bspline.cpp - B-spline basis (see header).
+#include "planner_bspline.hpp"
+
+#include <algorithm>
+
+namespace slosh {
+namespace planner {
+
+std::vector<double> clamped_uniform_knots(int n_control, int degree)
+{
+    std::vector<double> k;
+    const int interior = n_control - degree - 1;
+    for (int i = 0; i <= degree; ++i) k.push_back(0.0);
+    for (int i = 1; i <= interior; ++i) k.push_back(static_cast<double>(i) / (interior + 1));
+    for (int i = 0; i <= degree; ++i) k.push_back(1.0);
+    return k;
+}
+
+int bspline_span(const std::vector<double> &knots, int degree, int n_control, double x)
+{
+    const int n = n_control - 1;
+    if (x >= knots[static_cast<size_t>(n + 1)]) {
+        // The last non-empty span.
+        int s = n;
+        while (s > degree && knots[static_cast<size_t>(s)] >= knots[static_cast<size_t>(n + 1)]) --s;
+        return s;
+    }
+    if (x <= knots[static_cast<size_t>(degree)]) {
+        int s = degree;
+        while (s < n && knots[static_cast<size_t>(s + 1)] <= knots[static_cast<size_t>(degree)]) ++s;
+        return s;
+    }
+    const auto it = std::upper_bound(knots.begin() + degree, knots.begin() + n + 1, x);
+    return static_cast<int>(it - knots.begin()) - 1;
+}
+
+void bspline_basis(const std::vector<double> &U, int p, int span, double x, int n_deriv,
+                   std::vector<std::vector<double>> &ders)
+{
+    const size_t P = static_cast<size_t>(p);
+    std::vector<std::vector<double>> ndu(P + 1, std::vector<double>(P + 1, 0.0));
+    std::vector<double> left(P + 1), right(P + 1);
+    ndu[0][0] = 1.0;
+    for (size_t j = 1; j <= P; ++j) {
+        left[j] = x - U[static_cast<size_t>(span) + 1 - j];
+        right[j] = U[static_cast<size_t>(span) + j] - x;
+        double saved = 0.0;
+        for (size_t r = 0; r < j; ++r) {
+            ndu[j][r] = right[r + 1] + left[j - r];
+            const double temp = ndu[j][r] == 0.0 ? 0.0 : ndu[r][j - 1] / ndu[j][r];
+            ndu[r][j] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        ndu[j][j] = saved;
+    }
+    const size_t K = static_cast<size_t>(n_deriv);
+    ders.assign(K + 1, std::vector<double>(P + 1, 0.0));
+    for (size_t j = 0; j <= P; ++j) ders[0][j] = ndu[j][P];
+    std::vector<std::vector<double>> a(2, std::vector<double>(P + 1, 0.0));
+    for (int r = 0; r <= p; ++r) {
+        int s1 = 0, s2 = 1;
+        a[0][0] = 1.0;
+        for (int k = 1; k <= n_deriv; ++k) {
+            double d = 0.0;
+            const int rk = r - k, pk = p - k;
+            if (r >= k) {
+                const double den = ndu[static_cast<size_t>(pk + 1)][static_cast<size_t>(rk)];
+                a[s2][0] = den == 0.0 ? 0.0 : a[s1][0] / den;
+                d = a[s2][0] * ndu[static_cast<size_t>(rk)][static_cast<size_t>(pk)];
+            }
+            const int j1 = rk >= -1 ? 1 : -rk;
+            const int j2 = (r - 1 <= pk) ? k - 1 : p - r;
+            for (int j = j1; j <= j2; ++j) {
+                const double den = ndu[static_cast<size_t>(pk + 1)][static_cast<size_t>(rk + j)];
+                a[s2][static_cast<size_t>(j)] =
+                    den == 0.0 ? 0.0 : (a[s1][static_cast<size_t>(j)] - a[s1][static_cast<size_t>(j - 1)]) / den;
+                d += a[s2][static_cast<size_t>(j)] * ndu[static_cast<size_t>(rk + j)][static_cast<size_t>(pk)];
+            }
+            if (r <= pk) {
+                const double den = ndu[static_cast<size_t>(pk + 1)][static_cast<size_t>(r)];
+                a[s2][static_cast<size_t>(k)] = den == 0.0 ? 0.0 : -a[s1][static_cast<size_t>(k - 1)] / den;
+                d += a[s2][static_cast<size_t>(k)] * ndu[static_cast<size_t>(r)][static_cast<size_t>(pk)];
+            }
+            ders[static_cast<size_t>(k)][static_cast<size_t>(r)] = d;
+            std::swap(s1, s2);
+        }
+    }
+    double f = p;
+    for (int k = 1; k <= n_deriv; ++k) {
+        for (size_t j = 0; j <= P; ++j) ders[static_cast<size_t>(k)][j] *= f;
+        f *= (p - k);
+    }
+}
+
+std::vector<std::vector<double>> bspline_rows(const std::vector<double> &knots, int degree, int n_control, double x,
+                                              int n_deriv)
+{
+    const int span = bspline_span(knots, degree, n_control, x);
+    std::vector<std::vector<double>> ders;
+    bspline_basis(knots, degree, span, x, n_deriv, ders);
+    std::vector<std::vector<double>> rows(static_cast<size_t>(n_deriv + 1),
+                                          std::vector<double>(static_cast<size_t>(n_control), 0.0));
+    for (int k = 0; k <= n_deriv; ++k)
+        for (int j = 0; j <= degree; ++j) rows[static_cast<size_t>(k)][static_cast<size_t>(span - degree + j)] =
+            ders[static_cast<size_t>(k)][static_cast<size_t>(j)];
+    return rows;
+}
+
+}  // namespace planner
+}  // namespace slosh

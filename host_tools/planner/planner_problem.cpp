@@ -1,0 +1,470 @@
+// planner_problem.cpp - the motion-law program: law, kinematics, planning
+// models, cost and constraints with forward sensitivities (see header).
+#include "planner_problem.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "planner_bspline.hpp"
+#include "planner_dual.hpp"
+
+namespace slosh {
+namespace planner {
+
+// The law's basis at the grid points tau_j = j/(2M), j = 0..2M (steps and half steps).
+struct LawGrid {
+    std::vector<int> first;  // index of the first non-zero basis function
+    std::vector<std::array<double, 6>> b0, b1, b2;
+};
+
+namespace {
+
+constexpr int kLawDegree = 5;
+constexpr double kEps = 1e-7;  // [m] smoothing of |q| at q = 0 (adds at most kEps to a radius)
+
+
+LawGrid law_grid(const std::vector<double> &knots, int n_ctrl, int steps)
+{
+    LawGrid g;
+    const int n = 2 * steps + 1;
+    g.first.resize(static_cast<size_t>(n));
+    g.b0.resize(static_cast<size_t>(n));
+    g.b1.resize(static_cast<size_t>(n));
+    g.b2.resize(static_cast<size_t>(n));
+    std::vector<std::vector<double>> ders;
+    for (int j = 0; j < n; ++j) {
+        const double tau = static_cast<double>(j) / (2.0 * steps);
+        const int span = bspline_span(knots, kLawDegree, n_ctrl, tau);
+        bspline_basis(knots, kLawDegree, span, tau, 2, ders);
+        const size_t J = static_cast<size_t>(j);
+        g.first[J] = span - kLawDegree;
+        for (size_t m = 0; m < 6; ++m) {
+            g.b0[J][m] = ders[0][m];
+            g.b1[J][m] = ders[1][m];
+            g.b2[J][m] = ders[2][m];
+        }
+    }
+    return g;
+}
+
+template <class S>
+struct Excite {
+    S ax, ay, az;       // world acceleration of the container base centre
+    S c, s, w, dw;      // cos, sin of theta, theta_dot, theta_ddot
+};
+
+template <class S>
+using State4 = std::array<S, 4>;
+
+}  // namespace
+
+const char *plan_model_name(PlanModel m) { return m == PlanModel::Lp ? "lp" : "pmd"; }
+const char *constrain_name(Constrain c)
+{
+    return c == Constrain::All ? "all" : (c == Constrain::Ec ? "ec" : "ic-ec");
+}
+
+std::vector<double> container_offsets(const TraySpec &t)
+{
+    std::vector<double> d;
+    for (int i = 0; i < t.n_containers; ++i)
+        d.push_back(t.offset_x + (i - 0.5 * (t.n_containers - 1)) * t.spacing);
+    return d;
+}
+
+std::vector<int> constrained_containers(const PlanSpec &spec)
+{
+    const int n = spec.tray.n_containers;
+    std::vector<int> w;
+    if (spec.constrain == Constrain::All) {
+        for (int i = 0; i < n; ++i) w.push_back(i);
+    } else if (spec.constrain == Constrain::Ec || n == 1) {
+        w.push_back(n - 1);
+    } else {
+        w = {0, n - 1};
+    }
+    return w;
+}
+
+PlanProblem::PlanProblem(const PlanSpec &spec, double eta_plan, double residual_plan, int steps)
+    : spec_(spec), eta_plan_(eta_plan), residual_plan_(residual_plan), M_(steps), n_ctrl_(spec.law_points)
+{
+    if (n_ctrl_ < 8 || n_ctrl_ > 50) throw std::invalid_argument("law points must be 8..50");
+    if (M_ < 10) throw std::invalid_argument("at least 10 grid steps");
+    n_free_ = n_ctrl_ - 6;
+    const int modes = spec.model == PlanModel::Lp ? 1 : spec.pmd_modes;
+    if (slosh_params_compute(&spec.container, modes, &params_) < 0)
+        throw std::invalid_argument("container outside the model's ranges");
+    knots_ = clamped_uniform_knots(n_ctrl_, kLawDegree);
+    offsets_ = container_offsets(spec.tray);
+    constrained_ = constrained_containers(spec);
+    grid_ = std::make_shared<const LawGrid>(law_grid(knots_, n_ctrl_, M_));
+    // Q = int N'''^T N''' dtau: the integrand is a polynomial of degree 4 per knot
+    // interval, so 3-point Gauss-Legendre is exact.
+    const size_t n = static_cast<size_t>(n_ctrl_);
+    Q_.assign(n, std::vector<double>(n, 0.0));
+    const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, gw[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+    for (size_t k = static_cast<size_t>(kLawDegree); k + 1 < knots_.size() - static_cast<size_t>(kLawDegree); ++k) {
+        const double a = knots_[k], b = knots_[k + 1];
+        if (!(b > a)) continue;
+        for (int q = 0; q < 3; ++q) {
+            const double tau = 0.5 * (a + b) + 0.5 * (b - a) * gx[q], w = 0.5 * (b - a) * gw[q];
+            const auto rows = bspline_rows(knots_, kLawDegree, n_ctrl_, tau, 3);
+            for (size_t i = 0; i < n; ++i)
+                for (size_t j = 0; j < n; ++j) Q_[i][j] += w * rows[3][i] * rows[3][j];
+        }
+    }
+    // Control points of s''' (degree 2): three rounds of P'_j = p (P_{j+1} - P_j)/(u_{j+p+1} - u_{j+1}).
+    std::vector<std::vector<double>> D(n, std::vector<double>(n, 0.0));
+    for (size_t i = 0; i < n; ++i) D[i][i] = 1.0;
+    int p = kLawDegree;
+    size_t offset = 0;
+    for (int round = 0; round < 3; ++round) {
+        std::vector<std::vector<double>> E;
+        for (size_t j = 0; j + 1 < D.size(); ++j) {
+            const double den = knots_[j + offset + static_cast<size_t>(p) + 1] - knots_[j + offset + 1];
+            std::vector<double> row(n, 0.0);
+            for (size_t i = 0; i < n; ++i) row[i] = den > 0 ? p * (D[j + 1][i] - D[j][i]) / den : 0.0;
+            E.push_back(row);
+        }
+        D = E;
+        --p;
+        ++offset;
+    }
+    D3_ = D;
+}
+
+int PlanProblem::n_constraints() const
+{
+    const int nc = static_cast<int>(constrained_.size());
+    int m = M_ * nc + nc + (n_ctrl_ - 5);
+    if (std::isfinite(spec_.jerk_max)) m += 2 * static_cast<int>(D3_.size());
+    return m;
+}
+
+std::vector<double> PlanProblem::control_points(const double *x) const
+{
+    std::vector<double> c(static_cast<size_t>(n_ctrl_), 0.0);
+    for (int j = 0; j < n_ctrl_; ++j) {
+        if (j >= n_ctrl_ - 3) c[static_cast<size_t>(j)] = 1.0;
+        else if (j >= 3) c[static_cast<size_t>(j)] = x[1 + j - 3];
+    }
+    return c;
+}
+
+double PlanProblem::cost(const double *x, double *grad) const
+{
+    const std::vector<double> c = control_points(x);
+    const size_t n = c.size();
+    std::vector<double> Qc(n, 0.0);
+    double cQc = 0;
+    for (size_t i = 0; i < n; ++i) {
+        for (size_t j = 0; j < n; ++j) Qc[i] += Q_[i][j] * c[j];
+        cQc += c[i] * Qc[i];
+    }
+    const double T = x[0], k = spec_.jerk_weight, T5 = std::pow(T, 5);
+    if (grad) {
+        grad[0] = 1.0 - 5.0 * k * cQc / (T5 * T);
+        for (int j = 0; j < n_free_; ++j) grad[1 + j] = 2.0 * k * Qc[static_cast<size_t>(3 + j)] / T5;
+    }
+    return T + k * cQc / T5;
+}
+
+template <class S>
+void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std::vector<int> &which,
+                      std::vector<std::vector<S>> *eta, std::vector<S> *residual) const
+{
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    LawGrid local;
+    if (steps != M_) local = law_grid(knots_, n_ctrl_, steps);
+    const LawGrid &grid = steps == M_ ? *grid_ : local;
+    const double g = spec_.container.gravity, R = spec_.container.radius;
+    const double dtheta = spec_.tray.theta_end - spec_.tray.theta0;
+    const bool lp = spec_.model == PlanModel::Lp;
+    const int modes = lp ? 1 : spec_.pmd_modes;
+    const size_t nw = which.size();
+    const S dt = T / static_cast<double>(steps);
+    const S iT = 1.0 / T, iT2 = iT * iT;
+
+    // Tray excitation at grid point j, for container offset d (tray frame).
+    auto excite_tray = [&](int j, std::array<S, 3> &acc, S &th, S &w, S &dw) {
+        const size_t J = static_cast<size_t>(j);
+        S s = 0.0, s1 = 0.0, s2 = 0.0;
+        for (size_t m = 0; m < 6; ++m) {
+            const S &cj = c[static_cast<size_t>(grid.first[J]) + m];
+            s += grid.b0[J][m] * cj;
+            s1 += grid.b1[J][m] * cj;
+            s2 += grid.b2[J][m] * cj;
+        }
+        const S sd = s1 * iT, sdd = s2 * iT2;
+        const double sv = value_of(s);
+        const PathPoint pp = spec_.path.at(sv);
+        const S ds = s - sv;  // carries the gradient of s, value 0
+        for (size_t i = 0; i < 3; ++i) {
+            const S r1 = pp.d1[i] + pp.d2[i] * ds;
+            const S r2 = pp.d2[i] + pp.d3[i] * ds;
+            acc[i] = r2 * sd * sd + r1 * sdd;
+        }
+        th = spec_.tray.theta0 + s * dtheta;
+        w = sd * dtheta;
+        dw = sdd * dtheta;
+    };
+    // Excitation of the watched containers at grid point j.
+    auto excite = [&](int j, std::vector<Excite<S>> &out, S &w_out) {
+        std::array<S, 3> acc;
+        S th, w, dw;
+        excite_tray(j, acc, th, w, dw);
+        const S ct = cos(th), st = sin(th);
+        w_out = w;
+        const S w2 = w * w;
+        for (size_t q = 0; q < nw; ++q) {
+            const double dx = offsets_[static_cast<size_t>(which[q])], dy = spec_.tray.offset_y;
+            const S Dx = ct * dx - st * dy, Dy = st * dx + ct * dy;
+            Excite<S> &e = out[q];
+            e.ax = acc[0] - dw * Dy - w2 * Dx;
+            e.ay = acc[1] + dw * Dx - w2 * Dy;
+            e.az = acc[2];
+            e.c = ct;
+            e.s = st;
+            e.w = w;
+            e.dw = dw;
+        }
+    };
+
+    // Right-hand side of mode n of one container.
+    auto rhs = [&](int n, const State4<S> &y, const Excite<S> &e) {
+        const slosh_mode_params &mp = params_.mode[n];
+        const double om = mp.omega, ze = mp.zeta;
+        State4<S> d;
+        d[0] = y[2];
+        d[1] = y[3];
+        if (lp) {  // eq. 2.45
+            const double k = om * om / g;
+            d[2] = -om * om * y[0] - 2.0 * ze * om * y[2] - e.ax - k * y[0] * e.az;
+            d[3] = -om * om * y[1] - 2.0 * ze * om * y[3] - e.ay - k * y[1] * e.az;
+        } else {  // slosh_mode.h, PMD surface, R = Rz(theta), w = [0, 0, theta_dot]
+            const double l = mp.length;
+            const S fx = e.c * e.ax + e.s * e.ay, fy = e.c * e.ay - e.s * e.ax, fz = e.az + g;
+            const S Ax = fx - e.dw * y[1] - e.w * e.w * y[0] - 2.0 * e.w * y[3];
+            const S Ay = fy + e.dw * y[0] - e.w * e.w * y[1] + 2.0 * e.w * y[2];
+            const S Az = fz + (y[2] * y[2] + y[3] * y[3]) / l;
+            const S bx = Ax + y[0] * Az / l, by = Ay + y[1] * Az / l;
+            const S k = (y[0] * bx + y[1] * by) / (l * l + y[0] * y[0] + y[1] * y[1]);
+            d[2] = -(bx - y[0] * k) - 2.0 * ze * om * y[2];
+            d[3] = -(by - y[1] * k) - 2.0 * ze * om * y[3];
+        }
+        return d;
+    };
+    // Height map per mode: thesis (2.19) for Lp, Table 1 / (2.18) for PMD.
+    auto map_coeff = [&](int n) {
+        const slosh_mode_params &mp = params_.mode[n];
+        return lp ? 4.0 * spec_.container.fill_height * mp.mass / (params_.liquid_mass * R)
+                  : 2.0 * R * mp.omega * mp.omega / (g * (mp.xi * mp.xi - 1.0));
+    };
+    auto height = [&](const std::vector<State4<S>> &st, const S &w) {
+        S h = 0.0;
+        for (int n = 0; n < modes; ++n) {
+            const State4<S> &y = st[static_cast<size_t>(n)];
+            h += map_coeff(n) * sqrt(y[0] * y[0] + y[1] * y[1] + kEps * kEps);
+        }
+        if (lp) h += R * R * w * w / (4.0 * g);
+        return h;
+    };
+
+    if (eta) eta->assign(nw, std::vector<S>(static_cast<size_t>(steps + 1), S(0.0)));
+    if (residual) residual->assign(nw, S(0.0));
+    std::vector<std::vector<State4<S>>> st(nw, std::vector<State4<S>>(static_cast<size_t>(modes)));
+    for (auto &c_states : st)
+        for (auto &y : c_states) y.fill(S(0.0));
+    std::vector<Excite<S>> e0(nw), eh(nw), e1(nw);
+    S w0, wh, w1;
+    excite(0, e0, w0);
+    if (eta)
+        for (size_t q = 0; q < nw; ++q) (*eta)[q][0] = height(st[q], w0);
+    for (int k = 0; k < steps; ++k) {
+        excite(2 * k + 1, eh, wh);
+        excite(2 * k + 2, e1, w1);
+        for (size_t q = 0; q < nw; ++q) {
+            for (int n = 0; n < modes; ++n) {
+                State4<S> &y = st[q][static_cast<size_t>(n)];
+                const State4<S> k1 = rhs(n, y, e0[q]);
+                State4<S> t;
+                for (size_t i = 0; i < 4; ++i) t[i] = y[i] + 0.5 * dt * k1[i];
+                const State4<S> k2 = rhs(n, t, eh[q]);
+                for (size_t i = 0; i < 4; ++i) t[i] = y[i] + 0.5 * dt * k2[i];
+                const State4<S> k3 = rhs(n, t, eh[q]);
+                for (size_t i = 0; i < 4; ++i) t[i] = y[i] + dt * k3[i];
+                const State4<S> k4 = rhs(n, t, e1[q]);
+                for (size_t i = 0; i < 4; ++i) y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            if (eta) (*eta)[q][static_cast<size_t>(k + 1)] = height(st[q], w1);
+        }
+        std::swap(e0, e1);
+    }
+    if (residual) {
+        for (size_t q = 0; q < nw; ++q) {
+            // Free damped oscillation after t_end: q(t) = e^{-sigma t}(a cos w_d t + b sin w_d t).
+            S r = 0.0;
+            for (int n = 0; n < modes; ++n) {
+                const State4<S> &y = st[q][static_cast<size_t>(n)];
+                const slosh_mode_params &mp = params_.mode[n];
+                const double sigma = mp.zeta * mp.omega, wd = mp.omega * std::sqrt(1.0 - mp.zeta * mp.zeta);
+                const S bx = (y[2] + sigma * y[0]) / wd, by = (y[3] + sigma * y[1]) / wd;
+                const S aa = y[0] * y[0] + y[1] * y[1], bb = bx * bx + by * by, ab = y[0] * bx + y[1] * by;
+                const S lam = 0.5 * (aa + bb + sqrt((aa - bb) * (aa - bb) + 4.0 * ab * ab + kEps * kEps * kEps * kEps));
+                r += map_coeff(n) * sqrt(lam + kEps * kEps);
+            }
+            (*residual)[q] = r;
+        }
+    }
+}
+
+template <int N>
+void PlanProblem::constraints_n(const double *x, double *cv, double *grad) const
+{
+    using D = Dual<N>;
+    const int np = n_params();
+    std::vector<D> c(static_cast<size_t>(n_ctrl_));
+    for (int j = 0; j < n_ctrl_; ++j) {
+        if (j >= n_ctrl_ - 3) c[static_cast<size_t>(j)] = D(1.0);
+        else if (j >= 3) c[static_cast<size_t>(j)] = grad ? D::variable(x[1 + j - 3], 1 + j - 3) : D(x[1 + j - 3]);
+        else c[static_cast<size_t>(j)] = D(0.0);
+    }
+    const D T = grad ? D::variable(x[0], 0) : D(x[0]);
+    std::vector<std::vector<D>> eta;
+    std::vector<D> res;
+    run(c, T, M_, constrained_, &eta, &res);
+    size_t m = 0;
+    auto put = [&](const D &v) {
+        cv[m] = v.v;
+        if (grad)
+            for (int i = 0; i < np; ++i) grad[m * static_cast<size_t>(np) + static_cast<size_t>(i)] = v.g[static_cast<size_t>(i)];
+        ++m;
+    };
+    for (int k = 1; k <= M_; ++k)
+        for (size_t q = 0; q < eta.size(); ++q) put(eta[q][static_cast<size_t>(k)] / eta_plan_ - 1.0);
+    for (const D &r : res) put(r / residual_plan_ - 1.0);
+    if (std::isfinite(spec_.jerk_max)) {
+        const D lim = spec_.jerk_max * T * T * T;
+        for (const auto &row : D3_) {
+            D v = 0.0;
+            for (size_t i = 0; i < row.size(); ++i)
+                if (row[i] != 0.0) v += row[i] * c[i];
+            put(v / lim - 1.0);
+            put(-v / lim - 1.0);
+        }
+    }
+    for (int j = 2; j <= n_ctrl_ - 4; ++j)
+        put((c[static_cast<size_t>(j)] - c[static_cast<size_t>(j + 1)]) * static_cast<double>(n_ctrl_));
+}
+
+void PlanProblem::constraints(const double *x, double *c, double *grad_c) const
+{
+    const int np = n_params();
+    if (!grad_c) return constraints_n<1>(x, c, nullptr);
+    if (np <= 8) return constraints_n<8>(x, c, grad_c);
+    if (np <= 16) return constraints_n<16>(x, c, grad_c);
+    if (np <= 24) return constraints_n<24>(x, c, grad_c);
+    if (np <= 32) return constraints_n<32>(x, c, grad_c);
+    return constraints_n<48>(x, c, grad_c);
+}
+
+double PlanProblem::max_constraint(const double *x) const
+{
+    std::vector<double> c(static_cast<size_t>(n_constraints()));
+    constraints(x, c.data(), nullptr);
+    return *std::max_element(c.begin(), c.end());
+}
+
+std::vector<double> PlanProblem::fit(double (*shape)(double), double t_end) const
+{
+    // Least squares on 200 samples for the free control points, fixed ends moved to the right side.
+    const int ns = 200;
+    Eigen::MatrixXd A(ns, n_free_);
+    Eigen::VectorXd b(ns);
+    for (int k = 0; k < ns; ++k) {
+        const double tau = (k + 0.5) / ns;
+        const auto rows = bspline_rows(knots_, kLawDegree, n_ctrl_, tau, 0);
+        double fixed = 0;
+        for (int j = n_ctrl_ - 3; j < n_ctrl_; ++j) fixed += rows[0][static_cast<size_t>(j)];
+        for (int j = 0; j < n_free_; ++j) A(k, j) = rows[0][static_cast<size_t>(3 + j)];
+        b(k) = shape(tau) - fixed;
+    }
+    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+    std::vector<double> x(static_cast<size_t>(n_params()));
+    x[0] = t_end;
+    double prev = 0;
+    for (int j = 0; j < n_free_; ++j) {
+        prev = std::min(1.0, std::max(prev, c(j)));
+        x[static_cast<size_t>(1 + j)] = prev;
+    }
+    return x;
+}
+
+LawValue PlanProblem::law(const double *x, double t) const
+{
+    const double T = x[0];
+    LawValue v;
+    if (t >= T) {
+        v.s = 1.0;
+        return v;
+    }
+    if (t <= 0) return v;
+    const std::vector<double> c = control_points(x);
+    const auto rows = bspline_rows(knots_, kLawDegree, n_ctrl_, t / T, 3);
+    double d[4] = {0, 0, 0, 0};
+    for (size_t k = 0; k < 4; ++k)
+        for (size_t j = 0; j < c.size(); ++j) d[k] += rows[k][j] * c[j];
+    v.s = d[0];
+    v.ds = d[1] / T;
+    v.dds = d[2] / (T * T);
+    v.ddds = d[3] / (T * T * T);
+    return v;
+}
+
+TrayState PlanProblem::tray(const double *x, double t) const
+{
+    const LawValue l = law(x, t);
+    const PathPoint p = spec_.path.at(l.s);
+    TrayState st;
+    for (size_t i = 0; i < 3; ++i) {
+        st.r[i] = p.r[i];
+        st.v[i] = p.d1[i] * l.ds;
+        st.a[i] = p.d2[i] * l.ds * l.ds + p.d1[i] * l.dds;
+    }
+    const double dth = spec_.tray.theta_end - spec_.tray.theta0;
+    st.theta = spec_.tray.theta0 + l.s * dth;
+    st.dtheta = l.ds * dth;
+    st.ddtheta = l.dds * dth;
+    return st;
+}
+
+ContainerState PlanProblem::container(const TrayState &t, int i) const
+{
+    const double dx = offsets_[static_cast<size_t>(i)], dy = spec_.tray.offset_y;
+    const double c = std::cos(t.theta), s = std::sin(t.theta);
+    const double Dx = c * dx - s * dy, Dy = s * dx + c * dy;
+    ContainerState o;
+    o.r = {t.r[0] + Dx, t.r[1] + Dy, t.r[2]};
+    o.v = {t.v[0] - t.dtheta * Dy, t.v[1] + t.dtheta * Dx, t.v[2]};
+    const double w2 = t.dtheta * t.dtheta;
+    o.a = {t.a[0] - t.ddtheta * Dy - w2 * Dx, t.a[1] + t.ddtheta * Dx - w2 * Dy, t.a[2]};
+    return o;
+}
+
+PlanProblem::Dense PlanProblem::simulate(const double *x, int steps) const
+{
+    std::vector<int> all;
+    for (int i = 0; i < spec_.tray.n_containers; ++i) all.push_back(i);
+    Dense d;
+    run(control_points(x), x[0], steps, all, &d.eta, &d.residual);
+    return d;
+}
+
+}  // namespace planner
+}  // namespace slosh

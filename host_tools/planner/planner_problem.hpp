@@ -1,0 +1,156 @@
+// planner_problem.hpp - the time-optimal motion-law problem on an assigned
+// path (thesis eq. 3.13) as a finite-dimensional program for NLopt.
+//
+// Tray: n_c identical upright containers in a row on the tray's x' axis, at
+// centre distance i_c, the row centred on O' plus an offset; the tray turns
+// about z by theta = theta0 + s (theta_end - theta0) (eq. 3.8), so container i
+// (base centre r_i = r(s) + Rz(theta) d_i) moves as eqs. 2.41-2.43 say.
+//
+// Unknowns x = [t_end, c_3 .. c_{n-4}]: the law s(tau) = sum_j c_j N_j(tau),
+// tau = t/t_end, is a clamped uniform B-spline of degree 5 with n control
+// points, c_0..c_2 = 0 and c_{n-3}..c_{n-1} = 1, so s(0) = 0, s(1) = 1 and
+// ds, d2s vanish at both ends (rest to rest built in). The jerk is
+// u = s'''(tau)/t_end^3 and the cost
+//     J = t_end + k int_0^t_end u^2 dt = t_end + k c^T Q c / t_end^5,
+// Q = int_0^1 N'''^T N''' dtau (exact Gauss quadrature).
+//
+// Constraints (all "g(x) <= 0", scaled to order one):
+//   heights   eta_i(t_k)/eta_plan - 1 at every step k of the planning grid, for
+//             each constrained container (sampled, not aggregated: the exact
+//             sensitivities give every sample's gradient at no extra cost, and
+//             AUGLAG/SLSQP handle a few thousand of them; a KS or p-norm
+//             aggregate would either overestimate the peak or need a
+//             continuation in its sharpness)
+//   residual  eta_res,i/(f eta_plan) - 1: after t_end the tray is at rest and each
+//             mode is a free damped oscillator; its largest later excursion is
+//             bounded by the semi-major axis of the ellipse through the end state
+//             (a = q, b = (dq + zeta w q)/w_d), which is what is constrained
+//   jerk      +-s'''-control points/(u_max t_end^3) - 1 (the jerk B-spline lies in
+//             the hull of its control points, so |u| <= u_max holds everywhere)
+//   monotone  c_j - c_{j+1} <= 0 (s never runs backwards; also keeps s in [0, 1])
+//
+// Planning models: Lp (thesis eqs. 2.44/2.45: the linearised mode 1 in world
+// axes, liquid not rotating, plus the forced-vortex term R^2 theta_dot^2/(4g))
+// and Pmd (the nonlinear paraboloidal mass-damper of slosh_mode.h, N modes, in
+// the container frame that turns with the tray; height = the PMSD map summed
+// over modes, Table 1). Both are integrated by RK4 with t_end/M steps, and on
+// Dual numbers for the gradients (planner_dual.hpp).
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "planner_path.hpp"
+#include "slosh/slosh_params.h"
+
+namespace slosh {
+namespace planner {
+
+struct LawGrid;
+enum class PlanModel { Lp, Pmd };
+enum class Constrain { All, Ec, IcEc };
+
+const char *plan_model_name(PlanModel m);
+const char *constrain_name(Constrain c);
+
+struct TraySpec {
+    int n_containers = 1;
+    double spacing = 0.15;  // i_c [m]
+    double offset_x = 0, offset_y = 0;  // row centre relative to O', tray frame [m]
+    double theta0 = 0, theta_end = 0;   // [rad]
+};
+
+struct PlanSpec {
+    Path path = Path::line(0.5, {1, 0, 0});
+    slosh_container container{0.049, 0.08, SLOSH_WATER_DENSITY, SLOSH_WATER_KINEMATIC_VISCOSITY, 9.80665};
+    TraySpec tray;
+    PlanModel model = PlanModel::Lp;
+    int pmd_modes = 3;
+    double eta_max = 0.03;           // eta_lim [m]
+    double residual_fraction = 0.2;  // residual limit / eta_lim
+    Constrain constrain = Constrain::IcEc;
+    double jerk_weight = 1e-3;  // k [s^6]
+    double jerk_max = std::numeric_limits<double>::infinity();  // u_max [1/s^3]
+    int law_points = 20;        // n control points of s(tau), 8..50
+};
+
+// Container offsets d_i (tray frame) and which of them are constrained: IC is
+// container 1 (most negative x'), EC container n_c (most positive x').
+std::vector<double> container_offsets(const TraySpec &t);
+std::vector<int> constrained_containers(const PlanSpec &spec);
+
+// The law s(t) of a parameter vector and its time derivatives.
+struct LawValue {
+    double s = 0, ds = 0, dds = 0, ddds = 0;
+};
+
+// Tray and container kinematics at one instant.
+struct TrayState {
+    Vec3 r{}, v{}, a{};  // O'
+    double theta = 0, dtheta = 0, ddtheta = 0;
+};
+struct ContainerState {
+    Vec3 r{}, v{}, a{};  // base centre of a container
+};
+
+class PlanProblem {
+public:
+    // eta_plan, residual_plan: the limits the planning model must respect [m]
+    // (the user's, tightened after a failed verification); steps: grid M.
+    PlanProblem(const PlanSpec &spec, double eta_plan, double residual_plan, int steps);
+
+    int n_params() const { return 1 + n_free_; }
+    int n_constraints() const;
+    int steps() const { return M_; }
+    int law_points() const { return n_ctrl_; }
+    const PlanSpec &spec() const { return spec_; }
+    const slosh_params &params() const { return params_; }
+
+    // Cost and constraint vector (size n_constraints()); gradients if the
+    // pointers are not null (grad_c row-major, n_constraints() x n_params()).
+    double cost(const double *x, double *grad) const;
+    void constraints(const double *x, double *c, double *grad_c) const;
+    // Largest constraint value (no gradients).
+    double max_constraint(const double *x) const;
+
+    // The full control-point vector of x.
+    std::vector<double> control_points(const double *x) const;
+    // x for a given normalised law shape s(tau) (least squares, made monotone)
+    // and duration.
+    std::vector<double> fit(double (*shape)(double), double t_end) const;
+
+    LawValue law(const double *x, double t) const;
+    TrayState tray(const double *x, double t) const;
+    ContainerState container(const TrayState &tray, int i) const;
+
+    // The planning model re-simulated on `steps` steps (e.g. 1 kHz): heights of
+    // every container [i][k] at t_k = k t_end/steps, k = 0..steps, and the
+    // residual bound of each.
+    struct Dense {
+        std::vector<std::vector<double>> eta;
+        std::vector<double> residual;
+    };
+    Dense simulate(const double *x, int steps) const;
+
+private:
+    PlanSpec spec_;
+    slosh_params params_;
+    double eta_plan_, residual_plan_;
+    int M_, n_ctrl_, n_free_;
+    std::vector<double> knots_;
+    std::vector<double> offsets_;
+    std::vector<int> constrained_;
+    std::vector<std::vector<double>> Q_;   // jerk Gram matrix (n_ctrl x n_ctrl)
+    std::vector<std::vector<double>> D3_;  // third-derivative control points (n_ctrl - 3 x n_ctrl)
+    std::shared_ptr<const LawGrid> grid_;  // the law's basis on the planning grid
+
+    template <class S>
+    void run(const std::vector<S> &c, const S &T, int steps, const std::vector<int> &which,
+             std::vector<std::vector<S>> *eta, std::vector<S> *residual) const;
+    template <int N>
+    void constraints_n(const double *x, double *c, double *grad_c) const;
+};
+
+}  // namespace planner
+}  // namespace slosh
