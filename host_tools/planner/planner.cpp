@@ -172,7 +172,10 @@ PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, co
     for (size_t i = 0; i < n_shapes; ++i) {
         std::vector<double> x;
         // The start just above the shortest feasible duration on this grid.
-        StartReport r = run_start(p, kShapes[i], t_feas[i] * 1.01, opt, x);
+        // or at the shape's own unconstrained optimum (5 k int s_tautautau^2)^(1/6) if that is longer.
+        const std::vector<double> xf = p.fit(kShapes[i].fn, 1.0);
+        const double t_free = std::pow(5.0 * spec.jerk_weight * p.jerk_integral(xf.data()), 1.0 / 6.0);
+        StartReport r = run_start(p, kShapes[i], std::max(t_feas[i] * 1.01, t_free), opt, x);
         best.evaluations += r.evaluations;
         if (r.feasible && r.cost < best.cost) {
             best.cost = r.cost;

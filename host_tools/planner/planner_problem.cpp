@@ -427,9 +427,16 @@ LawValue PlanProblem::law(const double *x, double t) const
     return v;
 }
 
-TrayState PlanProblem::tray(const double *x, double t) const
+TrayState PlanProblem::tray(const double *x, double t) const { return tray_at(law(x, t)); }
+
+double PlanProblem::jerk_integral(const double *x) const
 {
-    const LawValue l = law(x, t);
+    const double k = spec_.jerk_weight, T = x[0];
+    return k > 0 ? (cost(x, nullptr) - T) * std::pow(T, 5) / k : 0.0;
+}
+
+TrayState PlanProblem::tray_at(const LawValue &l) const
+{
     const PathPoint p = spec_.path.at(l.s);
     TrayState st;
     for (size_t i = 0; i < 3; ++i) {

@@ -114,6 +114,8 @@ public:
     // Largest constraint value (no gradients).
     double max_constraint(const double *x) const;
 
+    // c^T Q c = int_0^1 s_tautautau^2 dtau of x's law (needs jerk_weight > 0).
+    double jerk_integral(const double *x) const;
     // The full control-point vector of x.
     std::vector<double> control_points(const double *x) const;
     // x for a given normalised law shape s(tau) (least squares, made monotone)
@@ -122,6 +124,7 @@ public:
 
     LawValue law(const double *x, double t) const;
     TrayState tray(const double *x, double t) const;
+    TrayState tray_at(const LawValue &l) const;  // the tray for any law value
     ContainerState container(const TrayState &tray, int i) const;
 
     // The planning model re-simulated on `steps` steps (e.g. 1 kHz): heights of

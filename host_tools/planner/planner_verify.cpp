@@ -12,14 +12,18 @@ namespace planner {
 
 Motion container_motion(const PlanProblem &p, const double *x, int i, double rate)
 {
-    const double T = x[0];
+    return container_motion(p, [&](double t) { return p.law(x, t); }, x[0], i, rate);
+}
+
+Motion container_motion(const PlanProblem &p, const LawFn &law, double T, int i, double rate)
+{
     const long n = static_cast<long>(std::ceil(T * rate - 1e-9));
     Motion m;
     m.kind = RotationKind::Scara;
     m.samples.reserve(static_cast<size_t>(n + 1));
     for (long k = 0; k <= n; ++k) {
         const double t = static_cast<double>(k) / rate;
-        const TrayState tr = p.tray(x, t);
+        const TrayState tr = p.tray_at(law(t));
         const ContainerState c = p.container(tr, i);
         MotionSample s;
         s.t = t;
@@ -36,6 +40,11 @@ Motion container_motion(const PlanProblem &p, const double *x, int i, double rat
 
 std::vector<Verified> verify(const PlanProblem &p, const double *x, double rate)
 {
+    return verify(p, [&](double t) { return p.law(x, t); }, x[0], rate);
+}
+
+std::vector<Verified> verify(const PlanProblem &p, const LawFn &law, double t_end, double rate)
+{
     slosh_params params;
     if (slosh_params_compute(&p.spec().container, 3, &params) < 0)
         throw std::invalid_argument("verify: container outside the model's ranges");
@@ -43,10 +52,10 @@ std::vector<Verified> verify(const PlanProblem &p, const double *x, double rate)
     s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
     s.rate_hz = rate;
     const double period = 2.0 * 3.14159265358979323846 / params.mode[0].omega;
-    s.rest = std::max({1.0, 0.5 * x[0], 4.0 * period});
+    s.rest = std::max({1.0, 0.5 * t_end, 4.0 * period});
     std::vector<Verified> out;
     for (int i = 0; i < p.spec().tray.n_containers; ++i) {
-        const Motion m = container_motion(p, x, i, rate);
+        const Motion m = container_motion(p, law, t_end, i, rate);
         const TraceSummary sum = summarize(estimate_motion(m, params, s));
         out.push_back({sum.max_motion, sum.max_rest});
     }

@@ -3,6 +3,7 @@
 // PMSD height map, RK4 at the given rate), as `slosh estimate --motion` would.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "motion.hpp"
@@ -15,6 +16,10 @@ namespace planner {
 // `rate` from t = 0 to the first sample at or after t_end, which is at rest.
 Motion container_motion(const PlanProblem &p, const double *x, int i, double rate);
 
+// The same for any law s(t) of duration t_end on the problem's path and tray.
+using LawFn = std::function<LawValue(double t)>;
+Motion container_motion(const PlanProblem &p, const LawFn &law, double t_end, int i, double rate);
+
 struct Verified {
     double peak = 0;      // max eta during the motion [m]
     double residual = 0;  // max eta after it [m]
@@ -22,6 +27,7 @@ struct Verified {
 
 // Rest after the motion: max(1 s, t_end/2, four periods of mode 1).
 std::vector<Verified> verify(const PlanProblem &p, const double *x, double rate);
+std::vector<Verified> verify(const PlanProblem &p, const LawFn &law, double t_end, double rate);
 
 }  // namespace planner
 }  // namespace slosh

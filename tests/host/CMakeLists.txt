@@ -38,3 +38,10 @@ target_compile_definitions(test_golden PRIVATE
   SLOSH_GOLDEN_TICK_F32="$<TARGET_FILE:golden_tick_f32>"
   SLOSH_GOLDEN_TICK_Q31="$<TARGET_FILE:golden_tick_q31>"
   SLOSH_GOLDEN_ESTIMATOR="$<TARGET_FILE:golden_estimator>")
+
+# The offline planner (links NLopt through slosh_planner_lib).
+slosh_add_host_test(test_planner_problem)
+target_link_libraries(test_planner_problem PRIVATE slosh_planner_lib)
+slosh_add_host_test(test_planner_cli)
+target_link_libraries(test_planner_cli PRIVATE slosh_planner_lib)
+add_dependencies(test_planner_cli slosh)

@@ -1,0 +1,140 @@
+// `slosh plan` end to end: a plan's files (the container motions read back
+// by the motion-CSV reader and re-estimated within the limit, the law ending
+// at rest), and bad input refused with exit code 2 and no output at all.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "estimate_run.hpp"
+#include "json.hpp"
+#include "motion_csv.hpp"
+
+namespace fs = std::filesystem;
+using namespace slosh;
+
+namespace {
+
+const std::string &dir()
+{
+    static const std::string d = [] {
+        std::string t = ::testing::TempDir() + "/slosh_planner_cli_" + std::to_string(static_cast<long>(::getpid()));
+        fs::remove_all(t);
+        fs::create_directories(t);
+        return t;
+    }();
+    return d;
+}
+
+// Runs the tool (no shell) with stdout and stderr to files; returns the exit code.
+int run(const std::vector<std::string> &args)
+{
+    const pid_t pid = fork();
+    if (pid == 0) {
+        const std::string out = dir() + "/stdout", err = dir() + "/stderr";
+        if (!freopen(out.c_str(), "w", stdout) || !freopen(err.c_str(), "w", stderr)) _exit(127);
+        std::vector<char *> v;
+        std::string exe = SLOSH_CLI_PATH;
+        v.push_back(exe.data());
+        std::vector<std::string> copy = args;
+        for (auto &a : copy) v.push_back(a.data());
+        v.push_back(nullptr);
+        execv(exe.c_str(), v.data());
+        _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string &p)
+{
+    std::ifstream f(p);
+    std::ostringstream os;
+    os << f.rdbuf();
+    return os.str();
+}
+
+}  // namespace
+
+TEST(PlannerCli, PlanFilesAreCompleteAndVerifiable)
+{
+    const std::string out = dir() + "/plan";
+    ASSERT_EQ(run({"plan", "--path", "line", "--length", "0.4", "--direction", "1,1,0", "--containers", "2",
+                   "--spacing", "0.12", "--theta-end-deg", "90", "--eta-max", "0.02", "--radius", "0.049",
+                   "--height", "0.08", "--out-dir", out}),
+              0)
+        << slurp(dir() + "/stderr");
+    const Json j = parse_json(slurp(out + "/plan.json"), "plan.json");
+    const double t_end = json_number_at(j, "t_end");
+    EXPECT_TRUE(j["verified"].get<bool>());
+    ASSERT_EQ(j["containers"].size(), 2u);
+    slosh_container c;
+    slosh_container_water(&c, 0.049, 0.08);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&c, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    for (int i = 1; i <= 2; ++i) {
+        bool diff = true;
+        const Motion m = read_motion_csv(out + "/container_" + std::to_string(i) + ".csv", MotionCsvOptions(), &diff);
+        EXPECT_FALSE(diff);  // the full form, with velocities and accelerations
+        EXPECT_GE(m.samples.back().t, t_end);
+        EXPECT_NEAR(m.samples[1].t - m.samples[0].t, 1e-3, 1e-9);
+        EXPECT_EQ(m.samples.back().vel[1], 0.0);
+        const TraceSummary sum = summarize(estimate_motion(m, par, s));
+        // The CSV's 12 significant digits move the estimate by far less than 1 nm.
+        EXPECT_LE(sum.max_motion, 0.02 + 1e-9) << "container " << i;
+        const double verified = json_number_at(j["containers"][static_cast<size_t>(i - 1)], "verified_peak");
+        EXPECT_NEAR(sum.max_motion, verified, 1e-7) << "container " << i;
+    }
+    const CsvTable law = parse_numeric_csv(slurp(out + "/law.csv"), "law.csv");
+    ASSERT_GE(law.column("ddds"), 0);
+    ASSERT_GE(law.column("theta"), 0);
+    const auto &last = law.rows.back();
+    EXPECT_DOUBLE_EQ(last[static_cast<size_t>(law.column("s"))], 1.0);
+    EXPECT_DOUBLE_EQ(last[static_cast<size_t>(law.column("ds"))], 0.0);
+    EXPECT_NEAR(last[static_cast<size_t>(law.column("theta"))], 3.14159265358979 / 2, 1e-9);
+}
+
+TEST(PlannerCli, BadInputExitsWithTwoAndWritesNothing)
+{
+    const std::string flat = dir() + "/flat.json", bad = dir() + "/bad.json";
+    std::ofstream(flat) << "{\"degree\": 4, \"control_points\": [[0,0,0],[0,0,0],[0,0,0],[0,0,0],[0,0,0]]}";
+    std::ofstream(bad) << "{\"degree\": 4, \"control_points\": [[0,0,0],[1,0]]}";
+    const std::vector<std::string> base = {"plan", "--radius", "0.049", "--height", "0.08"};
+    const std::vector<std::vector<std::string>> cases = {
+        {"--path", "line", "--eta-max", "0"},
+        {"--path", "line", "--eta-max", "nan"},
+        {"--path", "line", "--eta-max", "inf"},
+        {"--path", "line", "--eta-max", "0.5"},                        // above the fill height
+        {"--path", "line", "--eta-max", "0.02", "--length", "-1"},
+        {"--path", "line", "--eta-max", "0.02", "--direction", "0,0,0"},
+        {"--path", "line", "--eta-max", "0.02", "--jerk-max", "1e-6"},  // no law within 60 s
+        {"--path", "arch", "--eta-max", "0.02", "--length", "0.3"},
+        {"--path", "circle", "--eta-max", "0.02"},
+        {"--path", "bspline", "--eta-max", "0.02", "--bspline", flat},
+        {"--path", "bspline", "--eta-max", "0.02", "--bspline", bad},
+        {"--path", "bspline", "--eta-max", "0.02", "--bspline", dir() + "/missing.json"},
+        {"--path", "line", "--eta-max", "0.02", "--model", "pen"},
+        {"--path", "line", "--eta-max", "0.02", "--constrain", "middle"},
+        {"--path", "line", "--eta-max", "0.02", "--containers", "0"},
+    };
+    int n = 0;
+    for (const auto &c : cases) {
+        const std::string out = dir() + "/bad_" + std::to_string(n++);
+        std::vector<std::string> args = base;
+        args.insert(args.end(), c.begin(), c.end());
+        args.push_back("--out-dir");
+        args.push_back(out);
+        EXPECT_EQ(run(args), 2) << c[1] << " " << c.back() << ": " << slurp(dir() + "/stderr");
+        EXPECT_FALSE(fs::exists(out)) << c[1] << " " << c.back();
+    }
+}

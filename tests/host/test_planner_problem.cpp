@@ -1,0 +1,270 @@
+// The planner's program against independent references: its gradients
+// against central finite differences, the Lp model against a tight
+// Dormand-Prince integration of thesis eqs. 2.44/2.45 written out here, the
+// PMD model against the firmware estimator, the unconstrained optimum
+// against its closed form, and the path derivatives against differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "estimate_run.hpp"
+#include "planner.hpp"
+#include "planner_path.hpp"
+#include "planner_problem.hpp"
+#include "planner_verify.hpp"
+#include "reference_integrator.hpp"
+
+using namespace slosh;
+using namespace slosh::planner;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double poly7(double t) { return t * t * t * t * (35.0 + t * (-84.0 + t * (70.0 - 20.0 * t))); }
+
+PlanSpec turning_arch(PlanModel model)
+{
+    PlanSpec s;
+    s.path = Path::arch(0.4, 60.0 * kPi / 180.0);
+    s.model = model;
+    s.tray.n_containers = 3;
+    s.tray.spacing = 0.15;
+    s.tray.offset_x = 0.02;
+    s.tray.offset_y = 0.01;
+    s.tray.theta_end = kPi;
+    s.constrain = Constrain::IcEc;
+    s.jerk_max = 400.0;
+    s.law_points = 14;
+    return s;
+}
+
+// A law that is not a polynomial: the poly7 fit with a wiggle on the free points.
+std::vector<double> wiggled(const PlanProblem &p, double T)
+{
+    std::vector<double> x = p.fit(poly7, T);
+    for (size_t i = 1; i < x.size(); ++i) x[i] = std::fmin(1.0, std::fmax(0.0, x[i] + 0.01 * std::sin(3.0 * i)));
+    return x;
+}
+
+void check_gradients(PlanModel model)
+{
+    const PlanSpec spec = turning_arch(model);
+    const PlanProblem p(spec, 0.02, 0.004, 120);
+    std::vector<double> x = wiggled(p, 1.8);
+    const size_t n = x.size(), m = static_cast<size_t>(p.n_constraints());
+    std::vector<double> c(m), J(m * n), gc(n);
+    p.constraints(x.data(), c.data(), J.data());
+    p.cost(x.data(), gc.data());
+    // Central differences, step 1e-6 in every parameter (T ~ 1.8 s, control points in [0, 1]):
+    // truncation ~1e-12 and round-off ~1e-10 on order-one constraint values.
+    const double h = 1e-6;
+    double worst = 0;
+    for (size_t j = 0; j < n; ++j) {
+        std::vector<double> xp = x, xm = x;
+        xp[j] += h;
+        xm[j] -= h;
+        std::vector<double> cp(m), cm(m);
+        p.constraints(xp.data(), cp.data(), nullptr);
+        p.constraints(xm.data(), cm.data(), nullptr);
+        for (size_t i = 0; i < m; ++i) {
+            const double fd = (cp[i] - cm[i]) / (2 * h);
+            worst = std::fmax(worst, std::fabs(fd - J[i * n + j]) / std::fmax(1.0, std::fabs(fd)));
+        }
+        // The cost is a quadratic in the control points over T^5: central differences are
+        // exact up to round-off, which the large jerk Gram entries make ~1e-9; step 1e-4.
+        std::vector<double> xcp = x, xcm = x;
+        xcp[j] += 1e-4;
+        xcm[j] -= 1e-4;
+        const double fdc = (p.cost(xcp.data(), nullptr) - p.cost(xcm.data(), nullptr)) / 2e-4;
+        EXPECT_NEAR(gc[j], fdc, 1e-7 * std::fmax(1.0, std::fabs(fdc))) << "cost, parameter " << j;
+    }
+    EXPECT_LT(worst, 1e-6) << plan_model_name(model);
+}
+
+}  // namespace
+
+TEST(PlannerProblem, LpGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Lp); }
+TEST(PlannerProblem, PmdGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Pmd); }
+
+TEST(PlannerPath, DerivativesMatchDifferences)
+{
+    std::vector<Path> paths = {Path::line(0.5, {1, 2, 0.5}), Path::arch(0.4, 0.7),
+                               Path::spline(4, {{0, 0, 0}, {0.1, 0, 0.1}, {0.3, 0.2, 0.2}, {0.5, 0.1, 0.1},
+                                                {0.6, 0.3, 0}, {0.8, 0.3, 0}})};
+    const double h = 1e-5;
+    for (const Path &p : paths)
+        for (double s : {0.1, 0.37, 0.63, 0.81}) {  // away from the spline's knot at 0.5
+            const PathPoint a = p.at(s), lo = p.at(s - h), hi = p.at(s + h);
+            for (size_t i = 0; i < 3; ++i) {
+                EXPECT_NEAR(a.d1[i], (hi.r[i] - lo.r[i]) / (2 * h), 1e-6) << p.describe();
+                EXPECT_NEAR(a.d2[i], (hi.d1[i] - lo.d1[i]) / (2 * h), 1e-5) << p.describe();
+                EXPECT_NEAR(a.d3[i], (hi.d2[i] - lo.d2[i]) / (2 * h), 1e-4) << p.describe();
+            }
+        }
+    // The thesis' semicircle: ends on the x axis at 2r, top at r e2.
+    const Path arch = Path::arch(0.4, kPi / 2);
+    EXPECT_NEAR(arch.at(1.0).r[0], 0.8, 1e-12);
+    EXPECT_NEAR(arch.at(0.5).r[2], 0.4, 1e-12);
+    EXPECT_NEAR(arch.length(), kPi * 0.4, 1e-9);
+}
+
+TEST(PlannerPath, DegenerateSplinesAreRefused)
+{
+    EXPECT_THROW(Path::spline(4, {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}}), PathError);
+    EXPECT_THROW(Path::spline(4, {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}), PathError);  // r'(0) = 0
+    EXPECT_THROW(Path::spline(4, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}), PathError);                        // too few
+    EXPECT_THROW(Path::spline(2, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}), PathError);                        // degree
+    EXPECT_THROW(Path::spline(3, {{0, 0, 0}, {1, 0, NAN}, {2, 0, 0}, {3, 0, 0}}), PathError);
+    EXPECT_THROW(Path::line(0.0, {1, 0, 0}), PathError);
+    EXPECT_THROW(Path::line(1.0, {0, 0, 0}), PathError);
+    EXPECT_THROW(parse_spline_json("{\"degree\": 3, \"control_points\": [[0,0,0],[1,0]]}", "f.json"), InputError);
+    EXPECT_NO_THROW(parse_spline_json("{\"degree\": 3, \"control_points\": [[0,0,0],[1,0,0],[2,1,0],[3,1,0]]}", "f"));
+}
+
+// Lp (eqs. 2.44/2.45) integrated here by Dormand-Prince at 1e-12 from the law
+// and the path alone: container kinematics written out (eqs. 2.41-2.43).
+TEST(PlannerProblem, LpModelMatchesAnIndependentIntegration)
+{
+    const PlanSpec spec = turning_arch(PlanModel::Lp);
+    const PlanProblem p(spec, 0.02, 0.004, 120);
+    const std::vector<double> x = wiggled(p, 1.8);
+    const double T = x[0];
+    const int steps = 1800;
+    const PlanProblem::Dense d = p.simulate(x.data(), steps);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 1, &par), 0);
+    const double w = par.mode[0].omega, z = par.mode[0].zeta, g = spec.container.gravity, R = spec.container.radius;
+    const double kmap = 4.0 * spec.container.fill_height * par.mode[0].mass / (par.liquid_mass * R);
+    const std::vector<double> offs = container_offsets(spec.tray);
+    for (int i = 0; i < spec.tray.n_containers; ++i) {
+        auto acc = [&](double t, double &theta_dot) {
+            const LawValue l = p.law(x.data(), t);
+            const PathPoint q = spec.path.at(l.s);
+            const double dth = spec.tray.theta_end - spec.tray.theta0;
+            const double th = spec.tray.theta0 + l.s * dth, om = l.ds * dth, al = l.dds * dth;
+            theta_dot = om;
+            // d_i in the world frame; alpha x d + omega x (omega x d) with both along z.
+            const double dx = std::cos(th) * offs[static_cast<size_t>(i)] - std::sin(th) * spec.tray.offset_y;
+            const double dy = std::sin(th) * offs[static_cast<size_t>(i)] + std::cos(th) * spec.tray.offset_y;
+            std::array<double, 3> a;
+            for (size_t k = 0; k < 3; ++k) a[k] = q.d2[k] * l.ds * l.ds + q.d1[k] * l.dds;
+            a[0] += -al * dy - om * om * dx;
+            a[1] += al * dx - om * om * dy;
+            return a;
+        };
+        std::function<slosh_test::State<4>(double, const slosh_test::State<4> &)> f =
+            [&](double t, const slosh_test::State<4> &y) {
+                double om;
+                const auto a = acc(t, om);
+                return slosh_test::State<4>{y[2], y[3], -w * w * y[0] - 2 * z * w * y[2] - a[0] - w * w / g * y[0] * a[2],
+                                            -w * w * y[1] - 2 * z * w * y[3] - a[1] - w * w / g * y[1] * a[2]};
+            };
+        std::vector<double> outs;
+        for (int k = 1; k <= steps; ++k) outs.push_back(T * k / steps);
+        double worst = 0, peak = 0;
+        int k = 0;
+        slosh_test::dopri5<4>(f, 0.0, {0, 0, 0, 0}, outs, 1e-12, 1e-14, [&](double t, const slosh_test::State<4> &y) {
+            double om;
+            acc(t, om);
+            const double eta = kmap * std::sqrt(y[0] * y[0] + y[1] * y[1]) + R * R * om * om / (4 * g);
+            ++k;
+            worst = std::fmax(worst, std::fabs(eta - d.eta[static_cast<size_t>(i)][static_cast<size_t>(k)]));
+            peak = std::fmax(peak, eta);
+        });
+        EXPECT_GT(peak, 1e-3);
+        // The planner smooths |q| at 0 by 1e-7 m (times the map's 1.81) and RK4 at 1 kHz adds
+        // less than 1e-8 m: 2.5e-7 m in all.
+        EXPECT_LT(worst, 2.5e-7) << "container " << i + 1;
+    }
+}
+
+// The PMD planning model and the firmware estimator (slosh_mode, slosh_estimator)
+// on the same container motion at 1 kHz: the estimator interpolates the
+// excitation linearly between samples, the planner evaluates it exactly, so
+// they agree to the O(dt^2) interpolation error, stated as 0.2 % of the peak.
+TEST(PlannerProblem, PmdModelMatchesTheFirmwareEstimator)
+{
+    PlanSpec spec = turning_arch(PlanModel::Pmd);
+    spec.pmd_modes = 3;
+    const PlanProblem p(spec, 0.02, 0.004, 120);
+    const std::vector<double> x = wiggled(p, 1.8);
+    const int steps = static_cast<int>(std::round(x[0] * 1000));
+    std::vector<double> xs = x;
+    xs[0] = steps / 1000.0;  // on the estimator's 1 kHz grid
+    const PlanProblem::Dense d = p.simulate(xs.data(), steps);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 0.0;
+    for (int i = 0; i < spec.tray.n_containers; ++i) {
+        const HeightTrace tr = estimate_motion(container_motion(p, xs.data(), i, 1000.0), par, s);
+        double peak = 0, worst = 0;
+        for (int k = 0; k <= steps; ++k) {
+            peak = std::fmax(peak, tr.eta[static_cast<size_t>(k)]);
+            worst = std::fmax(worst, std::fabs(tr.eta[static_cast<size_t>(k)] - d.eta[static_cast<size_t>(i)][static_cast<size_t>(k)]));
+        }
+        EXPECT_GT(peak, 1e-3);
+        EXPECT_LT(worst, 2e-3 * peak) << "container " << i + 1;
+    }
+}
+
+// Without active height, residual or jerk limits the program is
+// min_T T + k int s'''^2 dtau / T^5 over rest-to-rest laws: the minimum-jerk
+// quintic 10 tau^3 - 15 tau^4 + 6 tau^5 (int s'''^2 = 720), T* = (3600 k)^(1/6),
+// cost 1.2 T*. The degree-5 law spline holds the quintic exactly.
+TEST(PlannerSolve, UnconstrainedOptimumIsTheMinimumJerkQuintic)
+{
+    for (Algorithm a : {Algorithm::Slsqp, Algorithm::AuglagLbfgs}) {
+        PlanSpec spec;
+        spec.path = Path::line(0.01, {1, 0, 0});  // heights far below the limits
+        spec.jerk_weight = 1e-3;
+        spec.eta_max = 0.05;
+        SolveOptions opt;
+        opt.algorithm = a;
+        opt.xtol_rel = 1e-10;
+        const PlanResult r = solve(spec, spec.eta_max, 0.2 * spec.eta_max, opt);
+        const double Ts = std::pow(3600.0 * spec.jerk_weight, 1.0 / 6.0);
+        EXPECT_NEAR(r.t_end, Ts, 1e-5 * Ts) << algorithm_name(a);
+        EXPECT_NEAR(r.cost, 1.2 * Ts, 1e-8) << algorithm_name(a);
+        const PlanProblem p(spec, spec.eta_max, 0.2 * spec.eta_max, r.steps);
+        for (double tau = 0.05; tau < 1; tau += 0.05) {
+            const double q = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+            EXPECT_NEAR(p.law(r.x.data(), tau * r.t_end).s, q, 2e-5) << algorithm_name(a) << " tau " << tau;
+        }
+    }
+}
+
+// Every plan plan() returns is checked here again by the nonlinear verifier
+// (PMD N = 3, 1 kHz, the firmware estimator) on every container.
+TEST(PlannerSolve, ReturnedPlansHoldUnderTheNonlinearVerifier)
+{
+    for (PlanModel model : {PlanModel::Lp, PlanModel::Pmd}) {
+        PlanSpec spec;
+        spec.path = Path::line(0.4, {1, 1, 0});
+        spec.model = model;
+        spec.tray.n_containers = 3;
+        spec.tray.theta_end = kPi / 2;
+        spec.constrain = Constrain::All;
+        spec.eta_max = 0.015;
+        spec.jerk_weight = 1e-3;
+        const PlanResult r = plan(spec);
+        ASSERT_TRUE(r.verified);
+        const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
+        slosh_params par;
+        ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+        EstimateSettings s;
+        s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+        s.rest = 2.0;
+        for (int i = 0; i < 3; ++i) {
+            const Motion m = container_motion(p, r.x.data(), i, 1000.0);
+            EXPECT_EQ(m.samples.back().vel[0], 0.0);
+            EXPECT_EQ(m.samples.back().acc[0], 0.0);
+            const TraceSummary sum = summarize(estimate_motion(m, par, s));
+            EXPECT_LE(sum.max_motion, spec.eta_max) << plan_model_name(model) << " container " << i + 1;
+            EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << plan_model_name(model) << " container " << i + 1;
+        }
+    }
+}
