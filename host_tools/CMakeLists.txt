@@ -4,12 +4,14 @@
 #   target/  slosh_host_target   the PIL bridge to a controller image under QEMU: uses lib
 #   planner/ slosh_planner_lib   the offline time-optimal planner: the only NLopt user; uses lib
 #   cli/     slosh (executable)  the only place with argv, usage errors and exit codes: uses all
+#   robot/   slosh_robot         Comau Smart-Six kinematics and limits: Eigen only (robot/CMakeLists.txt)
 # Each folder's headers are visible only to the targets that link it, so lib
 # cannot include cli or target code, and firmware sees none of it.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 set(SLOSH_HOST_WARNINGS -Wall -Wextra -Wpedantic)
+add_subdirectory(robot)
 
 add_library(slosh_host_lib STATIC
   lib/motion_law.cpp
@@ -27,6 +29,10 @@ add_library(slosh_host_lib STATIC
   lib/trace_output.cpp
   lib/validation.cpp
   lib/tilt_experiments.cpp
+  lib/sim_scenario.cpp
+  lib/child_process.cpp
+  lib/lcm_relay.cpp
+  lib/sim_report.cpp
   lib/line_scenario.cpp
   lib/ctrl_runner.cpp
   lib/commanded_motion.cpp
@@ -57,6 +63,7 @@ add_executable(slosh
   cli/main.cpp
   cli/cli_args.cpp
   cli/cmd_params.cpp
+  cli/cmd_sim.cpp
   cli/cmd_estimate.cpp
   cli/cmd_validate.cpp
   cli/cmd_bench.cpp

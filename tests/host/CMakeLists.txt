@@ -39,6 +39,8 @@ target_compile_definitions(test_golden PRIVATE
   SLOSH_GOLDEN_TICK_Q31="$<TARGET_FILE:golden_tick_q31>"
   SLOSH_GOLDEN_ESTIMATOR="$<TARGET_FILE:golden_estimator>")
 
+# The arm kinematics library alone (Eigen only).
+slosh_add_gtest(test_robot_kinematics slosh_robot)
 # The offline planner (links NLopt through slosh_planner_lib).
 slosh_add_host_test(test_planner_problem)
 target_link_libraries(test_planner_problem PRIVATE slosh_planner_lib)
