@@ -54,9 +54,10 @@ add_library(slosh_planner_lib STATIC
   planner/planner_verify.cpp
   planner/planner.cpp
   planner/planner_output.cpp
+  planner/robot_constraint.cpp
 )
 target_include_directories(slosh_planner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/planner)
-target_link_libraries(slosh_planner_lib PUBLIC slosh_host_lib PRIVATE NLopt::nlopt)
+target_link_libraries(slosh_planner_lib PUBLIC slosh_host_lib PRIVATE slosh_robot NLopt::nlopt)
 target_compile_options(slosh_planner_lib PRIVATE ${SLOSH_HOST_WARNINGS})
 
 add_executable(slosh

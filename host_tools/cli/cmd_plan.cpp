@@ -10,6 +10,7 @@
 #include "planner.hpp"
 #include "planner_output.hpp"
 #include "planner_verify.hpp"
+#include "robot_constraint.hpp"
 #include "text_escape.hpp"
 
 namespace slosh {
@@ -19,7 +20,8 @@ const char *const kPlanHelp =
     "                  [--arch-radius r --arch-gamma DEG] [--bspline FILE.json]\n"
     "                  [--radius R --height H] --eta-max ETA [--model lp|pmd] [--jerk-weight K]\n"
     "                  [--jerk-max U] [--containers N --spacing IC --constrain all|ec|ic-ec\n"
-    "                  --theta0-deg A --theta-end-deg B --tray-offset DX,DY] --out-dir DIR [--plot]\n"
+    "                  --theta0-deg A --theta-end-deg B --tray-offset DX,DY]\n"
+    "                  [--robot smart-six --robot-origin X,Y,Z] --out-dir DIR [--plot]\n"
     "\n"
     "Plans the time-optimal rest-to-rest law s(t) along an assigned path of the tray origin O'\n"
     "(minimum t_end + K int jerk^2 dt, |jerk| <= U) that keeps the sloshing height of the chosen\n"
@@ -35,6 +37,10 @@ const char *const kPlanHelp =
     "                  --constrain ic-ec (default: containers 1 and N), ec (N only) or all\n"
     "  --algorithm     slsqp (default), auglag-lbfgs or mma; --single-start: the quintic start only;\n"
     "  --law-points N  control points of the law's degree-5 B-spline (8..50, default 20)\n"
+    "  --robot smart-six  the Comau Smart-Six carries the tray (flange down, tool frame = tray frame)\n"
+    "                  with the path's origin at --robot-origin in its base frame (default 0.8,0,0.3):\n"
+    "                  path points out of reach, singular or beyond a joint position limit are\n"
+    "                  refused (exit 2, their s listed); joint speeds are kept within the limits\n"
     "Every plan is re-simulated for every container by the nonlinear PMD (N = 3, RK4 at 1 kHz); if\n"
     "a verified peak exceeds ETA (or the residual 0.2 ETA), the planning limit is tightened by the\n"
     "ratio found and the law solved again (plan.json reports how often and by how much).\n"
@@ -65,7 +71,7 @@ int cmd_plan(const std::vector<std::string> &argv)
     CommandLine cl(kPlanHelp);
     const ContainerOptions container(cl);
     std::string path_kind, direction = "x", bspline, model = "lp", constrain = "ic-ec", out_dir,
-                algorithm = "slsqp", offset = "0,0";
+                algorithm = "slsqp", offset = "0,0", robot, robot_origin = "0.8,0,0.3";
     double length = 0.5, arch_radius = 0.4, arch_gamma = 90, eta_max = 0, jerk_weight = 1e-3, jerk_max = 0,
            spacing = 0.15, theta0 = 0, theta_end = 0;
     int containers = 1, pmd_modes = 3, law_points = 20;
@@ -92,6 +98,8 @@ int cmd_plan(const std::vector<std::string> &argv)
     cl.flag("single-start", single);
     cl.required("out-dir", out_dir, "DIR");
     cl.flag("plot", plot);
+    const CLI::Option *o_robot = cl.text("robot", robot, "smart-six", "none");
+    const CLI::Option *o_rorg = cl.text("robot-origin", robot_origin, "X,Y,Z");
     cl.parse(argv);
     if (!given(o_eta)) throw UsageError("--eta-max is required");
 
@@ -146,6 +154,29 @@ int cmd_plan(const std::vector<std::string> &argv)
         throw UsageError(std::string("--path ") + path_kind + ": " + e.what());
     }
 
+    Vec3 origin{};
+    RobotPathCheck arm;
+    if (given(o_robot)) {
+        if (robot != "smart-six") throw UsageError("--robot: smart-six, got '" + printable(robot) + "'");
+        const std::vector<double> o = parse_number_list("robot-origin", robot_origin, 3, "X,Y,Z");
+        origin = {o[0], o[1], o[2]};
+        arm = smart_six_path(spec, origin);
+        if (!arm.ok()) {
+            std::string list;
+            for (size_t i = 0; i < arm.bad_s.size() && i < 8; ++i) {
+                char b[64];
+                std::snprintf(b, sizeof b, "%s%.4f (%s)", i ? ", " : "", arm.bad_s[i], arm.bad_what[i].c_str());
+                list += b;
+            }
+            throw UsageError("--robot smart-six: " + std::to_string(arm.bad_s.size()) +
+                             " path points the arm cannot take, at s = " + list +
+                             (arm.bad_s.size() > 8 ? ", ..." : ""));
+        }
+        spec.sdot_limit_s = arm.s;
+        spec.sdot_limit = arm.sdot_max;
+    } else if (given(o_rorg)) {
+        throw UsageError("--robot-origin goes with --robot");
+    }
     const PlanResult r = plan(spec, opt);
     if (!r.verified) {
         double worst = 0;
@@ -158,7 +189,19 @@ int cmd_plan(const std::vector<std::string> &argv)
 
     txn.folder("--out-dir", out_dir);
     const std::string dir = out_dir + "/";
-    txn.stream("plan.json", dir + "plan.json") << json_text(plan_json(spec, opt, r));
+    Json report = plan_json(spec, opt, r);
+    RobotSpeedCheck speeds;
+    if (given(o_robot)) {
+        speeds = smart_six_speeds(p, r.x.data(), origin, rate);
+        Json jr;
+        jr["robot"] = "smart-six";
+        jr["origin"] = {origin[0], origin[1], origin[2]};
+        jr["min_position_margin_rad"] = json_number(arm.min_position_margin, "min_position_margin_rad");
+        jr["worst_speed_ratio"] = json_number(speeds.worst_ratio, "worst_speed_ratio");
+        jr["worst_speed_joint"] = speeds.worst_joint + 1;
+        report["robot"] = jr;
+    }
+    txn.stream("plan.json", dir + "plan.json") << json_text(report);
     write_law_csv(txn.stream("law.csv", dir + "law.csv"), p, r.x.data(), rate);
     for (int i = 0; i < containers; ++i) {
         const std::string name = "container_" + std::to_string(i + 1) + ".csv";
@@ -184,6 +227,9 @@ int cmd_plan(const std::vector<std::string> &argv)
                     c.planned_peak * 1e3, c.verified_peak * 1e3, (eta_max - c.verified_peak) * 1e3,
                     c.verified_residual * 1e3);
     }
+    if (given(o_robot))
+        std::printf("smart-six: joint %d at %.1f %% of its speed limit, position margin %.3f rad\n",
+                    speeds.worst_joint + 1, 100.0 * speeds.worst_ratio, arm.min_position_margin);
     std::printf("wrote %s (plan.json, law.csv, container_1..%d.csv%s)\n", printable(out_dir).c_str(), containers,
                 plot ? ", heights.png" : "");
     return 0;

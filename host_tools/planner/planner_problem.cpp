@@ -142,6 +142,7 @@ int PlanProblem::n_constraints() const
     const int nc = static_cast<int>(constrained_.size());
     int m = M_ * nc + nc + (n_ctrl_ - 5);
     if (std::isfinite(spec_.jerk_max)) m += 2 * static_cast<int>(D3_.size());
+    if (!spec_.sdot_limit.empty()) m += M_ - 1;
     return m;
 }
 
@@ -361,6 +362,25 @@ void PlanProblem::constraints_n(const double *x, double *cv, double *grad) const
     }
     for (int j = 2; j <= n_ctrl_ - 4; ++j)
         put((c[static_cast<size_t>(j)] - c[static_cast<size_t>(j + 1)]) * static_cast<double>(n_ctrl_));
+    if (!spec_.sdot_limit.empty()) {
+        const std::vector<double> &S = spec_.sdot_limit_s, &L = spec_.sdot_limit;
+        for (int k = 1; k < M_; ++k) {
+            const size_t J = static_cast<size_t>(2 * k);
+            D s = 0.0, s1 = 0.0;
+            for (size_t q = 0; q < 6; ++q) {
+                const D &cj = c[static_cast<size_t>(grid_->first[J]) + q];
+                s += grid_->b0[J][q] * cj;
+                s1 += grid_->b1[J][q] * cj;
+            }
+            // sdot_max(s), linear between the table's samples.
+            const double sv = std::fmin(S.back(), std::fmax(S.front(), s.v));
+            size_t i = static_cast<size_t>(std::upper_bound(S.begin(), S.end(), sv) - S.begin());
+            i = std::min(std::max<size_t>(i, 1), S.size() - 1);
+            const double slope = (L[i] - L[i - 1]) / (S[i] - S[i - 1]);
+            const D lim = L[i - 1] + slope * (s - S[i - 1]);
+            put(s1 / (T * lim) - 1.0);
+        }
+    }
 }
 
 void PlanProblem::constraints(const double *x, double *c, double *grad_c) const

@@ -28,6 +28,7 @@
 //   jerk      +-s'''-control points/(u_max t_end^3) - 1 (the jerk B-spline lies in
 //             the hull of its control points, so |u| <= u_max holds everywhere)
 //   monotone  c_j - c_{j+1} <= 0 (s never runs backwards; also keeps s in [0, 1])
+//   speed     sdot(t_k)/sdot_max(s(t_k)) - 1 at every grid step, if a limit is given
 //
 // Planning models: Lp (thesis eqs. 2.44/2.45: the linearised mode 1 in world
 // axes, liquid not rotating, plus the forced-vortex term R^2 theta_dot^2/(4g))
@@ -73,6 +74,9 @@ struct PlanSpec {
     double jerk_weight = 1e-3;  // k [s^6]
     double jerk_max = std::numeric_limits<double>::infinity();  // u_max [1/s^3]
     int law_points = 20;        // n control points of s(tau), 8..50
+    // Optional path-speed limit sdot <= sdot_max(s) (e.g. the arm's joint speeds,
+    // robot_constraint.hpp), linear between the samples; empty: none.
+    std::vector<double> sdot_limit_s, sdot_limit;
 };
 
 // Container offsets d_i (tray frame) and which of them are constrained: IC is
