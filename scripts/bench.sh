@@ -8,6 +8,8 @@ cd "$(dirname "$0")/.."
 [ -x build/host/bin/slosh ] || { cmake --preset host && cmake --build --preset host; }
 [ -f build/arm-m4f/slosh_bench_q31.elf ] || { cmake --preset arm-m4f && cmake --build --preset arm-m4f; }
 ./build/host/bin/slosh bench "$@"
+echo
+./build/host/bin/slosh bench --planner
 for image in slosh_bench slosh_bench_q31 slosh_bench_softfloat; do
   echo
   qemu-system-arm -M mps2-an386 -nographic -monitor none -semihosting-config enable=on,target=native \

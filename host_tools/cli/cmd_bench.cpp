@@ -11,6 +11,10 @@
 #include "slosh/slosh_ctrl.h"
 #include <memory>
 
+#include "motion_law.hpp"
+#include "planner.hpp"
+#include "planner_verify.hpp"
+
 namespace slosh {
 
 const char *const kBenchHelp =
@@ -96,6 +100,93 @@ void bench_tick(int repeat)
     std::printf("  budget at 1 kHz: %.2f %% of one core\n", full / 1e6 * 100);
 }
 
+
+// The planner's benchmarks (README, "Offline planner"): figures printed, nothing asserted.
+void bench_planner()
+{
+    using namespace planner;
+    constexpr double kPi = 3.14159265358979323846;
+    auto worst = [](const std::vector<Verified> &v) {
+        double w = 0;
+        for (const auto &x : v) w = std::max(w, x.peak);
+        return w;
+    };
+    auto trapezoid = [&](const PlanProblem &p, double T) {
+        const ModifiedTrapezoid law(T);
+        return worst(verify(
+            p,
+            [&](double t) {
+                const LawSample l = law.at(t);
+                LawValue v;
+                v.s = l.s;
+                v.ds = l.ds;
+                v.dds = l.dds;
+                return v;
+            },
+            T, 1000.0));
+    };
+    PlanSpec arch;
+    arch.path = Path::arch(0.4, kPi / 2);
+    arch.eta_max = 0.030;
+    arch.jerk_weight = 1e-3;
+    std::printf("(1) thesis semicircle r = 0.4 m, gamma = 90 deg, R = 49 mm, h = 80 mm, eta_lim 30 mm, Lp, k = 1e-3\n");
+    std::printf("    reference (CasADi/IPOPT, N = 150): t_end 1.4187 s, cost 1.6072\n");
+    for (Algorithm a : {Algorithm::Slsqp, Algorithm::AuglagLbfgs}) {
+        SolveOptions o;
+        o.algorithm = a;
+        const PlanResult r = solve(arch, arch.eta_max, 0.2 * arch.eta_max, o);
+        const PlanProblem p(arch, arch.eta_max, 0.2 * arch.eta_max, r.steps);
+        const PlanProblem::Dense d = p.simulate(r.x.data(), static_cast<int>(std::ceil(r.t_end * 1000)));
+        const double peak = *std::max_element(d.eta[0].begin(), d.eta[0].end());
+        std::printf("    %-13s t_end %.4f s  cost %.4f  Lp peak at 1 kHz %.3f mm  solve %.3f s  %d evaluations (4 starts)\n",
+                    algorithm_name(a), r.t_end, r.cost, peak * 1e3, r.solve_seconds, r.evaluations);
+    }
+    for (PlanModel m : {PlanModel::Lp, PlanModel::Pmd}) {
+        PlanSpec s = arch;
+        s.model = m;
+        const PlanResult r = plan(s);
+        std::printf("    verified plan, %s model: t_end %.4f s, PMD N=3 peak %.3f mm, %d tightening(s) to %.1f %%, %.3f s\n",
+                    plan_model_name(m), r.t_end, r.containers[0].verified_peak * 1e3, r.tightenings,
+                    100 * r.eta_plan / s.eta_max, r.solve_seconds);
+    }
+    std::printf("(2) straight line 0.5 m, k = 1e-4 (reference t_end 1.1833 / 0.9540 / 0.8723 s)\n");
+    const double ref[3] = {1.1833, 0.9540, 0.8723};
+    int i = 0;
+    for (double eta : {0.010, 0.020, 0.030}) {
+        PlanSpec s;
+        s.path = Path::line(0.5, {1, 0, 0});
+        s.eta_max = eta;
+        s.jerk_weight = 1e-4;
+        const PlanResult r = solve(s, eta, 0.2 * eta, SolveOptions());
+        s.model = PlanModel::Pmd;
+        const PlanResult v = plan(s);
+        std::printf("    eta_lim %2.0f mm: Lp t_end %.4f s (ref %.4f), solve %.3f s; verified PMD plan t_end %.4f s, %.3f s\n",
+                    eta * 1e3, r.t_end, ref[i++], r.solve_seconds, v.t_end, v.solve_seconds);
+    }
+    std::printf("(3) n_c containers, i_c = 150 mm, eta_lim 15 mm, IC and EC constrained, semicircle of (1), Lp, k = 1e-3\n");
+    std::printf("    (the thesis' Path 1 is given only as a figure; its Tables 4.1/4.2, assigned path: 1A 2.28/2.45/2.63 s,\n");
+    std::printf("    1B 2.87/3.33/3.71 s for 4/6/8 containers, 10-13 s of computation)\n");
+    std::printf("(4) reduction of the worst verified peak (PMD N=3, all containers) against the modified trapezoid\n");
+    std::printf("    of equal duration\n");
+    for (double turn : {kPi, 2 * kPi})
+        for (int n : {4, 6, 8}) {
+            PlanSpec s = arch;
+            s.eta_max = 0.015;
+            s.tray.n_containers = n;
+            s.tray.spacing = 0.15;
+            s.tray.theta_end = turn;
+            const PlanResult r = plan(s);
+            const PlanProblem p(s, r.eta_plan, r.residual_plan, r.steps);
+            double opt = 0;
+            for (const auto &c : r.containers) opt = std::max(opt, c.verified_peak);
+            const double trap = trapezoid(p, r.t_end);
+            std::printf("    theta 0..%s n_c %d: t_end %.3f s, solve %.3f s (%d tightenings) %s; peak %.2f mm vs "
+                        "trapezoid %.2f mm (-%.0f %%)\n",
+                        turn < 4 ? "pi " : "2pi", n, r.t_end, r.solve_seconds, r.tightenings,
+                        r.verified ? "verified" : "NOT verified", opt * 1e3, trap * 1e3, 100 * (1 - opt / trap));
+        }
+}
+
 }  // namespace
 
 int cmd_bench(const std::vector<std::string> &argv)
@@ -105,7 +196,13 @@ int cmd_bench(const std::vector<std::string> &argv)
     double seconds = 10.0;
     cl.integer("repeat", repeat, 1, 100000, "K");
     cl.number("seconds", seconds, "S", true);
+    bool planner_bench = false;
+    cl.flag("planner", planner_bench);
     cl.parse(argv);
+    if (planner_bench) {
+        bench_planner();
+        return 0;
+    }
     const double rate = 1000.0;
     const PaperPathMotion path(PaperPath::Se, 5.0);
     const long n = checked_sample_count(seconds, rate, "--seconds");
