@@ -41,3 +41,11 @@ target_compile_definitions(test_golden PRIVATE
 
 # The arm kinematics library alone (Eigen only).
 slosh_add_gtest(test_robot_kinematics slosh_robot)
+# The offline planner (links NLopt through slosh_planner_lib).
+slosh_add_host_test(test_planner_problem)
+target_link_libraries(test_planner_problem PRIVATE slosh_planner_lib)
+slosh_add_host_test(test_planner_cli)
+target_link_libraries(test_planner_cli PRIVATE slosh_planner_lib)
+add_dependencies(test_planner_cli slosh)
+slosh_add_host_test(test_planner_robot)
+target_link_libraries(test_planner_robot PRIVATE slosh_planner_lib slosh_robot)
