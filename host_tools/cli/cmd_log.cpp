@@ -49,8 +49,8 @@ void export_run_tables(OutputTransaction &txn, const std::string &what, const st
         throw InputError(log + ": not a usable simulation log: " + p.log_tail(2));
     if (p.exit_code() != 0) throw std::runtime_error("slosh-log-export failed: " + p.log_tail(2));
     std::array<JointRange, 6> lim;
-    const auto &l = robot::SmartSix::standard().limits();
-    for (size_t j = 0; j < 6; ++j) lim[j] = {l[j].lo, l[j].hi, l[j].vmax};
+    const robot::SmartSix arm = robot::SmartSix::standard();
+    for (size_t j = 0; j < 6; ++j) lim[j] = {arm.limits()[j].lo, arm.limits()[j].hi, arm.limits()[j].vmax};
     write_sim_plots(txn, what, dir, tables, lim);
 }
 

@@ -154,19 +154,6 @@ slosh_setpoint_t setpoint_msg(const TimedSetpoint &t, double dt)
     return m;
 }
 
-TrayKinematics kinematics_of(const robot::ToolMotion &m, double t)
-{
-    TrayKinematics k;
-    k.t = t;
-    k.p = m.pose.p;
-    k.v = m.v;
-    k.a = m.a;
-    k.R = m.pose.R;
-    k.w = m.w;
-    k.dw = m.dw;
-    return k;
-}
-
 slosh_model_kind plant_model(const std::string &name)
 {
     if (name == "pen") return SLOSH_MODEL_PEN;
@@ -275,13 +262,7 @@ private:
             fail(3, why);
             return false;
         }
-        ArmSimConfig ac = ArmSimConfig::defaults();
-        ac.workspace_origin.p = Eigen::Vector3d(s_.workspace_origin[0], s_.workspace_origin[1], s_.workspace_origin[2]);
-        ac.servo.delay_ticks = s_.servo_delay_ticks;
-        ac.servo.dt = dt_;
-        for (double &w : ac.servo.wn) w = 2 * M_PI * s_.servo_bandwidth_hz;
-        const auto &lim = robot::SmartSix::standard().limits();
-        for (size_t j = 0; j < 6; ++j) ac.servo.amax[j] = lim[j].vmax / s_.servo_accel_time;
+        const ArmSimConfig ac = arm_config(s_);
         cmd_pose_ = start;
         try {
             arm_ = std::make_unique<ArmSim>(robot::SmartSix::standard(), ac, start);
@@ -297,7 +278,7 @@ private:
         pc.container_offsets.clear();
         for (const auto &o : sim_container_offsets(s_)) pc.container_offsets.emplace_back(o[0], o[1], o[2]);
         plant_ = std::make_unique<LiquidPlant>(pc);
-        const PlantStatus ps = plant_->reset(kinematics_of(arm_->last().tray, 0.0));
+        const PlantStatus ps = plant_->reset(tray_kinematics(arm_->last().tray, 0.0));
         if (ps != PlantStatus::Ok) {
             fail(6, std::string("plant reset: ") + plant_status_str(ps));
             return false;
@@ -415,7 +396,7 @@ private:
         prev_cmd_ = arm_->last().q_cmd;
         cmd_pose_ = cmd;
         const ArmTick &a = arm_->step(cmd);
-        const PlantStatus ps = plant_->advance(kinematics_of(a.tray, static_cast<double>(k + 1) * dt_));
+        const PlantStatus ps = plant_->advance(tray_kinematics(a.tray, static_cast<double>(k + 1) * dt_));
         if (ps != PlantStatus::Ok) throw std::runtime_error(std::string("plant at tick ") + std::to_string(k) + ": " + plant_status_str(ps));
         sum_track2_ += a.position_error * a.position_error;
         ++track_n_;
@@ -578,6 +559,31 @@ private:
 };
 
 }  // namespace
+
+ArmSimConfig arm_config(const SimScenario &s)
+{
+    ArmSimConfig ac = ArmSimConfig::defaults();
+    ac.workspace_origin.p = Eigen::Vector3d(s.workspace_origin[0], s.workspace_origin[1], s.workspace_origin[2]);
+    ac.servo.delay_ticks = s.servo_delay_ticks;
+    ac.servo.dt = s.ctrl.dt;
+    for (double &w : ac.servo.wn) w = 2 * M_PI * s.servo_bandwidth_hz;
+    const robot::SmartSix arm = robot::SmartSix::standard();
+    for (size_t j = 0; j < 6; ++j) ac.servo.amax[j] = arm.limits()[j].vmax / s.servo_accel_time;
+    return ac;
+}
+
+TrayKinematics tray_kinematics(const robot::ToolMotion &m, double t)
+{
+    TrayKinematics k;
+    k.t = t;
+    k.p = m.pose.p;
+    k.v = m.v;
+    k.a = m.a;
+    k.R = m.pose.R;
+    k.w = m.w;
+    k.dw = m.dw;
+    return k;
+}
 
 SimReport run_arm_sim(lcm_t *lcm, lcm_t *log, const SimScenario &scenario, const SimNodeOptions &opt,
                       const std::function<void()> &idle)

@@ -25,6 +25,8 @@
 
 #include <lcm/lcm.h>
 
+#include "arm_sim.hpp"
+#include "liquid_plant.hpp"
 #include "sim_scenario.hpp"
 
 namespace slosh::sim {
@@ -71,6 +73,13 @@ struct SimNodeOptions {
     long freeze_ctrl_at_tick = -1;  // fault: SIGSTOP the controller process at this tick
     int ctrl_pid = 0;
 };
+
+// The arm of a run: the default mount and servo with the scenario's workspace
+// origin, delay, loop frequency and acceleration ramp.
+ArmSimConfig arm_config(const SimScenario &s);
+
+// The plant's input from the arm's actual tray motion at time t.
+TrayKinematics tray_kinematics(const robot::ToolMotion &m, double t);
 
 // Runs one simulation on lcm (tcpq or memq). `log` (may be null) receives every
 // message in simulation order. `idle` is called while waiting (in-process

@@ -30,25 +30,10 @@ void direct(const slosh::SimScenario &s)
     slosh_ctrl_rest_output(ctrl.get(), &o);
     slosh::robot::Pose start;
     start.p = Eigen::Vector3d(o.position[0], o.position[1], o.position[2]);
-    slosh::sim::ArmSimConfig ac = slosh::sim::ArmSimConfig::defaults();
-    ac.workspace_origin.p = Eigen::Vector3d(s.workspace_origin[0], s.workspace_origin[1], s.workspace_origin[2]);
-    const auto &lim = slosh::robot::SmartSix::standard().limits();
-    for (size_t j = 0; j < 6; ++j) ac.servo.amax[j] = lim[j].vmax / s.servo_accel_time;
-    slosh::sim::ArmSim arm(slosh::robot::SmartSix::standard(), ac, start);
+    slosh::sim::ArmSim arm(slosh::robot::SmartSix::standard(), slosh::sim::arm_config(s), start);
     slosh::sim::PlantConfig pc;
     slosh::sim::LiquidPlant plant(pc);
-    auto kin = [](const slosh::robot::ToolMotion &m, double t) {
-        slosh::sim::TrayKinematics k;
-        k.t = t;
-        k.p = m.pose.p;
-        k.v = m.v;
-        k.a = m.a;
-        k.R = m.pose.R;
-        k.w = m.w;
-        k.dw = m.dw;
-        return k;
-    };
-    plant.reset(kin(arm.last().tray, 0));
+    plant.reset(slosh::sim::tray_kinematics(arm.last().tray, 0));
     const long n = 3000;
     double t_ctrl = 0, t_arm = 0, t_plant = 0;
     size_t next = 0;
@@ -64,7 +49,7 @@ void direct(const slosh::SimScenario &s)
         cmd.R = Eigen::Quaterniond(o.quat[0], o.quat[1], o.quat[2], o.quat[3]).normalized().toRotationMatrix();
         const auto &tick = arm.step(cmd);
         auto c = Clock::now();
-        plant.advance(kin(tick.tray, static_cast<double>(k + 1) * s.ctrl.dt));
+        plant.advance(slosh::sim::tray_kinematics(tick.tray, static_cast<double>(k + 1) * s.ctrl.dt));
         auto d = Clock::now();
         t_ctrl += std::chrono::duration<double>(b - a).count();
         t_arm += std::chrono::duration<double>(c - b).count();
