@@ -8,9 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <stdexcept>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -21,11 +24,20 @@
 
 namespace {
 
+std::vector<std::string> &roots()
+{
+    static std::vector<std::string> r;
+    return r;
+}
+
+// A private folder for one test's runs, removed after the suite.
 std::string out_root()
 {
     char tmpl[] = "/tmp/slosh_sim_e2e_XXXXXX";
     const char *d = ::mkdtemp(tmpl);
-    return d ? d : "/tmp";
+    if (d == nullptr) throw std::runtime_error("mkdtemp");
+    roots().push_back(d);
+    return d;
 }
 
 // Runs `slosh sim ARGS --out-dir DIR` in a new network namespace; returns the exit code.
@@ -85,6 +97,11 @@ protected:
     {
         if (std::system("unshare -n true > /dev/null 2>&1") != 0) GTEST_SKIP() << "unshare -n is not available (needs root)";
         if (::access("/usr/share/java/lcm.jar", R_OK) != 0) GTEST_SKIP() << "liblcm-java missing";
+    }
+    static void TearDownTestSuite()
+    {
+        for (const std::string &r : roots()) std::filesystem::remove_all(r);
+        roots().clear();
     }
 };
 
@@ -147,6 +164,34 @@ TEST_F(SimE2e, FaultsGetTheirResponses)
     EXPECT_GT(f["events"]["arm_stop_ticks"].get<long>(), 0);
     ASSERT_EQ(run_sim("--scenario line --fault sim-vanish@600", root + "/v"), 0) << text_of(root + "/v.out");
     EXPECT_EQ(summary(root + "/v")["controller_exit"].get<int>(), 4);
+}
+
+// `slosh log` on a run's log: the tables hold every tick; a damaged or
+// foreign log is refused with exit code 2 and no output.
+TEST_F(SimE2e, LogTablesAndDamagedLogs)
+{
+    const std::string root = out_root();
+    ASSERT_EQ(run_sim("--scenario line --build double --containers 2", root + "/r"), 0) << text_of(root + "/r.out");
+    auto run_log = [&](const std::string &log, const std::string &dir) {
+        const std::string cmd = "\"" SLOSH_CLI_PATH "\" log \"" + log + "\" --out-dir \"" + dir + "\" > \"" + dir + ".out\" 2>&1";
+        const int st = std::system(cmd.c_str());
+        return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    };
+    ASSERT_EQ(run_log(root + "/r/run.lcmlog", root + "/t"), 0) << text_of(root + "/t.out");
+    const std::string heights = text_of(root + "/t/heights.csv");
+    const long ticks = summary(root + "/r")["ticks"].get<long>();
+    const long rows = static_cast<long>(std::count(heights.begin(), heights.end(), '\n')) - 1;
+    EXPECT_EQ(rows, ticks + 1);  // states at ticks 0..ticks
+    EXPECT_EQ(heights.substr(0, heights.find('\n')), "t,plant_eta_1,predicted_eta_1,plant_eta_2,predicted_eta_2");
+    EXPECT_EQ(text_of(root + "/t/joints.csv"), text_of(root + "/r/joints.csv"));  // the same tables as slosh sim wrote
+    // Cut in the middle of an event, and a file that is no log at all.
+    const std::string full = text_of(root + "/r/run.lcmlog");
+    std::ofstream(root + "/cut.lcmlog", std::ios::binary) << full.substr(0, full.size() / 2 + 7);
+    std::ofstream(root + "/junk.lcmlog", std::ios::binary) << "this is not an LCM log\n";
+    EXPECT_EQ(run_log(root + "/cut.lcmlog", root + "/c"), 2);
+    EXPECT_EQ(run_log(root + "/junk.lcmlog", root + "/j"), 2);
+    EXPECT_NE(::access((root + "/c/heights.csv").c_str(), F_OK), 0);
+    EXPECT_NE(::access((root + "/j/heights.csv").c_str(), F_OK), 0);
 }
 
 TEST_F(SimE2e, BadInputIsRefused)
