@@ -5,7 +5,11 @@
  * instruction then takes 1 ns of virtual time, and SysTick (25 MHz system
  * clock, free-running, no interrupt) advances once per 40 instructions. The
  * image times the full tick and each part over the straight-line move and
- * prints the mean instructions per call. (The DWT cycle counter is not
+ * prints the mean instructions per call and, for the parts that run the
+ * tick's work, the worst single call ("<part> worst: N instructions (call
+ * K)"): a 1 kHz tick must fit its period every time, not on average. One
+ * call's reading is good to one SysTick count (40 instructions), the mean to
+ * a fraction of one. (The DWT cycle counter is not
  * emulated; SysTick deltas are the instrument.) The parts come from
  * bench_parts_float.c or bench_parts_q31.c (the fixed-point image).
  */
@@ -34,6 +38,18 @@ static void report(const char *name, uint64_t counts, uint32_t calls)
     semihosting_write0(": ");
     semihosting_write_uint((uint32_t)((counts * INSNS_PER_COUNT + calls / 2u) / calls));
     semihosting_write0(" instructions per call\n");
+}
+
+static void report_worst(const char *name, uint32_t counts, uint64_t empty_total, int call)
+{
+    const uint64_t insns = (uint64_t)counts * INSNS_PER_COUNT;
+    const uint64_t empty = (empty_total * INSNS_PER_COUNT + TICKS / 2u) / TICKS; /* one reading pair */
+    semihosting_write0(name);
+    semihosting_write0(" worst: ");
+    semihosting_write_uint((uint32_t)(insns > empty ? insns - empty : 0u));
+    semihosting_write0(" instructions (call ");
+    semihosting_write_uint((uint32_t)call);
+    semihosting_write0(")\n");
 }
 
 /* Elapsed SysTick counts between two readings of the down-counter (< 2^24). */
@@ -69,12 +85,20 @@ int main(void)
         const bench_part *part = &bench_parts[p];
         if (part->prepare() != 0) semihosting_exit(2);
         uint64_t total = 0;
+        uint32_t worst = 0;
+        int worst_call = 0;
         for (int k = 0; k < TICKS; ++k) {
             const uint32_t t0 = now();
             part->run(k);
-            total += elapsed(t0, now());
+            const uint32_t counts = elapsed(t0, now());
+            total += counts;
+            if (counts > worst) {
+                worst = counts;
+                worst_call = k;
+            }
         }
         report(part->name, total - empty, TICKS);
+        if (part->worst) report_worst(part->name, worst, empty, worst_call);
     }
     semihosting_exit(0);
 }

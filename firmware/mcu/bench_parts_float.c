@@ -54,10 +54,10 @@ static void run_pen(int k)
 }
 
 const bench_part bench_parts[] = {
-    {"full tick", prepare_tick, run_tick},
-    {"FIR planners (3 axes + rotation)", prepare_planners, run_planners},
-    {"tilt law with rates", prepare_none, run_tilt},
-    {"PMD N=3 estimator step", prepare_estimators, run_pmd},
-    {"PEN N=1 estimator step", prepare_estimators, run_pen},
+    {"full tick", prepare_tick, run_tick, 1},
+    {"FIR planners (3 axes + rotation)", prepare_planners, run_planners, 1},
+    {"tilt law with rates", prepare_none, run_tilt, 1},
+    {"PMD N=3 estimator step", prepare_estimators, run_pmd, 1},
+    {"PEN N=1 estimator step", prepare_estimators, run_pen, 1},
 };
 const int bench_part_count = (int)(sizeof bench_parts / sizeof bench_parts[0]);

@@ -121,17 +121,17 @@ static void run_pen_accel(int k)
 }
 
 const bench_part bench_parts[] = {
-    {"full tick", prepare_tick, run_tick},
-    {"FIR planners (3 axes + rotation)", prepare_planners, run_planners},
-    {"tilt law with rates", prepare_tilt, run_tilt},
-    {"PMD N=3 estimator step", prepare_estimators, run_pmd},
-    {"PEN N=1 estimator step", prepare_estimators, run_pen},
-    {"PMD mode acceleration (one of 12 per step)", prepare_estimators, run_pmd_accel},
-    {"PEN mode acceleration (one of 4 per step)", prepare_estimators, run_pen_accel},
-    {"primitive: exact 64-bit square root", prepare_none, run_isqrt},
-    {"primitive: CORDIC atan2", prepare_none, run_atan2},
-    {"primitive: polynomial sin and cos", prepare_none, run_sincos},
-    {"primitive: Newton reciprocal", prepare_none, run_recip},
-    {"primitive: 64-bit division (slosh_fx_div)", prepare_none, run_div},
+    {"full tick", prepare_tick, run_tick, 1},
+    {"FIR planners (3 axes + rotation)", prepare_planners, run_planners, 1},
+    {"tilt law with rates", prepare_tilt, run_tilt, 1},
+    {"PMD N=3 estimator step", prepare_estimators, run_pmd, 1},
+    {"PEN N=1 estimator step", prepare_estimators, run_pen, 1},
+    {"PMD mode acceleration (one of 12 per step)", prepare_estimators, run_pmd_accel, 0},
+    {"PEN mode acceleration (one of 4 per step)", prepare_estimators, run_pen_accel, 0},
+    {"primitive: exact 64-bit square root", prepare_none, run_isqrt, 0},
+    {"primitive: CORDIC atan2", prepare_none, run_atan2, 0},
+    {"primitive: polynomial sin and cos", prepare_none, run_sincos, 0},
+    {"primitive: Newton reciprocal", prepare_none, run_recip, 0},
+    {"primitive: 64-bit division (slosh_fx_div)", prepare_none, run_div, 0},
 };
 const int bench_part_count = (int)(sizeof bench_parts / sizeof bench_parts[0]);

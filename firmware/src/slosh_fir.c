@@ -12,17 +12,25 @@ size_t slosh_fir_memory_size(const int *len, int n_stages, int dim)
     return total;
 }
 
-/* Value slot of (sample index s, level l, component i) in stage j. */
-static slosh_real *slot(const slosh_fir_stage *st, int j, int dim, int s, int l, int i)
+/* Levels 0..j of sample s in stage j (level l, component i at [l dim + i]).
+ * A slot not written since the reset holds the rest value: the reset writes
+ * no buffer (O(1), so a move can start within one tick), and slots are
+ * written in index order from 0, so slot s is written once s < filled. */
+static const slosh_real *slot_read(const slosh_fir_stage *st, int j, int dim, int s)
 {
-    return st->buf + ((size_t)s * (size_t)(j + 1) + (size_t)l) * (size_t)dim + (size_t)i;
+    return s < st->filled ? st->buf + (size_t)s * (size_t)(j + 1) * (size_t)dim : st->rest;
+}
+
+static slosh_real *slot_write(const slosh_fir_stage *st, int j, int dim, int s)
+{
+    return st->buf + (size_t)s * (size_t)(j + 1) * (size_t)dim;
 }
 
 static void reset_stage(slosh_fir_stage *st, int j, int dim, const slosh_real *value)
 {
-    for (int s = 0; s < st->len; ++s)
-        for (int l = 0; l <= j; ++l)
-            for (int i = 0; i < dim; ++i) *slot(st, j, dim, s, l, i) = (l == 0) ? value[i] : SLOSH_R(0);
+    for (int l = 0; l <= j; ++l)
+        for (int i = 0; i < dim; ++i) st->rest[l * dim + i] = (l == 0) ? value[i] : SLOSH_R(0);
+    st->filled = 0;
     for (int l = 0; l < SLOSH_FIR_MAX_STAGES; ++l)
         for (int i = 0; i < SLOSH_FIR_MAX_DIM; ++i)
             st->sum[l][i] = (l == 0 && i < dim) ? (slosh_real)st->len * value[i] : SLOSH_R(0);
@@ -61,7 +69,7 @@ const slosh_real *slosh_fir_oldest(const slosh_fir *f, int j, int level)
 {
     if (f == NULL || j < 0 || j >= f->n_stages || level < 0 || level > j) return NULL;
     const slosh_fir_stage *st = &f->stage[j];
-    return slot(st, j, f->dim, st->head, level, 0);
+    return slot_read(st, j, f->dim, st->head) + (size_t)level * (size_t)f->dim;
 }
 
 int slosh_fir_at_rest(const slosh_fir *f)
@@ -86,22 +94,25 @@ slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
         const slosh_real inv_len = SLOSH_R(1) / (slosh_real)st->len;
         const slosh_real inv_t = SLOSH_R(1) / ((slosh_real)st->len * f->dt);
         /* Same input as the newest in the window (all levels)? */
-        const int newest = (st->head + st->len - 1) % st->len;
+        const slosh_real *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
         int same = 1;
         for (int l = 0; l <= j && same; ++l)
             for (int i = 0; i < dim; ++i)
-                if (*slot(st, j, dim, newest, l, i) != lv[l][i]) {
+                if (newest[l * dim + i] != lv[l][i]) {
                     same = 0;
                     break;
                 }
         slosh_real top[SLOSH_FIR_MAX_DIM];
+        const slosh_real *old = slot_read(st, j, dim, st->head);
+        slosh_real *put = slot_write(st, j, dim, st->head);
         for (int l = 0; l <= j; ++l)
             for (int i = 0; i < dim; ++i) {
-                slosh_real *old = slot(st, j, dim, st->head, l, i);
-                if (l == j) top[i] = (lv[l][i] - *old) * inv_t;
-                st->sum[l][i] += lv[l][i] - *old;
-                *old = lv[l][i];
+                const slosh_real o = old[l * dim + i];
+                if (l == j) top[i] = (lv[l][i] - o) * inv_t;
+                st->sum[l][i] += lv[l][i] - o;
+                put[l * dim + i] = lv[l][i];
             }
+        if (st->filled < st->len) st->filled++;
         st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
         st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
         if (st->quiet >= st->len) {

@@ -13,9 +13,18 @@ size_t slosh_fir_q31_memory_size(const int *len, int n_stages, int dim)
     return total;
 }
 
-static int32_t *slot(const slosh_fir_q31_stage *st, int j, int dim, int s, int l, int i)
+/* Levels 0..j of sample s in stage j (level l, component i at [l dim + i]).
+ * A slot not written since the reset holds the rest value: the reset writes
+ * no buffer (O(1), so a move can start within one tick), and slots are
+ * written in index order from 0, so slot s is written once s < filled. */
+static const int32_t *slot_read(const slosh_fir_q31_stage *st, int j, int dim, int s)
 {
-    return st->buf + ((size_t)s * (size_t)(j + 1) + (size_t)l) * (size_t)dim + (size_t)i;
+    return s < st->filled ? st->buf + (size_t)s * (size_t)(j + 1) * (size_t)dim : st->rest;
+}
+
+static int32_t *slot_write(const slosh_fir_q31_stage *st, int j, int dim, int s)
+{
+    return st->buf + (size_t)s * (size_t)(j + 1) * (size_t)dim;
 }
 
 static int bit_length(uint32_t v)
@@ -58,9 +67,9 @@ static int scaled_quotient(uint32_t num, uint32_t den, uint32_t *mant)
 
 static void reset_stage(slosh_fir_q31_stage *st, int j, int dim, const int32_t *value)
 {
-    for (int s = 0; s < st->len; ++s)
-        for (int l = 0; l <= j; ++l)
-            for (int i = 0; i < dim; ++i) *slot(st, j, dim, s, l, i) = (l == 0) ? value[i] : 0;
+    for (int l = 0; l <= j; ++l)
+        for (int i = 0; i < dim; ++i) st->rest[l * dim + i] = (l == 0) ? value[i] : 0;
+    st->filled = 0;
     for (int l = 0; l < SLOSH_FIR_Q31_MAX_STAGES; ++l)
         for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i)
             st->sum[l][i] = (l == 0 && i < dim) ? (int64_t)st->len * value[i] : 0;
@@ -115,7 +124,7 @@ const int32_t *slosh_fir_q31_oldest(const slosh_fir_q31 *f, int j, int level)
 {
     if (f == NULL || j < 0 || j >= f->n_stages || level < 0 || level > j) return NULL;
     const slosh_fir_q31_stage *st = &f->stage[j];
-    return slot(st, j, f->dim, st->head, level, 0);
+    return slot_read(st, j, f->dim, st->head) + (size_t)level * (size_t)f->dim;
 }
 
 int slosh_fir_q31_at_rest(const slosh_fir_q31 *f)
@@ -134,23 +143,25 @@ slosh_status slosh_fir_q31_step(slosh_fir_q31 *f, const int32_t *input)
     for (int i = 0; i < dim; ++i) lv[0][i] = input[i];
     for (int j = 0; j < f->n_stages; ++j) {
         slosh_fir_q31_stage *st = &f->stage[j];
-        const int newest = (st->head + st->len - 1) % st->len;
+        const int32_t *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
         int same = 1;
         for (int l = 0; l <= j && same; ++l)
             for (int i = 0; i < dim; ++i)
-                if (*slot(st, j, dim, newest, l, i) != lv[l][i]) {
+                if (newest[l * dim + i] != lv[l][i]) {
                     same = 0;
                     break;
                 }
         int32_t top[SLOSH_FIR_Q31_MAX_DIM];
+        const int32_t *old = slot_read(st, j, dim, st->head);
+        int32_t *put = slot_write(st, j, dim, st->head);
         for (int l = 0; l <= j; ++l)
             for (int i = 0; i < dim; ++i) {
-                int32_t *old = slot(st, j, dim, st->head, l, i);
-                const int64_t diff = (int64_t)lv[l][i] - *old;
+                const int64_t diff = (int64_t)lv[l][i] - old[l * dim + i];
                 if (l == j) top[i] = slosh_fx_mul64(diff, st->diff_mul, st->diff_shift);
                 st->sum[l][i] += diff; /* |sum| <= N 2^31: exact */
-                *old = lv[l][i];
+                put[l * dim + i] = lv[l][i];
             }
+        if (st->filled < st->len) st->filled++;
         st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
         st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
         if (st->quiet < st->len && st->len > 1) {

@@ -151,7 +151,8 @@ int slosh_planner_moving(const slosh_planner *p)
     return !slosh_fir_at_rest(&p->fir);
 }
 
-slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
+/* Everything slosh_planner_check_target checks except the stage lengths. */
+static slosh_status check_target_input(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
 {
     if (p == NULL || target == NULL || limits == NULL) return SLOSH_E_NULL;
     if (!p->ready) return SLOSH_E_STATE;
@@ -160,6 +161,13 @@ slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real
     if (p->cfg.order == 4 && !(limits->snap > SLOSH_R(0))) return SLOSH_E_RANGE;
     for (int i = 0; i < p->cfg.dim; ++i)
         if (!slosh_isfinite(target[i])) return SLOSH_E_NONFINITE;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
+{
+    const slosh_status st = check_target_input(p, target, limits);
+    if (st != SLOSH_OK) return st;
     if (slosh_planner_moving(p)) return SLOSH_OK;
     int len[SLOSH_FIR_MAX_STAGES], n;
     return plan_lengths(&p->cfg, dist(p->cfg.dim, target, p->fir.out[0]), limits, len, &n);
@@ -167,10 +175,14 @@ slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real
 
 slosh_status slosh_planner_set_target(slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
 {
-    slosh_status st = slosh_planner_check_target(p, target, limits);
+    /* The lengths are designed once: design() refuses them as the check would, changing nothing. */
+    slosh_status st = check_target_input(p, target, limits);
     if (st != SLOSH_OK) return st;
     if (!slosh_planner_moving(p)) {
         const slosh_real h = dist(p->cfg.dim, target, p->fir.out[0]);
+        int len[SLOSH_FIR_MAX_STAGES], n;
+        st = (h > SLOSH_R(0)) ? SLOSH_OK : plan_lengths(&p->cfg, h, limits, len, &n);
+        if (st != SLOSH_OK) return st;
         if (h > SLOSH_R(0)) {
             slosh_real here[SLOSH_FIR_MAX_DIM];
             for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];

@@ -16,23 +16,31 @@ static int64_t log2_count(uint32_t N)
     return (int64_t)slosh_fx_log2(((uint64_t)N << 20) + 105u) - 20 * LOG_ONE; /* 105 = 1e-4 2^20 */
 }
 
+/* 2^target (target in Q24, 0 <= target < 30 2^24) rounded to an integer, to
+ * about 2e-5 relative: 2^e times a degree-6 Taylor polynomial of 2^f in Q30. */
+static uint32_t exp2_estimate(int64_t target)
+{
+    static const int64_t c[7] = {1073741824, 744261118, 257941268, 59597512, 10327418, 1431684, 165392};
+    const int e = (int)(target >> SLOSH_LOG2_FRAC);
+    const int64_t f = target & (LOG_ONE - 1); /* Q24 */
+    int64_t p = c[6];
+    for (int i = 5; i >= 0; --i) p = c[i] + ((p * f) >> SLOSH_LOG2_FRAC); /* Q30, < 2^31 */
+    return (uint32_t)((((uint64_t)p << e) + ((uint64_t)1 << 29)) >> 30);
+}
+
 /* Smallest N >= 1 with N + 1e-4 >= 2^target (target in log2 samples, Q24), i.e.
- * N = ceil(T/dt - 1e-4) as in the float build; -1 if N would exceed 2^30. */
+ * N = ceil(T/dt - 1e-4) as in the float build; -1 if N would exceed 2^30.
+ * log2_count is non-decreasing in N, so stepping from the estimate 2^target
+ * (within a sample or two of the answer) finds exactly that N. */
 static int samples_for(int64_t target)
 {
     if (log2_count(1) >= target) return 1;
-    const int64_t e = target >> SLOSH_LOG2_FRAC; /* target > 0 here */
-    if (e >= 30) return -1;
-    uint32_t lo = 1u << e, hi = 1u << (e + 1); /* log2_count(lo) may reach target only at lo */
-    if (log2_count(lo) >= target) return (int)lo;
-    while (hi - lo > 1) {
-        const uint32_t mid = lo + (hi - lo) / 2u;
-        if (log2_count(mid) >= target)
-            hi = mid;
-        else
-            lo = mid;
-    }
-    return (int)hi;
+    if ((target >> SLOSH_LOG2_FRAC) >= 30) return -1; /* target > 0 here */
+    uint32_t N = exp2_estimate(target);
+    if (N < 1) N = 1;
+    while (N > 1 && log2_count(N - 1) >= target) --N;
+    while (log2_count(N) < target) ++N;
+    return (int)N;
 }
 
 slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint32_t h, const slosh_limits_q31 *lim,
@@ -249,8 +257,8 @@ int slosh_planner_q31_moving(const slosh_planner_q31 *p)
     return !slosh_fir_q31_at_rest(&p->fir);
 }
 
-slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const int32_t *target,
-                                            const slosh_limits_q31 *limits)
+/* Everything slosh_planner_q31_check_target checks except the stage lengths. */
+static slosh_status check_target_input(const slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits)
 {
     if (p == NULL || target == NULL || limits == NULL) return SLOSH_E_NULL;
     if (!p->ready) return SLOSH_E_STATE;
@@ -258,6 +266,14 @@ slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const in
     if (st != SLOSH_OK) return st;
     if (p->cfg.order == 4 && limits->snap <= 0) return SLOSH_E_RANGE;
     if (!in_range(&p->cfg, target)) return SLOSH_E_RANGE;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const int32_t *target,
+                                            const slosh_limits_q31 *limits)
+{
+    const slosh_status st = check_target_input(p, target, limits);
+    if (st != SLOSH_OK) return st;
     if (slosh_planner_q31_moving(p)) return SLOSH_OK;
     int len[SLOSH_FIR_Q31_MAX_STAGES], n;
     return slosh_planner_q31_lengths(&p->cfg, dist(p->cfg.dim, target, p->fir.out[0]), limits, len, &n);
@@ -265,7 +281,8 @@ slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const in
 
 slosh_status slosh_planner_q31_set_target(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits)
 {
-    slosh_status st = slosh_planner_q31_check_target(p, target, limits);
+    /* The lengths are designed once: design() refuses them as the check would, changing nothing. */
+    slosh_status st = check_target_input(p, target, limits);
     if (st != SLOSH_OK) return st;
     if (!slosh_planner_q31_moving(p)) {
         const uint32_t h = dist(p->cfg.dim, target, p->fir.out[0]);
@@ -273,8 +290,11 @@ slosh_status slosh_planner_q31_set_target(slosh_planner_q31 *p, const int32_t *t
             int32_t here[SLOSH_FIR_Q31_MAX_DIM];
             for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
             st = design(p, h, limits, here);
-            if (st != SLOSH_OK) return st;
+        } else {
+            int len[SLOSH_FIR_Q31_MAX_STAGES], n;
+            st = slosh_planner_q31_lengths(&p->cfg, 0, limits, len, &n);
         }
+        if (st != SLOSH_OK) return st;
     }
     for (int i = 0; i < p->cfg.dim; ++i) p->target[i] = target[i];
     return SLOSH_OK;

@@ -36,7 +36,9 @@ typedef struct {
     int len;            /* N_j samples */
     int head;           /* next write index */
     int quiet;          /* consecutive identical inputs seen */
+    int filled;         /* slots written since the reset (<= len) */
     slosh_real *buf;    /* len * levels * dim values, caller-owned */
+    slosh_real rest[SLOSH_FIR_MAX_STAGES * SLOSH_FIR_MAX_DIM]; /* the slot every unwritten one holds */
     slosh_real sum[SLOSH_FIR_MAX_STAGES][SLOSH_FIR_MAX_DIM]; /* running sums per level */
 } slosh_fir_stage;
 

@@ -43,7 +43,9 @@ typedef struct {
 
 typedef struct {
     int len, head, quiet;
+    int filled;                                              /* slots written since the reset (<= len) */
     int32_t *buf;                                            /* len * levels * dim, caller-owned */
+    int32_t rest[SLOSH_FIR_Q31_MAX_STAGES * SLOSH_FIR_Q31_MAX_DIM]; /* the slot every unwritten one holds */
     int64_t sum[SLOSH_FIR_Q31_MAX_STAGES][SLOSH_FIR_Q31_MAX_DIM];
     uint32_t avg_mul;                                        /* R_j */
     int avg_shift;                                           /* A_j */
