@@ -17,6 +17,7 @@ set(SLOSH_COMMON_SOURCES
   src/slosh_height_kinds.c
   src/slosh_link.c
   src/slosh_session_link.c
+  src/slosh_multirate_schedule.c
 )
 
 set(SLOSH_FLOAT_SOURCES
@@ -26,6 +27,7 @@ set(SLOSH_FLOAT_SOURCES
   src/slosh_mode.c
   src/slosh_height.c
   src/slosh_estimator.c
+  src/slosh_multirate.c
   src/slosh_fir.c
   src/slosh_limits.c
   src/slosh_planner.c
@@ -41,6 +43,7 @@ set(SLOSH_Q31_SOURCES
   src/slosh_mode_q31.c
   src/slosh_height_q31.c
   src/slosh_estimator_q31.c
+  src/slosh_multirate_q31.c
   src/slosh_fir_q31.c
   src/slosh_tilt_q31.c
   src/slosh_limits_q31.c

@@ -42,22 +42,25 @@ static int prepare_estimators(void)
     slosh_excitation_from_matrix(&exc, acc, tilt.rot, w, dw, BENCH_G);
     return scenario_init(&ctrl) == SLOSH_OK ? 0 : 1;
 }
+static float eta_sink;
 static void run_pmd(int k)
 {
     (void)k;
-    slosh_estimator_step(&ctrl.pmd, &exc);
+    slosh_multirate_step(&ctrl.pmd, &exc);
+    slosh_multirate_height(&ctrl.pmd, &eta_sink, 0);
 }
 static void run_pen(int k)
 {
     (void)k;
-    slosh_estimator_step(&ctrl.pen, &exc);
+    slosh_multirate_step(&ctrl.pen, &exc);
+    slosh_multirate_height(&ctrl.pen, &eta_sink, 0);
 }
 
 const bench_part bench_parts[] = {
     {"full tick", prepare_tick, run_tick, 1},
     {"FIR planners (3 axes + rotation)", prepare_planners, run_planners, 1},
     {"tilt law with rates", prepare_none, run_tilt, 1},
-    {"PMD N=3 estimator step", prepare_estimators, run_pmd, 1},
-    {"PEN N=1 estimator step", prepare_estimators, run_pen, 1},
+    {"PMD N=3 estimator (multirate tick with heights)", prepare_estimators, run_pmd, 1},
+    {"PEN N=1 estimator (multirate tick with heights)", prepare_estimators, run_pen, 1},
 };
 const int bench_part_count = (int)(sizeof bench_parts / sizeof bench_parts[0]);

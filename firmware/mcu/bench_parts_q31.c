@@ -77,15 +77,18 @@ static int prepare_estimators(void)
     excitation(&ctrl.cfg.pen_link, fb, w, dw, &exc_pen);
     return 0;
 }
+static int32_t eta_sink;
 static void run_pmd(int k)
 {
     (void)k;
-    slosh_estimator_q31_step(&ctrl.pmd, &exc_pmd);
+    slosh_multirate_q31_step(&ctrl.pmd, &exc_pmd);
+    slosh_multirate_q31_height(&ctrl.pmd, &eta_sink, 0);
 }
 static void run_pen(int k)
 {
     (void)k;
-    slosh_estimator_q31_step(&ctrl.pen, &exc_pen);
+    slosh_multirate_q31_step(&ctrl.pen, &exc_pen);
+    slosh_multirate_q31_height(&ctrl.pen, &eta_sink, 0);
 }
 
 /* Primitives, on varying operands (the sink keeps the calls). */
@@ -124,10 +127,10 @@ const bench_part bench_parts[] = {
     {"full tick", prepare_tick, run_tick, 1},
     {"FIR planners (3 axes + rotation)", prepare_planners, run_planners, 1},
     {"tilt law with rates", prepare_tilt, run_tilt, 1},
-    {"PMD N=3 estimator step", prepare_estimators, run_pmd, 1},
-    {"PEN N=1 estimator step", prepare_estimators, run_pen, 1},
-    {"PMD mode acceleration (one of 12 per step)", prepare_estimators, run_pmd_accel, 0},
-    {"PEN mode acceleration (one of 4 per step)", prepare_estimators, run_pen_accel, 0},
+    {"PMD N=3 estimator (multirate tick with heights)", prepare_estimators, run_pmd, 1},
+    {"PEN N=1 estimator (multirate tick with heights)", prepare_estimators, run_pen, 1},
+    {"PMD mode acceleration (one evaluation)", prepare_estimators, run_pmd_accel, 0},
+    {"PEN mode acceleration (one evaluation)", prepare_estimators, run_pen_accel, 0},
     {"primitive: exact 64-bit square root", prepare_none, run_isqrt, 0},
     {"primitive: CORDIC atan2", prepare_none, run_atan2, 0},
     {"primitive: polynomial sin and cos", prepare_none, run_sincos, 0},

@@ -103,8 +103,10 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
     p1.n_modes = 1;
     const slosh_estimator_config pmd = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0, 1};
     const slosh_estimator_config pen = {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 0, 1};
-    if ((st = slosh_estimator_init(&c->pmd, &c->params, &pmd, cfg->dt, &rest)) != SLOSH_OK) return st;
-    if ((st = slosh_estimator_init(&c->pen, &p1, &pen, cfg->dt, &rest)) != SLOSH_OK) return st;
+    if ((st = slosh_multirate_init(&c->pmd, &c->params, &pmd, cfg->dt, &slosh_multirate_tick_pmd, &rest)) != SLOSH_OK)
+        return st;
+    if ((st = slosh_multirate_init(&c->pen, &p1, &pen, cfg->dt, &slosh_multirate_tick_pen, &rest)) != SLOSH_OK)
+        return st;
     c->eta_pmd = c->eta_pen = SLOSH_R(0);
     c->tilt_active = c->tilt_requested = 1;
     c->ticks = 0;
@@ -205,11 +207,11 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     slosh_excitation e;
     slosh_real eta;
     if (slosh_excitation_from_matrix(&e, out->acceleration, t.rot, wb, dwb, c->cfg.container.gravity) == SLOSH_OK &&
-        slosh_estimator_step(&c->pmd, &e) == SLOSH_OK && slosh_estimator_height(&c->pmd, &eta, NULL) == SLOSH_OK)
+        slosh_multirate_step(&c->pmd, &e) == SLOSH_OK && slosh_multirate_height(&c->pmd, &eta, NULL) == SLOSH_OK)
         c->eta_pmd = eta;
     else
         flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
-    if (slosh_estimator_step(&c->pen, &e) == SLOSH_OK && slosh_estimator_height(&c->pen, &eta, NULL) == SLOSH_OK)
+    if (slosh_multirate_step(&c->pen, &e) == SLOSH_OK && slosh_multirate_height(&c->pen, &eta, NULL) == SLOSH_OK)
         c->eta_pen = eta;
     else
         flags |= SLOSH_CTRL_ESTIMATOR_FAULT;

@@ -77,9 +77,9 @@ slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config 
     if ((st = slosh_planner_q31_init(&c->rot, &rot_cfg, &cfg->initial_gamma, &cfg->rot)) != SLOSH_OK) return st;
     slosh_excitation_q31 rest;
     rest_excitation(cfg, &cfg->pmd_link, &rest);
-    if ((st = slosh_estimator_q31_init(&c->pmd, &cfg->pmd, &rest)) != SLOSH_OK) return st;
+    if ((st = slosh_multirate_q31_init(&c->pmd, &cfg->pmd, &slosh_multirate_tick_pmd, &rest)) != SLOSH_OK) return st;
     rest_excitation(cfg, &cfg->pen_link, &rest);
-    if ((st = slosh_estimator_q31_init(&c->pen, &cfg->pen, &rest)) != SLOSH_OK) return st;
+    if ((st = slosh_multirate_q31_init(&c->pen, &cfg->pen, &slosh_multirate_tick_pen, &rest)) != SLOSH_OK) return st;
     c->eta_pmd = c->eta_pen = 0;
     c->tilt_active = c->tilt_requested = 1;
     c->ticks = 0;
@@ -105,7 +105,7 @@ static void rotate_to_body(const int32_t rot[9], const int32_t v[3], int32_t o[3
 }
 
 /* One estimator step on the commanded motion; the height (level 0) in *eta on success. */
-static int step_estimator(slosh_estimator_q31 *est, const slosh_ctrl_q31_estimator_link *l, const int32_t f[3],
+static int step_estimator(slosh_multirate_q31 *est, const slosh_ctrl_q31_estimator_link *l, const int32_t f[3],
                           const int32_t wb[3], const int32_t dwb[3], int32_t *eta)
 {
     slosh_excitation_q31 e;
@@ -115,7 +115,7 @@ static int step_estimator(slosh_estimator_q31 *est, const slosh_ctrl_q31_estimat
         e.dw[i] = slosh_fx_mul(dwb[i], l->dw_mul, l->dw_shift);
     }
     int32_t h;
-    if (slosh_estimator_q31_step(est, &e) != SLOSH_OK || slosh_estimator_q31_height(est, &h, NULL) != SLOSH_OK)
+    if (slosh_multirate_q31_step(est, &e) != SLOSH_OK || slosh_multirate_q31_height(est, &h, NULL) != SLOSH_OK)
         return 0;
     *eta = slosh_fx_mul(h, l->eta_mul, l->eta_shift);
     return 1;

@@ -82,17 +82,17 @@ void bench_tick(int repeat)
     slosh_excitation_from_matrix(&e, a3, t.rot, w, dw, SLOSH_G0);
     const double pmd = best_ns(
         repeat, ticks, [&] { slosh_ctrl_init(c.get(), &cfg); },
-        [&](long) { slosh_estimator_step(&c->pmd, &e); });
+        [&](long) { slosh_multirate_step(&c->pmd, &e); });
     const double pen = best_ns(
         repeat, ticks, [&] { slosh_ctrl_init(c.get(), &cfg); },
-        [&](long) { slosh_estimator_step(&c->pen, &e); });
+        [&](long) { slosh_multirate_step(&c->pen, &e); });
     std::printf("\ncontroller tick (%s build), best of %d runs of %ld ticks:\n", sizeof(slosh_real) == 8 ? "double" : "float",
                 repeat, ticks);
     std::printf("  full tick                              %8.1f ns\n", full);
     std::printf("  FIR planners (3 axes + rotation)       %8.1f ns\n", fir);
     std::printf("  tilt law with rates                    %8.1f ns\n", tilt);
-    std::printf("  PMD N=3 estimator step                 %8.1f ns\n", pmd);
-    std::printf("  PEN N=1 estimator step                 %8.1f ns\n", pen);
+    std::printf("  PMD N=3 estimator (multirate tick)     %8.1f ns\n", pmd);
+    std::printf("  PEN N=1 estimator (multirate tick)     %8.1f ns\n", pen);
     std::printf("  budget at 1 kHz: %.2f %% of one core\n", full / 1e6 * 100);
 }
 

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "limits.hpp"
+#include "slosh/slosh_multirate.h"
+#include "slosh/slosh_multirate_q31.h"
 #include "slosh/slosh_qdesign.h"
 
 namespace slosh {
@@ -88,6 +90,11 @@ HeightTrace empty_trace(double motion_end, long n, const slosh_params &params, c
     return tr;
 }
 
+const slosh_multirate_schedule *tick_schedule(const EstimateSettings &s)
+{
+    return s.config.model == SLOSH_MODEL_PEN ? &slosh_multirate_tick_pen : &slosh_multirate_tick_pmd;
+}
+
 HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, long n, double dt,
                          const slosh_params &params, const EstimateSettings &s)
 {
@@ -110,7 +117,8 @@ HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, 
     st = slosh_qdesign_excitation(&units, &e0, &q);
     if (st != SLOSH_OK) fail_at("fixed-point excitation", t0, st);
     slosh_estimator_q31 est;
-    st = slosh_estimator_q31_init(&est, &qc, &q);
+    slosh_multirate_q31 mr;
+    st = s.multirate ? slosh_multirate_q31_init(&mr, &qc, tick_schedule(s), &q) : slosh_estimator_q31_init(&est, &qc, &q);
     if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point estimator init: ") + slosh_status_str(st));
     HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
@@ -119,11 +127,11 @@ HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, 
             const slosh_excitation e = exc(t);
             st = slosh_qdesign_excitation(&units, &e, &q);
             if (st != SLOSH_OK) fail_at("fixed-point excitation", t, st);
-            st = slosh_estimator_q31_step(&est, &q);
+            st = s.multirate ? slosh_multirate_q31_step(&mr, &q) : slosh_estimator_q31_step(&est, &q);
             if (st != SLOSH_OK) fail_at("fixed-point estimator step", t, st);
         }
         int32_t eta, eta_mode[SLOSH_MAX_MODES];
-        st = slosh_estimator_q31_height(&est, &eta, eta_mode);
+        st = s.multirate ? slosh_multirate_q31_height(&mr, &eta, eta_mode) : slosh_estimator_q31_height(&est, &eta, eta_mode);
         if (st != SLOSH_OK) fail_at("fixed-point height", t, st);
         tr.t.push_back(t);
         tr.eta.push_back(slosh_qdesign_length_to_m(&units, eta));
@@ -142,15 +150,17 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
     const double dt = 1.0 / s.rate_hz;
     if (s.fixed_point) return estimate_q31(exc, t0, motion_end, n, dt, params, s);
     slosh_estimator est;
+    slosh_multirate mr;
     slosh_excitation e0 = exc(t0);
-    slosh_status st = slosh_estimator_init(&est, &params, &s.config, dt, &e0);
+    slosh_status st = s.multirate ? slosh_multirate_init(&mr, &params, &s.config, dt, tick_schedule(s), &e0)
+                                  : slosh_estimator_init(&est, &params, &s.config, dt, &e0);
     if (st != SLOSH_OK) throw EstimateError(std::string("estimator init: ") + slosh_status_str(st));
     HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
         const double t = t0 + static_cast<double>(k) * dt;
         if (k > 0) {
             const slosh_excitation e = exc(t);
-            st = slosh_estimator_step(&est, &e);
+            st = s.multirate ? slosh_multirate_step(&mr, &e) : slosh_estimator_step(&est, &e);
             if (st != SLOSH_OK) {
                 std::ostringstream os;
                 os << "estimator step at t = " << t << " s: " << slosh_status_str(st);
@@ -158,7 +168,7 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
             }
         }
         double eta, eta_mode[SLOSH_MAX_MODES];
-        st = slosh_estimator_height(&est, &eta, eta_mode);
+        st = s.multirate ? slosh_multirate_height(&mr, &eta, eta_mode) : slosh_estimator_height(&est, &eta, eta_mode);
         if (st != SLOSH_OK) {
             std::ostringstream os;
             os << "height at t = " << t << " s: " << slosh_status_str(st);

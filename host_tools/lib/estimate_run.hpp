@@ -15,6 +15,7 @@
 
 #include "motion.hpp"
 #include "slosh/slosh_estimator.h"
+#include "slosh/slosh_multirate_schedule.h"
 
 namespace slosh {
 
@@ -26,6 +27,10 @@ struct EstimateSettings {
     // estimator; its scaling is designed from the container and the largest
     // excitation of this motion (PMD and PEN only).
     bool fixed_point = false;
+    // Run the controller tick's multirate estimator (slosh_multirate.h, or its
+    // fixed-point twin with fixed_point) with the tick's schedule for the model
+    // instead of RK4 at every sample: what the tick predicts, for comparisons.
+    bool multirate = false;
     // Container wall height above its base [m] (> fill height), 0 if unknown:
     // with the fill height it sets the trace's height limit (slosh_height_limit).
     double rim_height = 0.0;

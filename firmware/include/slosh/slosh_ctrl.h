@@ -6,6 +6,7 @@
  *     -> tilt-compensation law: orientation R, angular velocity and acceleration
  *     -> container base pose: S = C - R [0, 0, d]   (d: rotation centre above the base)
  *     -> PMD (N = 3) and PEN-tan estimators on the commanded container motion
+ *        (multirate: slosh_multirate.h with the schedules slosh_multirate_tick_pmd/_pen)
  *     -> output pose, velocity, acceleration, angular rates, predicted heights, flags
  *
  * Geometry: the planned path is that of the rotation centre, a point on the
@@ -24,7 +25,7 @@
 #define SLOSH_CTRL_H
 
 #include "slosh/slosh_ctrl_flags.h"
-#include "slosh/slosh_estimator.h"
+#include "slosh/slosh_multirate.h"
 #include "slosh/slosh_planner.h"
 #include "slosh/slosh_tilt.h"
 
@@ -88,7 +89,7 @@ typedef struct {
     slosh_params params;
     slosh_real centre_height; /* d in use */
     slosh_planner lin, rot;
-    slosh_estimator pmd, pen;
+    slosh_multirate pmd, pen;
     slosh_real eta_pmd, eta_pen;
     slosh_real eta_limit;     /* slosh_height_limit of the container and rim */
     int tilt_active, tilt_requested;

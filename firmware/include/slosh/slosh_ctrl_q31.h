@@ -21,7 +21,7 @@
 #define SLOSH_CTRL_Q31_H
 
 #include "slosh/slosh_ctrl_flags.h"
-#include "slosh/slosh_estimator_q31.h"
+#include "slosh/slosh_multirate_q31.h"
 #include "slosh/slosh_planner_q31.h"
 #include "slosh/slosh_tilt_q31.h"
 
@@ -83,7 +83,7 @@ typedef struct {
 typedef struct {
     slosh_ctrl_q31_config cfg;
     slosh_planner_q31 lin, rot;
-    slosh_estimator_q31 pmd, pen;
+    slosh_multirate_q31 pmd, pen; /* the schedules slosh_multirate_tick_pmd/_pen, as the float tick */
     int32_t eta_pmd, eta_pen;
     int tilt_active, tilt_requested;
     unsigned long ticks;

@@ -1,0 +1,61 @@
+/*
+ * slosh_multirate_q31.h - fixed-point twin of slosh_multirate.h: the modes of
+ * a slosh_estimator_q31 advanced every ratio[n] ticks by RK4 on the tick's
+ * own samples, the evaluations spread over the ticks by the same schedule
+ * (slosh_multirate_schedule.h), heights on every tick from coordinates
+ * extrapolated as in the float build. Integers only.
+ *
+ * Formats as slosh_estimator_q31.h (QF values, one tick = 2^-m time units,
+ * a step H = ratio 2^-m). Stage states are y + k ratio 2^-(m+1) and
+ * y + k ratio 2^-m, the update y + (k1 + 2 k2 + 2 k3 + k4) ratio 2^-m / 6 as
+ * one rounded 64-bit division; the extrapolation
+ *   q + qd p 2^-m + qdd p^2 2^-(2m+1) + (qdd - qdd_prev) p^3 / (6 ratio) 2^-2m
+ * for the tick p of the step, each term rounded half up, the sum saturated;
+ * 1/(6 ratio) is round(2^20 / (6 ratio)) / 2^20. Needs m <= 21.
+ *
+ * Range: as the estimator: a state beyond +-2^30 raw or an excitation outside
+ * it returns SLOSH_E_RANGE, a singular pendulum SLOSH_E_SINGULAR, and the
+ * tick changes nothing.
+ */
+#ifndef SLOSH_MULTIRATE_Q31_H
+#define SLOSH_MULTIRATE_Q31_H
+
+#include "slosh/slosh_estimator_q31.h"
+#include "slosh/slosh_multirate_schedule.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    slosh_mode_q31_state y;      /* state at the last step's end */
+    slosh_mode_q31_state k[3];   /* RK4 stages k1..k3 of the step in progress */
+    int32_t qdd_prev[2];         /* k1's accelerations of the step before */
+    slosh_excitation_q31 start;  /* sample at the step's start */
+    slosh_excitation_q31 mid;    /* sample at its middle */
+    int phase;                   /* ticks since the step's start */
+} slosh_multirate_q31_mode;
+
+typedef struct {
+    slosh_estimator_q31 est;     /* configuration and the last sample (its state is unused) */
+    slosh_multirate_schedule schedule;
+    slosh_multirate_q31_mode mode[SLOSH_MAX_MODES];
+    int ready;
+} slosh_multirate_q31;
+
+/* As slosh_estimator_q31_init, with the schedule. SLOSH_E_RANGE also for a
+ * schedule slosh_multirate_schedule_check refuses or a step shift above 21. */
+slosh_status slosh_multirate_q31_init(slosh_multirate_q31 *mr, const slosh_estimator_q31_config *cfg,
+                                      const slosh_multirate_schedule *schedule, const slosh_excitation_q31 *initial);
+
+/* One tick: the sample `next` one tick after the previous one. */
+slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excitation_q31 *next);
+
+/* Heights now (as slosh_estimator_q31_height), from the extrapolated coordinates. */
+slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *eta, int32_t *eta_mode);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_MULTIRATE_Q31_H */

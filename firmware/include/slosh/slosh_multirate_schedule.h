@@ -1,0 +1,57 @@
+/*
+ * slosh_multirate_schedule.h - when a multirate estimator advances each mode
+ * (type-free: shared by the float and the fixed build, slosh_multirate.h and
+ * slosh_multirate_q31.h).
+ *
+ * Mode n steps H = ratio[n] ticks with classical RK4 on the tick's own
+ * excitation samples (start, middle, end of the step), so ratio[n] is even
+ * and at least 4. The four evaluations of a step fall on four ticks: the
+ * step's end (k4 and the update), the tick after it (k1 of the next step),
+ * the middle tick (k2) and the one after it (k3); the mode's phase shifts
+ * that pattern by phase[n] ticks, so that modes of one or several estimators
+ * can share the evaluations out evenly over the ticks.
+ */
+#ifndef SLOSH_MULTIRATE_SCHEDULE_H
+#define SLOSH_MULTIRATE_SCHEDULE_H
+
+#include "slosh/slosh_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SLOSH_MULTIRATE_MAX_MODES 5  /* = SLOSH_MAX_MODES */
+#define SLOSH_MULTIRATE_MAX_RATIO 16
+
+typedef struct {
+    int ratio[SLOSH_MULTIRATE_MAX_MODES]; /* ticks per step, even, 4..SLOSH_MULTIRATE_MAX_RATIO */
+    int phase[SLOSH_MULTIRATE_MAX_MODES]; /* 0..ratio-1 */
+} slosh_multirate_schedule;
+
+/* The controller tick's schedules for its PMD (N = 3) and PEN (N = 1)
+ * estimators: ratios 6, 6, 4 (the third mode, the fastest, every 4 ms), and
+ * phases such that every tick makes three mode evaluations (the first two PMD
+ * modes and the pendulum share two per tick, the third PMD mode takes one).
+ * Modes 4 and 5 (host runs only) step every 4 ticks. */
+extern const slosh_multirate_schedule slosh_multirate_tick_pmd;
+extern const slosh_multirate_schedule slosh_multirate_tick_pen;
+
+/* SLOSH_OK when the first n_modes entries are usable, else SLOSH_E_RANGE. */
+slosh_status slosh_multirate_schedule_check(const slosh_multirate_schedule *s, int n_modes);
+
+/* What mode n does on the tick at phase p (0..ratio-1) of its step. */
+typedef enum {
+    SLOSH_MULTIRATE_IDLE = 0,
+    SLOSH_MULTIRATE_END,   /* k4 with this tick's sample, the RK4 update: the state is now */
+    SLOSH_MULTIRATE_START, /* k1 at the state of the previous tick's sample */
+    SLOSH_MULTIRATE_MID1,  /* k2 with this tick's sample (the step's middle) */
+    SLOSH_MULTIRATE_MID2   /* k3 with the middle sample */
+} slosh_multirate_action;
+
+slosh_multirate_action slosh_multirate_action_at(int ratio, int p);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SLOSH_MULTIRATE_SCHEDULE_H */

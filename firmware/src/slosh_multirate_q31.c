@@ -1,0 +1,156 @@
+/* slosh_multirate_q31.c - multirate RK4 of the tick's estimators in fixed point (see header). */
+#include "slosh/slosh_multirate_q31.h"
+
+#include <stddef.h>
+
+static int within_range(int64_t v) { return v <= SLOSH_Q31_RANGE_LIMIT && v >= -SLOSH_Q31_RANGE_LIMIT; }
+
+static int excitation_in_range(const slosh_excitation_q31 *e)
+{
+    for (int i = 0; i < 3; ++i)
+        if (!within_range(e->f[i]) || !within_range(e->w[i]) || !within_range(e->dw[i])) return 0;
+    return 1;
+}
+
+static slosh_status derivative(const slosh_estimator_q31_config *c, int n, const slosh_mode_q31_state *s,
+                               const slosh_excitation_q31 *e, slosh_mode_q31_state *ds)
+{
+    int32_t qdd[2];
+    const slosh_status st = slosh_mode_q31_accel(&c->mode[n], c->model, &c->fmt, &s->s[0], &s->s[2], e, qdd);
+    if (st != SLOSH_OK) return st;
+    ds->s[0] = s->s[2];
+    ds->s[1] = s->s[3];
+    ds->s[2] = qdd[0];
+    ds->s[3] = qdd[1];
+    return SLOSH_OK;
+}
+
+/* y + k ratio 2^-shift, rounded, saturated. */
+static void along(const slosh_mode_q31_state *y, int ratio, int shift, const slosh_mode_q31_state *k,
+                  slosh_mode_q31_state *o)
+{
+    for (int i = 0; i < 4; ++i)
+        o->s[i] = slosh_fx_sat32((int64_t)y->s[i] + slosh_fx_round_shift((int64_t)k->s[i] * ratio, shift));
+}
+
+/* round(num / den) half up, den > 0. */
+static int64_t div_round(int64_t num, int64_t den)
+{
+    return num >= 0 ? (num + den / 2) / den : -((-num + den / 2 - 1) / den);
+}
+
+static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
+                            slosh_multirate_q31_mode *m)
+{
+    const slosh_estimator_q31_config *c = &mr->est.cfg;
+    const int ratio = mr->schedule.ratio[n], sh = c->step_shift;
+    m->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    slosh_mode_q31_state t, k4;
+    slosh_status st = SLOSH_OK;
+    switch (slosh_multirate_action_at(ratio, m->phase)) {
+    case SLOSH_MULTIRATE_END:
+        along(&m->y, ratio, sh, &m->k[2], &t);
+        if ((st = derivative(c, n, &t, e, &k4)) != SLOSH_OK) return st;
+        for (int i = 0; i < 4; ++i) {
+            const int64_t sum = (int64_t)m->k[0].s[i] + 2 * ((int64_t)m->k[1].s[i] + m->k[2].s[i]) + k4.s[i];
+            /* |sum| <= 6 2^31, times ratio <= 16: < 2^38 */
+            const int64_t v = (int64_t)m->y.s[i] + div_round(sum * ratio, (int64_t)6 << sh);
+            if (!within_range(v)) return SLOSH_E_RANGE;
+            t.s[i] = (int32_t)v;
+        }
+        m->y = t;
+        m->start = *e;
+        break;
+    case SLOSH_MULTIRATE_START:
+        m->qdd_prev[0] = m->k[0].s[2];
+        m->qdd_prev[1] = m->k[0].s[3];
+        st = derivative(c, n, &m->y, &m->start, &m->k[0]);
+        break;
+    case SLOSH_MULTIRATE_MID1:
+        m->mid = *e;
+        along(&m->y, ratio, sh + 1, &m->k[0], &t);
+        st = derivative(c, n, &t, e, &m->k[1]);
+        break;
+    case SLOSH_MULTIRATE_MID2:
+        along(&m->y, ratio, sh + 1, &m->k[1], &t);
+        st = derivative(c, n, &t, &m->mid, &m->k[2]);
+        break;
+    default: break;
+    }
+    return st;
+}
+
+slosh_status slosh_multirate_q31_init(slosh_multirate_q31 *mr, const slosh_estimator_q31_config *cfg,
+                                      const slosh_multirate_schedule *schedule, const slosh_excitation_q31 *initial)
+{
+    if (mr == NULL || cfg == NULL || schedule == NULL || initial == NULL) return SLOSH_E_NULL;
+    mr->ready = 0;
+    slosh_status st = slosh_estimator_q31_init(&mr->est, cfg, initial);
+    if (st != SLOSH_OK) return st;
+    if ((st = slosh_multirate_schedule_check(schedule, cfg->n_modes)) != SLOSH_OK) return st;
+    if (cfg->step_shift > 21) return SLOSH_E_RANGE;
+    mr->schedule = *schedule;
+    for (int n = 0; n < cfg->n_modes; ++n) {
+        slosh_multirate_q31_mode *m = &mr->mode[n];
+        for (int i = 0; i < 4; ++i) m->y.s[i] = 0;
+        if ((st = derivative(cfg, n, &m->y, initial, &m->k[0])) != SLOSH_OK) return st;
+        m->k[1] = m->k[2] = m->k[0];
+        m->qdd_prev[0] = m->k[0].s[2];
+        m->qdd_prev[1] = m->k[0].s[3];
+        m->start = m->mid = *initial;
+        m->phase = 0;
+        for (int k = 0; k < schedule->phase[n]; ++k)
+            if ((st = advance(mr, n, initial, m)) != SLOSH_OK) return st;
+    }
+    mr->ready = 1;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excitation_q31 *next)
+{
+    if (mr == NULL || next == NULL) return SLOSH_E_NULL;
+    if (!mr->ready) return SLOSH_E_STATE;
+    if (!excitation_in_range(next)) return SLOSH_E_RANGE;
+    const int nm = mr->est.cfg.n_modes;
+    slosh_multirate_q31_mode m[SLOSH_MAX_MODES];
+    for (int n = 0; n < nm; ++n) {
+        m[n] = mr->mode[n];
+        const slosh_status st = advance(mr, n, next, &m[n]);
+        if (st != SLOSH_OK) return st;
+    }
+    for (int n = 0; n < nm; ++n) mr->mode[n] = m[n];
+    mr->est.last = *next;
+    mr->est.steps++;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *eta, int32_t *eta_mode)
+{
+    if (mr == NULL || eta == NULL) return SLOSH_E_NULL;
+    if (!mr->ready) return SLOSH_E_STATE;
+    const slosh_estimator_q31_config *c = &mr->est.cfg;
+    const int sum = slosh_height_sums_modes(c->formula), sh = c->step_shift;
+    int64_t total = 0;
+    for (int n = 0; n < c->n_modes; ++n) {
+        const slosh_multirate_q31_mode *m = &mr->mode[n];
+        int32_t q[2] = {m->y.s[0], m->y.s[1]};
+        const int64_t p = m->phase;
+        if (p > 0) {
+            const int32_t inv6r = (int32_t)((((int64_t)1 << 20) + 3 * mr->schedule.ratio[n]) / (6 * mr->schedule.ratio[n]));
+            for (int i = 0; i < 2; ++i) {
+                const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32 */
+                q[i] = slosh_fx_sat32((int64_t)q[i] + slosh_fx_round_shift(m->y.s[2 + i] * p, sh) +
+                                      slosh_fx_round_shift(m->k[0].s[2 + i] * p * p, 2 * sh + 1) +
+                                      slosh_fx_round_shift(jerk * p * p * p * inv6r, 2 * sh + 20));
+            }
+        }
+        int32_t e;
+        const slosh_status st = slosh_height_q31_mode(&c->mode[n], c->model, c->formula, &c->fmt, q, &e);
+        if (st != SLOSH_OK) return st;
+        if (eta_mode != NULL) eta_mode[n] = e;
+        if (sum || n == 0) total += e;
+    }
+    if (c->formula == SLOSH_HEIGHT_LP) total += slosh_height_q31_vortex(c->vortex_gain, mr->est.last.w[2]);
+    *eta = slosh_fx_sat32(total);
+    return SLOSH_OK;
+}

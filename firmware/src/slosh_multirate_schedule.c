@@ -1,0 +1,30 @@
+/* slosh_multirate_schedule.c - the multirate estimators' schedules (see header). */
+#include "slosh/slosh_multirate_schedule.h"
+
+#include <stddef.h>
+
+/* Ticks (mod 6) of the evaluations: PMD mode 1 {0, 1, 3, 4}, mode 2 {1, 2, 4, 5},
+ * PEN mode 1 {0, 2, 3, 5}: two per tick; PMD mode 3 one on every tick. */
+const slosh_multirate_schedule slosh_multirate_tick_pmd = {{6, 6, 4, 4, 4}, {0, 2, 0, 2, 1}};
+const slosh_multirate_schedule slosh_multirate_tick_pen = {{6, 6, 4, 4, 4}, {1, 3, 2, 0, 3}};
+
+slosh_status slosh_multirate_schedule_check(const slosh_multirate_schedule *s, int n_modes)
+{
+    if (s == NULL) return SLOSH_E_NULL;
+    if (n_modes < 1 || n_modes > SLOSH_MULTIRATE_MAX_MODES) return SLOSH_E_RANGE;
+    for (int n = 0; n < n_modes; ++n) {
+        const int k = s->ratio[n];
+        if (k < 4 || k > SLOSH_MULTIRATE_MAX_RATIO || (k & 1) || s->phase[n] < 0 || s->phase[n] >= k)
+            return SLOSH_E_RANGE;
+    }
+    return SLOSH_OK;
+}
+
+slosh_multirate_action slosh_multirate_action_at(int ratio, int p)
+{
+    if (p == 0) return SLOSH_MULTIRATE_END;
+    if (p == 1) return SLOSH_MULTIRATE_START;
+    if (p == ratio / 2) return SLOSH_MULTIRATE_MID1;
+    if (p == ratio / 2 + 1) return SLOSH_MULTIRATE_MID2;
+    return SLOSH_MULTIRATE_IDLE;
+}
