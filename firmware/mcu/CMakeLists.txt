@@ -116,14 +116,14 @@ function(slosh_count_test name image header counts)
   set_tests_properties(${name} PROPERTIES TIMEOUT 150)
 endfunction()
 if(slosh_have_qemu)
-  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
-  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
+  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 549, PEN-tan \\[um\\] 0, ok")
+  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 549, PEN-tan \\[um\\] 0, ok")
   slosh_count_test(controller_instruction_counts slosh_bench "float build, Cortex-M4F"
-    "full tick=9750|FIR planners (3 axes + rotation)=2541|tilt law with rates=829|PMD N=3 estimator step=3336|PEN N=1 estimator step=1940")
+    "full tick=6448|full tick worst=11840|(after the setpoint) full tick worst=6760|FIR planners (3 axes + rotation)=2505|tilt law with rates=829|PMD N=3 estimator (multirate tick with heights)=1710|PEN N=1 estimator (multirate tick with heights)=908")
   slosh_count_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build, Cortex-M4F"
-    "full tick=46392|FIR planners (3 axes + rotation)=5704|tilt law with rates=8005|PMD N=3 estimator step=17091|PEN N=1 estimator step=10849|PMD mode acceleration (one of 12 per step)=1220|PEN mode acceleration (one of 4 per step)=2432|primitive: exact 64-bit square root=372|primitive: CORDIC atan2=560|primitive: polynomial sin and cos=397|primitive: Newton reciprocal=108|primitive: 64-bit division (slosh_fx_div)=98")
+    "full tick=26109|full tick worst=91880|(after the setpoint) full tick worst=28400|FIR planners (3 axes + rotation)=5699|tilt law with rates=8008|PMD N=3 estimator (multirate tick with heights)=6758|PEN N=1 estimator (multirate tick with heights)=4020|PMD mode acceleration (one evaluation)=1221|PEN mode acceleration (one evaluation)=2435|primitive: exact 64-bit square root=369|primitive: CORDIC atan2=591|primitive: polynomial sin and cos=398|primitive: Newton reciprocal=114|primitive: 64-bit division (slosh_fx_div)=100")
   slosh_count_test(controller_softfloat_instruction_counts slosh_bench_softfloat "float build, emulated float"
-    "full tick=128424|FIR planners (3 axes + rotation)=10768|tilt law with rates=19211|PMD N=3 estimator step=67165|PEN N=1 estimator step=36473")
+    "full tick=57776|full tick worst=67720|(after the setpoint) full tick worst=66320|FIR planners (3 axes + rotation)=10755|tilt law with rates=19210|PMD N=3 estimator (multirate tick with heights)=20324|PEN N=1 estimator (multirate tick with heights)=11897")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first):

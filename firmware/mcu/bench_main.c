@@ -85,8 +85,8 @@ int main(void)
         const bench_part *part = &bench_parts[p];
         if (part->prepare() != 0) semihosting_exit(2);
         uint64_t total = 0;
-        uint32_t worst = 0;
-        int worst_call = 0;
+        uint32_t worst = 0, worst_later = 0;
+        int worst_call = 0, worst_later_call = 1;
         for (int k = 0; k < TICKS; ++k) {
             const uint32_t t0 = now();
             part->run(k);
@@ -96,9 +96,17 @@ int main(void)
                 worst = counts;
                 worst_call = k;
             }
+            if (k > 0 && counts > worst_later) {
+                worst_later = counts;
+                worst_later_call = k;
+            }
         }
         report(part->name, total - empty, TICKS);
         if (part->worst) report_worst(part->name, worst, empty, worst_call);
+        if (part->worst == 2) { /* call 0 takes the setpoint: the worst of the ticks that follow it */
+            semihosting_write0("(after the setpoint) ");
+            report_worst(part->name, worst_later, empty, worst_later_call);
+        }
     }
     semihosting_exit(0);
 }

@@ -6,7 +6,7 @@ typedef struct {
     const char *name;
     int (*prepare)(void); /* 0 on success */
     void (*run)(int k);   /* call k of TICKS */
-    int worst;            /* 1: also report the worst single call */
+    int worst;            /* 1: also report the worst single call; 2: and the worst after call 0 (the setpoint) */
 } bench_part;
 
 extern const bench_part bench_parts[];

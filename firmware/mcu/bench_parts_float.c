@@ -57,7 +57,7 @@ static void run_pen(int k)
 }
 
 const bench_part bench_parts[] = {
-    {"full tick", prepare_tick, run_tick, 1},
+    {"full tick", prepare_tick, run_tick, 2},
     {"FIR planners (3 axes + rotation)", prepare_planners, run_planners, 1},
     {"tilt law with rates", prepare_none, run_tilt, 1},
     {"PMD N=3 estimator (multirate tick with heights)", prepare_estimators, run_pmd, 1},

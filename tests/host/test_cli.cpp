@@ -281,7 +281,10 @@ TEST(Cli, OnlineWritesCommandedMotionThatEstimatesAgain)
         const double eta_est = std::stod(lb.substr(lb.find(',') + 1));
         worst = std::max(worst, std::fabs(eta_tick - eta_est));
     }
-    EXPECT_LT(worst, 1e-7) << "tick and offline estimate differ";
+    // The tick predicts with its multirate estimator, the offline run with RK4 at
+    // every sample: within the multirate accuracy guard (0.1 mm over a trace,
+    // test_multirate), here 6.3 um measured; guarded at 2e-5 m.
+    EXPECT_LT(worst, 2e-5) << "tick and offline estimate differ";
     // Without tilt the motion is a pure yaw: SCARA block.
     r = slosh("online --to 0.2,0.1,0 --rotate 45 --tilt off --out " + out);
     ASSERT_EQ(r.code, 0) << r.err;

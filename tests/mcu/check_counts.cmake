@@ -2,7 +2,8 @@
 # instruction counts it prints against reference values within a band.
 #   cmake -DQEMU=<qemu-system-arm> -DELF=<image> -DHEADER=<regex a line must start with>
 #         -DBAND_PERCENT=<band> -DEXPECT="<label>=<count>|<label>=<count>|..." -P check_counts.cmake
-# <label> is the text before ": N instructions per call" in the image's output.
+# <label> is the text before ": N instructions per call" (a mean) or ": N
+# instructions (call K)" (a worst single call, "<part> worst") in the image's output.
 # Every count is printed with its reference; any count outside
 # reference * (1 +- BAND_PERCENT/100), widened to at least +-40 instructions,
 # a missing label, a calibration other than 1000 or a non-zero exit fails the
@@ -43,7 +44,7 @@ foreach(pair IN LISTS pairs)
   foreach(line IN LISTS lines)
     string(LENGTH "${label}: " n)
     string(SUBSTRING "${line}" 0 ${n} head)
-    if(head STREQUAL "${label}: " AND line MATCHES "^.*: ([0-9]+) instructions per call")
+    if(head STREQUAL "${label}: " AND line MATCHES "^.*: ([0-9]+) instructions( per call| \\(call [0-9]+\\))")
       set(found ${CMAKE_MATCH_1})
     endif()
   endforeach()
