@@ -119,11 +119,11 @@ if(slosh_have_qemu)
   slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 549, PEN-tan \\[um\\] 0, ok")
   slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 549, PEN-tan \\[um\\] 0, ok")
   slosh_count_test(controller_instruction_counts slosh_bench "float build, Cortex-M4F"
-    "full tick=6448|full tick worst=11840|(after the setpoint) full tick worst=6760|FIR planners (3 axes + rotation)=2505|tilt law with rates=829|PMD N=3 estimator (multirate tick with heights)=1710|PEN N=1 estimator (multirate tick with heights)=908")
+    "full tick=7446|full tick worst=12800|(after the setpoint) full tick worst=7880|FIR planners (3 axes + rotation)=2504|tilt law with rates=829|PMD N=3 estimator (multirate tick with heights)=2434|PEN N=1 estimator (multirate tick with heights)=1143")
   slosh_count_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build, Cortex-M4F"
-    "full tick=26109|full tick worst=91880|(after the setpoint) full tick worst=28400|FIR planners (3 axes + rotation)=5699|tilt law with rates=8008|PMD N=3 estimator (multirate tick with heights)=6758|PEN N=1 estimator (multirate tick with heights)=4020|PMD mode acceleration (one evaluation)=1221|PEN mode acceleration (one evaluation)=2435|primitive: exact 64-bit square root=369|primitive: CORDIC atan2=591|primitive: polynomial sin and cos=398|primitive: Newton reciprocal=114|primitive: 64-bit division (slosh_fx_div)=100")
+    "full tick=28977|full tick worst=94320|(after the setpoint) full tick worst=32920|FIR planners (3 axes + rotation)=5699|tilt law with rates=8008|PMD N=3 estimator (multirate tick with heights)=8948|PEN N=1 estimator (multirate tick with heights)=4698|PMD mode acceleration (one evaluation)=1221|PEN mode acceleration (one evaluation)=2435|primitive: exact 64-bit square root=369|primitive: CORDIC atan2=591|primitive: polynomial sin and cos=398|primitive: Newton reciprocal=114|primitive: 64-bit division (slosh_fx_div)=100")
   slosh_count_test(controller_softfloat_instruction_counts slosh_bench_softfloat "float build, emulated float"
-    "full tick=57776|full tick worst=67720|(after the setpoint) full tick worst=66320|FIR planners (3 axes + rotation)=10755|tilt law with rates=19210|PMD N=3 estimator (multirate tick with heights)=20324|PEN N=1 estimator (multirate tick with heights)=11897")
+    "full tick=66756|full tick worst=83360|(after the setpoint) full tick worst=83360|FIR planners (3 axes + rotation)=10754|tilt law with rates=19213|PMD N=3 estimator (multirate tick with heights)=25876|PEN N=1 estimator (multirate tick with heights)=13671")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first):

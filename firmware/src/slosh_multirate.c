@@ -29,32 +29,58 @@ static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excita
     const int ratio = mr->schedule.ratio[n];
     const slosh_real H = (slosh_real)ratio * mr->est.dt;
     m->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    if (m->phase != 0)
+        for (int i = 0; i < 3; ++i) {
+            m->sum2.f[i] += (m->sum.f[i] += e->f[i]);
+            m->sum2.w[i] += (m->sum.w[i] += e->w[i]);
+            m->sum2.dw[i] += (m->sum.dw[i] += e->dw[i]);
+        }
+    if (m->phase == ratio / 2) m->mid = *e;
     slosh_mode_state t, k4;
     slosh_status st = SLOSH_OK;
     switch (slosh_multirate_action_at(ratio, m->phase)) {
-    case SLOSH_MULTIRATE_END:
+    case SLOSH_MULTIRATE_K3: {
+        /* e3 - e_mid = (R^2 e3 - R^2 e_mid) / R^2, e4 - e_R likewise over R (see header):
+         *   R^2 (e3 - e_mid) = (3R - 1 - R^2) e_0 + 6 sum2 + e_R - 2 R^2 e_mid
+         *   R (e4 - e_R) = (3 - R) (e_0 + e_R) + 6 sum - 4 R e_mid - 2 R (e3 - e_mid) */
+        const slosh_real R = (slosh_real)ratio, a0 = SLOSH_R(3) * R - SLOSH_R(1) - R * R, b0 = SLOSH_R(3) - R;
+        const slosh_real iR = SLOSH_R(1) / R, iR2 = iR * iR;
+        slosh_excitation e3;
+        const slosh_real *x0[3] = {m->start.f, m->start.w, m->start.dw}, *xm[3] = {m->mid.f, m->mid.w, m->mid.dw},
+                         *xr[3] = {e->f, e->w, e->dw}, *s1[3] = {m->sum.f, m->sum.w, m->sum.dw},
+                         *s2[3] = {m->sum2.f, m->sum2.w, m->sum2.dw};
+        slosh_real *o3[3] = {e3.f, e3.w, e3.dw}, *o4[3] = {m->e4.f, m->e4.w, m->e4.dw};
+        for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i) {
+                const slosh_real d3 =
+                    (a0 * x0[j][i] + SLOSH_R(6) * s2[j][i] + xr[j][i] - SLOSH_R(2) * R * R * xm[j][i]) * iR2;
+                o3[j][i] = xm[j][i] + d3;
+                o4[j][i] = xr[j][i] + (b0 * (x0[j][i] + xr[j][i]) + SLOSH_R(6) * s1[j][i] -
+                                       SLOSH_R(4) * R * xm[j][i] - SLOSH_R(2) * R * d3) * iR;
+            }
+        along(&m->y, SLOSH_R(0.5) * H, &m->k[1], &t);
+        if ((st = derivative(&mr->est, n, &t, &e3, &m->k[2])) != SLOSH_OK) return st;
+        m->start = *e;
+        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
+        m->sum2 = m->sum;
+        break;
+    }
+    case SLOSH_MULTIRATE_K4:
         along(&m->y, H, &m->k[2], &t);
-        if ((st = derivative(&mr->est, n, &t, e, &k4)) != SLOSH_OK) return st;
+        if ((st = derivative(&mr->est, n, &t, &m->e4, &k4)) != SLOSH_OK) return st;
         for (int i = 0; i < 4; ++i) {
             t.s[i] = m->y.s[i] + H / SLOSH_R(6) * (m->k[0].s[i] + SLOSH_R(2) * (m->k[1].s[i] + m->k[2].s[i]) + k4.s[i]);
             if (!slosh_isfinite(t.s[i])) return SLOSH_E_NONFINITE;
         }
         m->y = t;
-        m->start = *e;
-        break;
-    case SLOSH_MULTIRATE_START:
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
-        st = derivative(&mr->est, n, &m->y, &m->start, &m->k[0]);
+        m->k[0] = k4; /* the extrapolation's accelerations until k1 */
         break;
-    case SLOSH_MULTIRATE_MID1:
-        m->mid = *e;
+    case SLOSH_MULTIRATE_K1: st = derivative(&mr->est, n, &m->y, &m->start, &m->k[0]); break;
+    case SLOSH_MULTIRATE_K2:
         along(&m->y, SLOSH_R(0.5) * H, &m->k[0], &t);
-        st = derivative(&mr->est, n, &t, e, &m->k[1]);
-        break;
-    case SLOSH_MULTIRATE_MID2:
-        along(&m->y, SLOSH_R(0.5) * H, &m->k[1], &t);
-        st = derivative(&mr->est, n, &t, &m->mid, &m->k[2]);
+        st = derivative(&mr->est, n, &t, &m->mid, &m->k[1]);
         break;
     default: break;
     }
@@ -73,14 +99,16 @@ slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *param
     mr->schedule = *schedule;
     for (int n = 0; n < params->n_modes; ++n) {
         /* At rest since before t = 0 under `initial`: a step ended at the mode's
-         * phase origin; run its ticks up to t = 0 on the initial sample. */
+         * cycle origin (its k3 done); run its ticks up to t = 0 on the initial sample. */
         slosh_multirate_mode *m = &mr->mode[n];
         for (int i = 0; i < 4; ++i) m->y.s[i] = SLOSH_R(0);
         if ((st = derivative(&mr->est, n, &m->y, initial, &m->k[0])) != SLOSH_OK) return st;
         m->k[1] = m->k[2] = m->k[0];
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
-        m->start = m->mid = *initial;
+        m->start = m->mid = m->e4 = *initial;
+        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
+        m->sum2 = m->sum;
         m->phase = 0;
         for (int k = 0; k < schedule->phase[n]; ++k)
             if ((st = advance(mr, n, initial, m)) != SLOSH_OK) return st;
@@ -118,14 +146,13 @@ slosh_status slosh_multirate_height(const slosh_multirate *mr, slosh_real *eta, 
     for (int n = 0; n < est->params.n_modes; ++n) {
         const slosh_multirate_mode *m = &mr->mode[n];
         slosh_real q[2] = {m->y.s[0], m->y.s[1]};
-        if (m->phase > 0) { /* the first stage of this step is known from the tick after its start */
-            const slosh_real tau = (slosh_real)m->phase * est->dt;
-            const slosh_real H = (slosh_real)mr->schedule.ratio[n] * est->dt;
-            for (int i = 0; i < 2; ++i)
-                q[i] += tau * (m->y.s[2 + i] +
-                               tau * (SLOSH_R(0.5) * m->k[0].s[2 + i] +
-                                      tau * (m->k[0].s[2 + i] - m->qdd_prev[i]) / (SLOSH_R(6) * H)));
-        }
+        /* The state is that of the cycle's start, updated on c = 1: age c, or ratio on c = 0. */
+        const int ratio = mr->schedule.ratio[n];
+        const slosh_real tau = (slosh_real)(m->phase == 0 ? ratio : m->phase) * est->dt;
+        const slosh_real j6 = (m->phase == 1) ? SLOSH_R(0) : SLOSH_R(1) / (SLOSH_R(6) * (slosh_real)ratio * est->dt);
+        for (int i = 0; i < 2; ++i)
+            q[i] += tau * (m->y.s[2 + i] +
+                           tau * (SLOSH_R(0.5) * m->k[0].s[2 + i] + tau * (m->k[0].s[2 + i] - m->qdd_prev[i]) * j6));
         slosh_real e;
         const slosh_status st = slosh_height_mode(&est->params, n, f, q, &e);
         if (st != SLOSH_OK) return st;

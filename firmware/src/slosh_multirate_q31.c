@@ -39,18 +39,65 @@ static int64_t div_round(int64_t num, int64_t den)
     return num >= 0 ? (num + den / 2) / den : -((-num + den / 2 - 1) / den);
 }
 
+static int32_t clamp_range(int64_t v)
+{
+    return (int32_t)(v > SLOSH_Q31_RANGE_LIMIT ? SLOSH_Q31_RANGE_LIMIT : v < -SLOSH_Q31_RANGE_LIMIT ? -SLOSH_Q31_RANGE_LIMIT : v);
+}
+
+/* k3's and k4's matched samples at the step's end sample e (as slosh_multirate.c):
+ *   R^2 (e3 - e_mid) = (3R - 1 - R^2) e_0 + 6 sum2 + e_R - 2 R^2 e_mid
+ *   R (e4 - e_R) = (3 - R) (e_0 + e_R) + 6 sum - 4 R e_mid - 2 R (e3 - e_mid)
+ * exact integer numerators, the divisions as products with round(2^24 / R^2)
+ * and round(2^24 / R) rounded half up; both clamped to the excitation range. */
+static void matched_samples(const slosh_multirate_q31_mode *m, int ratio, const slosh_excitation_q31 *e,
+                            slosh_excitation_q31 *e3, slosh_excitation_q31 *e4)
+{
+    const int64_t R = ratio, a0 = 3 * R - 1 - R * R, b0 = 3 - R;
+    const int64_t inv2 = (((int64_t)1 << 24) + R * R / 2) / (R * R), inv1 = (((int64_t)1 << 24) + R / 2) / R;
+    const int32_t *x0[3] = {m->start.f, m->start.w, m->start.dw}, *xm[3] = {m->mid.f, m->mid.w, m->mid.dw},
+                  *xr[3] = {e->f, e->w, e->dw};
+    const int64_t *s1[3] = {m->sum.f, m->sum.w, m->sum.dw}, *s2[3] = {m->sum2.f, m->sum2.w, m->sum2.dw};
+    int32_t *o3[3] = {e3->f, e3->w, e3->dw}, *o4[3] = {e4->f, e4->w, e4->dw};
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            /* |numerators| < 2^40 for samples within +-2^30 and R <= 16; products < 2^61 */
+            const int64_t n3 = a0 * x0[j][i] + 6 * s2[j][i] + xr[j][i] - 2 * R * R * xm[j][i];
+            const int64_t d3 = slosh_fx_round_shift(n3 * inv2, 24);
+            const int64_t n4 = b0 * ((int64_t)x0[j][i] + xr[j][i]) + 6 * s1[j][i] - 4 * R * xm[j][i] - 2 * R * d3;
+            o3[j][i] = clamp_range(xm[j][i] + d3);
+            o4[j][i] = clamp_range(xr[j][i] + slosh_fx_round_shift(n4 * inv1, 24));
+        }
+}
+
 static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
                             slosh_multirate_q31_mode *m)
 {
     const slosh_estimator_q31_config *c = &mr->est.cfg;
     const int ratio = mr->schedule.ratio[n], sh = c->step_shift;
     m->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    if (m->phase != 0)
+        for (int i = 0; i < 3; ++i) {
+            m->sum2.f[i] += (m->sum.f[i] += e->f[i]);
+            m->sum2.w[i] += (m->sum.w[i] += e->w[i]);
+            m->sum2.dw[i] += (m->sum.dw[i] += e->dw[i]);
+        }
+    if (m->phase == ratio / 2) m->mid = *e;
     slosh_mode_q31_state t, k4;
     slosh_status st = SLOSH_OK;
     switch (slosh_multirate_action_at(ratio, m->phase)) {
-    case SLOSH_MULTIRATE_END:
+    case SLOSH_MULTIRATE_K3: {
+        slosh_excitation_q31 e3;
+        matched_samples(m, ratio, e, &e3, &m->e4);
+        along(&m->y, ratio, sh + 1, &m->k[1], &t);
+        if ((st = derivative(c, n, &t, &e3, &m->k[2])) != SLOSH_OK) return st;
+        m->start = *e;
+        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
+        m->sum2 = m->sum;
+        break;
+    }
+    case SLOSH_MULTIRATE_K4:
         along(&m->y, ratio, sh, &m->k[2], &t);
-        if ((st = derivative(c, n, &t, e, &k4)) != SLOSH_OK) return st;
+        if ((st = derivative(c, n, &t, &m->e4, &k4)) != SLOSH_OK) return st;
         for (int i = 0; i < 4; ++i) {
             const int64_t sum = (int64_t)m->k[0].s[i] + 2 * ((int64_t)m->k[1].s[i] + m->k[2].s[i]) + k4.s[i];
             /* |sum| <= 6 2^31, times ratio <= 16: < 2^38 */
@@ -59,21 +106,14 @@ static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_ex
             t.s[i] = (int32_t)v;
         }
         m->y = t;
-        m->start = *e;
-        break;
-    case SLOSH_MULTIRATE_START:
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
-        st = derivative(c, n, &m->y, &m->start, &m->k[0]);
+        m->k[0] = k4; /* the extrapolation's accelerations until k1 */
         break;
-    case SLOSH_MULTIRATE_MID1:
-        m->mid = *e;
+    case SLOSH_MULTIRATE_K1: st = derivative(c, n, &m->y, &m->start, &m->k[0]); break;
+    case SLOSH_MULTIRATE_K2:
         along(&m->y, ratio, sh + 1, &m->k[0], &t);
-        st = derivative(c, n, &t, e, &m->k[1]);
-        break;
-    case SLOSH_MULTIRATE_MID2:
-        along(&m->y, ratio, sh + 1, &m->k[1], &t);
-        st = derivative(c, n, &t, &m->mid, &m->k[2]);
+        st = derivative(c, n, &t, &m->mid, &m->k[1]);
         break;
     default: break;
     }
@@ -97,7 +137,9 @@ slosh_status slosh_multirate_q31_init(slosh_multirate_q31 *mr, const slosh_estim
         m->k[1] = m->k[2] = m->k[0];
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
-        m->start = m->mid = *initial;
+        m->start = m->mid = m->e4 = *initial;
+        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
+        m->sum2 = m->sum;
         m->phase = 0;
         for (int k = 0; k < schedule->phase[n]; ++k)
             if ((st = advance(mr, n, initial, m)) != SLOSH_OK) return st;
@@ -134,11 +176,14 @@ slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *
     for (int n = 0; n < c->n_modes; ++n) {
         const slosh_multirate_q31_mode *m = &mr->mode[n];
         int32_t q[2] = {m->y.s[0], m->y.s[1]};
-        const int64_t p = m->phase;
-        if (p > 0) {
-            const int32_t inv6r = (int32_t)((((int64_t)1 << 20) + 3 * mr->schedule.ratio[n]) / (6 * mr->schedule.ratio[n]));
+        /* The state is that of the cycle's start, updated on c = 1: age c, or ratio on c = 0. */
+        const int ratio = mr->schedule.ratio[n];
+        const int64_t p = m->phase == 0 ? ratio : m->phase;
+        {
+            const int32_t inv6r =
+                m->phase == 1 ? 0 : (int32_t)((((int64_t)1 << 20) + 3 * ratio) / (6 * ratio));
             for (int i = 0; i < 2; ++i) {
-                const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32 */
+                const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32; p^3 inv6r < 2^26 */
                 q[i] = slosh_fx_sat32((int64_t)q[i] + slosh_fx_round_shift(m->y.s[2 + i] * p, sh) +
                                       slosh_fx_round_shift(m->k[0].s[2 + i] * p * p, 2 * sh + 1) +
                                       slosh_fx_round_shift(jerk * p * p * p * inv6r, 2 * sh + 20));

@@ -3,10 +3,10 @@
 
 #include <stddef.h>
 
-/* Ticks (mod 6) of the evaluations: PMD mode 1 {0, 1, 3, 4}, mode 2 {1, 2, 4, 5},
- * PEN mode 1 {0, 2, 3, 5}: two per tick; PMD mode 3 one on every tick. */
-const slosh_multirate_schedule slosh_multirate_tick_pmd = {{6, 6, 4, 4, 4}, {0, 2, 0, 2, 1}};
-const slosh_multirate_schedule slosh_multirate_tick_pen = {{6, 6, 4, 4, 4}, {1, 3, 2, 0, 3}};
+/* Ticks (mod 6) of the evaluations: PMD mode 1 {0, 1, 2, 3}, mode 2 {4, 5, 0, 1},
+ * PEN mode 1 {2, 3, 4, 5}: two per tick; PMD mode 3 one on every tick. */
+const slosh_multirate_schedule slosh_multirate_tick_pmd = {{6, 6, 4, 4, 4}, {0, 2, 0, 1, 2}};
+const slosh_multirate_schedule slosh_multirate_tick_pen = {{6, 6, 4, 4, 4}, {4, 0, 2, 1, 3}};
 
 slosh_status slosh_multirate_schedule_check(const slosh_multirate_schedule *s, int n_modes)
 {
@@ -20,11 +20,11 @@ slosh_status slosh_multirate_schedule_check(const slosh_multirate_schedule *s, i
     return SLOSH_OK;
 }
 
-slosh_multirate_action slosh_multirate_action_at(int ratio, int p)
+slosh_multirate_action slosh_multirate_action_at(int ratio, int c)
 {
-    if (p == 0) return SLOSH_MULTIRATE_END;
-    if (p == 1) return SLOSH_MULTIRATE_START;
-    if (p == ratio / 2) return SLOSH_MULTIRATE_MID1;
-    if (p == ratio / 2 + 1) return SLOSH_MULTIRATE_MID2;
+    if (c == 0) return SLOSH_MULTIRATE_K3;
+    if (c == 1) return SLOSH_MULTIRATE_K4;
+    if (c == 2) return SLOSH_MULTIRATE_K1;
+    if (c == (ratio / 2 > 3 ? ratio / 2 : 3)) return SLOSH_MULTIRATE_K2;
     return SLOSH_MULTIRATE_IDLE;
 }

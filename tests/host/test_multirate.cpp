@@ -7,8 +7,13 @@
 // peak height (during the motion) within 0.05 mm of the reference and the
 // whole trace (motion and rest, every tick) within 0.1 mm. The fixed-point
 // multirate twin is held to the same bounds against the same reference.
-// Each run prints its figures; regression guards a few times the measured
-// worst case follow the requirement.
+// The tilt paper's experiments as the controller tick runs them (its own
+// multirate estimators on its commanded motion, in all three compensation
+// modes) against RK4 at every tick on the same excitation samples: the same
+// bounds. Compensated about the base centre the angular acceleration jumps
+// where the jerk-limited profile switches stage, the case that needs k3's and
+// k4's samples matched to the whole step. Each run prints its figures;
+// regression guards a few times the measured worst case follow the requirement.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,8 +21,10 @@
 #include <cstdio>
 #include <cstring>
 
+#include "commanded_motion.hpp"
 #include "estimate_run.hpp"
 #include "paper_paths.hpp"
+#include "tilt_experiments.hpp"
 #include "slosh/slosh_multirate.h"
 #include "validation.hpp"
 
@@ -107,7 +114,7 @@ TEST(Multirate, PaperPathsWithinBoundsOfRk4AtEverySample)
     std::printf("paper paths (48 runs): worst |peak diff| double %.3e mm, fixed %.3e mm (bound 0.05); worst trace "
                 "diff double %.3e mm, fixed %.3e mm (bound 0.1)\n",
                 dbl.peak * 1e3, fx.peak * 1e3, dbl.trace * 1e3, fx.trace * 1e3);
-    // Regression guards, about 3.5 x the measured 2.9e-3 mm (peak) and 1.4 x the 4.2e-2 mm (trace, PMD on Tc).
+    // Regression guards, about 5.5 x the measured 1.8e-3 mm (peak) and 1.3 x the 4.6e-2 mm (trace, PMD on Tc).
     EXPECT_LE(std::max(dbl.peak, fx.peak), 1e-5);
     EXPECT_LE(std::max(dbl.trace, fx.trace), 6e-5);
 }
@@ -140,9 +147,71 @@ TEST(Multirate, ValidationMotionsWithinBoundsOfRk4AtEverySample)
     std::printf("measured motions (24 runs x 8 configurations): worst |peak diff| double %.3e mm, fixed %.3e mm "
                 "(bound 0.05); worst trace diff double %.3e mm, fixed %.3e mm (bound 0.1)\n",
                 dbl.peak * 1e3, fx.peak * 1e3, dbl.trace * 1e3, fx.trace * 1e3);
-    // Regression guards, about 4 x the measured 4.1e-4 mm (peak) and 2.3e-3 mm (trace).
+    // Regression guards, about 7 x the measured 2.1e-4 mm (peak) and 4.6 x the 1.7e-3 mm (trace).
     EXPECT_LE(std::max(dbl.peak, fx.peak), 1.5e-6);
     EXPECT_LE(std::max(dbl.trace, fx.trace), 8e-6);
+}
+
+TEST(Multirate, TickOnTiltExperimentsWithinBoundsOfRk4AtEverySample)
+{
+    slosh_container c;
+    slosh_container_water(&c, 0.049, 0.078);
+    const slosh_params p = container_params(0.049, 0.078, 3);
+    slosh_params p1 = p;
+    p1.n_modes = 1;
+    const slosh_estimator_config pmd{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    const slosh_estimator_config pen{SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 0.0, 1};
+    Worst worst[3];
+    for (const TiltExperiment &x : tilt_paper_experiments())
+        for (int mode = 0; mode < 3; ++mode) {
+            const TiltScenario sc = tilt_experiment_scenario(x, c, static_cast<TiltMode>(mode));
+            const CommandedRun run = run_scenario(sc.cfg, sc.setpoints, 1.0);
+            ASSERT_TRUE(run.finished && run.rejected == 0) << x.path;
+            slosh_excitation e;
+            const double zero[3] = {0, 0, 0};
+            slosh_excitation_scara(&e, zero, sc.cfg.initial_gamma, 0, 0, c.gravity);
+            slosh_estimator ref[2];
+            ASSERT_EQ(slosh_estimator_init(&ref[0], &p, &pmd, sc.cfg.dt, &e), SLOSH_OK);
+            ASSERT_EQ(slosh_estimator_init(&ref[1], &p1, &pen, sc.cfg.dt, &e), SLOSH_OK);
+            double peak_ref[2] = {0, 0}, peak[2] = {0, 0}, trace[2] = {0, 0};
+            for (size_t k = 1; k < run.samples.size(); ++k) {  // sample 0 is the state before the first tick
+                const slosh_ctrl_output &o = run.samples[k].out;
+                double wb[3], dwb[3];
+                for (int i = 0; i < 3; ++i) {
+                    wb[i] = o.rot[i] * o.omega[0] + o.rot[3 + i] * o.omega[1] + o.rot[6 + i] * o.omega[2];
+                    dwb[i] = o.rot[i] * o.domega[0] + o.rot[3 + i] * o.domega[1] + o.rot[6 + i] * o.domega[2];
+                }
+                ASSERT_EQ(slosh_excitation_from_matrix(&e, o.acceleration, o.rot, wb, dwb, c.gravity), SLOSH_OK);
+                const double got[2] = {o.eta_pmd, o.eta_pen};
+                for (int j = 0; j < 2; ++j) {
+                    double eta;
+                    ASSERT_EQ(slosh_estimator_step(&ref[j], &e), SLOSH_OK);
+                    ASSERT_EQ(slosh_estimator_height(&ref[j], &eta, nullptr), SLOSH_OK);
+                    if (run.samples[k].t <= run.motion_end) {
+                        peak_ref[j] = std::max(peak_ref[j], eta);
+                        peak[j] = std::max(peak[j], got[j]);
+                    }
+                    trace[j] = std::max(trace[j], std::fabs(got[j] - eta));
+                }
+            }
+            for (int j = 0; j < 2; ++j) {
+                Deviation d;
+                d.peak_diff = std::fabs(peak[j] - peak_ref[j]);
+                d.trace_diff = trace[j];
+                EXPECT_LE(d.peak_diff, kPeakBound) << x.path << " " << x.duration << " mode " << mode;
+                EXPECT_LE(d.trace_diff, kTraceBound) << x.path << " " << x.duration << " mode " << mode;
+                worst[mode].add(d);
+            }
+        }
+    const char *names[3] = {"NC", "C-pen", "C-base"};
+    for (int mode = 0; mode < 3; ++mode)
+        std::printf("tilt experiments %-6s (12 x PMD, PEN-tan): worst |peak diff| %.3e mm, worst trace diff %.3e mm\n",
+                    names[mode], worst[mode].peak * 1e3, worst[mode].trace * 1e3);
+    // Regression guards: about 3 x the measured 6.3e-3 mm (peak) and 1.3 x the 6.1e-2 mm (trace), both C-base.
+    for (const Worst &w : worst) {
+        EXPECT_LE(w.peak, 2e-5);
+        EXPECT_LE(w.trace, 8e-5);
+    }
 }
 
 TEST(Multirate, ScheduleSharesTheTickEvaluationsEvenly)

@@ -3,15 +3,29 @@
  * slosh_estimator advanced at a multiple of the tick period, the work spread
  * evenly over the ticks, heights on every tick.
  *
- * Mode n steps H = ratio[n] dt with classical RK4 whose stages take the
- * tick's own samples at the start, middle and end of the step (no
- * interpolation); its four evaluations fall on four different ticks
- * (slosh_multirate_schedule.h), so a tick costs a few mode evaluations
- * instead of 4 N. On a tick between two steps the mode's coordinates are
- * extrapolated from its last state (time t_s, tau = t - t_s < H):
+ * Mode n steps H = ratio[n] dt with classical RK4; its four evaluations
+ * fall on four different ticks (slosh_multirate_schedule.h), so a tick costs
+ * a few mode evaluations instead of 4 N. k1 takes the step's start sample and
+ * k2 its middle sample; k3 and k4 take samples matched to all the step's
+ * samples, so that the step integrates the excitation as the RK4 estimator at
+ * the tick rate does (piecewise linear between the samples): with S0 and S1
+ * the integral and the first moment about the step's end of that piecewise
+ * linear excitation (tick units, R = ratio),
+ *   e3 = 6 S1 / R^2 - e_0 - e_mid,   e4 = 6 S0 / R - e_0 - 2 e_mid - 2 e3,
+ * which makes the step exact for a free particle under any sampled
+ * excitation and gives e3 = e_mid, e4 = e_R for one linear in time. (Sampling
+ * the stages directly costs O(H) at a jump of the excitation between two
+ * samples, e.g. of the angular acceleration where a jerk-limited profile
+ * switches stage.) Since k3 needs the end sample, the update lands one tick
+ * after the step's end.
+ *
+ * Between updates the coordinates are extrapolated from the last state
+ * (time t_s, tau = t - t_s <= H):
  *   q(t) = q + qd tau + qdd tau^2 / 2 + (qdd - qdd_prev) / H tau^3 / 6
- * with qdd the first RK4 stage at t_s and qdd_prev that of the step before.
- * The heights are the estimator's height maps at those coordinates.
+ * with qdd the step's k1 and qdd_prev that of the step before; on the tick
+ * of the update (k1 not yet known) q + qd tau + qdd4 tau^2 / 2 with k4's
+ * accelerations. The heights are the estimator's height maps at those
+ * coordinates.
  *
  * Against the RK4 estimator at the tick rate (slosh_estimator.h, the
  * reference the host tools run), on the paper's paths and the measured
@@ -35,11 +49,13 @@ extern "C" {
 /* One mode's integrator. */
 typedef struct {
     slosh_mode_state y;       /* state at the last step's end */
-    slosh_mode_state k[3];    /* RK4 stages k1..k3 of the step in progress */
+    slosh_mode_state k[3];    /* RK4 stages k1..k3 of the step in progress (k1: k4 on the update's tick) */
     slosh_real qdd_prev[2];   /* k1's accelerations of the step before */
     slosh_excitation start;   /* sample at the step's start */
     slosh_excitation mid;     /* sample at its middle */
-    int phase;                /* ticks since the step's start, 0..ratio-1 */
+    slosh_excitation e4;      /* k4's matched sample, from the tick of the step's end */
+    slosh_excitation sum, sum2; /* interior samples: their sum, the sum of the running sums */
+    int phase;                /* cycle position c, 0..ratio-1 (0: the step's end sample) */
 } slosh_multirate_mode;
 
 typedef struct {

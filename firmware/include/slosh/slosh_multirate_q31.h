@@ -1,17 +1,20 @@
 /*
  * slosh_multirate_q31.h - fixed-point twin of slosh_multirate.h: the modes of
- * a slosh_estimator_q31 advanced every ratio[n] ticks by RK4 on the tick's
- * own samples, the evaluations spread over the ticks by the same schedule
- * (slosh_multirate_schedule.h), heights on every tick from coordinates
- * extrapolated as in the float build. Integers only.
+ * a slosh_estimator_q31 advanced every ratio[n] ticks by RK4, k3 and k4 on
+ * samples matched to all the step's samples, the evaluations spread over the
+ * ticks by the same schedule (slosh_multirate_schedule.h), heights on every
+ * tick from coordinates extrapolated as in the float build. Integers only.
  *
  * Formats as slosh_estimator_q31.h (QF values, one tick = 2^-m time units,
  * a step H = ratio 2^-m). Stage states are y + k ratio 2^-(m+1) and
  * y + k ratio 2^-m, the update y + (k1 + 2 k2 + 2 k3 + k4) ratio 2^-m / 6 as
  * one rounded 64-bit division; the extrapolation
  *   q + qd p 2^-m + qdd p^2 2^-(2m+1) + (qdd - qdd_prev) p^3 / (6 ratio) 2^-2m
- * for the tick p of the step, each term rounded half up, the sum saturated;
- * 1/(6 ratio) is round(2^20 / (6 ratio)) / 2^20. Needs m <= 21.
+ * for the state's age p (ticks, 1..ratio; no cubic term on the update's tick),
+ * each term rounded half up, the sum saturated; 1/(6 ratio) is
+ * round(2^20 / (6 ratio)) / 2^20. The matched samples from exact 64-bit
+ * numerators times round(2^24 / R^2) or round(2^24 / R), rounded, clamped to
+ * the excitation range. Needs m <= 21.
  *
  * Range: as the estimator: a state beyond +-2^30 raw or an excitation outside
  * it returns SLOSH_E_RANGE, a singular pendulum SLOSH_E_SINGULAR, and the
@@ -29,11 +32,15 @@ extern "C" {
 
 typedef struct {
     slosh_mode_q31_state y;      /* state at the last step's end */
-    slosh_mode_q31_state k[3];   /* RK4 stages k1..k3 of the step in progress */
+    slosh_mode_q31_state k[3];   /* RK4 stages k1..k3 of the step in progress (k1: k4 on the update's tick) */
     int32_t qdd_prev[2];         /* k1's accelerations of the step before */
     slosh_excitation_q31 start;  /* sample at the step's start */
     slosh_excitation_q31 mid;    /* sample at its middle */
-    int phase;                   /* ticks since the step's start */
+    slosh_excitation_q31 e4;     /* k4's matched sample, from the tick of the step's end */
+    struct {
+        int64_t f[3], w[3], dw[3];
+    } sum, sum2;                 /* interior samples: their sum, the sum of the running sums */
+    int phase;                   /* cycle position c, 0..ratio-1 (0: the step's end sample) */
 } slosh_multirate_q31_mode;
 
 typedef struct {

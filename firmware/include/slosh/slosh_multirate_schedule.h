@@ -4,12 +4,14 @@
  * slosh_multirate_q31.h).
  *
  * Mode n steps H = ratio[n] ticks with classical RK4 on the tick's own
- * excitation samples (start, middle, end of the step), so ratio[n] is even
- * and at least 4. The four evaluations of a step fall on four ticks: the
- * step's end (k4 and the update), the tick after it (k1 of the next step),
- * the middle tick (k2) and the one after it (k3); the mode's phase shifts
- * that pattern by phase[n] ticks, so that modes of one or several estimators
- * can share the evaluations out evenly over the ticks.
+ * excitation samples, so ratio[n] is even and at least 4. The four
+ * evaluations of a step fall on four ticks of the mode's cycle c = 0..ratio-1
+ * (c = 0: the tick that brings the step's end sample): k3 on c = 0 (its
+ * sample, and k4's, are set from all the step's samples, see
+ * slosh_multirate.h), k4 and the update on c = 1, k1 of the next step on
+ * c = 2, k2 on c = max(ratio/2, 3) (with the sample of the step's middle);
+ * the mode's phase shifts that pattern by phase[n] ticks, so that modes of
+ * one or several estimators can share the evaluations out evenly.
  */
 #ifndef SLOSH_MULTIRATE_SCHEDULE_H
 #define SLOSH_MULTIRATE_SCHEDULE_H
@@ -31,7 +33,8 @@ typedef struct {
 /* The controller tick's schedules for its PMD (N = 3) and PEN (N = 1)
  * estimators: ratios 6, 6, 4 (the third mode, the fastest, every 4 ms), and
  * phases such that every tick makes three mode evaluations (the first two PMD
- * modes and the pendulum share two per tick, the third PMD mode takes one).
+ * modes and the pendulum, each busy on 4 ticks of 6, share two per tick, the
+ * third PMD mode takes one).
  * Modes 4 and 5 (host runs only) step every 4 ticks. */
 extern const slosh_multirate_schedule slosh_multirate_tick_pmd;
 extern const slosh_multirate_schedule slosh_multirate_tick_pen;
@@ -39,16 +42,16 @@ extern const slosh_multirate_schedule slosh_multirate_tick_pen;
 /* SLOSH_OK when the first n_modes entries are usable, else SLOSH_E_RANGE. */
 slosh_status slosh_multirate_schedule_check(const slosh_multirate_schedule *s, int n_modes);
 
-/* What mode n does on the tick at phase p (0..ratio-1) of its step. */
+/* What mode n does on the tick at cycle position c (0..ratio-1). */
 typedef enum {
     SLOSH_MULTIRATE_IDLE = 0,
-    SLOSH_MULTIRATE_END,   /* k4 with this tick's sample, the RK4 update: the state is now */
-    SLOSH_MULTIRATE_START, /* k1 at the state of the previous tick's sample */
-    SLOSH_MULTIRATE_MID1,  /* k2 with this tick's sample (the step's middle) */
-    SLOSH_MULTIRATE_MID2   /* k3 with the middle sample */
+    SLOSH_MULTIRATE_K3, /* the step's end sample: k3 with the matched middle sample */
+    SLOSH_MULTIRATE_K4, /* k4 with the matched end sample, the RK4 update */
+    SLOSH_MULTIRATE_K1, /* k1 of the next step at the updated state */
+    SLOSH_MULTIRATE_K2  /* k2 with the step's middle sample */
 } slosh_multirate_action;
 
-slosh_multirate_action slosh_multirate_action_at(int ratio, int p);
+slosh_multirate_action slosh_multirate_action_at(int ratio, int c);
 
 #ifdef __cplusplus
 }
