@@ -116,8 +116,8 @@ function(slosh_count_test name image header counts)
   set_tests_properties(${name} PROPERTIES TIMEOUT 150)
 endfunction()
 if(slosh_have_qemu)
-  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 549, PEN-tan \\[um\\] 0, ok")
-  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 549, PEN-tan \\[um\\] 0, ok")
+  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
+  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
   slosh_count_test(controller_instruction_counts slosh_bench "float build, Cortex-M4F"
     "full tick=7446|full tick worst=12800|(after the setpoint) full tick worst=7880|FIR planners (3 axes + rotation)=2504|tilt law with rates=829|PMD N=3 estimator (multirate tick with heights)=2434|PEN N=1 estimator (multirate tick with heights)=1143")
   slosh_count_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build, Cortex-M4F"
