@@ -1,0 +1,166 @@
+/* slosh_multirate.c - multirate RK4 of the tick's estimators (see header). */
+#include "slosh/slosh_multirate.h"
+
+#include <stddef.h>
+
+/* ds = d/dt s for mode n under e. */
+static slosh_status derivative(const slosh_estimator *est, int n, const slosh_mode_state *s, const slosh_excitation *e,
+                               slosh_mode_state *ds)
+{
+    slosh_real qdd[2];
+    const slosh_status st = slosh_mode_accel(&est->mode[n], &s->s[0], &s->s[2], e, qdd);
+    if (st != SLOSH_OK) return st;
+    ds->s[0] = s->s[2];
+    ds->s[1] = s->s[3];
+    ds->s[2] = qdd[0];
+    ds->s[3] = qdd[1];
+    return SLOSH_OK;
+}
+
+/* y + c k */
+static void along(const slosh_mode_state *y, slosh_real c, const slosh_mode_state *k, slosh_mode_state *o)
+{
+    for (int i = 0; i < 4; ++i) o->s[i] = y->s[i] + c * k->s[i];
+}
+
+/* Mode n's work on a tick with sample e, into *m (a copy: committed by the caller). */
+static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excitation *e, slosh_multirate_mode *m)
+{
+    const int ratio = mr->schedule.ratio[n];
+    const slosh_real H = (slosh_real)ratio * mr->est.dt;
+    m->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    if (m->phase != 0)
+        for (int i = 0; i < 3; ++i) {
+            m->sum2.f[i] += (m->sum.f[i] += e->f[i]);
+            m->sum2.w[i] += (m->sum.w[i] += e->w[i]);
+            m->sum2.dw[i] += (m->sum.dw[i] += e->dw[i]);
+        }
+    if (m->phase == ratio / 2) m->mid = *e;
+    slosh_mode_state t, k4;
+    slosh_status st = SLOSH_OK;
+    switch (slosh_multirate_action_at(ratio, m->phase)) {
+    case SLOSH_MULTIRATE_K3: {
+        /* e3 - e_mid = (R^2 e3 - R^2 e_mid) / R^2, e4 - e_R likewise over R (see header):
+         *   R^2 (e3 - e_mid) = (3R - 1 - R^2) e_0 + 6 sum2 + e_R - 2 R^2 e_mid
+         *   R (e4 - e_R) = (3 - R) (e_0 + e_R) + 6 sum - 4 R e_mid - 2 R (e3 - e_mid) */
+        const slosh_real R = (slosh_real)ratio, a0 = SLOSH_R(3) * R - SLOSH_R(1) - R * R, b0 = SLOSH_R(3) - R;
+        const slosh_real iR = SLOSH_R(1) / R, iR2 = iR * iR;
+        slosh_excitation e3;
+        const slosh_real *x0[3] = {m->start.f, m->start.w, m->start.dw}, *xm[3] = {m->mid.f, m->mid.w, m->mid.dw},
+                         *xr[3] = {e->f, e->w, e->dw}, *s1[3] = {m->sum.f, m->sum.w, m->sum.dw},
+                         *s2[3] = {m->sum2.f, m->sum2.w, m->sum2.dw};
+        slosh_real *o3[3] = {e3.f, e3.w, e3.dw}, *o4[3] = {m->e4.f, m->e4.w, m->e4.dw};
+        for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i) {
+                const slosh_real d3 =
+                    (a0 * x0[j][i] + SLOSH_R(6) * s2[j][i] + xr[j][i] - SLOSH_R(2) * R * R * xm[j][i]) * iR2;
+                o3[j][i] = xm[j][i] + d3;
+                o4[j][i] = xr[j][i] + (b0 * (x0[j][i] + xr[j][i]) + SLOSH_R(6) * s1[j][i] -
+                                       SLOSH_R(4) * R * xm[j][i] - SLOSH_R(2) * R * d3) * iR;
+            }
+        along(&m->y, SLOSH_R(0.5) * H, &m->k[1], &t);
+        if ((st = derivative(&mr->est, n, &t, &e3, &m->k[2])) != SLOSH_OK) return st;
+        m->start = *e;
+        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
+        m->sum2 = m->sum;
+        break;
+    }
+    case SLOSH_MULTIRATE_K4:
+        along(&m->y, H, &m->k[2], &t);
+        if ((st = derivative(&mr->est, n, &t, &m->e4, &k4)) != SLOSH_OK) return st;
+        for (int i = 0; i < 4; ++i) {
+            t.s[i] = m->y.s[i] + H / SLOSH_R(6) * (m->k[0].s[i] + SLOSH_R(2) * (m->k[1].s[i] + m->k[2].s[i]) + k4.s[i]);
+            if (!slosh_isfinite(t.s[i])) return SLOSH_E_NONFINITE;
+        }
+        m->y = t;
+        m->qdd_prev[0] = m->k[0].s[2];
+        m->qdd_prev[1] = m->k[0].s[3];
+        m->k[0] = k4; /* the extrapolation's accelerations until k1 */
+        break;
+    case SLOSH_MULTIRATE_K1: st = derivative(&mr->est, n, &m->y, &m->start, &m->k[0]); break;
+    case SLOSH_MULTIRATE_K2:
+        along(&m->y, SLOSH_R(0.5) * H, &m->k[0], &t);
+        st = derivative(&mr->est, n, &t, &m->mid, &m->k[1]);
+        break;
+    default: break;
+    }
+    return st;
+}
+
+slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *params, const slosh_estimator_config *cfg,
+                                  slosh_real dt, const slosh_multirate_schedule *schedule,
+                                  const slosh_excitation *initial)
+{
+    if (mr == NULL || params == NULL || cfg == NULL || schedule == NULL || initial == NULL) return SLOSH_E_NULL;
+    mr->ready = 0;
+    slosh_status st = slosh_estimator_init(&mr->est, params, cfg, dt, initial);
+    if (st != SLOSH_OK) return st;
+    if ((st = slosh_multirate_schedule_check(schedule, params->n_modes)) != SLOSH_OK) return st;
+    mr->schedule = *schedule;
+    for (int n = 0; n < params->n_modes; ++n) {
+        /* At rest since before t = 0 under `initial`: a step ended at the mode's
+         * cycle origin (its k3 done); run its ticks up to t = 0 on the initial sample. */
+        slosh_multirate_mode *m = &mr->mode[n];
+        for (int i = 0; i < 4; ++i) m->y.s[i] = SLOSH_R(0);
+        if ((st = derivative(&mr->est, n, &m->y, initial, &m->k[0])) != SLOSH_OK) return st;
+        m->k[1] = m->k[2] = m->k[0];
+        m->qdd_prev[0] = m->k[0].s[2];
+        m->qdd_prev[1] = m->k[0].s[3];
+        m->start = m->mid = m->e4 = *initial;
+        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
+        m->sum2 = m->sum;
+        m->phase = 0;
+        for (int k = 0; k < schedule->phase[n]; ++k)
+            if ((st = advance(mr, n, initial, m)) != SLOSH_OK) return st;
+    }
+    mr->ready = 1;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *next)
+{
+    if (mr == NULL || next == NULL) return SLOSH_E_NULL;
+    if (!mr->ready) return SLOSH_E_STATE;
+    if (!slosh_excitation_is_finite(next)) return SLOSH_E_NONFINITE;
+    const int nm = mr->est.params.n_modes;
+    slosh_multirate_mode m[SLOSH_MAX_MODES];
+    for (int n = 0; n < nm; ++n) {
+        m[n] = mr->mode[n];
+        const slosh_status st = advance(mr, n, next, &m[n]);
+        if (st != SLOSH_OK) return st;
+    }
+    for (int n = 0; n < nm; ++n) mr->mode[n] = m[n];
+    mr->est.last = *next;
+    mr->est.steps++;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_multirate_height(const slosh_multirate *mr, slosh_real *eta, slosh_real *eta_mode)
+{
+    if (mr == NULL || eta == NULL) return SLOSH_E_NULL;
+    if (!mr->ready) return SLOSH_E_STATE;
+    const slosh_estimator *est = &mr->est;
+    const slosh_height_formula f = est->config.formula;
+    const int sum = slosh_height_sums_modes(f);
+    slosh_real total = SLOSH_R(0);
+    for (int n = 0; n < est->params.n_modes; ++n) {
+        const slosh_multirate_mode *m = &mr->mode[n];
+        slosh_real q[2] = {m->y.s[0], m->y.s[1]};
+        /* The state is that of the cycle's start, updated on c = 1: age c, or ratio on c = 0. */
+        const int ratio = mr->schedule.ratio[n];
+        const slosh_real tau = (slosh_real)(m->phase == 0 ? ratio : m->phase) * est->dt;
+        const slosh_real j6 = (m->phase == 1) ? SLOSH_R(0) : SLOSH_R(1) / (SLOSH_R(6) * (slosh_real)ratio * est->dt);
+        for (int i = 0; i < 2; ++i)
+            q[i] += tau * (m->y.s[2 + i] +
+                           tau * (SLOSH_R(0.5) * m->k[0].s[2 + i] + tau * (m->k[0].s[2 + i] - m->qdd_prev[i]) * j6));
+        slosh_real e;
+        const slosh_status st = slosh_height_mode(&est->params, n, f, q, &e);
+        if (st != SLOSH_OK) return st;
+        if (eta_mode != NULL) eta_mode[n] = e;
+        if (sum || n == 0) total += e;
+    }
+    if (f == SLOSH_HEIGHT_LP) total += slosh_height_vortex(&est->params, est->last.w[2]);
+    if (!slosh_isfinite(total)) return SLOSH_E_SINGULAR;
+    *eta = total;
+    return SLOSH_OK;
+}
