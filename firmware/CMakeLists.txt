@@ -17,6 +17,9 @@ set(SLOSH_COMMON_SOURCES
   src/slosh_height_kinds.c
   src/slosh_link.c
   src/slosh_session_link.c
+  src/slosh_byte_ring.c
+  src/slosh_watchdog.c
+  src/slosh_hil_status.c
 )
 
 set(SLOSH_FLOAT_SOURCES

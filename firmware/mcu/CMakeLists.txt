@@ -46,6 +46,8 @@ foreach(build float q31)
     slosh_add_image(${image} ${build})
   endforeach()
 endforeach()
+# The HIL image (hil_main.c: UART0 link, SysTick pacing, watchdog), both builds: slosh_hil.elf, slosh_hil_q31.elf.
+include(hil_images.cmake)
 # For comparison: the float tick with every float operation emulated (an FPU-less core).
 slosh_add_image(bench softfloat)
 add_custom_command(TARGET slosh_controller POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller> VERBATIM)

@@ -35,7 +35,10 @@ extern "C" {
 typedef enum {
     SLOSH_LINK_SETPOINT = 1, /* host -> controller: new setpoint (and one tick) */
     SLOSH_LINK_TICK = 2,     /* host -> controller: one tick, no new setpoint */
-    SLOSH_LINK_OUTPUT = 3    /* controller -> host: the tick's output */
+    SLOSH_LINK_OUTPUT = 3,   /* controller -> host: the tick's output */
+    SLOSH_LINK_STATUS_REQUEST = 4, /* host -> controller: report the counters (4-byte token, slosh_hil_status.h) */
+    SLOSH_LINK_STATUS = 5,         /* controller -> host: the counters, the token echoed (slosh_hil_status.h) */
+    SLOSH_LINK_TEST_STALL = 6      /* host -> controller, test hook of the HIL image: stop the loop (the watchdog restarts the board) */
 } slosh_link_type;
 
 typedef struct {

@@ -1,0 +1,28 @@
+# The HIL image pair: the controller tick on its own SysTick, the framed link
+# over CMSDK UART0 (interrupts, byte rings), the CMSDK watchdog, counters on
+# request (hil_main.c). Host bridge: slosh hil (host_tools/target, sim/nodes).
+foreach(build float q31)
+  set(target slosh_hil)
+  if(build STREQUAL "q31")
+    set(target slosh_hil_q31)
+  endif()
+  set(data)
+  if(build STREQUAL "float")
+    set(data ${CMAKE_SOURCE_DIR}/firmware/generated/slosh_scenario_f32.c)
+  endif()
+  add_executable(${target} hil_startup.c hil_board.c hil_main.c scenario_${build}.c ${data})
+  set_target_properties(${target} PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  if(build STREQUAL "q31")
+    target_link_libraries(${target} PRIVATE slosh_fw_scenario_q31)
+    target_compile_definitions(${target} PRIVATE SLOSH_TICK_FIXED=1)
+  else()
+    target_link_libraries(${target} PRIVATE slosh_fw_f32)
+  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wdouble-promotion)
+  target_link_options(${target} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+    -Wl,-Map=${CMAKE_BINARY_DIR}/${target}.map)
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+endforeach()
+add_test(NAME hil_image_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_hil>)
+add_test(NAME hil_q31_image_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_hil_q31>)

@@ -1,0 +1,142 @@
+/*
+ * hil_main.c - hardware-in-the-loop image: the controller tick on its own
+ * 1 kHz SysTick, talking the framed link (slosh_link.h) over CMSDK UART0.
+ *
+ * Every period: kick the watchdog, feed the bytes the receive interrupt put
+ * in its ring to the parser, then run one tick of the link session with the
+ * newest command frame of the period (a SETPOINT before TICKs), and every
+ * 10th tick queue an OUTPUT frame (the board's tick in its tick word) for the
+ * transmit interrupt. The host paces nothing: with no command for the session's
+ * timeout (100 ticks) the controller brakes to rest (slosh_session.h). The
+ * timeout is armed by the first command after boot, so a board waiting for
+ * its host counts none; a timeout also forgets the host's last sequence
+ * number, so a host that restarted (sequence numbers from 0) is heard again.
+ *
+ * Other frames: STATUS_REQUEST is answered with a STATUS frame after the tick
+ * (counters, slosh_hil_status.h); TEST_STALL (a test hook) sends a last
+ * STATUS and stops the loop, so the watchdog restarts the board
+ * (hil_board.h). A tick whose work has not ended when the next period began
+ * counts as a deadline overrun; the longest tick is kept in core cycles.
+ * The image never exits. Built float (slosh_hil.elf) and fixed point
+ * (slosh_hil_q31.elf).
+ */
+#include <stdint.h>
+
+#include "hil_board.h"
+#include "scenario.h"
+#include "slosh/slosh_hil_status.h"
+
+/* An OUTPUT frame every 10th tick (100 Hz, 10.4 kB/s): the full
+ * frame at 1 kHz (104 kB/s) would need more than a 921 600-baud UART carries,
+ * and QEMU's CMSDK UART moves one byte per interrupt. The host interpolates
+ * the ticks between (slosh-hil-bridge). */
+#define HIL_OUTPUT_EVERY 10u
+
+static volatile uint32_t pending_ticks;
+static slosh_tick_ctrl ctrl;
+static slosh_tick_session session;
+static slosh_link_parser parser;
+static slosh_hil_status st;
+
+void SysTick_Handler(void) { pending_ticks++; }
+
+static uint16_t tx_seq;
+
+static void send_frame(slosh_link_frame *f)
+{
+    uint8_t bytes[SLOSH_LINK_MAX_FRAME];
+    f->seq = tx_seq++;
+    const size_t n = slosh_link_encode(f, bytes, sizeof bytes);
+    if (n == 0u || !hil_uart_send(bytes, n)) st.tx_overrun++;
+}
+
+static void fill_status(void)
+{
+    const slosh_link_stats *s = &parser.stats;
+    st.frames = s->frames;
+    st.bad_crc = s->bad_crc;
+    st.oversized = s->oversized;
+    st.bad_type = s->bad_type;
+    st.truncated = s->truncated;
+    st.repeated = s->repeated;
+    st.out_of_order = s->out_of_order;
+    st.gaps = s->gaps;
+    st.skipped = s->skipped;
+    st.rx_overrun = hil_rx.dropped + s->overrun;
+    st.timeouts = session.link.timeouts;
+    st.rejected_setpoints = session.link.rejected_setpoints;
+    st.bad_frames = session.link.bad_frames;
+    st.stopped = (uint32_t)session.link.stopped;
+}
+
+static void send_status(void)
+{
+    fill_status();
+    st.status_requests++;
+    slosh_link_frame f;
+    slosh_hil_put_status(&st, &f);
+    send_frame(&f);
+}
+
+int main(void)
+{
+    const slosh_boot_cause cause = hil_board_init();
+    st.boots = hil_boot()->boots;
+    st.boot_cause = (uint32_t)cause;
+    st.core_hz = HIL_CORE_HZ;
+    if (scenario_init(&ctrl) != SLOSH_OK) {
+        for (;;) {
+        } /* the watchdog restarts a board whose configuration fails */
+    }
+    slosh_tick_session_init(&session, &ctrl, SLOSH_SESSION_DEFAULT_TIMEOUT);
+    slosh_link_parser_init(&parser);
+    hil_systick_start();
+    const uint32_t period = hil_systick_reload() + 1u;
+    int armed = 0;
+    uint32_t timeouts_seen = 0;
+    for (;;) {
+        while (pending_ticks == 0u) __asm volatile("wfi");
+        __asm volatile("cpsid i" ::: "memory");
+        const uint32_t due = pending_ticks;
+        pending_ticks = 0;
+        __asm volatile("cpsie i" ::: "memory");
+        if (due > 1u) st.deadline_overruns += due - 1u; /* periods that passed without their tick */
+        hil_watchdog_kick();
+
+        uint8_t b;
+        for (uint32_t n = 0; n < 1024u && slosh_byte_ring_take(&hil_rx, &b); ++n) (void)slosh_link_parser_push(&parser, b);
+        slosh_link_frame f, cmd;
+        int have_cmd = 0, request = 0;
+        while (slosh_link_parser_next(&parser, &f)) {
+            if (f.type == SLOSH_LINK_STATUS_REQUEST && slosh_hil_get_request(&f, &st.token) == SLOSH_OK) {
+                request = 1;
+            } else if (f.type == SLOSH_LINK_TEST_STALL && f.len == 0u) {
+                send_status();
+                hil_uart_flush(1000000u);
+                for (;;) {
+                } /* no more kicks: the watchdog restarts the board */
+            } else if (f.type == SLOSH_LINK_SETPOINT || !have_cmd || cmd.type != SLOSH_LINK_SETPOINT) {
+                cmd = f; /* the newest command, a setpoint before plain ticks */
+                have_cmd = 1;
+            }
+            st.last_seq = f.seq;
+        }
+        if (have_cmd) armed = 1;
+        slosh_tick_output o;
+        if (armed) (void)slosh_tick_session_step(&session, have_cmd ? &cmd : 0, &o);
+        else (void)slosh_tick_step(&ctrl, 0, &o);
+        if (session.link.timeouts != timeouts_seen) {
+            timeouts_seen = session.link.timeouts;
+            parser.have_seq = 0; /* hear a restarted host */
+        }
+        slosh_link_frame reply;
+        slosh_tick_put_output(&o, st.tick++, &reply);
+        if (st.tick % HIL_OUTPUT_EVERY == 0u) send_frame(&reply);
+        if (request) send_status();
+
+        const uint32_t left = hil_systick_value();
+        const uint32_t used = pending_ticks ? period : period - left;
+        if (pending_ticks) st.deadline_overruns++;
+        if (used > st.worst_tick_cycles) st.worst_tick_cycles = used;
+    }
+}

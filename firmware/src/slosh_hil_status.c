@@ -1,0 +1,60 @@
+/* slosh_hil_status.c - STATUS and STATUS_REQUEST payloads of the HIL image (see header). */
+#include "slosh/slosh_hil_status.h"
+
+#include <stddef.h>
+
+#include "slosh/slosh_link_bytes.h"
+
+/* The words in wire order. */
+#define WORDS(X)                                                                                              \
+    X(token) X(boots) X(boot_cause) X(tick) X(frames) X(bad_crc) X(oversized) X(bad_type) X(truncated)       \
+    X(repeated) X(out_of_order) X(gaps) X(skipped) X(rx_overrun) X(tx_overrun) X(deadline_overruns)           \
+    X(worst_tick_cycles) X(core_hz) X(timeouts) X(rejected_setpoints) X(bad_frames) X(last_seq) X(stopped)    \
+    X(status_requests)
+
+void slosh_hil_put_status(const slosh_hil_status *s, slosh_link_frame *f)
+{
+    if (s == NULL || f == NULL) return;
+    f->type = SLOSH_LINK_STATUS;
+    f->len = (uint8_t)SLOSH_HIL_STATUS_SIZE;
+    uint8_t *p = f->payload;
+#define PUT(name)                         \
+    slosh_link_put_u32(p, s->name); \
+    p += 4;
+    WORDS(PUT)
+#undef PUT
+}
+
+slosh_status slosh_hil_get_status(const slosh_link_frame *f, slosh_hil_status *s)
+{
+    if (s == NULL || f == NULL) return SLOSH_E_NULL;
+    if (f->type != SLOSH_LINK_STATUS || f->len != SLOSH_HIL_STATUS_SIZE) return SLOSH_E_RANGE;
+    const uint8_t *p = f->payload;
+#define GET(name)                      \
+    s->name = slosh_link_get_u32(p); \
+    p += 4;
+    WORDS(GET)
+#undef GET
+    return SLOSH_OK;
+}
+
+void slosh_hil_put_request(uint32_t token, slosh_link_frame *f)
+{
+    if (f == NULL) return;
+    f->type = SLOSH_LINK_STATUS_REQUEST;
+    f->len = (uint8_t)SLOSH_HIL_REQUEST_SIZE;
+    slosh_link_put_u32(f->payload, token);
+}
+
+slosh_status slosh_hil_get_request(const slosh_link_frame *f, uint32_t *token)
+{
+    if (f == NULL || token == NULL) return SLOSH_E_NULL;
+    if (f->type != SLOSH_LINK_STATUS_REQUEST || f->len != SLOSH_HIL_REQUEST_SIZE) return SLOSH_E_RANGE;
+    *token = slosh_link_get_u32(f->payload);
+    return SLOSH_OK;
+}
+
+uint32_t slosh_hil_frames_bad(const slosh_hil_status *s)
+{
+    return s->bad_crc + s->oversized + s->bad_type + s->truncated + s->repeated + s->out_of_order;
+}
