@@ -40,7 +40,7 @@ target_include_directories(slosh_host_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib
 target_link_libraries(slosh_host_lib PUBLIC slosh_fw_design Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(slosh_host_lib PRIVATE ${SLOSH_HOST_WARNINGS})
 
-add_library(slosh_host_target STATIC target/pil_bridge.cpp)
+add_library(slosh_host_target STATIC target/pil_bridge.cpp target/target_link.cpp)
 target_include_directories(slosh_host_target PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/target)
 target_link_libraries(slosh_host_target PUBLIC slosh_host_lib)
 target_compile_options(slosh_host_target PRIVATE ${SLOSH_HOST_WARNINGS})
@@ -50,6 +50,7 @@ add_executable(slosh
   cli/cli_args.cpp
   cli/cmd_params.cpp
   cli/cmd_sim.cpp
+  cli/cmd_hil.cpp
   cli/cmd_estimate.cpp
   cli/cmd_validate.cpp
   cli/cmd_bench.cpp

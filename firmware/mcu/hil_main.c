@@ -104,22 +104,25 @@ int main(void)
         hil_watchdog_kick();
 
         uint8_t b;
-        for (uint32_t n = 0; n < 1024u && slosh_byte_ring_take(&hil_rx, &b); ++n) (void)slosh_link_parser_push(&parser, b);
         slosh_link_frame f, cmd;
         int have_cmd = 0, request = 0;
-        while (slosh_link_parser_next(&parser, &f)) {
-            if (f.type == SLOSH_LINK_STATUS_REQUEST && slosh_hil_get_request(&f, &st.token) == SLOSH_OK) {
-                request = 1;
-            } else if (f.type == SLOSH_LINK_TEST_STALL && f.len == 0u) {
-                send_status();
-                hil_uart_flush(1000000u);
-                for (;;) {
-                } /* no more kicks: the watchdog restarts the board */
-            } else if (f.type == SLOSH_LINK_SETPOINT || !have_cmd || cmd.type != SLOSH_LINK_SETPOINT) {
-                cmd = f; /* the newest command, a setpoint before plain ticks */
-                have_cmd = 1;
+        /* Frames are taken as they complete, so the parser's queue never fills. */
+        for (uint32_t n = 0; n < 1024u && slosh_byte_ring_take(&hil_rx, &b); ++n) {
+            (void)slosh_link_parser_push(&parser, b);
+            while (slosh_link_parser_next(&parser, &f)) {
+                if (f.type == SLOSH_LINK_STATUS_REQUEST && slosh_hil_get_request(&f, &st.token) == SLOSH_OK) {
+                    request = 1;
+                } else if (f.type == SLOSH_LINK_TEST_STALL && f.len == 0u) {
+                    send_status();
+                    hil_uart_flush(1000000u);
+                    for (;;) {
+                    } /* no more kicks: the watchdog restarts the board */
+                } else if (f.type == SLOSH_LINK_SETPOINT || !have_cmd || cmd.type != SLOSH_LINK_SETPOINT) {
+                    cmd = f; /* the newest command, a setpoint before plain ticks */
+                    have_cmd = 1;
+                }
+                st.last_seq = f.seq;
             }
-            st.last_seq = f.seq;
         }
         if (have_cmd) armed = 1;
         slosh_tick_output o;

@@ -18,6 +18,7 @@ int cmd_experiments(const std::vector<std::string> &args);
 int cmd_pil(const std::vector<std::string> &args);
 int cmd_fixed_config(const std::vector<std::string> &args);
 int cmd_sim(const std::vector<std::string> &args);
+int cmd_hil(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
@@ -29,5 +30,6 @@ extern const char *const kExperimentsHelp;
 extern const char *const kPilHelp;
 extern const char *const kFixedConfigHelp;
 extern const char *const kSimHelp;
+extern const char *const kHilHelp;
 
 }  // namespace slosh

@@ -28,6 +28,7 @@ const char *const kUsage =
     "  pil        the Cortex-M4F controller image (float or fixed) in the loop under QEMU\n"
     "  fixed-config the fixed-point images' designed configuration, as C source\n"
     "  sim        the LCM simulation: controller node, simulated Smart-Six arm, reference liquid plant\n"
+    "  hil        the HIL image on a board (or QEMU) with the LCM simulation as its plant, faults injected\n"
     "exit codes: 0 success, 1 runtime failure, 2 bad input\n"
     "outputs: all of a command's files are written together, only if it succeeds; an output that\n"
     "is an input, a folder or a symbolic link (never written through) is refused with exit code 2\n";
@@ -49,7 +50,7 @@ int main(int argc, char **argv)
     };
     const Entry entries[] = {{"params", cmd_params},       {"estimate", cmd_estimate}, {"validate", cmd_validate},
                              {"bench", cmd_bench},         {"demo", cmd_demo},         {"online", cmd_online},
-                             {"experiments", cmd_experiments}, {"pil", cmd_pil},   {"fixed-config", cmd_fixed_config}, {"sim", cmd_sim}};
+                             {"experiments", cmd_experiments}, {"pil", cmd_pil},   {"fixed-config", cmd_fixed_config}, {"sim", cmd_sim}, {"hil", cmd_hil}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;
         try {

@@ -24,3 +24,9 @@ target_link_libraries(slosh_sim_arm_node PUBLIC slosh_sim_node_common slosh_sim_
 target_compile_options(slosh_sim_arm_node PRIVATE -Wall -Wextra)
 add_executable(slosh-arm-sim arm_sim_main.cpp)
 target_link_libraries(slosh-arm-sim PRIVATE slosh_sim_arm_node)
+
+# The HIL bridge: a board on a serial link (or QEMU's TCP serial port) in the
+# controller's place, faults injected on the host side of the link.
+add_executable(slosh-hil-bridge hil_bridge_main.cpp)
+target_link_libraries(slosh-hil-bridge PRIVATE slosh_sim_node_common slosh_host_target)
+target_compile_options(slosh-hil-bridge PRIVATE -Wall -Wextra)

@@ -1,0 +1,276 @@
+// cmd_hil.cpp - `slosh hil`: the HIL image on a board (or under QEMU) in the
+// controller's place, the LCM simulation (arm + plant) as its plant, faults
+// injected on the host side of the link; summary, log and the run's verdict.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "atomic_file.hpp"
+#include "child_process.hpp"
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "file_names.hpp"
+#include "json.hpp"
+#include "lcm_relay.hpp"
+#include "line_scenario.hpp"
+#include "pil_bridge.hpp"
+#include "sim_scenario.hpp"
+#include "target_link.hpp"
+#include "temp_dir.hpp"
+
+namespace slosh {
+
+const char *const kHilHelp =
+    "usage: slosh hil (--port DEV [--baud B] | --qemu) [--build float|fixed] [--scenario line|planar]\n"
+    "                 [--ticks N] [--fault NAME[,NAME...]] [--elf IMAGE] --out-dir DIR\n"
+    "\n"
+    "Hardware in the loop: the HIL image (firmware/mcu/hil_main.c: the controller tick on the\n"
+    "board's own 1 kHz SysTick, the framed link over UART0, a watchdog) talks to slosh-hil-bridge\n"
+    "over a serial link; the bridge plays the controller towards slosh-arm-sim (Smart-Six arm, tray,\n"
+    "reference liquid plant) through the LCM relay, and the board's outputs pace the simulation.\n"
+    "--port DEV opens a serial device in raw mode (8N1, --baud, default 921600); --qemu runs the\n"
+    "image under qemu-system-arm -M mps2-an386 with its UART on a loopback TCP port (the board's\n"
+    "clock is the wall clock). Scenarios: line (the built-in 0.5 m line with a 180 deg turn, back and\n"
+    "forth) and planar (a 0.25 m square), repeated to fill --ticks (default 60000) board ticks.\n"
+    "--fault injects, one after another from tick 700: corrupt, drop, duplicate, reorder, delay,\n"
+    "freeze, cut, host-restart, board-reset (each with its expected response: see the README).\n"
+    "Writes DIR/summary.json (ticks, deadline_overruns, frames_bad, timeouts, stopped_within_limits,\n"
+    "round-trip latency, tick rate, every counter against its expected value), DIR/run.lcmlog,\n"
+    "DIR/scenario.json, DIR/bridge.json and DIR/sim.json.\n"
+    "exit: 0 the run met its expected outcome, 1 it did not (or failed), 2 bad input\n";
+
+namespace {
+
+const std::set<std::string> kFaults = {"corrupt", "drop",   "duplicate",    "reorder",    "delay",
+                                       "freeze",  "cut",    "host-restart", "board-reset"};
+const std::set<std::string> kOutageFaults = {"cut", "host-restart", "board-reset"};
+
+std::string exe_dir()
+{
+    std::error_code ec;
+    const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (ec) throw std::runtime_error("hil: cannot find the tool's own folder");
+    return p.parent_path().string();
+}
+
+std::string slurp(const std::string &path)
+{
+    std::ifstream f(path, std::ios::binary);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+int free_port()
+{
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t n = sizeof a;
+    if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr *>(&a), sizeof a) != 0 ||
+        ::getsockname(fd, reinterpret_cast<sockaddr *>(&a), &n) != 0) {
+        if (fd >= 0) ::close(fd);
+        throw std::runtime_error("hil: no free loopback port");
+    }
+    ::close(fd);
+    return ntohs(a.sin_port);
+}
+
+// The board's built-in configuration, its setpoints repeated over `ticks`.
+SimScenario hil_scenario(const std::string &name, long ticks)
+{
+    SimScenario s;
+    s.name = name;
+    s.ctrl = line_scenario_config();
+    const slosh_setpoint line = line_scenario_setpoint();
+    std::vector<slosh_setpoint> legs;
+    slosh_setpoint home = line;
+    for (int i = 0; i < 3; ++i) home.target[i] = s.ctrl.initial_position[i];
+    home.gamma = s.ctrl.initial_gamma;
+    if (name == "line") {
+        legs = {line, home};
+    } else {
+        const double d = 0.25, corner[4][2] = {{d, 0}, {d, d}, {0, d}, {0, 0}};
+        for (const auto &c : corner) {
+            slosh_setpoint p = home;
+            p.target[0] += c[0];
+            p.target[1] += c[1];
+            legs.push_back(p);
+        }
+    }
+    const long period = 3000;
+    for (long t = 0, i = 0; t + 3000 <= ticks; t += period, ++i) s.setpoints.push_back({t, legs[static_cast<size_t>(i) % legs.size()]});
+    if (s.setpoints.empty()) s.setpoints.push_back({0, legs[0]});
+    s.batch = 10;
+    // Rest until the board has run `ticks` ticks (a move takes about 2 s).
+    s.rest_seconds = std::max(1.5, static_cast<double>(ticks - s.setpoints.back().tick) * 1e-3 - 1.0);
+    s.max_seconds = static_cast<double>(ticks) * 1e-3 + 30;
+    s.answer_timeout = 2.0;
+    centre_workspace(s);
+    return s;
+}
+
+}  // namespace
+
+int cmd_hil(const std::vector<std::string> &argv)
+{
+    CommandLine cl(kHilHelp);
+    std::string port, build = "float", scenario = "line", faults, out_dir, elf;
+    int baud = 921600;
+    int ticks = 60000;
+    bool qemu = false;
+    cl.text("port", port, "DEV");
+    cl.integer("baud", baud, 1, 100000000, "B");
+    cl.flag("qemu", qemu);
+    cl.text("build", build, "BUILD");
+    cl.text("scenario", scenario, "NAME");
+    cl.integer("ticks", ticks, 1000, 100000000, "N");
+    cl.text("fault", faults, "NAME[,NAME...]");
+    cl.text("elf", elf, "IMAGE");
+    cl.required("out-dir", out_dir, "DIR");
+    cl.parse(argv);
+    if (qemu == !port.empty()) throw UsageError("give exactly one of --port DEV and --qemu");
+    if (build != "float" && build != "fixed") throw UsageError("--build must be float or fixed");
+    if (scenario != "line" && scenario != "planar") throw UsageError("--scenario must be line or planar");
+    if (serial_speed(baud) == 0) throw UsageError("--baud " + std::to_string(baud) + " is not a serial rate (9600 ... 4000000, e.g. 115200, 921600)");
+    std::vector<std::string> fault_list;
+    bool outage = false;
+    {
+        std::stringstream ss(faults);
+        std::string f;
+        while (std::getline(ss, f, ',')) {
+            if (kFaults.count(f) == 0)
+                throw UsageError("--fault: unknown fault '" + f + "' (corrupt, drop, duplicate, reorder, delay, freeze, cut, host-restart, board-reset)");
+            fault_list.push_back(f);
+            outage = outage || kOutageFaults.count(f) > 0;
+        }
+        if (!faults.empty() && faults.back() == ',') throw UsageError("--fault: empty element");
+    }
+    if (!port.empty()) {
+        check_file_name("--port", port);
+        std::unique_ptr<TargetLink> probe = open_serial_link(port, baud);  // InputError: exit 2
+    }
+    if (qemu) {
+        if (elf.empty()) elf = build == "fixed" ? "build/arm-m4f/slosh_hil_q31.elf" : "build/arm-m4f/slosh_hil.elf";
+        check_file_name("--elf", elf);
+        const std::string problem = pil_image_problem(elf);
+        if (!problem.empty()) throw UsageError("--elf: " + elf + ": " + problem + " (build the arm-m4f preset)");
+    }
+    if (fault_list.size() * 2500 + 3000 > static_cast<size_t>(ticks))
+        throw UsageError("--ticks: " + std::to_string(fault_list.size()) + " faults need at least " +
+                         std::to_string(fault_list.size() * 2500 + 3000) + " ticks");
+
+    const SimScenario s = hil_scenario(scenario, ticks);
+    OutputTransaction txn;
+    txn.folder("--out-dir", out_dir);
+    TempDir dir("slosh_hil_");
+    const std::string scen = dir.file("scenario.json"), sim_report = dir.file("sim.json"), bridge_report = dir.file("bridge.json"),
+                      log = dir.file("run.lcmlog");
+    write_file_atomic(scen, json_text(sim_scenario_json(s)));
+    const std::string bin = exe_dir();
+    const std::string shim = std::filesystem::weakly_canonical(bin + "/../lib/libslosh_relay_shim.so").string();
+    const std::string bridge_exe = bin + "/slosh-hil-bridge", sim_exe = bin + "/slosh-arm-sim";
+    for (const std::string &p : {shim, bridge_exe, sim_exe})
+        if (::access(p.c_str(), R_OK) != 0) throw std::runtime_error("hil: " + p + " missing (build the project)");
+
+    std::unique_ptr<ChildProcess> board;
+    std::string link = port;
+    if (qemu) {
+        const int p = free_port();
+        link = "tcp:" + std::to_string(p);
+        board = std::make_unique<ChildProcess>(
+            std::vector<std::string>{"qemu-system-arm", "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial",
+                                     "tcp:127.0.0.1:" + std::to_string(p) + ",server=on,wait=on,nodelay=on", "-kernel",
+                                     std::filesystem::absolute(elf).string()},
+            dir.file("qemu.log"));
+    }
+    LcmRelay relay(shim, dir.file("relay.log"));
+    std::vector<std::string> bargs = {bridge_exe, "--url", relay.url(), "--port", link, "--baud", std::to_string(baud), "--build", build,
+                                      "--ticks", std::to_string(ticks), "--report", bridge_report};
+    if (!fault_list.empty()) bargs.insert(bargs.end(), {"--faults", faults});
+    ChildProcess bridge(bargs, dir.file("bridge.log"));
+    ChildProcess sim({sim_exe, "--url", relay.url(), "--scenario", scen, "--report", sim_report, "--log", log}, dir.file("sim.log"));
+    const double budget = 90.0 + 3.0 * static_cast<double>(ticks) * 1e-3;
+    if (!bridge.wait(budget)) bridge.stop();
+    if (!sim.wait(outage ? 10.0 : 30.0)) sim.stop();
+    if (board) board->stop(0.5);
+
+    if (::access(bridge_report.c_str(), R_OK) != 0)
+        throw std::runtime_error("hil: the bridge wrote no report (exit " + std::to_string(bridge.exit_code()) + "): " + bridge.log_tail(4));
+    const Json br = parse_json(slurp(bridge_report), "bridge.json");
+    Json sr = Json::object();
+    if (::access(sim_report.c_str(), R_OK) == 0) sr = parse_json(slurp(sim_report), "sim.json");
+
+    // The verdict.
+    std::vector<std::string> why;
+    if (bridge.exit_code() != 0) why.push_back("the bridge exited with " + std::to_string(bridge.exit_code()) + ": " + br.value("failure", std::string()));
+    for (const Json &e : br.at("expected_counters"))
+        if (!e.at("ok").get<bool>())
+            why.push_back(e.at("counter").get<std::string>() + ": expected " + std::to_string(e.at("expected").get<long>()) + ", seen " +
+                          std::to_string(e.at("seen").get<long>()));
+    const Json &lim = br.at("limits");
+    const bool within = lim.at("violations").get<long>() == 0 && lim.at("non_finite").get<long>() == 0 &&
+                        br.at("stops").get<long>() == br.at("stops_at_rest").get<long>();
+    if (!within) why.push_back("not stopped within the limits: " + json_text(lim));
+    if (br.at("final_moving").get<bool>()) why.push_back("the board was still moving at the end (no clean resume)");
+    const long board_ticks = br.at("ticks").get<long>(), plant_ticks = br.at("plant_ticks").get<long>();
+    if ((outage ? board_ticks : plant_ticks) < ticks)
+        why.push_back("only " + std::to_string(outage ? board_ticks : plant_ticks) + " ticks of " + std::to_string(ticks));
+    const int sim_code = sim.exit_code();
+    if (outage) {
+        if (sim_code != 4 || !sr.contains("events") || sr["events"].value("controller_silent_tick", -1L) < 0)
+            why.push_back("the simulator should have braked the arm for a silent controller (exit 4), exit " + std::to_string(sim_code));
+    } else if (sim_code != 0) {
+        why.push_back("the simulator exited with " + std::to_string(sim_code) + ": " + sim.log_tail(2));
+    }
+    const bool ok = why.empty();
+    Json summary{{"ticks", board_ticks},
+                 {"deadline_overruns", br.at("deadline_overruns")},
+                 {"frames_bad", br.at("frames_bad")},
+                 {"frames_good", br.at("frames_good")},
+                 {"timeouts", br.at("timeouts")},
+                 {"stopped_within_limits", within},
+                 {"round_trip_s", br.at("round_trip_s")},
+                 {"tick_rate_hz", br.at("tick_rate_hz")},
+                 {"worst_tick_us", br.at("worst_tick_us")},
+                 {"build", build},
+                 {"scenario", scenario},
+                 {"transport", qemu ? "qemu tcp serial" : port + " at " + std::to_string(baud) + " baud"},
+                 {"faults", fault_list},
+                 {"expected_counters", br.at("expected_counters")},
+                 {"board", br.at("board")},
+                 {"boots", br.at("boots")},
+                 {"plant_ticks", br.at("plant_ticks")},
+                 {"sim_exit", sim_code},
+                 {"ok", ok},
+                 {"problems", why}};
+    txn.stream("--out-dir", out_dir + "/summary.json") << json_text(summary);
+    for (const auto &[from, name] : {std::pair<std::string, std::string>{log, "run.lcmlog"}, {scen, "scenario.json"},
+                                     {bridge_report, "bridge.json"}, {sim_report, "sim.json"}}) {
+        std::ifstream in(from, std::ios::binary);
+        if (!in) continue;
+        txn.stream("--out-dir", out_dir + "/" + name) << in.rdbuf();
+    }
+    txn.commit();
+    const Json &rt = br.at("round_trip_s");
+    std::printf("| build | faults | ticks | tick rate [Hz] | overruns | worst tick [us] | RTT median / p99 / max [ms] | frames good / bad | timeouts | within limits | outcome |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---|---|---:|---|---|\n");
+    std::printf("| %s | %s | %ld | %.1f | %ld | %.0f | %.2f / %.2f / %.2f | %ld / %ld | %ld | %s | %s |\n", build.c_str(),
+                faults.empty() ? "none" : faults.c_str(), board_ticks, br.at("tick_rate_hz").get<double>(),
+                br.at("deadline_overruns").get<long>(), br.at("worst_tick_us").get<double>(), 1e3 * rt.at("median").get<double>(),
+                1e3 * rt.at("p99").get<double>(), 1e3 * rt.at("max").get<double>(), br.at("frames_good").get<long>(),
+                br.at("frames_bad").get<long>(), br.at("timeouts").get<long>(), within ? "yes" : "no", ok ? "ok" : "FAILED");
+    for (const std::string &w : why) std::fprintf(stderr, "slosh hil: %s\n", w.c_str());
+    return ok ? 0 : 1;
+}
+
+}  // namespace slosh

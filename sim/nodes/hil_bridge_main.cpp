@@ -1,0 +1,836 @@
+// hil_bridge_main.cpp - slosh-hil-bridge: the controller's role towards
+// slosh-arm-sim played by a board (the HIL image, firmware/mcu/hil_main.c)
+// over a serial link, with faults injected on the host side of the link.
+//
+// LCM side: the controller handshake (HELLO until ctrl_config_t, READY), the
+// setpoints of the simulator forwarded to the board as SETPOINT frames, and
+// each step_t(k, count) answered with one ctrl_output_batch_t for plant ticks
+// k .. k+count-1. The board keeps its own 1 kHz clock and sends an OUTPUT
+// frame every 10th tick: plant tick k is board tick b0 + k (b0: the first
+// OUTPUT after the first step), and the ticks between two frames are
+// interpolated (cubic Hermite in position from the frames' velocities,
+// linear in velocity, acceleration and rates, normalised linear quaternion).
+// So the board's outputs pace the simulation.
+//
+// Link side, every 20 ms of wall time: a command (the pending SETPOINT, else a
+// TICK as heartbeat) and a STATUS_REQUEST whose answer gives the round-trip
+// time and the board's counters. After a command timeout (the board reports
+// it) or a board reset, the bridge waits until the board is at rest and sends
+// the setpoint in force again: the resume.
+//
+// Faults (--faults a,b,..., one after the other from --fault-start, each
+// with the counter changes it must cause on the board):
+//   corrupt      5 TICK frames with a CRC byte flipped   bad_crc (+truncated) +5, gaps +5
+//   drop         5 TICK frames not sent                  gaps +5
+//   duplicate    5 TICK frames sent twice                repeated +5
+//   reorder      5 times a STATUS_REQUEST before its TICK gaps +5, out_of_order +5
+//   delay        frames held 250 ms, then sent           timeouts +1
+//   freeze       the bridge does nothing for 300 ms      timeouts +1
+//   cut          the link closed for 300 ms, reopened     timeouts +1
+//   host-restart link closed, state dropped (sequence numbers from 0), reopened after 300 ms: timeouts +1
+//   board-reset  TEST_STALL: the board stops its loop, the watchdog restarts it: boots +1 (cause watchdog)
+// cut, host-restart and board-reset lose board outputs: from then on the
+// bridge leaves the simulator unanswered (it brakes the arm as for a silent
+// controller) and drives the board alone until --ticks board ticks passed.
+// At the end it writes --report (JSON): counters, faults and their checks,
+// latency, tick rate, limit checks.
+#include <lcm/lcm.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "json.hpp"
+#include "line_scenario.hpp"
+#include "msg_check.h"
+#include "node_common.h"
+#include "slosh/slosh_hil_status.h"
+#include "slosh/slosh_watchdog.h"
+#include "slosh/slosh_link_codec.h"
+#include "slosh/slosh_link_codec_q31.h"
+#include "slosh/slosh_qdesign.h"
+#include "target_link.hpp"
+
+using namespace slosh;
+
+namespace {
+
+constexpr long kOutputEvery = 10;      // board ticks per OUTPUT frame (hil_main.c)
+constexpr double kSlot = 0.020;        // s between heartbeats / status requests
+constexpr double kDt = 1e-3;
+constexpr int kStreamEvents = 5;
+
+struct Sample {
+    long tick = 0;  // board tick (this boot)
+    slosh_ctrl_output o{};
+};
+
+struct Options {
+    std::string url, port, build = "float", report;
+    long baud = 921600, ticks = 60000, fault_start = 700;
+    std::vector<std::string> faults;
+    double start_timeout = 30;
+};
+
+struct FaultEvent {
+    std::string name;
+    long at = 0;      // plant-relative board tick
+    int done = 0;     // events injected
+    bool active = false, finished = false;
+};
+
+struct StatusTotals {
+    std::map<uint32_t, slosh_hil_status> last_by_boot;  // the last STATUS of every boot
+    slosh_hil_status sum() const
+    {
+        slosh_hil_status t{};
+        for (const auto &[b, s] : last_by_boot) {
+            t.frames += s.frames;
+            t.bad_crc += s.bad_crc;
+            t.oversized += s.oversized;
+            t.bad_type += s.bad_type;
+            t.truncated += s.truncated;
+            t.repeated += s.repeated;
+            t.out_of_order += s.out_of_order;
+            t.gaps += s.gaps;
+            t.rx_overrun += s.rx_overrun;
+            t.tx_overrun += s.tx_overrun;
+            t.deadline_overruns += s.deadline_overruns;
+            t.worst_tick_cycles = std::max(t.worst_tick_cycles, s.worst_tick_cycles);
+            t.timeouts += s.timeouts;
+            t.rejected_setpoints += s.rejected_setpoints;
+            t.bad_frames += s.bad_frames;
+            t.tick += s.tick;
+            t.boots = std::max(t.boots, s.boots);
+            t.core_hz = s.core_hz;
+        }
+        return t;
+    }
+};
+
+double percentile(std::vector<double> v, double q)
+{
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
+}
+
+class Bridge {
+public:
+    explicit Bridge(const Options &o) : opt_(o)
+    {
+        cfg_ = line_scenario_config();
+        fixed_ = o.build == "fixed";
+        if (fixed_) cfg_q31_ = line_scenario_config_q31();
+        auto c = std::make_unique<slosh_ctrl>();
+        if (slosh_ctrl_init(c.get(), &cfg_) != SLOSH_OK) throw std::runtime_error("the built-in configuration is refused");
+        centre_d_ = c->centre_height;
+        for (const std::string &f : o.faults) faults_.push_back({f, 0});
+        long at = o.fault_start;
+        for (FaultEvent &f : faults_) {
+            f.at = at;
+            at += 2500;
+        }
+    }
+
+    int run()
+    {
+        lcm_ = slosh_node_lcm_create(opt_.url.c_str(), why_, sizeof why_);
+        if (!lcm_) {
+            std::fprintf(stderr, "slosh-hil-bridge: %s\n", why_);
+            return 2;
+        }
+        link_ = open_link(opt_.start_timeout);
+        slosh_ctrl_config_t_subscribe(lcm_, SLOSH_CH_CONFIG, on_config, this);
+        slosh_setpoint_t_subscribe(lcm_, SLOSH_CH_SETPOINT, on_setpoint, this);
+        slosh_step_t_subscribe(lcm_, SLOSH_CH_STEP, on_step, this);
+        slosh_link_parser_init(&rx_);
+        wall0_ = slosh_node_now();
+        double next_slot = wall0_, next_hello = wall0_;
+        while (!finished_) {
+            const double now = slosh_node_now();
+            if (run_id_ == 0 && now >= next_hello) {
+                publish_status(SLOSH_NODE_HELLO);
+                next_hello = now + 0.1;
+                if (now - wall0_ > opt_.start_timeout) return fail("no configuration from the simulator");
+            }
+            if (now >= next_slot) {
+                slot(now);
+                next_slot += kSlot;
+                if (next_slot < now) next_slot = now + kSlot;
+            }
+            flush_delayed(now);
+            poll_once();
+            answer_steps();
+            if (detached_ && first_tick_ >= 0 && board_ticks() >= opt_.ticks + 200) finished_ = true;
+            if (now - wall0_ > static_cast<double>(opt_.ticks) * kDt * 3 + 60) return fail("the run did not end in time");
+        }
+        // A last status of the current boot.
+        for (int i = 0; i < 20 && !final_status(); ++i) {
+            slot(slosh_node_now());
+            const double end = slosh_node_now() + kSlot;
+            while (slosh_node_now() < end) poll_once();
+        }
+        write_report();
+        if (sim_finished_) publish_status(SLOSH_NODE_DONE);
+        return 0;
+    }
+
+private:
+    Options opt_;
+    slosh_ctrl_config cfg_{};
+    slosh_ctrl_q31_config cfg_q31_{};
+    bool fixed_ = false;
+    double centre_d_ = 0;
+    lcm_t *lcm_ = nullptr;
+    char why_[256] = {0};
+    std::unique_ptr<TargetLink> link_;
+    slosh_link_parser rx_;
+    uint16_t seq_ = 0;
+    int64_t run_id_ = 0;
+    double wall0_ = 0, last_rx_ = 0;
+    bool finished_ = false, sim_finished_ = false, detached_ = false;
+    std::string failure_;
+    // Board outputs by plant-relative board tick.
+    std::map<long, Sample> samples_;
+    long b0_ = -1, first_tick_ = -1, last_tick_ = -1;
+    uint32_t boot_ = 0;
+    long ticks_prev_boots_ = 0;
+    bool stepping_ = false;
+    std::deque<slosh_step_t> steps_;
+    long plant_ticks_ = 0;
+    // Commands.
+    bool have_sp_ = false, sp_pending_ = false;
+    slosh_setpoint sp_{};
+    uint32_t token_ = 0;
+    std::map<uint32_t, double> requests_;
+    std::vector<double> rtt_;
+    StatusTotals totals_;
+    uint32_t timeouts_seen_ = 0;
+    bool resume_wait_ = false;
+    long resumes_ = 0, stops_ = 0, stops_at_rest_ = 0;
+    bool moving_ = false;
+    // Faults.
+    std::vector<FaultEvent> faults_;
+    std::vector<std::pair<double, std::vector<uint8_t>>> delayed_;
+    double delay_until_ = -1;
+    long slot_count_ = 0;
+    // Checks.
+    long samples_checked_ = 0, limit_violations_ = 0, non_finite_ = 0, missing_outputs_ = 0;
+    double max_vc_ = 0, max_ac_ = 0, max_tilt_ = 0;
+    std::string first_violation_;
+    double last_board_rx_wall_ = 0, first_board_rx_wall_ = -1;
+    long board_frames_rx_ = 0;
+
+    int fail(const std::string &why)
+    {
+        failure_ = why;
+        std::fprintf(stderr, "slosh-hil-bridge: %s\n", why.c_str());
+        write_report();
+        return 1;
+    }
+
+    std::unique_ptr<TargetLink> open_link(double timeout)
+    {
+        if (opt_.port.rfind("tcp:", 0) == 0) return open_tcp_link(std::stoi(opt_.port.substr(4)), timeout);
+        return open_serial_link(opt_.port, opt_.baud);
+    }
+
+    long board_ticks() const { return ticks_prev_boots_ + (last_tick_ >= 0 ? last_tick_ : 0); }
+
+    void publish_status(int state)
+    {
+        slosh_node_status_t s;
+        std::memset(&s, 0, sizeof s);
+        s.utime = static_cast<int64_t>(plant_ticks_) * 1000;
+        s.run_id = run_id_;
+        s.role = SLOSH_ROLE_CTRL;
+        s.build = fixed_ ? SLOSH_BUILD_FIXED : SLOSH_BUILD_FLOAT;
+        s.state = static_cast<int8_t>(state);
+        s.ticks = plant_ticks_;
+        const slosh_hil_status t = totals_.sum();
+        s.setpoints_rejected = t.rejected_setpoints;
+        s.timeouts = t.timeouts;
+        slosh_node_status_t_publish(lcm_, SLOSH_CH_STATUS, &s);
+    }
+
+    static void on_config(const lcm_recv_buf_t *, const char *, const slosh_ctrl_config_t *m, void *u)
+    {
+        Bridge *b = static_cast<Bridge *>(u);
+        if (slosh_msg_check_ctrl_config(m) != nullptr || b->run_id_ != 0) {
+            if (b->run_id_ != 0 && m->run_id == b->run_id_) b->publish_status(SLOSH_NODE_READY);
+            return;
+        }
+        // The board carries its configuration built in: the simulator's must be it.
+        const bool same = std::fabs(m->dt - b->cfg_.dt) < 1e-12 &&
+                          std::fabs(m->container.radius - b->cfg_.container.radius) < 1e-12 &&
+                          std::fabs(m->initial_position[0] - b->cfg_.initial_position[0]) < 1e-12;
+        b->run_id_ = m->run_id;
+        b->publish_status(same ? SLOSH_NODE_READY : SLOSH_NODE_FAILED);
+        if (!same) b->failure_ = "the simulator's configuration is not the board's built-in one";
+    }
+
+    static void on_setpoint(const lcm_recv_buf_t *, const char *, const slosh_setpoint_t *m, void *u)
+    {
+        Bridge *b = static_cast<Bridge *>(u);
+        if (slosh_msg_check_setpoint(m) != nullptr) return;
+        slosh_setpoint sp{};
+        for (int i = 0; i < 3; ++i) sp.target[i] = m->target[i];
+        sp.gamma = m->gamma;
+        sp.lin = {m->lin.vel, m->lin.acc, m->lin.jerk, m->lin.snap};
+        sp.rot = {m->rot.vel, m->rot.acc, m->rot.jerk, m->rot.snap};
+        sp.tilt = m->tilt;
+        b->sp_ = sp;
+        b->have_sp_ = true;
+        b->sp_pending_ = true;
+        b->resume_wait_ = false;
+        b->send_command(slosh_node_now());  // at once, not at the next slot
+    }
+
+    static void on_step(const lcm_recv_buf_t *, const char *, const slosh_step_t *m, void *u)
+    {
+        Bridge *b = static_cast<Bridge *>(u);
+        if (slosh_msg_check_step(m) != nullptr || m->run_id != b->run_id_) return;
+        if (m->finish) {
+            b->sim_finished_ = true;
+            b->finished_ = true;
+            return;
+        }
+        b->stepping_ = true;
+        b->steps_.push_back(*m);
+    }
+
+    // ---- link output ----
+    void put(const slosh_link_frame &f, std::vector<uint8_t> &out)
+    {
+        uint8_t bytes[SLOSH_LINK_MAX_FRAME];
+        const size_t n = slosh_link_encode(&f, bytes, sizeof bytes);
+        out.insert(out.end(), bytes, bytes + n);
+    }
+
+    slosh_link_frame command_frame()
+    {
+        slosh_link_frame f;
+        std::memset(&f, 0, sizeof f);
+        if (sp_pending_) {
+            if (fixed_) {
+                const slosh_setpoint_q31 q = to_setpoint_q31(sp_, cfg_q31_);
+                slosh_link_q31_put_setpoint(&q, &f);
+            } else {
+                slosh_link_put_setpoint(&sp_, &f);
+            }
+            sp_pending_ = false;
+        } else {
+            f.type = SLOSH_LINK_TICK;
+            f.len = 0;
+        }
+        f.seq = seq_++;
+        return f;
+    }
+
+    void send_bytes(const std::vector<uint8_t> &bytes, double now)
+    {
+        if (bytes.empty()) return;
+        if (now < delay_until_) {
+            delayed_.push_back({now, bytes});
+            return;
+        }
+        if (!link_ || !link_->is_open()) return;
+        try {
+            link_->write_all(bytes.data(), bytes.size(), 1.0);
+        } catch (const std::exception &e) {
+            std::fprintf(stderr, "slosh-hil-bridge: %s\n", e.what());
+        }
+    }
+
+    void flush_delayed(double now)
+    {
+        if (delayed_.empty() || now < delay_until_) return;
+        for (auto &d : delayed_)
+            if (link_ && link_->is_open()) link_->write_all(d.second.data(), d.second.size(), 1.0);
+        delayed_.clear();
+    }
+
+    void send_command(double now)
+    {
+        std::vector<uint8_t> out;
+        put(command_frame(), out);
+        send_bytes(out, now);
+    }
+
+    FaultEvent *current_fault()
+    {
+        if (first_tick_ < 0 || b0_ < 0) return nullptr;
+        const long t = board_ticks() - b0_;
+        for (FaultEvent &f : faults_)
+            if (!f.finished && t >= f.at) return &f;
+        return nullptr;
+    }
+
+    // One 20 ms slot: command + status request, with the fault of the moment.
+    void slot(double now)
+    {
+        ++slot_count_;
+        FaultEvent *f = current_fault();
+        if (f && !f->active) {
+            f->active = true;
+            std::fprintf(stderr, "slosh-hil-bridge: fault %s at board tick %ld\n", f->name.c_str(), board_ticks());
+        }
+        slosh_link_frame cmd = command_frame();
+        slosh_link_frame req;
+        slosh_hil_put_request(++token_, &req);
+        req.seq = seq_++;
+        std::vector<uint8_t> a, b;
+        put(cmd, a);
+        put(req, b);
+        const bool stream = f && (f->name == "corrupt" || f->name == "drop" || f->name == "duplicate" || f->name == "reorder");
+        const bool event = stream && cmd.type == SLOSH_LINK_TICK && slot_count_ % 3 == 0;
+        if (event) {
+            if (f->name == "corrupt") {
+                a[6] ^= 0x01;  // the CRC's low byte: the frame fails its CRC and nothing else
+                if (a[6] == SLOSH_LINK_SYNC0) a[6] ^= 0x03;
+            }
+            std::vector<uint8_t> out;
+            auto add = [&out](const std::vector<uint8_t> &x) { out.insert(out.end(), x.begin(), x.end()); };
+            if (f->name == "corrupt") add(a), add(b);
+            if (f->name == "duplicate") add(a), add(a), add(b);
+            if (f->name == "drop") add(b);
+            if (f->name == "reorder") add(b), add(a);
+            requests_[token_] = now;
+            send_bytes(out, now);
+            if (++f->done >= kStreamEvents) f->finished = true;
+            return;
+        }
+        requests_[token_] = now;
+        std::vector<uint8_t> out = a;
+        out.insert(out.end(), b.begin(), b.end());
+        send_bytes(out, now);
+        if (f && !stream) timing_fault(*f, now);
+    }
+
+    void timing_fault(FaultEvent &f, double now)
+    {
+        f.done = 1;
+        f.finished = true;
+        if (f.name == "delay") {
+            delay_until_ = now + 0.25;
+        } else if (f.name == "freeze") {
+            std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        } else if (f.name == "cut" || f.name == "host-restart") {
+            detach("link " + f.name);
+            link_->close();
+            std::this_thread::sleep_for(std::chrono::milliseconds(300));
+            if (f.name == "host-restart") {
+                seq_ = 0;
+                slosh_link_parser_init(&rx_);
+                requests_.clear();
+                delayed_.clear();
+                sp_pending_ = have_sp_;  // the restarted host sends its setpoint again
+            }
+            link_->open(5.0);
+        } else if (f.name == "board-reset") {
+            detach("board reset");
+            slosh_link_frame s;
+            std::memset(&s, 0, sizeof s);
+            s.type = SLOSH_LINK_TEST_STALL;
+            s.seq = seq_++;
+            std::vector<uint8_t> out;
+            put(s, out);
+            send_bytes(out, now);
+        }
+    }
+
+    void detach(const std::string &why)
+    {
+        if (detached_) return;
+        detached_ = true;
+        std::fprintf(stderr, "slosh-hil-bridge: %s: the simulator is no longer answered (plant tick %ld)\n", why.c_str(), plant_ticks_);
+    }
+
+    // ---- link input ----
+    void poll_once()
+    {
+        pollfd p[2];
+        int n = 0;
+        const int lfd = lcm_get_fileno(lcm_);
+        if (lfd >= 0) p[n++] = {lfd, POLLIN, 0};
+        const int tfd = link_ && link_->is_open() ? link_->read_fd() : -1;
+        if (tfd >= 0) p[n++] = {tfd, POLLIN, 0};
+        ::poll(p, static_cast<nfds_t>(n), 1);
+        if (lfd >= 0 && (p[0].revents & POLLIN)) {
+            if (slosh_node_handle(lcm_, 0) < 0) {
+                finished_ = true;
+                failure_ = "connection to the LCM relay lost";
+            }
+        }
+        if (tfd >= 0) read_link();
+    }
+
+    void read_link()
+    {
+        uint8_t buf[4096];
+        for (;;) {
+            size_t n = 0;
+            try {
+                n = link_->read_some(buf, sizeof buf);
+            } catch (const std::exception &e) {
+                link_->close();
+                std::fprintf(stderr, "slosh-hil-bridge: %s; reopening\n", e.what());
+                try {
+                    link_->open(2.0);
+                } catch (const std::exception &) {
+                }
+                return;
+            }
+            if (n == 0) return;
+            const double now = slosh_node_now();
+            if (now - last_rx_ > 0.02) rx_.have_seq = 0;  // after silence: the board may have restarted
+            last_rx_ = now;
+            for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&rx_, buf[i]);
+            slosh_link_frame f;
+            while (slosh_link_parser_next(&rx_, &f)) take_frame(f, now);
+        }
+    }
+
+    bool decode(const slosh_link_frame &f, Sample &s)
+    {
+        uint32_t tick = 0;
+        if (fixed_) {
+            slosh_ctrl_q31_output q;
+            if (slosh_link_q31_get_output(&f, &q, &tick) != SLOSH_OK) return false;
+            slosh_qdesign_output_to_real(&cfg_q31_, &q, &s.o);
+        } else {
+            if (slosh_link_get_output(&f, &s.o, &tick) != SLOSH_OK) return false;
+        }
+        s.tick = static_cast<long>(tick);
+        return true;
+    }
+
+    void take_frame(const slosh_link_frame &f, double now)
+    {
+        if (f.type == SLOSH_LINK_STATUS) {
+            slosh_hil_status st;
+            if (slosh_hil_get_status(&f, &st) != SLOSH_OK) return;
+            auto it = requests_.find(st.token);
+            if (it != requests_.end()) {
+                rtt_.push_back(now - it->second);
+                requests_.erase(requests_.begin(), std::next(it));
+            }
+            totals_.last_by_boot[st.boots] = st;
+            if (st.timeouts != timeouts_seen_ && st.boots == boot_) {
+                timeouts_seen_ = st.timeouts;
+                resume_wait_ = have_sp_;
+                ++stops_;
+            }
+            return;
+        }
+        if (f.type != SLOSH_LINK_OUTPUT) return;
+        Sample s;
+        if (!decode(f, s)) return;
+        ++board_frames_rx_;
+        if (first_board_rx_wall_ < 0) first_board_rx_wall_ = now;
+        last_board_rx_wall_ = now;
+        if (first_tick_ < 0) first_tick_ = s.tick;
+        if (last_tick_ >= 0 && s.tick < last_tick_) {  // the board restarted
+            ticks_prev_boots_ += last_tick_;
+            ++boot_;
+            timeouts_seen_ = 0;
+            resume_wait_ = have_sp_;
+            detach("board restarted");
+        }
+        if (boot_ == 0 && totals_.last_by_boot.size() == 1) boot_ = totals_.last_by_boot.begin()->first;
+        last_tick_ = s.tick;
+        check(s);
+        moving_ = (s.o.flags & SLOSH_CTRL_MOVING) != 0;
+        if (resume_wait_ && !moving_) {
+            ++stops_at_rest_;
+            ++resumes_;
+            resume_wait_ = false;
+            sp_pending_ = true;
+            send_command(now);
+        }
+        if (stepping_ && !detached_) {
+            if (b0_ < 0) b0_ = board_ticks();
+            samples_[board_ticks() - b0_] = s;
+        }
+    }
+
+    // Finite outputs; the rotation centre (d above the base centre along the
+    // container axis) within the active limits; tilt within its bound.
+    void check(const Sample &s)
+    {
+        ++samples_checked_;
+        const slosh_ctrl_output &o = s.o;
+        const double *all[] = {o.position, o.velocity, o.acceleration, o.quat, o.omega, o.domega};
+        const int len[] = {3, 3, 3, 4, 3, 3};
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < len[i]; ++j)
+                if (!std::isfinite(all[i][j])) {
+                    ++non_finite_;
+                    return;
+                }
+        if (!std::isfinite(o.eta_pmd) || !std::isfinite(o.eta_pen) || !std::isfinite(o.tilt)) {
+            ++non_finite_;
+            return;
+        }
+        double R[9];
+        slosh_rotation_from_quat(o.quat, R);
+        const double r[3] = {R[2] * centre_d_, R[5] * centre_d_, R[8] * centre_d_};
+        auto cross = [](const double *a, const double *b, double *c) {
+            c[0] = a[1] * b[2] - a[2] * b[1];
+            c[1] = a[2] * b[0] - a[0] * b[2];
+            c[2] = a[0] * b[1] - a[1] * b[0];
+        };
+        double wr[3], dwr[3], wwr[3];
+        cross(o.omega, r, wr);
+        cross(o.domega, r, dwr);
+        cross(o.omega, wr, wwr);
+        double v2 = 0, a2 = 0;
+        for (int i = 0; i < 3; ++i) {
+            const double v = o.velocity[i] + wr[i], a = o.acceleration[i] + dwr[i] + wwr[i];
+            v2 += v * v;
+            a2 += a * a;
+        }
+        const double vc = std::sqrt(v2), ac = std::sqrt(a2);
+        max_vc_ = std::max(max_vc_, vc);
+        max_ac_ = std::max(max_ac_, ac);
+        max_tilt_ = std::max(max_tilt_, static_cast<double>(o.tilt));
+        const double vmax = have_sp_ ? sp_.lin.vel : cfg_.lin.vel, amax = have_sp_ ? sp_.lin.acc : cfg_.lin.acc;
+        // Single precision on the board and the frame: 1e-3 relative, 1e-5 absolute.
+        if (vc > vmax * 1.001 + 1e-5 || ac > amax * 1.001 + 1e-4 || o.tilt > cfg_.tilt_max + 1e-4) {
+            if (limit_violations_++ == 0) {
+                char b[200];
+                std::snprintf(b, sizeof b, "board tick %ld: centre |v| %.6g (max %.6g), |a| %.6g (max %.6g), tilt %.6g", s.tick, vc,
+                              vmax, ac, amax, static_cast<double>(o.tilt));
+                first_violation_ = b;
+            }
+        }
+    }
+
+    // ---- simulator steps ----
+    static void lerp(const double *a, const double *b, double u, int n, double *out)
+    {
+        for (int i = 0; i < n; ++i) out[i] = a[i] + u * (b[i] - a[i]);
+    }
+
+    slosh_ctrl_output_t at(long k, const Sample &A, const Sample &B, double u, long span)
+    {
+        slosh_ctrl_output_t m;
+        std::memset(&m, 0, sizeof m);
+        m.tick = k;
+        m.utime = k * 1000;
+        const double T = static_cast<double>(span) * kDt;
+        const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u, h01 = -2 * u * u * u + 3 * u * u,
+                     h11 = u * u * u - u * u;
+        for (int i = 0; i < 3; ++i)
+            m.position[i] = h00 * A.o.position[i] + h10 * T * A.o.velocity[i] + h01 * B.o.position[i] + h11 * T * B.o.velocity[i];
+        lerp(A.o.velocity, B.o.velocity, u, 3, m.velocity);
+        lerp(A.o.acceleration, B.o.acceleration, u, 3, m.acceleration);
+        double q[4], bq[4];
+        std::copy(B.o.quat, B.o.quat + 4, bq);
+        double dot = 0;
+        for (int i = 0; i < 4; ++i) dot += A.o.quat[i] * bq[i];
+        if (dot < 0)
+            for (double &x : bq) x = -x;
+        lerp(A.o.quat, bq, u, 4, q);
+        const double nq = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+        for (int i = 0; i < 4; ++i) m.quat[i] = q[i] / nq;
+        lerp(A.o.omega, B.o.omega, u, 3, m.omega);
+        lerp(A.o.domega, B.o.domega, u, 3, m.domega);
+        double R[9];
+        slosh_rotation_from_quat(m.quat, R);
+        for (int i = 0; i < 3; ++i) m.centre[i] = m.position[i] + R[3 * i + 2] * centre_d_;
+        m.tilt = A.o.tilt + u * (B.o.tilt - A.o.tilt);
+        m.eta_pmd = A.o.eta_pmd + u * (B.o.eta_pmd - A.o.eta_pmd);
+        m.eta_pen = A.o.eta_pen + u * (B.o.eta_pen - A.o.eta_pen);
+        m.n_containers = 1;
+        m.eta_predicted[0] = m.eta_pmd;
+        m.flags = static_cast<int32_t>(u < 1e-12 ? A.o.flags : (A.o.flags | B.o.flags));
+        return m;
+    }
+
+    void answer_steps()
+    {
+        while (!steps_.empty() && !detached_) {
+            const slosh_step_t s = steps_.front();
+            const long last = s.tick + s.count - 1;
+            // Frames around the last tick asked for.
+            const long hi = (last / kOutputEvery + 1) * kOutputEvery;
+            auto upper = samples_.lower_bound(hi);
+            if (upper == samples_.end()) return;  // not yet
+            slosh_ctrl_output_batch_t b;
+            std::memset(&b, 0, sizeof b);
+            b.tick = s.tick;
+            b.utime = s.tick * 1000;
+            b.count = s.count;
+            for (long k = s.tick; k <= last; ++k) {
+                auto B = samples_.upper_bound(k);
+                auto A = std::prev(B);
+                if (B == samples_.begin() || A->first > k) A = B;
+                const long span = std::max(1L, B->first - A->first);
+                if (span > kOutputEvery) ++missing_outputs_;
+                const double u = A == B ? 0.0 : static_cast<double>(k - A->first) / static_cast<double>(span);
+                b.out[k - s.tick] = at(k, A->second, B->second, u, span);
+            }
+            slosh_ctrl_output_batch_t_publish(lcm_, SLOSH_CH_OUTPUT_BATCH, &b);
+            plant_ticks_ = last + 1;
+            steps_.pop_front();
+            // Frames no longer needed.
+            while (samples_.size() > 2 && std::next(samples_.begin())->first <= s.tick) samples_.erase(samples_.begin());
+        }
+    }
+
+    bool final_status() const
+    {
+        auto it = totals_.last_by_boot.rbegin();
+        return it != totals_.last_by_boot.rend() && static_cast<long>(it->second.tick) + 5 >= last_tick_;
+    }
+
+    // ---- report ----
+    void write_report()
+    {
+        if (opt_.report.empty()) return;
+        const slosh_hil_status t = totals_.sum();
+        long corrupt = 0, drop = 0, dup = 0, reorder = 0, timeouts = 0, resets = 0;
+        Json faults = Json::array();
+        for (const FaultEvent &f : faults_) {
+            faults.push_back(Json{{"name", f.name}, {"at_tick", f.at}, {"events", f.done}});
+            if (f.name == "corrupt") corrupt += f.done;
+            if (f.name == "drop") drop += f.done;
+            if (f.name == "duplicate") dup += f.done;
+            if (f.name == "reorder") reorder += f.done;
+            if (f.name == "delay" || f.name == "freeze" || f.name == "cut" || f.name == "host-restart") timeouts += f.done;
+            if (f.name == "board-reset") resets += f.done;
+        }
+        Json expect = Json::array();
+        auto want = [&](const char *what, long expected, long seen) {
+            expect.push_back(Json{{"counter", what}, {"expected", expected}, {"seen", seen}, {"ok", expected == seen}});
+        };
+        want("bad_crc + truncated + oversized + bad_type", corrupt, t.bad_crc + t.truncated + t.oversized + t.bad_type);
+        want("repeated", dup, t.repeated);
+        want("out_of_order", reorder, t.out_of_order);
+        want("gaps", corrupt + drop + reorder, t.gaps);
+        want("timeouts", timeouts, t.timeouts);
+        want("board resets by the watchdog", resets, static_cast<long>(totals_.last_by_boot.size()) - 1);
+        want("rejected_setpoints", 0, t.rejected_setpoints);
+        long watchdog_boots = 0;
+        for (const auto &[bn, s] : totals_.last_by_boot)
+            if (s.boot_cause == SLOSH_BOOT_WATCHDOG) ++watchdog_boots;
+        want("boots caused by the watchdog", resets, watchdog_boots);
+        const double span = last_board_rx_wall_ - first_board_rx_wall_;
+        const double rate = span > 0 && board_frames_rx_ > 1
+                                ? static_cast<double>(board_ticks() - first_tick_ - static_cast<long>(totals_.last_by_boot.size() > 1 ? 50 * (totals_.last_by_boot.size() - 1) : 0)) / span
+                                : 0;
+        const double core = t.core_hz ? static_cast<double>(t.core_hz) : 25e6;
+        Json j{{"ticks", board_ticks() - (first_tick_ > 0 ? first_tick_ : 0)},
+               {"plant_ticks", plant_ticks_},
+               {"boots", static_cast<long>(totals_.last_by_boot.size())},
+               {"frames_good", t.frames},
+               {"frames_bad", slosh_hil_frames_bad(&t)},
+               {"board", Json{{"bad_crc", t.bad_crc}, {"oversized", t.oversized}, {"bad_type", t.bad_type},
+                              {"truncated", t.truncated}, {"repeated", t.repeated}, {"out_of_order", t.out_of_order},
+                              {"gaps", t.gaps}, {"rx_overrun", t.rx_overrun}, {"tx_overrun", t.tx_overrun},
+                              {"timeouts", t.timeouts}, {"rejected_setpoints", t.rejected_setpoints},
+                              {"bad_frames", t.bad_frames}}},
+               {"timeouts", t.timeouts},
+               {"deadline_overruns", t.deadline_overruns},
+               {"worst_tick_us", json_number(static_cast<double>(t.worst_tick_cycles) / core * 1e6, "worst_tick_us")},
+               {"tick_rate_hz", json_number(rate, "tick_rate_hz")},
+               {"round_trip_s", Json{{"median", json_number(percentile(rtt_, 0.5), "median")},
+                                     {"p99", json_number(percentile(rtt_, 0.99), "p99")},
+                                     {"max", json_number(rtt_.empty() ? 0 : *std::max_element(rtt_.begin(), rtt_.end()), "max")},
+                                     {"samples", static_cast<long>(rtt_.size())}}},
+               {"faults", faults},
+               {"expected_counters", expect},
+               {"limits", Json{{"samples", samples_checked_}, {"violations", limit_violations_}, {"non_finite", non_finite_},
+                               {"max_centre_speed", json_number(max_vc_, "v")}, {"max_centre_acc", json_number(max_ac_, "a")},
+                               {"max_tilt", json_number(max_tilt_, "tilt")}, {"first_violation", first_violation_}}},
+               {"stops", stops_},
+               {"stops_at_rest", stops_at_rest_},
+               {"resumes", resumes_},
+               {"detached", detached_},
+               {"missing_outputs", missing_outputs_},
+               {"final_moving", moving_},
+               {"sim_finished", sim_finished_},
+               {"failure", failure_}};
+        write_file_atomic(opt_.report, json_text(j));
+    }
+};
+
+void usage(FILE *f)
+{
+    std::fprintf(f,
+                 "usage: slosh-hil-bridge --url tcpq://127.0.0.1:PORT --port DEV|tcp:PORT [--baud B] [--build float|fixed]\n"
+                 "                        [--ticks N] [--faults a,b,...] [--fault-start TICK] [--report FILE]\n"
+                 "Plays the controller towards slosh-arm-sim with a HIL board on the link (see the source's header).\n");
+}
+
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--help" || a == "-h") {
+            usage(stdout);
+            return 0;
+        }
+        if (i + 1 >= argc) {
+            std::fprintf(stderr, "slosh-hil-bridge: %s needs a value (or is unknown); see --help\n", a.c_str());
+            return 2;
+        }
+        const std::string v = argv[++i];
+        try {
+            if (a == "--url") o.url = v;
+            else if (a == "--port") o.port = v;
+            else if (a == "--baud") o.baud = std::stol(v);
+            else if (a == "--build") o.build = v;
+            else if (a == "--ticks") o.ticks = std::stol(v);
+            else if (a == "--fault-start") o.fault_start = std::stol(v);
+            else if (a == "--report") o.report = v;
+            else if (a == "--start-timeout-s") o.start_timeout = std::stod(v);
+            else if (a == "--faults") {
+                size_t s = 0;
+                while (s <= v.size()) {
+                    const size_t e = v.find(',', s);
+                    const std::string n = v.substr(s, e == std::string::npos ? std::string::npos : e - s);
+                    if (!n.empty()) o.faults.push_back(n);
+                    if (e == std::string::npos) break;
+                    s = e + 1;
+                }
+            } else {
+                std::fprintf(stderr, "slosh-hil-bridge: unknown option %s\n", a.c_str());
+                return 2;
+            }
+        } catch (const std::exception &) {
+            std::fprintf(stderr, "slosh-hil-bridge: %s: not a number: %s\n", a.c_str(), v.c_str());
+            return 2;
+        }
+    }
+    if (o.url.empty() || o.port.empty() || (o.build != "float" && o.build != "fixed")) {
+        usage(stderr);
+        return 2;
+    }
+    try {
+        Bridge b(o);
+        return b.run();
+    } catch (const InputError &e) {
+        std::fprintf(stderr, "slosh-hil-bridge: %s\n", e.what());
+        return 2;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "slosh-hil-bridge: %s\n", e.what());
+        return 1;
+    }
+}
