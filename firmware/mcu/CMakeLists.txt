@@ -46,8 +46,6 @@ foreach(build float q31)
     slosh_add_image(${image} ${build})
   endforeach()
 endforeach()
-# The HIL image (hil_main.c: UART0 link, SysTick pacing, watchdog), both builds: slosh_hil.elf, slosh_hil_q31.elf.
-include(hil_images.cmake)
 # For comparison: the float tick with every float operation emulated (an FPU-less core).
 slosh_add_image(bench softfloat)
 add_custom_command(TARGET slosh_controller POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:slosh_controller> VERBATIM)
@@ -167,3 +165,6 @@ elseif(slosh_have_qemu)
     set_tests_properties(pil${suffix}_line pil${suffix}_stop_on_silent_host pil${suffix}_link_faults PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
+
+# The HIL image (hil_main.c: UART0 link, SysTick pacing, watchdog), both builds: slosh_hil.elf, slosh_hil_q31.elf.
+include(hil_images.cmake)

@@ -17,7 +17,8 @@
 
 #define HIL_CORE_HZ 25000000u
 #define HIL_TICK_HZ 1000u
-#define HIL_WATCHDOG_US 50000u /* a loop that completes no tick for 50 ms is restarted */
+#define HIL_WATCHDOG_US 500000u /* a loop that completes no tick for 500 ms is restarted (QEMU on a loaded
+                                   host can pause its virtual CPU for ~100 ms while its clock runs on) */
 
 extern slosh_byte_ring hil_rx, hil_tx;
 

@@ -26,3 +26,40 @@ foreach(build float q31)
 endforeach()
 add_test(NAME hil_image_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_hil>)
 add_test(NAME hil_q31_image_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_hil_q31>)
+
+# End to end under QEMU (needs the host build's slosh, slosh-hil-bridge, slosh-arm-sim and the
+# LCM relay): every fault scenario alone, then a 60 000-tick pass with all of them, each inside
+# a network namespace (the relay binds every interface). A run passes when the tool's verdict
+# holds: every counter equals the count the injected faults must cause, every board output
+# finite and within the active limits, every stop at rest before the resume, the simulator's
+# expected exit, the board at rest at the end. Bad input exits 2.
+if(slosh_have_qemu AND SLOSH_HOST_TOOL)
+  set(hil_run unshare -n sh -c "ip link set lo up; exec \"$0\" \"$@\"" ${SLOSH_HOST_TOOL} hil --qemu)
+  foreach(fault corrupt drop duplicate reorder delay freeze cut host-restart board-reset)
+    foreach(build float fixed)
+      set(elf $<TARGET_FILE:slosh_hil>)
+      if(build STREQUAL "fixed")
+        set(elf $<TARGET_FILE:slosh_hil_q31>)
+      endif()
+      # The float image for the stream faults, both images for the rest (CI time).
+      if(build STREQUAL "fixed" AND fault MATCHES "^(drop|duplicate|reorder)$")
+        continue()
+      endif()
+      add_test(NAME hil_${build}_${fault}
+        COMMAND ${hil_run} --build ${build} --elf ${elf} --ticks 6000 --fault ${fault}
+                --out-dir ${CMAKE_BINARY_DIR}/hil_runs/${build}_${fault})
+      set_tests_properties(hil_${build}_${fault} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+    endforeach()
+  endforeach()
+  add_test(NAME hil_float_60000_ticks_every_fault
+    COMMAND ${hil_run} --build float --elf $<TARGET_FILE:slosh_hil> --ticks 60000
+            --fault corrupt,drop,duplicate,reorder,delay,freeze,cut,host-restart,board-reset
+            --out-dir ${CMAKE_BINARY_DIR}/hil_runs/float_60000)
+  set_tests_properties(hil_float_60000_ticks_every_fault PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  foreach(bad "--port;/nonexistent/tty" "--port;/dev/null" "--qemu;--baud;12345" "--qemu;--fault;melt" "--qemu;--fault;cut,"
+              "--qemu;--port;/dev/null")
+    string(MAKE_C_IDENTIFIER "${bad}" id)
+    add_test(NAME hil_bad_input${id}
+      COMMAND sh -c "\"$0\" hil \"$@\" --out-dir ${CMAKE_BINARY_DIR}/hil_runs/bad; test $? -eq 2" ${SLOSH_HOST_TOOL} ${bad})
+  endforeach()
+endif()

@@ -7,7 +7,7 @@
  * newest command frame of the period (a SETPOINT before TICKs), and every
  * 10th tick queue an OUTPUT frame (the board's tick in its tick word) for the
  * transmit interrupt. The host paces nothing: with no command for the session's
- * timeout (100 ticks) the controller brakes to rest (slosh_session.h). The
+ * timeout (250 ticks) the controller brakes to rest (slosh_session.h). The
  * timeout is armed by the first command after boot, so a board waiting for
  * its host counts none; a timeout also forgets the host's last sequence
  * number, so a host that restarted (sequence numbers from 0) is heard again.
@@ -31,6 +31,9 @@
  * and QEMU's CMSDK UART moves one byte per interrupt. The host interpolates
  * the ticks between (slosh-hil-bridge). */
 #define HIL_OUTPUT_EVERY 10u
+/* The command timeout: 250 ms (not the session's default 100 ms), so that a host
+ * heartbeat every 20 ms survives the scheduling pauses of a loaded host. */
+#define HIL_TIMEOUT_TICKS 250u
 
 static volatile uint32_t pending_ticks;
 static slosh_tick_ctrl ctrl;
@@ -88,7 +91,7 @@ int main(void)
         for (;;) {
         } /* the watchdog restarts a board whose configuration fails */
     }
-    slosh_tick_session_init(&session, &ctrl, SLOSH_SESSION_DEFAULT_TIMEOUT);
+    slosh_tick_session_init(&session, &ctrl, HIL_TIMEOUT_TICKS);
     slosh_link_parser_init(&parser);
     hil_systick_start();
     const uint32_t period = hil_systick_reload() + 1u;

@@ -24,10 +24,10 @@
 //   drop         5 TICK frames not sent                  gaps +5
 //   duplicate    5 TICK frames sent twice                repeated +5
 //   reorder      5 times a STATUS_REQUEST before its TICK gaps +5, out_of_order +5
-//   delay        frames held 250 ms, then sent           timeouts +1
-//   freeze       the bridge does nothing for 300 ms      timeouts +1
-//   cut          the link closed for 300 ms, reopened     timeouts +1
-//   host-restart link closed, state dropped (sequence numbers from 0), reopened after 300 ms: timeouts +1
+//   delay        frames held 400 ms, then sent           timeouts +1 (the board's timeout: 250 ms)
+//   freeze       the bridge does nothing for 500 ms      timeouts +1
+//   cut          the link closed for 500 ms, reopened     timeouts +1
+//   host-restart link closed, state dropped (sequence numbers from 0), reopened after 500 ms: timeouts +1
 //   board-reset  TEST_STALL: the board stops its loop, the watchdog restarts it: boots +1 (cause watchdog)
 // cut, host-restart and board-reset lose board outputs: from then on the
 // bridge leaves the simulator unanswered (it brakes the arm as for a silent
@@ -424,13 +424,13 @@ private:
         f.done = 1;
         f.finished = true;
         if (f.name == "delay") {
-            delay_until_ = now + 0.25;
+            delay_until_ = now + 0.4;
         } else if (f.name == "freeze") {
-            std::this_thread::sleep_for(std::chrono::milliseconds(300));
+            std::this_thread::sleep_for(std::chrono::milliseconds(500));
         } else if (f.name == "cut" || f.name == "host-restart") {
             detach("link " + f.name);
             link_->close();
-            std::this_thread::sleep_for(std::chrono::milliseconds(300));
+            std::this_thread::sleep_for(std::chrono::milliseconds(500));
             if (f.name == "host-restart") {
                 seq_ = 0;
                 slosh_link_parser_init(&rx_);
@@ -547,6 +547,7 @@ private:
             ++boot_;
             timeouts_seen_ = 0;
             resume_wait_ = have_sp_;
+            ++stops_;  // a restarted board is at rest: resume as after a stop
             detach("board restarted");
         }
         if (boot_ == 0 && totals_.last_by_boot.size() == 1) boot_ = totals_.last_by_boot.begin()->first;
@@ -730,7 +731,7 @@ private:
         want("boots caused by the watchdog", resets, watchdog_boots);
         const double span = last_board_rx_wall_ - first_board_rx_wall_;
         const double rate = span > 0 && board_frames_rx_ > 1
-                                ? static_cast<double>(board_ticks() - first_tick_ - static_cast<long>(totals_.last_by_boot.size() > 1 ? 50 * (totals_.last_by_boot.size() - 1) : 0)) / span
+                                ? static_cast<double>(board_ticks() - first_tick_ - static_cast<long>(totals_.last_by_boot.size() > 1 ? 500 * (totals_.last_by_boot.size() - 1) : 0)) / span
                                 : 0;
         const double core = t.core_hz ? static_cast<double>(t.core_hz) : 25e6;
         Json j{{"ticks", board_ticks() - (first_tick_ > 0 ? first_tick_ : 0)},
