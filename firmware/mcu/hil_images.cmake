@@ -34,7 +34,7 @@ add_test(NAME hil_q31_image_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_imag
 # finite and within the active limits, every stop at rest before the resume, the simulator's
 # expected exit, the board at rest at the end. Bad input exits 2.
 if(slosh_have_qemu AND SLOSH_HOST_TOOL)
-  set(hil_run unshare -n sh -c "ip link set lo up; exec \"$0\" \"$@\"" ${SLOSH_HOST_TOOL} hil --qemu)
+  set(hil_run ${CMAKE_SOURCE_DIR}/scripts/netns_run.sh ${SLOSH_HOST_TOOL} hil --qemu)
   foreach(fault corrupt drop duplicate reorder delay freeze cut host-restart board-reset)
     foreach(build float fixed)
       set(elf $<TARGET_FILE:slosh_hil>)
