@@ -342,8 +342,9 @@ private:
     void send_bytes(const std::vector<uint8_t> &bytes, double now)
     {
         if (bytes.empty()) return;
-        if (now < delay_until_) {
+        if (now < delay_until_ || !delayed_.empty()) {  // behind the held frames, never before them
             delayed_.push_back({now, bytes});
+            flush_delayed(now);
             return;
         }
         if (!link_ || !link_->is_open()) return;
@@ -357,9 +358,10 @@ private:
     void flush_delayed(double now)
     {
         if (delayed_.empty() || now < delay_until_) return;
-        for (auto &d : delayed_)
+        std::vector<std::pair<double, std::vector<uint8_t>>> held;
+        held.swap(delayed_);
+        for (auto &d : held)
             if (link_ && link_->is_open()) link_->write_all(d.second.data(), d.second.size(), 1.0);
-        delayed_.clear();
     }
 
     void send_command(double now)
