@@ -165,3 +165,6 @@ elseif(slosh_have_qemu)
     set_tests_properties(pil${suffix}_line pil${suffix}_stop_on_silent_host pil${suffix}_link_faults PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
+
+# The HIL image (hil_main.c: UART0 link, SysTick pacing, watchdog), both builds: slosh_hil.elf, slosh_hil_q31.elf.
+include(hil_images.cmake)

@@ -20,6 +20,7 @@ int cmd_fixed_config(const std::vector<std::string> &args);
 int cmd_sim(const std::vector<std::string> &args);
 int cmd_log(const std::vector<std::string> &args);
 int cmd_plan(const std::vector<std::string> &args);
+int cmd_hil(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
@@ -39,5 +40,6 @@ std::string sim_tool_dir();
 // Stages DIR/{heights,tracking,joints}.{csv,png} from a simulation log.
 void export_run_tables(OutputTransaction &txn, const std::string &what, const std::string &dir, const std::string &log);
 extern const char *const kPlanHelp;
+extern const char *const kHilHelp;
 
 }  // namespace slosh

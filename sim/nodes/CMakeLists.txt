@@ -37,3 +37,9 @@ target_compile_options(slosh-log-export PRIVATE -Wall -Wextra)
 # Where the simulation's time goes (figures, not a test).
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE slosh_sim_arm_node slosh_ctrl_node_double)
+
+# The HIL bridge: a board on a serial link (or QEMU's TCP serial port) in the
+# controller's place, faults injected on the host side of the link.
+add_executable(slosh-hil-bridge hil_bridge_main.cpp)
+target_link_libraries(slosh-hil-bridge PRIVATE slosh_sim_node_common slosh_host_target)
+target_compile_options(slosh-hil-bridge PRIVATE -Wall -Wextra)

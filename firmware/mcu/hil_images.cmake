@@ -1,0 +1,65 @@
+# The HIL image pair: the controller tick on its own SysTick, the framed link
+# over CMSDK UART0 (interrupts, byte rings), the CMSDK watchdog, counters on
+# request (hil_main.c). Host bridge: slosh hil (host_tools/target, sim/nodes).
+foreach(build float q31)
+  set(target slosh_hil)
+  if(build STREQUAL "q31")
+    set(target slosh_hil_q31)
+  endif()
+  set(data)
+  if(build STREQUAL "float")
+    set(data ${CMAKE_SOURCE_DIR}/firmware/generated/slosh_scenario_f32.c)
+  endif()
+  add_executable(${target} hil_startup.c hil_board.c hil_main.c scenario_${build}.c ${data})
+  set_target_properties(${target} PROPERTIES SUFFIX ".elf" RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  if(build STREQUAL "q31")
+    target_link_libraries(${target} PRIVATE slosh_fw_scenario_q31)
+    target_compile_definitions(${target} PRIVATE SLOSH_TICK_FIXED=1)
+  else()
+    target_link_libraries(${target} PRIVATE slosh_fw_f32)
+  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wdouble-promotion)
+  target_link_options(${target} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
+    -Wl,-Map=${CMAKE_BINARY_DIR}/${target}.map)
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+endforeach()
+add_test(NAME hil_image_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_hil>)
+add_test(NAME hil_q31_image_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_hil_q31>)
+
+# End to end under QEMU (needs the host build's slosh, slosh-hil-bridge, slosh-arm-sim and the
+# LCM relay): every fault scenario alone, then a 60 000-tick pass with all of them, each inside
+# a network namespace (the relay binds every interface). A run passes when the tool's verdict
+# holds: every counter equals the count the injected faults must cause, every board output
+# finite and within the active limits, every stop at rest before the resume, the simulator's
+# expected exit, the board at rest at the end. Bad input exits 2.
+if(slosh_have_qemu AND SLOSH_HOST_TOOL)
+  set(hil_run ${CMAKE_SOURCE_DIR}/scripts/netns_run.sh ${SLOSH_HOST_TOOL} hil --qemu)
+  foreach(fault corrupt drop duplicate reorder delay freeze cut host-restart board-reset)
+    foreach(build float fixed)
+      set(elf $<TARGET_FILE:slosh_hil>)
+      if(build STREQUAL "fixed")
+        set(elf $<TARGET_FILE:slosh_hil_q31>)
+      endif()
+      # The float image for the stream faults, both images for the rest (CI time).
+      if(build STREQUAL "fixed" AND fault MATCHES "^(drop|duplicate|reorder)$")
+        continue()
+      endif()
+      add_test(NAME hil_${build}_${fault}
+        COMMAND ${hil_run} --build ${build} --elf ${elf} --ticks 6000 --fault ${fault}
+                --out-dir ${CMAKE_BINARY_DIR}/hil_runs/${build}_${fault})
+      set_tests_properties(hil_${build}_${fault} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+    endforeach()
+  endforeach()
+  add_test(NAME hil_float_60000_ticks_every_fault
+    COMMAND ${hil_run} --build float --elf $<TARGET_FILE:slosh_hil> --ticks 60000
+            --fault corrupt,drop,duplicate,reorder,delay,freeze,cut,host-restart,board-reset
+            --out-dir ${CMAKE_BINARY_DIR}/hil_runs/float_60000)
+  set_tests_properties(hil_float_60000_ticks_every_fault PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  foreach(bad "--port;/nonexistent/tty" "--port;/dev/null" "--qemu;--baud;12345" "--qemu;--fault;melt" "--qemu;--fault;cut,"
+              "--qemu;--port;/dev/null")
+    string(MAKE_C_IDENTIFIER "${bad}" id)
+    add_test(NAME hil_bad_input${id}
+      COMMAND sh -c "\"$0\" hil \"$@\" --out-dir ${CMAKE_BINARY_DIR}/hil_runs/bad; test $? -eq 2" ${SLOSH_HOST_TOOL} ${bad})
+  endforeach()
+endif()
