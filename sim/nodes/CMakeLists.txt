@@ -24,3 +24,8 @@ target_link_libraries(slosh_sim_arm_node PUBLIC slosh_sim_node_common slosh_sim_
 target_compile_options(slosh_sim_arm_node PRIVATE -Wall -Wextra)
 add_executable(slosh-arm-sim arm_sim_main.cpp)
 target_link_libraries(slosh-arm-sim PRIVATE slosh_sim_arm_node)
+
+# The renderer node: a run's log rendered, the virtual camera's figures (C++, generated C types).
+add_executable(slosh-render render_main.cpp render_node.cpp)
+target_link_libraries(slosh-render PRIVATE slosh_sim_node_common slosh_sim_render slosh_sim_vision slosh_sim_arm slosh_sim_plant slosh_host_lib)
+target_compile_options(slosh-render PRIVATE -Wall -Wextra)

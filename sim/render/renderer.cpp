@@ -403,7 +403,11 @@ struct Renderer::Impl {
         draw_at(c.pose, scratch);
         const Mesh &liquid = build_liquid(meshes[view], c.surface, sectors, rings);
         set_colour(colours.liquid[0], colours.liquid[1], colours.liquid[2]);
+        // The container camera sees the dyed liquid against the light: one
+        // flat colour (what the measurement segments), lit in the world view.
+        if (view == 1) glDisable(GL_LIGHTING);
         draw_at(c.pose, liquid);
+        if (view == 1) glEnable(GL_LIGHTING);
     }
 
     // The glass wall: back faces, then front faces, blended, no depth writes.

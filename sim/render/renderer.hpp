@@ -5,7 +5,8 @@
 // translucent, so the liquid shows through) on an opaque base, and its liquid
 // with the free surface of free_surface.hpp on a polar mesh: `sectors`
 // vertices around the wall (theta = 0, pi/2, pi, ... among them) and `rings`
-// rings, so the wall's liquid line is exact at every wall vertex and off by
+// rings (in the container camera's view drawn in one flat colour, as dyed
+// liquid against the light), so the wall's liquid line is exact at every wall vertex and off by
 // A (2 pi/sectors)^2/8 between them. Multisampled (resolved before reading)
 // so edges carry sub-pixel coverage. Same state, same pixels: llvmpipe
 // rasterises deterministically whatever its thread count.

@@ -41,12 +41,12 @@ Eigen::Vector3d pixel_ray(const CameraConfig &c, double u, double v);
 
 // The container camera of the experiments (a camera fixed to the container,
 // side view of its wall against a plain background): looks along the
-// container's +y axis at the rest level from `distance`, framing the whole
+// container's +y axis at the rest level from `distance` (10 m: telephoto), framing the whole
 // container (radius R, wall height H) at width x height. Telephoto so the
 // view is nearly orthographic (the wall's silhouette is close to its
 // x = +-R generators).
 CameraConfig default_container_camera(double radius, double wall_height, int width = 640, int height = 480,
-                                      double distance = 1.0);
+                                      double distance = 10.0);
 // A world camera framing the Smart-Six and its workspace.
 CameraConfig default_world_camera(int width = 640, int height = 480);
 

@@ -36,7 +36,7 @@ struct VisionGeometry {
 
 struct VisionOptions {
     double band_outer = 0.3e-3;  // columns from this far inside the wall ...
-    double band_inner = 3.0e-3;  // ... to this far [m]
+    double band_inner = 6.0e-3;  // ... to this far [m]
     int min_columns = 4;         // per edge
     int blue_threshold = 24;     // b - r of a pixel counted as liquid (0..255)
 };

@@ -9,3 +9,10 @@ slosh_add_gtest(test_sim_e2e)
 target_compile_definitions(test_sim_e2e PRIVATE SLOSH_CLI_PATH="$<TARGET_FILE:slosh>")
 add_dependencies(test_sim_e2e slosh slosh-arm-sim slosh-ctrl-node-double slosh-ctrl-node-float slosh-ctrl-node-fixed
                  slosh_relay_shim)
+
+# Renderer, scene and virtual camera (OSMesa, in process; the determinism test
+# runs its own program again under other LP_NUM_THREADS).
+slosh_add_gtest(test_render slosh_sim_render slosh_sim_plant)
+target_compile_definitions(test_render PRIVATE SLOSH_TEST_SELF="$<TARGET_FILE:test_render>")
+slosh_add_gtest(test_free_surface slosh_sim_scene slosh_sim_plant)
+slosh_add_gtest(test_vision slosh_sim_vision slosh_sim_render slosh_sim_plant)
