@@ -34,6 +34,8 @@ const char *const kSimHelp =
     "experiments (first row of each table): line (0.5 m with a 180 deg turn), planar, 3d.\n"
     "Writes DIR/run.lcmlog (every message, simulation times), DIR/scenario.json,\n"
     "DIR/summary.json, DIR/summary.md, and DIR/*.csv + plots (as `slosh log`).\n"
+    "--render renders the log (slosh-render: DIR/render/ frames, contact sheet, camera.csv)\n"
+    "and adds camera_rms_error_m, camera_peak_error_m and frames to the summary.\n"
     "\n"
     "--tilt on compensates about the base centre, with --pivot-at-pendulum about the\n"
     "first-mode pendulum mass. --batch K lets the controller stream K open-loop ticks\n"
@@ -64,13 +66,35 @@ std::string read_file(const std::string &path)
     return s.str();
 }
 
+// --render: the renderer node on the run's log; its figures join the summary
+// (camera_rms_error_m, camera_peak_error_m, frames), its files DIR/render/.
+void render_run(OutputTransaction &txn, const std::string &out_dir, TempDir &dir, const std::string &bin,
+                const std::string &log, const std::string &scen, SimRunInfo &info)
+{
+    const std::string exe = bin + "/slosh-render", rdir = dir.file("render");
+    if (::access(exe.c_str(), X_OK) != 0) throw std::runtime_error("sim: " + exe + " missing (build the project)");
+    std::filesystem::create_directories(rdir);
+    ChildProcess r({exe, "--log", log, "--scenario", scen, "--out-dir", rdir}, dir.file("render.log"));
+    if (!r.wait(60.0 + 2.0 * info.scenario.max_seconds * 60.0)) r.stop();
+    if (r.exit_code() != 0) throw std::runtime_error("sim: the renderer failed (exit " + std::to_string(r.exit_code()) + "): " + r.log_tail(3));
+    const Json j = parse_json(read_file(rdir + "/render_summary.json"), "render_summary.json");
+    for (const char *k : {"camera_rms_error_m", "camera_peak_error_m", "frames"}) info.report[k] = j.at(k);
+    for (const auto &e : std::filesystem::recursive_directory_iterator(rdir)) {
+        if (!e.is_regular_file()) continue;
+        const std::string rel = std::filesystem::relative(e.path(), rdir).string();
+        std::filesystem::create_directories(std::filesystem::path(out_dir) / "render" / std::filesystem::path(rel).parent_path());
+        std::ifstream in(e.path(), std::ios::binary);
+        txn.stream("--out-dir", out_dir + "/render/" + rel) << in.rdbuf();
+    }
+}
+
 }  // namespace
 
 int cmd_sim(const std::vector<std::string> &argv)
 {
     CommandLine cl(kSimHelp);
     std::string scenario_name = "line", build = "float", tilt = "on", out_dir, plant = "pmsd", fault;
-    bool pivot = false, realtime = false;
+    bool pivot = false, realtime = false, render = false;
     int containers = 1, batch = 1;
     double spacing = 0.15;
     cl.text("scenario", scenario_name, "NAME");
@@ -83,6 +107,7 @@ int cmd_sim(const std::vector<std::string> &argv)
     cl.integer("batch", batch, 1, 100, "K");
     cl.flag("realtime", realtime);
     cl.text("fault", fault, "NAME@TICK");
+    cl.flag("render", render);
     cl.required("out-dir", out_dir, "DIR");
     cl.parse(argv);
     if (build != "float" && build != "double" && build != "fixed") throw UsageError("--build must be float, double or fixed");
@@ -154,6 +179,7 @@ int cmd_sim(const std::vector<std::string> &argv)
     info.ctrl_log = ctrl.log_tail(4);
     info.report = parse_json(read_file(report), "report.json");
     const SimOutcome outcome = sim_outcome(info);
+    if (render) render_run(txn, out_dir, dir, bin, log, scen, info);
 
     write_sim_outputs(txn, out_dir, info, outcome, log, scen);
     txn.commit();

@@ -1,0 +1,59 @@
+// test_render_node.cpp - the renderer node on a recorded log: `slosh sim
+// --render` in a network namespace (relay, controller, simulator, then
+// slosh-render on the run's log), its figures against the tolerances of the
+// virtual camera, its frames decoded; bad input refused with exit 2.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "image_io.hpp"
+
+namespace {
+
+int run(const std::string &cmd) { return WEXITSTATUS(std::system((cmd + " > /dev/null 2>&1").c_str())); }
+
+}  // namespace
+
+TEST(RenderNode, RecordedLineRun)
+{
+    const std::string dir = testing::TempDir() + "render_node_line";
+    std::system(("rm -rf " + dir).c_str());
+    const std::string cmd = std::string("unshare -n sh -c 'ip link set lo up; ") + SLOSH_CLI_PATH +
+                            " sim --scenario line --render --out-dir " + dir + "'";
+    ASSERT_EQ(run(cmd), 0) << cmd;
+    std::ifstream f(dir + "/summary.json");
+    const nlohmann::json j = nlohmann::json::parse(f);
+    EXPECT_GT(j.at("frames").get<long>(), 100);
+    EXPECT_LE(j.at("camera_rms_error_m").get<double>(), 0.5e-3);
+    EXPECT_LE(j.at("camera_peak_error_m").get<double>(), 1.0e-3);
+    const slosh::sim::Image a = slosh::sim::read_png(dir + "/render/frames/container_00010.png");
+    EXPECT_EQ(a.width, 640);
+    EXPECT_EQ(a.height, 480);
+    // Rendering the same log again gives the same pixels.
+    const std::string again = dir + "/again";
+    std::system(("mkdir -p " + again).c_str());
+    ASSERT_EQ(run(std::string(SLOSH_RENDER_PATH) + " --no-video --log " + dir + "/run.lcmlog --out-dir " + again), 0);
+    EXPECT_TRUE(slosh::sim::read_png(again + "/frames/container_00010.png") == a);
+    EXPECT_TRUE(slosh::sim::read_png(again + "/frames/world_00010.png") ==
+                slosh::sim::read_png(dir + "/render/frames/world_00010.png"));
+    std::system(("rm -rf " + dir).c_str());
+}
+
+TEST(RenderNode, BadInputExits2)
+{
+    const std::string dir = testing::TempDir() + "render_node_bad";
+    std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+    const std::string exe = SLOSH_RENDER_PATH;
+    EXPECT_EQ(run(exe + " --log " + dir + "/missing.lcmlog --out-dir " + dir), 2);
+    std::ofstream(dir + "/junk.lcmlog") << "not an event log";
+    EXPECT_EQ(run(exe + " --log " + dir + "/junk.lcmlog --out-dir " + dir), 2);
+    EXPECT_EQ(run(exe + " --log " + dir + "/junk.lcmlog --out-dir " + dir + "/nope"), 2);
+    EXPECT_EQ(run(exe + " --log x --out-dir " + dir + " --fps 0"), 2);
+    EXPECT_EQ(run(exe + " --log x --out-dir " + dir + " --fps nan"), 2);
+    std::ofstream(dir + "/cam.json") << R"({"fx": -3})";
+    EXPECT_EQ(run(exe + " --log " + dir + "/junk.lcmlog --out-dir " + dir + " --world-camera " + dir + "/cam.json"), 2);
+    std::system(("rm -rf " + dir).c_str());
+}
