@@ -38,6 +38,8 @@ const char *const kSimHelp =
     "(1 the fastest, default; the fixed build's formats hold line rows 2-4, 3d rows 2-4).\n"
     "Writes DIR/run.lcmlog (every message, simulation times), DIR/scenario.json,\n"
     "DIR/summary.json, DIR/summary.md, and DIR/*.csv + plots (as `slosh log`).\n"
+    "--render renders the log (slosh-render: DIR/render/ frames, contact sheet, camera.csv)\n"
+    "and adds camera_rms_error_m, camera_peak_error_m and frames to the summary.\n"
     "\n"
     "--tilt on compensates about the base centre, with --pivot-at-pendulum about the\n"
     "first-mode pendulum mass. --batch K lets the controller stream K open-loop ticks\n"
@@ -128,6 +130,30 @@ SimRunInfo run_once(const SimScenario &s, const std::string &build, const std::s
     return info;
 }
 
+// --render: the renderer node on the run's log; its figures join the summary
+// (camera_rms_error_m, camera_peak_error_m, frames), its files DIR/render/.
+void render_run(OutputTransaction &txn, const std::string &out_dir, TempDir &dir, const std::string &log,
+                const std::string &scen, SimRunInfo &info)
+{
+    const std::string exe = sim_tool_dir() + "/slosh-render", rdir = dir.file("render");
+    if (::access(exe.c_str(), X_OK) != 0) throw std::runtime_error("sim: " + exe + " missing (build the project)");
+    std::filesystem::create_directories(rdir);
+    ChildProcess r({exe, "--log", log, "--scenario", scen, "--out-dir", rdir}, dir.file("render.log"));
+    if (!r.wait(60.0 + 2.0 * info.scenario.max_seconds * 60.0)) r.stop();
+    if (r.exit_code() != 0)
+        throw std::runtime_error("sim: the renderer failed (exit " + std::to_string(r.exit_code()) + "): " + r.log_tail(3));
+    const Json j = parse_json(read_file(rdir + "/render_summary.json"), "render_summary.json");
+    for (const char *k : {"camera_rms_error_m", "camera_peak_error_m", "frames"}) info.report[k] = j.at(k);
+    for (const auto &e : std::filesystem::recursive_directory_iterator(rdir)) {
+        if (!e.is_regular_file()) continue;
+        const std::filesystem::path rel = std::filesystem::relative(e.path(), rdir);
+        txn.folder("--out-dir", (std::filesystem::path(out_dir) / "render" / rel.parent_path()).string());
+        std::ifstream in(e.path(), std::ios::binary);
+        txn.stream("--out-dir", out_dir + "/render/" + rel.string()) << in.rdbuf();
+    }
+    std::filesystem::remove_all(rdir);
+}
+
 double plant_peak(const SimRunInfo &i) { return i.report["containers"][0]["plant_peak_m"].get<double>(); }
 double predicted_peak(const SimRunInfo &i) { return i.report["containers"][0]["predicted_peak_m"].get<double>(); }
 
@@ -194,7 +220,7 @@ int cmd_sim(const std::vector<std::string> &argv)
 {
     CommandLine cl(kSimHelp);
     std::string scenario_name = "line", build = "float", tilt = "on", out_dir, plant = "pmsd", fault;
-    bool pivot = false, realtime = false;
+    bool pivot = false, realtime = false, render = false;
     int containers = 1, batch = 1, row = 1;
     double spacing = 0.15;
     cl.text("scenario", scenario_name, "NAME");
@@ -211,6 +237,7 @@ int cmd_sim(const std::vector<std::string> &argv)
     bool experiments = false, relay_as_shipped = false;
     cl.flag("experiments", experiments);
     cl.flag("relay-as-shipped", relay_as_shipped);
+    cl.flag("render", render);
     cl.required("out-dir", out_dir, "DIR");
     cl.parse(argv);
     if (build != "float" && build != "double" && build != "fixed") throw UsageError("--build must be float, double or fixed");
@@ -247,7 +274,8 @@ int cmd_sim(const std::vector<std::string> &argv)
     LcmRelay relay(prog.shim, dir.file("relay.log"));
     std::string log, scen;
     const SimRunInfo info = run_once(s, build, fault, prog, relay, dir, &log, &scen);
-    const SimOutcome outcome = sim_outcome(info);
+    SimOutcome outcome = sim_outcome(info);
+    if (render) render_run(txn, out_dir, dir, log, scen, info);
 
     write_sim_outputs(txn, out_dir, info, outcome, log, scen);
     if (info.report.value("ticks", 0L) > 0) export_run_tables(txn, "--out-dir", out_dir, log);

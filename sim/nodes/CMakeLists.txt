@@ -43,3 +43,8 @@ target_link_libraries(bench_sim PRIVATE slosh_sim_arm_node slosh_ctrl_node_doubl
 add_executable(slosh-hil-bridge hil_bridge_main.cpp)
 target_link_libraries(slosh-hil-bridge PRIVATE slosh_sim_node_common slosh_host_target)
 target_compile_options(slosh-hil-bridge PRIVATE -Wall -Wextra)
+
+# The renderer node: a run's log rendered, the virtual camera's figures (C++, generated C types).
+add_executable(slosh-render render_main.cpp render_node.cpp)
+target_link_libraries(slosh-render PRIVATE slosh_sim_node_common slosh_sim_render slosh_sim_vision slosh_sim_arm slosh_sim_plant slosh_host_lib)
+target_compile_options(slosh-render PRIVATE -Wall -Wextra)
