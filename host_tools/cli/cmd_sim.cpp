@@ -273,7 +273,7 @@ int cmd_sim(const std::vector<std::string> &argv)
     TempDir dir("slosh_sim_");
     LcmRelay relay(prog.shim, dir.file("relay.log"));
     std::string log, scen;
-    const SimRunInfo info = run_once(s, build, fault, prog, relay, dir, &log, &scen);
+    SimRunInfo info = run_once(s, build, fault, prog, relay, dir, &log, &scen);
     SimOutcome outcome = sim_outcome(info);
     if (render) render_run(txn, out_dir, dir, log, scen, info);
 

@@ -203,6 +203,15 @@ public:
         in_.log = log;
     }
 
+    ~Run()
+    {
+        if (sub_status_) slosh_node_status_t_unsubscribe(lcm_, sub_status_);
+        if (sub_output_) slosh_ctrl_output_t_unsubscribe(lcm_, sub_output_);
+        if (sub_batch_) slosh_ctrl_output_batch_t_unsubscribe(lcm_, sub_batch_);
+    }
+    Run(const Run &) = delete;
+    Run &operator=(const Run &) = delete;
+
     SimReport go()
     {
         try {
@@ -225,6 +234,9 @@ private:
     std::unique_ptr<ArmSim> arm_;
     std::unique_ptr<LiquidPlant> plant_;
     std::vector<double> latencies_;
+    slosh_node_status_t_subscription_t *sub_status_ = nullptr;
+    slosh_ctrl_output_t_subscription_t *sub_output_ = nullptr;
+    slosh_ctrl_output_batch_t_subscription_t *sub_batch_ = nullptr;
     double sum_track2_ = 0;
     long track_n_ = 0;
 
@@ -286,9 +298,9 @@ private:
         r_.containers.resize(static_cast<size_t>(s_.containers));
         r_.min_position_margin.fill(1e300);
         r_.min_speed_margin.fill(1e300);
-        slosh_node_status_t_subscribe(lcm_, SLOSH_CH_STATUS, on_status, &in_);
-        slosh_ctrl_output_t_subscribe(lcm_, SLOSH_CH_OUTPUT, on_output, &in_);
-        slosh_ctrl_output_batch_t_subscribe(lcm_, SLOSH_CH_OUTPUT_BATCH, on_batch, &in_);
+        sub_status_ = slosh_node_status_t_subscribe(lcm_, SLOSH_CH_STATUS, on_status, &in_);
+        sub_output_ = slosh_ctrl_output_t_subscribe(lcm_, SLOSH_CH_OUTPUT, on_output, &in_);
+        sub_batch_ = slosh_ctrl_output_batch_t_subscribe(lcm_, SLOSH_CH_OUTPUT_BATCH, on_batch, &in_);
         return true;
     }
 

@@ -72,6 +72,9 @@ struct slosh_ctrl_node {
     long long ticks, rejected, setpoints_rejected;
     long lost_ticks, rest_ticks;
     slosh_ctrl_output_batch_t batch; /* large: kept off the stack */
+    slosh_ctrl_config_t_subscription_t *sub_config;
+    slosh_setpoint_t_subscription_t *sub_setpoint;
+    slosh_step_t_subscription_t *sub_step;
 };
 
 static void publish_status(slosh_ctrl_node *n, int status)
@@ -469,13 +472,24 @@ slosh_ctrl_node *slosh_ctrl_node_create(lcm_t *lcm, double silence_s)
     n->state = SLOSH_NODE_HELLO;
     n->dt = 1e-3;
     n->last_hello = -1e9;
-    slosh_ctrl_config_t_subscribe(lcm, SLOSH_CH_CONFIG, on_config, n);
-    slosh_setpoint_t_subscribe(lcm, SLOSH_CH_SETPOINT, on_setpoint, n);
-    slosh_step_t_subscribe(lcm, SLOSH_CH_STEP, on_step, n);
+    n->sub_config = slosh_ctrl_config_t_subscribe(lcm, SLOSH_CH_CONFIG, on_config, n);
+    n->sub_setpoint = slosh_setpoint_t_subscribe(lcm, SLOSH_CH_SETPOINT, on_setpoint, n);
+    n->sub_step = slosh_step_t_subscribe(lcm, SLOSH_CH_STEP, on_step, n);
+    if (n->sub_config == NULL || n->sub_setpoint == NULL || n->sub_step == NULL) {
+        slosh_ctrl_node_destroy(n);
+        return NULL;
+    }
     return n;
 }
 
-void slosh_ctrl_node_destroy(slosh_ctrl_node *n) { free(n); }
+void slosh_ctrl_node_destroy(slosh_ctrl_node *n)
+{
+    if (n == NULL) return;
+    if (n->sub_config) slosh_ctrl_config_t_unsubscribe(n->lcm, n->sub_config);
+    if (n->sub_setpoint) slosh_setpoint_t_unsubscribe(n->lcm, n->sub_setpoint);
+    if (n->sub_step) slosh_step_t_unsubscribe(n->lcm, n->sub_step);
+    free(n);
+}
 
 void slosh_ctrl_node_idle(slosh_ctrl_node *n, double now)
 {

@@ -144,6 +144,15 @@ public:
         }
     }
 
+    ~Bridge()
+    {
+        if (lcm_ == nullptr) return;
+        if (sub_config_) slosh_ctrl_config_t_unsubscribe(lcm_, sub_config_);
+        if (sub_setpoint_) slosh_setpoint_t_unsubscribe(lcm_, sub_setpoint_);
+        if (sub_step_) slosh_step_t_unsubscribe(lcm_, sub_step_);
+        lcm_destroy(lcm_);
+    }
+
     int run()
     {
         lcm_ = slosh_node_lcm_create(opt_.url.c_str(), why_, sizeof why_);
@@ -152,9 +161,9 @@ public:
             return 2;
         }
         link_ = open_link(opt_.start_timeout);
-        slosh_ctrl_config_t_subscribe(lcm_, SLOSH_CH_CONFIG, on_config, this);
-        slosh_setpoint_t_subscribe(lcm_, SLOSH_CH_SETPOINT, on_setpoint, this);
-        slosh_step_t_subscribe(lcm_, SLOSH_CH_STEP, on_step, this);
+        sub_config_ = slosh_ctrl_config_t_subscribe(lcm_, SLOSH_CH_CONFIG, on_config, this);
+        sub_setpoint_ = slosh_setpoint_t_subscribe(lcm_, SLOSH_CH_SETPOINT, on_setpoint, this);
+        sub_step_ = slosh_step_t_subscribe(lcm_, SLOSH_CH_STEP, on_step, this);
         slosh_link_parser_init(&rx_);
         wall0_ = slosh_node_now();
         double next_slot = wall0_, next_hello = wall0_;
@@ -194,6 +203,9 @@ private:
     bool fixed_ = false;
     double centre_d_ = 0;
     lcm_t *lcm_ = nullptr;
+    slosh_ctrl_config_t_subscription_t *sub_config_ = nullptr;
+    slosh_setpoint_t_subscription_t *sub_setpoint_ = nullptr;
+    slosh_step_t_subscription_t *sub_step_ = nullptr;
     char why_[256] = {0};
     std::unique_ptr<TargetLink> link_;
     slosh_link_parser rx_;
