@@ -30,6 +30,7 @@ set(SLOSH_FLOAT_SOURCES
   src/slosh_limits.c
   src/slosh_planner.c
   src/slosh_tilt.c
+  src/slosh_law.c
   src/slosh_ctrl.c
   src/slosh_link_codec.c
   src/slosh_session.c
@@ -43,6 +44,7 @@ set(SLOSH_Q31_SOURCES
   src/slosh_estimator_q31.c
   src/slosh_fir_q31.c
   src/slosh_tilt_q31.c
+  src/slosh_law_q31.c
   src/slosh_limits_q31.c
   src/slosh_planner_q31.c
   src/slosh_ctrl_q31.c

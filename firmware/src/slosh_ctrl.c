@@ -108,6 +108,7 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
     c->eta_pmd = c->eta_pen = SLOSH_R(0);
     c->tilt_active = c->tilt_requested = 1;
     c->ticks = 0;
+    slosh_law_player_reset(&c->law);
     c->ready = 1;
     return SLOSH_OK;
 }
@@ -117,6 +118,67 @@ static void cross(const slosh_real a[3], const slosh_real b[3], slosh_real o[3])
     o[0] = a[1] * b[2] - a[2] * b[1];
     o[1] = a[2] * b[0] - a[0] * b[2];
     o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* A setpoint while a law plays: checked as usual; an accepted one brakes the
+ * law instead of becoming a target. Returns NULL (nothing left for the planners). */
+static const slosh_setpoint *law_setpoint(slosh_ctrl *c, const slosh_setpoint *sp, slosh_status *st, unsigned *flags)
+{
+    *st = slosh_ctrl_check_setpoint(c, sp);
+    if (*st == SLOSH_OK)
+        slosh_law_player_brake(&c->law);
+    else
+        *flags |= SLOSH_CTRL_REJECTED;
+    return NULL;
+}
+
+/* One tick of the law in play: its sample replaces the planners' outputs; at
+ * rest the planners restart there with their active limits. */
+static void law_tick(slosh_ctrl *c, slosh_real C[3], slosh_real Cd[3], slosh_real Cdd[3], slosh_real jerk[3],
+                     slosh_real snap[3], slosh_real *gam, slosh_real *dgam, slosh_real *ddgam, unsigned *flags)
+{
+    slosh_law_sample s;
+    const int rest = slosh_law_player_step(&c->law, &s);
+    for (int i = 0; i < 3; ++i) {
+        C[i] = s.p[i];
+        Cd[i] = s.v[i];
+        Cdd[i] = s.a[i];
+        jerk[i] = s.j[i];
+        snap[i] = c->lin.fir.n_stages >= 4 ? s.s[i] : SLOSH_R(0); /* as the planner: no snap with 3 stages */
+    }
+    *gam = s.p[3];
+    *dgam = s.v[3];
+    *ddgam = s.a[3];
+    *flags |= SLOSH_CTRL_LAW;
+    if (rest == 1) {
+        const slosh_limits lin = c->lin.active, rot = c->rot.active;
+        const slosh_planner_config lcfg = c->lin.cfg, rcfg = c->rot.cfg;
+        slosh_planner_init(&c->lin, &lcfg, s.p, &lin); /* cannot fail: the same configuration and limits */
+        slosh_planner_init(&c->rot, &rcfg, &s.p[3], &rot);
+    }
+}
+
+slosh_status slosh_ctrl_play_law(slosh_ctrl *c, const slosh_law *law)
+{
+    if (c == NULL || law == NULL) return SLOSH_E_NULL;
+    if (!c->ready) return SLOSH_E_STATE;
+    if (slosh_law_player_active(&c->law) || slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot))
+        return SLOSH_E_STATE;
+    slosh_law_player p;
+    slosh_law_player_reset(&p);
+    const slosh_status st =
+        slosh_law_player_start(&p, law, c->cfg.dt, &c->lin.active, &c->rot.active, c->cfg.lin_order == 4);
+    if (st != SLOSH_OK) return st;
+    for (int i = 0; i < 3; ++i)
+        if (!(slosh_fabs(law->knots[0].p[i] - c->lin.fir.out[0][i]) <= SLOSH_CTRL_LAW_START_TOL) ||
+            p.bounds.lo[i] < c->cfg.workspace_min[i] || p.bounds.hi[i] > c->cfg.workspace_max[i])
+            return SLOSH_E_RANGE;
+    if (!(slosh_fabs(law->knots[0].p[3] - c->rot.fir.out[0][0]) <= SLOSH_CTRL_LAW_START_TOL) ||
+        p.bounds.lo[3] < -c->cfg.gamma_max || p.bounds.hi[3] > c->cfg.gamma_max)
+        return SLOSH_E_RANGE;
+    c->law = p;
+    c->tilt_active = c->tilt_requested; /* at rest: a pending switch would have happened this tick */
+    return SLOSH_OK;
 }
 
 /* HEIGHT_RANGE when a predicted height is above the container's limit. */
@@ -131,6 +193,7 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     if (!c->ready) return SLOSH_E_STATE;
     unsigned flags = 0;
     slosh_status sp_status = SLOSH_OK;
+    if (sp != NULL && slosh_law_player_active(&c->law)) sp = law_setpoint(c, sp, &sp_status, &flags);
     if (sp != NULL) {
         sp_status = slosh_ctrl_check_setpoint(c, sp);
         /* Both targets are checked before either is set, so a setpoint is taken whole or not at all. */
@@ -162,7 +225,8 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
         jerk[i] = lf->out[3][i];
         snap[i] = (lf->n_stages >= 4) ? lf->out[4][i] : SLOSH_R(0); /* 3 stages: jerk steps, no snap */
     }
-    const slosh_real gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
+    slosh_real gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
+    if (slosh_law_player_active(&c->law)) law_tick(c, C, Cd, Cdd, jerk, snap, &gam, &dgam, &ddgam, &flags);
     slosh_tilt t;
     if (slosh_tilt_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity,
                            c->cfg.tilt_max, &t) != SLOSH_OK) {
@@ -216,7 +280,8 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
     flags |= height_flags(c);
-    if (slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot)) flags |= SLOSH_CTRL_MOVING;
+    if (slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot) || slosh_law_player_active(&c->law))
+        flags |= SLOSH_CTRL_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;
     out->rot_active = c->rot.active;
@@ -228,6 +293,14 @@ slosh_status slosh_ctrl_stop_setpoint(const slosh_ctrl *c, slosh_setpoint *out)
 {
     if (c == NULL || out == NULL) return SLOSH_E_NULL;
     if (!c->ready) return SLOSH_E_STATE;
+    if (slosh_law_player_active(&c->law)) { /* the target is where the law is: it brakes on its own path */
+        for (int i = 0; i < 3; ++i) out->target[i] = c->law.last.p[i];
+        out->gamma = c->law.last.p[3];
+        out->lin = c->lin.active;
+        out->rot = c->rot.active;
+        out->tilt = c->tilt_active;
+        return SLOSH_OK;
+    }
     /* Where the rotation centre stops when braking at the acceleration limit
      * from its current velocity: x + v |v| / (2 a), inside the workspace. */
     const slosh_fir *lf = &c->lin.fir;

@@ -83,7 +83,77 @@ slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config 
     c->eta_pmd = c->eta_pen = 0;
     c->tilt_active = c->tilt_requested = 1;
     c->ticks = 0;
+    slosh_law_q31_player_reset(&c->law);
     c->ready = 1;
+    return SLOSH_OK;
+}
+
+/* A setpoint while a law plays: checked as usual; an accepted one brakes the
+ * law instead of becoming a target. Returns NULL (nothing left for the planners). */
+static const slosh_setpoint_q31 *law_setpoint(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp, slosh_status *st,
+                                              unsigned *flags)
+{
+    *st = slosh_ctrl_q31_check_setpoint(c, sp);
+    if (*st == SLOSH_OK)
+        slosh_law_q31_player_brake(&c->law);
+    else
+        *flags |= SLOSH_CTRL_REJECTED;
+    return NULL;
+}
+
+/* One tick of the law in play (as the float tick's law_tick). */
+static void law_tick(slosh_ctrl_q31 *c, int32_t C[3], int32_t Cd[3], int32_t Cdd[3], int32_t jerk[3],
+                     int32_t snap[3], int32_t *gam, int32_t *dgam, int32_t *ddgam, unsigned *flags)
+{
+    slosh_law_q31_sample s;
+    const int rest = slosh_law_q31_player_step(&c->law, &s);
+    for (int i = 0; i < 3; ++i) {
+        C[i] = s.p[i];
+        Cd[i] = s.v[i];
+        Cdd[i] = s.a[i];
+        jerk[i] = s.j[i];
+        snap[i] = c->lin.fir.n_stages >= 4 ? s.s[i] : 0;
+    }
+    *gam = s.p[3];
+    *dgam = s.v[3];
+    *ddgam = s.a[3];
+    *flags |= SLOSH_CTRL_LAW;
+    if (rest == 1) {
+        const slosh_limits_q31 lin = c->lin.active, rot = c->rot.active;
+        const slosh_planner_q31_config lcfg = c->lin.cfg, rcfg = c->rot.cfg;
+        slosh_planner_q31_init(&c->lin, &lcfg, s.p, &lin); /* cannot fail: the same configuration and limits */
+        slosh_planner_q31_init(&c->rot, &rcfg, &s.p[3], &rot);
+    }
+}
+
+static int within(int32_t a, int32_t b, int32_t tol)
+{
+    const int64_t d = (int64_t)a - b;
+    return d <= tol && d >= -tol;
+}
+
+slosh_status slosh_ctrl_q31_play_law(slosh_ctrl_q31 *c, const slosh_law_q31 *law)
+{
+    if (c == NULL || law == NULL) return SLOSH_E_NULL;
+    if (!c->ready) return SLOSH_E_STATE;
+    if (slosh_law_q31_player_active(&c->law) || slosh_planner_q31_moving(&c->lin) ||
+        slosh_planner_q31_moving(&c->rot))
+        return SLOSH_E_STATE;
+    const slosh_ctrl_q31_config *cfg = &c->cfg;
+    slosh_law_q31_player p;
+    slosh_law_q31_player_reset(&p);
+    const slosh_status st = slosh_law_q31_player_start(&p, law, cfg->lin_fmt.level_shift, cfg->rot_fmt.level_shift,
+                                                       &c->lin.active, &c->rot.active, cfg->lin_order == 4);
+    if (st != SLOSH_OK) return st;
+    for (int i = 0; i < 3; ++i)
+        if (!within(p.last.p[i], c->lin.fir.out[0][i], SLOSH_CTRL_Q31_LAW_START_TOL) ||
+            p.bounds.lo[i] < cfg->workspace_min[i] || p.bounds.hi[i] > cfg->workspace_max[i])
+            return SLOSH_E_RANGE;
+    if (!within(p.last.p[3], c->rot.fir.out[0][0], SLOSH_CTRL_Q31_LAW_START_TOL) ||
+        p.bounds.lo[3] < -cfg->gamma_max || p.bounds.hi[3] > cfg->gamma_max)
+        return SLOSH_E_RANGE;
+    c->law = p;
+    c->tilt_active = c->tilt_requested;
     return SLOSH_OK;
 }
 
@@ -128,6 +198,7 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     const slosh_ctrl_q31_config *cfg = &c->cfg;
     unsigned flags = 0;
     slosh_status sp_status = SLOSH_OK;
+    if (sp != NULL && slosh_law_q31_player_active(&c->law)) sp = law_setpoint(c, sp, &sp_status, &flags);
     if (sp != NULL) {
         sp_status = slosh_ctrl_q31_check_setpoint(c, sp);
         if (sp_status == SLOSH_OK) sp_status = slosh_planner_q31_check_target(&c->lin, sp->target, &sp->lin);
@@ -155,7 +226,8 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
         jerk[i] = lf->out[3][i];
         snap[i] = (lf->n_stages >= 4) ? lf->out[4][i] : 0;
     }
-    const int32_t gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
+    int32_t gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
+    if (slosh_law_q31_player_active(&c->law)) law_tick(c, C, Cd, Cdd, jerk, snap, &gam, &dgam, &ddgam, &flags);
     slosh_tilt_q31 t;
     if (slosh_tilt_q31_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t) != SLOSH_OK) {
         slosh_tilt_q31_compute(0, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t);
@@ -209,7 +281,8 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
     if (c->eta_pmd > cfg->eta_limit || c->eta_pen > cfg->eta_limit) flags |= SLOSH_CTRL_HEIGHT_RANGE;
-    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot)) flags |= SLOSH_CTRL_MOVING;
+    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot) || slosh_law_q31_player_active(&c->law))
+        flags |= SLOSH_CTRL_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;
     out->rot_active = c->rot.active;
@@ -236,6 +309,14 @@ slosh_status slosh_ctrl_q31_stop_setpoint(const slosh_ctrl_q31 *c, slosh_setpoin
     if (c == NULL || out == NULL) return SLOSH_E_NULL;
     if (!c->ready) return SLOSH_E_STATE;
     const slosh_ctrl_q31_config *cfg = &c->cfg;
+    if (slosh_law_q31_player_active(&c->law)) { /* the target is where the law is: it brakes on its own path */
+        for (int i = 0; i < 3; ++i) out->target[i] = c->law.last.p[i];
+        out->gamma = c->law.last.p[3];
+        out->lin = c->lin.active;
+        out->rot = c->rot.active;
+        out->tilt = c->tilt_active;
+        return SLOSH_OK;
+    }
     const slosh_fir_q31 *lf = &c->lin.fir;
     uint64_t v2 = 0;
     for (int i = 0; i < 3; ++i) v2 += (uint64_t)((int64_t)lf->out[1][i] * lf->out[1][i]);

@@ -25,6 +25,7 @@
 
 #include "slosh/slosh_ctrl_flags.h"
 #include "slosh/slosh_estimator.h"
+#include "slosh/slosh_law.h"
 #include "slosh/slosh_planner.h"
 #include "slosh/slosh_tilt.h"
 
@@ -94,6 +95,7 @@ typedef struct {
     int tilt_active, tilt_requested;
     unsigned long ticks;
     int ready;
+    slosh_law_player law;     /* a precomputed law in play (slosh_ctrl_play_law) */
     slosh_real lin_mem[SLOSH_CTRL_LIN_CAPACITY];
     slosh_real rot_mem[SLOSH_CTRL_ROT_CAPACITY];
 } slosh_ctrl;
@@ -131,6 +133,33 @@ slosh_status slosh_ctrl_stop_setpoint(const slosh_ctrl *c, slosh_setpoint *out);
  * no velocity or acceleration, the last predicted heights (0 before the first
  * tick), the active limits. What the state before the first tick looks like. */
 slosh_status slosh_ctrl_rest_output(const slosh_ctrl *c, slosh_ctrl_output *out);
+
+/* Largest distance [m] or angle [rad] between a law's first knot and where
+ * the planners rest for slosh_ctrl_play_law. */
+#define SLOSH_CTRL_LAW_START_TOL SLOSH_R(1e-6)
+
+/*
+ * Plays a precomputed law (slosh_law.h, caller-owned table that must outlive
+ * the play) from the next tick on. Only at rest (both planners at rest, no
+ * law in play): SLOSH_E_STATE otherwise. The law must start where the
+ * planners rest (SLOSH_CTRL_LAW_START_TOL), its box must lie in the
+ * workspace and its gamma range within gamma_max, and its bounds within the
+ * active limits (translation snap too with lin_order 4): SLOSH_E_RANGE, or
+ * the table's own error (slosh_law_check). Nothing changes on error.
+ *
+ * While it plays, the law's rotation-centre path and gamma with their
+ * derivatives replace the planners' outputs; the tilt law, base pose and
+ * estimators run on them as usual and every such tick has SLOSH_CTRL_LAW
+ * (and MOVING until the law rests). A setpoint that arrives meanwhile is
+ * checked as usual (rejected ones are flagged and change nothing); an
+ * accepted one, such as the stop setpoint a session sends on a command
+ * timeout, does not become a target: it brakes the law along its own path
+ * (slosh_law.h: law time slows to a stop within the active acceleration and
+ * jerk limits, or the law plays to its end where that is sooner). When the
+ * law comes to rest (end or brake) both planners are re-initialised there
+ * with their active limits, so the next setpoint starts from that point.
+ */
+slosh_status slosh_ctrl_play_law(slosh_ctrl *c, const slosh_law *law);
 
 /* The translation (rotation = 0) or rotation (1) planner, read-only: whether it
  * is at rest (slosh_planner_moving), its configuration and active limits. */

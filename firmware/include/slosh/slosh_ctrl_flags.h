@@ -12,7 +12,8 @@ enum {
     SLOSH_CTRL_TILT_SATURATED = 1u << 2,  /* tilt limited to tilt_max */
     SLOSH_CTRL_ESTIMATOR_FAULT = 1u << 3, /* an estimator step failed; heights held */
     SLOSH_CTRL_TILT_PENDING = 1u << 4,    /* tilt on/off change waits for rest */
-    SLOSH_CTRL_HEIGHT_RANGE = 1u << 5     /* a predicted height is above slosh_height_limit (models' range, rim) */
+    SLOSH_CTRL_HEIGHT_RANGE = 1u << 5,    /* a predicted height is above slosh_height_limit (models' range, rim) */
+    SLOSH_CTRL_LAW = 1u << 6              /* this tick's motion came from a precomputed law (slosh_law.h), not the planners */
 };
 
 #endif /* SLOSH_CTRL_FLAGS_H */

@@ -22,6 +22,7 @@
 
 #include "slosh/slosh_ctrl_flags.h"
 #include "slosh/slosh_estimator_q31.h"
+#include "slosh/slosh_law_q31.h"
 #include "slosh/slosh_planner_q31.h"
 #include "slosh/slosh_tilt_q31.h"
 
@@ -88,6 +89,7 @@ typedef struct {
     int tilt_active, tilt_requested;
     unsigned long ticks;
     int ready;
+    slosh_law_q31_player law;  /* a precomputed law in play (slosh_ctrl_q31_play_law) */
     int32_t lin_mem[SLOSH_CTRL_Q31_LIN_CAPACITY];
     int32_t rot_mem[SLOSH_CTRL_Q31_ROT_CAPACITY];
 } slosh_ctrl_q31;
@@ -113,6 +115,17 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
  * level 0 with saturation), clamped to the workspace; gamma likewise, clamped
  * to gamma_max; active limits and tilt mode unchanged. */
 slosh_status slosh_ctrl_q31_stop_setpoint(const slosh_ctrl_q31 *c, slosh_setpoint_q31 *out);
+
+/* Largest distance between a law's first knot and where the planners rest,
+ * in level-0 LSB of either planner, for slosh_ctrl_q31_play_law. */
+#define SLOSH_CTRL_Q31_LAW_START_TOL 2
+
+/* slosh_ctrl_play_law in fixed point (slosh_law_q31.h, designed for this
+ * configuration's formats by slosh_qdesign_law): the same rules, flags and
+ * statuses; the stop setpoint and any accepted setpoint brake the law with
+ * the brake designed into the table (refused when its design limits exceed
+ * the active ones). */
+slosh_status slosh_ctrl_q31_play_law(slosh_ctrl_q31 *c, const slosh_law_q31 *law);
 
 #ifdef __cplusplus
 }
