@@ -396,3 +396,96 @@ slosh_status slosh_qdesign_ctrl(const slosh_ctrl_config *cfg, const slosh_limits
     *out = c;
     return SLOSH_OK;
 }
+
+/* f = mul / 2^shift with mul in [2^31, 2^32): SLOSH_E_RANGE when shift leaves 0..62. */
+static slosh_status factor(double f, uint32_t *mul, int *shift)
+{
+    if (!isfinite(f) || !(f > 0)) return SLOSH_E_RANGE;
+    int e;
+    frexp(f, &e); /* f = m 2^e, m in [0.5, 1) */
+    int s = 32 - e;
+    double m = nearbyint(ldexp(f, s));
+    if (m >= 4294967296.0) {
+        --s;
+        m = nearbyint(ldexp(f, s));
+    }
+    if (s < 0 || s > 62) return SLOSH_E_RANGE;
+    *mul = (uint32_t)m;
+    *shift = s;
+    return SLOSH_OK;
+}
+
+static int fits32(double x) { return isfinite(x) && fabs(x) < 2147483647.0; }
+
+slosh_status slosh_qdesign_law(const slosh_law *law, const slosh_ctrl_q31_config *c, const slosh_limits *brake_lin,
+                               const slosh_limits *brake_rot, slosh_law_q31 *out, slosh_law_q31_knot *knots,
+                               size_t capacity)
+{
+    if (law == NULL || c == NULL || brake_lin == NULL || brake_rot == NULL || out == NULL || knots == NULL)
+        return SLOSH_E_NULL;
+    slosh_law_bounds b;
+    slosh_status st = slosh_law_check(law, &b);
+    if (st != SLOSH_OK) return st;
+    if ((size_t)law->n_seg + 1 > capacity) return SLOSH_E_RANGE;
+    slosh_law_q31 q;
+    memset(&q, 0, sizeof q);
+    q.seg_sub = law->seg_sub;
+    q.n_seg = law->n_seg;
+    const int *L = c->lin_fmt.level_shift, *G = c->rot_fmt.level_shift;
+    for (int i = 0; i < 5; ++i) q.lin_shift[i] = L[i];
+    for (int i = 0; i < 4; ++i) q.rot_shift[i] = G[i];
+    const double h = (double)law->seg_sub * law->dt / (double)(1 << SLOSH_LAW_SUB_BITS);
+    for (int part = 0; part < 2; ++part) {
+        const int *S = part == 0 ? L : G;
+        const int n_out = part == 0 ? 4 : 3;
+        if ((st = factor(ldexp(h, S[0] + SLOSH_LAW_Q31_FINE - S[1]), &q.hv_mul[part], &q.hv_shift[part])) != SLOSH_OK ||
+            (st = factor(ldexp(h * h, S[0] + SLOSH_LAW_Q31_FINE - S[2]), &q.hha_mul[part], &q.hha_shift[part])) !=
+                SLOSH_OK)
+            return st;
+        for (int k = 1; k <= 4; ++k) {
+            if (k > n_out) {
+                q.out_mul[part][k - 1] = 1u;
+                q.out_shift[part][k - 1] = 0;
+                continue;
+            }
+            const double f = ldexp(1.0, S[k] - S[0] - SLOSH_LAW_Q31_FINE) / (2.0 * pow(h, (double)k));
+            if ((st = factor(f, &q.out_mul[part][k - 1], &q.out_shift[part][k - 1])) != SLOSH_OK) return st;
+        }
+    }
+    for (int32_t i = 0; i <= law->n_seg; ++i) {
+        const slosh_law_knot *k = &law->knots[i];
+        for (int j = 0; j < 4; ++j) {
+            const int *S = j < 3 ? L : G;
+            const double p = nearbyint(ldexp(k->p[j], S[0] + SLOSH_LAW_Q31_FINE));
+            const double v = ldexp(k->v[j], S[1]), a = ldexp(k->a[j], S[2]);
+            if (!(fabs(p) < 9.0e15) || !fits32(v) || !fits32(a)) return SLOSH_E_RANGE;
+            knots[i].p[j] = (int64_t)p;
+            knots[i].v[j] = slosh_qdesign_quantize(k->v[j], S[1]);
+            knots[i].a[j] = slosh_qdesign_quantize(k->a[j], S[2]);
+        }
+    }
+    q.brake_ticks = slosh_law_brake_ticks(law, &b, brake_lin, brake_rot);
+    if (q.brake_ticks > 0) {
+        q.brake_rho = (int32_t)nearbyint(ldexp((double)law->seg_sub / ((double)q.brake_ticks * 65536.0),
+                                               SLOSH_LAW_Q31_TAU));
+        q.brake_lin = slosh_qdesign_limits(brake_lin, &c->lin_fmt);
+        q.brake_rot = slosh_qdesign_limits(brake_rot, &c->rot_fmt);
+    }
+    q.knots = knots;
+    if ((st = slosh_law_q31_check(&q, L, G, NULL)) != SLOSH_OK) return st;
+    *out = q;
+    return SLOSH_OK;
+}
+
+void slosh_qdesign_law_sample_to_real(const slosh_ctrl_q31_config *c, const slosh_law_q31_sample *q,
+                                      slosh_law_sample *out)
+{
+    for (int j = 0; j < 4; ++j) {
+        const int *S = j < 3 ? c->lin_fmt.level_shift : c->rot_fmt.level_shift;
+        out->p[j] = ldexp((double)q->p[j], -S[0]);
+        out->v[j] = ldexp((double)q->v[j], -S[1]);
+        out->a[j] = ldexp((double)q->a[j], -S[2]);
+        out->j[j] = ldexp((double)q->j[j], -S[3]);
+        out->s[j] = j < 3 ? ldexp((double)q->s[j], -S[4]) : 0.0;
+    }
+}

@@ -4,6 +4,9 @@
 #include <stddef.h>
 
 #define SUB ((int64_t)1 << SLOSH_LAW_SUB_BITS)
+/* Unit roundoff of slosh_real and a floor for positions near 0. */
+#define LAW_EPS (sizeof(slosh_real) == sizeof(double) ? SLOSH_R(2.220446049250313e-16) : SLOSH_R(1.1920929e-7))
+#define LAW_TINY SLOSH_R(1e-30)
 
 /* Segment length [s]. */
 static slosh_real seg_len(const slosh_law *law)
@@ -25,7 +28,8 @@ typedef struct {
 static seg_data seg_of(const slosh_law_knot *k0, const slosh_law_knot *k1, int c, slosh_real h)
 {
     seg_data s;
-    s.d = k1->p[c] - k0->p[c];
+    (void)k1;
+    s.d = k0->d[c];
     s.v0 = h * k0->v[c];
     s.v1 = h * k1->v[c];
     s.a0 = h * h * k0->a[c];
@@ -69,6 +73,18 @@ slosh_status slosh_law_check(const slosh_law *law, slosh_law_bounds *b)
         for (int c = 0; c < 4; ++c)
             if (!slosh_isfinite(k[i].p[c]) || !slosh_isfinite(k[i].v[c]) || !slosh_isfinite(k[i].a[c]))
                 return SLOSH_E_NONFINITE;
+    for (int32_t i = 0; i <= law->n_seg; ++i)
+        for (int c = 0; c < 4; ++c) {
+            if (!slosh_isfinite(k[i].d[c])) return SLOSH_E_NONFINITE;
+            if (i == law->n_seg) {
+                if (k[i].d[c] != SLOSH_R(0)) return SLOSH_E_RANGE;
+                continue;
+            }
+            /* continuity: the increment leads to the next knot's position */
+            const slosh_real gap = slosh_fabs(k[i].p[c] + k[i].d[c] - k[i + 1].p[c]);
+            if (!(gap <= SLOSH_R(8) * LAW_EPS * (slosh_fabs(k[i].p[c]) + slosh_fabs(k[i + 1].p[c])) + LAW_TINY))
+                return SLOSH_E_RANGE;
+        }
     for (int c = 0; c < 4; ++c)
         if (k[0].v[c] != SLOSH_R(0) || k[0].a[c] != SLOSH_R(0) || k[law->n_seg].v[c] != SLOSH_R(0) ||
             k[law->n_seg].a[c] != SLOSH_R(0))
@@ -220,9 +236,8 @@ int slosh_law_player_active(const slosh_law_player *p) { return p != NULL && p->
 void slosh_law_player_brake(slosh_law_player *p)
 {
     if (!slosh_law_player_active(p) || p->brake_tick >= 0 || p->brake_ticks <= 0) return;
-    /* A brake that would reach beyond the end: the law stops sooner on its own. */
-    const int64_t travel = ((int64_t)p->brake_ticks * SUB) / 2;
-    if (slosh_law_end(p->law) - p->time <= travel) return;
+    /* A brake that lasts as long as the rest of the law: the law stops sooner on its own. */
+    if (slosh_law_end(p->law) - p->time <= (int64_t)p->brake_ticks * SUB) return;
     p->brake_start = p->time;
     p->brake_tick = 0;
 }

@@ -218,8 +218,7 @@ slosh_status slosh_law_q31_player_start(slosh_law_q31_player *p, const slosh_law
 void slosh_law_q31_player_brake(slosh_law_q31_player *p)
 {
     if (!slosh_law_q31_player_active(p) || p->brake_tick >= 0 || p->law->brake_ticks <= 0) return;
-    const int64_t travel = ((int64_t)p->law->brake_ticks * SUB) / 2;
-    if (slosh_law_q31_end(p->law) - p->time <= travel) return;
+    if (slosh_law_q31_end(p->law) - p->time <= (int64_t)p->law->brake_ticks * SUB) return;
     p->brake_start = p->time;
     p->brake_tick = 0;
 }

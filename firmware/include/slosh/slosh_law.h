@@ -35,10 +35,10 @@
  *   |a| <= A r^2 + V |r'| <= A + 1.875 V / T_b
  *   |j| <= J + 5.625 A / T_b + 5.774 V / T_b^2
  * so T_b is the shortest duration (whole ticks, at least 4 h) that keeps both
- * within the limits for translation and rotation; |v| <= V r never grows.
+ * within the limits for translation and rotation; |v| <= V r <= V.
  * If the law's acceleration bound equals the limit (no T_b exists) or the
- * brake would reach beyond the law's end, the law simply plays to its end,
- * which is within the limits and at rest sooner.
+ * brake would last as long as the rest of the law, the law simply plays to
+ * its end, which is within the limits and at rest no later.
  */
 #ifndef SLOSH_LAW_H
 #define SLOSH_LAW_H
@@ -56,11 +56,17 @@ extern "C" {
 #define SLOSH_LAW_MIN_SEG_SUB (1L << 16)       /* a segment spans 1 .. 256 ticks */
 #define SLOSH_LAW_MAX_SEG_SUB (1L << 24)
 
-/* One knot: x, y, z of the rotation centre [m], gamma [rad]; their first and second time derivatives. */
+/* One knot: x, y, z of the rotation centre [m], gamma [rad]; their first and
+ * second time derivatives; and the increment to the next knot, d = p_next - p,
+ * formed on the host in double precision (0 at the last knot). Segments use d,
+ * not the difference of two rounded positions: jerk and snap scale a position
+ * error by 60/h^3 and 360/h^4, which in single precision would cost
+ * metres per second cubed. */
 typedef struct {
     slosh_real p[4];
     slosh_real v[4];
     slosh_real a[4];
+    slosh_real d[4];
 } slosh_law_knot;
 
 typedef struct {
@@ -92,7 +98,9 @@ typedef struct {
  * SLOSH_E_RANGE (dt not positive, seg_sub outside 2^16..2^24, n_seg outside
  * 1..SLOSH_LAW_MAX_SEGMENTS), SLOSH_E_NONFINITE (a knot value or a bound not
  * finite), SLOSH_E_STATE (first or last knot not at rest: velocity and
- * acceleration exactly 0). b may be NULL; on error *b is unchanged.
+ * acceleration exactly 0), SLOSH_E_RANGE also for a discontinuous table
+ * (|p + d - p_next| above 8 ulp of the positions, or d of the last knot not 0).
+ * b may be NULL; on error *b is unchanged.
  */
 slosh_status slosh_law_check(const slosh_law *law, slosh_law_bounds *b);
 

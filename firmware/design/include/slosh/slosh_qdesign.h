@@ -19,6 +19,8 @@
 #include "slosh/slosh_estimator.h"
 #include "slosh/slosh_estimator_q31.h"
 #include "slosh/slosh_fir_q31.h"
+#include "slosh/slosh_law.h"
+#include "slosh/slosh_law_q31.h"
 #include "slosh/slosh_tilt_q31.h"
 
 #ifdef __cplusplus
@@ -119,6 +121,25 @@ void slosh_qdesign_setpoint(const slosh_setpoint *sp, const slosh_ctrl_q31_confi
  * the formats of the designed configuration c; rot from the quaternion. */
 void slosh_qdesign_output_to_real(const slosh_ctrl_q31_config *c, const slosh_ctrl_q31_output *q,
                                   slosh_ctrl_output *out);
+
+/*
+ * The fixed-point twin of a (double) law table for a designed tick c: knot
+ * positions in fine units (level 0 << SLOSH_LAW_Q31_FINE), velocities and
+ * accelerations in levels 1 and 2 of each FIR, the segment multipliers
+ * (slosh_law_q31.h) as 32-bit mantissas with shifts, and the brake designed
+ * by slosh_law_brake_ticks for the law's bounds under brake_lin/brake_rot
+ * (in the designed formats too, so the tick can refuse the table when its
+ * active limits are lower). knots holds capacity entries (n_seg + 1 needed).
+ * Errors: SLOSH_E_NULL, those of slosh_law_check, SLOSH_E_RANGE (too few
+ * knots, a value or multiplier the formats do not hold).
+ */
+slosh_status slosh_qdesign_law(const slosh_law *law, const slosh_ctrl_q31_config *c, const slosh_limits *brake_lin,
+                               const slosh_limits *brake_rot, slosh_law_q31 *out, slosh_law_q31_knot *knots,
+                               size_t capacity);
+
+/* A fixed law sample (levels of c's formats) in SI units. */
+void slosh_qdesign_law_sample_to_real(const slosh_ctrl_q31_config *c, const slosh_law_q31_sample *q,
+                                      slosh_law_sample *out);
 
 /* round(v 2^shift) saturated to int32 (NaN gives 0): conversion of FIR samples. */
 int32_t slosh_qdesign_quantize(double v, int shift);
