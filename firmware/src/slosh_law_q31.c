@@ -8,7 +8,7 @@
 #define SUB ((int64_t)1 << SLOSH_LAW_SUB_BITS)
 #define TQ SLOSH_LAW_Q31_TAU
 #define ONE ((int64_t)1 << TQ)
-#define SEG_MAX ((int64_t)1 << 30) /* |D|, |V|, |A| per segment, fine units */
+#define SEG_MAX ((int64_t)1 << 35) /* |D|, |V|, |A| per segment, fine units: every product below 2^63 */
 
 /* round(x t / 2^28) for |x| < 2^48 and 0 <= |t| <= 2^29: t split in 14-bit halves. */
 static int64_t mulq(int64_t x, int32_t t)

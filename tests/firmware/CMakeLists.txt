@@ -6,7 +6,8 @@ foreach(t test_params test_mode_oracles test_mode_physics test_heights test_esti
 endforeach()
 # The type-free session logic, against the type-free library alone.
 slosh_add_gtest(test_session_link slosh_fw_common)
-foreach(t test_fx test_fir_q31 test_planner_q31 test_tilt_q31 test_ctrl_q31 test_ctrl_limits test_session_q31)
+foreach(t test_fx test_fir_q31 test_planner_q31 test_tilt_q31 test_ctrl_q31 test_ctrl_limits test_session_q31
+          test_law_q31)
   slosh_add_gtest(${t} slosh_fw_design)
 endforeach()
 # The law player in the double and in the float build (one source, two programs).

@@ -13,7 +13,7 @@
  *   rate       r, q1, q2, q3 of slosh_law.h in Q28
  * A segment is evaluated in fine units: V = h v and A = h^2 a by
  * slosh_fx_mul64 with (hv_mul, hv_shift) and (hha_mul, hha_shift); twice the
- * Hermite coefficients as int64 (|D|, |V|, |A| < 2^30 fine units per segment,
+ * Hermite coefficients as int64 (|D|, |V|, |A| < 2^35 fine units per segment,
  * checked at load, keep every Horner product below 2^63: tau multiplies by
  * halves of 14 bits, products rounded half up); the k-th tau-derivative is
  * taken to level k by slosh_fx_mul64 with (out_mul[k-1], out_shift[k-1])
@@ -76,7 +76,7 @@ typedef struct {
 
 /* As slosh_law_check, for the tick's formats (lin_shift, rot_shift: levels
  * 0..4 and 0..3): also SLOSH_E_RANGE for other formats, a multiplier shift
- * outside 0..62, a segment increment beyond 2^30 fine units, brake_rho outside
+ * outside 0..62, a segment increment beyond 2^35 fine units, brake_rho outside
  * (0, 2^26] with brake_ticks > 0. Bounds rounded outwards. */
 slosh_status slosh_law_q31_check(const slosh_law_q31 *law, const int lin_shift[5], const int rot_shift[4],
                                  slosh_law_q31_bounds *b);
