@@ -34,6 +34,7 @@ add_library(slosh_host_lib STATIC
   lib/lcm_relay.cpp
   lib/sim_report.cpp
   lib/sim_plots.cpp
+  lib/law_table.cpp
   lib/line_scenario.cpp
   lib/ctrl_runner.cpp
   lib/commanded_motion.cpp

@@ -48,7 +48,7 @@ build_lcm() {
   local gen=build/fuzz/lcm_gen
   mkdir -p "$gen/lcmtypes"
   lcm-gen -c --c-cpath "$gen" --c-hpath "$gen/lcmtypes" --cinclude lcmtypes lcm_types/*.lcm
-  clang "${flags[@]}" -std=c11 -I"$gen" -Isim/nodes tests/fuzz/fuzz_lcm_messages.c sim/nodes/msg_check.c \
+  clang "${flags[@]}" -std=c11 -I"$gen" -Isim/nodes -Ifirmware/include tests/fuzz/fuzz_lcm_messages.c sim/nodes/msg_check.c \
     "$gen"/slosh_*.c -llcm -lm -o build/fuzz/fuzz_lcm_messages
 }
 

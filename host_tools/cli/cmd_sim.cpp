@@ -12,6 +12,7 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "json.hpp"
+#include "law_table.hpp"
 #include "lcm_relay.hpp"
 #include "motion_csv.hpp"
 #include "sim_report.hpp"
@@ -24,7 +25,7 @@
 namespace slosh {
 
 const char *const kSimHelp =
-    "usage: slosh sim [--scenario line|planar|3d] [--row 1..4] [--build float|double|fixed] [--tilt on|off]\n"
+    "usage: slosh sim [--scenario line|planar|3d|law --law DIR] [--row 1..4] [--build float|double|fixed] [--tilt on|off]\n"
     "                 [--pivot-at-pendulum] [--containers N --spacing D] [--plant pmsd|pmd|pen]\n"
     "                 [--batch K] [--realtime] [--fault NAME@TICK] --out-dir DIR\n"
     "\n"
@@ -36,6 +37,9 @@ const char *const kSimHelp =
     "container), in lockstep (the simulator owns the clock). Scenarios: the tilt paper's\n"
     "experiments: line (0.5 m with a 180 deg turn), planar, 3d; --row picks the table row\n"
     "(1 the fastest, default; the fixed build's formats hold line rows 2-4, 3d rows 2-4).\n"
+    "--scenario law --law DIR plays a plan of `slosh plan` (DIR/law.csv, DIR/plan.json; one\n"
+    "container at the tray origin): the controller's law player runs it from the first tick,\n"
+    "uncompensated, and the plant judges it.\n"
     "Writes DIR/run.lcmlog (every message, simulation times), DIR/scenario.json,\n"
     "DIR/summary.json, DIR/summary.md, and DIR/*.csv + plots (as `slosh log`).\n"
     "--render renders the log (slosh-render: DIR/render/ frames, contact sheet, camera.csv)\n"
@@ -96,7 +100,17 @@ SimRunInfo run_once(const SimScenario &s, const std::string &build, const std::s
     write_file_atomic(scen, json_text(sim_scenario_json(s)));
     const size_t at = fault.find('@');
     const std::string fault_name = fault.substr(0, at), fault_tick = at == std::string::npos ? "" : fault.substr(at + 1);
-    ChildProcess ctrl({prog.ctrl, "--url", relay.url(), "--start-timeout-s", "30"}, dir.file("ctrl.log"));
+    std::vector<std::string> ctrl_args = {prog.ctrl, "--url", relay.url(), "--start-timeout-s", "30"};
+    if (!s.law.empty()) {
+        // The law's knot table for the controller (the planner's law.csv as the player's table).
+        const std::string table = dir.file("law.bin");
+        std::ofstream out(table, std::ios::binary);
+        write_law_binary(out, law_table_from_csv(s.law));
+        out.close();
+        if (!out) throw std::runtime_error("sim: cannot write the law table");
+        ctrl_args.insert(ctrl_args.end(), {"--law", table, "--law-tick", "1"});
+    }
+    ChildProcess ctrl(ctrl_args, dir.file("ctrl.log"));
     std::vector<std::string> sim_args = {prog.sim, "--url", relay.url(), "--scenario", scen, "--report", report, "--log", log};
     if (fault_name == "ctrl-freeze") {
         sim_args.insert(sim_args.end(), {"--freeze-ctrl-pid", std::to_string(ctrl.pid()), "--freeze-at-tick", fault_tick});
@@ -219,12 +233,13 @@ int run_experiments(const std::string &build, int batch, const std::string &out_
 int cmd_sim(const std::vector<std::string> &argv)
 {
     CommandLine cl(kSimHelp);
-    std::string scenario_name = "line", build = "float", tilt = "on", out_dir, plant = "pmsd", fault;
+    std::string scenario_name = "line", build = "float", tilt = "on", out_dir, plant = "pmsd", fault, law_dir;
     bool pivot = false, realtime = false, render = false;
     int containers = 1, batch = 1, row = 1;
     double spacing = 0.15;
     cl.text("scenario", scenario_name, "NAME");
     cl.integer("row", row, 1, 4, "ROW");
+    cl.text("law", law_dir, "DIR");
     cl.text("build", build, "BUILD");
     cl.text("tilt", tilt, "on|off");
     cl.flag("pivot-at-pendulum", pivot);
@@ -244,8 +259,9 @@ int cmd_sim(const std::vector<std::string> &argv)
     if (tilt != "on" && tilt != "off") throw UsageError("--tilt must be on or off");
     if (plant != "pmsd" && plant != "pmd" && plant != "pen") throw UsageError("--plant must be pmsd, pmd or pen");
     if (!(spacing >= 0.0 && spacing <= 1.0)) throw UsageError("--spacing must be in 0..1 m");
-    if (scenario_name != "line" && scenario_name != "planar" && scenario_name != "3d")
-        throw UsageError("--scenario must be line, planar or 3d");
+    if (scenario_name != "line" && scenario_name != "planar" && scenario_name != "3d" && scenario_name != "law")
+        throw UsageError("--scenario must be line, planar, 3d or law");
+    if ((scenario_name == "law") != !law_dir.empty()) throw UsageError("--scenario law and --law DIR go together");
     if (pivot && tilt == "off") throw UsageError("--pivot-at-pendulum needs --tilt on");
     std::string fault_name;
     long fault_tick = -1;
@@ -259,7 +275,7 @@ int cmd_sim(const std::vector<std::string> &argv)
         fault = fault_name + "@" + std::to_string(fault_tick);
     }
 
-    SimScenario s = tilt_paper_sim_scenario(scenario_name, tilt == "on", pivot, row);
+    SimScenario s = scenario_name == "law" ? law_sim_scenario(law_dir) : tilt_paper_sim_scenario(scenario_name, tilt == "on", pivot, row);
     s.containers = containers;
     s.spacing = spacing;
     s.plant_model = plant;

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "law_table.hpp"
+#include "motion_csv.hpp"
+#include "slosh/slosh_law.h"
 #include "tilt_experiments.hpp"
 
 namespace slosh {
@@ -102,6 +105,64 @@ SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool piv
                      " (paths line, planar, 3d; rows 1..4)");
 }
 
+SimScenario law_sim_scenario(const std::string &plan_dir)
+{
+    const std::string plan_path = plan_dir + "/plan.json", law_path = plan_dir + "/law.csv";
+    const Json plan = parse_json(read_text_file(plan_path), plan_path);
+    const Json &pr = member(plan, "problem", plan_path);
+    const std::string pn = plan_path + ": problem";
+    if (number(pr, "containers", pn) != 1) throw InputError(pn + ": the simulation plays plans for one container");
+    double off[2];
+    read_vec(pr, "tray_offset", pn, off, 2);
+    if (off[0] != 0 || off[1] != 0) throw InputError(pn + ": the simulation plays plans with the container at the tray origin");
+    const LawTable t = law_table_from_csv(law_path);
+    std::vector<slosh_law_knot> knots(t.knots.size());
+    for (size_t k = 0; k < knots.size(); ++k)
+        for (int i = 0; i < 4; ++i) {
+            knots[k].p[i] = t.knots[k][static_cast<size_t>(i)];
+            knots[k].v[i] = t.knots[k][static_cast<size_t>(4 + i)];
+            knots[k].a[i] = t.knots[k][static_cast<size_t>(8 + i)];
+            knots[k].d[i] = t.knots[k][static_cast<size_t>(12 + i)];
+        }
+    const slosh_law law = {t.dt, t.seg_ticks << 16, static_cast<int32_t>(knots.size() - 1), knots.data()};
+    slosh_law_bounds b;
+    if (slosh_law_check(&law, &b) != SLOSH_OK) throw InputError(law_path + ": not a playable law (discontinuous or out of range)");
+    SimScenario s;
+    s.name = "law";
+    s.law = law_path;
+    slosh_container c;
+    slosh_container_water(&c, number(pr, "radius", pn), number(pr, "fill_height", pn));
+    slosh_ctrl_config_default(&s.ctrl, &c);
+    s.ctrl.dt = t.dt;
+    s.ctrl.centre_at_pendulum = 0;
+    s.ctrl.centre_height = 0;
+    s.ctrl.lin_order = 3;
+    auto wider = [](double v, double floor) { return std::max(1.05 * v, floor); };
+    s.ctrl.lin = {wider(b.vel[0], 0.05), wider(b.acc[0], 0.1), wider(b.jerk[0], 1.0), 0};
+    s.ctrl.rot = {wider(b.vel[1], 0.05), wider(b.acc[1], 0.1), wider(b.jerk[1], 1.0), 0};
+    for (int i = 0; i < 3; ++i) {
+        s.ctrl.initial_position[i] = t.knots[0][static_cast<size_t>(i)];
+        s.ctrl.workspace_min[i] = std::min(s.ctrl.workspace_min[i], b.lo[i] - 0.05);
+        s.ctrl.workspace_max[i] = std::max(s.ctrl.workspace_max[i], b.hi[i] + 0.05);
+    }
+    s.ctrl.initial_gamma = t.knots[0][3];
+    s.ctrl.gamma_max = std::max(s.ctrl.gamma_max, 1.05 * std::max(std::fabs(b.lo[3]), std::fabs(b.hi[3])));
+    s.ctrl.zero_mode_periods = 0;
+    // Tick 0: tilt compensation off at rest (the planner plans upright
+    // containers); the law starts on tick 1 (the controller node's --law-tick).
+    TimedSetpoint tilt_off{};
+    tilt_off.tick = 0;
+    for (int i = 0; i < 3; ++i) tilt_off.sp.target[i] = s.ctrl.initial_position[i];
+    tilt_off.sp.gamma = s.ctrl.initial_gamma;
+    tilt_off.sp.lin = s.ctrl.lin;
+    tilt_off.sp.rot = s.ctrl.rot;
+    tilt_off.sp.tilt = 0;
+    s.setpoints.push_back(tilt_off);
+    // The box of the law, centred on the arm's reach.
+    for (int i = 0; i < 3; ++i) s.workspace_origin[i] = kSimWorkspaceCentre[i] - 0.5 * (b.lo[i] + b.hi[i]);
+    return s;
+}
+
 std::vector<std::array<double, 3>> sim_container_offsets(const SimScenario &s)
 {
     std::vector<std::array<double, 3>> o;
@@ -154,7 +215,8 @@ Json sim_scenario_json(const SimScenario &s)
                 {"workspace_origin", vec(s.workspace_origin, 3)},
                 {"servo_bandwidth_hz", json_number(s.servo_bandwidth_hz, "servo_bandwidth_hz", 17)},
                 {"servo_delay_ticks", s.servo_delay_ticks},
-                {"servo_accel_time", json_number(s.servo_accel_time, "servo_accel_time", 17)}};
+                {"servo_accel_time", json_number(s.servo_accel_time, "servo_accel_time", 17)},
+                {"law", s.law}};
 }
 
 SimScenario sim_scenario_from_json(const Json &j, const std::string &name)
@@ -226,6 +288,9 @@ SimScenario sim_scenario_from_json(const Json &j, const std::string &name)
     s.servo_accel_time = number(j, "servo_accel_time", name);
     if (!(s.servo_accel_time >= 0.01 && s.servo_accel_time <= 2))
         throw InputError(name + ": \"servo_accel_time\" must be in 0.01..2 s");
+    const Json &law = member(j, "law", name);
+    if (!law.is_string()) throw InputError(name + ": \"law\" is not a string");
+    s.law = law.get<std::string>();
     return s;
 }
 

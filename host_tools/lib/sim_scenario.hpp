@@ -32,12 +32,21 @@ struct SimScenario {
     double servo_bandwidth_hz = 10.0;   // joint position loops (natural frequency)
     int servo_delay_ticks = 3;          // transport delay of the joint commands
     double servo_accel_time = 0.1;      // s from rest to the published joint speed at the acceleration limit
+    std::string law;                    // a planner law.csv the controller plays from tick 1 (empty: none)
 };
 
 // The tilt paper's experiment `path` (line, planar, 3d) in table row `row`
 // (1..4, fastest first) as a run, compensated about the pendulum mass (tilt on, pivot at pendulum),
 // about the base centre (tilt on, pivot off) or uncompensated (tilt off).
 SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool pivot_at_pendulum, int row = 1);
+
+// A planned law (a `slosh plan` folder: law.csv and plan.json) as a run: the
+// controller turns tilt compensation off at rest on tick 0 and plays the law
+// from tick 1, uncompensated (the planner plans
+// upright containers), its limits and workspace just wider than the law's
+// bounds. The plan's container is used; a plan for several containers or
+// with a tray offset is refused (InputError), as is a law that does not fit.
+SimScenario law_sim_scenario(const std::string &plan_dir);
 
 // Where the arm reaches a 0.5 x 0.5 x 0.3 m box with the tray level at any
 // rotation about the vertical (robot base frame) [m].

@@ -3,13 +3,13 @@
 #   slosh-ctrl-node-double / -float / -fixed   the controller tick of one build (C)
 add_library(slosh_sim_node_common STATIC node_common.c msg_check.c)
 target_include_directories(slosh_sim_node_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(slosh_sim_node_common PUBLIC slosh_lcm_c m)
+target_link_libraries(slosh_sim_node_common PUBLIC slosh_lcm_c slosh_fw_common m)
 target_compile_options(slosh_sim_node_common PRIVATE -Wall -Wextra)
 
 # One controller node per build, from the same sources (the node logic is a
 # library per build, so the double one can also run in-process over memq).
 function(slosh_add_ctrl_node build fw)
-  add_library(slosh_ctrl_node_${build} STATIC ctrl_node.c)
+  add_library(slosh_ctrl_node_${build} STATIC ctrl_node.c law_file.c)
   target_link_libraries(slosh_ctrl_node_${build} PUBLIC slosh_sim_node_common ${fw})
   target_compile_options(slosh_ctrl_node_${build} PRIVATE -Wall -Wextra)
   add_executable(slosh-ctrl-node-${build} ctrl_node_main.c)

@@ -64,7 +64,7 @@ void memq(slosh::SimScenario s, int batch)
 {
     s.batch = batch;
     lcm_t *lcm = slosh_node_lcm_create("memq://", nullptr, 0);
-    slosh_ctrl_node *node = slosh_ctrl_node_create(lcm, 5.0);
+    slosh_ctrl_node *node = slosh_ctrl_node_create(lcm, 5.0, nullptr, 0);
     const slosh::sim::SimReport r = slosh::sim::run_arm_sim(lcm, nullptr, s, slosh::sim::SimNodeOptions(),
                                                             [&] { slosh_ctrl_node_idle(node, slosh_node_now()); });
     std::printf("memq, one process, batch %3d: %8.0f ticks/s   (%ld ticks, %s)\n", batch, r.ticks_per_second, r.ticks,

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "law_file.h"
 #include "msg_check.h"
 #include "node_common.h"
 #include "slosh/slosh_ctrl.h"
@@ -72,6 +73,14 @@ struct slosh_ctrl_node {
     long long ticks, rejected, setpoints_rejected;
     long lost_ticks, rest_ticks;
     slosh_ctrl_output_batch_t batch; /* large: kept off the stack */
+    const char *law_path;      /* a planned law to play from tick law_tick, or NULL */
+    long long law_tick;
+    slosh_law_knot *law_knots; /* the build's table (the fixed one designed from the double one) */
+    slosh_law law;
+#ifdef SLOSH_NODE_FIXED
+    slosh_law_q31_knot *law_q31_knots;
+    slosh_law_q31 law_q31;
+#endif
     slosh_ctrl_config_t_subscription_t *sub_config;
     slosh_setpoint_t_subscription_t *sub_setpoint;
     slosh_step_t_subscription_t *sub_step;
@@ -239,12 +248,15 @@ static void to_message(const slosh_ctrl_node *n, int64_t tick, const slosh_ctrl_
     m->session_action = (int32_t)action;
 }
 
+static void start_law(slosh_ctrl_node *n);
+
 /* One tick at n->next_tick: the queued setpoint of this tick if any (valid
  * frame), a plain tick when `framed` (the step itself is the frame), or a
  * tick without a frame (silence). */
 static void run_tick(slosh_ctrl_node *n, int framed, slosh_ctrl_output_t *m)
 {
     const int64_t tick = n->next_tick;
+    if (n->law_path != NULL && tick == n->law_tick) start_law(n);
     const slosh_setpoint_t *queued = NULL;
     for (int i = 0; i < n->queued; ++i)
         if (n->queue[i].tick == tick) queued = &n->queue[i];
@@ -267,6 +279,64 @@ static void run_tick(slosh_ctrl_node *n, int framed, slosh_ctrl_output_t *m)
     to_message(n, tick, &out, st, action, m);
     ++n->ticks;
     ++n->next_tick;
+}
+
+/* ---- a planned law -------------------------------------------------------- */
+
+/* Reads the law file and builds the build's table (checked when it starts). */
+static slosh_status load_law(slosh_ctrl_node *n)
+{
+    slosh_law_file f;
+    char why[128];
+    if (slosh_law_file_read(n->law_path, &f, why, sizeof why) != 0) {
+        fprintf(stderr, "slosh-ctrl-node: %s: %s\n", n->law_path, why);
+        return SLOSH_E_RANGE;
+    }
+    const size_t count = (size_t)f.n_seg + 1u;
+    free(n->law_knots);
+    n->law_knots = calloc(count, sizeof *n->law_knots);
+    if (n->law_knots == NULL) {
+        slosh_law_file_free(&f);
+        return SLOSH_E_RANGE;
+    }
+    for (size_t k = 0; k < count; ++k)
+        for (int i = 0; i < 4; ++i) {
+            n->law_knots[k].p[i] = (slosh_real)f.knots[16 * k + (size_t)i];
+            n->law_knots[k].v[i] = (slosh_real)f.knots[16 * k + 4 + (size_t)i];
+            n->law_knots[k].a[i] = (slosh_real)f.knots[16 * k + 8 + (size_t)i];
+            n->law_knots[k].d[i] = (slosh_real)f.knots[16 * k + 12 + (size_t)i];
+        }
+    n->law = (slosh_law){(slosh_real)f.dt, f.seg_sub, f.n_seg, n->law_knots};
+    slosh_law_file_free(&f);
+    slosh_status st;
+#ifdef SLOSH_NODE_FIXED
+    free(n->law_q31_knots);
+    n->law_q31_knots = calloc(count, sizeof *n->law_q31_knots);
+    if (n->law_q31_knots == NULL) return SLOSH_E_RANGE;
+    if ((st = slosh_qdesign_law(&n->law, &n->qcfg, &n->cfg.lin, &n->cfg.rot, &n->law_q31, n->law_q31_knots, count)) !=
+        SLOSH_OK)
+        fprintf(stderr, "slosh-ctrl-node: the law does not fit the fixed formats: %s\n", slosh_status_str(st));
+#else
+    st = slosh_law_check(&n->law, NULL);
+    if (st != SLOSH_OK) fprintf(stderr, "slosh-ctrl-node: the law table is refused: %s\n", slosh_status_str(st));
+#endif
+    return st;
+}
+
+/* Starts the loaded law before the tick at n->law_tick (at rest: the
+ * controller refuses it otherwise, which is reported and counted). */
+static void start_law(slosh_ctrl_node *n)
+{
+#ifdef SLOSH_NODE_FIXED
+    const slosh_status st = slosh_ctrl_q31_play_law(&n->ctrl, &n->law_q31);
+#else
+    const slosh_status st = slosh_ctrl_play_law(&n->ctrl, &n->law);
+#endif
+    if (st != SLOSH_OK) {
+        ++n->setpoints_rejected;
+        fprintf(stderr, "slosh-ctrl-node: the controller refused the law at tick %lld: %s\n", (long long)n->next_tick,
+                slosh_status_str(st));
+    }
 }
 
 /* ---- configuration ------------------------------------------------------- */
@@ -333,6 +403,7 @@ static slosh_status configure(slosh_ctrl_node *n, const slosh_ctrl_config_t *m)
         if ((st = slosh_estimator_init(&x->est, &params, &pmd, c->dt, &rest)) != SLOSH_OK) return st;
 #endif
     }
+    if (n->law_path != NULL && (st = load_law(n)) != SLOSH_OK) return st;
     slosh_session_link_init(&n->link, (unsigned long)m->timeout_ticks);
     n->run_id = m->run_id;
     n->next_tick = 0;
@@ -462,13 +533,15 @@ static void brake_to_rest(slosh_ctrl_node *n)
 
 /* ---- life cycle ----------------------------------------------------------- */
 
-slosh_ctrl_node *slosh_ctrl_node_create(lcm_t *lcm, double silence_s)
+slosh_ctrl_node *slosh_ctrl_node_create(lcm_t *lcm, double silence_s, const char *law_path, long long law_tick)
 {
     if (lcm == NULL || !(silence_s > 0)) return NULL;
     slosh_ctrl_node *n = calloc(1, sizeof *n);
     if (n == NULL) return NULL;
     n->lcm = lcm;
     n->silence_s = silence_s;
+    n->law_path = law_path;
+    n->law_tick = law_tick;
     n->state = SLOSH_NODE_HELLO;
     n->dt = 1e-3;
     n->last_hello = -1e9;
@@ -488,6 +561,10 @@ void slosh_ctrl_node_destroy(slosh_ctrl_node *n)
     if (n->sub_config) slosh_ctrl_config_t_unsubscribe(n->lcm, n->sub_config);
     if (n->sub_setpoint) slosh_setpoint_t_unsubscribe(n->lcm, n->sub_setpoint);
     if (n->sub_step) slosh_step_t_unsubscribe(n->lcm, n->sub_step);
+    free(n->law_knots);
+#ifdef SLOSH_NODE_FIXED
+    free(n->law_q31_knots);
+#endif
     free(n);
 }
 

@@ -31,8 +31,12 @@ extern "C" {
 
 typedef struct slosh_ctrl_node slosh_ctrl_node;
 
-/* Subscribes on lcm; NULL if out of memory. silence_s > 0. */
-slosh_ctrl_node *slosh_ctrl_node_create(lcm_t *lcm, double silence_s);
+/* Subscribes on lcm; NULL if out of memory. silence_s > 0. law_path (may be
+ * NULL): a planned law's table (law_file.h), loaded at configuration (a table
+ * that does not fit refuses the configuration) and played from tick law_tick
+ * (the controller must be at rest then; a refusal is counted as a refused
+ * setpoint). */
+slosh_ctrl_node *slosh_ctrl_node_create(lcm_t *lcm, double silence_s, const char *law_path, long long law_tick);
 void slosh_ctrl_node_destroy(slosh_ctrl_node *n);
 
 /* Work not driven by a message: the periodic hello, silence detection and the

@@ -12,7 +12,7 @@ static const char *kBuildName[] = {"double", "float", "fixed"};
 static void usage(FILE *f, const char *prog)
 {
     fprintf(f,
-            "usage: %s --url tcpq://127.0.0.1:PORT [--silence-ms MS] [--start-timeout-s S]\n"
+            "usage: %s --url tcpq://127.0.0.1:PORT [--law FILE [--law-tick N]] [--silence-ms MS] [--start-timeout-s S]\n"
             "\n"
             "The controller tick (%s build) behind LCM, driven in lockstep by slosh-arm-sim\n"
             "(started by `slosh sim`). It waits for a configuration, then runs one tick per\n"
@@ -21,6 +21,8 @@ static void usage(FILE *f, const char *prog)
             "\n"
             "  --url URL            tcpq://127.0.0.1:PORT (LCM relay), memq:// or file://PATH;\n"
             "                       never the multicast default\n"
+            "  --law FILE           a planned law's knot table (written by slosh sim --scenario law):\n"
+            "                       the controller plays it from tick N (default 0; at rest)\n"
             "  --silence-ms MS      simulator silence that counts as lost (1..60000, default 500)\n"
             "  --start-timeout-s S  give up without a configuration after S s (default 30)\n"
             "\n"
@@ -40,8 +42,8 @@ static int parse_number(const char *text, double lo, double hi, double *out)
 
 int main(int argc, char **argv)
 {
-    const char *url = NULL;
-    double silence_ms = 500, start_timeout = 30;
+    const char *url = NULL, *law = NULL;
+    double silence_ms = 500, start_timeout = 30, law_tick = 0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -55,6 +57,13 @@ int main(int argc, char **argv)
         const char *v = argv[++i];
         if (strcmp(a, "--url") == 0) {
             url = v;
+        } else if (strcmp(a, "--law") == 0) {
+            law = v;
+        } else if (strcmp(a, "--law-tick") == 0) {
+            if (!parse_number(v, 0, 1e8, &law_tick) || law_tick != (double)(long long)law_tick) {
+                fprintf(stderr, "%s: --law-tick must be an integer in 0..1e8\n", argv[0]);
+                return 2;
+            }
         } else if (strcmp(a, "--silence-ms") == 0) {
             if (!parse_number(v, 1, 60000, &silence_ms)) {
                 fprintf(stderr, "%s: --silence-ms must be a number in 1..60000\n", argv[0]);
@@ -80,7 +89,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s: %s: %s\n", argv[0], url, why);
         return 5;
     }
-    slosh_ctrl_node *node = slosh_ctrl_node_create(lcm, silence_ms * 1e-3);
+    slosh_ctrl_node *node = slosh_ctrl_node_create(lcm, silence_ms * 1e-3, law, (long long)law_tick);
     if (node == NULL) {
         fprintf(stderr, "%s: out of memory\n", argv[0]);
         lcm_destroy(lcm);

@@ -4,6 +4,8 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "slosh/slosh_ctrl_flags.h"
+
 static int all_finite(const double *v, size_t n)
 {
     for (size_t i = 0; i < n; ++i)
@@ -106,7 +108,7 @@ const char *slosh_msg_check_ctrl_output(const slosh_ctrl_output_t *m)
     if (!unit_quat(m->quat)) return "quaternion not unit";
     if (m->n_containers < 1 || m->n_containers > SLOSH_MSG_MAX_CONTAINERS) return "n_containers out of range";
     if (m->session_action < 0 || m->session_action > 2) return "session_action out of range";
-    if (m->flags < 0 || m->flags >= 64) return "unknown flags";
+    if (m->flags < 0 || ((unsigned)m->flags & ~(unsigned)SLOSH_CTRL_ALL_FLAGS) != 0) return "unknown flags";
     return NULL;
 }
 

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -192,6 +193,57 @@ TEST_F(SimE2e, LogTablesAndDamagedLogs)
     EXPECT_EQ(run_log(root + "/junk.lcmlog", root + "/j"), 2);
     EXPECT_NE(::access((root + "/c/heights.csv").c_str(), F_OK), 0);
     EXPECT_NE(::access((root + "/j/heights.csv").c_str(), F_OK), 0);
+}
+
+// A planned law (slosh plan) played by the controller's law player in the
+// simulation: the commanded rotation centre follows the plan's law.csv to
+// 1 um (float build), the controller's prediction equals the planner's own
+// PMD N = 3 verification (the same model on the same motion) to 0.05 mm, and
+// the plant (PMSD N = 5 at the actual arm motion) stays within 1.5 mm of it.
+TEST_F(SimE2e, PlannedLawPlayedAndJudged)
+{
+    const std::string root = out_root();
+    const std::string plan = "\"" SLOSH_CLI_PATH "\" plan --path line --length 0.3 --radius 0.049 --height 0.078 "
+                             "--eta-max 0.02 --model pmd --jerk-weight 1e-4 --out-dir \"" + root + "/plan\" > \"" + root + "/plan.out\" 2>&1";
+    ASSERT_EQ(std::system(plan.c_str()), 0) << text_of(root + "/plan.out");
+    ASSERT_EQ(run_sim("--scenario law --law \"" + root + "/plan\" --build float", root + "/s"), 0) << text_of(root + "/s.out");
+    const auto s = summary(root + "/s");
+    std::ifstream pj(root + "/plan/plan.json");
+    const auto p = nlohmann::json::parse(pj);
+    const double verified = p["containers"][0]["verified_peak"].get<double>();
+    const double predicted = s["containers"][0]["predicted_peak_m"].get<double>();
+    const double plant = s["containers"][0]["plant_peak_m"].get<double>();
+    EXPECT_NEAR(predicted, verified, 5e-5);
+    EXPECT_NEAR(plant, predicted, 1.5e-3);
+    // The law's samples (law.csv row k at t = k dt) against the commanded centre of tick k.
+    std::vector<double> law_x;
+    {
+        std::ifstream f(root + "/plan/law.csv");
+        std::string line;
+        std::getline(f, line);
+        while (std::getline(f, line)) law_x.push_back(std::stod(line.substr(line.find(',', line.find(',', line.find(',', line.find(',', line.find(',') + 1) + 1) + 1) + 1) + 1)));
+    }
+    ASSERT_GT(law_x.size(), 500u);
+    double worst = 0;
+    long compared = 0;
+    for (const auto &e : decoded_events(root + "/s/run.lcmlog")) {
+        if (e.first != "SLOSH_CTRL_OUTPUT") continue;
+        auto be = [&](size_t off) {
+            uint64_t v = 0;
+            for (size_t i = 0; i < 8; ++i) v = (v << 8) | static_cast<uint8_t>(e.second[off + i]);
+            return v;
+        };
+        const long tick = static_cast<long>(be(16));
+        const uint64_t bits = be(24 + 19 * 8);  // centre[0]: after position, velocity, acceleration (3 each), quat (4), omega, domega (3 each)
+        double x;
+        std::memcpy(&x, &bits, sizeof x);
+        if (tick >= 1 && tick < static_cast<long>(law_x.size())) {
+            worst = std::max(worst, std::fabs(x - law_x[static_cast<size_t>(tick)]));
+            ++compared;
+        }
+    }
+    EXPECT_GT(compared, 500);
+    EXPECT_LT(worst, 1e-6) << "worst |centre - law| " << worst << " m over " << compared << " ticks";
 }
 
 TEST_F(SimE2e, BadInputIsRefused)

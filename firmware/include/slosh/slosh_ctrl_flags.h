@@ -16,4 +16,9 @@ enum {
     SLOSH_CTRL_LAW = 1u << 6              /* this tick's motion came from a precomputed law (slosh_law.h), not the planners */
 };
 
+/* Every flag above: a received flag word with another bit is corrupt. */
+#define SLOSH_CTRL_ALL_FLAGS                                                                                     \
+    (SLOSH_CTRL_MOVING | SLOSH_CTRL_REJECTED | SLOSH_CTRL_TILT_SATURATED | SLOSH_CTRL_ESTIMATOR_FAULT |         \
+     SLOSH_CTRL_TILT_PENDING | SLOSH_CTRL_HEIGHT_RANGE | SLOSH_CTRL_LAW)
+
 #endif /* SLOSH_CTRL_FLAGS_H */
