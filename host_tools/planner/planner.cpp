@@ -158,7 +158,11 @@ const char *algorithm_name(Algorithm a)
     return a == Algorithm::AuglagLbfgs ? "auglag-lbfgs" : (a == Algorithm::Slsqp ? "slsqp" : "mma");
 }
 
-PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
+namespace {
+
+// One multi-start solve with the heights constrained at the grid samples to
+// eta_grid (and the residual to res_grid).
+PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
 {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t n_shapes = opt.multi_start ? sizeof kShapes / sizeof kShapes[0] : 1;
@@ -194,6 +198,50 @@ PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, co
     return best;
 }
 
+}  // namespace
+
+PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
+{
+    // The grid constrains the heights at its samples only (about 8 ms apart) and
+    // integrates with that step: the planning model re-simulated at the dense
+    // rate may peak a little higher between them. Each round measures that
+    // excess and solves again with the grid limits scaled by it (heights scale
+    // about linearly with the grid limit near the optimum), until the dense
+    // re-simulation keeps eta_plan and residual_plan.
+    double eta_grid = eta_plan, res_grid = residual_plan, seconds = 0;
+    int evals = 0;
+    const std::vector<int> which = constrained_containers(spec);
+    for (int round = 0;; ++round) {
+        PlanResult r = solve_grid(spec, eta_grid, res_grid, opt);
+        seconds += r.solve_seconds;
+        evals += r.evaluations;
+        const PlanProblem p(spec, eta_grid, res_grid, r.steps);
+        const PlanProblem::Dense d = p.simulate(r.x.data(), static_cast<int>(std::ceil(r.t_end * opt.verify_rate)));
+        double peak = 0, res = 0;
+        for (int i : which) {
+            const auto &e = d.eta[static_cast<size_t>(i)];
+            peak = std::max(peak, *std::max_element(e.begin(), e.end()));
+            res = std::max(res, d.residual[static_cast<size_t>(i)]);
+        }
+        r.eta_plan = eta_plan;
+        r.residual_plan = residual_plan;
+        r.eta_grid = eta_grid;
+        r.residual_grid = res_grid;
+        r.dense_peak = peak;
+        r.dense_residual = res;
+        r.dense_rounds = round;
+        r.dense_ok = peak <= eta_plan && res <= residual_plan;
+        if (r.dense_ok || round >= opt.max_dense_rounds) {
+            r.solve_seconds = seconds;
+            r.evaluations = evals;
+            return r;
+        }
+        // The excess measured, and 0.02 % of the limit to spare.
+        if (peak > eta_plan) eta_grid *= (eta_plan / peak) * (1.0 - 2e-4);
+        if (res > residual_plan) res_grid *= (residual_plan / res) * (1.0 - 2e-4);
+    }
+}
+
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
 {
     const double eta_lim = spec.eta_max, res_lim = spec.residual_fraction * spec.eta_max;
@@ -204,7 +252,7 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
         PlanResult r = solve(spec, eta_plan, res_plan, opt);
         seconds += r.solve_seconds;
         evals += r.evaluations;
-        const PlanProblem p(spec, eta_plan, res_plan, r.steps);
+        const PlanProblem p(spec, r.eta_grid, r.residual_grid, r.steps);
         const std::vector<Verified> v = verify(p, r.x.data(), opt.verify_rate);
         const int dense = static_cast<int>(std::ceil(r.t_end * opt.verify_rate));
         const PlanProblem::Dense d = p.simulate(r.x.data(), dense);
@@ -232,7 +280,7 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
                                                   1.05 * (c.verified_residual - res_lim) - 0.002 * res_lim);
             r.containers.push_back(c);
         }
-        r.verified = worst_peak <= 1.0 && worst_res <= 1.0;
+        r.verified = r.dense_ok && worst_peak <= 1.0 && worst_res <= 1.0;
         round_t.push_back(r.t_end);
         round_peak.push_back(worst_peak * eta_lim);
         if (r.verified || round >= opt.max_tightenings) {

@@ -29,6 +29,7 @@ struct SolveOptions {
     int max_evals = 3000;
     double step_seconds = 0.008;  // planning grid: steps of about this length at the start duration
     int max_tightenings = 6;
+    int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
     bool multi_start = true;  // all initial laws, else the quintic only
     double verify_rate = 1000.0;
 };
@@ -59,6 +60,13 @@ struct PlanResult {
     int evaluations = 0;       // objective evaluations, all solves
     int steps = 0;             // planning grid
     double eta_plan = 0, residual_plan = 0;  // the planning limits of the final solve [m]
+    // What the grid samples were held to so that the planning model re-simulated
+    // at verify_rate keeps eta_plan and residual_plan (solve()), and what that
+    // dense re-simulation gives (worst constrained container) [m].
+    double eta_grid = 0, residual_grid = 0;
+    double dense_peak = 0, dense_residual = 0;
+    int dense_rounds = 0;   // re-solves the dense check asked for
+    bool dense_ok = false;  // dense_peak <= eta_plan and dense_residual <= residual_plan
     int tightenings = 0;
     std::vector<double> tightening_factors;  // eta_plan / eta_lim after each
     std::vector<double> round_t_end, round_peak;  // t_end and worst verified peak [m] of every solve
@@ -70,7 +78,8 @@ struct PlanResult {
 
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt = SolveOptions());
 
-// One solve at fixed planning limits (no verification): used by plan() and the tests.
+// One solve at fixed planning limits, kept by the planning model re-simulated at
+// opt.verify_rate (no nonlinear verification): used by plan() and the tests.
 PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt);
 
 }  // namespace planner

@@ -75,6 +75,11 @@ Json plan_json(const PlanSpec &spec, const SolveOptions &opt, const PlanResult &
     solver["grid_steps"] = r.steps;
     solver["eta_plan"] = json_number(r.eta_plan, "eta_plan");
     solver["residual_plan"] = json_number(r.residual_plan, "residual_plan");
+    solver["eta_grid"] = json_number(r.eta_grid, "eta_grid");
+    solver["residual_grid"] = json_number(r.residual_grid, "residual_grid");
+    solver["dense_peak"] = json_number(r.dense_peak, "dense_peak");
+    solver["dense_residual"] = json_number(r.dense_residual, "dense_residual");
+    solver["dense_rounds"] = r.dense_rounds;
     solver["tightenings"] = r.tightenings;
     Json f = Json::array();
     for (double v : r.tightening_factors) f.push_back(json_number(v, "tightening_factors"));

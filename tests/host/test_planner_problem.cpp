@@ -5,6 +5,7 @@
 // against its closed form, and the path derivatives against differences.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -267,4 +268,33 @@ TEST(PlannerSolve, ReturnedPlansHoldUnderTheNonlinearVerifier)
             EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << plan_model_name(model) << " container " << i + 1;
         }
     }
+}
+
+// The thesis' semicircle benchmark (Lp, k = 1e-3, eta_lim 30 mm): the grid
+// constrains the heights every ~8 ms only, so the returned law is re-simulated
+// here at 4 kHz (4x the planner's own dense check, so peaks between its 1 ms
+// samples count too). The 4 kHz RK4 solution is within 2.5e-7 m of the tight
+// Dormand-Prince reference (LpModelMatchesAnIndependentIntegration), the
+// tolerance granted.
+TEST(PlannerSolve, DenseResimulationKeepsTheLimit)
+{
+    PlanSpec spec;
+    spec.path = Path::arch(0.4, kPi / 2);
+    spec.eta_max = 0.030;
+    spec.jerk_weight = 1e-3;
+    const PlanResult r = solve(spec, spec.eta_max, 0.2 * spec.eta_max, SolveOptions());
+    ASSERT_TRUE(r.dense_ok);
+    const PlanProblem p(spec, spec.eta_max, 0.2 * spec.eta_max, r.steps);
+    const PlanProblem::Dense d = p.simulate(r.x.data(), static_cast<int>(std::ceil(r.t_end * 4000)));
+    const double peak = *std::max_element(d.eta[0].begin(), d.eta[0].end());
+    EXPECT_LE(peak, spec.eta_max + 2.5e-7);
+    EXPECT_LE(d.residual[0], 0.2 * spec.eta_max + 2.5e-7);
+    // The limit is active: the optimum sits on it, not far below.
+    EXPECT_GT(peak, 0.999 * spec.eta_max);
+    // And plan() returns the same guarantee for its planning limit.
+    const PlanResult v = plan(spec);
+    ASSERT_TRUE(v.verified);
+    const PlanProblem q(spec, v.eta_plan, v.residual_plan, v.steps);
+    const PlanProblem::Dense e = q.simulate(v.x.data(), static_cast<int>(std::ceil(v.t_end * 4000)));
+    EXPECT_LE(*std::max_element(e.eta[0].begin(), e.eta[0].end()), v.eta_plan + 2.5e-7);
 }
