@@ -94,14 +94,13 @@ const char *result_name(nlopt::result r)
     }
 }
 
-StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, const SolveOptions &opt,
-                      std::vector<double> &x)
+// One local solve from x (in: the start, out: the end, or the start if the end is infeasible).
+StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions &opt, std::vector<double> &x)
 {
     StartReport r;
-    r.shape = shape.name;
-    r.t_start = t_start;
+    r.shape = name;
+    r.t_start = x[0];
     const unsigned n = static_cast<unsigned>(p.n_params());
-    x = p.fit(shape.fn, t_start);
     const std::vector<double> x0 = x;
     std::vector<double> lb(n, 0.0), ub(n, 1.0);
     lb[0] = kMinDuration;
@@ -151,6 +150,13 @@ StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, 
     return r;
 }
 
+StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, const SolveOptions &opt,
+                      std::vector<double> &x)
+{
+    x = p.fit(shape.fn, t_start);
+    return run_from(p, shape.name, opt, x);
+}
+
 }  // namespace
 
 const char *algorithm_name(Algorithm a)
@@ -161,8 +167,10 @@ const char *algorithm_name(Algorithm a)
 namespace {
 
 // One multi-start solve with the heights constrained at the grid samples to
-// eta_grid (and the residual to res_grid).
-PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
+// eta_plan (and the residual to residual_plan); `warm`, if given, is one more
+// start (a law of an earlier solve).
+PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
+                      const std::vector<double> *warm = nullptr)
 {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t n_shapes = opt.multi_start ? sizeof kShapes / sizeof kShapes[0] : 1;
@@ -187,6 +195,16 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
         }
         best.starts.push_back(r);
     }
+    if (warm && static_cast<int>(warm->size()) == p.n_params()) {
+        std::vector<double> x = *warm;
+        StartReport r = run_from(p, "previous solve", opt, x);
+        best.evaluations += r.evaluations;
+        if (r.feasible && r.cost < best.cost) {
+            best.cost = r.cost;
+            best.x = x;
+        }
+        best.starts.push_back(r);
+    }
     if (best.x.empty()) throw PlanInfeasible("no start led to a feasible law (limits too tight for the solver)");
     best.control = p.control_points(best.x.data());
     best.t_end = best.x[0];
@@ -198,9 +216,9 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     return best;
 }
 
-}  // namespace
 
-PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
+PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
+                      const std::vector<double> *warm)
 {
     // The grid constrains the heights at its samples only (about 8 ms apart) and
     // integrates with that step: the planning model re-simulated at the dense
@@ -211,8 +229,12 @@ PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, co
     double eta_grid = eta_plan, res_grid = residual_plan, seconds = 0;
     int evals = 0;
     const std::vector<int> which = constrained_containers(spec);
+    PlanResult prev;
     for (int round = 0;; ++round) {
-        PlanResult r = solve_grid(spec, eta_grid, res_grid, opt);
+        PlanResult r;
+        // After a dense round the previous law is one more start (the same local optimum,
+        // moved by the small tightening).
+        r = solve_grid(spec, eta_grid, res_grid, opt, round == 0 ? warm : &prev.x);
         seconds += r.solve_seconds;
         evals += r.evaluations;
         const PlanProblem p(spec, eta_grid, res_grid, r.steps);
@@ -237,9 +259,17 @@ PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, co
             return r;
         }
         // The excess measured, and 0.02 % of the limit to spare.
+        prev = r;
         if (peak > eta_plan) eta_grid *= (eta_plan / peak) * (1.0 - 2e-4);
         if (res > residual_plan) res_grid *= (residual_plan / res) * (1.0 - 2e-4);
     }
+}
+
+}  // namespace
+
+PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
+{
+    return solve_from(spec, eta_plan, residual_plan, opt, nullptr);
 }
 
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
@@ -249,7 +279,9 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
     int evals = 0;
     std::vector<double> factors, round_t, round_peak;
     for (int round = 0;; ++round) {
-        PlanResult r = solve(spec, eta_plan, res_plan, opt);
+        // All starts again after a tightening: starting from the last law as well was tried and
+        // changes which local optimum wins, better on some benchmarks, worse on others.
+        PlanResult r = solve_from(spec, eta_plan, res_plan, opt, nullptr);
         seconds += r.solve_seconds;
         evals += r.evaluations;
         const PlanProblem p(spec, r.eta_grid, r.residual_grid, r.steps);
