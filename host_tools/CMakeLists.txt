@@ -55,6 +55,7 @@ add_library(slosh_planner_lib STATIC
   planner/planner_verify.cpp
   planner/planner.cpp
   planner/planner_output.cpp
+  planner/planner_volumes.cpp
   planner/robot_constraint.cpp
 )
 target_include_directories(slosh_planner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/planner)

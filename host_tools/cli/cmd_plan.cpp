@@ -10,14 +10,15 @@
 #include "planner.hpp"
 #include "planner_output.hpp"
 #include "planner_verify.hpp"
+#include "planner_volumes.hpp"
 #include "robot_constraint.hpp"
 #include "text_escape.hpp"
 
 namespace slosh {
 
 const char *const kPlanHelp =
-    "usage: slosh plan --path line|arch|bspline [--length L --direction x|y|z|X,Y,Z]\n"
-    "                  [--arch-radius r --arch-gamma DEG] [--bspline FILE.json]\n"
+    "usage: slosh plan --path line|arch|bspline|way-volumes [--length L --direction x|y|z|X,Y,Z]\n"
+    "                  [--arch-radius r --arch-gamma DEG] [--bspline FILE.json] [--way-volumes FILE]\n"
     "                  [--radius R --height H] --eta-max ETA [--model lp|pmd] [--jerk-weight K]\n"
     "                  [--jerk-max U] [--containers N --spacing IC --constrain all|ec|ic-ec\n"
     "                  --theta0-deg A --theta-end-deg B --tray-offset DX,DY]\n"
@@ -30,6 +31,12 @@ const char *const kPlanHelp =
     "  --path arch     semicircle of radius r (diameter 2r on x from the origin), its plane turned\n"
     "                  by --arch-gamma degrees about x (90: vertical)\n"
     "  --path bspline  {\"degree\": 3..7, \"control_points\": [[x,y,z],...], \"knots\": [...] optional}\n"
+    "  --path way-volumes  the path is free: from start to end through the spheres (radius rho, optional\n"
+    "                  z bounds; rho 0: a waypoint) of --way-volumes FILE, JSON {\"start\": [x,y,z],\n"
+    "                  \"end\": [x,y,z], \"volumes\": [{\"centre\": [x,y,z], \"radius\": rho, \"z_min\": z,\n"
+    "                  \"z_max\": z, \"s\": s}], \"z_min\", \"z_max\", \"path_points\"} or CSV with the header\n"
+    "                  kind,x,y,z,radius,z_min,z_max,s (kinds start, end, volume, point, bounds);\n"
+    "                  also writes DIR/path.json (the path found, a --bspline file)\n"
     "  --model         lp: linearised mode 1 + forced-vortex term (thesis L_p, default);\n"
     "                  pmd: the nonlinear paraboloidal mass-damper, --pmd-modes N (default 3)\n"
     "  --containers N  in a row on the tray's x' axis at --spacing [m], centred on O' (+ --tray-offset);\n"
@@ -82,6 +89,8 @@ int cmd_plan(const std::vector<std::string> &argv)
     const CLI::Option *o_ar = cl.number("arch-radius", arch_radius, "r", true);
     const CLI::Option *o_ag = cl.number("arch-gamma", arch_gamma, "DEG", false);
     const CLI::Option *o_bs = cl.text("bspline", bspline, "FILE");
+    std::string way_file;
+    const CLI::Option *o_wv = cl.text("way-volumes", way_file, "FILE");
     const CLI::Option *o_eta = cl.number("eta-max", eta_max, "ETA", true, "required");
     cl.text("model", model, "lp|pmd");
     const CLI::Option *o_modes = cl.integer("pmd-modes", pmd_modes, 1, 5, "N");
@@ -135,8 +144,12 @@ int cmd_plan(const std::vector<std::string> &argv)
     else throw UsageError("--algorithm: auglag-lbfgs, slsqp or mma, got '" + printable(algorithm) + "'");
     opt.multi_start = !single;
 
-    const bool line = path_kind == "line", arch = path_kind == "arch", spline = path_kind == "bspline";
-    if (!line && !arch && !spline) throw UsageError("--path: line, arch or bspline, got '" + printable(path_kind) + "'");
+    const bool line = path_kind == "line", arch = path_kind == "arch", spline = path_kind == "bspline",
+               volumes = path_kind == "way-volumes";
+    if (!line && !arch && !spline && !volumes)
+        throw UsageError("--path: line, arch, bspline or way-volumes, got '" + printable(path_kind) + "'");
+    if (given(o_wv) != volumes) throw UsageError("--path way-volumes needs --way-volumes FILE (and only it)");
+    if (volumes && given(o_robot)) throw UsageError("--robot does not go with --path way-volumes (the path is free)");
     if ((given(o_len) || given(o_dir)) && !line) throw UsageError("--length and --direction go with --path line");
     if ((given(o_ar) || given(o_ag)) && !arch) throw UsageError("--arch-radius and --arch-gamma go with --path arch");
     if (given(o_bs) != spline) throw UsageError("--path bspline needs --bspline FILE (and only it)");
@@ -146,10 +159,17 @@ int cmd_plan(const std::vector<std::string> &argv)
         check_file_name("--bspline", bspline);
         txn.input(bspline);
     }
+    WayProblem way;
+    if (volumes) {
+        check_file_name("--way-volumes", way_file);
+        txn.input(way_file);
+        way = read_way_volumes(way_file);
+        check_way_problem(way);  // infeasible geometry: exit 2 before any solve
+    }
     try {
         if (line) spec.path = Path::line(length, parse_direction(direction));
         else if (arch) spec.path = Path::arch(arch_radius, arch_gamma * kDeg);
-        else spec.path = read_spline_file(bspline);
+        else if (spline) spec.path = read_spline_file(bspline);
     } catch (const PathError &e) {
         throw UsageError(std::string("--path ") + path_kind + ": " + e.what());
     }
@@ -177,7 +197,12 @@ int cmd_plan(const std::vector<std::string> &argv)
     } else if (given(o_rorg)) {
         throw UsageError("--robot-origin goes with --robot");
     }
-    const PlanResult r = plan(spec, opt);
+    WayResult wr;
+    if (volumes) {
+        wr = plan_way_volumes(spec, way, opt);
+        spec.path = wr.path;
+    }
+    const PlanResult r = volumes ? wr.plan : plan(spec, opt);
     if (!r.verified) {
         double worst = 0;
         for (const auto &c : r.containers) worst = std::fmax(worst, c.verified_peak);
@@ -201,6 +226,28 @@ int cmd_plan(const std::vector<std::string> &argv)
         jr["worst_speed_joint"] = speeds.worst_joint + 1;
         report["robot"] = jr;
     }
+    if (volumes) {
+        Json jw, ctrl = Json::array(), vols = Json::array();
+        for (const Vec3 &c : wr.control)
+            ctrl.push_back({json_number(c[0], "control_points"), json_number(c[1], "control_points"),
+                            json_number(c[2], "control_points")});
+        for (size_t j = 0; j < way.volumes.size(); ++j)
+            vols.push_back({{"s", json_number(wr.s[j], "s")},
+                            {"radius", json_number(way.volumes[j].radius, "radius")},
+                            {"distance", json_number(wr.distance[j], "distance")}});
+        jw["file"] = printable(way_file);
+        jw["volumes"] = vols;
+        jw["starting_path_cost"] = json_number(wr.initial_cost, "starting_path_cost");
+        jw["found_path_cost"] = json_number(wr.final_cost, "found_path_cost");
+        jw["kept_starting_path"] = wr.kept_start;
+        jw["path_search_evaluations"] = wr.outer_evaluations;
+        jw["path_search_seconds"] = json_number(wr.outer_seconds, "path_search_seconds", 4);
+        report["way_volumes"] = jw;
+        Json path;
+        path["degree"] = 3;
+        path["control_points"] = ctrl;
+        txn.stream("path.json", dir + "path.json") << json_text(path);
+    }
     txn.stream("plan.json", dir + "plan.json") << json_text(report);
     write_law_csv(txn.stream("law.csv", dir + "law.csv"), p, r.x.data(), rate);
     for (int i = 0; i < containers; ++i) {
@@ -212,6 +259,11 @@ int cmd_plan(const std::vector<std::string> &argv)
 
     std::printf("path: %s; %d container(s), model %s, eta_lim %.2f mm, k = %g\n", spec.path.describe().c_str(),
                 containers, plan_model_name(spec.model), eta_max * 1e3, jerk_weight);
+    if (volumes)
+        std::printf("way-volumes: path search %d evaluations, %.2f s; law cost %.4f on the path found, %.4f on the "
+                    "starting path%s\n",
+                    wr.outer_evaluations, wr.outer_seconds, wr.final_cost, wr.initial_cost,
+                    wr.kept_start ? " (kept: it verified faster)" : "");
     std::printf("t_end = %.4f s, cost = %.4f, solve %.3f s, %d evaluations, %s, grid %d steps\n", r.t_end, r.cost,
                 r.solve_seconds, r.evaluations, algorithm_name(opt.algorithm), r.steps);
     if (r.tightenings > 0)
@@ -230,8 +282,8 @@ int cmd_plan(const std::vector<std::string> &argv)
     if (given(o_robot))
         std::printf("smart-six: joint %d at %.1f %% of its speed limit, position margin %.3f rad\n",
                     speeds.worst_joint + 1, 100.0 * speeds.worst_ratio, arm.min_position_margin);
-    std::printf("wrote %s (plan.json, law.csv, container_1..%d.csv%s)\n", printable(out_dir).c_str(), containers,
-                plot ? ", heights.png" : "");
+    std::printf("wrote %s (plan.json, law.csv, container_1..%d.csv%s%s)\n", printable(out_dir).c_str(), containers,
+                volumes ? ", path.json" : "", plot ? ", heights.png" : "");
     return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "estimate_run.hpp"
 #include "json.hpp"
 #include "motion_csv.hpp"
+#include "planner_path.hpp"
 
 namespace fs = std::filesystem;
 using namespace slosh;
@@ -137,4 +139,48 @@ TEST(PlannerCli, BadInputExitsWithTwoAndWritesNothing)
         EXPECT_EQ(run(args), 2) << c[1] << " " << c.back() << ": " << slurp(dir() + "/stderr");
         EXPECT_FALSE(fs::exists(out)) << c[1] << " " << c.back();
     }
+}
+
+// Way-volume files: bad files and geometry no path meets exit with 2, write
+// nothing, and say which volume; a good file plans, writes path.json, and the
+// path found passes within the sphere (checked here on the written control
+// points by the spline reader).
+TEST(PlannerCli, WayVolumeFiles)
+{
+    const std::string good = dir() + "/wv.csv", high = dir() + "/wv_high.json", junk = dir() + "/wv_junk.csv";
+    std::ofstream(good) << "kind,x,y,z,radius,z_min,z_max,s\nstart,0,0,0,,,,\nvolume,0.2,0,0.15,0.05,,,\n"
+                           "end,0.4,0,0,,,,\n";
+    std::ofstream(high) << R"({"start": [0,0,0], "end": [0.4,0,0],
+                              "volumes": [{"centre": [0.2,0,0.15], "radius": 0.05, "z_min": 0.25}]})";
+    std::ofstream(junk) << "kind,x,y,z,radius,z_min,z_max,s\nstart,0,0,0,,,,\nvolume,0.2,0,up,0.05,,,\nend,0.4,0,0,,,,\n";
+    const std::vector<std::string> base = {"plan", "--radius", "0.049", "--height", "0.08", "--eta-max", "0.02",
+                                           "--path", "way-volumes"};
+    int n = 0;
+    for (const std::string &f : {high, junk, dir() + "/wv_missing.json"}) {
+        const std::string out = dir() + "/wv_bad_" + std::to_string(n++);
+        std::vector<std::string> args = base;
+        args.insert(args.end(), {"--way-volumes", f, "--out-dir", out});
+        EXPECT_EQ(run(args), 2) << f << ": " << slurp(dir() + "/stderr");
+        EXPECT_FALSE(fs::exists(out)) << f;
+    }
+    {
+        std::vector<std::string> args = base;
+        args.insert(args.end(), {"--way-volumes", high, "--out-dir", dir() + "/wv_bad_msg"});
+        run(args);
+        EXPECT_NE(slurp(dir() + "/stderr").find("way-volume 1"), std::string::npos) << slurp(dir() + "/stderr");
+    }
+    const std::string out = dir() + "/wv_ok";
+    std::vector<std::string> args = base;
+    args.insert(args.end(), {"--way-volumes", good, "--out-dir", out});
+    ASSERT_EQ(run(args), 0) << slurp(dir() + "/stderr");
+    const Json path = parse_json(slurp(out + "/path.json"), "path.json");
+    const Json plan = parse_json(slurp(out + "/plan.json"), "plan.json");
+    const double s = plan["way_volumes"]["volumes"][0]["s"].get<double>();
+    EXPECT_NEAR(s, 0.5, 1e-12);  // chord fraction of a centre equidistant from both ends
+    const planner::Vec3 r = planner::parse_spline_json(slurp(out + "/path.json"), "path.json").at(s).r;
+    const double d = std::sqrt((r[0] - 0.2) * (r[0] - 0.2) + r[1] * r[1] + (r[2] - 0.15) * (r[2] - 0.15));
+    EXPECT_LE(d, 0.05 + 1e-6);
+    EXPECT_NEAR(d, plan["way_volumes"]["volumes"][0]["distance"].get<double>(), 1e-6);
+    EXPECT_EQ(path["control_points"].size(), 5u);
+    EXPECT_TRUE(fs::exists(out + "/law.csv"));
 }

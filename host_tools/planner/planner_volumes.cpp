@@ -1,0 +1,453 @@
+// planner_volumes.cpp - way-volume files, their feasibility and the nested
+// path / law solve (see header).
+#include "planner_volumes.hpp"
+
+#include <nlopt.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "json.hpp"
+#include "motion_csv.hpp"
+#include "planner_bspline.hpp"
+
+namespace slosh {
+namespace planner {
+namespace {
+
+constexpr int kPathDegree = 3;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kGeomTol = 1e-6;  // [m] a volume constraint counts as met within this
+
+std::string num(double v)
+{
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return b;
+}
+
+std::string vol_name(size_t j) { return "way-volume " + std::to_string(j + 1); }
+
+Vec3 json_point(const Json &doc, const char *key, const std::string &name)
+{
+    if (!doc.contains(key) || !doc[key].is_array() || doc[key].size() != 3)
+        throw JsonError(name + ": " + key + " must be [x, y, z]");
+    Vec3 v;
+    for (size_t i = 0; i < 3; ++i) {
+        if (!doc[key][i].is_number()) throw JsonError(name + ": " + key + " coordinates must be numbers");
+        v[i] = doc[key][i].get<double>();
+    }
+    return v;
+}
+
+double json_optional(const Json &doc, const char *key, double fallback, const std::string &name)
+{
+    if (!doc.contains(key)) return fallback;
+    if (!doc[key].is_number()) throw JsonError(name + ": " + key + " must be a number");
+    return doc[key].get<double>();
+}
+
+std::vector<std::string> split_csv(const std::string &line)
+{
+    std::vector<std::string> out;
+    std::string cell;
+    std::stringstream ss(line);
+    while (std::getline(ss, cell, ',')) {
+        const size_t a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+        out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+    }
+    if (!line.empty() && line.back() == ',') out.push_back("");
+    return out;
+}
+
+double csv_number(const std::string &cell, double fallback, const std::string &where)
+{
+    if (cell.empty()) {
+        if (std::isnan(fallback)) throw InputError(where + ": a number is required");
+        return fallback;
+    }
+    char *end = nullptr;
+    const double v = std::strtod(cell.c_str(), &end);
+    if (end == cell.c_str() || *end != '\0') throw InputError(where + ": '" + cell + "' is not a number");
+    return v;
+}
+
+// Basis row of the path at s (control points n).
+std::vector<double> basis(const std::vector<double> &knots, int n, double s)
+{
+    return bspline_rows(knots, kPathDegree, n, s, 0)[0];
+}
+
+}  // namespace
+
+WayProblem parse_way_volumes_json(const std::string &text, const std::string &name)
+{
+    const Json doc = parse_json(text, name);
+    if (!doc.is_object()) throw JsonError(name + ": a way-volume file is a JSON object");
+    WayProblem w;
+    w.start = json_point(doc, "start", name);
+    w.end = json_point(doc, "end", name);
+    w.z_min = json_optional(doc, "z_min", -kInf, name);
+    w.z_max = json_optional(doc, "z_max", kInf, name);
+    const double pp = json_optional(doc, "path_points", 0, name);
+    if (pp != std::floor(pp) || pp < 0 || pp > 60) throw JsonError(name + ": path_points must be an integer 0..60");
+    w.path_points = static_cast<int>(pp);
+    if (!doc.contains("volumes") || !doc["volumes"].is_array())
+        throw JsonError(name + ": volumes must be an array of {\"centre\": [x, y, z], \"radius\": rho, ...}");
+    for (const auto &v : doc["volumes"]) {
+        if (!v.is_object()) throw JsonError(name + ": each volume is an object");
+        WayVolume o;
+        o.centre = json_point(v, "centre", name);
+        o.radius = json_optional(v, "radius", 0.0, name);
+        o.z_min = json_optional(v, "z_min", -kInf, name);
+        o.z_max = json_optional(v, "z_max", kInf, name);
+        o.s = json_optional(v, "s", std::numeric_limits<double>::quiet_NaN(), name);
+        w.volumes.push_back(o);
+        if (w.volumes.size() > 50) throw JsonError(name + ": at most 50 volumes");
+    }
+    return w;
+}
+
+WayProblem parse_way_volumes_csv(const std::string &text, const std::string &name)
+{
+    std::stringstream in(text);
+    std::string line;
+    int row = 0;
+    bool header = false, has_start = false, has_end = false, has_bounds = false;
+    WayProblem w;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    while (std::getline(in, line)) {
+        ++row;
+        if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+        const std::vector<std::string> c = split_csv(line);
+        const std::string where = name + " line " + std::to_string(row);
+        if (!header) {
+            const std::vector<std::string> want = {"kind", "x", "y", "z", "radius", "z_min", "z_max", "s"};
+            if (c != want) throw InputError(name + ": the header must be kind,x,y,z,radius,z_min,z_max,s");
+            header = true;
+            continue;
+        }
+        if (c.size() != 8) throw InputError(where + ": 8 cells expected, got " + std::to_string(c.size()));
+        const std::string &k = c[0];
+        if (k == "bounds") {
+            if (has_bounds) throw InputError(where + ": a second bounds row");
+            has_bounds = true;
+            w.z_min = csv_number(c[5], -kInf, where);
+            w.z_max = csv_number(c[6], kInf, where);
+            continue;
+        }
+        Vec3 p{csv_number(c[1], nan, where), csv_number(c[2], nan, where), csv_number(c[3], nan, where)};
+        if (k == "start" || k == "end") {
+            bool &seen = k == "start" ? has_start : has_end;
+            if (seen) throw InputError(where + ": a second " + k + " row");
+            seen = true;
+            (k == "start" ? w.start : w.end) = p;
+        } else if (k == "volume" || k == "point") {
+            WayVolume v;
+            v.centre = p;
+            v.radius = csv_number(c[4], k == "point" ? 0.0 : nan, where);
+            if (k == "point" && v.radius != 0) throw InputError(where + ": a point has radius 0 (or none)");
+            v.z_min = csv_number(c[5], -kInf, where);
+            v.z_max = csv_number(c[6], kInf, where);
+            v.s = csv_number(c[7], kInf, where);
+            if (v.s == kInf) v.s = nan;
+            w.volumes.push_back(v);
+            if (w.volumes.size() > 50) throw InputError(name + ": at most 50 volumes");
+        } else {
+            throw InputError(where + ": kind must be start, end, volume, point or bounds, got '" + k + "'");
+        }
+    }
+    if (!header) throw InputError(name + ": empty (the header kind,x,y,z,radius,z_min,z_max,s is missing)");
+    if (!has_start || !has_end) throw InputError(name + ": one start row and one end row are required");
+    return w;
+}
+
+WayProblem read_way_volumes(const std::string &file)
+{
+    const std::string text = read_text_file(file);
+    const bool json = file.size() >= 5 && file.compare(file.size() - 5, 5, ".json") == 0;
+    return json ? parse_way_volumes_json(text, file) : parse_way_volumes_csv(text, file);
+}
+
+std::vector<double> check_way_problem(const WayProblem &w)
+{
+    auto finite3 = [](const Vec3 &v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); };
+    if (!finite3(w.start) || !finite3(w.end)) throw InputError("way-volumes: start and end must be finite");
+    if (w.volumes.empty()) throw InputError("way-volumes: at least one volume or waypoint");
+    if (std::isnan(w.z_min) || std::isnan(w.z_max) || w.z_min == kInf || w.z_max == -kInf)
+        throw InputError("way-volumes: the path's z bounds must be numbers");
+    if (!(w.z_min <= w.z_max))
+        throw PlanInfeasible("way-volumes: the path's z bounds are empty (z_min " + num(w.z_min) + " > z_max " +
+                             num(w.z_max) + ")");
+    for (const Vec3 *p : {&w.start, &w.end})
+        if (!((*p)[2] >= w.z_min && (*p)[2] <= w.z_max))
+            throw PlanInfeasible(std::string("way-volumes: the ") + (p == &w.start ? "start" : "end") +
+                                 " lies outside the path's z bounds");
+    const size_t n = w.volumes.size();
+    const bool given = !std::isnan(w.volumes[0].s);
+    std::vector<double> s(n);
+    for (size_t j = 0; j < n; ++j) {
+        const WayVolume &v = w.volumes[j];
+        if (!finite3(v.centre) || !std::isfinite(v.radius) || !(v.radius >= 0))
+            throw InputError(vol_name(j) + ": the centre must be finite and the radius >= 0");
+        if (std::isnan(v.z_min) || std::isnan(v.z_max)) throw InputError(vol_name(j) + ": z bounds must be numbers");
+        if (std::isnan(v.s) == given) throw InputError("way-volumes: give s for every volume or for none");
+        // The z range the volume leaves: the sphere's, its own bounds and the path's.
+        const double lo = std::max({v.centre[2] - v.radius, v.z_min, w.z_min});
+        const double hi = std::min({v.centre[2] + v.radius, v.z_max, w.z_max});
+        if (!(lo <= hi))
+            throw PlanInfeasible(vol_name(j) + " cannot be reached: its sphere (centre z " + num(v.centre[2]) +
+                                 " m, radius " + num(v.radius) + " m) and the z bounds [" +
+                                 num(std::max(v.z_min, w.z_min)) + ", " + num(std::min(v.z_max, w.z_max)) +
+                                 "] m have no point in common");
+        s[j] = v.s;
+    }
+    if (given) {
+        for (size_t j = 0; j < n; ++j)
+            if (!(s[j] > 0 && s[j] < 1 && (j == 0 || s[j] > s[j - 1])))
+                throw PlanInfeasible("way-volumes: s must increase strictly inside (0, 1); " + vol_name(j) +
+                                     " has s = " + num(s[j]));
+    } else {
+        std::vector<double> len(n + 1);
+        Vec3 prev = w.start;
+        double total = 0;
+        for (size_t j = 0; j <= n; ++j) {
+            const Vec3 &p = j < n ? w.volumes[j].centre : w.end;
+            total += std::sqrt((p[0] - prev[0]) * (p[0] - prev[0]) + (p[1] - prev[1]) * (p[1] - prev[1]) +
+                               (p[2] - prev[2]) * (p[2] - prev[2]));
+            len[j] = total;
+            prev = p;
+        }
+        if (!(total >= 1e-3)) throw PlanInfeasible("way-volumes: start, volumes and end lie within 1 mm of each other");
+        for (size_t j = 0; j < n; ++j) {
+            s[j] = len[j] / total;
+            if (!(s[j] > 1e-3 && s[j] < 1 - 1e-3 && (j == 0 || s[j] > s[j - 1] + 1e-3)))
+                throw PlanInfeasible(vol_name(j) + ": its centre coincides with the start, the end or the previous "
+                                     "centre; give s in the file");
+        }
+    }
+    const int np = w.path_points ? w.path_points : static_cast<int>(n) + 4;
+    if (np < static_cast<int>(n) + 3 || np < 5)
+        throw InputError("way-volumes: path_points must be at least the volumes + 3 (and 5)");
+    return s;
+}
+
+namespace {
+
+struct Outer {
+    const PlanSpec *spec;
+    const WayProblem *w;
+    const std::vector<double> *s;
+    const std::vector<double> *knots;
+    int np;
+    SolveOptions inner;
+    int evals = 0;
+};
+
+std::vector<Vec3> controls(const Outer &o, const double *x)
+{
+    std::vector<Vec3> c(static_cast<size_t>(o.np));
+    c.front() = o.w->start;
+    c.back() = o.w->end;
+    for (int j = 1; j + 1 < o.np; ++j)
+        for (size_t i = 0; i < 3; ++i) c[static_cast<size_t>(j)][i] = x[3 * (j - 1) + static_cast<int>(i)];
+    return c;
+}
+
+Vec3 point_at(const Outer &o, const std::vector<Vec3> &c, double s)
+{
+    const std::vector<double> b = basis(*o.knots, o.np, s);
+    Vec3 r{0, 0, 0};
+    for (size_t j = 0; j < c.size(); ++j)
+        for (size_t i = 0; i < 3; ++i) r[i] += b[j] * c[j][i];
+    return r;
+}
+
+double outer_cost(unsigned, const double *x, double *, void *data)
+{
+    Outer &o = *static_cast<Outer *>(data);
+    ++o.evals;
+    double f = 1e3;  // a path no law can be planned on (degenerate, or limits never met)
+    try {
+        PlanSpec s = *o.spec;
+        s.path = Path::spline(kPathDegree, controls(o, x));
+        f = solve(s, s.eta_max, s.residual_fraction * s.eta_max, o.inner).cost;
+    } catch (const InputError &) {
+    } catch (const std::invalid_argument &) {
+    }
+    return f;
+}
+
+// Volume constraints, all "<= 0": for each volume the sphere (squared distance
+// minus rho^2, scaled by rho^2 + 1e-4 m^2) and its two z bounds; waypoints are
+// equality constraints handled separately.
+struct VolumeCon {
+    const Outer *o;
+    size_t j;
+    int kind;  // 0 sphere, 1 z_min, 2 z_max, 3..5: waypoint x, y, z
+};
+
+double volume_con(unsigned, const double *x, double *, void *data)
+{
+    const VolumeCon &v = *static_cast<VolumeCon *>(data);
+    const WayVolume &vol = v.o->w->volumes[v.j];
+    const Vec3 r = point_at(*v.o, controls(*v.o, x), (*v.o->s)[v.j]);
+    switch (v.kind) {
+    case 0: {
+        double d2 = 0;
+        for (size_t i = 0; i < 3; ++i) d2 += (r[i] - vol.centre[i]) * (r[i] - vol.centre[i]);
+        return (d2 - vol.radius * vol.radius) / (vol.radius * vol.radius + 1e-4);
+    }
+    case 1: return std::isfinite(vol.z_min) ? vol.z_min - r[2] : -1.0;
+    case 2: return std::isfinite(vol.z_max) ? r[2] - vol.z_max : -1.0;
+    default: return r[static_cast<size_t>(v.kind - 3)] - vol.centre[static_cast<size_t>(v.kind - 3)];
+    }
+}
+
+}  // namespace
+
+WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const SolveOptions &opt, const WayOptions &wopt)
+{
+    const std::vector<double> s = check_way_problem(w);
+    const int np = w.path_points ? w.path_points : static_cast<int>(w.volumes.size()) + 4;
+    const std::vector<double> knots = clamped_uniform_knots(np, kPathDegree);
+    const int nfree = np - 2, nx = 3 * nfree;
+
+    // Starting path: least squares through the volumes' nearest admissible points
+    // (the centre, its z clamped into the bounds) at their s, plus a small
+    // second-difference penalty on the control points (a smooth, nearly straight
+    // path elsewhere).
+    const size_t nv = w.volumes.size();
+    const int rows = static_cast<int>(nv) + (np - 2);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, nfree);
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(rows, 3);
+    for (size_t j = 0; j < nv; ++j) {
+        const WayVolume &v = w.volumes[j];
+        Vec3 target = v.centre;
+        target[2] = std::min(std::max(target[2], std::max(v.z_min, w.z_min)), std::min(v.z_max, w.z_max));
+        const std::vector<double> b = basis(knots, np, s[j]);
+        const int r = static_cast<int>(j);
+        for (int k = 0; k < nfree; ++k) A(r, k) = b[static_cast<size_t>(k + 1)];
+        for (int i = 0; i < 3; ++i)
+            B(r, i) = target[static_cast<size_t>(i)] - b[0] * w.start[static_cast<size_t>(i)] -
+                      b[static_cast<size_t>(np - 1)] * w.end[static_cast<size_t>(i)];
+    }
+    const double lam = 1e-2;
+    for (int k = 1; k + 1 < np; ++k) {  // P_{k-1} - 2 P_k + P_{k+1}
+        const int r = static_cast<int>(nv) + k - 1;
+        for (int d = -1; d <= 1; ++d) {
+            const int m = k + d;
+            const double c = lam * (d == 0 ? -2.0 : 1.0);
+            if (m == 0) for (int i = 0; i < 3; ++i) B(r, i) -= c * w.start[static_cast<size_t>(i)];
+            else if (m == np - 1) for (int i = 0; i < 3; ++i) B(r, i) -= c * w.end[static_cast<size_t>(i)];
+            else A(r, m - 1) += c;
+        }
+    }
+    const Eigen::MatrixXd P = A.colPivHouseholderQr().solve(B);
+    std::vector<double> x(static_cast<size_t>(nx));
+    std::vector<double> lb(static_cast<size_t>(nx), -kInf), ub(static_cast<size_t>(nx), kInf);
+    for (int k = 0; k < nfree; ++k)
+        for (int i = 0; i < 3; ++i) {
+            double v = P(k, i);
+            if (i == 2) {
+                v = std::min(std::max(v, w.z_min), w.z_max);
+                lb[static_cast<size_t>(3 * k + 2)] = w.z_min;
+                ub[static_cast<size_t>(3 * k + 2)] = w.z_max;
+            }
+            x[static_cast<size_t>(3 * k + i)] = v;
+        }
+
+    const std::vector<double> x0 = x;
+    Outer o{&spec, &w, &s, &knots, np, opt, 0};
+    o.inner.multi_start = false;
+    o.inner.max_dense_rounds = 0;
+    WayResult res;
+    res.s = s;
+    res.initial_cost = outer_cost(0, x.data(), nullptr, &o);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    nlopt::opt outer(nlopt::LN_COBYLA, static_cast<unsigned>(nx));
+    outer.set_min_objective(outer_cost, &o);
+    if (std::isfinite(w.z_min)) outer.set_lower_bounds(lb);
+    if (std::isfinite(w.z_max)) outer.set_upper_bounds(ub);
+    std::vector<VolumeCon> cons;
+    cons.reserve(6 * nv);
+    for (size_t j = 0; j < nv; ++j) {
+        if (w.volumes[j].radius > 0) {
+            for (int k = 0; k < 3; ++k) cons.push_back({&o, j, k});
+        } else {
+            for (int k = 3; k < 6; ++k) cons.push_back({&o, j, k});
+        }
+    }
+    for (VolumeCon &c : cons) {
+        if (c.kind >= 3) outer.add_equality_constraint(volume_con, &c, kGeomTol);
+        else outer.add_inequality_constraint(volume_con, &c, 1e-9);
+    }
+    outer.set_initial_step(wopt.initial_step);
+    outer.set_xtol_abs(1e-5);
+    outer.set_maxeval(wopt.max_outer_evals);
+    double f = 0;
+    try {
+        outer.optimize(x, f);
+    } catch (const nlopt::roundoff_limited &) {
+    } catch (const std::exception &) {
+    }
+    res.outer_evaluations = o.evals;
+    res.final_cost = outer_cost(0, x.data(), nullptr, &o);
+    res.outer_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Both the path found and the starting path are planned with all starts and
+    // verified (the inner objective is the unverified single-start cost, and a
+    // tightening the verifier asks for can reorder them); the better verified
+    // plan is returned. The geometry must hold to 1 um.
+    auto finish = [&](const std::vector<double> &xv, WayResult &out) {
+        out.control = controls(o, xv.data());
+        out.distance.clear();
+        for (size_t j = 0; j < nv; ++j) {
+            const WayVolume &v = w.volumes[j];
+            const Vec3 r = point_at(o, out.control, s[j]);
+            double d2 = 0;
+            for (size_t i = 0; i < 3; ++i) d2 += (r[i] - v.centre[i]) * (r[i] - v.centre[i]);
+            out.distance.push_back(std::sqrt(d2));
+            if (std::sqrt(d2) > v.radius + kGeomTol || r[2] < v.z_min - kGeomTol || r[2] > v.z_max + kGeomTol ||
+                r[2] < w.z_min - kGeomTol || r[2] > w.z_max + kGeomTol)
+                return false;
+        }
+        try {
+            out.path = Path::spline(kPathDegree, out.control);
+            PlanSpec final_spec = spec;
+            final_spec.path = out.path;
+            out.plan = plan(final_spec, opt);
+        } catch (const InputError &) {
+            return false;
+        }
+        return out.plan.verified;
+    };
+    WayResult start = res;
+    const bool ok_found = finish(x, res), ok_start = finish(x0, start);
+    if (ok_start && (!ok_found || start.plan.cost < res.plan.cost)) {
+        start.final_cost = start.initial_cost;
+        start.kept_start = true;
+        start.outer_evaluations = res.outer_evaluations;
+        start.outer_seconds = res.outer_seconds;
+        res = start;
+    }
+    if (!ok_found && !ok_start) {
+        size_t worst = 0;
+        for (size_t j = 1; j < res.distance.size(); ++j)
+            if (res.distance[j] - w.volumes[j].radius > res.distance[worst] - w.volumes[worst].radius) worst = j;
+        throw PlanInfeasible(vol_name(worst) + ": no verified plan through the volumes (the path search ended " +
+                             num((res.distance[worst] - w.volumes[worst].radius) * 1e3) +
+                             " mm outside it, or the limits are too tight on that path); nothing planned");
+    }
+    return res;
+}
+
+}  // namespace planner
+}  // namespace slosh

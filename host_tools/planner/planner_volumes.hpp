@@ -1,0 +1,92 @@
+// planner_volumes.hpp - point-to-point planning through way-volumes and
+// waypoints (thesis ch. 4): the path of O' is free, only its ends and some
+// volumes it must pass through are given.
+//
+// The path is a clamped uniform cubic B-spline r(s) = sum_j B_j(s) P_j with
+// P_0 = start, P_{n-1} = end and the interior control points free. Way-volume
+// j (a sphere of centre c_j and radius rho_j, optionally cut by z_min_j <= z
+// <= z_max_j) holds the path point at the path parameter s_j:
+//     |r(s_j) - c_j|^2 <= rho_j^2,  z_min_j <= r_z(s_j) <= z_max_j,
+// and a waypoint (rho = 0) is r(s_j) = c_j. s_j is assigned: given in the
+// file, or by default the chord fraction of c_j along the polygon start, c_1,
+// ..., c_n, end. The time at which the path point is reached stays free (the
+// law s(t) is optimised), which is what makes way-volumes better than the
+// thesis' waypoints at assigned times (its Table 4.6). Optional z bounds for
+// the whole path (eq. 4.3i) bound the control points' z (the curve lies in
+// their convex hull, so the bound holds everywhere).
+//
+// The solve is nested: an outer derivative-free search (NLopt COBYLA) over
+// the free control points with the volume constraints (linear in the control
+// points, so cheap), whose objective is the cost of the inner time-optimal law
+// on that path (solve(), the quintic start only); the path found and the
+// starting path (least squares through the volumes' centres) are then both
+// planned by plan() with all starts and the nonlinear verification, and the
+// faster verified plan is returned (so never slower than the starting path).
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "planner.hpp"
+#include "planner_path.hpp"
+
+namespace slosh {
+namespace planner {
+
+struct WayVolume {
+    Vec3 centre{};
+    double radius = 0;  // rho [m]; 0: a waypoint
+    double z_min = -std::numeric_limits<double>::infinity(), z_max = std::numeric_limits<double>::infinity();
+    double s = std::numeric_limits<double>::quiet_NaN();  // path parameter; NaN: chord fraction
+};
+
+struct WayProblem {
+    Vec3 start{}, end{};
+    std::vector<WayVolume> volumes;
+    double z_min = -std::numeric_limits<double>::infinity(), z_max = std::numeric_limits<double>::infinity();
+    int path_points = 0;  // control points of the path; 0: volumes + 4
+};
+
+// Files (metres):
+//   JSON {"start": [x, y, z], "end": [x, y, z], "z_min": z, "z_max": z,
+//         "path_points": n, "volumes": [{"centre": [x, y, z], "radius": rho,
+//         "z_min": z, "z_max": z, "s": s}, ...]}  (z bounds, s, path_points optional)
+//   CSV  header kind,x,y,z,radius,z_min,z_max,s; one row of kind start, one of
+//        end, rows of kind volume (radius > 0) or point (radius 0 or empty),
+//        optionally one row of kind bounds (z_min, z_max of the whole path);
+//        empty cells: not given.
+// Chosen by the extension (.json, else CSV). Errors name the file (InputError).
+WayProblem read_way_volumes(const std::string &file);
+WayProblem parse_way_volumes_json(const std::string &text, const std::string &name);
+WayProblem parse_way_volumes_csv(const std::string &text, const std::string &name);
+
+// The assigned s_j of every volume. PlanInfeasible with the volume named for
+// geometry no path meets (z bounds that miss the sphere or each other, a volume
+// outside the path's z bounds, s not increasing in (0, 1), start or end out of
+// bounds); InputError for bad numbers.
+std::vector<double> check_way_problem(const WayProblem &w);
+
+struct WayOptions {
+    int max_outer_evals = 250;
+    double initial_step = 0.02;  // [m] outer search's first control-point moves
+};
+
+struct WayResult {
+    Path path = Path::line(1.0, {1, 0, 0});
+    std::vector<Vec3> control;   // the path's control points
+    std::vector<double> s;       // the assigned s_j
+    std::vector<double> distance;  // |r(s_j) - c_j| of the result [m]
+    double initial_cost = 0;     // inner cost on the starting path
+    double final_cost = 0;       // ... and on the path found
+    int outer_evaluations = 0;
+    double outer_seconds = 0;
+    bool kept_start = false;     // the starting path verified faster than the one found
+    PlanResult plan;             // the verified plan on the best path
+};
+
+WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const SolveOptions &opt = SolveOptions(),
+                           const WayOptions &wopt = WayOptions());
+
+}  // namespace planner
+}  // namespace slosh

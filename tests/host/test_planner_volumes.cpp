@@ -1,0 +1,128 @@
+// Point-to-point planning through way-volumes: the file formats and their
+// errors, the feasibility checks, and the nested solve against the assigned
+// path it starts from (the free path must be no slower) and against the
+// volumes' geometry (recomputed here from the returned control points by an
+// independent de Boor evaluation of the cubic B-spline).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "planner_volumes.hpp"
+
+using namespace slosh;
+using namespace slosh::planner;
+
+namespace {
+
+// de Boor's algorithm for a clamped uniform cubic B-spline (independent of planner_bspline).
+Vec3 de_boor(const std::vector<Vec3> &P, double s)
+{
+    const int p = 3, n = static_cast<int>(P.size());
+    std::vector<double> U;
+    for (int i = 0; i <= p; ++i) U.push_back(0.0);
+    for (int i = 1; i < n - p; ++i) U.push_back(static_cast<double>(i) / (n - p));
+    for (int i = 0; i <= p; ++i) U.push_back(1.0);
+    int k = p;
+    while (k < n - 1 && s >= U[static_cast<size_t>(k + 1)]) ++k;
+    std::vector<Vec3> d;
+    for (int j = 0; j <= p; ++j) d.push_back(P[static_cast<size_t>(j + k - p)]);
+    for (int r = 1; r <= p; ++r)
+        for (int j = p; j >= r; --j) {
+            const double a = (s - U[static_cast<size_t>(j + k - p)]) /
+                             (U[static_cast<size_t>(j + 1 + k - r)] - U[static_cast<size_t>(j + k - p)]);
+            for (size_t i = 0; i < 3; ++i)
+                d[static_cast<size_t>(j)][i] = (1 - a) * d[static_cast<size_t>(j - 1)][i] + a * d[static_cast<size_t>(j)][i];
+        }
+    return d[static_cast<size_t>(p)];
+}
+
+WayProblem apex_volume(double radius)
+{
+    // One volume at the top of a 0.8 m vertical semicircle (its centre at s = 0.5).
+    WayProblem w;
+    w.start = {0, 0, 0};
+    w.end = {0.8, 0, 0};
+    WayVolume v;
+    v.centre = {0.4, 0, 0.4};
+    v.radius = radius;
+    w.volumes.push_back(v);
+    return w;
+}
+
+}  // namespace
+
+TEST(PlannerVolumes, FilesParseAndBadFilesAreRefused)
+{
+    const WayProblem j = parse_way_volumes_json(
+        R"({"start": [0,0,0], "end": [1,0,0], "z_max": 0.5,
+            "volumes": [{"centre": [0.5,0,0.3], "radius": 0.05, "z_min": 0.28}]})", "w.json");
+    ASSERT_EQ(j.volumes.size(), 1u);
+    EXPECT_EQ(j.volumes[0].radius, 0.05);
+    EXPECT_EQ(j.volumes[0].z_min, 0.28);
+    EXPECT_EQ(j.z_max, 0.5);
+    EXPECT_TRUE(std::isnan(j.volumes[0].s));
+    const WayProblem c = parse_way_volumes_csv("kind,x,y,z,radius,z_min,z_max,s\nstart,0,0,0,,,,\n"
+                                               "volume,0.5,0,0.3,0.05,0.28,,\npoint,0.7,0,0.1,,,,\nend,1,0,0,,,,\n",
+                                               "w.csv");
+    ASSERT_EQ(c.volumes.size(), 2u);
+    EXPECT_EQ(c.volumes[0].z_min, 0.28);
+    EXPECT_EQ(c.volumes[1].radius, 0.0);
+    EXPECT_EQ(c.end[0], 1.0);
+    EXPECT_THROW(parse_way_volumes_json("{\"start\": [0,0], \"end\": [1,0,0], \"volumes\": []}", "f"), InputError);
+    EXPECT_THROW(parse_way_volumes_json("[1]", "f"), InputError);
+    EXPECT_THROW(parse_way_volumes_csv("kind,x,y,z\n", "f"), InputError);
+    EXPECT_THROW(parse_way_volumes_csv("kind,x,y,z,radius,z_min,z_max,s\nstart,0,0,0,,,,\n", "f"), InputError);
+    EXPECT_THROW(parse_way_volumes_csv("kind,x,y,z,radius,z_min,z_max,s\nstart,0,0,zero,,,,\nend,1,0,0,,,,\n", "f"),
+                 InputError);
+    EXPECT_THROW(parse_way_volumes_csv("kind,x,y,z,radius,z_min,z_max,s\nstart,0,0,0,,,,\nvolume,1,0,0,,,,\nend,1,0,0,,,,\n", "f"),
+                 InputError);  // a volume needs its radius
+}
+
+TEST(PlannerVolumes, InfeasibleVolumesAreRefusedWithTheirName)
+{
+    WayProblem w = apex_volume(0.05);
+    EXPECT_NO_THROW(check_way_problem(w));
+    w.volumes[0].z_min = 0.46;  // above the sphere's top at 0.45
+    try {
+        check_way_problem(w);
+        FAIL() << "accepted";
+    } catch (const PlanInfeasible &e) {
+        EXPECT_NE(std::string(e.what()).find("way-volume 1"), std::string::npos) << e.what();
+    }
+    w = apex_volume(0.05);
+    w.z_max = 0.3;  // the path may not rise to the volume
+    EXPECT_THROW(check_way_problem(w), PlanInfeasible);
+    w = apex_volume(0.05);
+    w.volumes[0].s = 1.2;
+    EXPECT_THROW(check_way_problem(w), PlanInfeasible);
+    w = apex_volume(-0.01);
+    EXPECT_THROW(check_way_problem(w), InputError);
+    // Default s: the chord fraction (here the apex is equidistant from both ends).
+    EXPECT_NEAR(check_way_problem(apex_volume(0.05))[0], 0.5, 1e-12);
+}
+
+// The free path through a 50 mm volume at the apex against the path through
+// its centre the search starts from: the law's cost (same inner solve) no
+// higher, the volume met (de Boor here), and the plan verified.
+TEST(PlannerVolumes, FreePathThroughAVolumeBeatsItsStartingPath)
+{
+    PlanSpec spec;
+    spec.eta_max = 0.03;
+    spec.jerk_weight = 1e-3;
+    WayOptions wo;
+    wo.max_outer_evals = 120;
+    const WayResult r = plan_way_volumes(spec, apex_volume(0.05), SolveOptions(), wo);
+    ASSERT_TRUE(r.plan.verified);
+    const Vec3 p = de_boor(r.control, r.s[0]);
+    const double d = std::sqrt((p[0] - 0.4) * (p[0] - 0.4) + p[1] * p[1] + (p[2] - 0.4) * (p[2] - 0.4));
+    EXPECT_LE(d, 0.05 + 1e-6);
+    EXPECT_NEAR(d, r.distance[0], 1e-9);
+    EXPECT_LE(r.final_cost, r.initial_cost);
+    // The two ends are the given points.
+    EXPECT_EQ(r.control.front()[0], 0.0);
+    EXPECT_EQ(r.control.back()[0], 0.8);
+    std::printf("initial cost %.4f, final %.4f (t_end %.4f s), distance %.4f m, %d outer evaluations, %.1f s\n",
+                r.initial_cost, r.plan.cost, r.plan.t_end, d, r.outer_evaluations, r.outer_seconds);
+}
