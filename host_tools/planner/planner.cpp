@@ -278,13 +278,15 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
     double eta_plan = eta_lim, res_plan = res_lim, seconds = 0;
     int evals = 0;
     std::vector<double> factors, round_t, round_peak;
+    PlanSpec work = spec;
     for (int round = 0;; ++round) {
         // All starts again after a tightening: starting from the last law as well was tried and
         // changes which local optimum wins, better on some benchmarks, worse on others.
-        PlanResult r = solve_from(spec, eta_plan, res_plan, opt, nullptr);
+        PlanResult r = solve_from(work, eta_plan, res_plan, opt, nullptr);
+        r.lp_residual_modes = work.lp_residual_modes;
         seconds += r.solve_seconds;
         evals += r.evaluations;
-        const PlanProblem p(spec, r.eta_grid, r.residual_grid, r.steps);
+        const PlanProblem p(work, r.eta_grid, r.residual_grid, r.steps);
         const std::vector<Verified> v = verify(p, r.x.data(), opt.verify_rate);
         const int dense = static_cast<int>(std::ceil(r.t_end * opt.verify_rate));
         const PlanProblem::Dense d = p.simulate(r.x.data(), dense);
@@ -324,8 +326,25 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
             r.round_peak = round_peak;
             return r;
         }
-        if (!(next_res > 0.05 * res_lim))
-            throw PlanInfeasible("the residual limit cannot be verified: the nonlinear model's residual stays above it");
+        if (!(next_res > 0.05 * res_lim)) {
+            // The additive correction for modes 2 and 3 would leave no residual budget for mode 1:
+            // an Lp plan then models them (linearly) in its residual bound and starts again.
+            if (work.model == PlanModel::Lp && work.lp_residual_modes < 3) {
+                work.lp_residual_modes = 3;
+                next_res = res_lim;
+            } else {
+                char b[320];
+                std::snprintf(b, sizeof b,
+                              "the residual limit cannot be verified: the nonlinear model's residual stays at "
+                              "%.2f mm against %.2f mm%s",
+                              worst_res * res_lim * 1e3, res_lim * 1e3,
+                              work.model == PlanModel::Lp
+                                  ? " (an Lp law cancels the linear mode-1 oscillation at the stop, the nonlinear "
+                                    "one keeps oscillating; plan with --model pmd)"
+                                  : "");
+                throw PlanInfeasible(b);
+            }
+        }
         eta_plan = next_eta;
         res_plan = next_res;
         factors.push_back(eta_plan / eta_lim);

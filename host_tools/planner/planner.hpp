@@ -68,6 +68,7 @@ struct PlanResult {
     int dense_rounds = 0;   // re-solves the dense check asked for
     bool dense_ok = false;  // dense_peak <= eta_plan and dense_residual <= residual_plan
     int tightenings = 0;
+    int lp_residual_modes = 1;  // modes of the Lp residual bound in the final solve (PlanSpec)
     std::vector<double> tightening_factors;  // eta_plan / eta_lim after each
     std::vector<double> round_t_end, round_peak;  // t_end and worst verified peak [m] of every solve
     std::vector<StartReport> starts;         // of the final solve

@@ -80,6 +80,7 @@ Json plan_json(const PlanSpec &spec, const SolveOptions &opt, const PlanResult &
     solver["dense_peak"] = json_number(r.dense_peak, "dense_peak");
     solver["dense_residual"] = json_number(r.dense_residual, "dense_residual");
     solver["dense_rounds"] = r.dense_rounds;
+    if (spec.model == PlanModel::Lp) solver["lp_residual_modes"] = r.lp_residual_modes;
     solver["tightenings"] = r.tightenings;
     Json f = Json::array();
     for (double v : r.tightening_factors) f.push_back(json_number(v, "tightening_factors"));

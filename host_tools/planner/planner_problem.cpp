@@ -95,7 +95,8 @@ PlanProblem::PlanProblem(const PlanSpec &spec, double eta_plan, double residual_
     if (n_ctrl_ < 8 || n_ctrl_ > 50) throw std::invalid_argument("law points must be 8..50");
     if (M_ < 10) throw std::invalid_argument("at least 10 grid steps");
     n_free_ = n_ctrl_ - 6;
-    const int modes = spec.model == PlanModel::Lp ? 1 : spec.pmd_modes;
+    if (spec.lp_residual_modes < 1 || spec.lp_residual_modes > 5) throw std::invalid_argument("lp residual modes 1..5");
+    const int modes = spec.model == PlanModel::Lp ? spec.lp_residual_modes : spec.pmd_modes;
     if (slosh_params_compute(&spec.container, modes, &params_) < 0)
         throw std::invalid_argument("container outside the model's ranges");
     knots_ = clamped_uniform_knots(n_ctrl_, kLawDegree);
@@ -187,7 +188,8 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
     const double g = spec_.container.gravity, R = spec_.container.radius;
     const double dtheta = spec_.tray.theta_end - spec_.tray.theta0;
     const bool lp = spec_.model == PlanModel::Lp;
-    const int modes = lp ? 1 : spec_.pmd_modes;
+    const int modes = lp ? spec_.lp_residual_modes : spec_.pmd_modes;
+    const int height_modes = lp ? 1 : modes;  // Lp: mode 1 during the motion (thesis L_p)
     const size_t nw = which.size();
     const S dt = T / static_cast<double>(steps);
     const S iT = 1.0 / T, iT2 = iT * iT;
@@ -264,12 +266,12 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
     // Height map per mode: thesis (2.19) for Lp, Table 1 / (2.18) for PMD.
     auto map_coeff = [&](int n) {
         const slosh_mode_params &mp = params_.mode[n];
-        return lp ? 4.0 * spec_.container.fill_height * mp.mass / (params_.liquid_mass * R)
-                  : 2.0 * R * mp.omega * mp.omega / (g * (mp.xi * mp.xi - 1.0));
+        return lp && n == 0 ? 4.0 * spec_.container.fill_height * mp.mass / (params_.liquid_mass * R)
+                            : 2.0 * R * mp.omega * mp.omega / (g * (mp.xi * mp.xi - 1.0));
     };
     auto height = [&](const std::vector<State4<S>> &st, const S &w) {
         S h = 0.0;
-        for (int n = 0; n < modes; ++n) {
+        for (int n = 0; n < height_modes; ++n) {
             const State4<S> &y = st[static_cast<size_t>(n)];
             h += map_coeff(n) * sqrt(y[0] * y[0] + y[1] * y[1] + kEps * kEps);
         }

@@ -68,6 +68,12 @@ struct PlanSpec {
     TraySpec tray;
     PlanModel model = PlanModel::Lp;
     int pmd_modes = 3;
+    // Lp: modes of the residual bound. 1 is the thesis' L_p; more adds modes
+    // 2.. as linear oscillators (eq. 2.45 with their own omega, zeta) whose
+    // PMSD-map heights (Table 1) count in the residual only, not in the heights
+    // during the motion (plan() switches to 3 when the verifier's residual,
+    // which holds modes 2 and 3, cannot be met otherwise).
+    int lp_residual_modes = 1;
     double eta_max = 0.03;           // eta_lim [m]
     double residual_fraction = 0.2;  // residual limit / eta_lim
     Constrain constrain = Constrain::IcEc;

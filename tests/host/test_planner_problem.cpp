@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "estimate_run.hpp"
@@ -49,9 +50,10 @@ std::vector<double> wiggled(const PlanProblem &p, double T)
     return x;
 }
 
-void check_gradients(PlanModel model)
+void check_gradients(PlanModel model, int lp_residual_modes = 1)
 {
-    const PlanSpec spec = turning_arch(model);
+    PlanSpec spec = turning_arch(model);
+    spec.lp_residual_modes = lp_residual_modes;
     const PlanProblem p(spec, 0.02, 0.004, 120);
     std::vector<double> x = wiggled(p, 1.8);
     const size_t n = x.size(), m = static_cast<size_t>(p.n_constraints());
@@ -88,6 +90,56 @@ void check_gradients(PlanModel model)
 
 TEST(PlannerProblem, LpGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Lp); }
 TEST(PlannerProblem, PmdGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Pmd); }
+TEST(PlannerProblem, LpWithResidualModesGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Lp, 3); }
+
+// Lp with modes 2 and 3 in the residual: the heights during the motion are the
+// thesis' L_p ones unchanged (mode 1 only), and the residual bound grows by
+// the higher modes' share (it cannot shrink: every term is a non-negative radius).
+TEST(PlannerProblem, LpResidualModesLeaveTheHeightsAlone)
+{
+    PlanSpec a = turning_arch(PlanModel::Lp), b = a;
+    b.lp_residual_modes = 3;
+    const PlanProblem pa(a, 0.02, 0.004, 120), pb(b, 0.02, 0.004, 120);
+    const std::vector<double> x = wiggled(pa, 1.8);
+    const PlanProblem::Dense da = pa.simulate(x.data(), 1800), db = pb.simulate(x.data(), 1800);
+    for (size_t i = 0; i < da.eta.size(); ++i) {
+        for (size_t k = 0; k < da.eta[i].size(); ++k) ASSERT_EQ(da.eta[i][k], db.eta[i][k]);
+        EXPECT_GT(db.residual[i], da.residual[i]);
+    }
+}
+
+// The 0.5 m line at eta_lim 30 mm, k = 1e-4 (benchmark 2): an Lp law ends
+// with the linear mode-1 oscillation cancelled, but at these amplitudes the
+// nonlinear PMD keeps oscillating after the stop (residual about 13 mm against
+// the 6 mm limit, and bounding modes 2 and 3 in the Lp residual hardly changes
+// that), so plan() refuses the Lp plan and names the PMD model; the PMD plan
+// itself verifies, checked here again by the firmware estimator (PMD N = 3,
+// 1 kHz, 2 s of rest).
+TEST(PlannerSolve, LpResidualOnTheLineAt30mmIsRefusedAndThePmdPlanVerifies)
+{
+    PlanSpec spec;
+    spec.path = Path::line(0.5, {1, 0, 0});
+    spec.eta_max = 0.030;
+    spec.jerk_weight = 1e-4;
+    try {
+        plan(spec);
+        FAIL() << "the Lp plan verified";
+    } catch (const PlanInfeasible &e) {
+        EXPECT_NE(std::string(e.what()).find("--model pmd"), std::string::npos) << e.what();
+    }
+    spec.model = PlanModel::Pmd;
+    const PlanResult r = plan(spec);
+    ASSERT_TRUE(r.verified);
+    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), 0, 1000.0), par, s));
+    EXPECT_LE(sum.max_motion, spec.eta_max);
+    EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max);
+}
 
 TEST(PlannerPath, DerivativesMatchDifferences)
 {
