@@ -94,14 +94,13 @@ const char *result_name(nlopt::result r)
     }
 }
 
-StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, const SolveOptions &opt,
-                      std::vector<double> &x)
+// One local solve from x (in: the start, out: the end, or the start if the end is infeasible).
+StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions &opt, std::vector<double> &x)
 {
     StartReport r;
-    r.shape = shape.name;
-    r.t_start = t_start;
+    r.shape = name;
+    r.t_start = x[0];
     const unsigned n = static_cast<unsigned>(p.n_params());
-    x = p.fit(shape.fn, t_start);
     const std::vector<double> x0 = x;
     std::vector<double> lb(n, 0.0), ub(n, 1.0);
     lb[0] = kMinDuration;
@@ -151,6 +150,13 @@ StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, 
     return r;
 }
 
+StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, const SolveOptions &opt,
+                      std::vector<double> &x)
+{
+    x = p.fit(shape.fn, t_start);
+    return run_from(p, shape.name, opt, x);
+}
+
 }  // namespace
 
 const char *algorithm_name(Algorithm a)
@@ -158,7 +164,13 @@ const char *algorithm_name(Algorithm a)
     return a == Algorithm::AuglagLbfgs ? "auglag-lbfgs" : (a == Algorithm::Slsqp ? "slsqp" : "mma");
 }
 
-PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
+namespace {
+
+// One multi-start solve with the heights constrained at the grid samples to
+// eta_plan (and the residual to residual_plan); `warm`, if given, is one more
+// start (a law of an earlier solve).
+PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
+                      const std::vector<double> *warm = nullptr)
 {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t n_shapes = opt.multi_start ? sizeof kShapes / sizeof kShapes[0] : 1;
@@ -183,6 +195,16 @@ PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, co
         }
         best.starts.push_back(r);
     }
+    if (warm && static_cast<int>(warm->size()) == p.n_params()) {
+        std::vector<double> x = *warm;
+        StartReport r = run_from(p, "previous solve", opt, x);
+        best.evaluations += r.evaluations;
+        if (r.feasible && r.cost < best.cost) {
+            best.cost = r.cost;
+            best.x = x;
+        }
+        best.starts.push_back(r);
+    }
     if (best.x.empty()) throw PlanInfeasible("no start led to a feasible law (limits too tight for the solver)");
     best.control = p.control_points(best.x.data());
     best.t_end = best.x[0];
@@ -194,17 +216,77 @@ PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, co
     return best;
 }
 
+
+PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
+                      const std::vector<double> *warm)
+{
+    // The grid constrains the heights at its samples only (about 8 ms apart) and
+    // integrates with that step: the planning model re-simulated at the dense
+    // rate may peak a little higher between them. Each round measures that
+    // excess and solves again with the grid limits scaled by it (heights scale
+    // about linearly with the grid limit near the optimum), until the dense
+    // re-simulation keeps eta_plan and residual_plan.
+    double eta_grid = eta_plan, res_grid = residual_plan, seconds = 0;
+    int evals = 0;
+    const std::vector<int> which = constrained_containers(spec);
+    PlanResult prev;
+    for (int round = 0;; ++round) {
+        PlanResult r;
+        // After a dense round the previous law is one more start (the same local optimum,
+        // moved by the small tightening).
+        r = solve_grid(spec, eta_grid, res_grid, opt, round == 0 ? warm : &prev.x);
+        seconds += r.solve_seconds;
+        evals += r.evaluations;
+        const PlanProblem p(spec, eta_grid, res_grid, r.steps);
+        const PlanProblem::Dense d = p.simulate(r.x.data(), static_cast<int>(std::ceil(r.t_end * opt.verify_rate)));
+        double peak = 0, res = 0;
+        for (int i : which) {
+            const auto &e = d.eta[static_cast<size_t>(i)];
+            peak = std::max(peak, *std::max_element(e.begin(), e.end()));
+            res = std::max(res, d.residual[static_cast<size_t>(i)]);
+        }
+        r.eta_plan = eta_plan;
+        r.residual_plan = residual_plan;
+        r.eta_grid = eta_grid;
+        r.residual_grid = res_grid;
+        r.dense_peak = peak;
+        r.dense_residual = res;
+        r.dense_rounds = round;
+        r.dense_ok = peak <= eta_plan && res <= residual_plan;
+        if (r.dense_ok || round >= opt.max_dense_rounds) {
+            r.solve_seconds = seconds;
+            r.evaluations = evals;
+            return r;
+        }
+        // The excess measured, and 0.02 % of the limit to spare.
+        prev = r;
+        if (peak > eta_plan) eta_grid *= (eta_plan / peak) * (1.0 - 2e-4);
+        if (res > residual_plan) res_grid *= (residual_plan / res) * (1.0 - 2e-4);
+    }
+}
+
+}  // namespace
+
+PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
+{
+    return solve_from(spec, eta_plan, residual_plan, opt, nullptr);
+}
+
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
 {
     const double eta_lim = spec.eta_max, res_lim = spec.residual_fraction * spec.eta_max;
     double eta_plan = eta_lim, res_plan = res_lim, seconds = 0;
     int evals = 0;
     std::vector<double> factors, round_t, round_peak;
+    PlanSpec work = spec;
     for (int round = 0;; ++round) {
-        PlanResult r = solve(spec, eta_plan, res_plan, opt);
+        // All starts again after a tightening: starting from the last law as well was tried and
+        // changes which local optimum wins, better on some benchmarks, worse on others.
+        PlanResult r = solve_from(work, eta_plan, res_plan, opt, nullptr);
+        r.lp_residual_modes = work.lp_residual_modes;
         seconds += r.solve_seconds;
         evals += r.evaluations;
-        const PlanProblem p(spec, eta_plan, res_plan, r.steps);
+        const PlanProblem p(work, r.eta_grid, r.residual_grid, r.steps);
         const std::vector<Verified> v = verify(p, r.x.data(), opt.verify_rate);
         const int dense = static_cast<int>(std::ceil(r.t_end * opt.verify_rate));
         const PlanProblem::Dense d = p.simulate(r.x.data(), dense);
@@ -232,7 +314,7 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
                                                   1.05 * (c.verified_residual - res_lim) - 0.002 * res_lim);
             r.containers.push_back(c);
         }
-        r.verified = worst_peak <= 1.0 && worst_res <= 1.0;
+        r.verified = r.dense_ok && worst_peak <= 1.0 && worst_res <= 1.0;
         round_t.push_back(r.t_end);
         round_peak.push_back(worst_peak * eta_lim);
         if (r.verified || round >= opt.max_tightenings) {
@@ -244,8 +326,25 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
             r.round_peak = round_peak;
             return r;
         }
-        if (!(next_res > 0.05 * res_lim))
-            throw PlanInfeasible("the residual limit cannot be verified: the nonlinear model's residual stays above it");
+        if (!(next_res > 0.05 * res_lim)) {
+            // The additive correction for modes 2 and 3 would leave no residual budget for mode 1:
+            // an Lp plan then models them (linearly) in its residual bound and starts again.
+            if (work.model == PlanModel::Lp && work.lp_residual_modes < 3) {
+                work.lp_residual_modes = 3;
+                next_res = res_lim;
+            } else {
+                char b[320];
+                std::snprintf(b, sizeof b,
+                              "the residual limit cannot be verified: the nonlinear model's residual stays at "
+                              "%.2f mm against %.2f mm%s",
+                              worst_res * res_lim * 1e3, res_lim * 1e3,
+                              work.model == PlanModel::Lp
+                                  ? " (an Lp law cancels the linear mode-1 oscillation at the stop, the nonlinear "
+                                    "one keeps oscillating; plan with --model pmd)"
+                                  : "");
+                throw PlanInfeasible(b);
+            }
+        }
         eta_plan = next_eta;
         res_plan = next_res;
         factors.push_back(eta_plan / eta_lim);

@@ -5,7 +5,9 @@
 // against its closed form, and the path derivatives against differences.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "estimate_run.hpp"
@@ -48,9 +50,10 @@ std::vector<double> wiggled(const PlanProblem &p, double T)
     return x;
 }
 
-void check_gradients(PlanModel model)
+void check_gradients(PlanModel model, int lp_residual_modes = 1)
 {
-    const PlanSpec spec = turning_arch(model);
+    PlanSpec spec = turning_arch(model);
+    spec.lp_residual_modes = lp_residual_modes;
     const PlanProblem p(spec, 0.02, 0.004, 120);
     std::vector<double> x = wiggled(p, 1.8);
     const size_t n = x.size(), m = static_cast<size_t>(p.n_constraints());
@@ -87,6 +90,56 @@ void check_gradients(PlanModel model)
 
 TEST(PlannerProblem, LpGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Lp); }
 TEST(PlannerProblem, PmdGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Pmd); }
+TEST(PlannerProblem, LpWithResidualModesGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Lp, 3); }
+
+// Lp with modes 2 and 3 in the residual: the heights during the motion are the
+// thesis' L_p ones unchanged (mode 1 only), and the residual bound grows by
+// the higher modes' share (it cannot shrink: every term is a non-negative radius).
+TEST(PlannerProblem, LpResidualModesLeaveTheHeightsAlone)
+{
+    PlanSpec a = turning_arch(PlanModel::Lp), b = a;
+    b.lp_residual_modes = 3;
+    const PlanProblem pa(a, 0.02, 0.004, 120), pb(b, 0.02, 0.004, 120);
+    const std::vector<double> x = wiggled(pa, 1.8);
+    const PlanProblem::Dense da = pa.simulate(x.data(), 1800), db = pb.simulate(x.data(), 1800);
+    for (size_t i = 0; i < da.eta.size(); ++i) {
+        for (size_t k = 0; k < da.eta[i].size(); ++k) ASSERT_EQ(da.eta[i][k], db.eta[i][k]);
+        EXPECT_GT(db.residual[i], da.residual[i]);
+    }
+}
+
+// The 0.5 m line at eta_lim 30 mm, k = 1e-4 (benchmark 2): an Lp law ends
+// with the linear mode-1 oscillation cancelled, but at these amplitudes the
+// nonlinear PMD keeps oscillating after the stop (residual about 13 mm against
+// the 6 mm limit, and bounding modes 2 and 3 in the Lp residual hardly changes
+// that), so plan() refuses the Lp plan and names the PMD model; the PMD plan
+// itself verifies, checked here again by the firmware estimator (PMD N = 3,
+// 1 kHz, 2 s of rest).
+TEST(PlannerSolve, LpResidualOnTheLineAt30mmIsRefusedAndThePmdPlanVerifies)
+{
+    PlanSpec spec;
+    spec.path = Path::line(0.5, {1, 0, 0});
+    spec.eta_max = 0.030;
+    spec.jerk_weight = 1e-4;
+    try {
+        plan(spec);
+        FAIL() << "the Lp plan verified";
+    } catch (const PlanInfeasible &e) {
+        EXPECT_NE(std::string(e.what()).find("--model pmd"), std::string::npos) << e.what();
+    }
+    spec.model = PlanModel::Pmd;
+    const PlanResult r = plan(spec);
+    ASSERT_TRUE(r.verified);
+    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), 0, 1000.0), par, s));
+    EXPECT_LE(sum.max_motion, spec.eta_max);
+    EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max);
+}
 
 TEST(PlannerPath, DerivativesMatchDifferences)
 {
@@ -267,4 +320,33 @@ TEST(PlannerSolve, ReturnedPlansHoldUnderTheNonlinearVerifier)
             EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << plan_model_name(model) << " container " << i + 1;
         }
     }
+}
+
+// The thesis' semicircle benchmark (Lp, k = 1e-3, eta_lim 30 mm): the grid
+// constrains the heights every ~8 ms only, so the returned law is re-simulated
+// here at 4 kHz (4x the planner's own dense check, so peaks between its 1 ms
+// samples count too). The 4 kHz RK4 solution is within 2.5e-7 m of the tight
+// Dormand-Prince reference (LpModelMatchesAnIndependentIntegration), the
+// tolerance granted.
+TEST(PlannerSolve, DenseResimulationKeepsTheLimit)
+{
+    PlanSpec spec;
+    spec.path = Path::arch(0.4, kPi / 2);
+    spec.eta_max = 0.030;
+    spec.jerk_weight = 1e-3;
+    const PlanResult r = solve(spec, spec.eta_max, 0.2 * spec.eta_max, SolveOptions());
+    ASSERT_TRUE(r.dense_ok);
+    const PlanProblem p(spec, spec.eta_max, 0.2 * spec.eta_max, r.steps);
+    const PlanProblem::Dense d = p.simulate(r.x.data(), static_cast<int>(std::ceil(r.t_end * 4000)));
+    const double peak = *std::max_element(d.eta[0].begin(), d.eta[0].end());
+    EXPECT_LE(peak, spec.eta_max + 2.5e-7);
+    EXPECT_LE(d.residual[0], 0.2 * spec.eta_max + 2.5e-7);
+    // The limit is active: the optimum sits on it, not far below.
+    EXPECT_GT(peak, 0.999 * spec.eta_max);
+    // And plan() returns the same guarantee for its planning limit.
+    const PlanResult v = plan(spec);
+    ASSERT_TRUE(v.verified);
+    const PlanProblem q(spec, v.eta_plan, v.residual_plan, v.steps);
+    const PlanProblem::Dense e = q.simulate(v.x.data(), static_cast<int>(std::ceil(v.t_end * 4000)));
+    EXPECT_LE(*std::max_element(e.eta[0].begin(), e.eta[0].end()), v.eta_plan + 2.5e-7);
 }
