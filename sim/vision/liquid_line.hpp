@@ -36,7 +36,10 @@ struct VisionGeometry {
 
 struct VisionOptions {
     double band_outer = 0.3e-3;  // columns from this far inside the wall ...
-    double band_inner = 6.0e-3;  // ... to this far [m]
+    double band_inner = 4.0e-3;  // ... to this far [m]: within it the chord's
+                                 // ends stay the outline; further in, the
+                                 // higher modes' bumps inside the wall take it
+                                 // over and bias the fit (1.2 mm at 6 mm)
     int min_columns = 4;         // per edge
     int blue_threshold = 24;     // b - r of a pixel counted as liquid (0..255)
 };

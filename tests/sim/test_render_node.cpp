@@ -1,5 +1,5 @@
-// test_render_node.cpp - the renderer node on a recorded log: `slosh sim
-// --render` in a network namespace (relay, controller, simulator, then
+// test_render_node.cpp - the renderer node on recorded logs: `slosh sim
+// --render` (straight line and planar) in a network namespace (relay, controller, simulator, then
 // slosh-render on the run's log), its figures against the tolerances of the
 // virtual camera, its frames decoded; bad input refused with exit 2.
 #include <gtest/gtest.h>
@@ -15,17 +15,25 @@ namespace {
 
 int run(const std::string &cmd) { return WEXITSTATUS(std::system((cmd + " > /dev/null 2>&1").c_str())); }
 
+// `slosh sim --scenario NAME --render` in a network namespace; the run's
+// summary (camera - wall height figures) or an empty object.
+nlohmann::json render_run(const std::string &scenario, const std::string &dir)
+{
+    std::system(("rm -rf " + dir).c_str());
+    const std::string cmd = std::string("unshare -n sh -c 'ip link set lo up; ") + SLOSH_CLI_PATH + " sim --scenario " +
+                            scenario + " --render --out-dir " + dir + "'";
+    if (run(cmd) != 0) return nlohmann::json::object();
+    std::ifstream f(dir + "/summary.json");
+    return nlohmann::json::parse(f);
+}
+
 }  // namespace
 
 TEST(RenderNode, RecordedLineRun)
 {
     const std::string dir = testing::TempDir() + "render_node_line";
-    std::system(("rm -rf " + dir).c_str());
-    const std::string cmd = std::string("unshare -n sh -c 'ip link set lo up; ") + SLOSH_CLI_PATH +
-                            " sim --scenario line --render --out-dir " + dir + "'";
-    ASSERT_EQ(run(cmd), 0) << cmd;
-    std::ifstream f(dir + "/summary.json");
-    const nlohmann::json j = nlohmann::json::parse(f);
+    const nlohmann::json j = render_run("line", dir);
+    ASSERT_TRUE(j.contains("frames")) << "slosh sim --scenario line --render failed";
     EXPECT_GT(j.at("frames").get<long>(), 100);
     EXPECT_LE(j.at("camera_rms_error_m").get<double>(), 0.5e-3);
     EXPECT_LE(j.at("camera_peak_error_m").get<double>(), 1.0e-3);
@@ -39,6 +47,19 @@ TEST(RenderNode, RecordedLineRun)
     EXPECT_TRUE(slosh::sim::read_png(again + "/frames/container_00010.png") == a);
     EXPECT_TRUE(slosh::sim::read_png(again + "/frames/world_00010.png") ==
                 slosh::sim::read_png(dir + "/render/frames/world_00010.png"));
+    std::system(("rm -rf " + dir).c_str());
+}
+
+// The planar move with the 1 rad turn: several modes and spin, the case
+// where the wall line is level at a silhouette edge.
+TEST(RenderNode, RecordedPlanarRun)
+{
+    const std::string dir = testing::TempDir() + "render_node_planar";
+    const nlohmann::json j = render_run("planar", dir);
+    ASSERT_TRUE(j.contains("frames")) << "slosh sim --scenario planar --render failed";
+    EXPECT_GT(j.at("frames").get<long>(), 100);
+    EXPECT_LE(j.at("camera_rms_error_m").get<double>(), 0.5e-3);
+    EXPECT_LE(j.at("camera_peak_error_m").get<double>(), 1.0e-3);
     std::system(("rm -rf " + dir).c_str());
 }
 
