@@ -67,6 +67,7 @@ add_executable(slosh
   cli/cmd_params.cpp
   cli/cmd_sim.cpp
   cli/cmd_log.cpp
+  cli/cmd_render.cpp
   cli/cmd_hil.cpp
   cli/cmd_estimate.cpp
   cli/cmd_validate.cpp

@@ -19,6 +19,7 @@ int cmd_pil(const std::vector<std::string> &args);
 int cmd_fixed_config(const std::vector<std::string> &args);
 int cmd_sim(const std::vector<std::string> &args);
 int cmd_log(const std::vector<std::string> &args);
+int cmd_render(const std::vector<std::string> &args);
 int cmd_plan(const std::vector<std::string> &args);
 int cmd_hil(const std::vector<std::string> &args);
 
@@ -33,6 +34,7 @@ extern const char *const kPilHelp;
 extern const char *const kFixedConfigHelp;
 extern const char *const kSimHelp;
 extern const char *const kLogHelp;
+extern const char *const kRenderHelp;
 
 class OutputTransaction;
 // The folder of the slosh executable (and of the node executables beside it).

@@ -29,6 +29,7 @@ const char *const kUsage =
     "  fixed-config the fixed-point images' designed configuration, as C source\n"
     "  sim        the LCM simulation: controller node, simulated Smart-Six arm, reference liquid plant\n"
     "  log        a simulation run's LCM log as CSV tables and plots\n"
+    "  render     a simulation run's LCM log rendered (OSMesa), the virtual camera's wall height\n"
     "  plan       offline time-optimal motion law on an assigned path (NLopt), verified by PMD N = 3\n"
     "  hil        the HIL image on a board (or QEMU) with the LCM simulation as its plant, faults injected\n"
     "exit codes: 0 success, 1 runtime failure, 2 bad input\n"
@@ -53,7 +54,7 @@ int main(int argc, char **argv)
     const Entry entries[] = {{"params", cmd_params},       {"estimate", cmd_estimate}, {"validate", cmd_validate},
                              {"bench", cmd_bench},         {"demo", cmd_demo},         {"online", cmd_online},
                              {"experiments", cmd_experiments}, {"pil", cmd_pil},   {"fixed-config", cmd_fixed_config},
-                             {"sim", cmd_sim},             {"log", cmd_log},           {"plan", cmd_plan},
+                             {"sim", cmd_sim},             {"log", cmd_log},           {"render", cmd_render}, {"plan", cmd_plan},
                              {"hil", cmd_hil}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;

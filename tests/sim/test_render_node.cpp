@@ -4,6 +4,8 @@
 // virtual camera, its frames decoded; bad input refused with exit 2.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -47,6 +49,29 @@ TEST(RenderNode, RecordedLineRun)
     EXPECT_TRUE(slosh::sim::read_png(again + "/frames/container_00010.png") == a);
     EXPECT_TRUE(slosh::sim::read_png(again + "/frames/world_00010.png") ==
                 slosh::sim::read_png(dir + "/render/frames/world_00010.png"));
+    // `slosh render` on the same log at half the frame rate: half the frames,
+    // the same error bounds.
+    const std::string cli = dir + "/cli";
+    ASSERT_EQ(run(std::string(SLOSH_CLI_PATH) + " render --log " + dir + "/run.lcmlog --out-dir " + cli + " --fps 30 --no-frames"), 0);
+    std::ifstream rs(cli + "/render_summary.json");
+    const nlohmann::json r = nlohmann::json::parse(rs);
+    EXPECT_NEAR(r.at("frames").get<double>(), 0.5 * j.at("frames").get<double>(), 1.0);
+    EXPECT_LE(r.at("camera_rms_error_m").get<double>(), 0.5e-3);
+    EXPECT_LE(r.at("camera_peak_error_m").get<double>(), 1.0e-3);
+    // Bad input to `slosh render`: exit 2 and no output folder.
+    const std::string none = dir + "/none";
+    std::ofstream(dir + "/cam.json") << R"({"fx": -3})";
+    std::ofstream(dir + "/junk.lcmlog") << "not an event log";
+    const std::string base = std::string(SLOSH_CLI_PATH) + " render --out-dir " + none;
+    EXPECT_EQ(run(std::string(SLOSH_CLI_PATH) + " render --log " + dir + "/run.lcmlog"), 2);
+    EXPECT_EQ(run(base + " --log " + dir + "/missing.lcmlog"), 2);
+    EXPECT_EQ(run(base + " --log " + dir + "/junk.lcmlog"), 2);
+    EXPECT_EQ(run(base + " --log " + dir + "/run.lcmlog --fps 0"), 2);
+    EXPECT_EQ(run(base + " --log " + dir + "/run.lcmlog --fps 2000"), 2);
+    EXPECT_EQ(run(base + " --log " + dir + "/run.lcmlog --camera " + dir + "/cam.json"), 2);
+    EXPECT_EQ(run(base + " --log " + dir + "/run.lcmlog --bogus 1"), 2);
+    EXPECT_NE(access(none.c_str(), F_OK), 0) << "bad input left " << none;
+    EXPECT_EQ(run(std::string(SLOSH_CLI_PATH) + " render --help"), 0);
     std::system(("rm -rf " + dir).c_str());
 }
 
