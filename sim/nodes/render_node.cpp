@@ -96,6 +96,7 @@ struct Frame {
     double t;
     double eta_camera, eta_seen, eta_plant;
     bool measured;
+    bool clamped;  // the surface left the container (above the rim or below the base): drawn clamped
 };
 
 }  // namespace
@@ -207,12 +208,13 @@ int run_render_node(const RenderNodeOptions &opt)
                 const auto t0 = std::chrono::steady_clock::now();
                 const Image world = renderer.world(s, world_cam);
                 const Image box = renderer.container(s, static_cast<size_t>(opt.container), box_cam);
+                const bool clamped = renderer.clamped_vertices() > 0;
                 render_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 const LiquidLine line = measure_liquid_line(box, box_cam, {cfg.container.radius, cfg.container.fill_height});
                 const LiquidSurface &surf = s.containers[static_cast<size_t>(opt.container)].surface;
                 const double th = right_edge_azimuth(box_cam);
                 const double seen = std::max(wall_elevation(surf, th), wall_elevation(surf, th + M_PI));
-                series.push_back({t, line.eta, seen, m.eta[opt.container], line.ok});
+                series.push_back({t, line.eta, seen, m.eta[opt.container], line.ok && !clamped, clamped});
                 if (opt.write_frames) {
                     char name[64];
                     std::snprintf(name, sizeof name, "/world_%05ld.png", frames);
@@ -238,9 +240,9 @@ int run_render_node(const RenderNodeOptions &opt)
         write_png(opt.out_dir + "/contact_sheet.png", contact_sheet(pick, 4, 320));
 
         double sum2 = 0, peak = 0;
-        long measured = 0;
+        long measured = 0, clamped = 0;
         std::ofstream csv(opt.out_dir + "/camera.csv");
-        csv << "t_s,eta_camera_m,eta_wall_seen_m,eta_plant_m,error_m,measured\n";
+        csv << "t_s,eta_camera_m,eta_wall_seen_m,eta_plant_m,error_m,measured,clamped\n";
         char b[256];
         for (const Frame &f : series) {
             const double e = f.measured ? f.eta_camera - f.eta_seen : NAN;
@@ -249,14 +251,16 @@ int run_render_node(const RenderNodeOptions &opt)
                 peak = std::max(peak, std::fabs(e));
                 ++measured;
             }
-            std::snprintf(b, sizeof b, "%.6f,%.9g,%.9g,%.9g,%.9g,%d\n", f.t, f.measured ? f.eta_camera : NAN, f.eta_seen,
-                          f.eta_plant, e, f.measured ? 1 : 0);
+            clamped += f.clamped ? 1 : 0;
+            std::snprintf(b, sizeof b, "%.6f,%.9g,%.9g,%.9g,%.9g,%d,%d\n", f.t, f.measured ? f.eta_camera : NAN, f.eta_seen,
+                          f.eta_plant, e, f.measured ? 1 : 0, f.clamped ? 1 : 0);
             csv << b;
         }
         bool video = false;
         if (opt.video && opt.write_frames) video = run_ffmpeg(frame_dir + "/world_%05d.png", opt.fps, opt.out_dir + "/world.mp4");
         nlohmann::json j = {{"frames", frames},
                             {"frames_measured", measured},
+                            {"frames_clamped", clamped},
                             {"fps", opt.fps},
                             {"container", opt.container + 1},
                             {"camera_rms_error_m", measured ? std::sqrt(sum2 / measured) : 0.0},
@@ -271,6 +275,9 @@ int run_render_node(const RenderNodeOptions &opt)
         std::printf("slosh-render: %ld frames (%ld measured), camera - wall height RMS %.3f mm, peak %.3f mm, %.1f frames/s\n",
                     frames, measured, measured ? 1e3 * std::sqrt(sum2 / measured) : 0.0, 1e3 * peak,
                     render_seconds > 0 ? frames / render_seconds : 0.0);
+        if (clamped > 0)
+            std::fprintf(stderr, "slosh-render: the liquid left the container (above the rim or below the base) in %ld frames: "
+                                 "drawn clamped, not measured\n", clamped);
         if (measured < frames) std::fprintf(stderr, "slosh-render: the liquid line was not found in %ld frames\n", frames - measured);
         return 0;
     } catch (const BadInput &e) {

@@ -138,6 +138,7 @@ void set_colour(float r, float g, float b, float a = 1.0f)
 
 struct Renderer::Impl {
     OSMesaContext ctx = nullptr;
+    long clamped = 0;  // liquid surface vertices clamped in the current frame
     std::vector<unsigned char> buffer;  // the OSMesa colour buffer (RGBA)
     int width = 0, height = 0;
     struct Target {
@@ -291,8 +292,9 @@ struct Renderer::Impl {
     }
 
     // The liquid body in the container frame: top surface on the polar mesh,
-    // side wall down to the base.
-    const Mesh &build_liquid(LiquidMesh &lm, const LiquidSurface &s, int sectors, int rings)
+    // side wall down to the base. Surface points above the rim `top` or below
+    // the base are clamped to it and counted in `clamped`.
+    const Mesh &build_liquid(LiquidMesh &lm, const LiquidSurface &s, int sectors, int rings, double top)
     {
         const double R = s.radius, h = s.fill_height;
         Mesh &liquid = lm.mesh;
@@ -357,6 +359,10 @@ struct Renderer::Impl {
                 et += pj * (-an * sn + bn * c);
             }
             p = Eigen::Vector3d(r * c, r * sn, h + e);
+            if (!(p.z() >= 0 && p.z() <= top)) {
+                p.z() = std::clamp(p.z(), 0.0, top);
+                ++clamped;
+            }
             // grad = er e_r + (et / r) e_theta; near the centre the profile is
             // linear in r, so et / r -> the slope at 0.
             double gt;
@@ -401,7 +407,7 @@ struct Renderer::Impl {
         cylinder(scratch, Ro, -0.006, 0.0, 64, true);
         set_colour(0.70f, 0.72f, 0.75f);
         draw_at(c.pose, scratch);
-        const Mesh &liquid = build_liquid(meshes[view], c.surface, sectors, rings);
+        const Mesh &liquid = build_liquid(meshes[view], c.surface, sectors, rings, c.wall_height);
         set_colour(colours.liquid[0], colours.liquid[1], colours.liquid[2]);
         // The container camera sees the dyed liquid against the light: one
         // flat colour (what the measurement segments), lit in the world view.
@@ -458,6 +464,8 @@ Renderer::~Renderer()
 
 int Renderer::samples() const { return std::min(opt_.samples, impl_->max_samples); }
 
+long Renderer::clamped_vertices() const { return impl_->clamped; }
+
 std::string Renderer::gl_description() const
 {
     impl_->make_current(impl_->width > 0 ? impl_->width : 64, impl_->height > 0 ? impl_->height : 64, 1);
@@ -474,6 +482,7 @@ Image Renderer::world(const SceneState &s, const CameraConfig &cam)
     if (!why.empty()) throw std::invalid_argument("renderer: bad scene: " + why);
     const float sky[3] = {0.93f, 0.94f, 0.96f};
     impl_->begin(cam, sky, opt_.world_samples);
+    impl_->clamped = 0;
     Mesh &m = impl_->scratch;
 
     // Floor (z = 0) as a light square with a darker border.
@@ -548,6 +557,7 @@ Image Renderer::container(const SceneState &s, size_t i, const CameraConfig &cam
     if (!why.empty()) throw std::invalid_argument("renderer: bad scene: " + why);
     if (i >= s.containers.size()) throw std::invalid_argument("renderer: no container " + std::to_string(i + 1));
     impl_->begin(cam, impl_->colours.background, opt_.samples);
+    impl_->clamped = 0;
     ContainerView c = s.containers[i];
     c.pose = robot::Pose{};  // the camera is in the container frame
     impl_->container_opaque(c, 1, opt_.sectors, opt_.rings);

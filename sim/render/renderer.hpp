@@ -56,6 +56,11 @@ public:
     // through a camera given in that container's frame.
     Image container(const SceneState &s, size_t i, const CameraConfig &cam);
 
+    // Liquid surface vertices of the last frame that lay above the rim or
+    // below the base (a state the container cannot hold): drawn clamped to
+    // the rim or the base, never above or through it; 0 for a valid state.
+    long clamped_vertices() const;
+
     const RenderOptions &options() const { return opt_; }
     int samples() const;           // the container view's multisampling in use
     std::string gl_description() const;  // GL_RENDERER and GL_VERSION

@@ -190,6 +190,34 @@ TEST(Render, PngRoundTripKeepsPixels)
     EXPECT_EQ(sheet.height, 2 * 120 + 3 * 4);
 }
 
+// A state the container cannot hold (a 0.1 m mode: 0.178 m at the wall, the
+// rim at 0.13 m, and below the base opposite): drawn clamped to the rim and
+// the base and flagged; a state inside the container is not flagged.
+TEST(Render, SurfaceOutsideTheContainerIsClampedAndFlagged)
+{
+    const CameraConfig cam = default_container_camera(SLOSH_PAPER_RADIUS, 0.13);
+    renderer().container(one_container(single_mode(0.02, 0.0)), 0, cam);
+    EXPECT_EQ(renderer().clamped_vertices(), 0);
+    const Image img = renderer().container(one_container(single_mode(0.1, 0.0), 0.13), 0, cam);
+    EXPECT_GT(renderer().clamped_vertices(), 0);
+    double u = 0, v_rim = 0;
+    ASSERT_TRUE(project(cam, Eigen::Vector3d(0, -SLOSH_PAPER_RADIUS, 0.13), u, v_rim));
+    int above = 0, liquid = 0;
+    for (int r = 0; r < img.height; ++r)
+        for (int c = 0; c < img.width; ++c) {
+            const std::uint8_t *p = img.at(c, r);
+            if (p[2] - p[0] <= 24) continue;
+            ++liquid;
+            if (r < v_rim - 1) ++above;
+        }
+    EXPECT_EQ(above, 0) << "liquid drawn above the rim";
+    EXPECT_GT(liquid, 1000);
+    renderer().world(one_container(single_mode(0.1, 0.0), 0.13), default_world_camera());
+    EXPECT_GT(renderer().clamped_vertices(), 0);
+    renderer().world(one_container(single_mode(0.02, 0.0), 0.13), default_world_camera());
+    EXPECT_EQ(renderer().clamped_vertices(), 0);
+}
+
 TEST(Render, BadInputIsRefused)
 {
     SceneState s = one_container(single_mode(0.01, 0.0));
