@@ -76,6 +76,59 @@ Errors run(const char *name, const std::function<TrayKinematics(double)> &motion
 
 }  // namespace
 
+// A flat surface at rest: in every column inside the wall, the rendered
+// liquid line (its coverage summed over the column, the glass's own tint
+// taken out) lies at the row where the camera model projects the rim of the
+// rest level nearest the camera (the camera is below the level, so that is
+// the outline's top).
+TEST(Vision, FlatSurfaceAtRestLiesAtTheProjectedRow)
+{
+    const CameraConfig &cam = camera();
+    const double R = SLOSH_PAPER_RADIUS, h = SLOSH_PAPER_FILL_HEIGHT;
+    ASSERT_LT(cam.position.z(), h);
+    const Image img = renderer().container(one_container(single_mode(0, 0)), 0, cam);
+    auto blue = [&](int col, int row) {
+        const std::uint8_t *p = img.at(col, row);
+        return static_cast<double>(p[2]) - p[0];
+    };
+    double worst = 0, sum = 0;
+    int n = 0;
+    for (int col = 0; col < img.width; ++col) {
+        // The near-side rim point (R cos phi, R sin phi, h), phi in (-pi, 0),
+        // whose image is this column's centre (u grows with phi).
+        double lo = -M_PI, hi = 0, u = 0, v = 0;
+        project(cam, Eigen::Vector3d(R * std::cos(lo), R * std::sin(lo), h), u, v);
+        if (u > col + 0.5) continue;
+        project(cam, Eigen::Vector3d(R, 0, h), u, v);
+        if (u < col + 0.5) continue;
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            project(cam, Eigen::Vector3d(R * std::cos(mid), R * std::sin(mid), h), u, v);
+            (u < col + 0.5 ? lo : hi) = mid;
+        }
+        const double x = R * std::cos(0.5 * (lo + hi));
+        if (std::fabs(x) > R - 1e-3) continue;  // the silhouette edges: the wall's own outline
+        const int r0 = static_cast<int>(std::floor(v));
+        const double glass = blue(col, r0 - 12), liquid = blue(col, r0 + 12);
+        ASSERT_GT(liquid - glass, 50) << "column " << col;
+        double uncovered = 0;
+        for (int r = r0 - 6; r <= r0 + 6; ++r) uncovered += 1 - std::clamp((blue(col, r) - glass) / (liquid - glass), 0.0, 1.0);
+        const double e = (r0 - 6 + uncovered) - v;
+        worst = std::max(worst, std::fabs(e));
+        sum += e;
+        ++n;
+    }
+    ASSERT_GT(n, 200);
+    std::printf("flat surface at rest: %d columns, rendered line - projected rest row: mean %.3f px, max |.| %.3f px\n", n,
+                sum / n, worst);
+    EXPECT_LT(std::fabs(sum / n), 0.08);  // 4x multisampling: coverage in quarters
+    EXPECT_LT(worst, 0.2);
+    const LiquidLine m = measure_liquid_line(img, cam, kGeometry);
+    ASSERT_TRUE(m.left.ok && m.right.ok);
+    EXPECT_LT(std::fabs(m.left.eta), 0.5 * metres_per_pixel(cam, (cam.look_at - cam.position).norm()));
+    EXPECT_LT(std::fabs(m.right.eta), 0.5 * metres_per_pixel(cam, (cam.look_at - cam.position).norm()));
+}
+
 TEST(Vision, StaticSurfacesReadWithinAFractionOfAPixel)
 {
     const slosh_params p = paper_params();
@@ -139,4 +192,13 @@ TEST(Vision, BadInputIsRefusedOrReported)
     const LiquidLine m = measure_liquid_line(white, camera(), kGeometry);
     EXPECT_FALSE(m.ok);
     EXPECT_FALSE(m.left.problem.empty());
+    // A camera turned away from the container (looking 0.3 m beside it): the
+    // rendered frame holds no liquid, and the camera says so instead of a number.
+    CameraConfig away = camera();
+    away.look_at += Eigen::Vector3d(0.3, 0, 0);
+    const Image empty = renderer().container(one_container(single_mode(0.01, 0)), 0, away);
+    const LiquidLine e = measure_liquid_line(empty, away, kGeometry);
+    EXPECT_FALSE(e.ok);
+    EXPECT_FALSE(e.left.ok || e.right.ok);
+    EXPECT_FALSE(e.left.problem.empty() || e.right.problem.empty());
 }
