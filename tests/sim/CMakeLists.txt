@@ -19,3 +19,6 @@ slosh_add_gtest(test_vision slosh_sim_vision slosh_sim_render slosh_sim_plant)
 slosh_add_gtest(test_render_node slosh_sim_render)
 target_compile_definitions(test_render_node PRIVATE SLOSH_CLI_PATH="$<TARGET_FILE:slosh>" SLOSH_RENDER_PATH="$<TARGET_FILE:slosh-render>")
 add_dependencies(test_render_node slosh slosh-render slosh-arm-sim slosh-ctrl-node-float slosh_relay_shim)
+
+# URL rules and message content checks of the nodes.
+slosh_add_gtest(test_msg_check slosh_sim_node_common)
