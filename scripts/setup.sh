@@ -17,7 +17,6 @@ PACKAGES=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   qemu-system-arm
   clang libclang-rt-14-dev
-  libnlopt-dev libnlopt-cxx-dev
 )
 
 SUDO=""
