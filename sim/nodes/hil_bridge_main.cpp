@@ -227,6 +227,7 @@ private:
     slosh_setpoint sp_{};
     uint32_t token_ = 0;
     std::map<uint32_t, double> requests_;
+    int cut_waits_ = 0;  // slots a cut waited for the board to read the link empty
     std::vector<double> rtt_;
     StatusTotals totals_;
     uint32_t timeouts_seen_ = 0;
@@ -400,6 +401,18 @@ private:
         if (f && !f->active) {
             f->active = true;
             std::fprintf(stderr, "slosh-hil-bridge: fault %s at board tick %ld\n", f->name.c_str(), board_ticks());
+        }
+        if (f && (f->name == "cut" || f->name == "host-restart")) {
+            // The link goes down between frames: once the board has answered
+            // the last status request (the last frame sent) it has read every
+            // byte, so the cut truncates nothing. A link that closes while a
+            // frame is still queued (QEMU drops what its UART has not taken)
+            // would add one truncated frame to the board's counters. Waiting
+            // is bounded (an answer lost to an earlier fault must not hold
+            // the cut back for ever).
+            if (requests_.count(token_) && ++cut_waits_ < 10) return;
+            timing_fault(*f, now);
+            return;
         }
         slosh_link_frame cmd = command_frame();
         slosh_link_frame req;
