@@ -16,7 +16,12 @@
  * (counters, slosh_hil_status.h); TEST_STALL (a test hook) sends a last
  * STATUS and stops the loop, so the watchdog restarts the board
  * (hil_board.h). A tick whose work has not ended when the next period began
- * counts as a deadline overrun; the longest tick is kept in core cycles.
+ * counts as a deadline overrun; a period that passed without a tick of its
+ * own (after an overrun, or while the core slept and the clock jumped) as a
+ * missed period; an overrun of a tick that began late (its interrupt came
+ * more than an eighth of a period after the period began, as an emulator's
+ * does when its host deschedules it) is also counted as a late start. The
+ * longest tick is kept in core cycles.
  * The image never exits. Built float (slosh_hil.elf) and fixed point
  * (slosh_hil_q31.elf).
  */
@@ -75,7 +80,6 @@ static void fill_status(void)
 static void send_status(void)
 {
     fill_status();
-    st.status_requests++;
     slosh_link_frame f;
     slosh_hil_put_status(&st, &f);
     send_frame(&f);
@@ -87,6 +91,7 @@ int main(void)
     st.boots = hil_boot()->boots;
     st.boot_cause = (uint32_t)cause;
     st.core_hz = HIL_CORE_HZ;
+    st.protocol = SLOSH_HIL_PROTOCOL;
     if (scenario_init(&ctrl) != SLOSH_OK) {
         for (;;) {
         } /* the watchdog restarts a board whose configuration fails */
@@ -103,7 +108,9 @@ int main(void)
         const uint32_t due = pending_ticks;
         pending_ticks = 0;
         __asm volatile("cpsie i" ::: "memory");
-        if (due > 1u) st.deadline_overruns += due - 1u; /* periods that passed without their tick */
+        /* SysTick counts down from the reload: cycles since this period began. */
+        const uint32_t late = period - hil_systick_value();
+        if (due > 1u) st.missed_periods += due - 1u; /* periods that passed without a tick of their own */
         hil_watchdog_kick();
 
         uint8_t b;
@@ -124,7 +131,6 @@ int main(void)
                     cmd = f; /* the newest command, a setpoint before plain ticks */
                     have_cmd = 1;
                 }
-                st.last_seq = f.seq;
             }
         }
         if (have_cmd) armed = 1;
@@ -142,7 +148,10 @@ int main(void)
 
         const uint32_t left = hil_systick_value();
         const uint32_t used = pending_ticks ? period : period - left;
-        if (pending_ticks) st.deadline_overruns++;
+        if (pending_ticks) {
+            st.deadline_overruns++;
+            if (late > period / 8u) st.late_start_overruns++;
+        }
         if (used > st.worst_tick_cycles) st.worst_tick_cycles = used;
     }
 }

@@ -6,11 +6,11 @@
 #include "slosh/slosh_link_bytes.h"
 
 /* The words in wire order. */
-#define WORDS(X)                                                                                              \
-    X(token) X(boots) X(boot_cause) X(tick) X(frames) X(bad_crc) X(oversized) X(bad_type) X(truncated)       \
-    X(repeated) X(out_of_order) X(gaps) X(skipped) X(rx_overrun) X(tx_overrun) X(deadline_overruns)           \
-    X(worst_tick_cycles) X(core_hz) X(timeouts) X(rejected_setpoints) X(bad_frames) X(last_seq) X(stopped)    \
-    X(status_requests)
+#define WORDS(X)                                                                                  \
+    X(token) X(protocol) X(boots) X(boot_cause) X(tick) X(frames) X(bad_crc) X(oversized) X(bad_type) \
+    X(truncated) X(repeated) X(out_of_order) X(gaps) X(skipped) X(rx_overrun) X(tx_overrun)          \
+    X(deadline_overruns) X(missed_periods) X(worst_tick_cycles) X(core_hz) X(timeouts)               \
+    X(rejected_setpoints) X(bad_frames) X(late_start_overruns) X(stopped)
 
 void slosh_hil_put_status(const slosh_hil_status *s, slosh_link_frame *f)
 {
@@ -28,7 +28,13 @@ void slosh_hil_put_status(const slosh_hil_status *s, slosh_link_frame *f)
 slosh_status slosh_hil_get_status(const slosh_link_frame *f, slosh_hil_status *s)
 {
     if (s == NULL || f == NULL) return SLOSH_E_NULL;
-    if (f->type != SLOSH_LINK_STATUS || f->len != SLOSH_HIL_STATUS_SIZE) return SLOSH_E_RANGE;
+    const uint32_t version = slosh_hil_status_protocol(f);
+    if (version != SLOSH_HIL_PROTOCOL || f->len != SLOSH_HIL_STATUS_SIZE) {
+        const slosh_hil_status zero = {0};
+        *s = zero;
+        s->protocol = version;
+        return SLOSH_E_RANGE;
+    }
     const uint8_t *p = f->payload;
 #define GET(name)                      \
     s->name = slosh_link_get_u32(p); \
@@ -36,6 +42,14 @@ slosh_status slosh_hil_get_status(const slosh_link_frame *f, slosh_hil_status *s
     WORDS(GET)
 #undef GET
     return SLOSH_OK;
+}
+
+uint32_t slosh_hil_status_protocol(const slosh_link_frame *f)
+{
+    if (f == NULL || f->type != SLOSH_LINK_STATUS) return 0u;
+    if (f->len == 24u * 4u) return 1u;
+    if (f->len < 8u) return 0u;
+    return slosh_link_get_u32(f->payload + 4);
 }
 
 void slosh_hil_put_request(uint32_t token, slosh_link_frame *f)

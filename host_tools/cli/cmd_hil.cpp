@@ -29,7 +29,7 @@
 namespace slosh {
 
 const char *const kHilHelp =
-    "usage: slosh hil (--port DEV [--baud B] | --qemu) [--build float|fixed] [--scenario line|planar]\n"
+    "usage: slosh hil (--port DEV [--baud B] | --qemu [--qemu-shift N]) [--build float|fixed] [--scenario line|planar]\n"
     "                 [--ticks N] [--fault NAME[,NAME...]] [--elf IMAGE] --out-dir DIR\n"
     "\n"
     "Hardware in the loop: the HIL image (firmware/mcu/hil_main.c: the controller tick on the\n"
@@ -37,12 +37,16 @@ const char *const kHilHelp =
     "over a serial link; the bridge plays the controller towards slosh-arm-sim (Smart-Six arm, tray,\n"
     "reference liquid plant) through the LCM relay, and the board's outputs pace the simulation.\n"
     "--port DEV opens a serial device in raw mode (8N1, --baud, default 921600); --qemu runs the\n"
-    "image under qemu-system-arm -M mps2-an386 with its UART on a loopback TCP port (the board's\n"
-    "clock is the wall clock). Scenarios: line (the built-in 0.5 m line with a 180 deg turn, back and\n"
+    "image under qemu-system-arm -M mps2-an386 with its UART on a loopback TCP port; its clock is\n"
+    "instruction-counted (-icount shift=N: 2^N ns per instruction, --qemu-shift, default 4, i.e.\n"
+    "62.5 million instructions per second, about a 72 MHz Cortex-M3/M4) and aligned to the wall\n"
+    "clock (align=on, sleep=on), so a tick overruns only when its own instructions do not fit the\n"
+    "millisecond. The bridge first asks the board for its status: silence or another HIL protocol\n"
+    "version is refused (exit 2). Scenarios: line (the built-in 0.5 m line with a 180 deg turn, back and\n"
     "forth) and planar (a 0.25 m square), repeated to fill --ticks (default 60000) board ticks.\n"
     "--fault injects, one after another from tick 700: corrupt, drop, duplicate, reorder, delay,\n"
     "freeze, cut, host-restart, board-reset (each with its expected response: see the README).\n"
-    "Writes DIR/summary.json (ticks, deadline_overruns, frames_bad, timeouts, stopped_within_limits,\n"
+    "Writes DIR/summary.json (ticks, deadline_overruns, missed_periods, frames_bad, timeouts, stopped_within_limits,\n"
     "round-trip latency, tick rate, every counter against its expected value), DIR/run.lcmlog,\n"
     "DIR/scenario.json, DIR/bridge.json and DIR/sim.json.\n"
     "exit: 0 the run met its expected outcome, 1 it did not (or failed), 2 bad input\n";
@@ -128,9 +132,11 @@ int cmd_hil(const std::vector<std::string> &argv)
     int baud = 921600;
     int ticks = 60000;
     bool qemu = false;
+    int qemu_shift = 4;
     cl.text("port", port, "DEV");
     cl.integer("baud", baud, 1, 100000000, "B");
     cl.flag("qemu", qemu);
+    cl.integer("qemu-shift", qemu_shift, 1, 8, "N");
     cl.text("build", build, "BUILD");
     cl.text("scenario", scenario, "NAME");
     cl.integer("ticks", ticks, 1000, 100000000, "N");
@@ -188,7 +194,7 @@ int cmd_hil(const std::vector<std::string> &argv)
         const int p = free_port();
         link = "tcp:" + std::to_string(p);
         board = std::make_unique<ChildProcess>(
-            std::vector<std::string>{"qemu-system-arm", "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial",
+            std::vector<std::string>{"qemu-system-arm", "-M", "mps2-an386", "-icount", "shift=" + std::to_string(qemu_shift) + ",align=on,sleep=on", "-display", "none", "-monitor", "none", "-serial",
                                      "tcp:127.0.0.1:" + std::to_string(p) + ",server=on,wait=on,nodelay=on", "-kernel",
                                      std::filesystem::absolute(elf).string()},
             dir.file("qemu.log"));
@@ -204,6 +210,8 @@ int cmd_hil(const std::vector<std::string> &argv)
     if (!sim.wait(outage ? 10.0 : 30.0)) sim.stop();
     if (board) board->stop(0.5);
 
+    if (::access(bridge_report.c_str(), R_OK) != 0 && bridge.exit_code() == 2)
+        throw InputError("hil: " + bridge.log_tail(1));  // the board refused: no such board, another protocol
     if (::access(bridge_report.c_str(), R_OK) != 0)
         throw std::runtime_error("hil: the bridge wrote no report (exit " + std::to_string(bridge.exit_code()) + "): " + bridge.log_tail(4));
     const Json br = parse_json(slurp(bridge_report), "bridge.json");
@@ -235,6 +243,7 @@ int cmd_hil(const std::vector<std::string> &argv)
     const bool ok = why.empty();
     Json summary{{"ticks", board_ticks},
                  {"deadline_overruns", br.at("deadline_overruns")},
+                 {"missed_periods", br.at("missed_periods")},
                  {"frames_bad", br.at("frames_bad")},
                  {"frames_good", br.at("frames_good")},
                  {"timeouts", br.at("timeouts")},
@@ -244,7 +253,7 @@ int cmd_hil(const std::vector<std::string> &argv)
                  {"worst_tick_us", br.at("worst_tick_us")},
                  {"build", build},
                  {"scenario", scenario},
-                 {"transport", qemu ? "qemu tcp serial" : port + " at " + std::to_string(baud) + " baud"},
+                 {"transport", qemu ? "qemu tcp serial, -icount shift=" + std::to_string(qemu_shift) : port + " at " + std::to_string(baud) + " baud"},
                  {"faults", fault_list},
                  {"expected_counters", br.at("expected_counters")},
                  {"board", br.at("board")},
@@ -262,11 +271,11 @@ int cmd_hil(const std::vector<std::string> &argv)
     }
     txn.commit();
     const Json &rt = br.at("round_trip_s");
-    std::printf("| build | faults | ticks | tick rate [Hz] | overruns | worst tick [us] | RTT median / p99 / max [ms] | frames good / bad | timeouts | within limits | outcome |\n");
-    std::printf("|---|---|---:|---:|---:|---:|---|---|---:|---|---|\n");
-    std::printf("| %s | %s | %ld | %.1f | %ld | %.0f | %.2f / %.2f / %.2f | %ld / %ld | %ld | %s | %s |\n", build.c_str(),
+    std::printf("| build | faults | ticks | tick rate [Hz] | overruns | missed periods | worst tick [us] | RTT median / p99 / max [ms] | frames good / bad | timeouts | within limits | outcome |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---|---|---:|---|---|\n");
+    std::printf("| %s | %s | %ld | %.1f | %ld | %ld | %.0f | %.2f / %.2f / %.2f | %ld / %ld | %ld | %s | %s |\n", build.c_str(),
                 faults.empty() ? "none" : faults.c_str(), board_ticks, br.at("tick_rate_hz").get<double>(),
-                br.at("deadline_overruns").get<long>(), br.at("worst_tick_us").get<double>(), 1e3 * rt.at("median").get<double>(),
+                br.at("deadline_overruns").get<long>(), br.at("missed_periods").get<long>(), br.at("worst_tick_us").get<double>(), 1e3 * rt.at("median").get<double>(),
                 1e3 * rt.at("p99").get<double>(), 1e3 * rt.at("max").get<double>(), br.at("frames_good").get<long>(),
                 br.at("frames_bad").get<long>(), br.at("timeouts").get<long>(), within ? "yes" : "no", ok ? "ok" : "FAILED");
     for (const std::string &w : why) std::fprintf(stderr, "slosh hil: %s\n", w.c_str());

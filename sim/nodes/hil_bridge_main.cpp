@@ -107,6 +107,8 @@ struct StatusTotals {
             t.rx_overrun += s.rx_overrun;
             t.tx_overrun += s.tx_overrun;
             t.deadline_overruns += s.deadline_overruns;
+            t.missed_periods += s.missed_periods;
+            t.late_start_overruns += s.late_start_overruns;
             t.worst_tick_cycles = std::max(t.worst_tick_cycles, s.worst_tick_cycles);
             t.timeouts += s.timeouts;
             t.rejected_setpoints += s.rejected_setpoints;
@@ -155,16 +157,19 @@ public:
 
     int run()
     {
+        // The board first: a port with nothing on it, or a board speaking
+        // another protocol, is refused before the simulation is involved.
+        link_ = open_link(opt_.start_timeout);
+        slosh_link_parser_init(&rx_);
+        probe_board(opt_.start_timeout);
         lcm_ = slosh_node_lcm_create(opt_.url.c_str(), why_, sizeof why_);
         if (!lcm_) {
             std::fprintf(stderr, "slosh-hil-bridge: %s\n", why_);
             return 2;
         }
-        link_ = open_link(opt_.start_timeout);
         sub_config_ = slosh_ctrl_config_t_subscribe(lcm_, SLOSH_CH_CONFIG, on_config, this);
         sub_setpoint_ = slosh_setpoint_t_subscribe(lcm_, SLOSH_CH_SETPOINT, on_setpoint, this);
         sub_step_ = slosh_step_t_subscribe(lcm_, SLOSH_CH_STEP, on_step, this);
-        slosh_link_parser_init(&rx_);
         wall0_ = slosh_node_now();
         double next_slot = wall0_, next_hello = wall0_;
         while (!finished_) {
@@ -258,6 +263,47 @@ private:
     {
         if (opt_.port.rfind("tcp:", 0) == 0) return open_tcp_link(std::stoi(opt_.port.substr(4)), timeout);
         return open_serial_link(opt_.port, opt_.baud);
+    }
+
+    // Status requests until the board answers one in this bridge's protocol
+    // version; InputError (exit 2) for another version or for silence.
+    void probe_board(double timeout)
+    {
+        const double start = slosh_node_now();
+        double next_request = start;
+        while (slosh_node_now() - start < timeout) {
+            if (slosh_node_now() >= next_request) {
+                slosh_link_frame req;
+                slosh_hil_put_request(++token_, &req);
+                req.seq = seq_++;
+                std::vector<uint8_t> out;
+                put(req, out);
+                link_->write_all(out.data(), out.size(), 1.0);
+                next_request = slosh_node_now() + 0.05;
+            }
+            pollfd p{link_->read_fd(), POLLIN, 0};
+            if (::poll(&p, 1, 5) <= 0) continue;
+            uint8_t buf[512];
+            const size_t n = link_->read_some(buf, sizeof buf);
+            for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&rx_, buf[i]);
+            slosh_link_frame f;
+            while (slosh_link_parser_next(&rx_, &f)) {
+                if (f.type != SLOSH_LINK_STATUS) continue;
+                const uint32_t version = slosh_hil_status_protocol(&f);
+                if (version != SLOSH_HIL_PROTOCOL)
+                    throw InputError("the board on " + opt_.port + " speaks HIL protocol version " + std::to_string(version) +
+                                     "; this bridge speaks version " + std::to_string(SLOSH_HIL_PROTOCOL) +
+                                     " (load the HIL image built with this host: slosh_hil.elf or slosh_hil_q31.elf)");
+                slosh_hil_status st;
+                if (slosh_hil_get_status(&f, &st) != SLOSH_OK)
+                    throw InputError("the board on " + opt_.port + " sent a STATUS frame of " + std::to_string(f.len) +
+                                     " bytes, not the " + std::to_string(SLOSH_HIL_STATUS_SIZE) + " of protocol version " +
+                                     std::to_string(SLOSH_HIL_PROTOCOL));
+                return;
+            }
+        }
+        throw InputError("nothing on " + opt_.port + " answered a status request within " + std::to_string(timeout) +
+                         " s (no HIL board there, or another baud rate?)");
     }
 
     long board_ticks() const { return ticks_prev_boots_ + (last_tick_ >= 0 ? last_tick_ : 0); }
@@ -752,6 +798,7 @@ private:
         want("timeouts", timeouts, t.timeouts);
         want("board resets by the watchdog", resets, static_cast<long>(totals_.last_by_boot.size()) - 1);
         want("rejected_setpoints", 0, t.rejected_setpoints);
+        want("deadline overruns of ticks that started on time", 0, static_cast<long>(t.deadline_overruns) - t.late_start_overruns);
         long watchdog_boots = 0;
         for (const auto &[bn, s] : totals_.last_by_boot)
             if (s.boot_cause == SLOSH_BOOT_WATCHDOG) ++watchdog_boots;
@@ -773,6 +820,8 @@ private:
                               {"bad_frames", t.bad_frames}}},
                {"timeouts", t.timeouts},
                {"deadline_overruns", t.deadline_overruns},
+               {"missed_periods", t.missed_periods},
+               {"late_start_overruns", t.late_start_overruns},
                {"worst_tick_us", json_number(static_cast<double>(t.worst_tick_cycles) / core * 1e6, "worst_tick_us")},
                {"tick_rate_hz", json_number(rate, "tick_rate_hz")},
                {"round_trip_s", Json{{"median", json_number(percentile(rtt_, 0.5), "median")},
@@ -800,7 +849,7 @@ void usage(FILE *f)
 {
     std::fprintf(f,
                  "usage: slosh-hil-bridge --url tcpq://127.0.0.1:PORT --port DEV|tcp:PORT [--baud B] [--build float|fixed]\n"
-                 "                        [--ticks N] [--faults a,b,...] [--fault-start TICK] [--report FILE]\n"
+                 "                        [--ticks N] [--faults a,b,...] [--fault-start TICK] [--report FILE] [--start-timeout-s S]\n"
                  "Plays the controller towards slosh-arm-sim with a HIL board on the link (see the source's header).\n");
 }
 

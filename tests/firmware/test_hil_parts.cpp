@@ -14,6 +14,7 @@
 
 #include "slosh/slosh_byte_ring.h"
 #include "slosh/slosh_hil_status.h"
+#include "slosh/slosh_link_bytes.h"
 #include "slosh/slosh_watchdog.h"
 
 TEST(ByteRing, RefusesBadSizes)
@@ -125,6 +126,7 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     uint32_t *w = reinterpret_cast<uint32_t *>(&s);
     static_assert(sizeof(slosh_hil_status) == 4 * SLOSH_HIL_STATUS_WORDS, "one u32 per word");
     for (uint32_t i = 0; i < SLOSH_HIL_STATUS_WORDS; ++i) w[i] = 0x01020304u * (i + 1);  // every word distinct
+    s.protocol = SLOSH_HIL_PROTOCOL;
     slosh_link_frame f;
     slosh_hil_put_status(&s, &f);
     f.seq = 9;
@@ -146,6 +148,21 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     g.len++;
     g.type = SLOSH_LINK_OUTPUT;
     EXPECT_EQ(slosh_hil_get_status(&g, &back), SLOSH_E_RANGE);
+    EXPECT_EQ(slosh_hil_status_protocol(&g), 0u);
+    g.type = SLOSH_LINK_STATUS;
+    EXPECT_EQ(slosh_hil_status_protocol(&g), SLOSH_HIL_PROTOCOL);
+
+    // Another version is refused and named: the word after the token, or 1
+    // for the 24-word frame of the images from before versioning.
+    slosh_link_frame other = g;
+    slosh_link_put_u32(other.payload + 4, SLOSH_HIL_PROTOCOL + 1);
+    EXPECT_EQ(slosh_hil_get_status(&other, &back), SLOSH_E_RANGE);
+    EXPECT_EQ(back.protocol, SLOSH_HIL_PROTOCOL + 1);
+    EXPECT_EQ(back.tick, 0u);
+    other = g;
+    other.len = 24 * 4;
+    EXPECT_EQ(slosh_hil_get_status(&other, &back), SLOSH_E_RANGE);
+    EXPECT_EQ(back.protocol, 1u);
 
     slosh_hil_put_request(0xDEADBEEFu, &f);
     uint32_t token = 0;

@@ -7,6 +7,10 @@
  *                  below in this order, each a little-endian u32:
  *
  *   token            the request's token, echoed (round-trip measurement)
+ *   protocol         SLOSH_HIL_PROTOCOL: the version of this frame set. It stays
+ *                    the second word of every future STATUS, so a host can name
+ *                    the version of a board it does not speak (an image from
+ *                    before versioning sends 24 words and reads as version 1)
  *   boots, boot_cause  slosh_watchdog.h: boots since power-on, why this one
  *   tick             ticks since this boot
  *   frames, bad_crc, oversized, bad_type, truncated, repeated, out_of_order,
@@ -14,12 +18,23 @@
  *   rx_overrun       received bytes lost because the receive ring was full
  *   tx_overrun       frames not sent because the transmit ring was full
  *   deadline_overruns ticks whose work had not ended when the next period began
+ *   missed_periods   SysTick periods that passed without a tick of their own
+ *                    (after an overrun, or while the core slept: a clock that
+ *                    jumped, as an emulator's does when its host deschedules it)
  *   worst_tick_cycles longest tick, SysTick start to the end of its work [core cycles]
  *   core_hz          the core clock (cycles per second)
  *   timeouts, rejected_setpoints, bad_frames  the link session (slosh_session_link.h)
- *   last_seq         sequence number of the last frame the board accepted from the host
+ *   late_start_overruns  the deadline overruns of ticks that began more than an
+ *                    eighth of a period after their period did (the timer's
+ *                    interrupt came late: a real core enters it within cycles;
+ *                    an emulator whose host descheduled it can be late by
+ *                    most of a period). The board's own overruns, of ticks that
+ *                    started on time and whose work did not fit, are
+ *                    deadline_overruns - late_start_overruns.
  *   stopped          1 while the command-timeout stop is in force
- *   status_requests  STATUS_REQUEST frames answered
+ * (25 words: the link's largest payload. Version 1 had no protocol,
+ * missed_periods or late_start_overruns word, but last_seq and a last word
+ * status_requests.)
  * Counters start at zero on every boot.
  */
 #ifndef SLOSH_HIL_STATUS_H
@@ -35,22 +50,29 @@ extern "C" {
 
 typedef struct {
     uint32_t token;
+    uint32_t protocol;
     uint32_t boots, boot_cause;
     uint32_t tick;
     uint32_t frames, bad_crc, oversized, bad_type, truncated, repeated, out_of_order, gaps, skipped;
     uint32_t rx_overrun, tx_overrun;
-    uint32_t deadline_overruns, worst_tick_cycles, core_hz;
+    uint32_t deadline_overruns, missed_periods, worst_tick_cycles, core_hz;
     uint32_t timeouts, rejected_setpoints, bad_frames;
-    uint32_t last_seq, stopped, status_requests;
+    uint32_t late_start_overruns, stopped;
 } slosh_hil_status;
 
-#define SLOSH_HIL_STATUS_WORDS 24u
+#define SLOSH_HIL_PROTOCOL 2u
+#define SLOSH_HIL_STATUS_WORDS 25u
 #define SLOSH_HIL_STATUS_SIZE (4u * SLOSH_HIL_STATUS_WORDS)
 #define SLOSH_HIL_REQUEST_SIZE 4u
 
 void slosh_hil_put_status(const slosh_hil_status *s, slosh_link_frame *f);
-/* SLOSH_E_NULL, or SLOSH_E_RANGE for another type or length. */
+/* SLOSH_E_NULL, or SLOSH_E_RANGE for another type or length, or for another
+ * protocol version (then s->protocol holds the board's version, if it can be
+ * read, and every other word is zero). */
 slosh_status slosh_hil_get_status(const slosh_link_frame *f, slosh_hil_status *s);
+/* The protocol version a STATUS frame speaks: its second word, 1 for the
+ * 24-word frames from before versioning, 0 when it is no STATUS frame. */
+uint32_t slosh_hil_status_protocol(const slosh_link_frame *f);
 
 void slosh_hil_put_request(uint32_t token, slosh_link_frame *f);
 slosh_status slosh_hil_get_request(const slosh_link_frame *f, uint32_t *token);
