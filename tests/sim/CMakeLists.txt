@@ -22,3 +22,9 @@ add_dependencies(test_render_node slosh slosh-render slosh-arm-sim slosh-ctrl-no
 
 # URL rules and message content checks of the nodes.
 slosh_add_gtest(test_msg_check slosh_sim_node_common)
+
+# The HIL serial transport against a pty pair, and the bridge's refusal of a
+# port without a board of its protocol (the test plays the board).
+slosh_add_gtest(test_hil_serial slosh_host_target slosh_fw_common)
+target_compile_definitions(test_hil_serial PRIVATE SLOSH_BRIDGE_PATH="$<TARGET_FILE:slosh-hil-bridge>")
+add_dependencies(test_hil_serial slosh-hil-bridge)
