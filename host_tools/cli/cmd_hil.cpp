@@ -256,6 +256,7 @@ int cmd_hil(const std::vector<std::string> &argv)
                  {"transport", qemu ? "qemu tcp serial, -icount shift=" + std::to_string(qemu_shift) : port + " at " + std::to_string(baud) + " baud"},
                  {"faults", fault_list},
                  {"expected_counters", br.at("expected_counters")},
+                 {"fault_trials", br.at("fault_trials")},
                  {"board", br.at("board")},
                  {"boots", br.at("boots")},
                  {"plant_ticks", br.at("plant_ticks")},
@@ -278,6 +279,12 @@ int cmd_hil(const std::vector<std::string> &argv)
                 br.at("deadline_overruns").get<long>(), br.at("missed_periods").get<long>(), br.at("worst_tick_us").get<double>(), 1e3 * rt.at("median").get<double>(),
                 1e3 * rt.at("p99").get<double>(), 1e3 * rt.at("max").get<double>(), br.at("frames_good").get<long>(),
                 br.at("frames_bad").get<long>(), br.at("timeouts").get<long>(), within ? "yes" : "no", ok ? "ok" : "FAILED");
+    if (!br.at("fault_trials").empty()) {
+        std::printf("\n| fault | trials | with the expected stop, resume and boot |\n|---|---:|---:|\n");
+        for (const Json &t : br.at("fault_trials"))
+            std::printf("| %s | %ld | %ld |\n", t.at("fault").get<std::string>().c_str(), t.at("trials").get<long>(),
+                        t.at("as_expected").get<long>());
+    }
     for (const std::string &w : why) std::fprintf(stderr, "slosh hil: %s\n", w.c_str());
     return ok ? 0 : 1;
 }

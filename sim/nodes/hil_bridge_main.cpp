@@ -24,10 +24,14 @@
 //   drop         5 TICK frames not sent                  gaps +5
 //   duplicate    5 TICK frames sent twice                repeated +5
 //   reorder      5 times a STATUS_REQUEST before its TICK gaps +5, out_of_order +5
-//   delay        frames held 400 ms, then sent           timeouts +1 (the board's timeout: 250 ms)
-//   freeze       the bridge does nothing for 500 ms      timeouts +1
-//   cut          the link closed for 500 ms, reopened     timeouts +1
-//   host-restart link closed, state dropped (sequence numbers from 0), reopened after 500 ms: timeouts +1
+//   delay        frames held 600 ms, then sent           timeouts +1 (the board's timeout: 250 ms)
+//   freeze       the bridge does nothing for 700 ms      timeouts +1
+//   cut          the link closed for 700 ms, reopened     timeouts +1
+//   host-restart link closed, state dropped (sequence numbers from 0), reopened after 700 ms: timeouts +1
+// The outages are wall-clock times, longer than the board's timeout with a
+// margin: QEMU's instruction-counted clock can run behind the wall clock on
+// a loaded host (0.55 of it at a load of 7 on two cores), and the board's
+// 250 ms are its own.
 //   board-reset  TEST_STALL: the board stops its loop, the watchdog restarts it: boots +1 (cause watchdog)
 // cut, host-restart and board-reset lose board outputs: from then on the
 // bridge leaves the simulator unanswered (it brakes the arm as for a silent
@@ -39,6 +43,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -70,6 +75,8 @@ constexpr long kOutputEvery = 10;      // board ticks per OUTPUT frame (hil_main
 constexpr double kSlot = 0.020;        // s between heartbeats / status requests
 constexpr double kDt = 1e-3;
 constexpr int kStreamEvents = 5;
+constexpr double kDelayHold = 0.6;                   // s the delay fault holds every frame
+constexpr std::chrono::milliseconds kOutage{700};   // freeze, cut, host-restart
 
 struct Sample {
     long tick = 0;  // board tick (this boot)
@@ -88,6 +95,8 @@ struct FaultEvent {
     long at = 0;      // plant-relative board tick
     int done = 0;     // events injected
     bool active = false, finished = false;
+    // The bridge's stop, resume and boot counts when it began (-1: never began).
+    long stops0 = -1, resumes0 = -1, boots0 = -1;
 };
 
 struct StatusTotals {
@@ -446,6 +455,9 @@ private:
         FaultEvent *f = current_fault();
         if (f && !f->active) {
             f->active = true;
+            f->stops0 = stops_;
+            f->resumes0 = resumes_;
+            f->boots0 = static_cast<long>(totals_.last_by_boot.size());
             std::fprintf(stderr, "slosh-hil-bridge: fault %s at board tick %ld\n", f->name.c_str(), board_ticks());
         }
         if (f && (f->name == "cut" || f->name == "host-restart")) {
@@ -497,13 +509,13 @@ private:
         f.done = 1;
         f.finished = true;
         if (f.name == "delay") {
-            delay_until_ = now + 0.4;
+            delay_until_ = now + kDelayHold;
         } else if (f.name == "freeze") {
-            std::this_thread::sleep_for(std::chrono::milliseconds(500));
+            std::this_thread::sleep_for(kOutage);
         } else if (f.name == "cut" || f.name == "host-restart") {
             detach("link " + f.name);
             link_->close();
-            std::this_thread::sleep_for(std::chrono::milliseconds(500));
+            std::this_thread::sleep_for(kOutage);
             if (f.name == "host-restart") {
                 seq_ = 0;
                 slosh_link_parser_init(&rx_);
@@ -798,6 +810,29 @@ private:
         want("timeouts", timeouts, t.timeouts);
         want("board resets by the watchdog", resets, static_cast<long>(totals_.last_by_boot.size()) - 1);
         want("rejected_setpoints", 0, t.rejected_setpoints);
+        // Trial by trial, until the next fault began: a timing fault stops the
+        // board once and resumes it once, a board reset boots it once and
+        // resumes it, a stream fault stops nothing.
+        std::map<std::string, std::pair<long, long>> trials;  // name: trials, with the expected response
+        long trials_all = 0, trials_ok = 0;
+        for (size_t i = 0; i < faults_.size(); ++i) {
+            const FaultEvent &f = faults_[i];
+            if (f.stops0 < 0) continue;
+            const bool next = i + 1 < faults_.size() && faults_[i + 1].stops0 >= 0;
+            const long stops = (next ? faults_[i + 1].stops0 : stops_) - f.stops0;
+            const long resumes = (next ? faults_[i + 1].resumes0 : resumes_) - f.resumes0;
+            const long boots = (next ? faults_[i + 1].boots0 : static_cast<long>(totals_.last_by_boot.size())) - f.boots0;
+            bool ok;
+            if (f.name == "board-reset") ok = boots == 1 && resumes == 1;
+            else if (f.name == "delay" || f.name == "freeze" || f.name == "cut" || f.name == "host-restart")
+                ok = stops == 1 && resumes == 1 && boots == 0;
+            else ok = stops == 0 && boots == 0;
+            trials[f.name].first++;
+            trials[f.name].second += ok ? 1 : 0;
+            ++trials_all;
+            trials_ok += ok ? 1 : 0;
+        }
+        want("fault trials with their expected stop, resume and boot", trials_all, trials_ok);
         want("deadline overruns of ticks that started on time", 0, static_cast<long>(t.deadline_overruns) - t.late_start_overruns);
         long watchdog_boots = 0;
         for (const auto &[bn, s] : totals_.last_by_boot)
@@ -829,6 +864,11 @@ private:
                                      {"max", json_number(rtt_.empty() ? 0 : *std::max_element(rtt_.begin(), rtt_.end()), "max")},
                                      {"samples", static_cast<long>(rtt_.size())}}},
                {"faults", faults},
+               {"fault_trials", [&] {
+                    Json a = Json::array();
+                    for (const auto &[name, n] : trials) a.push_back(Json{{"fault", name}, {"trials", n.first}, {"as_expected", n.second}});
+                    return a;
+                }()},
                {"expected_counters", expect},
                {"limits", Json{{"samples", samples_checked_}, {"violations", limit_violations_}, {"non_finite", non_finite_},
                                {"max_centre_speed", json_number(max_vc_, "v")}, {"max_centre_acc", json_number(max_ac_, "a")},
