@@ -150,7 +150,7 @@ int main(void)
         const uint32_t used = pending_ticks ? period : period - left;
         if (pending_ticks) {
             st.deadline_overruns++;
-            if (late > period / 8u) st.late_start_overruns++;
+            if (due > 1u || late > period / 8u) st.late_start_overruns++; /* due > 1: late by a period or more */
         }
         if (used > st.worst_tick_cycles) st.worst_tick_cycles = used;
     }

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -272,10 +273,17 @@ int cmd_hil(const std::vector<std::string> &argv)
     }
     txn.commit();
     const Json &rt = br.at("round_trip_s");
+    std::string fault_text = faults.empty() ? "none" : faults;
+    if (fault_list.size() > 9) {  // a soak's list: counted by name
+        std::map<std::string, int> n;
+        for (const std::string &f : fault_list) ++n[f];
+        fault_text.clear();
+        for (const auto &[name, k] : n) fault_text += (fault_text.empty() ? "" : ", ") + std::to_string(k) + " " + name;
+    }
     std::printf("| build | faults | ticks | tick rate [Hz] | overruns | missed periods | worst tick [us] | RTT median / p99 / max [ms] | frames good / bad | timeouts | within limits | outcome |\n");
     std::printf("|---|---|---:|---:|---:|---:|---:|---|---|---:|---|---|\n");
     std::printf("| %s | %s | %ld | %.1f | %ld | %ld | %.0f | %.2f / %.2f / %.2f | %ld / %ld | %ld | %s | %s |\n", build.c_str(),
-                faults.empty() ? "none" : faults.c_str(), board_ticks, br.at("tick_rate_hz").get<double>(),
+                fault_text.c_str(), board_ticks, br.at("tick_rate_hz").get<double>(),
                 br.at("deadline_overruns").get<long>(), br.at("missed_periods").get<long>(), br.at("worst_tick_us").get<double>(), 1e3 * rt.at("median").get<double>(),
                 1e3 * rt.at("p99").get<double>(), 1e3 * rt.at("max").get<double>(), br.at("frames_good").get<long>(),
                 br.at("frames_bad").get<long>(), br.at("timeouts").get<long>(), within ? "yes" : "no", ok ? "ok" : "FAILED");

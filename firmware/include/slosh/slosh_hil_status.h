@@ -25,7 +25,8 @@
  *   core_hz          the core clock (cycles per second)
  *   timeouts, rejected_setpoints, bad_frames  the link session (slosh_session_link.h)
  *   late_start_overruns  the deadline overruns of ticks that began more than an
- *                    eighth of a period after their period did (the timer's
+ *                    eighth of a period after their period did, or a period
+ *                    or more late (missed periods before them) (the timer's
  *                    interrupt came late: a real core enters it within cycles;
  *                    an emulator whose host descheduled it can be late by
  *                    most of a period). The board's own overruns, of ticks that
