@@ -35,6 +35,7 @@ add_library(slosh_host_lib STATIC
   lib/sim_report.cpp
   lib/sim_plots.cpp
   lib/law_table.cpp
+  lib/law_source.cpp
   lib/line_scenario.cpp
   lib/ctrl_runner.cpp
   lib/commanded_motion.cpp
@@ -57,6 +58,7 @@ add_library(slosh_planner_lib STATIC
   planner/planner.cpp
   planner/planner_output.cpp
   planner/planner_volumes.cpp
+  planner/planner_builtin.cpp
   planner/robot_constraint.cpp
 )
 target_include_directories(slosh_planner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/planner)
@@ -78,6 +80,7 @@ add_executable(slosh
   cli/cmd_online.cpp
   cli/cmd_experiments.cpp
   cli/cmd_pil.cpp
+  cli/cmd_law.cpp
   cli/cmd_fixed_config.cpp
   cli/cmd_plan.cpp
 )

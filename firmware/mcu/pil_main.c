@@ -11,13 +11,22 @@
  * advances exactly one tick per exchange. At end of file it prints the link
  * counters and exits with code 0. Built float (slosh_pil.elf) and fixed
  * point (slosh_pil_q31.elf); the OUTPUT words are SI floats or raw integers.
+ *
+ * With the word "law" on the semihosting command line (QEMU
+ * -semihosting-config ...,arg=law) the image starts in the configuration of
+ * its built-in planned law (scenario_law.h) instead of the line scenario, and
+ * starts the law right before tick PIL_LAW_TICK (after the host's tick-0
+ * setpoint, which switches tilt compensation off at rest); the closing line
+ * then ends with "law=played" or "law=refused".
  */
 #include <stdint.h>
 
 #include "scenario.h"
+#include "scenario_law.h"
 #include "semihosting.h"
 
 #define SLOT 80
+#define PIL_LAW_TICK 1u /* host side: kPilLawTick in host_tools/target/pil_bridge.hpp */
 
 static slosh_tick_ctrl ctrl;
 static slosh_tick_session session;
@@ -33,9 +42,23 @@ static void put_stat(const char *name, uint32_t v)
     semihosting_write_uint(v);
 }
 
+/* 1 if the semihosting command line holds the word "law". */
+static int law_requested(void)
+{
+    char line[64];
+    if (semihosting_get_cmdline(line, (int)sizeof line) < 0) return 0;
+    for (int i = 0; line[i]; ++i)
+        if ((i == 0 || line[i - 1] == ' ') && line[i] == 'l' && line[i + 1] == 'a' && line[i + 2] == 'w' &&
+            (line[i + 3] == 0 || line[i + 3] == ' '))
+            return 1;
+    return 0;
+}
+
 int main(void)
 {
-    if (scenario_init(&ctrl) != SLOSH_OK) semihosting_exit(2);
+    const int law = law_requested();
+    if ((law ? scenario_law_init(&ctrl) : scenario_init(&ctrl)) != SLOSH_OK) semihosting_exit(2);
+    int law_status = 1; /* 1: not started yet */
     slosh_tick_session_init(&session, &ctrl, 100u);
     slosh_link_parser_init(&parser);
     const int in = semihosting_open("pil_in", 1);
@@ -52,6 +75,7 @@ int main(void)
             got += n;
         }
         if (got < SLOT) break; /* end of the run */
+        if (law && tick == PIL_LAW_TICK) law_status = scenario_law_play(&ctrl);
         slosh_link_frame f;
         const int have = slosh_link_parser_take_slot(&parser, slot, SLOT, &f);
         slosh_tick_output o;
@@ -75,6 +99,7 @@ int main(void)
     put_stat("gaps", s->gaps);
     put_stat("rejected_setpoints", session.link.rejected_setpoints);
     put_stat("timeouts", session.link.timeouts);
+    if (law) semihosting_write0(law_status == SLOSH_OK ? " law=played" : " law=refused");
     semihosting_write0("\n");
     semihosting_exit(0);
 }

@@ -46,6 +46,14 @@ int semihosting_write(int fd, const void *buf, int n)
     return semihost(0x05, block);
 }
 
+int semihosting_get_cmdline(char *buf, int size)
+{
+    uint32_t block[2] = {(uint32_t)(uintptr_t)buf, (uint32_t)size};
+    if (size < 1 || semihost(0x15, block) != 0 || block[1] >= (uint32_t)size) return -1;
+    buf[block[1]] = 0;
+    return (int)block[1];
+}
+
 void semihosting_exit(int code)
 {
     /* SYS_EXIT_EXTENDED (0x20): ADP_Stopped_ApplicationExit with the code. */

@@ -19,6 +19,11 @@ int semihosting_read(int fd, void *buf, int n);
 /* Writes n bytes (SYS_WRITE); returns 0 on success. */
 int semihosting_write(int fd, const void *buf, int n);
 
+/* Copies the command line (SYS_GET_CMDLINE: QEMU's -semihosting-config
+ * arg=... values joined by spaces) into buf, NUL-terminated; returns its
+ * length, or -1 when there is none or it does not fit. */
+int semihosting_get_cmdline(char *buf, int size);
+
 /* Ends the run with an exit code (SYS_EXIT_EXTENDED); does not return. */
 void semihosting_exit(int code) __attribute__((noreturn));
 

@@ -27,16 +27,25 @@ typedef struct {
     int64_t d, v0, v1, a0, a1; /* fine units */
 } seg_q;
 
+/* round(x r / 2^s), rounded half up, as int64 (no saturation: h v and h^2 a
+ * in fine units may exceed 32 bits, up to the 2^35 budget checked at load):
+ * |x r| < 2^63, and floor((floor(x r / 2^(s-1)) + 1) / 2) never overflows. */
+static int64_t mul_wide(int32_t x, uint32_t r, int s)
+{
+    const int64_t prod = (int64_t)x * (int64_t)r;
+    return s <= 0 ? prod : slosh_fx_asr64(slosh_fx_asr64(prod, s - 1) + 1, 1);
+}
+
 static seg_q seg_of(const slosh_law_q31 *law, int32_t j, int c)
 {
     const int part = c < 3 ? 0 : 1;
     const slosh_law_q31_knot *k0 = &law->knots[j], *k1 = &law->knots[j + 1];
     seg_q s;
     s.d = k1->p[c] - k0->p[c];
-    s.v0 = slosh_fx_mul64(k0->v[c], law->hv_mul[part], law->hv_shift[part]);
-    s.v1 = slosh_fx_mul64(k1->v[c], law->hv_mul[part], law->hv_shift[part]);
-    s.a0 = slosh_fx_mul64(k0->a[c], law->hha_mul[part], law->hha_shift[part]);
-    s.a1 = slosh_fx_mul64(k1->a[c], law->hha_mul[part], law->hha_shift[part]);
+    s.v0 = mul_wide(k0->v[c], law->hv_mul[part], law->hv_shift[part]);
+    s.v1 = mul_wide(k1->v[c], law->hv_mul[part], law->hv_shift[part]);
+    s.a0 = mul_wide(k0->a[c], law->hha_mul[part], law->hha_shift[part]);
+    s.a1 = mul_wide(k1->a[c], law->hha_mul[part], law->hha_shift[part]);
     return s;
 }
 

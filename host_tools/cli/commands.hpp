@@ -22,6 +22,7 @@ int cmd_log(const std::vector<std::string> &args);
 int cmd_render(const std::vector<std::string> &args);
 int cmd_plan(const std::vector<std::string> &args);
 int cmd_hil(const std::vector<std::string> &args);
+int cmd_law(const std::vector<std::string> &args);
 
 extern const char *const kParamsHelp;
 extern const char *const kEstimateHelp;
@@ -43,5 +44,6 @@ std::string sim_tool_dir();
 void export_run_tables(OutputTransaction &txn, const std::string &what, const std::string &dir, const std::string &log);
 extern const char *const kPlanHelp;
 extern const char *const kHilHelp;
+extern const char *const kLawHelp;
 
 }  // namespace slosh

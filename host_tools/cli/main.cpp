@@ -31,6 +31,7 @@ const char *const kUsage =
     "  log        a simulation run's LCM log as CSV tables and plots\n"
     "  render     a simulation run's LCM log rendered (OSMesa), the virtual camera's wall height\n"
     "  plan       offline time-optimal motion law on an assigned path (NLopt), verified by PMD N = 3\n"
+    "  law        a planned law (or the built-in one) as C source for the MCU images\n"
     "  hil        the HIL image on a board (or QEMU) with the LCM simulation as its plant, faults injected\n"
     "exit codes: 0 success, 1 runtime failure, 2 bad input\n"
     "outputs: all of a command's files are written together, only if it succeeds; an output that\n"
@@ -55,7 +56,7 @@ int main(int argc, char **argv)
                              {"bench", cmd_bench},         {"demo", cmd_demo},         {"online", cmd_online},
                              {"experiments", cmd_experiments}, {"pil", cmd_pil},   {"fixed-config", cmd_fixed_config},
                              {"sim", cmd_sim},             {"log", cmd_log},           {"render", cmd_render}, {"plan", cmd_plan},
-                             {"hil", cmd_hil}};
+                             {"hil", cmd_hil},             {"law", cmd_law}};
     for (const Entry &e : entries) {
         if (cmd != e.name) continue;
         try {

@@ -26,7 +26,12 @@ void put(std::ostream &out, T v)
 
 LawTable law_table_from_csv(const std::string &path, int seg_ticks)
 {
-    const CsvTable t = parse_numeric_csv(read_text_file(path), path);
+    return law_table_from_csv_text(read_text_file(path), path, seg_ticks);
+}
+
+LawTable law_table_from_csv_text(const std::string &text, const std::string &path, int seg_ticks)
+{
+    const CsvTable t = parse_numeric_csv(text, path);
     const char *names[13] = {"t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "theta", "dtheta", "ddtheta"};
     int c[13];
     for (int i = 0; i < 13; ++i)
@@ -54,6 +59,9 @@ LawTable law_table_from_csv(const std::string &path, int seg_ticks)
         kn[11] = padded ? 0.0 : r[static_cast<size_t>(c[12])];
     };
     const size_t last = t.rows.size() - 1;
+    // The padding below holds the last sample at rest: it must be at rest already.
+    for (int i : {4, 5, 6, 7, 8, 9, 11, 12})
+        if (std::fabs(t.rows[last][static_cast<size_t>(c[i])]) > kRestTol) throw InputError(path + ": the law does not end at rest");
     const size_t n_seg = (last + static_cast<size_t>(seg_ticks) - 1) / static_cast<size_t>(seg_ticks);
     if (n_seg < 2) throw InputError(path + ": the law is shorter than two segments");
     L.knots.resize(n_seg + 1);
@@ -70,6 +78,25 @@ LawTable law_table_from_csv(const std::string &path, int seg_ticks)
             L.knots[k][static_cast<size_t>(12 + i)] =
                 k < n_seg ? L.knots[k + 1][static_cast<size_t>(i)] - L.knots[k][static_cast<size_t>(i)] : 0.0;
     return L;
+}
+
+std::vector<slosh_law_knot> law_knots(const LawTable &t)
+{
+    std::vector<slosh_law_knot> knots(t.knots.size());
+    for (size_t k = 0; k < knots.size(); ++k)
+        for (size_t i = 0; i < 4; ++i) {
+            knots[k].p[i] = t.knots[k][i];
+            knots[k].v[i] = t.knots[k][4 + i];
+            knots[k].a[i] = t.knots[k][8 + i];
+            knots[k].d[i] = t.knots[k][12 + i];
+        }
+    return knots;
+}
+
+slosh_law law_view(const LawTable &t, const std::vector<slosh_law_knot> &knots)
+{
+    return {t.dt, static_cast<int32_t>(t.seg_ticks) << SLOSH_LAW_SUB_BITS, static_cast<int32_t>(knots.size() - 1),
+            knots.data()};
 }
 
 void write_law_binary(std::ostream &out, const LawTable &t)

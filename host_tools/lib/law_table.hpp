@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "slosh/slosh_law.h"
+
 namespace slosh {
 
 struct LawTable {
@@ -26,6 +28,14 @@ struct LawTable {
 // non-uniform table, one that does not start and end at rest, or with fewer
 // than two segments.
 LawTable law_table_from_csv(const std::string &path, int seg_ticks = 10);
+
+// The same from the text of a law.csv (`path` names it in errors).
+LawTable law_table_from_csv_text(const std::string &text, const std::string &path, int seg_ticks = 10);
+
+// The knots in the player's struct (the double build's slosh_law_knot) and a
+// table over them (dt, seg_sub, n_seg; `knots` must outlive it).
+std::vector<slosh_law_knot> law_knots(const LawTable &t);
+slosh_law law_view(const LawTable &t, const std::vector<slosh_law_knot> &knots);
 
 void write_law_binary(std::ostream &out, const LawTable &t);
 

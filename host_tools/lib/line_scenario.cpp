@@ -159,6 +159,20 @@ std::string scenario_f32_source(const slosh_ctrl_config &c, const slosh_setpoint
             " *       --float-out firmware/generated/slosh_scenario_f32.c */\n"
             "#include \"slosh/slosh_scenario_f32.h\"\n\n"
             "const slosh_ctrl_config slosh_scenario_f32_config = {\n";
+    w.os << ctrl_config_f32_fields(c);
+    w.os << "};\n\nconst slosh_setpoint slosh_scenario_f32_line = {\n";
+    w.real_array("target", line.target, 3);
+    w.real_field("gamma", line.gamma);
+    real_limits(w, "lin", line.lin);
+    real_limits(w, "rot", line.rot);
+    w.field("tilt", line.tilt);
+    w.os << "};\n";
+    return w.os.str();
+}
+
+std::string ctrl_config_f32_fields(const slosh_ctrl_config &c)
+{
+    Writer w;
     w.real_field("dt", c.dt);
     w.open("container");
     w.real_field("radius", c.container.radius);
@@ -180,13 +194,6 @@ std::string scenario_f32_source(const slosh_ctrl_config &c, const slosh_setpoint
     w.real_field("initial_gamma", c.initial_gamma);
     real_limits(w, "lin", c.lin);
     real_limits(w, "rot", c.rot);
-    w.os << "};\n\nconst slosh_setpoint slosh_scenario_f32_line = {\n";
-    w.real_array("target", line.target, 3);
-    w.real_field("gamma", line.gamma);
-    real_limits(w, "lin", line.lin);
-    real_limits(w, "rot", line.rot);
-    w.field("tilt", line.tilt);
-    w.os << "};\n";
     return w.os.str();
 }
 
@@ -198,6 +205,20 @@ std::string scenario_q31_source(const slosh_ctrl_q31_config &c, const slosh_setp
             " *   build/host/bin/slosh fixed-config --out firmware/generated/slosh_scenario_q31.c */\n"
             "#include \"slosh/slosh_scenario_q31.h\"\n\n"
             "const slosh_ctrl_q31_config slosh_scenario_q31_config = {\n";
+    w.os << ctrl_config_q31_fields(c);
+    w.os << "};\n\nconst slosh_setpoint_q31 slosh_scenario_q31_line = {\n";
+    w.array("target", line.target, 3);
+    w.field("gamma", line.gamma);
+    limits(w, "lin", line.lin);
+    limits(w, "rot", line.rot);
+    w.field("tilt", line.tilt);
+    w.os << "};\n";
+    return w.os.str();
+}
+
+std::string ctrl_config_q31_fields(const slosh_ctrl_q31_config &c)
+{
+    Writer w;
     fir_fmt(w, "lin_fmt", c.lin_fmt);
     fir_fmt(w, "rot_fmt", c.rot_fmt);
     w.field("lin_order", c.lin_order);
@@ -233,14 +254,9 @@ std::string scenario_q31_source(const slosh_ctrl_q31_config &c, const slosh_setp
     link(w, "pmd_link", c.pmd_link);
     link(w, "pen_link", c.pen_link);
     w.field("eta_limit", c.eta_limit);
-    w.os << "};\n\nconst slosh_setpoint_q31 slosh_scenario_q31_line = {\n";
-    w.array("target", line.target, 3);
-    w.field("gamma", line.gamma);
-    limits(w, "lin", line.lin);
-    limits(w, "rot", line.rot);
-    w.field("tilt", line.tilt);
-    w.os << "};\n";
     return w.os.str();
 }
+
+std::string c_real_literal(double v) { return Writer::real(v); }
 
 }  // namespace slosh

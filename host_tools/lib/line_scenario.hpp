@@ -28,4 +28,14 @@ std::string scenario_f32_source(const slosh_ctrl_config &c, const slosh_setpoint
 // The C source of firmware/generated/slosh_scenario_q31.c for these values.
 std::string scenario_q31_source(const slosh_ctrl_q31_config &c, const slosh_setpoint_q31 &line);
 
+// The fields of a configuration's initializer as the generated sources write
+// them (one per line, indented, each ending in a comma), for other generated
+// data (law_source.hpp).
+std::string ctrl_config_f32_fields(const slosh_ctrl_config &c);
+std::string ctrl_config_q31_fields(const slosh_ctrl_q31_config &c);
+
+// A real as the float images' sources write it: SLOSH_R(%.17g), read exactly
+// as the double value by both float and double builds (rounded once).
+std::string c_real_literal(double v);
+
 }  // namespace slosh

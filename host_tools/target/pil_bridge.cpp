@@ -245,8 +245,15 @@ std::vector<std::vector<uint8_t>> build_pil_slots(const std::vector<TimedFrame> 
 }
 
 PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vector<std::vector<uint8_t>> &slots,
-               double timeout)
+               double timeout, const std::vector<std::string> &image_args)
 {
+    std::string semihosting = "enable=on,target=native";
+    if (!image_args.empty()) semihosting += ",arg=" + std::filesystem::path(elf).filename().string();
+    for (const std::string &a : image_args) {
+        if (a.empty() || a.find_first_of(", ") != std::string::npos)
+            throw std::runtime_error("pil: an image argument must be one word without commas");
+        semihosting += ",arg=" + a;
+    }
     PilRun res;
     const long ticks = static_cast<long>(slots.size());
     TempDir dir("slosh_pil_");
@@ -255,7 +262,7 @@ PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vecto
         throw std::runtime_error("pil: cannot create FIFOs");
     const std::string elf_abs = std::filesystem::absolute(elf).string();
     std::vector<std::string> args = {qemu, "-M", "mps2-an386", "-nographic", "-monitor", "none",
-                                     "-semihosting-config", "enable=on,target=native", "-icount", "shift=0,sleep=off",
+                                     "-semihosting-config", semihosting, "-icount", "shift=0,sleep=off",
                                      "-kernel", elf_abs};
     std::vector<char *> argv;
     for (auto &a : args) argv.push_back(a.data());
@@ -319,13 +326,16 @@ PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vecto
 namespace {
 
 // Replays slots through a host parser and a session of either build.
-template <class Session, class Output, class Step, class Put>
-std::vector<slosh_link_frame> replay(Session &session, const std::vector<std::vector<uint8_t>> &slots, Step step, Put put)
+// `before(k)` runs right before tick k.
+template <class Session, class Output, class Step, class Put, class Before>
+std::vector<slosh_link_frame> replay(Session &session, const std::vector<std::vector<uint8_t>> &slots, Step step, Put put,
+                                     Before before)
 {
     slosh_link_parser parser;
     slosh_link_parser_init(&parser);
     std::vector<slosh_link_frame> out;
     for (size_t k = 0; k < slots.size(); ++k) {
+        before(static_cast<long>(k));
         slosh_link_frame f;
         const int have = slosh_link_parser_take_slot(&parser, slots[k].data(), slots[k].size(), &f);
         Output o;
@@ -340,25 +350,38 @@ std::vector<slosh_link_frame> replay(Session &session, const std::vector<std::ve
 
 }  // namespace
 
-std::vector<slosh_link_frame> run_host_mirror(const slosh_ctrl_config &cfg, const std::vector<std::vector<uint8_t>> &slots)
+std::vector<slosh_link_frame> run_host_mirror(const slosh_ctrl_config &cfg, const std::vector<std::vector<uint8_t>> &slots,
+                                              const slosh_law *law, long law_tick)
 {
     auto ctrl = std::make_unique<slosh_ctrl>();
     if (slosh_ctrl_init(ctrl.get(), &cfg) != SLOSH_OK) throw std::runtime_error("pil: host configuration");
     slosh_session session;
     slosh_session_init(&session, ctrl.get(), 100);
+    auto before = [&](long k) {
+        if (law == nullptr || k != law_tick) return;
+        const slosh_status st = slosh_ctrl_play_law(ctrl.get(), law);
+        if (st != SLOSH_OK) throw std::runtime_error(std::string("pil: the host build refused the law: ") + slosh_status_str(st));
+    };
     // The double build encodes its outputs in the same words (rounded to float).
-    return replay<slosh_session, slosh_ctrl_output>(session, slots, slosh_session_tick, slosh_link_put_output);
+    return replay<slosh_session, slosh_ctrl_output>(session, slots, slosh_session_tick, slosh_link_put_output, before);
 }
 
 std::vector<slosh_link_frame> run_host_mirror_q31(const slosh_ctrl_q31_config &cfg,
-                                                  const std::vector<std::vector<uint8_t>> &slots)
+                                                  const std::vector<std::vector<uint8_t>> &slots,
+                                                  const slosh_law_q31 *law, long law_tick)
 {
     auto ctrl = std::make_unique<slosh_ctrl_q31>();
     if (slosh_ctrl_q31_init(ctrl.get(), &cfg) != SLOSH_OK) throw std::runtime_error("pil: fixed-point configuration");
     slosh_session_q31 session;
     slosh_session_q31_init(&session, ctrl.get(), 100);
+    auto before = [&](long k) {
+        if (law == nullptr || k != law_tick) return;
+        const slosh_status st = slosh_ctrl_q31_play_law(ctrl.get(), law);
+        if (st != SLOSH_OK)
+            throw std::runtime_error(std::string("pil: the host fixed-point build refused the law: ") + slosh_status_str(st));
+    };
     return replay<slosh_session_q31, slosh_ctrl_q31_output>(session, slots, slosh_session_q31_tick,
-                                                            slosh_link_q31_put_output);
+                                                            slosh_link_q31_put_output, before);
 }
 
 std::vector<CommandedSample> decode_outputs(const std::vector<slosh_link_frame> &frames)

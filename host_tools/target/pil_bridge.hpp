@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "commanded_motion.hpp"
+#include "slosh/slosh_ctrl.h"
 #include "slosh/slosh_ctrl_q31.h"
 #include "slosh/slosh_link_codec.h"
 
@@ -50,15 +51,25 @@ std::string pil_image_problem(const std::string &path);
 // Sends the slots to the image in lockstep and collects one OUTPUT frame per
 // slot; throws std::runtime_error if QEMU cannot start, exits early or does
 // not answer within `timeout` seconds (per wait).
+// `image_args`: words for the image's semihosting command line (QEMU
+// -semihosting-config arg=...), e.g. "law" for the built-in law.
 PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vector<std::vector<uint8_t>> &slots,
-               double timeout);
+               double timeout, const std::vector<std::string> &image_args = {});
+
+// The tick before which the PIL image started with "law" plays its built-in
+// law (PIL_LAW_TICK in firmware/mcu/pil_main.c): after the tick-0 setpoint.
+constexpr long kPilLawTick = 1;
 
 // The same slots through the host builds: the float session and tick in
 // double precision, or the fixed-point session and tick (the reference for a
 // bit-identical comparison). One OUTPUT frame per slot, encoded like the image's.
-std::vector<slosh_link_frame> run_host_mirror(const slosh_ctrl_config &cfg, const std::vector<std::vector<uint8_t>> &slots);
+// With `law`, the law is started right before tick `law_tick` as the image
+// does (throws std::runtime_error if the host build refuses it).
+std::vector<slosh_link_frame> run_host_mirror(const slosh_ctrl_config &cfg, const std::vector<std::vector<uint8_t>> &slots,
+                                              const slosh_law *law = nullptr, long law_tick = kPilLawTick);
 std::vector<slosh_link_frame> run_host_mirror_q31(const slosh_ctrl_q31_config &cfg,
-                                                  const std::vector<std::vector<uint8_t>> &slots);
+                                                  const std::vector<std::vector<uint8_t>> &slots,
+                                                  const slosh_law_q31 *law = nullptr, long law_tick = kPilLawTick);
 
 // OUTPUT frames as commanded-motion samples in SI units (t = (k + 1) dt).
 std::vector<CommandedSample> decode_outputs(const std::vector<slosh_link_frame> &frames);

@@ -56,8 +56,10 @@ slosh_ctrl_config config()
     return cfg;
 }
 
-void make(Tables &tb, double T, const slosh_ctrl_config &cfg, const slosh_ctrl_q31_config &q)
+void make(Tables &tb, double T, const slosh_ctrl_config &cfg, const slosh_ctrl_q31_config &q,
+          const double *amp = kAmp)
 {
+    const double *kAmp = amp;
     const double h = 0.01;
     const int n = static_cast<int>(std::lround(T / h));
     tb.knots.resize(n + 1);
@@ -88,13 +90,13 @@ double tolerance(int n, int c, const slosh_ctrl_q31_config &q)
 }  // namespace
 
 // Every level of every coordinate at every tick of the law and between ticks.
-TEST(LawQ31, MatchesTheDoubleBuildWithinItsQuantisation)
+void matches_the_double_build(double T, const double *amp)
 {
     const slosh_ctrl_config cfg = config();
     slosh_ctrl_q31_config q;
     ASSERT_EQ(slosh_qdesign_ctrl(&cfg, nullptr, nullptr, &q), SLOSH_OK);
     Tables tb;
-    make(tb, 1.23, cfg, q);
+    make(tb, T, cfg, q, amp);
     slosh_law_q31_bounds qb;
     ASSERT_EQ(slosh_law_q31_check(&tb.qlaw, q.lin_fmt.level_shift, q.rot_fmt.level_shift, &qb), SLOSH_OK);
     double worst[5] = {0, 0, 0, 0, 0}, ratio[5] = {0, 0, 0, 0, 0};
@@ -115,6 +117,16 @@ TEST(LawQ31, MatchesTheDoubleBuildWithinItsQuantisation)
     }
     std::printf("fixed vs double: p %.2e m, v %.2e, a %.2e, j %.2e, s %.2e (worst / tolerance %.2f %.2f %.2f %.2f %.2f)\n",
                 worst[0], worst[1], worst[2], worst[3], worst[4], ratio[0], ratio[1], ratio[2], ratio[3], ratio[4]);
+}
+
+TEST(LawQ31, MatchesTheDoubleBuildWithinItsQuantisation) { matches_the_double_build(1.23, kAmp); }
+
+// A fast turn: gamma at up to 10 rad/s, so that h v in fine units (2^-35 rad
+// with the rotation's level 0 in Q27) exceeds 32 bits on 10 ms segments.
+TEST(LawQ31, SegmentIncrementsBeyond32Bits)
+{
+    const double amp[4] = {0.05, 0.005, 0.02, 2.0};  // translation small: its snap stays within level 4
+    matches_the_double_build(0.4, amp);
 }
 
 // The fixed tick plays the law as the double tick does: equal flags on every

@@ -51,3 +51,11 @@ slosh_add_host_test(test_planner_volumes)
 target_link_libraries(test_planner_volumes PRIVATE slosh_planner_lib)
 slosh_add_host_test(test_planner_robot)
 target_link_libraries(test_planner_robot PRIVATE slosh_planner_lib slosh_robot)
+
+# The MCU images' built-in law (firmware/generated/slosh_builtin_law_*.c, compiled into the test).
+slosh_add_host_test(test_law_source)
+target_sources(test_law_source PRIVATE ${CMAKE_SOURCE_DIR}/firmware/generated/slosh_builtin_law_f32.c
+                                       ${CMAKE_SOURCE_DIR}/firmware/generated/slosh_builtin_law_q31.c)
+target_link_libraries(test_law_source PRIVATE slosh_planner_lib)
+target_compile_definitions(test_law_source PRIVATE SLOSH_GENERATED_DIR="${CMAKE_SOURCE_DIR}/firmware/generated")
+add_dependencies(test_law_source slosh)

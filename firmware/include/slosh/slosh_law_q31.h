@@ -11,8 +11,10 @@
  *   knot v, a  int32, levels 1 and 2 of the same FIR
  *   time       sub-ticks (2^-16 ticks, SLOSH_LAW_SUB_BITS), tau in a segment Q28
  *   rate       r, q1, q2, q3 of slosh_law.h in Q28
- * A segment is evaluated in fine units: V = h v and A = h^2 a by
- * slosh_fx_mul64 with (hv_mul, hv_shift) and (hha_mul, hha_shift); twice the
+ * A segment is evaluated in fine units: V = h v and A = h^2 a as 64-bit
+ * products with (hv_mul, hv_shift) and (hha_mul, hha_shift), rounded half up
+ * and not saturated (they may exceed 32 bits: 10 ms segments at 6.3 rad/s or
+ * m/s in a 2^-35 fine unit already do); twice the
  * Hermite coefficients as int64 (|D|, |V|, |A| < 2^35 fine units per segment,
  * checked at load, keep every Horner product below 2^63: tau multiplies by
  * halves of 14 bits, products rounded half up); the k-th tau-derivative is
