@@ -170,7 +170,11 @@ elseif(slosh_have_qemu)
       PASS_REGULAR_EXPRESSION "ticks=2500 frames=300 bad_crc=0 ${zero} timeouts=1 .*\n.*${verdict}")
     set_tests_properties(pil${suffix}_link_faults PROPERTIES
       PASS_REGULAR_EXPRESSION "ticks=2500 frames=1861 bad_crc=224 oversized=0 bad_type=56 truncated=56 repeated=153 out_of_order=0 gaps=276 rejected_setpoints=0 timeouts=1 .*\n.*${verdict}")
-    set_tests_properties(pil${suffix}_line pil${suffix}_stop_on_silent_host pil${suffix}_link_faults PROPERTIES TIMEOUT 300)
+    # The built-in planned law: played along the plan within 1 um / 1 urad, to rest, the law flag on the host build's ticks.
+    add_test(NAME pil${suffix}_law COMMAND ${pil} --scenario law)
+    set_tests_properties(pil${suffix}_law PROPERTIES
+      PASS_REGULAR_EXPRESSION "ticks=2500 frames=2500 bad_crc=0 ${zero} timeouts=0 law=played .*\n.*${verdict}\n.*law played from tick 1: .*, at rest at the end; against the plan.*: match")
+    set_tests_properties(pil${suffix}_line pil${suffix}_stop_on_silent_host pil${suffix}_link_faults pil${suffix}_law PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
 
