@@ -3,7 +3,7 @@
 # lockstep with the host bridge, compared with the host build: the float image
 # with the double build (within tolerances), the fixed-point image with the
 # host fixed-point build (bit-identical).
-# Usage: scripts/pil.sh [--build float|fixed] [--scenario line|stop] [more `slosh pil` options]
+# Usage: scripts/pil.sh [--build float|fixed] [--scenario line|stop|law] [more `slosh pil` options]
 # Builds what is missing; exits 0 only on a match.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -53,6 +53,7 @@ const char *const kPlanHelp =
     "ratio found and the law solved again (plan.json reports how often and by how much).\n"
     "Writes DIR/plan.json, DIR/law.csv (t,s,ds,dds,ddds and the tray pose at 1 kHz),\n"
     "DIR/container_<i>.csv (motion CSVs for slosh estimate --motion) and with --plot DIR/heights.png.\n"
+    "slosh law --plan DIR --c-source FILE.c turns a one-container plan into C source for the MCU images.\n"
     "Limits no law meets within 60 s, a degenerate spline or bad numbers: exit code 2, no files.\n";
 
 namespace {
