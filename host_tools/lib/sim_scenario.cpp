@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "law_source.hpp"
 #include "law_table.hpp"
 #include "motion_csv.hpp"
 #include "slosh/slosh_law.h"
@@ -116,15 +117,8 @@ SimScenario law_sim_scenario(const std::string &plan_dir)
     read_vec(pr, "tray_offset", pn, off, 2);
     if (off[0] != 0 || off[1] != 0) throw InputError(pn + ": the simulation plays plans with the container at the tray origin");
     const LawTable t = law_table_from_csv(law_path);
-    std::vector<slosh_law_knot> knots(t.knots.size());
-    for (size_t k = 0; k < knots.size(); ++k)
-        for (int i = 0; i < 4; ++i) {
-            knots[k].p[i] = t.knots[k][static_cast<size_t>(i)];
-            knots[k].v[i] = t.knots[k][static_cast<size_t>(4 + i)];
-            knots[k].a[i] = t.knots[k][static_cast<size_t>(8 + i)];
-            knots[k].d[i] = t.knots[k][static_cast<size_t>(12 + i)];
-        }
-    const slosh_law law = {t.dt, t.seg_ticks << 16, static_cast<int32_t>(knots.size() - 1), knots.data()};
+    const std::vector<slosh_law_knot> knots = law_knots(t);
+    const slosh_law law = law_view(t, knots);
     slosh_law_bounds b;
     if (slosh_law_check(&law, &b) != SLOSH_OK) throw InputError(law_path + ": not a playable law (discontinuous or out of range)");
     SimScenario s;
@@ -132,22 +126,7 @@ SimScenario law_sim_scenario(const std::string &plan_dir)
     s.law = law_path;
     slosh_container c;
     slosh_container_water(&c, number(pr, "radius", pn), number(pr, "fill_height", pn));
-    slosh_ctrl_config_default(&s.ctrl, &c);
-    s.ctrl.dt = t.dt;
-    s.ctrl.centre_at_pendulum = 0;
-    s.ctrl.centre_height = 0;
-    s.ctrl.lin_order = 3;
-    auto wider = [](double v, double floor) { return std::max(1.05 * v, floor); };
-    s.ctrl.lin = {wider(b.vel[0], 0.05), wider(b.acc[0], 0.1), wider(b.jerk[0], 1.0), 0};
-    s.ctrl.rot = {wider(b.vel[1], 0.05), wider(b.acc[1], 0.1), wider(b.jerk[1], 1.0), 0};
-    for (int i = 0; i < 3; ++i) {
-        s.ctrl.initial_position[i] = t.knots[0][static_cast<size_t>(i)];
-        s.ctrl.workspace_min[i] = std::min(s.ctrl.workspace_min[i], b.lo[i] - 0.05);
-        s.ctrl.workspace_max[i] = std::max(s.ctrl.workspace_max[i], b.hi[i] + 0.05);
-    }
-    s.ctrl.initial_gamma = t.knots[0][3];
-    s.ctrl.gamma_max = std::max(s.ctrl.gamma_max, 1.05 * std::max(std::fabs(b.lo[3]), std::fabs(b.hi[3])));
-    s.ctrl.zero_mode_periods = 0;
+    s.ctrl = law_ctrl_config(t, c);  // the configuration the MCU images' built-in law plays under, too
     // Tick 0: tilt compensation off at rest (the planner plans upright
     // containers); the law starts on tick 1 (the controller node's --law-tick).
     TimedSetpoint tilt_off{};
