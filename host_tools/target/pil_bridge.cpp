@@ -6,6 +6,7 @@
 #include "slosh/slosh_session_q31.h"
 
 #include "signal_cleanup.hpp"
+#include "target_link.hpp"
 #include "temp_dir.hpp"
 
 #include <fcntl.h>
@@ -111,14 +112,6 @@ private:
     int code_ = -1, signal_ = 0;
 };
 
-struct Fd {
-    int fd = -1;
-    ~Fd()
-    {
-        if (fd >= 0) ::close(fd);
-    }
-};
-
 // A write to a FIFO whose reader has gone fails with EPIPE instead of killing the tool.
 struct IgnoreSigpipe {
     struct sigaction old;
@@ -132,59 +125,6 @@ struct IgnoreSigpipe {
     }
     ~IgnoreSigpipe() { ::sigaction(SIGPIPE, &old, nullptr); }
 };
-
-// Waits until fd is ready for `events`, QEMU ends or the deadline passes.
-void wait_ready(int fd, short events, Qemu &q, Clock::time_point deadline, double timeout, const std::string &what)
-{
-    for (;;) {
-        pollfd p{fd, events, 0};
-        const int n = ::poll(&p, 1, kSliceMs);
-        if (n > 0) return;  // ready, or hung up: the read/write tells
-        if (n < 0 && errno != EINTR) throw std::runtime_error("pil: poll failed: " + std::string(std::strerror(errno)));
-        q.check_running(what);
-        if (Clock::now() > deadline) throw std::runtime_error("pil: no answer from the firmware within " + seconds(timeout) + " " + what);
-    }
-}
-
-void send_slot(int fd, const uint8_t *p, size_t n, Qemu &q, double timeout, const std::string &what)
-{
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
-    while (n > 0) {
-        const ssize_t w = ::write(fd, p, n);
-        if (w > 0) {
-            p += w;
-            n -= static_cast<size_t>(w);
-            continue;
-        }
-        if (w < 0 && errno == EINTR) continue;
-        if (w < 0 && errno == EAGAIN) {
-            wait_ready(fd, POLLOUT, q, deadline, timeout, what);
-            continue;
-        }
-        q.check_running(what);
-        throw std::runtime_error("pil: the firmware closed its link " + what);
-    }
-}
-
-void receive_reply(int fd, uint8_t *p, size_t n, Qemu &q, double timeout, const std::string &what)
-{
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
-    while (n > 0) {
-        wait_ready(fd, POLLIN, q, deadline, timeout, what);
-        const ssize_t r = ::read(fd, p, n);
-        if (r > 0) {
-            p += r;
-            n -= static_cast<size_t>(r);
-            continue;
-        }
-        if (r < 0 && (errno == EINTR || errno == EAGAIN)) continue;
-        if (r < 0) throw std::runtime_error("pil: read from the firmware failed: " + std::string(std::strerror(errno)));
-        // End of file: QEMU closed its end (normally by exiting).
-        for (int i = 0; i < 50 && !q.poll_exit(); ++i) ::usleep(kSliceMs * 1000);
-        q.check_running(what);
-        throw std::runtime_error("pil: the firmware closed its link " + what);
-    }
-}
 
 uint32_t get_le(const unsigned char *p, int bytes)
 {
@@ -280,26 +220,30 @@ PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vecto
     if (sp != 0) throw std::runtime_error("pil: cannot start " + qemu + " (install qemu-system-arm; scripts/setup.sh does)");
     Qemu q(qemu, pid, handle, log);
     const IgnoreSigpipe no_sigpipe;
-    // Same order as the firmware: pil_in, then pil_out. A non-blocking open of
-    // the writing end fails (ENXIO) until QEMU has opened it for reading.
-    Fd fin, fout;
-    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
-    while ((fin.fd = ::open(in.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC)) < 0) {
-        if (errno != ENXIO && errno != EINTR) throw std::runtime_error("pil: cannot open the link FIFO");
-        q.check_running("before opening its link");
-        if (Clock::now() > deadline)
-            throw std::runtime_error("pil: the firmware did not open its link within " + seconds(timeout));
-        ::usleep(kSliceMs * 1000);
+    // The image opens pil_in, then pil_out; the link opens them in that order.
+    std::string at = "before opening its link";
+    std::unique_ptr<TargetLink> link;
+    // The link's messages, with the tick; QEMU's end (its own message) as it is.
+    auto with_context = [&](const std::runtime_error &e) {
+        const std::string m = e.what();
+        return std::runtime_error(m.rfind("pil: ", 0) == 0 ? m : "pil: " + m + " " + at);
+    };
+    try {
+        link = open_fifo_link(in, out, timeout, [&] { q.check_running(at); });
+    } catch (const std::runtime_error &e) {
+        throw with_context(e);
     }
-    fout.fd = ::open(out.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fout.fd < 0) throw std::runtime_error("pil: cannot open the link FIFO");
     slosh_link_parser parser;
     slosh_link_parser_init(&parser);
     for (long k = 0; k < ticks; ++k) {
-        const std::string at = "at tick " + std::to_string(k);
-        send_slot(fin.fd, slots[static_cast<size_t>(k)].data(), kSlot, q, timeout, at);
+        at = "at tick " + std::to_string(k);
         uint8_t reply[kReply];
-        receive_reply(fout.fd, reply, kReply, q, timeout, at);
+        try {
+            link->write_all(slots[static_cast<size_t>(k)].data(), kSlot, timeout);
+            link->read_exact(reply, kReply, timeout);
+        } catch (const std::runtime_error &e) {
+            throw with_context(e);
+        }
         for (uint8_t b : reply) slosh_link_parser_push(&parser, b);
         slosh_link_frame f;
         if (!slosh_link_parser_next(&parser, &f) || f.type != SLOSH_LINK_OUTPUT || f.len != SLOSH_LINK_OUTPUT_SIZE ||
@@ -308,8 +252,7 @@ PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vecto
         res.replies.push_back(f);
     }
     // End of file on pil_in: the image prints its counters and exits.
-    ::close(fin.fd);
-    fin.fd = -1;
+    link->close();
     const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
     while (!q.poll_exit()) {
         if (Clock::now() > end) throw std::runtime_error("pil: the firmware did not exit within " + seconds(timeout) + " after the run");

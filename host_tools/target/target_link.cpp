@@ -13,6 +13,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <thread>
@@ -31,6 +32,13 @@ Clock::time_point after(double s)
 }
 
 std::string err() { return std::strerror(errno); }
+
+std::string seconds_text(double s)
+{
+    char b[32];
+    std::snprintf(b, sizeof b, "%g s", s);
+    return b;
+}
 
 void close_fd(int &fd)
 {
@@ -113,7 +121,11 @@ private:
 
 class FifoLink : public TargetLink {
 public:
-    FifoLink(const std::string &to, const std::string &from) : to_(to), from_(from) { open(0); }
+    FifoLink(const std::string &to, const std::string &from, double timeout, std::function<void()> check) : to_(to), from_(from)
+    {
+        set_wait_check(std::move(check));
+        open(timeout);
+    }
     ~FifoLink() override { close(); }
     int read_fd() const override { return in_; }
     void close() override
@@ -121,10 +133,16 @@ public:
         close_fd(out_);
         close_fd(in_);
     }
-    void open(double) override
+    void open(double timeout) override
     {
-        out_ = ::open(to_.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
-        if (out_ < 0) throw std::runtime_error("cannot open " + to_ + ": " + err());
+        // A non-blocking open of a FIFO's writing end fails (ENXIO) until its reader is there.
+        const auto end = after(timeout);
+        while ((out_ = ::open(to_.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC)) < 0) {
+            if (errno != ENXIO && errno != EINTR) throw std::runtime_error("cannot open " + to_ + ": " + err());
+            check();
+            if (Clock::now() >= end) throw std::runtime_error("the target did not open its link within " + seconds_text(timeout));
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
         in_ = ::open(from_.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
         if (in_ < 0) throw std::runtime_error("cannot open " + from_ + ": " + err());
     }
@@ -168,9 +186,38 @@ void TargetLink::write_all(const uint8_t *p, size_t n, double timeout)
         }
         if (w2 < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
             throw std::runtime_error(describe() + ": write failed: " + err());
+        check();
         if (Clock::now() >= end) throw std::runtime_error(describe() + ": the target takes no bytes");
         pollfd q{fd, POLLOUT, 0};
         ::poll(&q, 1, 5);
+    }
+}
+
+void TargetLink::read_exact(uint8_t *p, size_t n, double timeout)
+{
+    const auto end = after(timeout);
+    while (n > 0) {
+        const int fd = read_fd();
+        if (fd < 0) throw std::runtime_error(describe() + ": read on a closed link");
+        pollfd q{fd, POLLIN, 0};
+        if (::poll(&q, 1, 20) <= 0) {
+            check();
+            if (Clock::now() >= end) throw std::runtime_error("no answer from the target within " + seconds_text(timeout));
+            continue;
+        }
+        size_t got = 0;
+        try {
+            got = read_some(p, n);
+        } catch (const std::runtime_error &) {
+            // The other end closed: give the process time to be seen ending, so its reason comes first.
+            for (int i = 0; i < 50; ++i) {
+                check();
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            }
+            throw;
+        }
+        p += got;
+        n -= got;
     }
 }
 
@@ -211,9 +258,10 @@ std::unique_ptr<TargetLink> open_serial_link(const std::string &device, long bau
 
 std::unique_ptr<TargetLink> open_tcp_link(int port, double timeout) { return std::make_unique<TcpLink>(port, timeout); }
 
-std::unique_ptr<TargetLink> open_fifo_link(const std::string &to_target, const std::string &from_target)
+std::unique_ptr<TargetLink> open_fifo_link(const std::string &to_target, const std::string &from_target, double timeout,
+                                           std::function<void()> check)
 {
-    return std::make_unique<FifoLink>(to_target, from_target);
+    return std::make_unique<FifoLink>(to_target, from_target, timeout, std::move(check));
 }
 
 }  // namespace slosh

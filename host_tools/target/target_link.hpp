@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -22,6 +23,13 @@ public:
     virtual size_t read_some(uint8_t *buf, size_t capacity);
     // Writes all n bytes within `timeout` seconds; throws std::runtime_error otherwise.
     virtual void write_all(const uint8_t *p, size_t n, double timeout);
+    // Reads exactly n bytes within `timeout` seconds; throws std::runtime_error
+    // when they do not come or the link broke.
+    void read_exact(uint8_t *p, size_t n, double timeout);
+    // A check the link's waits call every few milliseconds (e.g. "the target's
+    // process still runs"); what it throws ends the wait. Also called before a
+    // broken link is reported, so that its reason (the process ended) comes first.
+    void set_wait_check(std::function<void()> check) { check_ = std::move(check); }
     virtual void close() = 0;
     // Opens the link again (after close); throws std::runtime_error when it cannot within `timeout` s.
     virtual void open(double timeout) = 0;
@@ -30,6 +38,13 @@ public:
 
 protected:
     virtual int write_fd() const { return read_fd(); }
+    void check() const
+    {
+        if (check_) check_();
+    }
+
+private:
+    std::function<void()> check_;
 };
 
 // The termios speed of a baud rate, or 0 when the rate is not one the kernel
@@ -45,7 +60,11 @@ std::unique_ptr<TargetLink> open_serial_link(const std::string &device, long bau
 // retries until `timeout` seconds have passed.
 std::unique_ptr<TargetLink> open_tcp_link(int port, double timeout);
 
-// The PIL image's FIFOs: `to_target` written, `from_target` read.
-std::unique_ptr<TargetLink> open_fifo_link(const std::string &to_target, const std::string &from_target);
+// The PIL image's FIFOs: `to_target` written, `from_target` read, opened in
+// the image's order. The writing end opens once the target has opened it for
+// reading: retried until `timeout` s, calling `check` between tries (its
+// exception ends the wait; it becomes the link's wait check).
+std::unique_ptr<TargetLink> open_fifo_link(const std::string &to_target, const std::string &from_target, double timeout = 0,
+                                           std::function<void()> check = {});
 
 }  // namespace slosh

@@ -1,15 +1,18 @@
-// test_hil_serial.cpp - the serial transport of the HIL harness against a
-// pseudo-terminal pair (the kernel's tty layer, as a USB serial adapter
-// presents it), and slosh-hil-bridge's refusal of a port where no board of its
-// protocol answers. The test plays the board on the pty's master side.
+// test_hil_serial.cpp - the target transports of the HIL and PIL bridges:
+// the serial transport against a pseudo-terminal pair (the kernel's tty
+// layer, as a USB serial adapter presents it), the PIL's FIFO pair, and
+// slosh-hil-bridge's refusal of a port where no board of its protocol
+// answers. The test plays the board on the pty's master side.
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -164,6 +167,69 @@ TEST(HilSerial, FramesCrossThePtyInArbitraryChunks)
         EXPECT_EQ(std::memcmp(back[i].payload, sent[i].payload, SLOSH_HIL_REQUEST_SIZE), 0);
     }
     EXPECT_EQ(parser.stats.bad_crc + parser.stats.truncated + parser.stats.gaps, 0u);
+}
+
+// The PIL's FIFO pair through the same interface: opened in the image's
+// order once the target reads, bytes both ways, and a wait check that ends
+// the waits (the PIL's "QEMU still runs").
+TEST(TargetLinkFifo, OpensWhenTheTargetReadsAndCarriesBytesBothWays)
+{
+    TempDir dir("slosh_fifo_");
+    const std::string in = dir.file("pil_in"), out = dir.file("pil_out");
+    ASSERT_EQ(::mkfifo(in.c_str(), 0600), 0);
+    ASSERT_EQ(::mkfifo(out.c_str(), 0600), 0);
+    std::thread target([&] {  // the image: opens pil_in, then pil_out, echoes 64 bytes reversed
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        const int r = ::open(in.c_str(), O_RDONLY);
+        const int w = ::open(out.c_str(), O_WRONLY);
+        std::vector<uint8_t> b(64);
+        size_t got = 0;
+        while (got < b.size()) {
+            const ssize_t n = ::read(r, b.data() + got, b.size() - got);
+            if (n <= 0) break;
+            got += static_cast<size_t>(n);
+        }
+        std::reverse(b.begin(), b.end());
+        if (::write(w, b.data(), b.size()) != 64) ADD_FAILURE() << "echo";
+        ::close(w);
+        ::close(r);
+    });
+    int checks = 0;
+    std::unique_ptr<TargetLink> link = open_fifo_link(in, out, 5.0, [&] { ++checks; });
+    EXPECT_GT(checks, 0) << "the open waited for the target without calling the check";
+    std::vector<uint8_t> b(64);
+    for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<uint8_t>(i * 7);
+    link->write_all(b.data(), b.size(), 5.0);
+    std::vector<uint8_t> back(64);
+    link->read_exact(back.data(), back.size(), 5.0);
+    target.join();
+    std::reverse(back.begin(), back.end());
+    EXPECT_EQ(back, b);
+    // The target closed its end: the next read reports a broken link.
+    uint8_t one;
+    EXPECT_THROW(link->read_exact(&one, 1, 1.0), std::runtime_error);
+}
+
+TEST(TargetLinkFifo, TheWaitCheckEndsAWaitAndTimeoutsAreReported)
+{
+    TempDir dir("slosh_fifo_");
+    const std::string in = dir.file("pil_in"), out = dir.file("pil_out");
+    ASSERT_EQ(::mkfifo(in.c_str(), 0600), 0);
+    ASSERT_EQ(::mkfifo(out.c_str(), 0600), 0);
+    // Nobody reads: the open waits; the check's exception ends it.
+    int calls = 0;
+    try {
+        open_fifo_link(in, out, 30.0, [&] {
+            if (++calls == 3) throw std::runtime_error("target ended");
+        });
+        ADD_FAILURE() << "opened without a reader";
+    } catch (const std::runtime_error &e) {
+        EXPECT_STREQ(e.what(), "target ended");
+    }
+    // Nobody at all within the timeout.
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_THROW(open_fifo_link(in, out, 0.3), std::runtime_error);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }
 
 // The board's end: answers every STATUS_REQUEST with a STATUS frame of
