@@ -199,16 +199,17 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     if (sp != NULL) {
         sp_status = slosh_ctrl_check_setpoint(c, sp);
         /* Both targets are checked before either is set, so a setpoint is taken whole or not at all. */
-        if (sp_status == SLOSH_OK) sp_status = slosh_planner_check_target(&c->lin, sp->target, &sp->lin);
-        if (sp_status == SLOSH_OK) sp_status = slosh_planner_check_target(&c->rot, &sp->gamma, &sp->rot);
+        slosh_planner_plan lin_plan, rot_plan; /* each move designed once */
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_plan_target(&c->lin, sp->target, &sp->lin, &lin_plan);
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_plan_target(&c->rot, &sp->gamma, &sp->rot, &rot_plan);
         if (sp_status == SLOSH_OK) {
             /* Tilt on/off switches only with the translation at rest (zero planned
              * acceleration, where both laws give R = Rz(gamma)), before the new
              * target starts the next move; otherwise it waits for the next rest. */
             c->tilt_requested = sp->tilt;
             if (!slosh_planner_moving(&c->lin)) c->tilt_active = sp->tilt;
-            slosh_planner_set_target(&c->lin, sp->target, &sp->lin);
-            slosh_planner_set_target(&c->rot, &sp->gamma, &sp->rot);
+            slosh_planner_set_planned(&c->lin, sp->target, &sp->lin, &lin_plan);
+            slosh_planner_set_planned(&c->rot, &sp->gamma, &sp->rot, &rot_plan);
         } else {
             flags |= SLOSH_CTRL_REJECTED;
         }

@@ -201,13 +201,14 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     if (sp != NULL && slosh_law_q31_player_active(&c->law)) sp = law_setpoint(c, sp, &sp_status, &flags);
     if (sp != NULL) {
         sp_status = slosh_ctrl_q31_check_setpoint(c, sp);
-        if (sp_status == SLOSH_OK) sp_status = slosh_planner_q31_check_target(&c->lin, sp->target, &sp->lin);
-        if (sp_status == SLOSH_OK) sp_status = slosh_planner_q31_check_target(&c->rot, &sp->gamma, &sp->rot);
+        slosh_planner_q31_plan lin_plan, rot_plan; /* each move designed once */
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_q31_plan_target(&c->lin, sp->target, &sp->lin, &lin_plan);
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_q31_plan_target(&c->rot, &sp->gamma, &sp->rot, &rot_plan);
         if (sp_status == SLOSH_OK) {
             c->tilt_requested = sp->tilt;
             if (!slosh_planner_q31_moving(&c->lin)) c->tilt_active = sp->tilt;
-            slosh_planner_q31_set_target(&c->lin, sp->target, &sp->lin);
-            slosh_planner_q31_set_target(&c->rot, &sp->gamma, &sp->rot);
+            slosh_planner_q31_set_planned(&c->lin, sp->target, &sp->lin, &lin_plan);
+            slosh_planner_q31_set_planned(&c->rot, &sp->gamma, &sp->rot, &rot_plan);
         } else {
             flags |= SLOSH_CTRL_REJECTED;
         }

@@ -130,6 +130,12 @@ slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
     return SLOSH_OK;
 }
 
+/* Geometric mean of a block of `len` durations whose product is prod (a single duration as it is). */
+static slosh_real block_mean(slosh_real prod, int len)
+{
+    return len == 1 ? prod : slosh_pow(prod, SLOSH_R(1) / (slosh_real)len);
+}
+
 slosh_status slosh_fir_design(slosh_real h, const slosh_real *limit, int n, slosh_real *duration)
 {
     if (limit == NULL || duration == NULL) return SLOSH_E_NULL;
@@ -155,8 +161,8 @@ slosh_status slosh_fir_design(slosh_real h, const slosh_real *limit, int n, slos
         ++nb;
         /* Merge while the new block's mean exceeds the previous block's mean. */
         while (nb > 1) {
-            const slosh_real m_prev = slosh_pow(block_prod[nb - 2], SLOSH_R(1) / (slosh_real)block_len[nb - 2]);
-            const slosh_real m_last = slosh_pow(block_prod[nb - 1], SLOSH_R(1) / (slosh_real)block_len[nb - 1]);
+            const slosh_real m_prev = block_mean(block_prod[nb - 2], block_len[nb - 2]);
+            const slosh_real m_last = block_mean(block_prod[nb - 1], block_len[nb - 1]);
             if (m_last <= m_prev) break;
             block_prod[nb - 2] *= block_prod[nb - 1];
             block_len[nb - 2] += block_len[nb - 1];
@@ -165,7 +171,7 @@ slosh_status slosh_fir_design(slosh_real h, const slosh_real *limit, int n, slos
     }
     int k = 0;
     for (int b = 0; b < nb; ++b) {
-        const slosh_real m = slosh_pow(block_prod[b], SLOSH_R(1) / (slosh_real)block_len[b]);
+        const slosh_real m = block_mean(block_prod[b], block_len[b]);
         for (int i = 0; i < block_len[b]; ++i) duration[k++] = m;
     }
     return SLOSH_OK;

@@ -52,17 +52,19 @@ static uint64_t rounded_quotient(uint32_t num, uint32_t den, int k)
  * -1 if k would exceed 62. Integer-only, used at init. */
 static int scaled_quotient(uint32_t num, uint32_t den, uint32_t *mant)
 {
-    int k = 31 + bit_length(den) - bit_length(num) - 1;
+    const int bn = bit_length(num);
+    int k = 31 + bit_length(den) - bn - 1;
     if (k < 0) k = 0;
-    for (; k <= 62; ++k) {
-        const uint64_t q = rounded_quotient(num, den, k);
-        if (q >= ((uint64_t)1 << 31)) {
-            if (q >= ((uint64_t)1 << 32)) return -1; /* only when num/den >= 2^32: not representable */
-            *mant = (uint32_t)q;
-            return k;
-        }
-    }
-    return -1;
+    /* The first k with rounded_quotient(num, den, k) >= 2^31, found without
+     * dividing: floor((num 2^k + floor(den/2)) / den) >= 2^31 exactly when
+     * num 2^k >= 2^31 den - floor(den/2) (< 2^63; num 2^k >= 2^63 when bn + k > 63). */
+    const uint64_t bound = ((uint64_t)den << 31) - den / 2u;
+    while (k <= 62 && bn + k <= 63 && ((uint64_t)num << k) < bound) ++k;
+    if (k > 62) return -1;
+    const uint64_t q = rounded_quotient(num, den, k);
+    if (q >= ((uint64_t)1 << 32)) return -1; /* only when num/den >= 2^32: not representable */
+    *mant = (uint32_t)q;
+    return k;
 }
 
 static void reset_stage(slosh_fir_q31_stage *st, int j, int dim, const int32_t *value)

@@ -59,15 +59,14 @@ int32_t slosh_fx_scale_div(int32_t v, int s, uint32_t m)
 int32_t slosh_fx_log2(uint64_t x)
 {
     if (x == 0) return INT32_MIN;
-    int e = 63;
-    while (!(x >> e)) --e;
-    /* mantissa in Q30, [1, 2) */
-    uint64_t m = (e >= 30) ? (x >> (e - 30)) : (x << (30 - e));
+    const int e = 63 - __builtin_clzll(x); /* the top set bit */
+    /* mantissa in Q30, [1, 2): it stays below 2^31, so each square is one 32x32 product */
+    uint32_t m = (uint32_t)((e >= 30) ? (x >> (e - 30)) : (x << (30 - e)));
     int32_t frac = 0;
     for (int i = 0; i < SLOSH_LOG2_FRAC; ++i) {
-        m = (m * m) >> 30; /* < 2^62 */
+        m = (uint32_t)(((uint64_t)m * m) >> 30); /* < 2^32 */
         frac <<= 1;
-        if (m >= ((uint64_t)1 << 31)) {
+        if (m >= ((uint32_t)1 << 31)) {
             m >>= 1;
             frac |= 1;
         }
@@ -92,11 +91,8 @@ uint32_t slosh_fx_isqrt64(uint64_t v)
 {
     if (v == 0) return 0;
     /* Normalise: v 4^k in [2^62, 2^64); floor(sqrt(v)) = floor(sqrt(v 4^k)) >> k. */
-    int k = 0;
-    while (!(v >> 62)) {
-        v <<= 2;
-        ++k;
-    }
+    const int k = __builtin_clzll(v) >> 1;
+    v <<= 2 * k;
     /* Digit-by-digit root of the top 32 bits (32-bit arithmetic): r0 = root 2^16 <= sqrt(v),
      * short of it by less than 2^17. */
     uint32_t top = (uint32_t)(v >> 32), rem = 0, root = 0;
@@ -156,8 +152,7 @@ uint32_t slosh_fx_recip(uint32_t d, int *shift)
         *shift = 0;
         return 0;
     }
-    int z = 0;
-    while (!(d & (0x80000000u >> z))) ++z;
+    const int z = __builtin_clz(d);
     const uint64_t D = (uint64_t)(d << z); /* d 2^z in [2^31, 2^32): d_n = D / 2^32 in [1/2, 1) */
     /* y ~ 2^30 / d_n: start from 48/17 - 32/17 d_n (error < 1/17), three Newton steps
      * y <- y (2 - d_n y) square the error each time. */
@@ -179,10 +174,9 @@ slosh_angle slosh_fx_atan2(int32_t y, int32_t x)
     /* Normalise to |max| in [2^28, 2^29) so the CORDIC gain (1.65) cannot overflow. */
     int64_t X = x, Y = y;
     const int64_t m = (X < 0 ? -X : X) > (Y < 0 ? -Y : Y) ? (X < 0 ? -X : X) : (Y < 0 ? -Y : Y);
-    int shift = 0;
-    while ((m << shift) < ((int64_t)1 << 28)) ++shift;
-    int down = 0;
-    while ((m >> down) >= ((int64_t)1 << 29)) ++down;
+    /* m <= 2^31: its top set bit b; shift up by 28 - b, or down by b - 28 */
+    const int b = 63 - __builtin_clzll((uint64_t)m);
+    const int shift = b < 28 ? 28 - b : 0, down = b > 28 ? b - 28 : 0;
     X = shift ? X * ((int64_t)1 << shift) : slosh_fx_asr64(X, down);
     Y = shift ? Y * ((int64_t)1 << shift) : slosh_fx_asr64(Y, down);
     int64_t z = 0;

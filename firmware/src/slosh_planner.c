@@ -110,18 +110,23 @@ static slosh_status plan_lengths(const slosh_planner_config *cfg, slosh_real h, 
 }
 
 /* Designs the stage lengths for a move of size h and restarts the cascade at rest at `from`. */
-static slosh_status design(slosh_planner *p, slosh_real h, const slosh_limits *lim, const slosh_real *from)
+static slosh_status apply_lengths(slosh_planner *p, const int *len, int n, const slosh_limits *lim,
+                                  const slosh_real *from)
 {
-    int len[SLOSH_FIR_MAX_STAGES], n;
-    slosh_status st = plan_lengths(&p->cfg, h, lim, len, &n);
-    if (st != SLOSH_OK) return st;
     slosh_fir fir;
-    st = slosh_fir_init(&fir, n, p->cfg.dim, len, p->cfg.dt, p->cfg.memory, p->cfg.capacity, from);
+    const slosh_status st = slosh_fir_init(&fir, n, p->cfg.dim, len, p->cfg.dt, p->cfg.memory, p->cfg.capacity, from);
     if (st != SLOSH_OK) return st;
     p->fir = fir;
     p->n_stages = n;
     p->active = *lim;
     return SLOSH_OK;
+}
+
+static slosh_status design(slosh_planner *p, slosh_real h, const slosh_limits *lim, const slosh_real *from)
+{
+    int len[SLOSH_FIR_MAX_STAGES], n;
+    const slosh_status st = plan_lengths(&p->cfg, h, lim, len, &n);
+    return st != SLOSH_OK ? st : apply_lengths(p, len, n, lim, from);
 }
 
 slosh_status slosh_planner_init(slosh_planner *p, const slosh_planner_config *cfg, const slosh_real *initial,
@@ -164,34 +169,46 @@ static slosh_status check_target_input(const slosh_planner *p, const slosh_real 
     return SLOSH_OK;
 }
 
-slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
+slosh_status slosh_planner_plan_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits,
+                                      slosh_planner_plan *plan)
 {
+    if (plan == NULL) return SLOSH_E_NULL;
     const slosh_status st = check_target_input(p, target, limits);
     if (st != SLOSH_OK) return st;
-    if (slosh_planner_moving(p)) return SLOSH_OK;
-    int len[SLOSH_FIR_MAX_STAGES], n;
-    return plan_lengths(&p->cfg, dist(p->cfg.dim, target, p->fir.out[0]), limits, len, &n);
+    plan->design = !slosh_planner_moving(p);
+    plan->h = SLOSH_R(0);
+    plan->n = 0;
+    if (!plan->design) return SLOSH_OK;
+    plan->h = dist(p->cfg.dim, target, p->fir.out[0]);
+    return plan_lengths(&p->cfg, plan->h, limits, plan->len, &plan->n);
+}
+
+slosh_status slosh_planner_set_planned(slosh_planner *p, const slosh_real *target, const slosh_limits *limits,
+                                      const slosh_planner_plan *plan)
+{
+    if (p == NULL || target == NULL || limits == NULL || plan == NULL) return SLOSH_E_NULL;
+    if (plan->design && plan->h > SLOSH_R(0)) {
+        slosh_real here[SLOSH_FIR_MAX_DIM];
+        for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
+        const slosh_status st = apply_lengths(p, plan->len, plan->n, limits, here);
+        if (st != SLOSH_OK) return st;
+    }
+    for (int i = 0; i < p->cfg.dim; ++i) p->target[i] = target[i];
+    return SLOSH_OK;
+}
+
+slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
+{
+    slosh_planner_plan plan;
+    return slosh_planner_plan_target(p, target, limits, &plan);
 }
 
 slosh_status slosh_planner_set_target(slosh_planner *p, const slosh_real *target, const slosh_limits *limits)
 {
-    /* The lengths are designed once: design() refuses them as the check would, changing nothing. */
-    slosh_status st = check_target_input(p, target, limits);
-    if (st != SLOSH_OK) return st;
-    if (!slosh_planner_moving(p)) {
-        const slosh_real h = dist(p->cfg.dim, target, p->fir.out[0]);
-        int len[SLOSH_FIR_MAX_STAGES], n;
-        st = (h > SLOSH_R(0)) ? SLOSH_OK : plan_lengths(&p->cfg, h, limits, len, &n);
-        if (st != SLOSH_OK) return st;
-        if (h > SLOSH_R(0)) {
-            slosh_real here[SLOSH_FIR_MAX_DIM];
-            for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
-            st = design(p, h, limits, here);
-            if (st != SLOSH_OK) return st;
-        }
-    }
-    for (int i = 0; i < p->cfg.dim; ++i) p->target[i] = target[i];
-    return SLOSH_OK;
+    /* The lengths are designed once: a refused design changes nothing. */
+    slosh_planner_plan plan;
+    const slosh_status st = slosh_planner_plan_target(p, target, limits, &plan);
+    return st != SLOSH_OK ? st : slosh_planner_set_planned(p, target, limits, &plan);
 }
 
 slosh_status slosh_planner_step(slosh_planner *p)

@@ -6,6 +6,7 @@
 
 static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
 {
+    if (b == 1) return a; /* the common single-stage block: no 64-bit division */
     const int64_t q = a / b;
     return (a % b != 0 && a < 0) ? q - 1 : q;
 }
@@ -31,10 +32,10 @@ static uint32_t exp2_estimate(int64_t target)
 /* Smallest N >= 1 with N + 1e-4 >= 2^target (target in log2 samples, Q24), i.e.
  * N = ceil(T/dt - 1e-4) as in the float build; -1 if N would exceed 2^30.
  * log2_count is non-decreasing in N, so stepping from the estimate 2^target
- * (within a sample or two of the answer) finds exactly that N. */
-static int samples_for(int64_t target)
+ * (within a sample or two of the answer) finds exactly that N. log2_one: log2_count(1). */
+static int samples_for(int64_t target, int64_t log2_one)
 {
-    if (log2_count(1) >= target) return 1;
+    if (log2_one >= target) return 1;
     if ((target >> SLOSH_LOG2_FRAC) >= 30) return -1; /* target > 0 here */
     uint32_t N = exp2_estimate(target);
     if (N < 1) N = 1;
@@ -73,9 +74,10 @@ slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint
             }
         }
         const int64_t log_rate = (int64_t)slosh_fx_log2(cfg->fmt.rate_mul) - cfg->fmt.rate_shift * LOG_ONE;
+        const int64_t log2_one = log2_count(1);
         int k = 0;
         for (int b = 0; b < nb; ++b) {
-            const int N = samples_for(floor_div(bsum[b], blen[b]) + log_rate);
+            const int N = samples_for(floor_div(bsum[b], blen[b]) + log_rate, log2_one);
             if (N < 0) return SLOSH_E_RANGE;
             for (int i = 0; i < blen[b]; ++i) len[k++] = N;
         }
@@ -198,15 +200,14 @@ static void project(int dim, const int32_t *x, const int32_t *c1, uint32_t r1, c
     for (int i = 0; i < dim; ++i) out[i] = clamp_pos((int64_t)cc[i] + div_round((int64_t)rc * v[i], vn));
 }
 
-static slosh_status design(slosh_planner_q31 *p, uint32_t h, const slosh_limits_q31 *lim, const int32_t *from)
+/* Restarts the cascade at rest at `from` with designed lengths; errors change nothing. */
+static slosh_status apply_lengths(slosh_planner_q31 *p, const int *len, int n, const slosh_limits_q31 *lim,
+                                  const int32_t *from)
 {
-    int len[SLOSH_FIR_Q31_MAX_STAGES], n;
-    slosh_status st = slosh_planner_q31_lengths(&p->cfg, h, lim, len, &n);
+    /* slosh_fir_q31_init writes nothing on an error: straight into p->fir */
+    const slosh_status st =
+        slosh_fir_q31_init(&p->fir, n, p->cfg.dim, len, &p->cfg.fmt, p->cfg.memory, p->cfg.capacity, from);
     if (st != SLOSH_OK) return st;
-    slosh_fir_q31 fir;
-    st = slosh_fir_q31_init(&fir, n, p->cfg.dim, len, &p->cfg.fmt, p->cfg.memory, p->cfg.capacity, from);
-    if (st != SLOSH_OK) return st;
-    p->fir = fir;
     p->n_stages = n;
     p->active = *lim;
     /* Limiter radii of this move (slosh_planner_q31_step): r1 = v T0 and r2 = a T0 T1,
@@ -222,6 +223,13 @@ static slosh_status design(slosh_planner_q31 *p, uint32_t h, const slosh_limits_
         p->radius[1] = r2 > 0 ? (uint32_t)r2 : 0u;
     }
     return SLOSH_OK;
+}
+
+static slosh_status design(slosh_planner_q31 *p, uint32_t h, const slosh_limits_q31 *lim, const int32_t *from)
+{
+    int len[SLOSH_FIR_Q31_MAX_STAGES], n;
+    const slosh_status st = slosh_planner_q31_lengths(&p->cfg, h, lim, len, &n);
+    return st != SLOSH_OK ? st : apply_lengths(p, len, n, lim, from);
 }
 
 static int in_range(const slosh_planner_q31_config *cfg, const int32_t *x)
@@ -269,35 +277,47 @@ static slosh_status check_target_input(const slosh_planner_q31 *p, const int32_t
     return SLOSH_OK;
 }
 
-slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const int32_t *target,
-                                            const slosh_limits_q31 *limits)
+slosh_status slosh_planner_q31_plan_target(const slosh_planner_q31 *p, const int32_t *target,
+                                           const slosh_limits_q31 *limits, slosh_planner_q31_plan *plan)
 {
+    if (plan == NULL) return SLOSH_E_NULL;
     const slosh_status st = check_target_input(p, target, limits);
     if (st != SLOSH_OK) return st;
-    if (slosh_planner_q31_moving(p)) return SLOSH_OK;
-    int len[SLOSH_FIR_Q31_MAX_STAGES], n;
-    return slosh_planner_q31_lengths(&p->cfg, dist(p->cfg.dim, target, p->fir.out[0]), limits, len, &n);
+    plan->design = !slosh_planner_q31_moving(p);
+    plan->h = 0;
+    plan->n = 0;
+    if (!plan->design) return SLOSH_OK;
+    plan->h = dist(p->cfg.dim, target, p->fir.out[0]);
+    return slosh_planner_q31_lengths(&p->cfg, plan->h, limits, plan->len, &plan->n);
 }
 
-slosh_status slosh_planner_q31_set_target(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits)
+slosh_status slosh_planner_q31_set_planned(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits,
+                                           const slosh_planner_q31_plan *plan)
 {
-    /* The lengths are designed once: design() refuses them as the check would, changing nothing. */
-    slosh_status st = check_target_input(p, target, limits);
-    if (st != SLOSH_OK) return st;
-    if (!slosh_planner_q31_moving(p)) {
-        const uint32_t h = dist(p->cfg.dim, target, p->fir.out[0]);
-        if (h > 0) {
-            int32_t here[SLOSH_FIR_Q31_MAX_DIM];
-            for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
-            st = design(p, h, limits, here);
-        } else {
-            int len[SLOSH_FIR_Q31_MAX_STAGES], n;
-            st = slosh_planner_q31_lengths(&p->cfg, 0, limits, len, &n);
-        }
+    if (p == NULL || target == NULL || limits == NULL || plan == NULL) return SLOSH_E_NULL;
+    if (plan->design && plan->h > 0) {
+        int32_t here[SLOSH_FIR_Q31_MAX_DIM];
+        for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
+        const slosh_status st = apply_lengths(p, plan->len, plan->n, limits, here);
         if (st != SLOSH_OK) return st;
     }
     for (int i = 0; i < p->cfg.dim; ++i) p->target[i] = target[i];
     return SLOSH_OK;
+}
+
+slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const int32_t *target,
+                                            const slosh_limits_q31 *limits)
+{
+    slosh_planner_q31_plan plan;
+    return slosh_planner_q31_plan_target(p, target, limits, &plan);
+}
+
+slosh_status slosh_planner_q31_set_target(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits)
+{
+    /* The lengths are designed once: a refused design changes nothing. */
+    slosh_planner_q31_plan plan;
+    const slosh_status st = slosh_planner_q31_plan_target(p, target, limits, &plan);
+    return st != SLOSH_OK ? st : slosh_planner_q31_set_planned(p, target, limits, &plan);
 }
 
 slosh_status slosh_planner_q31_step(slosh_planner_q31 *p)

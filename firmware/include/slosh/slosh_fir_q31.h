@@ -68,7 +68,7 @@ size_t slosh_fir_q31_memory_size(const int *len, int n_stages, int dim);
 /*
  * At rest at `initial` (dim level-0 values). Errors: SLOSH_E_NULL,
  * SLOSH_E_RANGE (sizes, lengths, memory, a format whose scale factors do not
- * fit the shifts).
+ * fit the shifts), with *f unchanged.
  */
 slosh_status slosh_fir_q31_init(slosh_fir_q31 *f, int n_stages, int dim, const int *len,
                                 const slosh_fir_q31_format *fmt, int32_t *memory, size_t capacity,

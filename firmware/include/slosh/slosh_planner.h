@@ -59,6 +59,25 @@ typedef struct {
 slosh_status slosh_planner_init(slosh_planner *p, const slosh_planner_config *cfg, const slosh_real *initial,
                                 const slosh_limits *limits);
 
+/* A checked target and, when the planner is at rest, the lengths of its move
+ * (as slosh_planner_q31_plan): slosh_planner_plan_target fills it,
+ * slosh_planner_set_planned applies it without designing again. */
+typedef struct {
+    int len[SLOSH_FIR_MAX_STAGES];
+    int n;
+    slosh_real h; /* move size */
+    int design;   /* 1: the planner was at rest and the lengths apply */
+} slosh_planner_plan;
+
+/* slosh_planner_check_target keeping the design in *plan. */
+slosh_status slosh_planner_plan_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits,
+                                      slosh_planner_plan *plan);
+
+/* Applies a plan that slosh_planner_plan_target accepted for this target and
+ * these limits with the planner unchanged since (no step between the two calls). */
+slosh_status slosh_planner_set_planned(slosh_planner *p, const slosh_real *target, const slosh_limits *limits,
+                                      const slosh_planner_plan *plan);
+
 /* Whether slosh_planner_set_target would accept this target; no side effects. */
 slosh_status slosh_planner_check_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits);
 

@@ -52,6 +52,26 @@ typedef struct {
 slosh_status slosh_planner_q31_init(slosh_planner_q31 *p, const slosh_planner_q31_config *cfg,
                                     const int32_t *initial, const slosh_limits_q31 *limits);
 
+/* A checked target and, when the planner is at rest, the lengths of its move:
+ * slosh_planner_q31_plan_target fills it, slosh_planner_q31_set_planned applies
+ * it without designing again (a caller that must check several planners before
+ * changing any designs each move once). */
+typedef struct {
+    int len[SLOSH_FIR_Q31_MAX_STAGES];
+    int n;
+    uint32_t h;  /* move size (level 0) */
+    int design;  /* 1: the planner was at rest and the lengths apply */
+} slosh_planner_q31_plan;
+
+/* slosh_planner_q31_check_target keeping the design in *plan. */
+slosh_status slosh_planner_q31_plan_target(const slosh_planner_q31 *p, const int32_t *target,
+                                           const slosh_limits_q31 *limits, slosh_planner_q31_plan *plan);
+
+/* Applies a plan that slosh_planner_q31_plan_target accepted for this target and
+ * these limits with the planner unchanged since (no step between the two calls). */
+slosh_status slosh_planner_q31_set_planned(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits,
+                                           const slosh_planner_q31_plan *plan);
+
 /* Whether slosh_planner_q31_set_target would accept this target (level 0) and these limits. */
 slosh_status slosh_planner_q31_check_target(const slosh_planner_q31 *p, const int32_t *target,
                                             const slosh_limits_q31 *limits);
