@@ -31,7 +31,7 @@ static int prepare_none(void) { return 0; }
 static void run_tilt(int k)
 {
     static const float acc[3] = {1.2f, 0.3f, 0.1f}, jerk[3] = {5.0f, 1.0f, 0.0f}, snap[3] = {20.0f, 3.0f, 1.0f};
-    slosh_tilt_compute(1, acc, jerk, snap, 1e-3f * (float)k, 1.0f, 2.0f, BENCH_G, 0.6f, &tilt);
+    slosh_tilt_compute_pose(1, acc, jerk, snap, 1e-3f * (float)k, 1.0f, 2.0f, BENCH_G, 0.6f, &tilt);
 }
 
 static int prepare_estimators(void)

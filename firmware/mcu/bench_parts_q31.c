@@ -43,7 +43,7 @@ static void run_tilt(int k)
     int32_t acc[3], jerk[3], snap[3];
     tilt_inputs(acc, jerk, snap, f);
     const int32_t gamma = (int32_t)(((int64_t)k << f->gamma_shift) / 1000);
-    slosh_tilt_q31_compute(1, acc, jerk, snap, gamma, (int32_t)1 << f->dgamma_shift, (int32_t)2 << f->ddgamma_shift,
+    slosh_tilt_q31_compute_pose(1, acc, jerk, snap, gamma, (int32_t)1 << f->dgamma_shift, (int32_t)2 << f->ddgamma_shift,
                            f, &tilt);
 }
 

@@ -231,10 +231,10 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     slosh_real gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
     if (slosh_law_player_active(&c->law)) law_tick(c, C, Cd, Cdd, jerk, snap, &gam, &dgam, &ddgam, &flags);
     slosh_tilt t;
-    if (slosh_tilt_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity,
+    if (slosh_tilt_compute_pose(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity,
                            c->cfg.tilt_max, &t) != SLOSH_OK) {
         /* Not reachable with checked limits; fall back to no tilt. */
-        slosh_tilt_compute(0, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity, c->cfg.tilt_max, &t);
+        slosh_tilt_compute_pose(0, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity, c->cfg.tilt_max, &t);
         flags |= SLOSH_CTRL_TILT_SATURATED;
     }
     if (t.saturated) flags |= SLOSH_CTRL_TILT_SATURATED;
@@ -261,7 +261,7 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     out->gamma = gam;
     out->dgamma = dgam;
     out->ddgamma = ddgam;
-    out->tilt = slosh_atan2(slosh_sqrt(t.rot[2] * t.rot[2] + t.rot[5] * t.rot[5]), t.rot[8]);
+    out->tilt = t.beta; /* the angle of the container axis from the vertical */
 
     /* Estimators on the commanded container motion (body-frame rates). */
     slosh_real wb[3], dwb[3];

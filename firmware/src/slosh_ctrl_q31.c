@@ -230,8 +230,8 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     int32_t gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
     if (slosh_law_q31_player_active(&c->law)) law_tick(c, C, Cd, Cdd, jerk, snap, &gam, &dgam, &ddgam, &flags);
     slosh_tilt_q31 t;
-    if (slosh_tilt_q31_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t) != SLOSH_OK) {
-        slosh_tilt_q31_compute(0, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t);
+    if (slosh_tilt_q31_compute_pose(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t) != SLOSH_OK) {
+        slosh_tilt_q31_compute_pose(0, Cdd, jerk, snap, gam, dgam, ddgam, &cfg->tilt, &t);
         flags |= SLOSH_CTRL_TILT_SATURATED;
     }
     if (t.saturated) flags |= SLOSH_CTRL_TILT_SATURATED;
@@ -260,8 +260,7 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     out->gamma = gam;
     out->dgamma = dgam;
     out->ddgamma = ddgam;
-    const uint32_t axis_h = slosh_fx_isqrt64((uint64_t)((int64_t)t.rot[2] * t.rot[2]) + (uint64_t)((int64_t)t.rot[5] * t.rot[5]));
-    out->tilt = slosh_fx_atan2((int32_t)axis_h, t.rot[8]);
+    out->tilt = t.beta; /* the angle of the container axis from the vertical */
 
     /* Estimators on the commanded container motion. */
     int32_t wb[3], dwb[3], fw[3], fb[3];

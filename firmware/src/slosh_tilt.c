@@ -27,9 +27,10 @@ static slosh_real dot3(const slosh_real a[3], const slosh_real b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-slosh_status slosh_tilt_compute(int enable, const slosh_real acc[3], const slosh_real jerk[3],
-                                const slosh_real snap[3], slosh_real gamma, slosh_real dgamma,
-                                slosh_real ddgamma, slosh_real g, slosh_real beta_max, slosh_tilt *out)
+/* The law; alpha (one atan2) only when with_alpha, else 0. */
+static slosh_status compute(int enable, const slosh_real acc[3], const slosh_real jerk[3], const slosh_real snap[3],
+                            slosh_real gamma, slosh_real dgamma, slosh_real ddgamma, slosh_real g,
+                            slosh_real beta_max, int with_alpha, slosh_tilt *out)
 {
     if (acc == NULL || jerk == NULL || snap == NULL || out == NULL) return SLOSH_E_NULL;
     for (int i = 0; i < 3; ++i)
@@ -52,7 +53,7 @@ slosh_status slosh_tilt_compute(int enable, const slosh_real acc[3], const slosh
         if (!(f[2] > SLOSH_R(0))) return SLOSH_E_RANGE;
         const slosh_real fh = slosh_sqrt(f[0] * f[0] + f[1] * f[1]);
         t.beta = slosh_atan2(fh, f[2]);
-        t.alpha = -gamma + ((fh > SLOSH_R(0)) ? slosh_atan2(f[1], f[0]) : SLOSH_R(0));
+        t.alpha = with_alpha ? -gamma + ((fh > SLOSH_R(0)) ? slosh_atan2(f[1], f[0]) : SLOSH_R(0)) : SLOSH_R(0);
         /* Unit specific-force direction u and its first two derivatives. */
         const slosh_real n = slosh_sqrt(dot3(f, f));
         slosh_real u[3], ud[3], udd[3];
@@ -102,4 +103,18 @@ slosh_status slosh_tilt_compute(int enable, const slosh_real acc[3], const slosh
     slosh_rotation_from_quat(t.quat, t.rot);
     *out = t;
     return SLOSH_OK;
+}
+
+slosh_status slosh_tilt_compute(int enable, const slosh_real acc[3], const slosh_real jerk[3],
+                                const slosh_real snap[3], slosh_real gamma, slosh_real dgamma,
+                                slosh_real ddgamma, slosh_real g, slosh_real beta_max, slosh_tilt *out)
+{
+    return compute(enable, acc, jerk, snap, gamma, dgamma, ddgamma, g, beta_max, 1, out);
+}
+
+slosh_status slosh_tilt_compute_pose(int enable, const slosh_real acc[3], const slosh_real jerk[3],
+                                     const slosh_real snap[3], slosh_real gamma, slosh_real dgamma,
+                                     slosh_real ddgamma, slosh_real g, slosh_real beta_max, slosh_tilt *out)
+{
+    return compute(enable, acc, jerk, snap, gamma, dgamma, ddgamma, g, beta_max, 0, out);
 }

@@ -63,9 +63,10 @@ static int32_t mu_of(int32_t z)
 
 static int shift_ok(int s) { return s >= 0 && s <= 40; }
 
-slosh_status slosh_tilt_q31_compute(int enable, const int32_t acc[3], const int32_t jerk[3], const int32_t snap[3],
-                                    int32_t gamma, int32_t dgamma, int32_t ddgamma,
-                                    const slosh_tilt_q31_format *fmt, slosh_tilt_q31 *out)
+/* The law; alpha (one atan2) only when with_alpha, else 0. */
+static slosh_status compute(int enable, const int32_t acc[3], const int32_t jerk[3], const int32_t snap[3],
+                            int32_t gamma, int32_t dgamma, int32_t ddgamma, const slosh_tilt_q31_format *fmt,
+                            int with_alpha, slosh_tilt_q31 *out)
 {
     if (acc == NULL || jerk == NULL || snap == NULL || fmt == NULL || out == NULL) return SLOSH_E_NULL;
     const int A = fmt->acc_shift, J = fmt->jerk_shift, S = fmt->snap_shift, W = fmt->omega_shift,
@@ -105,7 +106,8 @@ slosh_status slosh_tilt_q31_compute(int enable, const int32_t acc[3], const int3
         const uint32_t n_u = slosh_fx_isqrt64(fh2 + (uint64_t)((int64_t)f[2] * f[2]));
         const int32_t n = n_u > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)n_u;
         t.beta = slosh_fx_atan2(fh, f[2]);
-        t.alpha = wrap_angle((fh > 0 ? (int64_t)slosh_fx_atan2(f[1], f[0]) : 0) - 2 * (int64_t)half_gamma);
+        t.alpha = with_alpha ? wrap_angle((fh > 0 ? (int64_t)slosh_fx_atan2(f[1], f[0]) : 0) - 2 * (int64_t)half_gamma)
+                             : 0;
         /* unit direction and its derivatives */
         int32_t u[3], jn[3], sn[3], ud[3], udd[3];
         int sh_n;
@@ -134,10 +136,13 @@ slosh_status slosh_tilt_q31_compute(int enable, const int32_t acc[3], const int3
             t.saturated = 1;
         }
         /* shortest rotation e_z -> us (orientation) and e_z -> u (rates) */
-        const int32_t mus = mu_of(us[2]), mu = mu_of(u[2]);
+        const int32_t mu = mu_of(u[2]), mus = t.saturated ? mu_of(us[2]) : mu; /* us = u unless saturated */
         if (mus <= 0 || mu <= 0) return SLOSH_E_RANGE;
         int sh_s, sh;
-        const uint32_t inv_mus = slosh_fx_recip((uint32_t)mus, &sh_s), inv_mu = slosh_fx_recip((uint32_t)mu, &sh);
+        const uint32_t inv_mu = slosh_fx_recip((uint32_t)mu, &sh);
+        uint32_t inv_mus = inv_mu;
+        sh_s = sh;
+        if (t.saturated) inv_mus = slosh_fx_recip((uint32_t)mus, &sh_s);
         const int32_t qt[4] = {slosh_fx_mul_recip(slosh_fx_sat32((int64_t)Q29_ONE + us[2]), inv_mus, sh_s, 29),
                                slosh_fx_mul_recip(slosh_fx_neg(us[1]), inv_mus, sh_s, 29),
                                slosh_fx_mul_recip(us[0], inv_mus, sh_s, 29), 0};
@@ -180,4 +185,18 @@ slosh_status slosh_tilt_q31_compute(int enable, const int32_t acc[3], const int3
     for (int i = 0; i < 4; ++i) t.quat[i] = slosh_fx_sat32(2 * (int64_t)q[i]);
     *out = t;
     return SLOSH_OK;
+}
+
+slosh_status slosh_tilt_q31_compute(int enable, const int32_t acc[3], const int32_t jerk[3], const int32_t snap[3],
+                                    int32_t gamma, int32_t dgamma, int32_t ddgamma,
+                                    const slosh_tilt_q31_format *fmt, slosh_tilt_q31 *out)
+{
+    return compute(enable, acc, jerk, snap, gamma, dgamma, ddgamma, fmt, 1, out);
+}
+
+slosh_status slosh_tilt_q31_compute_pose(int enable, const int32_t acc[3], const int32_t jerk[3],
+                                         const int32_t snap[3], int32_t gamma, int32_t dgamma, int32_t ddgamma,
+                                         const slosh_tilt_q31_format *fmt, slosh_tilt_q31 *out)
+{
+    return compute(enable, acc, jerk, snap, gamma, dgamma, ddgamma, fmt, 0, out);
 }

@@ -43,6 +43,12 @@ slosh_status slosh_tilt_compute(int enable, const slosh_real acc[3], const slosh
                                 const slosh_real snap[3], slosh_real gamma, slosh_real dgamma,
                                 slosh_real ddgamma, slosh_real g, slosh_real beta_max, slosh_tilt *out);
 
+/* slosh_tilt_compute without alpha (set to 0; one atan2 less): the same
+ * orientation, rates and beta. What the tick uses. */
+slosh_status slosh_tilt_compute_pose(int enable, const slosh_real acc[3], const slosh_real jerk[3],
+                                     const slosh_real snap[3], slosh_real gamma, slosh_real dgamma,
+                                     slosh_real ddgamma, slosh_real g, slosh_real beta_max, slosh_tilt *out);
+
 
 #ifdef __cplusplus
 }

@@ -62,6 +62,12 @@ slosh_status slosh_tilt_q31_compute(int enable, const int32_t acc[3], const int3
                                     int32_t gamma, int32_t dgamma, int32_t ddgamma,
                                     const slosh_tilt_q31_format *fmt, slosh_tilt_q31 *out);
 
+/* slosh_tilt_q31_compute without alpha (set to 0; one CORDIC atan2 less): the
+ * orientation, the rates and beta are the same bits. What the tick uses. */
+slosh_status slosh_tilt_q31_compute_pose(int enable, const int32_t acc[3], const int32_t jerk[3],
+                                         const int32_t snap[3], int32_t gamma, int32_t dgamma, int32_t ddgamma,
+                                         const slosh_tilt_q31_format *fmt, slosh_tilt_q31 *out);
+
 #ifdef __cplusplus
 }
 #endif
