@@ -106,9 +106,12 @@ uint32_t slosh_fx_isqrt64(uint64_t v)
             root |= 1u;
         }
     }
-    /* One Newton step lands within a few units above the root; then the exact floor. */
-    uint64_t r = (uint64_t)root << 16;
-    r = (r + v / r) >> 1;
+    /* One Newton step from r0 = root 2^16 in 32-bit arithmetic: v - r0^2 = rem 2^32 + low
+     * (rem <= 2 root < 2^17), so r0 + (v - r0^2) / (2 r0) ~ r0 + (rem 2^15 + low / 2^17) / root,
+     * whose numerator stays below 2^32 (one UDIV). It lands within a couple of units of the
+     * root; then the exact floor. */
+    const uint32_t num = (rem << 15) + ((uint32_t)v >> 17);
+    uint64_t r = ((uint64_t)root << 16) + num / root;
     if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
     while (r * r > v) --r; /* r < 2^32: r^2 < 2^64 */
     while (r < 0xFFFFFFFFu && (r + 1u) * (r + 1u) <= v) ++r;
