@@ -119,11 +119,11 @@ if(slosh_have_qemu)
   slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
   slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
   slosh_count_test(controller_instruction_counts slosh_bench "float build, Cortex-M4F"
-    "full tick=7387|full tick worst=10920|(after the setpoint) full tick worst=7760|FIR planners (3 axes + rotation)=2504|tilt law with rates=743|PMD N=3 estimator (multirate tick with heights)=2434|PEN N=1 estimator (multirate tick with heights)=1143")
+    "full tick=6289|full tick worst=9840|(after the setpoint) full tick worst=6680|FIR planners (3 axes + rotation)=2504|tilt law with rates=740|PMD N=3 estimator (multirate tick with heights)=1617|PEN N=1 estimator (multirate tick with heights)=860")
   slosh_count_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build, Cortex-M4F"
-    "full tick=27110|full tick worst=43240|(after the setpoint) full tick worst=30480|FIR planners (3 axes + rotation)=5699|tilt law with rates=6960|PMD N=3 estimator (multirate tick with heights)=8596|PEN N=1 estimator (multirate tick with heights)=4658|PMD mode acceleration (one evaluation)=1185|PEN mode acceleration (one evaluation)=2427|primitive: exact 64-bit square root=282|primitive: CORDIC atan2=590|primitive: polynomial sin and cos=398|primitive: Newton reciprocal=72|primitive: 64-bit division (slosh_fx_div)=100")
+    "full tick=25434|full tick worst=41560|(after the setpoint) full tick worst=28800|FIR planners (3 axes + rotation)=5699|tilt law with rates=6810|PMD N=3 estimator (multirate tick with heights)=7371|PEN N=1 estimator (multirate tick with heights)=4239|PMD mode acceleration (one evaluation)=1185|PEN mode acceleration (one evaluation)=2427|primitive: exact 64-bit square root=282|primitive: CORDIC atan2=590|primitive: polynomial sin and cos=398|primitive: Newton reciprocal=72|primitive: 64-bit division (slosh_fx_div)=100")
   slosh_count_test(controller_softfloat_instruction_counts slosh_bench_softfloat "float build, emulated float"
-    "full tick=65635|full tick worst=81680|(after the setpoint) full tick worst=81680|FIR planners (3 axes + rotation)=10754|tilt law with rates=18086|PMD N=3 estimator (multirate tick with heights)=25876|PEN N=1 estimator (multirate tick with heights)=13671")
+    "full tick=64536|full tick worst=80600|(after the setpoint) full tick worst=80600|FIR planners (3 axes + rotation)=10754|tilt law with rates=18087|PMD N=3 estimator (multirate tick with heights)=25059|PEN N=1 estimator (multirate tick with heights)=13389")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first):

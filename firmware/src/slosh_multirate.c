@@ -23,23 +23,26 @@ static void along(const slosh_mode_state *y, slosh_real c, const slosh_mode_stat
     for (int i = 0; i < 4; ++i) o->s[i] = y->s[i] + c * k->s[i];
 }
 
-/* Mode n's work on a tick with sample e, into *m (a copy: committed by the caller). */
-static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excitation *e, slosh_multirate_mode *m)
+/* What mode n's tick computes before anything is written: the action, the new
+ * stage (k) or the update (y, with k4 in k), and k4's matched sample (K3). */
+typedef struct {
+    slosh_multirate_action action;
+    int phase;
+    slosh_mode_state k, y;
+    slosh_excitation e4;
+} pending;
+
+/* Mode n's work on a tick with sample e, reading *m only (errors change nothing). */
+static slosh_status evaluate(const slosh_multirate *mr, int n, const slosh_excitation *e, const slosh_multirate_mode *m,
+                             pending *p)
 {
     const int ratio = mr->schedule.ratio[n];
     const slosh_real H = (slosh_real)ratio * mr->est.dt;
-    m->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
-    if (m->phase != 0)
-        for (int i = 0; i < 3; ++i) {
-            m->sum2.f[i] += (m->sum.f[i] += e->f[i]);
-            m->sum2.w[i] += (m->sum.w[i] += e->w[i]);
-            m->sum2.dw[i] += (m->sum.dw[i] += e->dw[i]);
-        }
-    if (m->phase == ratio / 2) m->mid = *e;
-    slosh_mode_state t, k4;
-    slosh_status st = SLOSH_OK;
-    switch (slosh_multirate_action_at(ratio, m->phase)) {
-    case SLOSH_MULTIRATE_K3: {
+    p->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    p->action = slosh_multirate_action_at(ratio, p->phase);
+    slosh_mode_state t;
+    switch (p->action) {
+    case SLOSH_MULTIRATE_K3: { /* phase 0: the sums hold the step's interior samples */
         /* e3 - e_mid = (R^2 e3 - R^2 e_mid) / R^2, e4 - e_R likewise over R (see header):
          *   R^2 (e3 - e_mid) = (3R - 1 - R^2) e_0 + 6 sum2 + e_R - 2 R^2 e_mid
          *   R (e4 - e_R) = (3 - R) (e_0 + e_R) + 6 sum - 4 R e_mid - 2 R (e3 - e_mid) */
@@ -49,7 +52,7 @@ static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excita
         const slosh_real *x0[3] = {m->start.f, m->start.w, m->start.dw}, *xm[3] = {m->mid.f, m->mid.w, m->mid.dw},
                          *xr[3] = {e->f, e->w, e->dw}, *s1[3] = {m->sum.f, m->sum.w, m->sum.dw},
                          *s2[3] = {m->sum2.f, m->sum2.w, m->sum2.dw};
-        slosh_real *o3[3] = {e3.f, e3.w, e3.dw}, *o4[3] = {m->e4.f, m->e4.w, m->e4.dw};
+        slosh_real *o3[3] = {e3.f, e3.w, e3.dw}, *o4[3] = {p->e4.f, p->e4.w, p->e4.dw};
         for (int j = 0; j < 3; ++j)
             for (int i = 0; i < 3; ++i) {
                 const slosh_real d3 =
@@ -59,31 +62,64 @@ static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excita
                                        SLOSH_R(4) * R * xm[j][i] - SLOSH_R(2) * R * d3) * iR;
             }
         along(&m->y, SLOSH_R(0.5) * H, &m->k[1], &t);
-        if ((st = derivative(&mr->est, n, &t, &e3, &m->k[2])) != SLOSH_OK) return st;
+        return derivative(&mr->est, n, &t, &e3, &p->k);
+    }
+    case SLOSH_MULTIRATE_K4: {
+        slosh_status st;
+        along(&m->y, H, &m->k[2], &t);
+        if ((st = derivative(&mr->est, n, &t, &m->e4, &p->k)) != SLOSH_OK) return st;
+        for (int i = 0; i < 4; ++i) {
+            p->y.s[i] = m->y.s[i] + H / SLOSH_R(6) * (m->k[0].s[i] + SLOSH_R(2) * (m->k[1].s[i] + m->k[2].s[i]) + p->k.s[i]);
+            if (!slosh_isfinite(p->y.s[i])) return SLOSH_E_NONFINITE;
+        }
+        return SLOSH_OK;
+    }
+    case SLOSH_MULTIRATE_K1: return derivative(&mr->est, n, &m->y, &m->start, &p->k);
+    case SLOSH_MULTIRATE_K2: /* with the middle sample, this tick's when it is the middle */
+        along(&m->y, SLOSH_R(0.5) * H, &m->k[0], &t);
+        return derivative(&mr->est, n, &t, p->phase == ratio / 2 ? e : &m->mid, &p->k);
+    default: return SLOSH_OK;
+    }
+}
+
+/* Writes an evaluated tick into the mode (cannot fail). */
+static void commit(const slosh_multirate *mr, int n, const slosh_excitation *e, const pending *p,
+                   slosh_multirate_mode *m)
+{
+    const int ratio = mr->schedule.ratio[n];
+    m->phase = p->phase;
+    if (m->phase != 0)
+        for (int i = 0; i < 3; ++i) {
+            m->sum2.f[i] += (m->sum.f[i] += e->f[i]);
+            m->sum2.w[i] += (m->sum.w[i] += e->w[i]);
+            m->sum2.dw[i] += (m->sum.dw[i] += e->dw[i]);
+        }
+    if (m->phase == ratio / 2) m->mid = *e;
+    switch (p->action) {
+    case SLOSH_MULTIRATE_K3:
+        m->k[2] = p->k;
+        m->e4 = p->e4;
         m->start = *e;
         for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
         m->sum2 = m->sum;
         break;
-    }
     case SLOSH_MULTIRATE_K4:
-        along(&m->y, H, &m->k[2], &t);
-        if ((st = derivative(&mr->est, n, &t, &m->e4, &k4)) != SLOSH_OK) return st;
-        for (int i = 0; i < 4; ++i) {
-            t.s[i] = m->y.s[i] + H / SLOSH_R(6) * (m->k[0].s[i] + SLOSH_R(2) * (m->k[1].s[i] + m->k[2].s[i]) + k4.s[i]);
-            if (!slosh_isfinite(t.s[i])) return SLOSH_E_NONFINITE;
-        }
-        m->y = t;
+        m->y = p->y;
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
-        m->k[0] = k4; /* the extrapolation's accelerations until k1 */
+        m->k[0] = p->k; /* k4: the extrapolation's accelerations until k1 */
         break;
-    case SLOSH_MULTIRATE_K1: st = derivative(&mr->est, n, &m->y, &m->start, &m->k[0]); break;
-    case SLOSH_MULTIRATE_K2:
-        along(&m->y, SLOSH_R(0.5) * H, &m->k[0], &t);
-        st = derivative(&mr->est, n, &t, &m->mid, &m->k[1]);
-        break;
+    case SLOSH_MULTIRATE_K1: m->k[0] = p->k; break;
+    case SLOSH_MULTIRATE_K2: m->k[1] = p->k; break;
     default: break;
     }
+}
+
+static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excitation *e, slosh_multirate_mode *m)
+{
+    pending p;
+    const slosh_status st = evaluate(mr, n, e, m, &p);
+    if (st == SLOSH_OK) commit(mr, n, e, &p, m);
     return st;
 }
 
@@ -123,13 +159,12 @@ slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *n
     if (!mr->ready) return SLOSH_E_STATE;
     if (!slosh_excitation_is_finite(next)) return SLOSH_E_NONFINITE;
     const int nm = mr->est.params.n_modes;
-    slosh_multirate_mode m[SLOSH_MAX_MODES];
+    pending p[SLOSH_MAX_MODES]; /* every mode evaluated before any is written */
     for (int n = 0; n < nm; ++n) {
-        m[n] = mr->mode[n];
-        const slosh_status st = advance(mr, n, next, &m[n]);
+        const slosh_status st = evaluate(mr, n, next, &mr->mode[n], &p[n]);
         if (st != SLOSH_OK) return st;
     }
-    for (int n = 0; n < nm; ++n) mr->mode[n] = m[n];
+    for (int n = 0; n < nm; ++n) commit(mr, n, next, &p[n], &mr->mode[n]);
     mr->est.last = *next;
     mr->est.steps++;
     return SLOSH_OK;

@@ -69,12 +69,58 @@ static void matched_samples(const slosh_multirate_q31_mode *m, int ratio, const 
         }
 }
 
-static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
-                            slosh_multirate_q31_mode *m)
+/* What mode n's tick computes before anything is written: the action, the new
+ * stage (k) or the update (y, with k4 in k), and k4's matched sample (K3). */
+typedef struct {
+    slosh_multirate_action action;
+    int phase;
+    slosh_mode_q31_state k, y;
+    slosh_excitation_q31 e4;
+} pending;
+
+/* Mode n's work on a tick with sample e, reading *m only (errors change nothing). */
+static slosh_status evaluate(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
+                             const slosh_multirate_q31_mode *m, pending *p)
 {
     const slosh_estimator_q31_config *c = &mr->est.cfg;
     const int ratio = mr->schedule.ratio[n], sh = c->step_shift;
-    m->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    p->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    p->action = slosh_multirate_action_at(ratio, p->phase);
+    slosh_mode_q31_state t;
+    switch (p->action) {
+    case SLOSH_MULTIRATE_K3: { /* phase 0: the sums hold the step's interior samples */
+        slosh_excitation_q31 e3;
+        matched_samples(m, ratio, e, &e3, &p->e4);
+        along(&m->y, ratio, sh + 1, &m->k[1], &t);
+        return derivative(c, n, &t, &e3, &p->k);
+    }
+    case SLOSH_MULTIRATE_K4: {
+        slosh_status st;
+        along(&m->y, ratio, sh, &m->k[2], &t);
+        if ((st = derivative(c, n, &t, &m->e4, &p->k)) != SLOSH_OK) return st;
+        for (int i = 0; i < 4; ++i) {
+            const int64_t sum = (int64_t)m->k[0].s[i] + 2 * ((int64_t)m->k[1].s[i] + m->k[2].s[i]) + p->k.s[i];
+            /* |sum| <= 6 2^31, times ratio <= 16: < 2^38 */
+            const int64_t v = (int64_t)m->y.s[i] + div_round(sum * ratio, (int64_t)6 << sh);
+            if (!within_range(v)) return SLOSH_E_RANGE;
+            p->y.s[i] = (int32_t)v;
+        }
+        return SLOSH_OK;
+    }
+    case SLOSH_MULTIRATE_K1: return derivative(c, n, &m->y, &m->start, &p->k);
+    case SLOSH_MULTIRATE_K2: /* with the middle sample, this tick's when it is the middle */
+        along(&m->y, ratio, sh + 1, &m->k[0], &t);
+        return derivative(c, n, &t, p->phase == ratio / 2 ? e : &m->mid, &p->k);
+    default: return SLOSH_OK;
+    }
+}
+
+/* Writes an evaluated tick into the mode (cannot fail). */
+static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e, const pending *p,
+                   slosh_multirate_q31_mode *m)
+{
+    const int ratio = mr->schedule.ratio[n];
+    m->phase = p->phase;
     if (m->phase != 0)
         for (int i = 0; i < 3; ++i) {
             m->sum2.f[i] += (m->sum.f[i] += e->f[i]);
@@ -82,41 +128,32 @@ static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_ex
             m->sum2.dw[i] += (m->sum.dw[i] += e->dw[i]);
         }
     if (m->phase == ratio / 2) m->mid = *e;
-    slosh_mode_q31_state t, k4;
-    slosh_status st = SLOSH_OK;
-    switch (slosh_multirate_action_at(ratio, m->phase)) {
-    case SLOSH_MULTIRATE_K3: {
-        slosh_excitation_q31 e3;
-        matched_samples(m, ratio, e, &e3, &m->e4);
-        along(&m->y, ratio, sh + 1, &m->k[1], &t);
-        if ((st = derivative(c, n, &t, &e3, &m->k[2])) != SLOSH_OK) return st;
+    switch (p->action) {
+    case SLOSH_MULTIRATE_K3:
+        m->k[2] = p->k;
+        m->e4 = p->e4;
         m->start = *e;
         for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
         m->sum2 = m->sum;
         break;
-    }
     case SLOSH_MULTIRATE_K4:
-        along(&m->y, ratio, sh, &m->k[2], &t);
-        if ((st = derivative(c, n, &t, &m->e4, &k4)) != SLOSH_OK) return st;
-        for (int i = 0; i < 4; ++i) {
-            const int64_t sum = (int64_t)m->k[0].s[i] + 2 * ((int64_t)m->k[1].s[i] + m->k[2].s[i]) + k4.s[i];
-            /* |sum| <= 6 2^31, times ratio <= 16: < 2^38 */
-            const int64_t v = (int64_t)m->y.s[i] + div_round(sum * ratio, (int64_t)6 << sh);
-            if (!within_range(v)) return SLOSH_E_RANGE;
-            t.s[i] = (int32_t)v;
-        }
-        m->y = t;
+        m->y = p->y;
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
-        m->k[0] = k4; /* the extrapolation's accelerations until k1 */
+        m->k[0] = p->k; /* k4: the extrapolation's accelerations until k1 */
         break;
-    case SLOSH_MULTIRATE_K1: st = derivative(c, n, &m->y, &m->start, &m->k[0]); break;
-    case SLOSH_MULTIRATE_K2:
-        along(&m->y, ratio, sh + 1, &m->k[0], &t);
-        st = derivative(c, n, &t, &m->mid, &m->k[1]);
-        break;
+    case SLOSH_MULTIRATE_K1: m->k[0] = p->k; break;
+    case SLOSH_MULTIRATE_K2: m->k[1] = p->k; break;
     default: break;
     }
+}
+
+static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
+                            slosh_multirate_q31_mode *m)
+{
+    pending p;
+    const slosh_status st = evaluate(mr, n, e, m, &p);
+    if (st == SLOSH_OK) commit(mr, n, e, &p, m);
     return st;
 }
 
@@ -154,13 +191,12 @@ slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excit
     if (!mr->ready) return SLOSH_E_STATE;
     if (!excitation_in_range(next)) return SLOSH_E_RANGE;
     const int nm = mr->est.cfg.n_modes;
-    slosh_multirate_q31_mode m[SLOSH_MAX_MODES];
+    pending p[SLOSH_MAX_MODES]; /* every mode evaluated before any is written */
     for (int n = 0; n < nm; ++n) {
-        m[n] = mr->mode[n];
-        const slosh_status st = advance(mr, n, next, &m[n]);
+        const slosh_status st = evaluate(mr, n, next, &mr->mode[n], &p[n]);
         if (st != SLOSH_OK) return st;
     }
-    for (int n = 0; n < nm; ++n) mr->mode[n] = m[n];
+    for (int n = 0; n < nm; ++n) commit(mr, n, next, &p[n], &mr->mode[n]);
     mr->est.last = *next;
     mr->est.steps++;
     return SLOSH_OK;
