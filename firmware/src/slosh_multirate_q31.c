@@ -33,10 +33,18 @@ static void along(const slosh_mode_q31_state *y, int ratio, int shift, const slo
         o->s[i] = slosh_fx_sat32((int64_t)y->s[i] + slosh_fx_round_shift((int64_t)k->s[i] * ratio, shift));
 }
 
-/* round(num / den) half up, den > 0. */
-static int64_t div_round(int64_t num, int64_t den)
+/* floor(x / (d 2^s)) for x >= 0, d >= 1: floor(floor(x / 2^s) / d), in 32 bits when it fits. */
+static int64_t floor_div_scaled(int64_t x, uint32_t d, int s)
 {
-    return num >= 0 ? (num + den / 2) / den : -((-num + den / 2 - 1) / den);
+    const uint64_t q = (uint64_t)x >> s;
+    return (q >> 32) == 0 ? (int64_t)((uint32_t)q / d) : (int64_t)(q / d);
+}
+
+/* round(num / (d 2^s)) half up, without a 64-bit division where the quotient fits 32 bits. */
+static int64_t div_round_scaled(int64_t num, uint32_t d, int s)
+{
+    const int64_t den = (int64_t)d << s;
+    return num >= 0 ? floor_div_scaled(num + den / 2, d, s) : -floor_div_scaled(-num + den / 2 - 1, d, s);
 }
 
 static int32_t clamp_range(int64_t v)
@@ -101,7 +109,7 @@ static slosh_status evaluate(const slosh_multirate_q31 *mr, int n, const slosh_e
         for (int i = 0; i < 4; ++i) {
             const int64_t sum = (int64_t)m->k[0].s[i] + 2 * ((int64_t)m->k[1].s[i] + m->k[2].s[i]) + p->k.s[i];
             /* |sum| <= 6 2^31, times ratio <= 16: < 2^38 */
-            const int64_t v = (int64_t)m->y.s[i] + div_round(sum * ratio, (int64_t)6 << sh);
+            const int64_t v = (int64_t)m->y.s[i] + div_round_scaled(sum * ratio, 6u, sh);
             if (!within_range(v)) return SLOSH_E_RANGE;
             p->y.s[i] = (int32_t)v;
         }
