@@ -72,9 +72,8 @@ static void reset_stage(slosh_fir_q31_stage *st, int j, int dim, const int32_t *
     for (int l = 0; l <= j; ++l)
         for (int i = 0; i < dim; ++i) st->rest[l * dim + i] = (l == 0) ? value[i] : 0;
     st->filled = 0;
-    for (int l = 0; l < SLOSH_FIR_Q31_MAX_STAGES; ++l)
-        for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i)
-            st->sum[l][i] = (l == 0 && i < dim) ? (int64_t)st->len * value[i] : 0;
+    for (int k = 0; k < SLOSH_FIR_Q31_MAX_STAGES * SLOSH_FIR_Q31_MAX_DIM; ++k)
+        st->sum[k] = (k < dim) ? (int64_t)st->len * value[k] : 0; /* level 0: the first dim */
     st->head = 0;
     st->quiet = st->len;
 }
@@ -141,38 +140,36 @@ slosh_status slosh_fir_q31_step(slosh_fir_q31 *f, const int32_t *input)
     if (f == NULL || input == NULL) return SLOSH_E_NULL;
     if (!f->ready) return SLOSH_E_STATE;
     const int dim = f->dim;
-    int32_t lv[SLOSH_FIR_Q31_MAX_STAGES + 1][SLOSH_FIR_Q31_MAX_DIM];
-    for (int i = 0; i < dim; ++i) lv[0][i] = input[i];
+    /* lv: the signal entering the current stage, level l component i at [l dim + i]
+     * (the layout of a slot and of the sums, so each stage is one flat loop). */
+    int32_t lv[(SLOSH_FIR_Q31_MAX_STAGES + 1) * SLOSH_FIR_Q31_MAX_DIM];
+    for (int i = 0; i < dim; ++i) lv[i] = input[i];
     for (int j = 0; j < f->n_stages; ++j) {
         slosh_fir_q31_stage *st = &f->stage[j];
+        const int n = (j + 1) * dim, top0 = j * dim; /* values of a slot; where level j starts */
         const int32_t *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
         int same = 1;
-        for (int l = 0; l <= j && same; ++l)
-            for (int i = 0; i < dim; ++i)
-                if (newest[l * dim + i] != lv[l][i]) {
-                    same = 0;
-                    break;
-                }
-        int32_t top[SLOSH_FIR_Q31_MAX_DIM];
+        for (int k = 0; k < n; ++k)
+            if (newest[k] != lv[k]) {
+                same = 0;
+                break;
+            }
         const int32_t *old = slot_read(st, j, dim, st->head);
         int32_t *put = slot_write(st, j, dim, st->head);
-        for (int l = 0; l <= j; ++l)
-            for (int i = 0; i < dim; ++i) {
-                const int64_t diff = (int64_t)lv[l][i] - old[l * dim + i];
-                if (l == j) top[i] = slosh_fx_mul64(diff, st->diff_mul, st->diff_shift);
-                st->sum[l][i] += diff; /* |sum| <= N 2^31: exact */
-                put[l * dim + i] = lv[l][i];
-            }
+        for (int k = 0; k < n; ++k) {
+            const int64_t diff = (int64_t)lv[k] - old[k];
+            if (k >= top0) lv[n + k - top0] = slosh_fx_mul64(diff, st->diff_mul, st->diff_shift); /* level j + 1 */
+            st->sum[k] += diff; /* |sum| <= N 2^31: exact */
+            put[k] = lv[k];
+        }
         if (st->filled < st->len) st->filled++;
         st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
         st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
-        if (st->quiet < st->len && st->len > 1) {
-            for (int l = 0; l <= j; ++l)
-                for (int i = 0; i < dim; ++i) lv[l][i] = slosh_fx_mul64(st->sum[l][i], st->avg_mul, st->avg_shift);
-        } /* else: a uniform window (or N = 1) averages to the input itself */
-        for (int i = 0; i < dim; ++i) lv[j + 1][i] = top[i];
+        if (st->quiet < st->len && st->len > 1)
+            for (int k = 0; k < n; ++k) lv[k] = slosh_fx_mul64(st->sum[k], st->avg_mul, st->avg_shift);
+        /* else: a uniform window (or N = 1) averages to the input itself */
     }
     for (int k = 0; k <= f->n_stages; ++k)
-        for (int i = 0; i < dim; ++i) f->out[k][i] = lv[k][i];
+        for (int i = 0; i < dim; ++i) f->out[k][i] = lv[k * dim + i];
     return SLOSH_OK;
 }

@@ -46,7 +46,7 @@ typedef struct {
     int filled;                                              /* slots written since the reset (<= len) */
     int32_t *buf;                                            /* len * levels * dim, caller-owned */
     int32_t rest[SLOSH_FIR_Q31_MAX_STAGES * SLOSH_FIR_Q31_MAX_DIM]; /* the slot every unwritten one holds */
-    int64_t sum[SLOSH_FIR_Q31_MAX_STAGES][SLOSH_FIR_Q31_MAX_DIM];
+    int64_t sum[SLOSH_FIR_Q31_MAX_STAGES * SLOSH_FIR_Q31_MAX_DIM]; /* running sums, level l component i at [l dim + i] */
     uint32_t avg_mul;                                        /* R_j */
     int avg_shift;                                           /* A_j */
     uint32_t diff_mul;                                       /* M_j */
