@@ -40,12 +40,18 @@ static int bit_length(uint32_t v)
 /* round(num 2^k / den) for num, den >= 1 and 0 <= k <= 62 (results >= 2^32 are not needed). */
 static uint64_t rounded_quotient(uint32_t num, uint32_t den, int k)
 {
-    if (k <= 31) return (((uint64_t)num << k) + den / 2u) / den;
+    /* quotients of 2^32 or more are reported as 2^32; below, 32-bit-quotient divisions */
+    if (k <= 31) {
+        const uint64_t n = ((uint64_t)num << k) + den / 2u;
+        return (n >> 32) >= den ? (uint64_t)1 << 32 : slosh_fx_udiv64_32(n, den, NULL);
+    }
     const uint64_t n = (uint64_t)num << 31;
-    const uint64_t q0 = n / den, r0 = n % den;
-    const int e = k - 31; /* r0 < 2^32, e <= 31: r0 2^e < 2^63 */
+    if ((n >> 32) >= den) return (uint64_t)1 << 32;
+    uint32_t r0;
+    const uint64_t q0 = slosh_fx_udiv64_32(n, den, &r0);
+    const int e = k - 31; /* r0 < den, e <= 31: r0 2^e < 2^63, and that over den is < 2^31 */
     if (q0 >> (32 - e)) return (uint64_t)1 << 32; /* >= 2^32 */
-    return (q0 << e) + (((r0 << e) + den / 2u) / den);
+    return (q0 << e) + slosh_fx_udiv64_32(((uint64_t)r0 << e) + den / 2u, den, NULL);
 }
 
 /* Mantissa in [2^31, 2^32) and shift k with mant / 2^k = num / den (rounded);

@@ -38,19 +38,53 @@ int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
     return (int32_t)(int64_t)lo;
 }
 
+uint32_t slosh_fx_udiv64_32(uint64_t n, uint32_t d, uint32_t *rem)
+{
+    /* Normalise d to d 2^z >= 2^31 (n shifted alike: the quotient is unchanged,
+     * the remainder scaled by 2^z); then each quotient digit from the top 32 bits
+     * of the partial remainder over the divisor's top 16, corrected down (at
+     * most twice) until digit * divisor fits the remainder. */
+    const int z = __builtin_clz(d);
+    const uint32_t dn = d << z, dh = dn >> 16, dl = dn & 0xFFFFu;
+    const uint32_t hi = z ? (uint32_t)(n >> (32 - z)) : (uint32_t)(n >> 32); /* < dn */
+    const uint32_t lo = (uint32_t)n << z, lo1 = lo >> 16, lo0 = lo & 0xFFFFu;
+    /* first digit: (hi 2^16 + lo1) / dn */
+    uint32_t q1 = hi / dh, r = hi - q1 * dh;
+    while (q1 > 0xFFFFu || q1 * dl > ((r << 16) | lo1)) {
+        --q1;
+        r += dh;
+        if (r > 0xFFFFu) break;
+    }
+    const uint32_t p1 = (hi << 16) + lo1 - q1 * dn; /* the partial remainder, < dn (mod 2^32 exact) */
+    uint32_t q0 = p1 / dh;
+    r = p1 - q0 * dh;
+    while (q0 > 0xFFFFu || q0 * dl > ((r << 16) | lo0)) {
+        --q0;
+        r += dh;
+        if (r > 0xFFFFu) break;
+    }
+    if (rem != NULL) *rem = ((p1 << 16) + lo0 - q0 * dn) >> z;
+    return (q1 << 16) | q0;
+}
+
 int32_t slosh_fx_scale_div(int32_t v, int s, uint32_t m)
 {
     if (m == 0) return v > 0 ? INT32_MAX : (v < 0 ? INT32_MIN : 0);
     const uint64_t a = (uint64_t)(v < 0 ? -(int64_t)v : (int64_t)v); /* <= 2^31 */
     uint64_t q;
+    /* A quotient of 2^32 or more saturates: the 32-bit-quotient division covers the rest. */
     if (s <= 32) {
-        q = ((a << s) + m / 2u) / m; /* a 2^s <= 2^63 */
+        const uint64_t n = (a << s) + m / 2u; /* a 2^s <= 2^63 */
+        if ((n >> 32) >= m) return v < 0 ? INT32_MIN : INT32_MAX;
+        q = slosh_fx_udiv64_32(n, m, NULL);
     } else {
         /* (a 2^32 / m) 2^(s-32) + rounded remainder; a 2^32 <= 2^63 */
-        const uint64_t n = a << 32, q0 = n / m, r0 = n % m;
-        const int e = s - 32; /* r0 < 2^32, e <= 30: r0 2^e < 2^62 */
+        if (a >= m) return v < 0 ? INT32_MIN : INT32_MAX; /* a 2^32 / m >= 2^32 */
+        uint32_t r0;
+        const uint64_t q0 = slosh_fx_udiv64_32(a << 32, m, &r0);
+        const int e = s - 32; /* r0 < 2^32, e <= 30: r0 2^e < 2^62, and that over m is < 2^30 */
         if (q0 >> (62 - e)) return v < 0 ? INT32_MIN : INT32_MAX;
-        q = (q0 << e) + (((r0 << e) + m / 2u) / m);
+        q = (q0 << e) + slosh_fx_udiv64_32(((uint64_t)r0 << e) + m / 2u, m, NULL);
     }
     if (q > (uint64_t)INT32_MAX) return v < 0 ? INT32_MIN : INT32_MAX;
     return v < 0 ? -(int32_t)q : (int32_t)q;

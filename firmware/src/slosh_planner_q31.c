@@ -44,22 +44,53 @@ static int samples_for(int64_t target, int64_t log2_one)
     return (int)N;
 }
 
-slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint32_t h, const slosh_limits_q31 *lim,
-                                       int *len, int *n_out)
+static int same_limits(const slosh_limits_q31 *a, const slosh_limits_q31 *b)
 {
-    if (cfg == NULL || lim == NULL || len == NULL || n_out == NULL) return SLOSH_E_NULL;
+    return a->vel == b->vel && a->acc == b->acc && a->jerk == b->jerk && a->snap == b->snap;
+}
+
+/* The logarithms a design takes from the configuration and the limits (Q24);
+ * those of `known` where it holds them for these limits. */
+static slosh_status design_logs(const slosh_planner_q31_config *cfg, const slosh_limits_q31 *lim,
+                                const slosh_planner_q31_logs *known, slosh_planner_q31_logs *out)
+{
+    if (known != NULL && known->valid && same_limits(&known->lim, lim)) {
+        *out = *known;
+        return SLOSH_OK;
+    }
+    const int32_t L[4] = {lim->vel, lim->acc, lim->jerk, lim->snap};
+    for (int k = 0; k < cfg->order; ++k) {
+        if (L[k] <= 0) return SLOSH_E_RANGE;
+        out->log_limit[k] = (int64_t)slosh_fx_log2((uint64_t)L[k]) - cfg->fmt.level_shift[k + 1] * LOG_ONE;
+    }
+    if (known != NULL && known->valid) {
+        out->log_rate = known->log_rate;
+        out->log_one = known->log_one;
+    } else {
+        out->log_rate = (int64_t)slosh_fx_log2(cfg->fmt.rate_mul) - cfg->fmt.rate_shift * LOG_ONE;
+        out->log_one = log2_count(1);
+    }
+    out->lim = *lim;
+    out->valid = 1;
+    return SLOSH_OK;
+}
+
+/* slosh_planner_q31_lengths with the logarithms kept in *logs (and taken from it when it has them). */
+static slosh_status lengths_logged(const slosh_planner_q31_config *cfg, uint32_t h, const slosh_limits_q31 *lim,
+                                   slosh_planner_q31_logs *logs, int *len, int *n_out)
+{
     const int order = cfg->order;
     int n = order;
     if (h == 0) {
         for (int j = 0; j < order; ++j) len[j] = 1;
     } else {
-        const int32_t L[4] = {lim->vel, lim->acc, lim->jerk, lim->snap};
+        slosh_planner_q31_logs d;
+        const slosh_status st = design_logs(cfg, lim, logs, &d);
+        if (st != SLOSH_OK) return st;
+        *logs = d;
         int64_t logL[5]; /* log2 of h and the limits in SI units, Q24 */
         logL[0] = (int64_t)slosh_fx_log2(h) - cfg->fmt.level_shift[0] * LOG_ONE;
-        for (int k = 0; k < order; ++k) {
-            if (L[k] <= 0) return SLOSH_E_RANGE;
-            logL[k + 1] = (int64_t)slosh_fx_log2((uint64_t)L[k]) - cfg->fmt.level_shift[k + 1] * LOG_ONE;
-        }
+        for (int k = 0; k < order; ++k) logL[k + 1] = d.log_limit[k];
         /* pool adjacent violators on log T (float build: geometric means) */
         int64_t bsum[SLOSH_FIR_Q31_MAX_STAGES];
         int blen[SLOSH_FIR_Q31_MAX_STAGES], nb = 0;
@@ -73,8 +104,7 @@ slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint
                 --nb;
             }
         }
-        const int64_t log_rate = (int64_t)slosh_fx_log2(cfg->fmt.rate_mul) - cfg->fmt.rate_shift * LOG_ONE;
-        const int64_t log2_one = log2_count(1);
+        const int64_t log_rate = d.log_rate, log2_one = d.log_one;
         int k = 0;
         for (int b = 0; b < nb; ++b) {
             const int N = samples_for(floor_div(bsum[b], blen[b]) + log_rate, log2_one);
@@ -97,6 +127,15 @@ slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint
     }
     *n_out = n;
     return SLOSH_OK;
+}
+
+slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint32_t h, const slosh_limits_q31 *lim,
+                                       int *len, int *n_out)
+{
+    if (cfg == NULL || lim == NULL || len == NULL || n_out == NULL) return SLOSH_E_NULL;
+    slosh_planner_q31_logs none;
+    none.valid = 0;
+    return lengths_logged(cfg, h, lim, &none, len, n_out);
 }
 
 /* |a - b| (level-0 raw), exact floor of the integer root; values within +-2^30.
@@ -253,6 +292,7 @@ slosh_status slosh_planner_q31_init(slosh_planner_q31 *p, const slosh_planner_q3
     p->cfg = *cfg;
     st = design(p, 0, limits, initial);
     if (st != SLOSH_OK) return st;
+    if ((st = design_logs(cfg, limits, NULL, &p->logs)) != SLOSH_OK) return st;
     for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i) p->target[i] = p->input[i] = (i < cfg->dim) ? initial[i] : 0;
     p->ready = 1;
     return SLOSH_OK;
@@ -288,7 +328,8 @@ slosh_status slosh_planner_q31_plan_target(const slosh_planner_q31 *p, const int
     plan->n = 0;
     if (!plan->design) return SLOSH_OK;
     plan->h = dist(p->cfg.dim, target, p->fir.out[0]);
-    return slosh_planner_q31_lengths(&p->cfg, plan->h, limits, plan->len, &plan->n);
+    plan->logs = p->logs;
+    return lengths_logged(&p->cfg, plan->h, limits, &plan->logs, plan->len, &plan->n);
 }
 
 slosh_status slosh_planner_q31_set_planned(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits,
@@ -300,6 +341,7 @@ slosh_status slosh_planner_q31_set_planned(slosh_planner_q31 *p, const int32_t *
         for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
         const slosh_status st = apply_lengths(p, plan->len, plan->n, limits, here);
         if (st != SLOSH_OK) return st;
+        p->logs = plan->logs; /* those of the limits just designed with */
     }
     for (int i = 0; i < p->cfg.dim; ++i) p->target[i] = target[i];
     return SLOSH_OK;

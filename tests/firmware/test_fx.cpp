@@ -169,6 +169,32 @@ TEST(Fixmath, WideProductIsExactlyRounded)
     }
 }
 
+TEST(Fixmath, DivisionWithA32BitQuotientIsExact)
+{
+    // Against the compiler's 64-bit division: random divisors of every width, numerators
+    // up to the largest allowed (quotient 2^32 - 1), and the edges d = 1, 2^31, 2^32 - 1.
+    std::mt19937_64 rng(43);
+    auto check = [](uint64_t n, uint32_t d) {
+        uint32_t r = 0;
+        const uint32_t q = slosh_fx_udiv64_32(n, d, &r);
+        ASSERT_EQ(q, n / d) << n << " / " << d;
+        ASSERT_EQ(r, n % d) << n << " % " << d;
+        ASSERT_EQ(slosh_fx_udiv64_32(n, d, nullptr), q);
+    };
+    const uint32_t edge_d[] = {1u, 2u, 3u, 0xFFFFu, 0x10000u, 0x10001u, 0x7FFFFFFFu, 0x80000000u, 0xFFFFFFFFu};
+    for (uint32_t d : edge_d) {
+        const uint64_t top = (static_cast<uint64_t>(d) << 32) - 1u;
+        for (uint64_t n : {uint64_t{0}, uint64_t{1}, uint64_t{d} - 1u, uint64_t{d}, top, top - d, top / 2u}) check(n, d);
+    }
+    for (int k = 0; k < 2000000; ++k) {
+        const uint32_t d = static_cast<uint32_t>(rng() >> static_cast<int>(32 + rng() % 32)) | 1u;
+        const uint64_t top = static_cast<uint64_t>(d) << 32;
+        uint64_t n = rng() % top;
+        if (k % 4 == 0) n = top - 1u - (rng() % std::min<uint64_t>(top, 4096u));
+        check(n, d);
+    }
+}
+
 TEST(Fixmath, ScaledDivisionAndLog2)
 {
     std::mt19937_64 rng(41);

@@ -115,6 +115,11 @@ static inline slosh_q31 slosh_fx_mul31(slosh_q31 a, slosh_q31 b) { return slosh_
  * Used to scale running sums (a = sum of samples, r = 2^s / N). */
 int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s);
 
+/* floor(n / d) for d >= 1 and n < d 2^32 (the quotient fits 32 bits), and the
+ * remainder in *rem (may be NULL): long division in two 16-bit digits with
+ * 32-bit divisions (UDIV) instead of a 64-bit division routine. */
+uint32_t slosh_fx_udiv64_32(uint64_t n, uint32_t d, uint32_t *rem);
+
 /* num * 2^s / den rounded to nearest (ties away from zero), saturating;
  * 0 <= s <= 31; den = 0 gives the saturated value of num's sign (0 for 0).
  * Exact (a 64-bit division); see slosh_fx_recip for repeated divisors. */

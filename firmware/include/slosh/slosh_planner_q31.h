@@ -36,9 +36,21 @@ typedef struct {
     size_t capacity;
 } slosh_planner_q31_config;
 
+/* The logarithms a design needs besides the move's size (Q24): of the limits
+ * `lim` (levels 1..order, SI units), of the sample rate and of 1 + 1e-4. A
+ * planner keeps those of its last design so that a target with the same
+ * limits takes no logarithm but the size's. */
+typedef struct {
+    slosh_limits_q31 lim;
+    int64_t log_limit[4];
+    int64_t log_rate, log_one;
+    int valid;
+} slosh_planner_q31_logs;
+
 typedef struct {
     slosh_planner_q31_config cfg;
     slosh_fir_q31 fir;
+    slosh_planner_q31_logs logs;
     slosh_limits_q31 active;
     int32_t target[SLOSH_FIR_Q31_MAX_DIM];
     int32_t input[SLOSH_FIR_Q31_MAX_DIM];
@@ -61,6 +73,7 @@ typedef struct {
     int n;
     uint32_t h;  /* move size (level 0) */
     int design;  /* 1: the planner was at rest and the lengths apply */
+    slosh_planner_q31_logs logs;
 } slosh_planner_q31_plan;
 
 /* slosh_planner_q31_check_target keeping the design in *plan. */
