@@ -27,15 +27,7 @@ static int32_t *slot_write(const slosh_fir_q31_stage *st, int j, int dim, int s)
     return st->buf + (size_t)s * (size_t)(j + 1) * (size_t)dim;
 }
 
-static int bit_length(uint32_t v)
-{
-    int n = 0;
-    while (v) {
-        ++n;
-        v >>= 1;
-    }
-    return n;
-}
+static int bit_length(uint32_t v) { return v ? 32 - __builtin_clz(v) : 0; }
 
 /* round(num 2^k / den) for num, den >= 1 and 0 <= k <= 62 (results >= 2^32 are not needed). */
 static uint64_t rounded_quotient(uint32_t num, uint32_t den, int k)
@@ -94,30 +86,35 @@ slosh_status slosh_fir_q31_init(slosh_fir_q31 *f, int n_stages, int dim, const i
     if (fmt->rate_mul == 0 || fmt->rate_shift < 0 || fmt->rate_shift > 31) return SLOSH_E_RANGE;
     for (int k = 0; k <= n_stages; ++k)
         if (fmt->level_shift[k] < 0 || fmt->level_shift[k] > 40) return SLOSH_E_RANGE;
-    slosh_fir_q31_stage stages[SLOSH_FIR_Q31_MAX_STAGES];
+    /* The stages' scalings first (nothing is written on an error). */
+    uint32_t avg_mul[SLOSH_FIR_Q31_MAX_STAGES], diff_mul[SLOSH_FIR_Q31_MAX_STAGES];
+    int avg_shift[SLOSH_FIR_Q31_MAX_STAGES], diff_shift[SLOSH_FIR_Q31_MAX_STAGES];
     for (int j = 0; j < n_stages; ++j) {
-        slosh_fir_q31_stage *st = &stages[j];
-        st->len = len[j];
         if (len[j] == 1) {
-            st->avg_mul = 0;
-            st->avg_shift = 0;
+            avg_mul[j] = 0;
+            avg_shift[j] = 0;
         } else {
-            st->avg_shift = scaled_quotient(1u, (uint32_t)len[j], &st->avg_mul);
-            if (st->avg_shift < 0) return SLOSH_E_RANGE;
+            avg_shift[j] = scaled_quotient(1u, (uint32_t)len[j], &avg_mul[j]);
+            if (avg_shift[j] < 0) return SLOSH_E_RANGE;
         }
         /* factor 2^(s_{j+1} - s_j) rate / N_j = M 2^-(k + rate_shift - ds) */
-        const int k = scaled_quotient(fmt->rate_mul, (uint32_t)len[j], &st->diff_mul);
+        const int k = scaled_quotient(fmt->rate_mul, (uint32_t)len[j], &diff_mul[j]);
         if (k < 0) return SLOSH_E_RANGE;
-        st->diff_shift = k + fmt->rate_shift - (fmt->level_shift[j + 1] - fmt->level_shift[j]);
-        if (st->diff_shift < 0 || st->diff_shift > 62) return SLOSH_E_RANGE;
+        diff_shift[j] = k + fmt->rate_shift - (fmt->level_shift[j + 1] - fmt->level_shift[j]);
+        if (diff_shift[j] < 0 || diff_shift[j] > 62) return SLOSH_E_RANGE;
     }
     f->n_stages = n_stages;
     f->dim = dim;
     f->fmt = *fmt;
     int32_t *p = memory;
     for (int j = 0; j < n_stages; ++j) {
-        f->stage[j] = stages[j];
-        f->stage[j].buf = p;
+        slosh_fir_q31_stage *st = &f->stage[j];
+        st->len = len[j];
+        st->avg_mul = avg_mul[j];
+        st->avg_shift = avg_shift[j];
+        st->diff_mul = diff_mul[j];
+        st->diff_shift = diff_shift[j];
+        st->buf = p;
         p += (size_t)len[j] * (size_t)(j + 1) * (size_t)dim;
         reset_stage(&f->stage[j], j, dim, initial);
     }

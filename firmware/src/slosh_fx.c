@@ -115,8 +115,9 @@ int32_t slosh_fx_div(int32_t num, int32_t den, int s)
     const int neg = (num < 0) != (den < 0);
     const uint64_t n = (uint64_t)(num < 0 ? -(int64_t)num : (int64_t)num) << s;
     const uint64_t d = (uint64_t)(den < 0 ? -(int64_t)den : (int64_t)den);
-    const uint64_t q = (n + d / 2u) / d;
-    const int64_t qs = q > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)q;
+    const uint64_t nr = n + d / 2u;
+    if ((nr >> 32) >= d) return neg ? INT32_MIN : INT32_MAX; /* quotient >= 2^32: saturated */
+    const int64_t qs = slosh_fx_udiv64_32(nr, (uint32_t)d, NULL);
     return slosh_fx_sat32(neg ? -qs : qs);
 }
 
