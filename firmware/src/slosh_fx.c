@@ -128,19 +128,16 @@ uint32_t slosh_fx_isqrt64(uint64_t v)
     /* Normalise: v 4^k in [2^62, 2^64); floor(sqrt(v)) = floor(sqrt(v 4^k)) >> k. */
     const int k = __builtin_clzll(v) >> 1;
     v <<= 2 * k;
-    /* Digit-by-digit root of the top 32 bits (32-bit arithmetic): r0 = root 2^16 <= sqrt(v),
-     * short of it by less than 2^17. */
-    uint32_t top = (uint32_t)(v >> 32), rem = 0, root = 0;
-    for (int i = 0; i < 16; ++i) {
-        rem = (rem << 2) | (top >> 30);
-        top <<= 2;
-        root <<= 1;
-        const uint32_t trial = (root << 1) | 1u;
-        if (rem >= trial) {
-            rem -= trial;
-            root |= 1u;
-        }
-    }
+    /* root = floor(sqrt(top)) of the top 32 bits (top in [2^30, 2^32), root in [2^15, 2^16)):
+     * a linear first guess (within 6 %: sqrt(x) ~ (1 + 2x)/3 on [1/4, 1) times 2^16), three
+     * 32-bit Newton steps (6 % -> 2e-3 -> 2e-6 -> exact within a unit), then the exact floor.
+     * rem = top - root^2 <= 2 root. */
+    const uint32_t top = (uint32_t)(v >> 32);
+    uint32_t root = (uint32_t)((((uint64_t)1 << 32) + 2u * (uint64_t)top) / 3u >> 16);
+    for (int i = 0; i < 3; ++i) root = (root + top / root) >> 1;
+    while (root > 0xFFFFu || root * root > top) --root;
+    while (root < 0xFFFFu && (root + 1u) * (root + 1u) <= top) ++root;
+    const uint32_t rem = top - root * root;
     /* One Newton step from r0 = root 2^16 in 32-bit arithmetic: v - r0^2 = rem 2^32 + low
      * (rem <= 2 root < 2^17), so r0 + (v - r0^2) / (2 r0) ~ r0 + (rem 2^15 + low / 2^17) / root,
      * whose numerator stays below 2^32 (one UDIV). It lands within a couple of units of the
