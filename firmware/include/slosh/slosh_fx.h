@@ -42,19 +42,18 @@ extern const int32_t slosh_pi_q29;
 /* floor(v / 2^s) for 0 <= s <= 31 (an arithmetic right shift, defined for negative v). */
 static inline int32_t slosh_fx_asr32(int32_t v, int s)
 {
-    /* Bias into [0, 2^32), shift logically, remove the shifted bias: exact floor. */
-    const uint32_t biased = (uint32_t)v + 0x80000000u;
-    return (int32_t)((int64_t)(biased >> s) - (int64_t)(0x80000000u >> s));
+    /* For v < 0, ~v = -v - 1 >= 0 shifts with defined behaviour and floor(v / 2^s) =
+     * ~(~v >> s); compilers turn both branches into one arithmetic shift. */
+    return v < 0 ? ~(~v >> s) : v >> s;
 }
 
 /* floor(v / 2^s) for 64-bit v and 0 <= s <= 62. */
 static inline int64_t slosh_fx_asr64(int64_t v, int s)
 {
-    /* floor(v / 2^s) = ~(~v >> s) for negative v: shift the one's complement
-     * (non-negative) logically, with m = all ones for v < 0, zero otherwise. */
-    const uint64_t m = (uint64_t)0 - ((uint64_t)v >> 63);
-    const uint64_t r = (((uint64_t)v ^ m) >> s) ^ m;
-    return r >> 63 ? -(int64_t)(~r) - 1 : (int64_t)r; /* two's complement back, without a cast of a large value */
+    /* floor(v / 2^s) = ~(~v >> s) for negative v (~v = -v - 1 >= 0: a defined shift);
+     * compilers turn both branches into one arithmetic shift (2 instructions on a
+     * Cortex-M for a constant s, against 7 for a shift of the one's complement). */
+    return v < 0 ? ~(~v >> s) : v >> s;
 }
 
 /* v clamped to [INT32_MIN, INT32_MAX]. */
