@@ -59,9 +59,13 @@ static inline int64_t slosh_fx_asr64(int64_t v, int s)
 /* v clamped to [INT32_MIN, INT32_MAX]. */
 static inline int32_t slosh_fx_sat32(int64_t v)
 {
-    if (v > INT32_MAX) return INT32_MAX;
-    if (v < INT32_MIN) return INT32_MIN;
-    return (int32_t)v;
+    /* v fits exactly when its high word is the sign of its low word: one comparison
+     * of 32-bit words (and the result stays a 32-bit value for the products it feeds). */
+    const uint32_t lo = (uint32_t)(uint64_t)v;
+    const int32_t hi = (int32_t)(uint32_t)((uint64_t)v >> 32);
+    const int32_t low = lo <= (uint32_t)INT32_MAX ? (int32_t)lo : -(int32_t)(~lo) - 1; /* lo as int32 */
+    if (hi == (low < 0 ? -1 : 0)) return low;
+    return hi < 0 ? INT32_MIN : INT32_MAX;
 }
 
 /* round(v / 2^s) (half up) for 0 <= s <= 62, saturated to int32: the
