@@ -31,9 +31,8 @@ static void reset_stage(slosh_fir_stage *st, int j, int dim, const slosh_real *v
     for (int l = 0; l <= j; ++l)
         for (int i = 0; i < dim; ++i) st->rest[l * dim + i] = (l == 0) ? value[i] : SLOSH_R(0);
     st->filled = 0;
-    for (int l = 0; l < SLOSH_FIR_MAX_STAGES; ++l)
-        for (int i = 0; i < SLOSH_FIR_MAX_DIM; ++i)
-            st->sum[l][i] = (l == 0 && i < dim) ? (slosh_real)st->len * value[i] : SLOSH_R(0);
+    for (int l = 0; l <= j; ++l) /* the sums of levels 0..j (the only ones the stage uses) */
+        for (int i = 0; i < dim; ++i) st->sum[l][i] = (l == 0) ? (slosh_real)st->len * value[i] : SLOSH_R(0);
     st->head = 0;
     st->quiet = st->len;
 }

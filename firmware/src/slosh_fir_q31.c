@@ -70,7 +70,7 @@ static void reset_stage(slosh_fir_q31_stage *st, int j, int dim, const int32_t *
     for (int l = 0; l <= j; ++l)
         for (int i = 0; i < dim; ++i) st->rest[l * dim + i] = (l == 0) ? value[i] : 0;
     st->filled = 0;
-    for (int k = 0; k < SLOSH_FIR_Q31_MAX_STAGES * SLOSH_FIR_Q31_MAX_DIM; ++k)
+    for (int k = 0; k < (j + 1) * dim; ++k) /* the sums of levels 0..j (the only ones the stage uses) */
         st->sum[k] = (k < dim) ? (int64_t)st->len * value[k] : 0; /* level 0: the first dim */
     st->head = 0;
     st->quiet = st->len;

@@ -113,10 +113,10 @@ static slosh_status plan_lengths(const slosh_planner_config *cfg, slosh_real h, 
 static slosh_status apply_lengths(slosh_planner *p, const int *len, int n, const slosh_limits *lim,
                                   const slosh_real *from)
 {
-    slosh_fir fir;
-    const slosh_status st = slosh_fir_init(&fir, n, p->cfg.dim, len, p->cfg.dt, p->cfg.memory, p->cfg.capacity, from);
+    /* slosh_fir_init writes nothing on an error: straight into p->fir */
+    const slosh_status st =
+        slosh_fir_init(&p->fir, n, p->cfg.dim, len, p->cfg.dt, p->cfg.memory, p->cfg.capacity, from);
     if (st != SLOSH_OK) return st;
-    p->fir = fir;
     p->n_stages = n;
     p->active = *lim;
     return SLOSH_OK;

@@ -59,7 +59,7 @@ size_t slosh_fir_memory_size(const int *len, int n_stages, int dim);
  * Initialises the cascade at rest at `initial` (dim values) with stage
  * lengths len[0..n_stages-1] (>= 1 each; any order works, longest first uses
  * the least memory). memory holds `capacity` values.
- * Errors: SLOSH_E_NULL, SLOSH_E_RANGE (sizes, lengths, dt), SLOSH_E_NONFINITE.
+ * Errors: SLOSH_E_NULL, SLOSH_E_RANGE (sizes, lengths, dt), SLOSH_E_NONFINITE, with *f unchanged.
  */
 slosh_status slosh_fir_init(slosh_fir *f, int n_stages, int dim, const int *len, slosh_real dt,
                             slosh_real *memory, size_t capacity, const slosh_real *initial);
