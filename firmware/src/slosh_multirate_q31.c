@@ -60,8 +60,9 @@ static int32_t clamp_range(int64_t v)
 static void matched_samples(const slosh_multirate_q31_mode *m, int ratio, const slosh_excitation_q31 *e,
                             slosh_excitation_q31 *e3, slosh_excitation_q31 *e4)
 {
-    const int64_t R = ratio, a0 = 3 * R - 1 - R * R, b0 = 3 - R;
-    const int64_t inv2 = (((int64_t)1 << 24) + R * R / 2) / (R * R), inv1 = (((int64_t)1 << 24) + R / 2) / R;
+    /* small factors as int32, so that the products below are 32 x 32 (or 64 x 32) multiplications */
+    const int32_t R = ratio, a0 = 3 * R - 1 - R * R, b0 = 3 - R, R2x2 = 2 * R * R, Rx4 = 4 * R, Rx2 = 2 * R;
+    const int32_t inv2 = ((1 << 24) + R * R / 2) / (R * R), inv1 = ((1 << 24) + R / 2) / R;
     const int32_t *x0[3] = {m->start.f, m->start.w, m->start.dw}, *xm[3] = {m->mid.f, m->mid.w, m->mid.dw},
                   *xr[3] = {e->f, e->w, e->dw};
     const int64_t *s1[3] = {m->sum.f, m->sum.w, m->sum.dw}, *s2[3] = {m->sum2.f, m->sum2.w, m->sum2.dw};
@@ -69,9 +70,10 @@ static void matched_samples(const slosh_multirate_q31_mode *m, int ratio, const 
     for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 3; ++i) {
             /* |numerators| < 2^40 for samples within +-2^30 and R <= 16; products < 2^61 */
-            const int64_t n3 = a0 * x0[j][i] + 6 * s2[j][i] + xr[j][i] - 2 * R * R * xm[j][i];
-            const int64_t d3 = slosh_fx_round_shift(n3 * inv2, 24);
-            const int64_t n4 = b0 * ((int64_t)x0[j][i] + xr[j][i]) + 6 * s1[j][i] - 4 * R * xm[j][i] - 2 * R * d3;
+            const int64_t n3 = (int64_t)a0 * x0[j][i] + 6 * s2[j][i] + xr[j][i] - (int64_t)R2x2 * xm[j][i];
+            const int32_t d3 = slosh_fx_round_shift(n3 * inv2, 24);
+            const int64_t n4 = (int64_t)b0 * ((int64_t)x0[j][i] + xr[j][i]) + 6 * s1[j][i] - (int64_t)Rx4 * xm[j][i] -
+                               (int64_t)Rx2 * d3;
             o3[j][i] = clamp_range(xm[j][i] + d3);
             o4[j][i] = clamp_range(xr[j][i] + slosh_fx_round_shift(n4 * inv1, 24));
         }
@@ -222,15 +224,16 @@ slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *
         int32_t q[2] = {m->y.s[0], m->y.s[1]};
         /* The state is that of the cycle's start, updated on c = 1: age c, or ratio on c = 0. */
         const int ratio = mr->schedule.ratio[n];
-        const int64_t p = m->phase == 0 ? ratio : m->phase;
+        const int32_t p = m->phase == 0 ? ratio : m->phase;
         {
             const int32_t inv6r =
                 m->phase == 1 ? 0 : (int32_t)((((int64_t)1 << 20) + 3 * ratio) / (6 * ratio));
+            const int32_t p3inv = p * p * p * inv6r; /* p^3 inv6r < 2^26 */
             for (int i = 0; i < 2; ++i) {
-                const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32; p^3 inv6r < 2^26 */
-                q[i] = slosh_fx_sat32((int64_t)q[i] + slosh_fx_round_shift(m->y.s[2 + i] * p, sh) +
-                                      slosh_fx_round_shift(m->k[0].s[2 + i] * p * p, 2 * sh + 1) +
-                                      slosh_fx_round_shift(jerk * p * p * p * inv6r, 2 * sh + 20));
+                const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32 */
+                q[i] = slosh_fx_sat32((int64_t)q[i] + slosh_fx_round_shift((int64_t)m->y.s[2 + i] * p, sh) +
+                                      slosh_fx_round_shift((int64_t)m->k[0].s[2 + i] * (p * p), 2 * sh + 1) +
+                                      slosh_fx_round_shift(jerk * p3inv, 2 * sh + 20));
             }
         }
         int32_t e;
