@@ -199,16 +199,17 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     if (sp != NULL) {
         sp_status = slosh_ctrl_check_setpoint(c, sp);
         /* Both targets are checked before either is set, so a setpoint is taken whole or not at all. */
-        if (sp_status == SLOSH_OK) sp_status = slosh_planner_check_target(&c->lin, sp->target, &sp->lin);
-        if (sp_status == SLOSH_OK) sp_status = slosh_planner_check_target(&c->rot, &sp->gamma, &sp->rot);
+        slosh_planner_plan lin_plan, rot_plan; /* each move designed once */
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_plan_target(&c->lin, sp->target, &sp->lin, &lin_plan);
+        if (sp_status == SLOSH_OK) sp_status = slosh_planner_plan_target(&c->rot, &sp->gamma, &sp->rot, &rot_plan);
         if (sp_status == SLOSH_OK) {
             /* Tilt on/off switches only with the translation at rest (zero planned
              * acceleration, where both laws give R = Rz(gamma)), before the new
              * target starts the next move; otherwise it waits for the next rest. */
             c->tilt_requested = sp->tilt;
             if (!slosh_planner_moving(&c->lin)) c->tilt_active = sp->tilt;
-            slosh_planner_set_target(&c->lin, sp->target, &sp->lin);
-            slosh_planner_set_target(&c->rot, &sp->gamma, &sp->rot);
+            slosh_planner_set_planned(&c->lin, sp->target, &sp->lin, &lin_plan);
+            slosh_planner_set_planned(&c->rot, &sp->gamma, &sp->rot, &rot_plan);
         } else {
             flags |= SLOSH_CTRL_REJECTED;
         }
@@ -230,10 +231,10 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     slosh_real gam = c->rot.fir.out[0][0], dgam = c->rot.fir.out[1][0], ddgam = c->rot.fir.out[2][0];
     if (slosh_law_player_active(&c->law)) law_tick(c, C, Cd, Cdd, jerk, snap, &gam, &dgam, &ddgam, &flags);
     slosh_tilt t;
-    if (slosh_tilt_compute(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity,
+    if (slosh_tilt_compute_pose(c->tilt_active, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity,
                            c->cfg.tilt_max, &t) != SLOSH_OK) {
         /* Not reachable with checked limits; fall back to no tilt. */
-        slosh_tilt_compute(0, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity, c->cfg.tilt_max, &t);
+        slosh_tilt_compute_pose(0, Cdd, jerk, snap, gam, dgam, ddgam, c->cfg.container.gravity, c->cfg.tilt_max, &t);
         flags |= SLOSH_CTRL_TILT_SATURATED;
     }
     if (t.saturated) flags |= SLOSH_CTRL_TILT_SATURATED;
@@ -260,7 +261,7 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     out->gamma = gam;
     out->dgamma = dgam;
     out->ddgamma = ddgam;
-    out->tilt = slosh_atan2(slosh_sqrt(t.rot[2] * t.rot[2] + t.rot[5] * t.rot[5]), t.rot[8]);
+    out->tilt = t.beta; /* the angle of the container axis from the vertical */
 
     /* Estimators on the commanded container motion (body-frame rates). */
     slosh_real wb[3], dwb[3];

@@ -27,42 +27,42 @@ static int32_t *slot_write(const slosh_fir_q31_stage *st, int j, int dim, int s)
     return st->buf + (size_t)s * (size_t)(j + 1) * (size_t)dim;
 }
 
-static int bit_length(uint32_t v)
-{
-    int n = 0;
-    while (v) {
-        ++n;
-        v >>= 1;
-    }
-    return n;
-}
+static int bit_length(uint32_t v) { return v ? 32 - __builtin_clz(v) : 0; }
 
 /* round(num 2^k / den) for num, den >= 1 and 0 <= k <= 62 (results >= 2^32 are not needed). */
 static uint64_t rounded_quotient(uint32_t num, uint32_t den, int k)
 {
-    if (k <= 31) return (((uint64_t)num << k) + den / 2u) / den;
+    /* quotients of 2^32 or more are reported as 2^32; below, 32-bit-quotient divisions */
+    if (k <= 31) {
+        const uint64_t n = ((uint64_t)num << k) + den / 2u;
+        return (n >> 32) >= den ? (uint64_t)1 << 32 : slosh_fx_udiv64_32(n, den, NULL);
+    }
     const uint64_t n = (uint64_t)num << 31;
-    const uint64_t q0 = n / den, r0 = n % den;
-    const int e = k - 31; /* r0 < 2^32, e <= 31: r0 2^e < 2^63 */
+    if ((n >> 32) >= den) return (uint64_t)1 << 32;
+    uint32_t r0;
+    const uint64_t q0 = slosh_fx_udiv64_32(n, den, &r0);
+    const int e = k - 31; /* r0 < den, e <= 31: r0 2^e < 2^63, and that over den is < 2^31 */
     if (q0 >> (32 - e)) return (uint64_t)1 << 32; /* >= 2^32 */
-    return (q0 << e) + (((r0 << e) + den / 2u) / den);
+    return (q0 << e) + slosh_fx_udiv64_32(((uint64_t)r0 << e) + den / 2u, den, NULL);
 }
 
 /* Mantissa in [2^31, 2^32) and shift k with mant / 2^k = num / den (rounded);
  * -1 if k would exceed 62. Integer-only, used at init. */
 static int scaled_quotient(uint32_t num, uint32_t den, uint32_t *mant)
 {
-    int k = 31 + bit_length(den) - bit_length(num) - 1;
+    const int bn = bit_length(num);
+    int k = 31 + bit_length(den) - bn - 1;
     if (k < 0) k = 0;
-    for (; k <= 62; ++k) {
-        const uint64_t q = rounded_quotient(num, den, k);
-        if (q >= ((uint64_t)1 << 31)) {
-            if (q >= ((uint64_t)1 << 32)) return -1; /* only when num/den >= 2^32: not representable */
-            *mant = (uint32_t)q;
-            return k;
-        }
-    }
-    return -1;
+    /* The first k with rounded_quotient(num, den, k) >= 2^31, found without
+     * dividing: floor((num 2^k + floor(den/2)) / den) >= 2^31 exactly when
+     * num 2^k >= 2^31 den - floor(den/2) (< 2^63; num 2^k >= 2^63 when bn + k > 63). */
+    const uint64_t bound = ((uint64_t)den << 31) - den / 2u;
+    while (k <= 62 && bn + k <= 63 && ((uint64_t)num << k) < bound) ++k;
+    if (k > 62) return -1;
+    const uint64_t q = rounded_quotient(num, den, k);
+    if (q >= ((uint64_t)1 << 32)) return -1; /* only when num/den >= 2^32: not representable */
+    *mant = (uint32_t)q;
+    return k;
 }
 
 static void reset_stage(slosh_fir_q31_stage *st, int j, int dim, const int32_t *value)
@@ -70,9 +70,8 @@ static void reset_stage(slosh_fir_q31_stage *st, int j, int dim, const int32_t *
     for (int l = 0; l <= j; ++l)
         for (int i = 0; i < dim; ++i) st->rest[l * dim + i] = (l == 0) ? value[i] : 0;
     st->filled = 0;
-    for (int l = 0; l < SLOSH_FIR_Q31_MAX_STAGES; ++l)
-        for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i)
-            st->sum[l][i] = (l == 0 && i < dim) ? (int64_t)st->len * value[i] : 0;
+    for (int k = 0; k < (j + 1) * dim; ++k) /* the sums of levels 0..j (the only ones the stage uses) */
+        st->sum[k] = (k < dim) ? (int64_t)st->len * value[k] : 0; /* level 0: the first dim */
     st->head = 0;
     st->quiet = st->len;
 }
@@ -87,30 +86,35 @@ slosh_status slosh_fir_q31_init(slosh_fir_q31 *f, int n_stages, int dim, const i
     if (fmt->rate_mul == 0 || fmt->rate_shift < 0 || fmt->rate_shift > 31) return SLOSH_E_RANGE;
     for (int k = 0; k <= n_stages; ++k)
         if (fmt->level_shift[k] < 0 || fmt->level_shift[k] > 40) return SLOSH_E_RANGE;
-    slosh_fir_q31_stage stages[SLOSH_FIR_Q31_MAX_STAGES];
+    /* The stages' scalings first (nothing is written on an error). */
+    uint32_t avg_mul[SLOSH_FIR_Q31_MAX_STAGES], diff_mul[SLOSH_FIR_Q31_MAX_STAGES];
+    int avg_shift[SLOSH_FIR_Q31_MAX_STAGES], diff_shift[SLOSH_FIR_Q31_MAX_STAGES];
     for (int j = 0; j < n_stages; ++j) {
-        slosh_fir_q31_stage *st = &stages[j];
-        st->len = len[j];
         if (len[j] == 1) {
-            st->avg_mul = 0;
-            st->avg_shift = 0;
+            avg_mul[j] = 0;
+            avg_shift[j] = 0;
         } else {
-            st->avg_shift = scaled_quotient(1u, (uint32_t)len[j], &st->avg_mul);
-            if (st->avg_shift < 0) return SLOSH_E_RANGE;
+            avg_shift[j] = scaled_quotient(1u, (uint32_t)len[j], &avg_mul[j]);
+            if (avg_shift[j] < 0) return SLOSH_E_RANGE;
         }
         /* factor 2^(s_{j+1} - s_j) rate / N_j = M 2^-(k + rate_shift - ds) */
-        const int k = scaled_quotient(fmt->rate_mul, (uint32_t)len[j], &st->diff_mul);
+        const int k = scaled_quotient(fmt->rate_mul, (uint32_t)len[j], &diff_mul[j]);
         if (k < 0) return SLOSH_E_RANGE;
-        st->diff_shift = k + fmt->rate_shift - (fmt->level_shift[j + 1] - fmt->level_shift[j]);
-        if (st->diff_shift < 0 || st->diff_shift > 62) return SLOSH_E_RANGE;
+        diff_shift[j] = k + fmt->rate_shift - (fmt->level_shift[j + 1] - fmt->level_shift[j]);
+        if (diff_shift[j] < 0 || diff_shift[j] > 62) return SLOSH_E_RANGE;
     }
     f->n_stages = n_stages;
     f->dim = dim;
     f->fmt = *fmt;
     int32_t *p = memory;
     for (int j = 0; j < n_stages; ++j) {
-        f->stage[j] = stages[j];
-        f->stage[j].buf = p;
+        slosh_fir_q31_stage *st = &f->stage[j];
+        st->len = len[j];
+        st->avg_mul = avg_mul[j];
+        st->avg_shift = avg_shift[j];
+        st->diff_mul = diff_mul[j];
+        st->diff_shift = diff_shift[j];
+        st->buf = p;
         p += (size_t)len[j] * (size_t)(j + 1) * (size_t)dim;
         reset_stage(&f->stage[j], j, dim, initial);
     }
@@ -139,38 +143,36 @@ slosh_status slosh_fir_q31_step(slosh_fir_q31 *f, const int32_t *input)
     if (f == NULL || input == NULL) return SLOSH_E_NULL;
     if (!f->ready) return SLOSH_E_STATE;
     const int dim = f->dim;
-    int32_t lv[SLOSH_FIR_Q31_MAX_STAGES + 1][SLOSH_FIR_Q31_MAX_DIM];
-    for (int i = 0; i < dim; ++i) lv[0][i] = input[i];
+    /* lv: the signal entering the current stage, level l component i at [l dim + i]
+     * (the layout of a slot and of the sums, so each stage is one flat loop). */
+    int32_t lv[(SLOSH_FIR_Q31_MAX_STAGES + 1) * SLOSH_FIR_Q31_MAX_DIM];
+    for (int i = 0; i < dim; ++i) lv[i] = input[i];
     for (int j = 0; j < f->n_stages; ++j) {
         slosh_fir_q31_stage *st = &f->stage[j];
+        const int n = (j + 1) * dim, top0 = j * dim; /* values of a slot; where level j starts */
         const int32_t *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
         int same = 1;
-        for (int l = 0; l <= j && same; ++l)
-            for (int i = 0; i < dim; ++i)
-                if (newest[l * dim + i] != lv[l][i]) {
-                    same = 0;
-                    break;
-                }
-        int32_t top[SLOSH_FIR_Q31_MAX_DIM];
+        for (int k = 0; k < n; ++k)
+            if (newest[k] != lv[k]) {
+                same = 0;
+                break;
+            }
         const int32_t *old = slot_read(st, j, dim, st->head);
         int32_t *put = slot_write(st, j, dim, st->head);
-        for (int l = 0; l <= j; ++l)
-            for (int i = 0; i < dim; ++i) {
-                const int64_t diff = (int64_t)lv[l][i] - old[l * dim + i];
-                if (l == j) top[i] = slosh_fx_mul64(diff, st->diff_mul, st->diff_shift);
-                st->sum[l][i] += diff; /* |sum| <= N 2^31: exact */
-                put[l * dim + i] = lv[l][i];
-            }
+        for (int k = 0; k < n; ++k) {
+            const int64_t diff = (int64_t)lv[k] - old[k];
+            if (k >= top0) lv[n + k - top0] = slosh_fx_mul64(diff, st->diff_mul, st->diff_shift); /* level j + 1 */
+            st->sum[k] += diff; /* |sum| <= N 2^31: exact */
+            put[k] = lv[k];
+        }
         if (st->filled < st->len) st->filled++;
         st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
         st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
-        if (st->quiet < st->len && st->len > 1) {
-            for (int l = 0; l <= j; ++l)
-                for (int i = 0; i < dim; ++i) lv[l][i] = slosh_fx_mul64(st->sum[l][i], st->avg_mul, st->avg_shift);
-        } /* else: a uniform window (or N = 1) averages to the input itself */
-        for (int i = 0; i < dim; ++i) lv[j + 1][i] = top[i];
+        if (st->quiet < st->len && st->len > 1)
+            for (int k = 0; k < n; ++k) lv[k] = slosh_fx_mul64(st->sum[k], st->avg_mul, st->avg_shift);
+        /* else: a uniform window (or N = 1) averages to the input itself */
     }
     for (int k = 0; k <= f->n_stages; ++k)
-        for (int i = 0; i < dim; ++i) f->out[k][i] = lv[k][i];
+        for (int i = 0; i < dim; ++i) f->out[k][i] = lv[k * dim + i];
     return SLOSH_OK;
 }

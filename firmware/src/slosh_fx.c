@@ -12,9 +12,9 @@ int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
         /* Fast exact path (running sums of up to 2^15 int32 samples): a = ah 2^16 + al,
          * t = floor(a r / 2^16) = ah r + floor(al r / 2^16) (|ah r| < 2^62), and since
          * 2^(s-1) is a multiple of 2^16, round(a r / 2^s) = floor((t + 2^(s-17)) / 2^(s-16)). */
-        const int64_t ah = slosh_fx_asr64(a, 16);
-        const uint64_t al = (uint64_t)a & 0xFFFFu;
-        const int64_t t = ah * (int64_t)r + (int64_t)((al * r) >> 16);
+        const int32_t ah = (int32_t)slosh_fx_asr64(a, 16); /* |ah| < 2^30 */
+        const uint32_t al = (uint32_t)a & 0xFFFFu;
+        const int64_t t = (int64_t)ah * (int64_t)r + (int64_t)(((uint64_t)al * r) >> 16);
         return slosh_fx_sat32(slosh_fx_asr64(t + ((int64_t)1 << (s - 17)), s - 16));
     }
     /* a = ah 2^32 + al with ah in [-2^31, 2^31), al in [0, 2^32): a r = P 2^32 + Q. */
@@ -38,19 +38,53 @@ int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
     return (int32_t)(int64_t)lo;
 }
 
+uint32_t slosh_fx_udiv64_32(uint64_t n, uint32_t d, uint32_t *rem)
+{
+    /* Normalise d to d 2^z >= 2^31 (n shifted alike: the quotient is unchanged,
+     * the remainder scaled by 2^z); then each quotient digit from the top 32 bits
+     * of the partial remainder over the divisor's top 16, corrected down (at
+     * most twice) until digit * divisor fits the remainder. */
+    const int z = __builtin_clz(d);
+    const uint32_t dn = d << z, dh = dn >> 16, dl = dn & 0xFFFFu;
+    const uint32_t hi = z ? (uint32_t)(n >> (32 - z)) : (uint32_t)(n >> 32); /* < dn */
+    const uint32_t lo = (uint32_t)n << z, lo1 = lo >> 16, lo0 = lo & 0xFFFFu;
+    /* first digit: (hi 2^16 + lo1) / dn */
+    uint32_t q1 = hi / dh, r = hi - q1 * dh;
+    while (q1 > 0xFFFFu || q1 * dl > ((r << 16) | lo1)) {
+        --q1;
+        r += dh;
+        if (r > 0xFFFFu) break;
+    }
+    const uint32_t p1 = (hi << 16) + lo1 - q1 * dn; /* the partial remainder, < dn (mod 2^32 exact) */
+    uint32_t q0 = p1 / dh;
+    r = p1 - q0 * dh;
+    while (q0 > 0xFFFFu || q0 * dl > ((r << 16) | lo0)) {
+        --q0;
+        r += dh;
+        if (r > 0xFFFFu) break;
+    }
+    if (rem != NULL) *rem = ((p1 << 16) + lo0 - q0 * dn) >> z;
+    return (q1 << 16) | q0;
+}
+
 int32_t slosh_fx_scale_div(int32_t v, int s, uint32_t m)
 {
     if (m == 0) return v > 0 ? INT32_MAX : (v < 0 ? INT32_MIN : 0);
     const uint64_t a = (uint64_t)(v < 0 ? -(int64_t)v : (int64_t)v); /* <= 2^31 */
     uint64_t q;
+    /* A quotient of 2^32 or more saturates: the 32-bit-quotient division covers the rest. */
     if (s <= 32) {
-        q = ((a << s) + m / 2u) / m; /* a 2^s <= 2^63 */
+        const uint64_t n = (a << s) + m / 2u; /* a 2^s <= 2^63 */
+        if ((n >> 32) >= m) return v < 0 ? INT32_MIN : INT32_MAX;
+        q = slosh_fx_udiv64_32(n, m, NULL);
     } else {
         /* (a 2^32 / m) 2^(s-32) + rounded remainder; a 2^32 <= 2^63 */
-        const uint64_t n = a << 32, q0 = n / m, r0 = n % m;
-        const int e = s - 32; /* r0 < 2^32, e <= 30: r0 2^e < 2^62 */
+        if (a >= m) return v < 0 ? INT32_MIN : INT32_MAX; /* a 2^32 / m >= 2^32 */
+        uint32_t r0;
+        const uint64_t q0 = slosh_fx_udiv64_32(a << 32, m, &r0);
+        const int e = s - 32; /* r0 < 2^32, e <= 30: r0 2^e < 2^62, and that over m is < 2^30 */
         if (q0 >> (62 - e)) return v < 0 ? INT32_MIN : INT32_MAX;
-        q = (q0 << e) + (((r0 << e) + m / 2u) / m);
+        q = (q0 << e) + slosh_fx_udiv64_32(((uint64_t)r0 << e) + m / 2u, m, NULL);
     }
     if (q > (uint64_t)INT32_MAX) return v < 0 ? INT32_MIN : INT32_MAX;
     return v < 0 ? -(int32_t)q : (int32_t)q;
@@ -59,15 +93,14 @@ int32_t slosh_fx_scale_div(int32_t v, int s, uint32_t m)
 int32_t slosh_fx_log2(uint64_t x)
 {
     if (x == 0) return INT32_MIN;
-    int e = 63;
-    while (!(x >> e)) --e;
-    /* mantissa in Q30, [1, 2) */
-    uint64_t m = (e >= 30) ? (x >> (e - 30)) : (x << (30 - e));
+    const int e = 63 - __builtin_clzll(x); /* the top set bit */
+    /* mantissa in Q30, [1, 2): it stays below 2^31, so each square is one 32x32 product */
+    uint32_t m = (uint32_t)((e >= 30) ? (x >> (e - 30)) : (x << (30 - e)));
     int32_t frac = 0;
     for (int i = 0; i < SLOSH_LOG2_FRAC; ++i) {
-        m = (m * m) >> 30; /* < 2^62 */
+        m = (uint32_t)(((uint64_t)m * m) >> 30); /* < 2^32 */
         frac <<= 1;
-        if (m >= ((uint64_t)1 << 31)) {
+        if (m >= ((uint32_t)1 << 31)) {
             m >>= 1;
             frac |= 1;
         }
@@ -82,8 +115,9 @@ int32_t slosh_fx_div(int32_t num, int32_t den, int s)
     const int neg = (num < 0) != (den < 0);
     const uint64_t n = (uint64_t)(num < 0 ? -(int64_t)num : (int64_t)num) << s;
     const uint64_t d = (uint64_t)(den < 0 ? -(int64_t)den : (int64_t)den);
-    const uint64_t q = (n + d / 2u) / d;
-    const int64_t qs = q > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)q;
+    const uint64_t nr = n + d / 2u;
+    if ((nr >> 32) >= d) return neg ? INT32_MIN : INT32_MAX; /* quotient >= 2^32: saturated */
+    const int64_t qs = slosh_fx_udiv64_32(nr, (uint32_t)d, NULL);
     return slosh_fx_sat32(neg ? -qs : qs);
 }
 
@@ -92,27 +126,24 @@ uint32_t slosh_fx_isqrt64(uint64_t v)
 {
     if (v == 0) return 0;
     /* Normalise: v 4^k in [2^62, 2^64); floor(sqrt(v)) = floor(sqrt(v 4^k)) >> k. */
-    int k = 0;
-    while (!(v >> 62)) {
-        v <<= 2;
-        ++k;
-    }
-    /* Digit-by-digit root of the top 32 bits (32-bit arithmetic): r0 = root 2^16 <= sqrt(v),
-     * short of it by less than 2^17. */
-    uint32_t top = (uint32_t)(v >> 32), rem = 0, root = 0;
-    for (int i = 0; i < 16; ++i) {
-        rem = (rem << 2) | (top >> 30);
-        top <<= 2;
-        root <<= 1;
-        const uint32_t trial = (root << 1) | 1u;
-        if (rem >= trial) {
-            rem -= trial;
-            root |= 1u;
-        }
-    }
-    /* One Newton step lands within a few units above the root; then the exact floor. */
-    uint64_t r = (uint64_t)root << 16;
-    r = (r + v / r) >> 1;
+    const int k = __builtin_clzll(v) >> 1;
+    v <<= 2 * k;
+    /* root = floor(sqrt(top)) of the top 32 bits (top in [2^30, 2^32), root in [2^15, 2^16)):
+     * a linear first guess (within 6 %: sqrt(x) ~ (1 + 2x)/3 on [1/4, 1) times 2^16), three
+     * 32-bit Newton steps (6 % -> 2e-3 -> 2e-6 -> exact within a unit), then the exact floor.
+     * rem = top - root^2 <= 2 root. */
+    const uint32_t top = (uint32_t)(v >> 32);
+    uint32_t root = (uint32_t)((((uint64_t)1 << 32) + 2u * (uint64_t)top) / 3u >> 16);
+    for (int i = 0; i < 3; ++i) root = (root + top / root) >> 1;
+    while (root > 0xFFFFu || root * root > top) --root;
+    while (root < 0xFFFFu && (root + 1u) * (root + 1u) <= top) ++root;
+    const uint32_t rem = top - root * root;
+    /* One Newton step from r0 = root 2^16 in 32-bit arithmetic: v - r0^2 = rem 2^32 + low
+     * (rem <= 2 root < 2^17), so r0 + (v - r0^2) / (2 r0) ~ r0 + (rem 2^15 + low / 2^17) / root,
+     * whose numerator stays below 2^32 (one UDIV). It lands within a couple of units of the
+     * root; then the exact floor. */
+    const uint32_t num = (rem << 15) + ((uint32_t)v >> 17);
+    uint64_t r = ((uint64_t)root << 16) + num / root;
     if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
     while (r * r > v) --r; /* r < 2^32: r^2 < 2^64 */
     while (r < 0xFFFFFFFFu && (r + 1u) * (r + 1u) <= v) ++r;
@@ -156,8 +187,7 @@ uint32_t slosh_fx_recip(uint32_t d, int *shift)
         *shift = 0;
         return 0;
     }
-    int z = 0;
-    while (!(d & (0x80000000u >> z))) ++z;
+    const int z = __builtin_clz(d);
     const uint64_t D = (uint64_t)(d << z); /* d 2^z in [2^31, 2^32): d_n = D / 2^32 in [1/2, 1) */
     /* y ~ 2^30 / d_n: start from 48/17 - 32/17 d_n (error < 1/17), three Newton steps
      * y <- y (2 - d_n y) square the error each time. */
@@ -179,10 +209,9 @@ slosh_angle slosh_fx_atan2(int32_t y, int32_t x)
     /* Normalise to |max| in [2^28, 2^29) so the CORDIC gain (1.65) cannot overflow. */
     int64_t X = x, Y = y;
     const int64_t m = (X < 0 ? -X : X) > (Y < 0 ? -Y : Y) ? (X < 0 ? -X : X) : (Y < 0 ? -Y : Y);
-    int shift = 0;
-    while ((m << shift) < ((int64_t)1 << 28)) ++shift;
-    int down = 0;
-    while ((m >> down) >= ((int64_t)1 << 29)) ++down;
+    /* m <= 2^31: its top set bit b; shift up by 28 - b, or down by b - 28 */
+    const int b = 63 - __builtin_clzll((uint64_t)m);
+    const int shift = b < 28 ? 28 - b : 0, down = b > 28 ? b - 28 : 0;
     X = shift ? X * ((int64_t)1 << shift) : slosh_fx_asr64(X, down);
     Y = shift ? Y * ((int64_t)1 << shift) : slosh_fx_asr64(Y, down);
     int64_t z = 0;

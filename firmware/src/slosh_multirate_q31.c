@@ -33,10 +33,18 @@ static void along(const slosh_mode_q31_state *y, int ratio, int shift, const slo
         o->s[i] = slosh_fx_sat32((int64_t)y->s[i] + slosh_fx_round_shift((int64_t)k->s[i] * ratio, shift));
 }
 
-/* round(num / den) half up, den > 0. */
-static int64_t div_round(int64_t num, int64_t den)
+/* floor(x / (d 2^s)) for x >= 0, d >= 1: floor(floor(x / 2^s) / d), in 32 bits when it fits. */
+static int64_t floor_div_scaled(int64_t x, uint32_t d, int s)
 {
-    return num >= 0 ? (num + den / 2) / den : -((-num + den / 2 - 1) / den);
+    const uint64_t q = (uint64_t)x >> s;
+    return (q >> 32) == 0 ? (int64_t)((uint32_t)q / d) : (int64_t)(q / d);
+}
+
+/* round(num / (d 2^s)) half up, without a 64-bit division where the quotient fits 32 bits. */
+static int64_t div_round_scaled(int64_t num, uint32_t d, int s)
+{
+    const int64_t den = (int64_t)d << s;
+    return num >= 0 ? floor_div_scaled(num + den / 2, d, s) : -floor_div_scaled(-num + den / 2 - 1, d, s);
 }
 
 static int32_t clamp_range(int64_t v)
@@ -52,8 +60,9 @@ static int32_t clamp_range(int64_t v)
 static void matched_samples(const slosh_multirate_q31_mode *m, int ratio, const slosh_excitation_q31 *e,
                             slosh_excitation_q31 *e3, slosh_excitation_q31 *e4)
 {
-    const int64_t R = ratio, a0 = 3 * R - 1 - R * R, b0 = 3 - R;
-    const int64_t inv2 = (((int64_t)1 << 24) + R * R / 2) / (R * R), inv1 = (((int64_t)1 << 24) + R / 2) / R;
+    /* small factors as int32, so that the products below are 32 x 32 (or 64 x 32) multiplications */
+    const int32_t R = ratio, a0 = 3 * R - 1 - R * R, b0 = 3 - R, R2x2 = 2 * R * R, Rx4 = 4 * R, Rx2 = 2 * R;
+    const int32_t inv2 = ((1 << 24) + R * R / 2) / (R * R), inv1 = ((1 << 24) + R / 2) / R;
     const int32_t *x0[3] = {m->start.f, m->start.w, m->start.dw}, *xm[3] = {m->mid.f, m->mid.w, m->mid.dw},
                   *xr[3] = {e->f, e->w, e->dw};
     const int64_t *s1[3] = {m->sum.f, m->sum.w, m->sum.dw}, *s2[3] = {m->sum2.f, m->sum2.w, m->sum2.dw};
@@ -61,20 +70,67 @@ static void matched_samples(const slosh_multirate_q31_mode *m, int ratio, const 
     for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 3; ++i) {
             /* |numerators| < 2^40 for samples within +-2^30 and R <= 16; products < 2^61 */
-            const int64_t n3 = a0 * x0[j][i] + 6 * s2[j][i] + xr[j][i] - 2 * R * R * xm[j][i];
-            const int64_t d3 = slosh_fx_round_shift(n3 * inv2, 24);
-            const int64_t n4 = b0 * ((int64_t)x0[j][i] + xr[j][i]) + 6 * s1[j][i] - 4 * R * xm[j][i] - 2 * R * d3;
+            const int64_t n3 = (int64_t)a0 * x0[j][i] + 6 * s2[j][i] + xr[j][i] - (int64_t)R2x2 * xm[j][i];
+            const int32_t d3 = slosh_fx_round_shift(n3 * inv2, 24);
+            const int64_t n4 = (int64_t)b0 * ((int64_t)x0[j][i] + xr[j][i]) + 6 * s1[j][i] - (int64_t)Rx4 * xm[j][i] -
+                               (int64_t)Rx2 * d3;
             o3[j][i] = clamp_range(xm[j][i] + d3);
             o4[j][i] = clamp_range(xr[j][i] + slosh_fx_round_shift(n4 * inv1, 24));
         }
 }
 
-static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
-                            slosh_multirate_q31_mode *m)
+/* What mode n's tick computes before anything is written: the action, the new
+ * stage (k) or the update (y, with k4 in k), and k4's matched sample (K3). */
+typedef struct {
+    slosh_multirate_action action;
+    int phase;
+    slosh_mode_q31_state k, y;
+    slosh_excitation_q31 e4;
+} pending;
+
+/* Mode n's work on a tick with sample e, reading *m only (errors change nothing). */
+static slosh_status evaluate(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
+                             const slosh_multirate_q31_mode *m, pending *p)
 {
     const slosh_estimator_q31_config *c = &mr->est.cfg;
     const int ratio = mr->schedule.ratio[n], sh = c->step_shift;
-    m->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    p->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
+    p->action = slosh_multirate_action_at(ratio, p->phase);
+    slosh_mode_q31_state t;
+    switch (p->action) {
+    case SLOSH_MULTIRATE_K3: { /* phase 0: the sums hold the step's interior samples */
+        slosh_excitation_q31 e3;
+        matched_samples(m, ratio, e, &e3, &p->e4);
+        along(&m->y, ratio, sh + 1, &m->k[1], &t);
+        return derivative(c, n, &t, &e3, &p->k);
+    }
+    case SLOSH_MULTIRATE_K4: {
+        slosh_status st;
+        along(&m->y, ratio, sh, &m->k[2], &t);
+        if ((st = derivative(c, n, &t, &m->e4, &p->k)) != SLOSH_OK) return st;
+        for (int i = 0; i < 4; ++i) {
+            const int64_t sum = (int64_t)m->k[0].s[i] + 2 * ((int64_t)m->k[1].s[i] + m->k[2].s[i]) + p->k.s[i];
+            /* |sum| <= 6 2^31, times ratio <= 16: < 2^38 */
+            const int64_t v = (int64_t)m->y.s[i] + div_round_scaled(sum * ratio, 6u, sh);
+            if (!within_range(v)) return SLOSH_E_RANGE;
+            p->y.s[i] = (int32_t)v;
+        }
+        return SLOSH_OK;
+    }
+    case SLOSH_MULTIRATE_K1: return derivative(c, n, &m->y, &m->start, &p->k);
+    case SLOSH_MULTIRATE_K2: /* with the middle sample, this tick's when it is the middle */
+        along(&m->y, ratio, sh + 1, &m->k[0], &t);
+        return derivative(c, n, &t, p->phase == ratio / 2 ? e : &m->mid, &p->k);
+    default: return SLOSH_OK;
+    }
+}
+
+/* Writes an evaluated tick into the mode (cannot fail). */
+static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e, const pending *p,
+                   slosh_multirate_q31_mode *m)
+{
+    const int ratio = mr->schedule.ratio[n];
+    m->phase = p->phase;
     if (m->phase != 0)
         for (int i = 0; i < 3; ++i) {
             m->sum2.f[i] += (m->sum.f[i] += e->f[i]);
@@ -82,41 +138,32 @@ static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_ex
             m->sum2.dw[i] += (m->sum.dw[i] += e->dw[i]);
         }
     if (m->phase == ratio / 2) m->mid = *e;
-    slosh_mode_q31_state t, k4;
-    slosh_status st = SLOSH_OK;
-    switch (slosh_multirate_action_at(ratio, m->phase)) {
-    case SLOSH_MULTIRATE_K3: {
-        slosh_excitation_q31 e3;
-        matched_samples(m, ratio, e, &e3, &m->e4);
-        along(&m->y, ratio, sh + 1, &m->k[1], &t);
-        if ((st = derivative(c, n, &t, &e3, &m->k[2])) != SLOSH_OK) return st;
+    switch (p->action) {
+    case SLOSH_MULTIRATE_K3:
+        m->k[2] = p->k;
+        m->e4 = p->e4;
         m->start = *e;
         for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
         m->sum2 = m->sum;
         break;
-    }
     case SLOSH_MULTIRATE_K4:
-        along(&m->y, ratio, sh, &m->k[2], &t);
-        if ((st = derivative(c, n, &t, &m->e4, &k4)) != SLOSH_OK) return st;
-        for (int i = 0; i < 4; ++i) {
-            const int64_t sum = (int64_t)m->k[0].s[i] + 2 * ((int64_t)m->k[1].s[i] + m->k[2].s[i]) + k4.s[i];
-            /* |sum| <= 6 2^31, times ratio <= 16: < 2^38 */
-            const int64_t v = (int64_t)m->y.s[i] + div_round(sum * ratio, (int64_t)6 << sh);
-            if (!within_range(v)) return SLOSH_E_RANGE;
-            t.s[i] = (int32_t)v;
-        }
-        m->y = t;
+        m->y = p->y;
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
-        m->k[0] = k4; /* the extrapolation's accelerations until k1 */
+        m->k[0] = p->k; /* k4: the extrapolation's accelerations until k1 */
         break;
-    case SLOSH_MULTIRATE_K1: st = derivative(c, n, &m->y, &m->start, &m->k[0]); break;
-    case SLOSH_MULTIRATE_K2:
-        along(&m->y, ratio, sh + 1, &m->k[0], &t);
-        st = derivative(c, n, &t, &m->mid, &m->k[1]);
-        break;
+    case SLOSH_MULTIRATE_K1: m->k[0] = p->k; break;
+    case SLOSH_MULTIRATE_K2: m->k[1] = p->k; break;
     default: break;
     }
+}
+
+static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
+                            slosh_multirate_q31_mode *m)
+{
+    pending p;
+    const slosh_status st = evaluate(mr, n, e, m, &p);
+    if (st == SLOSH_OK) commit(mr, n, e, &p, m);
     return st;
 }
 
@@ -154,13 +201,12 @@ slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excit
     if (!mr->ready) return SLOSH_E_STATE;
     if (!excitation_in_range(next)) return SLOSH_E_RANGE;
     const int nm = mr->est.cfg.n_modes;
-    slosh_multirate_q31_mode m[SLOSH_MAX_MODES];
+    pending p[SLOSH_MAX_MODES]; /* every mode evaluated before any is written */
     for (int n = 0; n < nm; ++n) {
-        m[n] = mr->mode[n];
-        const slosh_status st = advance(mr, n, next, &m[n]);
+        const slosh_status st = evaluate(mr, n, next, &mr->mode[n], &p[n]);
         if (st != SLOSH_OK) return st;
     }
-    for (int n = 0; n < nm; ++n) mr->mode[n] = m[n];
+    for (int n = 0; n < nm; ++n) commit(mr, n, next, &p[n], &mr->mode[n]);
     mr->est.last = *next;
     mr->est.steps++;
     return SLOSH_OK;
@@ -178,15 +224,16 @@ slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *
         int32_t q[2] = {m->y.s[0], m->y.s[1]};
         /* The state is that of the cycle's start, updated on c = 1: age c, or ratio on c = 0. */
         const int ratio = mr->schedule.ratio[n];
-        const int64_t p = m->phase == 0 ? ratio : m->phase;
+        const int32_t p = m->phase == 0 ? ratio : m->phase;
         {
             const int32_t inv6r =
                 m->phase == 1 ? 0 : (int32_t)((((int64_t)1 << 20) + 3 * ratio) / (6 * ratio));
+            const int32_t p3inv = p * p * p * inv6r; /* p^3 inv6r < 2^26 */
             for (int i = 0; i < 2; ++i) {
-                const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32; p^3 inv6r < 2^26 */
-                q[i] = slosh_fx_sat32((int64_t)q[i] + slosh_fx_round_shift(m->y.s[2 + i] * p, sh) +
-                                      slosh_fx_round_shift(m->k[0].s[2 + i] * p * p, 2 * sh + 1) +
-                                      slosh_fx_round_shift(jerk * p * p * p * inv6r, 2 * sh + 20));
+                const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32 */
+                q[i] = slosh_fx_sat32((int64_t)q[i] + slosh_fx_round_shift((int64_t)m->y.s[2 + i] * p, sh) +
+                                      slosh_fx_round_shift((int64_t)m->k[0].s[2 + i] * (p * p), 2 * sh + 1) +
+                                      slosh_fx_round_shift(jerk * p3inv, 2 * sh + 20));
             }
         }
         int32_t e;

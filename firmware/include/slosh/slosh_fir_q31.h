@@ -46,7 +46,7 @@ typedef struct {
     int filled;                                              /* slots written since the reset (<= len) */
     int32_t *buf;                                            /* len * levels * dim, caller-owned */
     int32_t rest[SLOSH_FIR_Q31_MAX_STAGES * SLOSH_FIR_Q31_MAX_DIM]; /* the slot every unwritten one holds */
-    int64_t sum[SLOSH_FIR_Q31_MAX_STAGES][SLOSH_FIR_Q31_MAX_DIM];
+    int64_t sum[SLOSH_FIR_Q31_MAX_STAGES * SLOSH_FIR_Q31_MAX_DIM]; /* running sums, level l component i at [l dim + i] */
     uint32_t avg_mul;                                        /* R_j */
     int avg_shift;                                           /* A_j */
     uint32_t diff_mul;                                       /* M_j */
@@ -68,7 +68,7 @@ size_t slosh_fir_q31_memory_size(const int *len, int n_stages, int dim);
 /*
  * At rest at `initial` (dim level-0 values). Errors: SLOSH_E_NULL,
  * SLOSH_E_RANGE (sizes, lengths, memory, a format whose scale factors do not
- * fit the shifts).
+ * fit the shifts), with *f unchanged.
  */
 slosh_status slosh_fir_q31_init(slosh_fir_q31 *f, int n_stages, int dim, const int *len,
                                 const slosh_fir_q31_format *fmt, int32_t *memory, size_t capacity,

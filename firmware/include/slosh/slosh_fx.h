@@ -42,27 +42,30 @@ extern const int32_t slosh_pi_q29;
 /* floor(v / 2^s) for 0 <= s <= 31 (an arithmetic right shift, defined for negative v). */
 static inline int32_t slosh_fx_asr32(int32_t v, int s)
 {
-    /* Bias into [0, 2^32), shift logically, remove the shifted bias: exact floor. */
-    const uint32_t biased = (uint32_t)v + 0x80000000u;
-    return (int32_t)((int64_t)(biased >> s) - (int64_t)(0x80000000u >> s));
+    /* For v < 0, ~v = -v - 1 >= 0 shifts with defined behaviour and floor(v / 2^s) =
+     * ~(~v >> s); compilers turn both branches into one arithmetic shift. */
+    return v < 0 ? ~(~v >> s) : v >> s;
 }
 
 /* floor(v / 2^s) for 64-bit v and 0 <= s <= 62. */
 static inline int64_t slosh_fx_asr64(int64_t v, int s)
 {
-    /* floor(v / 2^s) = ~(~v >> s) for negative v: shift the one's complement
-     * (non-negative) logically, with m = all ones for v < 0, zero otherwise. */
-    const uint64_t m = (uint64_t)0 - ((uint64_t)v >> 63);
-    const uint64_t r = (((uint64_t)v ^ m) >> s) ^ m;
-    return r >> 63 ? -(int64_t)(~r) - 1 : (int64_t)r; /* two's complement back, without a cast of a large value */
+    /* floor(v / 2^s) = ~(~v >> s) for negative v (~v = -v - 1 >= 0: a defined shift);
+     * compilers turn both branches into one arithmetic shift (2 instructions on a
+     * Cortex-M for a constant s, against 7 for a shift of the one's complement). */
+    return v < 0 ? ~(~v >> s) : v >> s;
 }
 
 /* v clamped to [INT32_MIN, INT32_MAX]. */
 static inline int32_t slosh_fx_sat32(int64_t v)
 {
-    if (v > INT32_MAX) return INT32_MAX;
-    if (v < INT32_MIN) return INT32_MIN;
-    return (int32_t)v;
+    /* v fits exactly when its high word is the sign of its low word: one comparison
+     * of 32-bit words (and the result stays a 32-bit value for the products it feeds). */
+    const uint32_t lo = (uint32_t)(uint64_t)v;
+    const int32_t hi = (int32_t)(uint32_t)((uint64_t)v >> 32);
+    const int32_t low = lo <= (uint32_t)INT32_MAX ? (int32_t)lo : -(int32_t)(~lo) - 1; /* lo as int32 */
+    if (hi == (low < 0 ? -1 : 0)) return low;
+    return hi < 0 ? INT32_MIN : INT32_MAX;
 }
 
 /* round(v / 2^s) (half up) for 0 <= s <= 62, saturated to int32: the
@@ -114,6 +117,11 @@ static inline slosh_q31 slosh_fx_mul31(slosh_q31 a, slosh_q31 b) { return slosh_
  * 0 <= s <= 62, saturated to int32: the product is formed exactly in 96 bits.
  * Used to scale running sums (a = sum of samples, r = 2^s / N). */
 int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s);
+
+/* floor(n / d) for d >= 1 and n < d 2^32 (the quotient fits 32 bits), and the
+ * remainder in *rem (may be NULL): long division in two 16-bit digits with
+ * 32-bit divisions (UDIV) instead of a 64-bit division routine. */
+uint32_t slosh_fx_udiv64_32(uint64_t n, uint32_t d, uint32_t *rem);
 
 /* num * 2^s / den rounded to nearest (ties away from zero), saturating;
  * 0 <= s <= 31; den = 0 gives the saturated value of num's sign (0 for 0).
