@@ -29,6 +29,7 @@ set(SLOSH_FLOAT_SOURCES
   src/slosh_excitation.c
   src/slosh_mode.c
   src/slosh_height.c
+  src/slosh_liquid.c
   src/slosh_estimator.c
   src/slosh_multirate.c
   src/slosh_fir.c
@@ -46,6 +47,7 @@ set(SLOSH_Q31_SOURCES
   generated/slosh_fx_tables.c
   src/slosh_mode_q31.c
   src/slosh_height_q31.c
+  src/slosh_liquid_q31.c
   src/slosh_estimator_q31.c
   src/slosh_multirate_q31.c
   src/slosh_fir_q31.c

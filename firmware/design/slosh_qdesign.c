@@ -489,3 +489,37 @@ void slosh_qdesign_law_sample_to_real(const slosh_ctrl_q31_config *c, const slos
         out->s[j] = j < 3 ? ldexp((double)q->s[j], -S[4]) : 0.0;
     }
 }
+
+slosh_status slosh_qdesign_liquid(const slosh_params *p, const slosh_liquid_config *cfg,
+                                  const slosh_estimator_q31_config *qc, const slosh_qdesign_units *units,
+                                  slosh_liquid_q31 *out)
+{
+    if (p == NULL || cfg == NULL || qc == NULL || units == NULL || out == NULL) return SLOSH_E_NULL;
+    const double h = ldexp(units->time, -qc->step_shift);
+    slosh_liquid_model m;
+    slosh_status st = slosh_liquid_model_init(&m, cfg, p, h);
+    if (st != SLOSH_OK) return st;
+    slosh_liquid_q31 r;
+    r.rotation = cfg->rotation;
+    r.vortex_gain = 0;
+    if (cfg->rotation == SLOSH_LIQUID_NONE) {
+        /* as the estimator's LP factor: R^2 w^2 / (4 g) in R units with w in 1/tau */
+        const double vortex = p->container.radius / (4.0 * p->container.gravity * units->time * units->time);
+        st = slosh_qdesign_from_real(vortex, units->frac_bits, &r.vortex_gain);
+        if (st != SLOSH_OK) return st;
+    }
+    st = slosh_qdesign_from_real(m.rate * units->time, units->frac_bits, &r.rate);
+    if (st != SLOSH_OK) return st;
+    for (int i = 0; i < 2; ++i) {
+        /* Q31 values in [0, 1]: 1 saturates to 1 - 2^-31 */
+        const double v[3] = {m.decay[i], m.g1[i] / h, m.g2[i] / (h * h)};
+        int32_t *dst[3] = {&r.decay[i], &r.g1[i], &r.g2[i]};
+        for (int k = 0; k < 3; ++k) {
+            if (!isfinite(v[k]) || v[k] < 0 || v[k] > 1) return SLOSH_E_RANGE;
+            const double raw = nearbyint(ldexp(v[k], 31));
+            *dst[k] = raw >= 2147483647.0 ? INT32_MAX : (int32_t)raw;
+        }
+    }
+    *out = r;
+    return SLOSH_OK;
+}

@@ -27,7 +27,23 @@ slosh_status slosh_estimator_init(slosh_estimator *est, const slosh_params *para
     est->last = *initial;
     est->dt = dt;
     est->steps = 0;
+    const slosh_liquid_config with_container = {SLOSH_LIQUID_CONTAINER, SLOSH_R(0)};
+    st = slosh_liquid_model_init(&est->liquid, &with_container, params, dt);
+    if (st != SLOSH_OK) return st;
+    slosh_liquid_start(&est->liquid, initial, &est->liquid_state);
     est->ready = 1;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_estimator_set_liquid(slosh_estimator *est, const slosh_liquid_config *cfg)
+{
+    if (est == NULL || cfg == NULL) return SLOSH_E_NULL;
+    if (!est->ready || est->steps != 0) return SLOSH_E_STATE;
+    slosh_liquid_model m;
+    const slosh_status st = slosh_liquid_model_init(&m, cfg, &est->params, est->dt);
+    if (st != SLOSH_OK) return st;
+    est->liquid = m;
+    slosh_liquid_start(&est->liquid, &est->last, &est->liquid_state);
     return SLOSH_OK;
 }
 
@@ -55,13 +71,23 @@ slosh_status slosh_estimator_step(slosh_estimator *est, const slosh_excitation *
     if (!slosh_excitation_is_finite(next)) return SLOSH_E_NONFINITE;
     slosh_excitation mid;
     slosh_excitation_lerp(&est->last, next, SLOSH_R(0.5), &mid);
+    /* The masses see the excitation in the liquid's frame (a copy when the
+     * liquid turns with the container). */
+    slosh_liquid_state l_mid, l_end;
+    slosh_liquid_advance(&est->liquid, &est->liquid_state, est->last.w[2], next->w[2], 1, &l_mid);
+    slosh_liquid_advance(&est->liquid, &est->liquid_state, est->last.w[2], next->w[2], 0, &l_end);
+    if (!slosh_isfinite(l_end.angle) || !slosh_isfinite(l_end.rate)) return SLOSH_E_NONFINITE;
+    slosh_excitation stage_e[3];
+    slosh_liquid_frame(&est->liquid, &est->liquid_state, &est->last, &stage_e[0]);
+    slosh_liquid_frame(&est->liquid, &l_mid, &mid, &stage_e[1]);
+    slosh_liquid_frame(&est->liquid, &l_end, next, &stage_e[2]);
     const slosh_real h = est->dt;
     const int nm = est->params.n_modes;
     slosh_mode_state k[4][SLOSH_MAX_MODES], tmp[SLOSH_MAX_MODES];
     /* Stage j evaluates at state + c_j h k[j-1], with the excitation at c_j. */
     static const slosh_real c_stage[4] = {0, 0.5, 0.5, 1};
     for (int j = 0; j < 4; ++j) {
-        const slosh_excitation *ej = (j == 0) ? &est->last : (j == 3) ? next : &mid;
+        const slosh_excitation *ej = (j == 0) ? &stage_e[0] : (j == 3) ? &stage_e[2] : &stage_e[1];
         const slosh_mode_state *at = est->state;
         if (j > 0) {
             const slosh_real ch = c_stage[j] * h;
@@ -80,6 +106,7 @@ slosh_status slosh_estimator_step(slosh_estimator *est, const slosh_excitation *
             if (!slosh_isfinite(tmp[n].s[i])) return SLOSH_E_NONFINITE;
         }
     for (int n = 0; n < nm; ++n) est->state[n] = tmp[n];
+    est->liquid_state = l_end;
     est->last = *next;
     est->steps++;
     return SLOSH_OK;
@@ -99,7 +126,7 @@ slosh_status slosh_estimator_height(const slosh_estimator *est, slosh_real *eta,
         if (eta_mode != NULL) eta_mode[n] = e;
         if (sum || n == 0) total += e;
     }
-    if (f == SLOSH_HEIGHT_LP) total += slosh_height_vortex(&est->params, est->last.w[2]);
+    if (slosh_height_adds_vortex(f, est->liquid.rotation)) total += slosh_height_vortex(&est->params, est->last.w[2]);
     if (!slosh_isfinite(total)) return SLOSH_E_SINGULAR; /* a sum of finite modes can still overflow */
     *eta = total;
     return SLOSH_OK;

@@ -44,7 +44,21 @@ slosh_status slosh_estimator_q31_init(slosh_estimator_q31 *est, const slosh_esti
         for (int i = 0; i < 4; ++i) est->state[n].s[i] = 0;
     est->last = *initial;
     est->steps = 0;
+    const slosh_liquid_q31 with_container = {SLOSH_LIQUID_CONTAINER, 0, {0, 0}, {0, 0}, {0, 0}, 0};
+    est->liquid = with_container;
+    slosh_liquid_q31_start(&est->liquid, initial, &est->liquid_state);
     est->ready = 1;
+    return SLOSH_OK;
+}
+
+slosh_status slosh_estimator_q31_set_liquid(slosh_estimator_q31 *est, const slosh_liquid_q31 *liquid)
+{
+    if (est == NULL || liquid == NULL) return SLOSH_E_NULL;
+    if (!est->ready || est->steps != 0) return SLOSH_E_STATE;
+    const slosh_status st = slosh_liquid_q31_check(liquid);
+    if (st != SLOSH_OK) return st;
+    est->liquid = *liquid;
+    slosh_liquid_q31_start(&est->liquid, &est->last, &est->liquid_state);
     return SLOSH_OK;
 }
 
@@ -83,11 +97,21 @@ slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_exci
     const int nm = est->cfg.n_modes, m = est->cfg.step_shift;
     slosh_excitation_q31 mid;
     excitation_midpoint(&est->last, next, &mid);
+    /* The masses see the excitation in the liquid's frame (a copy when the
+     * liquid turns with the container). */
+    slosh_liquid_q31_state l_mid, l_end;
+    const slosh_liquid_q31 *lq = &est->liquid;
+    slosh_liquid_q31_advance(lq, &est->cfg.fmt, m, &est->liquid_state, est->last.w[2], next->w[2], 1, &l_mid);
+    slosh_liquid_q31_advance(lq, &est->cfg.fmt, m, &est->liquid_state, est->last.w[2], next->w[2], 0, &l_end);
+    slosh_excitation_q31 stage_e[3];
+    slosh_liquid_q31_frame(lq, &est->liquid_state, &est->last, &stage_e[0]);
+    slosh_liquid_q31_frame(lq, &l_mid, &mid, &stage_e[1]);
+    slosh_liquid_q31_frame(lq, &l_end, next, &stage_e[2]);
     slosh_mode_q31_state k[4][SLOSH_MAX_MODES], tmp[SLOSH_MAX_MODES];
     /* Stage j evaluates at state + c_j h k[j-1]: c_j h = 2^-(m+1), 2^-(m+1), 2^-m. */
     static const int half_step[4] = {0, 1, 1, 0};
     for (int j = 0; j < 4; ++j) {
-        const slosh_excitation_q31 *ej = (j == 0) ? &est->last : (j == 3) ? next : &mid;
+        const slosh_excitation_q31 *ej = (j == 0) ? &stage_e[0] : (j == 3) ? &stage_e[2] : &stage_e[1];
         const slosh_mode_q31_state *at = est->state;
         if (j > 0) {
             for (int n = 0; n < nm; ++n)
@@ -108,6 +132,7 @@ slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_exci
             tmp[n].s[i] = (int32_t)v;
         }
     for (int n = 0; n < nm; ++n) est->state[n] = tmp[n];
+    est->liquid_state = l_end;
     est->last = *next;
     est->steps++;
     return SLOSH_OK;
@@ -128,7 +153,10 @@ slosh_status slosh_estimator_q31_height(const slosh_estimator_q31 *est, int32_t 
         if (eta_mode != NULL) eta_mode[n] = e;
         if (sum || n == 0) total += e;
     }
-    if (c->formula == SLOSH_HEIGHT_LP) total += slosh_height_q31_vortex(c->vortex_gain, est->last.w[2]);
+    if (slosh_height_adds_vortex(c->formula, est->liquid.rotation)) {
+        const int32_t gain = c->formula == SLOSH_HEIGHT_LP ? c->vortex_gain : est->liquid.vortex_gain;
+        total += slosh_height_q31_vortex(gain, est->last.w[2]);
+    }
     *eta = slosh_fx_sat32(total);
     return SLOSH_OK;
 }

@@ -22,3 +22,8 @@ int slosh_height_sums_modes(slosh_height_formula formula)
     return formula == SLOSH_HEIGHT_PMSD || formula == SLOSH_HEIGHT_PEN_RAD ||
            formula == SLOSH_HEIGHT_PEN_VERT;
 }
+
+int slosh_height_adds_vortex(slosh_height_formula formula, slosh_liquid_rotation rotation)
+{
+    return formula == SLOSH_HEIGHT_LP || rotation == SLOSH_LIQUID_NONE;
+}

@@ -236,6 +236,43 @@ const char *height_formula_name(slosh_height_formula f)
     return "?";
 }
 
+const char *liquid_rotation_name(slosh_liquid_rotation r)
+{
+    switch (r) {
+    case SLOSH_LIQUID_CONTAINER: return "container";
+    case SLOSH_LIQUID_VISCOUS: return "viscous";
+    case SLOSH_LIQUID_NONE: return "none";
+    }
+    return "?";
+}
+
+LiquidOptions::LiquidOptions(CommandLine &cl)
+{
+    options_ = {cl.text("liquid-rotation", rotation_, "R"),
+                cl.number("spin-up-time", spin_up_, "T", true, "R^2/nu (--liquid-rotation viscous)")};
+}
+
+std::string LiquidOptions::first_given() const
+{
+    for (const CLI::Option *o : options_)
+        if (given(o)) return o->get_name();
+    return "";
+}
+
+slosh_liquid_config LiquidOptions::choice() const
+{
+    slosh_liquid_config c{SLOSH_LIQUID_CONTAINER, 0.0};
+    if (rotation_ == "container") c.rotation = SLOSH_LIQUID_CONTAINER;
+    else if (rotation_ == "viscous") c.rotation = SLOSH_LIQUID_VISCOUS;
+    else if (rotation_ == "none") c.rotation = SLOSH_LIQUID_NONE;
+    else throw UsageError("--liquid-rotation: unknown '" + printable(rotation_) + "' (container, viscous, none)");
+    if (given(options_[1])) {
+        if (c.rotation != SLOSH_LIQUID_VISCOUS) throw UsageError("--spin-up-time goes with --liquid-rotation viscous");
+        c.spin_up_time = spin_up_;
+    }
+    return c;
+}
+
 ModelOptions::ModelOptions(CommandLine &cl)
 {
     options_ = {cl.text("model", model_, "M"), cl.text("height-formula", formula_, "F", "pmsd; pen-tan for --model pen"),

@@ -110,6 +110,24 @@ private:
     std::vector<const CLI::Option *> options_;
 };
 
+// --liquid-rotation container|viscous|none and --spin-up-time T (viscous only):
+// how the liquid turns about the container axis (slosh_liquid.h).
+class LiquidOptions {
+public:
+    explicit LiquidOptions(CommandLine &cl);
+    // The first of these options given, or "".
+    std::string first_given() const;
+    // The configuration; UsageError for an unknown name or --spin-up-time without viscous.
+    slosh_liquid_config choice() const;
+
+private:
+    std::string rotation_ = "container";
+    double spin_up_ = 0;
+    std::vector<const CLI::Option *> options_;
+};
+
+const char *liquid_rotation_name(slosh_liquid_rotation r);
+
 // --radius --height (the paper's 49 mm / 78 mm) --density --viscosity --gravity
 // (water at 20 degC, standard gravity).
 class ContainerOptions {

@@ -23,6 +23,7 @@ const char *const kEstimateHelp =
     "                      [--radius R] [--height H] [--model pmd|pmsd|lmsd|pen]\n"
     "                      [--height-formula pmsd|pen-tan|pen-tan-xy|pen-rad|pen-vert|l|nl|lp]\n"
     "                      [--modes N] [--alpha A --w W] [--rate HZ] [--rest FACTOR] [--fixed-point]\n"
+    "                      [--liquid-rotation container|viscous|none [--spin-up-time T]]\n"
     "\n"
     "Estimates the sloshing height at the container wall over a container motion.\n"
     "  --path P        one of the paper's Table 3 paths with the modified trapezoidal law;\n"
@@ -36,6 +37,10 @@ const char *const kEstimateHelp =
     "  --model         pmd (default), pmsd (--alpha, default 0.58, --w, default 2), lmsd, pen\n"
     "  --height-formula default pmsd for surface models, pen-tan for pen\n"
     "  --modes N       1..5 sloshing modes (default 3)\n"
+    "  --liquid-rotation how the liquid turns about the container axis: container (default,\n"
+    "                  theta_l = theta_0, the published models), viscous (dragged by a viscous\n"
+    "                  torque, spin-up time --spin-up-time T [s], default R^2/nu) or none\n"
+    "                  (translation-only equations plus the forced vortex R^2 w_z^2/(4g) in eta)\n"
     "  --rate HZ       fixed integration rate (default 1000; RK4)\n"
     "  --rest FACTOR   simulated rest after the motion, as a fraction of its duration (default 0.5)\n"
     "                  limit: (motion + rest) x rate at most 1e7 samples (10^4 s at 1 kHz)\n"
@@ -81,6 +86,7 @@ int cmd_estimate(const std::vector<std::string> &argv)
     CommandLine cl(kEstimateHelp);
     const ContainerOptions container(cl);
     const ModelOptions model(cl);
+    const LiquidOptions liquid(cl);
     std::string path_name, motion_file, out, png;
     double duration = 0, rate = 1000.0, rest_factor = 0.5, rim = 0;
     bool fixed_point = false;
@@ -112,6 +118,7 @@ int cmd_estimate(const std::vector<std::string> &argv)
     const ModelChoice mc = model.choice();
     const slosh_params p = container.params(mc.n_modes);
     EstimateSettings s = mc.settings;
+    s.liquid = liquid.choice();
     s.rate_hz = rate;
     if (!std::isfinite(1.0 / s.rate_hz))
         throw UsageError("--rate: too small for a finite step 1/rate, got " + shown_number(rate));
@@ -180,6 +187,8 @@ int cmd_estimate(const std::vector<std::string> &argv)
     std::printf("model: %s, N = %d, height formula %s, RK4 at %.0f Hz%s, rest %.3f s\n", model_name(s.config.model),
                 mc.n_modes, height_formula_name(s.config.formula), s.rate_hz, s.fixed_point ? " (fixed point)" : "",
                 s.rest);
+    if (s.liquid.rotation != SLOSH_LIQUID_CONTAINER)
+        std::printf("liquid rotation: %s\n", liquid_rotation_name(s.liquid.rotation));
     std::printf("max eta during motion: %s mm at t = %.3f s\n", mm(sum.max_motion).c_str(), t_peak);
     std::printf("max eta at rest:       %s mm\n", mm(sum.max_rest).c_str());
     std::printf("mean eta at rest:      %s mm\n", mm(sum.mean_rest).c_str());

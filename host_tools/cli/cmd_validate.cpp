@@ -19,6 +19,7 @@ namespace slosh {
 
 const char *const kValidateHelp =
     "usage: slosh validate --data DIR [--model M --height-formula F --modes N --alpha A --w W]\n"
+    "                      [--liquid-rotation container|viscous|none [--spin-up-time T]]\n"
     "                      [--standard] [--json FILE] [--plot-dir DIR] [--markdown]\n"
     "\n"
     "Runs the estimator on every experiment folder in DIR (motion.csv, measured.csv,\n"
@@ -27,6 +28,10 @@ const char *const kValidateHelp =
     "in the rest phase [T, 1.5T] normalised by the mean measured height during the motion [%].\n"
     "  --standard     evaluate the paper's configurations: PMD N=1,2,3, PEN-tan, PEN-tan-xy\n"
     "                 (instead of the one given by --model ...)\n"
+    "  --liquid-rotation R  how the liquid turns about the container axis (see slosh estimate)\n"
+    "  --damping-scale K    every mode's damping ratio times K (default 1)\n"
+    "  --height-gain G      the estimated height times G (default 1)\n"
+    "  --vortex-gain C      adds C R^2 w_z^2 / (4 g) to the height (default 0)\n"
     "  --json FILE    write every index and the summary as JSON\n"
     "  --plot-dir D   one PNG per run: model against measured eta(t), <run>_<config>.png\n"
     "                 (created if missing; other files in D are left alone)\n"
@@ -89,6 +94,13 @@ int cmd_validate(const std::vector<std::string> &argv)
 {
     CommandLine cl(kValidateHelp);
     const ModelOptions model(cl);
+    const LiquidOptions liquid(cl);
+    double damping_scale = 1.0, height_gain = 1.0, vortex_gain = 0.0;
+    const CLI::Option *opt_ds = cl.number("damping-scale", damping_scale, "K", true);
+    const CLI::Option *opt_hg = cl.number("height-gain", height_gain, "G", true);
+    const CLI::Option *opt_vg = cl.number("vortex-gain", vortex_gain, "C", false);
+    bool axis_heights = false;
+    cl.flag("axis-heights", axis_heights);
     std::string data, json_file, plot_dir;
     bool standard = false, md = false;
     cl.required("data", data, "DIR");
@@ -99,16 +111,29 @@ int cmd_validate(const std::vector<std::string> &argv)
     cl.parse(argv);
     std::vector<ValidationConfig> configs;
     if (standard) {
-        const std::string o = model.first_given();
+        std::string o = model.first_given();
+        if (o.empty()) o = liquid.first_given();
+        const std::pair<const CLI::Option *, const char *> cal[] = {
+            {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"}};
+        for (const auto &x : cal)
+            if (o.empty() && given(x.first)) o = x.second;
         if (!o.empty()) throw UsageError("--standard fixes the models; drop " + o);
         configs = standard_validation_configs();
     } else {
         const ModelChoice mc = model.choice();
         ValidationConfig c;
         c.settings = mc.settings;
+        c.settings.liquid = liquid.choice();
+        if (vortex_gain < 0) throw UsageError("--vortex-gain: must be >= 0");
+        c.settings.damping_scale = damping_scale;
+        c.settings.height_gain = height_gain;
+        c.settings.vortex_gain = vortex_gain;
+        c.settings.axis_heights = axis_heights;
         c.n_modes = mc.n_modes;
         c.label = std::string(model_name(mc.settings.config.model)) + " N=" + std::to_string(mc.n_modes) + " " +
                   height_formula_name(mc.settings.config.formula);
+        if (c.settings.liquid.rotation != SLOSH_LIQUID_CONTAINER)
+            c.label += std::string(" ") + liquid_rotation_name(c.settings.liquid.rotation);
         configs.push_back(c);
     }
     // Every output (JSON and all plots) is staged and written together at the end.

@@ -120,6 +120,12 @@ HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, 
     slosh_multirate_q31 mr;
     st = s.multirate ? slosh_multirate_q31_init(&mr, &qc, tick_schedule(s), &q) : slosh_estimator_q31_init(&est, &qc, &q);
     if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point estimator init: ") + slosh_status_str(st));
+    if (!s.multirate) {
+        slosh_liquid_q31 lq;
+        st = slosh_qdesign_liquid(&params, &s.liquid, &qc, &units, &lq);
+        if (st == SLOSH_OK) st = slosh_estimator_q31_set_liquid(&est, &lq);
+        if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point liquid rotation: ") + slosh_status_str(st));
+    }
     HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
         const double t = t0 + static_cast<double>(k) * dt;
@@ -143,10 +149,63 @@ HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, 
 
 }  // namespace
 
+namespace {
+
+HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, double t_end, const slosh_params &params,
+                      const EstimateSettings &s);
+
+}  // namespace
+
 HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end, double t_end,
-                          const slosh_params &params, const EstimateSettings &s)
+                          const slosh_params &params_in, const EstimateSettings &s)
 {
+    const bool neutral = s.damping_scale == 1.0 && s.height_gain == 1.0 && s.vortex_gain == 0.0;
+    if (neutral) return run_plain(exc, t0, motion_end, t_end, params_in, s);
+    if (!(s.damping_scale > 0) || !std::isfinite(s.damping_scale) || !(s.height_gain > 0) ||
+        !std::isfinite(s.height_gain) || !(s.vortex_gain >= 0) || !std::isfinite(s.vortex_gain))
+        throw EstimateError("calibration: damping scale and height gain must be positive, the vortex gain >= 0");
+    slosh_params params = params_in;
+    for (int n = 0; n < params.n_modes; ++n) params.mode[n].zeta *= s.damping_scale;
+    HeightTrace tr = run_plain(exc, t0, motion_end, t_end, params, s);
+    const double R = params.container.radius, g = params.container.gravity;
+    for (size_t k = 0; k < tr.t.size(); ++k) {
+        const double wz = exc(tr.t[k]).w[2];
+        tr.eta[k] = s.height_gain * tr.eta[k] + s.vortex_gain * R * R * wz * wz / (4.0 * g);
+        for (auto &m : tr.mode) m[k] *= s.height_gain;
+    }
+    return tr;
+}
+
+namespace {
+
+// The height at the four wall points on the liquid frame's x and y axes:
+// max(|sum_n g_n x_n|, |sum_n g_n y_n|) with g_n the map's factor (eta_n = g_n r_n),
+// plus whatever the total adds beyond the modes (the forced vortex).
+double axis_height(const slosh_estimator &est, double eta_total)
+{
+    const int sum = slosh_height_sums_modes(est.config.formula);
+    double X = 0, Y = 0, modes = 0;
+    for (int n = 0; n < est.params.n_modes; ++n) {
+        if (!sum && n > 0) break;
+        const double unit[2] = {1.0, 0.0};
+        double g = 0, e = 0;
+        slosh_height_mode(&est.params, n, est.config.formula, unit, &g);
+        slosh_height_mode(&est.params, n, est.config.formula, est.state[n].s, &e);
+        X += g * est.state[n].s[0];
+        Y += g * est.state[n].s[1];
+        modes += e;
+    }
+    return std::max(std::fabs(X), std::fabs(Y)) + (eta_total - modes);
+}
+
+HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, double t_end, const slosh_params &params,
+                      const EstimateSettings &s)
+{
+    if (s.axis_heights && (s.fixed_point || s.multirate || s.config.model == SLOSH_MODEL_PEN))
+        throw EstimateError("axis heights: the double RK4 estimator of a surface model (pmd, pmsd, lmsd) only");
     const long n = checked_sample_count(t_end - t0, s.rate_hz, "simulation");
+    if (s.multirate && s.liquid.rotation != SLOSH_LIQUID_CONTAINER)
+        throw EstimateError("the multirate estimator has the liquid turning with the container only");
     const double dt = 1.0 / s.rate_hz;
     if (s.fixed_point) return estimate_q31(exc, t0, motion_end, n, dt, params, s);
     slosh_estimator est;
@@ -155,6 +214,8 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
     slosh_status st = s.multirate ? slosh_multirate_init(&mr, &params, &s.config, dt, tick_schedule(s), &e0)
                                   : slosh_estimator_init(&est, &params, &s.config, dt, &e0);
     if (st != SLOSH_OK) throw EstimateError(std::string("estimator init: ") + slosh_status_str(st));
+    if (!s.multirate && (st = slosh_estimator_set_liquid(&est, &s.liquid)) != SLOSH_OK)
+        throw EstimateError(std::string("liquid rotation: ") + slosh_status_str(st));
     HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
         const double t = t0 + static_cast<double>(k) * dt;
@@ -174,12 +235,15 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
             os << "height at t = " << t << " s: " << slosh_status_str(st);
             throw EstimateError(os.str());
         }
+        if (s.axis_heights) eta = axis_height(est, eta);
         tr.t.push_back(t);
         tr.eta.push_back(eta);
         for (int m = 0; m < params.n_modes; ++m) tr.mode[static_cast<size_t>(m)].push_back(eta_mode[m]);
     }
     return tr;
 }
+
+}  // namespace
 
 HeightTrace estimate_motion(const Motion &m, const slosh_params &params, const EstimateSettings &s)
 {

@@ -21,6 +21,20 @@ namespace slosh {
 
 struct EstimateSettings {
     slosh_estimator_config config{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    // How the liquid turns about the container axis (slosh_liquid.h): with the
+    // container (the published models), viscous dragging, or not at all (with
+    // the forced-vortex term). Not for the multirate estimator.
+    slosh_liquid_config liquid{SLOSH_LIQUID_CONTAINER, 0.0};
+    // Host-side corrections of a calibrated estimator (all neutral by default):
+    // every mode's damping ratio zeta_n times damping_scale, the height map
+    // times height_gain, plus vortex_gain x R^2 w_z^2 / (4 g) (the container's
+    // spin about its axis). See calibration.hpp.
+    double damping_scale = 1.0;
+    double height_gain = 1.0;
+    double vortex_gain = 0.0;
+    // The height at the four wall points on the liquid frame's x and y axes
+    // instead of the largest around the wall (surface models, double RK4).
+    bool axis_heights = false;
     double rate_hz = 1000.0;
     double rest = -1.0;  // seconds after the motion; < 0: half the motion duration
     // Run the fixed-point twin (slosh_estimator_q31.h) instead of the double

@@ -1,7 +1,7 @@
 # Firmware tests: they link firmware libraries only. The double build is the
 # reference; the fixed-point twins are checked against it through the designer.
 foreach(t test_params test_mode_oracles test_mode_physics test_heights test_estimator test_fir test_planner
-          test_tilt test_ctrl test_link test_session)
+          test_liquid test_tilt test_ctrl test_link test_session)
   slosh_add_gtest(${t} slosh_fw_f64)
 endforeach()
 # The type-free session logic, against the type-free library alone.

@@ -3,8 +3,9 @@
  * excitation samples and writes the height trace, so that tests can compare
  * it with the double build without linking both into one program.
  *
- * usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT
- *   MODEL, FORMULA: the integer enum values; IN: 9 numbers per line
+ * usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT [LIQUID T99]
+ *   MODEL, FORMULA (, LIQUID): the integer enum values, T99 the spin-up time
+ *   (slosh_liquid.h); IN: 9 numbers per line
  *   (f[3] w[3] dw[3]); OUT: one height per line (metres).
  * usage: float_trace_dump ctrl TILT CENTRE_AT_PENDULUM OUT
  *   runs the controller tick on the straight line (0.5 m, 180 deg) and writes
@@ -44,8 +45,8 @@ static int run_ctrl(int tilt, int centre, const char *path)
 int main(int argc, char **argv)
 {
     if (argc == 5 && strcmp(argv[1], "ctrl") == 0) return run_ctrl(atoi(argv[2]), atoi(argv[3]), argv[4]);
-    if (argc != 9) {
-        fprintf(stderr, "usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT\n"
+    if (argc != 9 && argc != 11) {
+        fprintf(stderr, "usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT [LIQUID T99]\n"
                         "       float_trace_dump ctrl TILT CENTRE_AT_PENDULUM OUT\n");
         return 2;
     }
@@ -75,6 +76,10 @@ int main(int argc, char **argv)
         }
         slosh_status st = first ? slosh_estimator_init(&est, &p, &cfg, 1.0f / (float)atof(argv[6]), &e)
                                 : slosh_estimator_step(&est, &e);
+        if (first && st == SLOSH_OK && argc == 11) {
+            const slosh_liquid_config lc = {(slosh_liquid_rotation)atoi(argv[9]), (float)atof(argv[10])};
+            st = slosh_estimator_set_liquid(&est, &lc);
+        }
         first = 0;
         if (st != SLOSH_OK) return 1;
         float eta;

@@ -183,6 +183,40 @@ TEST(EstimatorQ31, ValidationMotionsWithinBoundsOfTheDoubleBuild)
     EXPECT_LE(worst_trace, 4e-6);
 }
 
+// The liquid-rotation models (slosh_liquid_q31.h) on the measured motions (the
+// SCARA runs turn the container by up to 900 deg): the same bounds as above.
+TEST(EstimatorQ31, LiquidRotationWithinBoundsOfTheDoubleBuild)
+{
+    const std::vector<std::string> runs = list_validation_runs(std::string(SLOSH_TEST_DATA_DIR) + "/validation");
+    ASSERT_EQ(runs.size(), 24u);
+    const slosh_liquid_config liquids[] = {{SLOSH_LIQUID_VISCOUS, 0.0}, {SLOSH_LIQUID_VISCOUS, 1.5},
+                                           {SLOSH_LIQUID_NONE, 0.0}};
+    double worst_peak = 0, worst_trace = 0;
+    for (const Cfg &c : {kConfigs[0], kConfigs[4]})
+        for (const slosh_liquid_config &lc : liquids)
+            for (const std::string &r : runs) {
+                ValidationConfig vc;
+                vc.label = c.name;
+                vc.n_modes = 3;
+                vc.settings.config = {c.model, c.formula, 0.0, 1};
+                vc.settings.liquid = lc;
+                const ValidationRun ref = validate_run(r, vc);
+                vc.settings.fixed_point = true;
+                const ValidationRun fx = validate_run(r, vc);
+                const Deviation d = compare_traces(ref.trace, fx.trace, ref.duration);
+                worst_peak = std::max(worst_peak, d.peak_diff);
+                worst_trace = std::max(worst_trace, d.trace_diff);
+                EXPECT_LE(d.peak_diff, kPeakBound) << c.name << " " << ref.name << " " << lc.rotation;
+                EXPECT_LE(d.trace_diff, kTraceBound) << c.name << " " << ref.name << " " << lc.rotation;
+            }
+    std::printf("liquid rotation viscous/none on the 24 motions (PMD N=3, PEN-tan-xy): worst |peak diff| %.3e mm, "
+                "worst trace diff %.3e mm\n",
+                worst_peak * 1e3, worst_trace * 1e3);
+    // Regression guards, about 4 x the measured 4.5e-4 mm (peak) and 8.8e-4 mm (trace).
+    EXPECT_LE(worst_peak, 2e-6);
+    EXPECT_LE(worst_trace, 4e-6);
+}
+
 namespace {
 struct Fixture {
     slosh_params p = container_params(0.049, 0.078, 3);

@@ -1,5 +1,6 @@
 // The float (MCU) build of the estimator against the double (host) build on
-// the six paper paths. Tolerance: peak height within 1e-3 %, whole trace within
+// the six paper paths (published models and the liquid-rotation models viscous
+// and none). Tolerance: peak height within 1e-3 %, whole trace within
 // 0.01 % of the peak (measured: about 1e-4 % and 1e-3 %).
 #include <gtest/gtest.h>
 
@@ -24,8 +25,13 @@ TEST(FloatBuild, AgreesWithDoubleBuildOnPaperPaths)
         slosh_model_kind m;
         slosh_height_formula f;
         int modes;
+        slosh_liquid_config liquid;
     };
-    const Cfg cfgs[] = {{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 3}, {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 1}};
+    // the published models, and the liquid-rotation models (viscous with a 2 s spin-up, none)
+    const Cfg cfgs[] = {{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 3, {SLOSH_LIQUID_CONTAINER, 0}},
+                        {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 1, {SLOSH_LIQUID_CONTAINER, 0}},
+                        {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 3, {SLOSH_LIQUID_VISCOUS, 2.0}},
+                        {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 1, {SLOSH_LIQUID_NONE, 0}}};
     const std::string dir = ::testing::TempDir();
     double worst_peak = 0, worst_trace = 0;
     for (const Cfg &c : cfgs)
@@ -54,6 +60,9 @@ TEST(FloatBuild, AgreesWithDoubleBuildOnPaperPaths)
                     f << '\n';
                     ASSERT_EQ(k == 0 ? slosh_estimator_init(&est, &p, &cfg, 1e-3, &e) : slosh_estimator_step(&est, &e),
                               SLOSH_OK);
+                    if (k == 0) {
+                        ASSERT_EQ(slosh_estimator_set_liquid(&est, &c.liquid), SLOSH_OK);
+                    }
                     double eta;
                     slosh_estimator_height(&est, &eta, nullptr);
                     ref.push_back(eta);
@@ -61,7 +70,8 @@ TEST(FloatBuild, AgreesWithDoubleBuildOnPaperPaths)
             }
             const std::string cmd = std::string(SLOSH_FLOAT_DUMP_PATH) + " " + std::to_string(c.m) + " " +
                                     std::to_string(c.f) + " " + std::to_string(c.modes) + " 0.049 0.078 1000 " + in +
-                                    " " + out;
+                                    " " + out + " " + std::to_string(c.liquid.rotation) + " " +
+                                    std::to_string(c.liquid.spin_up_time);
             ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
             std::ifstream f(out);
             double v, peak_f = 0, peak_d = 0, err = 0;
@@ -75,8 +85,8 @@ TEST(FloatBuild, AgreesWithDoubleBuildOnPaperPaths)
             }
             ASSERT_EQ(k, ref.size());
             const double pe = std::fabs(peak_f - peak_d) / peak_d, te = err / peak_d;
-            std::printf("%s %s: float peak %.4f mm, double %.4f mm, peak diff %.3e %%, trace diff %.3e %% of peak\n",
-                        c.m == SLOSH_MODEL_PMD ? "PMD N=3" : "PEN-tan", paper_path_name(path), peak_f * 1e3,
+            std::printf("(liquid %d) %s %s: float peak %.4f mm, double %.4f mm, peak diff %.3e %%, trace diff %.3e %% of peak\n",
+                        c.liquid.rotation, c.m == SLOSH_MODEL_PMD ? "PMD N=3" : "PEN-tan", paper_path_name(path), peak_f * 1e3,
                         peak_d * 1e3, pe * 100, te * 100);
             EXPECT_LT(pe, 1e-5);
             EXPECT_LT(te, 1e-4);

@@ -18,6 +18,7 @@
 #define SLOSH_ESTIMATOR_H
 
 #include "slosh/slosh_height.h"
+#include "slosh/slosh_liquid.h"
 #include "slosh/slosh_mode.h"
 
 #ifdef __cplusplus
@@ -45,6 +46,8 @@ typedef struct {
     slosh_real dt;
     unsigned long steps;
     int ready;
+    slosh_liquid_model liquid;             /* rotation of the liquid (slosh_estimator_set_liquid) */
+    slosh_liquid_state liquid_state;       /* at the current time */
 } slosh_estimator;
 
 /*
@@ -56,6 +59,14 @@ slosh_status slosh_estimator_init(slosh_estimator *est, const slosh_params *para
                                   const slosh_estimator_config *cfg, slosh_real dt,
                                   const slosh_excitation *initial);
 
+/*
+ * Chooses how the liquid turns about the container axis (slosh_liquid.h);
+ * init selects SLOSH_LIQUID_CONTAINER (the published models). Allowed only
+ * before the first step: SLOSH_E_STATE after it, and the errors of
+ * slosh_liquid_model_init, with nothing changed.
+ */
+slosh_status slosh_estimator_set_liquid(slosh_estimator *est, const slosh_liquid_config *cfg);
+
 /* Advances by dt to the sample `next`. */
 slosh_status slosh_estimator_step(slosh_estimator *est, const slosh_excitation *next);
 
@@ -66,7 +77,9 @@ slosh_status slosh_estimator_step(slosh_estimator *est, const slosh_excitation *
 slosh_status slosh_estimator_height(const slosh_estimator *est, slosh_real *eta, slosh_real *eta_mode);
 
 /* Right-hand side of the state equation of all modes (for references and tests):
- * ds[n] = d/dt state[n] under excitation e, n < n_modes. */
+ * ds[n] = d/dt state[n] under excitation e, n < n_modes. e acts on the masses
+ * directly: with a liquid rotation other than the container's, pass the
+ * excitation in the liquid's frame (slosh_liquid_frame). */
 slosh_status slosh_estimator_derivative(const slosh_estimator *est, const slosh_mode_state *state,
                                         const slosh_excitation *e, slosh_mode_state *ds);
 

@@ -23,6 +23,7 @@
 #define SLOSH_ESTIMATOR_Q31_H
 
 #include "slosh/slosh_height_q31.h"
+#include "slosh/slosh_liquid_q31.h"
 #include "slosh/slosh_mode_q31.h"
 
 #ifdef __cplusplus
@@ -53,6 +54,8 @@ typedef struct {
     slosh_excitation_q31 last;
     unsigned long steps;
     int ready;
+    slosh_liquid_q31 liquid;             /* rotation of the liquid (slosh_estimator_q31_set_liquid) */
+    slosh_liquid_q31_state liquid_state; /* at the current time */
 } slosh_estimator_q31;
 
 /*
@@ -63,6 +66,12 @@ typedef struct {
  */
 slosh_status slosh_estimator_q31_init(slosh_estimator_q31 *est, const slosh_estimator_q31_config *cfg,
                                       const slosh_excitation_q31 *initial);
+
+/* Chooses the liquid's rotation (slosh_liquid_q31.h, designed by
+ * slosh_qdesign_liquid); init selects SLOSH_LIQUID_CONTAINER. Only before the
+ * first step: SLOSH_E_STATE after it; SLOSH_E_RANGE / SLOSH_E_UNSUPPORTED for
+ * bad constants, with nothing changed. */
+slosh_status slosh_estimator_q31_set_liquid(slosh_estimator_q31 *est, const slosh_liquid_q31 *liquid);
 
 /* Advances one step to the sample `next`. */
 slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_excitation_q31 *next);

@@ -30,6 +30,23 @@ typedef enum {
     SLOSH_HEIGHT_LP = 7
 } slosh_height_formula;
 
+/*
+ * How the liquid turns about the container axis (thesis section 2.3; see
+ * slosh_liquid.h): with the container (theta_l = theta_0, the published
+ * models), dragged by a viscous torque (NL_vd / L_vd), or not at all with
+ * the forced-vortex term added to the height (parabolic superposition,
+ * NL_p / L_p).
+ */
+typedef enum {
+    SLOSH_LIQUID_CONTAINER = 0,
+    SLOSH_LIQUID_VISCOUS = 1,
+    SLOSH_LIQUID_NONE = 2
+} slosh_liquid_rotation;
+
+/* 1 if the total height adds the forced-vortex term R^2 w_z^2 / (4 g):
+ * the LP formula, or any formula with SLOSH_LIQUID_NONE. */
+int slosh_height_adds_vortex(slosh_height_formula formula, slosh_liquid_rotation rotation);
+
 /* SLOSH_OK if the formula is defined for the model kind, else SLOSH_E_UNSUPPORTED. */
 slosh_status slosh_height_check(slosh_model_kind kind, slosh_height_formula formula);
 

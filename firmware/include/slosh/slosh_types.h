@@ -32,6 +32,7 @@ typedef double slosh_real;
 #define slosh_pow pow
 #define slosh_atan2 atan2
 #define slosh_hypot hypot
+#define slosh_expm1 expm1
 #else
 typedef float slosh_real;
 #define SLOSH_R(x) ((float)(x))
@@ -46,6 +47,7 @@ typedef float slosh_real;
 #define slosh_pow powf
 #define slosh_atan2 atan2f
 #define slosh_hypot hypotf
+#define slosh_expm1 expm1f
 #endif
 
 /* Standard gravity [m/s^2]. */

@@ -57,6 +57,15 @@ slosh_status slosh_qdesign_estimator(const slosh_params *p, const slosh_estimato
                                         const slosh_qdesign_bounds *b, slosh_estimator_q31_config *out,
                                         slosh_qdesign_units *units);
 
+/*
+ * The liquid-rotation constants (slosh_liquid_q31.h) of the float model
+ * (slosh_liquid.h) at the estimator's step and units. Errors: SLOSH_E_NULL,
+ * those of slosh_liquid_model_init, SLOSH_E_RANGE when a constant does not fit.
+ */
+slosh_status slosh_qdesign_liquid(const slosh_params *p, const slosh_liquid_config *cfg,
+                                  const slosh_estimator_q31_config *qc, const slosh_qdesign_units *units,
+                                  slosh_liquid_q31 *out);
+
 /* round(v 2^F) with a range check: SLOSH_E_NONFINITE, or SLOSH_E_RANGE beyond +-SLOSH_Q31_RANGE_LIMIT. */
 slosh_status slosh_qdesign_from_real(double v, int frac_bits, int32_t *out);
 
