@@ -28,6 +28,7 @@ add_library(slosh_host_lib STATIC
   lib/plot.cpp
   lib/trace_output.cpp
   lib/validation.cpp
+  lib/calibration.cpp
   lib/tilt_experiments.cpp
   lib/sim_scenario.cpp
   lib/child_process.cpp

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "atomic_file.hpp"
+#include "calibration.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "file_names.hpp"
@@ -23,7 +24,7 @@ const char *const kEstimateHelp =
     "                      [--radius R] [--height H] [--model pmd|pmsd|lmsd|pen]\n"
     "                      [--height-formula pmsd|pen-tan|pen-tan-xy|pen-rad|pen-vert|l|nl|lp]\n"
     "                      [--modes N] [--alpha A --w W] [--rate HZ] [--rest FACTOR] [--fixed-point]\n"
-    "                      [--liquid-rotation container|viscous|none [--spin-up-time T]]\n"
+    "                      [--liquid-rotation container|viscous|none [--spin-up-time T]] [--preset calibrated]\n"
     "\n"
     "Estimates the sloshing height at the container wall over a container motion.\n"
     "  --path P        one of the paper's Table 3 paths with the modified trapezoidal law;\n"
@@ -36,6 +37,8 @@ const char *const kEstimateHelp =
     "                  per window); a regular file of at most 64 MiB, UTF-8 BOM allowed\n"
     "  --model         pmd (default), pmsd (--alpha, default 0.58, --w, default 2), lmsd, pen\n"
     "  --height-formula default pmsd for surface models, pen-tan for pen\n"
+    "  --preset calibrated  the calibrated estimator (host_tools/lib/calibration.cpp, fitted to the\n"
+    "                  measured runs; see README) instead of --model, --modes, --liquid-rotation...\n"
     "  --modes N       1..5 sloshing modes (default 3)\n"
     "  --liquid-rotation how the liquid turns about the container axis: container (default,\n"
     "                  theta_l = theta_0, the published models), viscous (dragged by a viscous\n"
@@ -87,6 +90,8 @@ int cmd_estimate(const std::vector<std::string> &argv)
     const ContainerOptions container(cl);
     const ModelOptions model(cl);
     const LiquidOptions liquid(cl);
+    std::string preset;
+    const CLI::Option *opt_preset = cl.text("preset", preset, "P");
     std::string path_name, motion_file, out, png;
     double duration = 0, rate = 1000.0, rest_factor = 0.5, rim = 0;
     bool fixed_point = false;
@@ -115,10 +120,21 @@ int cmd_estimate(const std::vector<std::string> &argv)
                                   {PathConstant::Tilt, "--path-tilt-deg",
                                    cl.number("path-tilt-deg", tilt_deg, "DEG", false)}};
     cl.parse(argv);
-    const ModelChoice mc = model.choice();
+    ModelChoice mc = model.choice();
+    slosh_liquid_config lc = liquid.choice();
+    if (given(opt_preset)) {
+        if (preset != "calibrated") throw UsageError("--preset: unknown '" + printable(preset) + "' (calibrated)");
+        std::string o = model.first_given();
+        if (o.empty()) o = liquid.first_given();
+        if (!o.empty()) throw UsageError("--preset fixes the model; drop " + o);
+        const ValidationConfig vc = calibrated_validation_config();
+        mc.settings = vc.settings;
+        mc.n_modes = vc.n_modes;
+        lc = vc.settings.liquid;
+    }
     const slosh_params p = container.params(mc.n_modes);
     EstimateSettings s = mc.settings;
-    s.liquid = liquid.choice();
+    s.liquid = lc;
     s.rate_hz = rate;
     if (!std::isfinite(1.0 / s.rate_hz))
         throw UsageError("--rate: too small for a finite step 1/rate, got " + shown_number(rate));
@@ -170,7 +186,7 @@ int cmd_estimate(const std::vector<std::string> &argv)
     }
     s.rest = rest_factor * motion.duration();
     const HeightTrace tr = estimate_motion(motion, p, s);
-    const std::string title = what + ", " + model_name(s.config.model) + " N=" + std::to_string(mc.n_modes) + ", " +
+    const std::string title = what + (given(opt_preset) ? ", calibrated" : "") + ", " + model_name(s.config.model) + " N=" + std::to_string(mc.n_modes) + ", " +
                               height_formula_name(s.config.formula);
     write_trace_outputs(tr, csv, png_file, title);
     txn.commit();
@@ -189,6 +205,9 @@ int cmd_estimate(const std::vector<std::string> &argv)
                 s.rest);
     if (s.liquid.rotation != SLOSH_LIQUID_CONTAINER)
         std::printf("liquid rotation: %s\n", liquid_rotation_name(s.liquid.rotation));
+    if (given(opt_preset))
+        std::printf("preset calibrated: damping x %g, height gain %g, vortex gain %g%s\n", s.damping_scale,
+                    s.height_gain, s.vortex_gain, s.axis_heights ? ", heights at the x/y wall points" : "");
     std::printf("max eta during motion: %s mm at t = %.3f s\n", mm(sum.max_motion).c_str(), t_peak);
     std::printf("max eta at rest:       %s mm\n", mm(sum.max_rest).c_str());
     std::printf("mean eta at rest:      %s mm\n", mm(sum.mean_rest).c_str());

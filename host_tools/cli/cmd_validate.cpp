@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "atomic_file.hpp"
+#include "calibration.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "file_names.hpp"
@@ -20,29 +21,39 @@ namespace slosh {
 const char *const kValidateHelp =
     "usage: slosh validate --data DIR [--model M --height-formula F --modes N --alpha A --w W]\n"
     "                      [--liquid-rotation container|viscous|none [--spin-up-time T]]\n"
-    "                      [--standard] [--json FILE] [--plot-dir DIR] [--markdown]\n"
+    "                      [--damping-scale K --height-gain G --vortex-gain C --axis-heights]\n"
+    "                      [--standard | --preset calibrated] [--json FILE] [--plot-dir DIR]\n"
+    "                      [--worst-plot-dir DIR] [--markdown]\n"
     "\n"
     "Runs the estimator on every experiment folder in DIR (motion.csv, measured.csv,\n"
     "meta.json; layout as tests/data/validation) and prints the paper's accuracy indices\n"
     "per run (eqs. 63-64): eps = peak error during the motion [%], lambda = mean error\n"
     "in the rest phase [T, 1.5T] normalised by the mean measured height during the motion [%].\n"
-    "  --standard     evaluate the paper's configurations: PMD N=1,2,3, PEN-tan, PEN-tan-xy\n"
+    "  --standard     evaluate the paper's configurations: PMD N=1,2,3, PEN-tan, PEN-tan-xy, then the new ones\n"
     "                 (instead of the one given by --model ...)\n"
     "  --liquid-rotation R  how the liquid turns about the container axis (see slosh estimate)\n"
     "  --damping-scale K    every mode's damping ratio times K (default 1)\n"
     "  --height-gain G      the estimated height times G (default 1)\n"
     "  --vortex-gain C      adds C R^2 w_z^2 / (4 g) to the height (default 0)\n"
+    "  --axis-heights       the height at the wall points on the liquid frame's x and y axes (where\n"
+    "                       the cameras see the wall) instead of the largest around it (surface models)\n"
     "  --json FILE    write every index and the summary as JSON\n"
     "  --plot-dir D   one PNG per run: model against measured eta(t), <run>_<config>.png\n"
     "                 (created if missing; other files in D are left alone)\n"
     "The JSON file and all plots are written together, only if every run succeeds: a failed\n"
     "run leaves D and the JSON file as they were.\n"
-    "  --markdown     print the tables as Markdown\n";
+    "  --markdown     print the tables as Markdown\n"
+    "  --preset calibrated  the calibrated estimator (host_tools/lib/calibration.cpp) instead of --model ...\n"
+    "  --worst-plot-dir D   one PNG per configuration: its worst run (largest |eps|), measured against model\n"
+    "With --standard the new models follow the published ones: PMD N=3 with viscous dragging (vd) and\n"
+    "with parabolic superposition (p), and the calibrated estimator; a table of the measured decay at\n"
+    "rest (mode 1) against the model's damping ratio follows the summary.\n";
 
 namespace {
 
 struct Summary {
     double mean_eps = 0, mean_abs_eps = 0, min_eps = 0, max_eps = 0, mean_lambda = 0, mean_abs_lambda = 0;
+    double conservative = 0;  // fraction of runs with eps >= -2 %
 };
 
 Summary summarize_runs(const std::vector<ValidationRun> &runs)
@@ -57,12 +68,14 @@ Summary summarize_runs(const std::vector<ValidationRun> &runs)
         s.mean_abs_lambda += std::fabs(r.idx.lambda);
         s.min_eps = std::min(s.min_eps, r.idx.eps);
         s.max_eps = std::max(s.max_eps, r.idx.eps);
+        s.conservative += r.idx.eps >= -2.0;
     }
     const double n = static_cast<double>(runs.size());
     s.mean_eps /= n;
     s.mean_abs_eps /= n;
     s.mean_lambda /= n;
     s.mean_abs_lambda /= n;
+    s.conservative /= n;
     return s;
 }
 
@@ -101,8 +114,10 @@ int cmd_validate(const std::vector<std::string> &argv)
     const CLI::Option *opt_vg = cl.number("vortex-gain", vortex_gain, "C", false);
     bool axis_heights = false;
     cl.flag("axis-heights", axis_heights);
-    std::string data, json_file, plot_dir;
+    std::string data, json_file, plot_dir, worst_dir, preset;
     bool standard = false, md = false;
+    const CLI::Option *opt_preset = cl.text("preset", preset, "P");
+    cl.text("worst-plot-dir", worst_dir, "DIR");
     cl.required("data", data, "DIR");
     cl.flag("standard", standard);
     cl.text("json", json_file, "FILE");
@@ -117,8 +132,16 @@ int cmd_validate(const std::vector<std::string> &argv)
             {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"}};
         for (const auto &x : cal)
             if (o.empty() && given(x.first)) o = x.second;
+        if (o.empty() && given(opt_preset)) o = "--preset";
         if (!o.empty()) throw UsageError("--standard fixes the models; drop " + o);
         configs = standard_validation_configs();
+        for (const ValidationConfig &c : fidelity_validation_configs()) configs.push_back(c);
+    } else if (given(opt_preset)) {
+        if (preset != "calibrated") throw UsageError("--preset: unknown '" + printable(preset) + "' (calibrated)");
+        std::string o = model.first_given();
+        if (o.empty()) o = liquid.first_given();
+        if (!o.empty()) throw UsageError("--preset fixes the model; drop " + o);
+        configs.push_back(calibrated_validation_config());
     } else {
         const ModelChoice mc = model.choice();
         ValidationConfig c;
@@ -146,6 +169,7 @@ int cmd_validate(const std::vector<std::string> &argv)
     }
     std::ostream *json = json_file.empty() ? nullptr : &txn.stream("--json", json_file);
     if (!plot_dir.empty()) txn.folder("--plot-dir", plot_dir);
+    if (!worst_dir.empty()) txn.folder("--worst-plot-dir", worst_dir);
     std::vector<std::vector<ValidationRun>> results(configs.size());
     for (size_t c = 0; c < configs.size(); ++c)
         for (const auto &d : dirs) {
@@ -153,6 +177,14 @@ int cmd_validate(const std::vector<std::string> &argv)
             if (!plot_dir.empty()) plot_run(txn, plot_dir, r, configs[c].label);
             r.trace = HeightTrace();  // keep memory bounded
             results[c].push_back(std::move(r));
+        }
+    // The worst run (largest |eps|) of each configuration, run again for its plot.
+    if (!worst_dir.empty())
+        for (size_t c = 0; c < configs.size(); ++c) {
+            size_t w = 0;
+            for (size_t r = 0; r < dirs.size(); ++r)
+                if (std::fabs(results[c][r].idx.eps) > std::fabs(results[c][w].idx.eps)) w = r;
+            plot_run(txn, worst_dir, validate_run(dirs[w], configs[c]), configs[c].label + " worst");
         }
 
     int outside = 0;
@@ -189,16 +221,39 @@ int cmd_validate(const std::vector<std::string> &argv)
         std::printf("%s\n", row_end());
     }
     std::printf("\nsummary over %zu runs [%%]:\n", dirs.size());
-    std::printf("%s%-16s%s%9s%s%9s%s%9s%s%9s%s%9s%s%9s%s\n", row_start(), "config", sep, "mean eps", sep, "mean abs eps", sep,
-                "min eps", sep, "max eps", sep, "mean lam", sep, "mean abs lam", row_end());
-    if (md) std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("%s%-16s%s%9s%s%9s%s%9s%s%9s%s%9s%s%9s%s%9s%s\n", row_start(), "config", sep, "mean eps", sep,
+                "mean abs eps", sep, "min eps", sep, "max eps", sep, "mean lam", sep, "mean abs lam", sep, "eps>=-2",
+                row_end());
+    if (md) std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
     std::vector<Summary> sums;
     for (size_t c = 0; c < configs.size(); ++c) {
         const Summary s = summarize_runs(results[c]);
         sums.push_back(s);
-        std::printf("%s%-16s%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s\n", row_start(), configs[c].label.c_str(), sep,
-                    s.mean_eps, sep, s.mean_abs_eps, sep, s.min_eps, sep, s.max_eps, sep, s.mean_lambda, sep,
-                    s.mean_abs_lambda, row_end());
+        std::printf("%s%-16s%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s%9.2f%s%8.0f%%%s\n", row_start(),
+                    configs[c].label.c_str(), sep, s.mean_eps, sep, s.mean_abs_eps, sep, s.min_eps, sep, s.max_eps, sep,
+                    s.mean_lambda, sep, s.mean_abs_lambda, sep, 100.0 * s.conservative, row_end());
+    }
+    // Decay at rest: the measured damping ratio of mode 1 against the model's.
+    std::vector<RestDecay> decay;
+    std::vector<double> zeta_model;
+    if (standard) {
+        const double K = calibrated_constants().damping_scale;
+        std::printf("\ndecay at rest (mode 1, rest phase [T, T + 4 s], windows of one period above 0.5 mm):\n");
+        std::printf("%s%-28s%s%7s%s%10s%s%10s%s%10s%s%10s%s\n", row_start(), "run", sep, "windows", sep, "zeta meas",
+                    sep, "delta meas", sep, "zeta_1 eq17", sep, "calibrated", row_end());
+        if (md) std::printf("|---|---:|---:|---:|---:|---:|\n");
+        for (const ValidationRun &v : results[0]) {
+            slosh_container ct;
+            slosh_container_water(&ct, v.radius, v.height);
+            slosh_params p1;
+            slosh_params_compute(&ct, 1, &p1);
+            const RestDecay d = measured_rest_decay(v, p1.mode[0].omega);
+            decay.push_back(d);
+            zeta_model.push_back(p1.mode[0].zeta);
+            std::printf("%s%-28s%s%7d%s%10.4f%s%10.4f%s%10.4f%s%10.4f%s\n", row_start(), printable(v.name).c_str(), sep,
+                        d.windows, sep, d.zeta_measured, sep, d.log_decrement, sep, p1.mode[0].zeta, sep,
+                        p1.mode[0].zeta * K, row_end());
+        }
     }
     if (json) {
         Json js;
@@ -225,8 +280,21 @@ int cmd_validate(const std::vector<std::string> &argv)
                                        {"min_eps", json_number(s.min_eps, "min_eps")},
                                        {"max_eps", json_number(s.max_eps, "max_eps")},
                                        {"mean_lambda", json_number(s.mean_lambda, "mean_lambda")},
-                                       {"mean_abs_lambda", json_number(s.mean_abs_lambda, "mean_abs_lambda")}}},
+                                       {"mean_abs_lambda", json_number(s.mean_abs_lambda, "mean_abs_lambda")},
+                                       {"conservative_fraction", json_number(s.conservative, "conservative")}}},
                                      {"runs", std::move(runs)}});
+        }
+        if (!decay.empty()) {
+            js["rest_decay"] = Json::array();
+            for (size_t r = 0; r < decay.size(); ++r) {
+                Json d = {{"name", results[0][r].name}, {"windows", decay[r].windows},
+                          {"zeta_model", json_number(zeta_model[r], "zeta_model")}};
+                if (std::isfinite(decay[r].zeta_measured)) {
+                    d["zeta_measured"] = json_number(decay[r].zeta_measured, "zeta_measured");
+                    d["log_decrement"] = json_number(decay[r].log_decrement, "log_decrement");
+                }
+                js["rest_decay"].push_back(d);
+            }
         }
         *json << json_text(js);
     }

@@ -10,7 +10,7 @@ function(slosh_add_host_test name)
     SLOSH_FLOAT_DUMP_PATH="$<TARGET_FILE:float_trace_dump>")
 endfunction()
 
-foreach(t test_integration_accuracy test_paper_paths test_motion_csv test_validation test_tilt_experiments
+foreach(t test_integration_accuracy test_paper_paths test_motion_csv test_validation test_calibration test_tilt_experiments
           test_estimator_q31 test_ctrl_runner test_line_scenario test_multirate)
   slosh_add_host_test(${t})
 endforeach()

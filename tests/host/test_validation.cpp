@@ -103,7 +103,9 @@ TEST(Validation, MatchesCommittedGoldenIndices)
     ASSERT_TRUE(golden.contains("configs"));
     const slosh::Json &configs = golden["configs"];
     const std::vector<ValidationConfig> cfgs = standard_validation_configs();
-    ASSERT_EQ(configs.size(), cfgs.size());
+    // the published configurations come first; the new rows after them are
+    // guarded by test_calibration
+    ASSERT_GE(configs.size(), cfgs.size());
     const std::vector<std::string> runs = list_validation_runs(kData);
     for (size_t c = 0; c < cfgs.size(); ++c) {
         const slosh::Json &gc = configs[c];
