@@ -8,7 +8,8 @@ choices and constants (see host_tools/lib/calibration.hpp for their meaning):
                        structures were tried in an earlier grid and never selected)
   K  damping scale     every zeta_n times K (the rest-phase decay)
   G  height gain       the height map times G (wall run-up against the modal height)
-  C  vortex gain       + C R^2 w_z^2 / (4 g) (the forced vortex of the container's spin)
+  B  spin damping      zeta_n + B |w_z| / omega_n (the container's wall spinning under the
+                       liquid sweeps the waves; the vortex gain C of an earlier grid fitted to 0)
 Objective on a set of runs: mean |eps| + 0.5 mean |lambda| + 5 x (points of the
 conservative fraction below 90 %), i.e. the goal's three figures together.
 Cross-validation: leave one motion family out (LE / RD / TRD x SCARA / tilt),
@@ -36,9 +37,9 @@ def family(name):
 
 
 def run_point(slosh, data, point, tmp):
-    structure, K, G, C = point
+    structure, K, G, B = point
     args = [slosh, "validate", "--data", data, "--json", tmp, "--damping-scale", str(K), "--height-gain", str(G),
-            "--vortex-gain", str(C)] + structure["args"]
+            "--spin-damping", str(B)] + structure["args"]
     r = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
         raise SystemExit(" ".join(args) + ": " + r.stderr)
@@ -66,8 +67,8 @@ def objective(f):
 
 
 def describe(point):
-    s, K, G, C = point
-    return {"structure": s["name"], "damping_scale": K, "height_gain": G, "vortex_gain": C}
+    s, K, G, B = point
+    return {"structure": s["name"], "damping_scale": K, "height_gain": G, "spin_damping": B}
 
 
 def main():
@@ -82,10 +83,10 @@ def main():
         {"name": "pmd3-axes-viscous",
          "args": ["--model", "pmd", "--modes", "3", "--liquid-rotation", "viscous", "--axis-heights"]},
     ]
-    Ks = [1.0] if a.quick else [0.7, 1.0, 2.0]
-    Gs = [1.0, 1.1] if a.quick else [0.9, 0.95, 1.0, 1.05, 1.1, 1.15, 1.2]
-    Cs = [0.0, 1.0]
-    grid = list(itertools.product(structures, Ks, Gs, Cs))
+    Ks = [1.0] if a.quick else [1.0, 2.0]
+    Gs = [1.0, 1.1] if a.quick else [0.95, 1.0, 1.05, 1.1, 1.15]
+    Bs = [0.0, 2.0] if a.quick else [0.0, 1.0, 2.0, 3.0]
+    grid = list(itertools.product(structures, Ks, Gs, Bs))
     fd, tmp = tempfile.mkstemp(suffix=".json")
     os.close(fd)
     try:

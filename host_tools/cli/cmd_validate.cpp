@@ -35,6 +35,7 @@ const char *const kValidateHelp =
     "  --damping-scale K    every mode's damping ratio times K (default 1)\n"
     "  --height-gain G      the estimated height times G (default 1)\n"
     "  --vortex-gain C      adds C R^2 w_z^2 / (4 g) to the height (default 0)\n"
+    "  --spin-damping B     every zeta_n plus B |w_z| / omega_n (the container spinning under the liquid)\n"
     "  --axis-heights       the height at the wall points on the liquid frame's x and y axes (where\n"
     "                       the cameras see the wall) instead of the largest around it (surface models)\n"
     "  --json FILE    write every index and the summary as JSON\n"
@@ -114,6 +115,8 @@ int cmd_validate(const std::vector<std::string> &argv)
     const CLI::Option *opt_vg = cl.number("vortex-gain", vortex_gain, "C", false);
     bool axis_heights = false;
     cl.flag("axis-heights", axis_heights);
+    double spin_damping = 0.0;
+    const CLI::Option *opt_sd = cl.number("spin-damping", spin_damping, "B", false);
     std::string data, json_file, plot_dir, worst_dir, preset;
     bool standard = false, md = false;
     const CLI::Option *opt_preset = cl.text("preset", preset, "P");
@@ -129,7 +132,8 @@ int cmd_validate(const std::vector<std::string> &argv)
         std::string o = model.first_given();
         if (o.empty()) o = liquid.first_given();
         const std::pair<const CLI::Option *, const char *> cal[] = {
-            {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"}};
+            {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"},
+            {opt_sd, "--spin-damping"}};
         for (const auto &x : cal)
             if (o.empty() && given(x.first)) o = x.second;
         if (o.empty() && given(opt_preset)) o = "--preset";
@@ -140,6 +144,11 @@ int cmd_validate(const std::vector<std::string> &argv)
         if (preset != "calibrated") throw UsageError("--preset: unknown '" + printable(preset) + "' (calibrated)");
         std::string o = model.first_given();
         if (o.empty()) o = liquid.first_given();
+        const std::pair<const CLI::Option *, const char *> cal[] = {
+            {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"},
+            {opt_sd, "--spin-damping"}};
+        for (const auto &x : cal)
+            if (o.empty() && given(x.first)) o = x.second;
         if (!o.empty()) throw UsageError("--preset fixes the model; drop " + o);
         configs.push_back(calibrated_validation_config());
     } else {
@@ -152,6 +161,8 @@ int cmd_validate(const std::vector<std::string> &argv)
         c.settings.height_gain = height_gain;
         c.settings.vortex_gain = vortex_gain;
         c.settings.axis_heights = axis_heights;
+        if (spin_damping < 0) throw UsageError("--spin-damping: must be >= 0");
+        c.settings.spin_damping = spin_damping;
         c.n_modes = mc.n_modes;
         c.label = std::string(model_name(mc.settings.config.model)) + " N=" + std::to_string(mc.n_modes) + " " +
                   height_formula_name(mc.settings.config.formula);

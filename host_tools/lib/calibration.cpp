@@ -13,35 +13,36 @@ namespace {
 // The calibrated estimator: fitted by scripts/fit_calibration.py (the grid,
 // the objective and the cross-validation are there; its output is
 // tests/data/calibration_fit.json). Every constant has a physical meaning:
-//   damping_scale K  every mode's damping ratio (paper eq. 17) times K: the
-//                    decay at rest that the measured records show
+//   damping_scale K  every mode's damping ratio (paper eq. 17) times K
 //   height_gain G    the wall height over the modal height map: run-up of the
 //                    wave at the wall that the linear map leaves out
-//   vortex_gain C    C R^2 w_z^2 / (4 g): the share of the container's spin the
-//                    free surface takes up as a forced vortex (C = 1: all of it)
+//   spin_damping B   zeta_n + B |w_z| / omega_n: the container's wall turning
+//                    under a liquid that does not turn with it (t99 = R^2/nu is
+//                    thousands of seconds) sweeps its boundary layer through the
+//                    waves and damps them in proportion to the relative spin
 // Structure (no constant): PMD N = 3 on the liquid's frame with viscous
-// dragging at the thesis' spin-up time t99 = R^2/nu (the liquid hardly turns in
-// a run), its height taken at the wall points on the frame's x and y axes,
-// where the experiments' two cameras see the wall, instead of the largest
-// around the wall. Fit on all 24 runs (objective: mean |eps| + 0.5 mean |lambda|
-// + 5 per point of conservative fraction below 90 %): mean |eps| 11.57 %,
-// mean |lambda| 15.09 %, eps >= -2 % on 22 of 24 runs; held out (leave one
-// family out): 12.71 %, 15.92 %, 20 of 24. This does NOT reach the goal
-// (6 %, 10 %, 90 %): the bias is per motion family (SCARA LE +29...+36 %,
-// SCARA RD -5...-9 %), which no global constant of this kind removes.
+// dragging at the thesis' spin-up time t99 = R^2/nu, its height taken at the
+// wall points on the frame's x and y axes, where the experiments' two cameras
+// see the wall, instead of the largest around the wall. Fit on all 24 runs
+// (objective: mean |eps| + 0.5 mean |lambda| + 5 per point of conservative
+// fraction below 90 %): mean |eps| 7.30 %, mean |lambda| 16.21 %, eps >= -2 %
+// on 22 of 24 runs; held out (leave one family out): 9.70 %, 17.02 %, 20 of
+// 24. Better than the published models on eps (best 9.98 %) and safer (92 %
+// against 88 %), but it does NOT reach the goal (6 %, 10 %): SCARA RD 6.5 s
+// stays 6 % low and lambda is not improved.
 const CalibratedConstants kCalibrated = {
     "pmd3-axes-viscous", SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 3, SLOSH_LIQUID_VISCOUS, true,
-    2.0,  // K: the rest-phase mean height (lambda) wants twice eq. 17's damping; the measured
-          //    decay at rest (slosh validate --standard) scatters around 0.7 x eq. 17
+    2.0,  // K: the rest-phase heights want twice eq. 17's damping (the measured decay at
+          //    rest, slosh validate --standard, scatters around 0.7 x eq. 17)
     1.1,  // G: wall run-up 10 % above the modal map (keeps the RD runs on the safe side)
-    0.0,  // C: no forced vortex (fitted to 0 of the grid's 0 and 1: the liquid does not spin up)
+    2.0,  // B: spin damping (the LE and TRD SCARA runs, whose container turns by 900 and 270 deg)
 };
 
 }  // namespace
 
 const CalibratedConstants &calibrated_constants() { return kCalibrated; }
 
-ValidationConfig calibrated_config(const std::string &structure, double K, double G, double C)
+ValidationConfig calibrated_config(const std::string &structure, double K, double G, double B)
 {
     ValidationConfig c;
     EstimateSettings &s = c.settings;
@@ -58,7 +59,7 @@ ValidationConfig calibrated_config(const std::string &structure, double K, doubl
     }
     s.damping_scale = K;
     s.height_gain = G;
-    s.vortex_gain = C;
+    s.spin_damping = B;
     c.label = "calibrated";
     return c;
 }
@@ -66,7 +67,7 @@ ValidationConfig calibrated_config(const std::string &structure, double K, doubl
 ValidationConfig calibrated_validation_config()
 {
     const CalibratedConstants &k = kCalibrated;
-    return calibrated_config(k.structure, k.damping_scale, k.height_gain, k.vortex_gain);
+    return calibrated_config(k.structure, k.damping_scale, k.height_gain, k.spin_damping);
 }
 
 std::vector<ValidationConfig> fidelity_validation_configs()

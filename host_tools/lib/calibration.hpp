@@ -24,15 +24,15 @@ struct CalibratedConstants {
     bool axis_heights;
     double damping_scale;  // K
     double height_gain;    // G
-    double vortex_gain;    // C
+    double spin_damping;   // B
 };
 
 // The constants of `--preset calibrated`.
 const CalibratedConstants &calibrated_constants();
 
-// The settings (and mode count) of a structure name with constants K, G, C;
+// The settings (and mode count) of a structure name with constants K, G, B;
 // throws std::invalid_argument for an unknown structure.
-ValidationConfig calibrated_config(const std::string &structure, double K, double G, double C);
+ValidationConfig calibrated_config(const std::string &structure, double K, double G, double B);
 
 // --preset calibrated.
 ValidationConfig calibrated_validation_config();

@@ -159,10 +159,11 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
 HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end, double t_end,
                           const slosh_params &params_in, const EstimateSettings &s)
 {
-    const bool neutral = s.damping_scale == 1.0 && s.height_gain == 1.0 && s.vortex_gain == 0.0;
+    const bool neutral = s.damping_scale == 1.0 && s.height_gain == 1.0 && s.vortex_gain == 0.0 && s.spin_damping == 0.0;
     if (neutral) return run_plain(exc, t0, motion_end, t_end, params_in, s);
     if (!(s.damping_scale > 0) || !std::isfinite(s.damping_scale) || !(s.height_gain > 0) ||
-        !std::isfinite(s.height_gain) || !(s.vortex_gain >= 0) || !std::isfinite(s.vortex_gain))
+        !std::isfinite(s.height_gain) || !(s.vortex_gain >= 0) || !std::isfinite(s.vortex_gain) ||
+        !(s.spin_damping >= 0) || !std::isfinite(s.spin_damping))
         throw EstimateError("calibration: damping scale and height gain must be positive, the vortex gain >= 0");
     slosh_params params = params_in;
     for (int n = 0; n < params.n_modes; ++n) params.mode[n].zeta *= s.damping_scale;
@@ -221,6 +222,12 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
         const double t = t0 + static_cast<double>(k) * dt;
         if (k > 0) {
             const slosh_excitation e = exc(t);
+            if (s.spin_damping > 0 && !s.multirate) {
+                // damping of the spin: zeta_n + beta |w_z| / omega_n over this step
+                const double wz = 0.5 * (std::fabs(est.last.w[2]) + std::fabs(e.w[2]));
+                for (int m = 0; m < params.n_modes; ++m)
+                    est.mode[m].zeta = params.mode[m].zeta + s.spin_damping * wz / params.mode[m].omega;
+            }
             st = s.multirate ? slosh_multirate_step(&mr, &e) : slosh_estimator_step(&est, &e);
             if (st != SLOSH_OK) {
                 std::ostringstream os;

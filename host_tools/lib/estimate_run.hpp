@@ -32,6 +32,9 @@ struct EstimateSettings {
     double damping_scale = 1.0;
     double height_gain = 1.0;
     double vortex_gain = 0.0;
+    // Damping of the container's spin under the liquid: zeta_n + spin_damping
+    // |w_z| / omega_n (the wall's boundary layer sweeping the waves), double RK4.
+    double spin_damping = 0.0;
     // The height at the four wall points on the liquid frame's x and y axes
     // instead of the largest around the wall (surface models, double RK4).
     bool axis_heights = false;

@@ -60,7 +60,7 @@ Figures figures(const std::vector<AccuracyIndices> &v)
 ValidationConfig from_fit(const Json &c)
 {
     return calibrated_config(json_string_at(c, "structure"), json_number_at(c, "damping_scale"),
-                             json_number_at(c, "height_gain"), json_number_at(c, "vortex_gain"));
+                             json_number_at(c, "height_gain"), json_number_at(c, "spin_damping"));
 }
 
 }  // namespace
@@ -92,7 +92,7 @@ TEST(Calibration, ConstantsAndCrossValidationAsStated)
     EXPECT_EQ(json_string_at(all["constants"], "structure"), k.structure);
     EXPECT_DOUBLE_EQ(json_number_at(all["constants"], "damping_scale"), k.damping_scale);
     EXPECT_DOUBLE_EQ(json_number_at(all["constants"], "height_gain"), k.height_gain);
-    EXPECT_DOUBLE_EQ(json_number_at(all["constants"], "vortex_gain"), k.vortex_gain);
+    EXPECT_DOUBLE_EQ(json_number_at(all["constants"], "spin_damping"), k.spin_damping);
 
     const std::vector<std::string> runs = list_validation_runs(kData);
     ASSERT_EQ(runs.size(), 24u);
