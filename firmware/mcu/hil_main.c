@@ -15,7 +15,11 @@
  * Other frames: STATUS_REQUEST is answered with a STATUS frame after the tick
  * (counters, slosh_hil_status.h); TEST_STALL (a test hook) sends a last
  * STATUS and stops the loop, so the watchdog restarts the board
- * (hil_board.h). A tick whose work has not ended when the next period began
+ * (hil_board.h). LAW_START (slosh_hil_status.h) plays the built-in law
+ * (scenario_law.h): the first one after boot, at rest, re-initialises the
+ * controller in the law's configuration (the position jumps to the law's
+ * start), and the law starts right before the tick the frame names; one the
+ * board cannot follow counts as a rejected setpoint. A tick whose work has not ended when the next period began
  * counts as a deadline overrun; a period that passed without a tick of its
  * own (after an overrun, or while the core slept and the clock jumped) as a
  * missed period; an overrun of a tick that began late (its interrupt came
@@ -29,6 +33,7 @@
 
 #include "hil_board.h"
 #include "scenario.h"
+#include "scenario_law.h"
 #include "slosh/slosh_hil_status.h"
 
 /* An OUTPUT frame every 10th tick (100 Hz, 10.4 kB/s): the full
@@ -45,6 +50,9 @@ static slosh_tick_ctrl ctrl;
 static slosh_tick_session session;
 static slosh_link_parser parser;
 static slosh_hil_status st;
+static uint32_t law_refused; /* LAW_START frames not followed (reported as rejected setpoints) */
+static int law_config;       /* 1 once the controller runs in the law's configuration */
+static uint32_t law_at;      /* the tick the law starts before (0: none pending) */
 
 void SysTick_Handler(void) { pending_ticks++; }
 
@@ -72,9 +80,29 @@ static void fill_status(void)
     st.skipped = s->skipped;
     st.rx_overrun = hil_rx.dropped + s->overrun;
     st.timeouts = session.link.timeouts;
-    st.rejected_setpoints = session.link.rejected_setpoints;
+    st.rejected_setpoints = session.link.rejected_setpoints + law_refused;
     st.bad_frames = session.link.bad_frames;
     st.stopped = (uint32_t)session.link.stopped;
+}
+
+/* A LAW_START at rest (the last tick's output neither moving nor playing). */
+static void law_start(const slosh_link_frame *f, uint32_t last_flags)
+{
+    uint32_t at = 0;
+    if (slosh_hil_get_law_start(f, &at) != SLOSH_OK || (last_flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0u ||
+        law_at != 0u || (at != 0u && at < st.tick)) {
+        law_refused++;
+        return;
+    }
+    if (!law_config) {
+        if (scenario_law_init(&ctrl) != SLOSH_OK) {
+            law_refused++;
+            (void)scenario_init(&ctrl); /* back to the line's configuration */
+            return;
+        }
+        law_config = 1;
+    }
+    law_at = at;
 }
 
 static void send_status(void)
@@ -101,7 +129,7 @@ int main(void)
     hil_systick_start();
     const uint32_t period = hil_systick_reload() + 1u;
     int armed = 0;
-    uint32_t timeouts_seen = 0;
+    uint32_t timeouts_seen = 0, last_flags = 0;
     for (;;) {
         while (pending_ticks == 0u) __asm volatile("wfi");
         __asm volatile("cpsid i" ::: "memory");
@@ -127,6 +155,8 @@ int main(void)
                     hil_uart_flush(1000000u);
                     for (;;) {
                     } /* no more kicks: the watchdog restarts the board */
+                } else if (f.type == SLOSH_LINK_LAW_START) {
+                    law_start(&f, last_flags);
                 } else if (f.type == SLOSH_LINK_SETPOINT || !have_cmd || cmd.type != SLOSH_LINK_SETPOINT) {
                     cmd = f; /* the newest command, a setpoint before plain ticks */
                     have_cmd = 1;
@@ -134,6 +164,10 @@ int main(void)
             }
         }
         if (have_cmd) armed = 1;
+        if (law_at != 0u && st.tick >= law_at) { /* st.tick: the number of the tick about to run */
+            if (st.tick != law_at || scenario_law_play(&ctrl) != SLOSH_OK) law_refused++;
+            law_at = 0;
+        }
         slosh_tick_output o;
         if (armed) (void)slosh_tick_session_step(&session, have_cmd ? &cmd : 0, &o);
         else (void)slosh_tick_step(&ctrl, 0, &o);
@@ -141,6 +175,7 @@ int main(void)
             timeouts_seen = session.link.timeouts;
             parser.have_seq = 0; /* hear a restarted host */
         }
+        last_flags = o.flags;
         slosh_link_frame reply;
         slosh_tick_put_output(&o, st.tick++, &reply);
         if (st.tick % HIL_OUTPUT_EVERY == 0u) send_frame(&reply);

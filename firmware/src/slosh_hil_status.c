@@ -68,6 +68,22 @@ slosh_status slosh_hil_get_request(const slosh_link_frame *f, uint32_t *token)
     return SLOSH_OK;
 }
 
+void slosh_hil_put_law_start(uint32_t start_tick, slosh_link_frame *f)
+{
+    if (f == NULL) return;
+    f->type = SLOSH_LINK_LAW_START;
+    f->len = (uint8_t)SLOSH_LINK_LAW_START_SIZE;
+    slosh_link_put_u32(f->payload, start_tick);
+}
+
+slosh_status slosh_hil_get_law_start(const slosh_link_frame *f, uint32_t *start_tick)
+{
+    if (f == NULL || start_tick == NULL) return SLOSH_E_NULL;
+    if (f->type != SLOSH_LINK_LAW_START || f->len != SLOSH_LINK_LAW_START_SIZE) return SLOSH_E_RANGE;
+    *start_tick = slosh_link_get_u32(f->payload);
+    return SLOSH_OK;
+}
+
 uint32_t slosh_hil_frames_bad(const slosh_hil_status *s)
 {
     return s->bad_crc + s->oversized + s->bad_type + s->truncated + s->repeated + s->out_of_order;

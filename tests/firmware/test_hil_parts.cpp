@@ -171,7 +171,7 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     f.len = 3;
     EXPECT_EQ(slosh_hil_get_request(&f, &token), SLOSH_E_RANGE);
     // The new types pass the parser; one beyond them is refused.
-    for (uint8_t t : {SLOSH_LINK_STATUS_REQUEST, SLOSH_LINK_STATUS, SLOSH_LINK_TEST_STALL}) {
+    for (uint8_t t : {SLOSH_LINK_STATUS_REQUEST, SLOSH_LINK_STATUS, SLOSH_LINK_TEST_STALL, SLOSH_LINK_LAW_START}) {
         slosh_link_frame k;
         std::memset(&k, 0, sizeof k);
         k.type = t;
@@ -179,6 +179,6 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     }
     slosh_link_frame k;
     std::memset(&k, 0, sizeof k);
-    k.type = SLOSH_LINK_TEST_STALL + 1;
+    k.type = SLOSH_LINK_LAW_START + 1;
     EXPECT_EQ(slosh_link_encode(&k, bytes, sizeof bytes), 0u);
 }

@@ -78,6 +78,17 @@ uint32_t slosh_hil_status_protocol(const slosh_link_frame *f);
 void slosh_hil_put_request(uint32_t token, slosh_link_frame *f);
 slosh_status slosh_hil_get_request(const slosh_link_frame *f, uint32_t *token);
 
+/* LAW_START (host -> board, type 7): payload 4 bytes, the board tick (u32)
+ * before which the HIL image starts its built-in law (scenario_law.h), so the
+ * law's first output is that tick's. The first LAW_START after boot, at rest,
+ * re-initialises the board in the law's configuration; a start tick of 0
+ * only does that. A LAW_START the board cannot follow (not at rest, a start
+ * tick already passed, a law the controller refuses) counts as a rejected
+ * setpoint (rejected_setpoints). */
+void slosh_hil_put_law_start(uint32_t start_tick, slosh_link_frame *f);
+/* SLOSH_E_NULL, or SLOSH_E_RANGE for another type or length. */
+slosh_status slosh_hil_get_law_start(const slosh_link_frame *f, uint32_t *start_tick);
+
 /* Frames the board's parser refused: bad_crc + oversized + bad_type + truncated + repeated + out_of_order. */
 uint32_t slosh_hil_frames_bad(const slosh_hil_status *s);
 

@@ -38,7 +38,8 @@ typedef enum {
     SLOSH_LINK_OUTPUT = 3,   /* controller -> host: the tick's output */
     SLOSH_LINK_STATUS_REQUEST = 4, /* host -> controller: report the counters (4-byte token, slosh_hil_status.h) */
     SLOSH_LINK_STATUS = 5,         /* controller -> host: the counters, the token echoed (slosh_hil_status.h) */
-    SLOSH_LINK_TEST_STALL = 6      /* host -> controller, test hook of the HIL image: stop the loop (the watchdog restarts the board) */
+    SLOSH_LINK_TEST_STALL = 6,     /* host -> controller, test hook of the HIL image: stop the loop (the watchdog restarts the board) */
+    SLOSH_LINK_LAW_START = 7       /* host -> controller, HIL image: its built-in law, started before a given tick (u32, SLOSH_LINK_LAW_START_SIZE) */
 } slosh_link_type;
 
 typedef struct {
@@ -96,6 +97,7 @@ size_t slosh_link_encode(const slosh_link_frame *f, uint8_t *out, size_t capacit
 /* Payload sizes (the codecs: slosh_link_codec.h, slosh_link_codec_q31.h). */
 #define SLOSH_LINK_SETPOINT_SIZE 65u
 #define SLOSH_LINK_OUTPUT_SIZE 96u
+#define SLOSH_LINK_LAW_START_SIZE 4u
 
 #ifdef __cplusplus
 }
