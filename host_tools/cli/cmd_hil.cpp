@@ -22,7 +22,9 @@
 #include "json.hpp"
 #include "lcm_relay.hpp"
 #include "line_scenario.hpp"
+#include "motion_csv.hpp"
 #include "pil_bridge.hpp"
+#include "planner_builtin.hpp"
 #include "sim_scenario.hpp"
 #include "target_link.hpp"
 #include "temp_dir.hpp"
@@ -30,8 +32,8 @@
 namespace slosh {
 
 const char *const kHilHelp =
-    "usage: slosh hil (--port DEV [--baud B] | --qemu [--qemu-shift N]) [--build float|fixed] [--scenario line|planar]\n"
-    "                 [--ticks N] [--fault NAME[,NAME...]] [--elf IMAGE] --out-dir DIR\n"
+    "usage: slosh hil (--port DEV [--baud B] | --qemu [--qemu-shift N]) [--build float|fixed] [--scenario line|planar|law]\n"
+    "                 [--ticks N] [--fault NAME[,NAME...]] [--plan-tolerance M] [--elf IMAGE] --out-dir DIR\n"
     "\n"
     "Hardware in the loop: the HIL image (firmware/mcu/hil_main.c: the controller tick on the\n"
     "board's own 1 kHz SysTick, the framed link over UART0, a watchdog) talks to slosh-hil-bridge\n"
@@ -44,7 +46,15 @@ const char *const kHilHelp =
     "clock (align=on, sleep=on), so a tick overruns only when its own instructions do not fit the\n"
     "millisecond. The bridge first asks the board for its status: silence or another HIL protocol\n"
     "version is refused (exit 2). Scenarios: line (the built-in 0.5 m line with a 180 deg turn, back and\n"
-    "forth) and planar (a 0.25 m square), repeated to fill --ticks (default 60000) board ticks.\n"
+    "forth) and planar (a 0.25 m square), repeated to fill --ticks (default 60000) board ticks, and law\n"
+    "(the image's built-in planned law, firmware/generated/slosh_builtin_law_*.c, planned afresh as\n"
+    "`slosh pil --scenario law` does: the bridge sends LAW_START before the simulation steps, and the\n"
+    "board re-initialises in the law's configuration; the simulator starts the arm at the law's start\n"
+    "pose, a tick-0 setpoint turns tilt compensation off, and the bridge has the law started at plant\n"
+    "tick 100 or just after. The verdict adds the played law against the plan: every OUTPUT sample\n"
+    "(every 10th board tick) from the law's start, rotation centre and gamma within --plan-tolerance\n"
+    "(m, rad; default 1e-6) of the plan's row, the law flag on the plan's ticks, the board at rest\n"
+    "at the end. No --fault with law).\n"
     "--fault injects, one after another from tick 700: corrupt, drop, duplicate, reorder, delay,\n"
     "freeze, cut, host-restart, board-reset (each with its expected response: see the README).\n"
     "Writes DIR/summary.json (ticks, deadline_overruns, missed_periods, frames_bad, timeouts, stopped_within_limits,\n"
@@ -90,6 +100,25 @@ int free_port()
     return ntohs(a.sin_port);
 }
 
+// Plant tick at or after which the bridge has the board start its law.
+constexpr long kHilLawTick = 100;
+
+// The built-in law as a run (law.csv written to `law_path`, the law's
+// configuration and start pose, tilt compensation off at tick 0), resting
+// until the board has run `ticks` ticks.
+SimScenario hil_law_scenario(const std::string &law_path, long ticks)
+{
+    const planner::BuiltinLaw plan = planner::builtin_law();
+    write_file_atomic(law_path, plan.law_csv);
+    SimScenario s = law_sim_scenario(law_path, plan.spec.container);
+    const long law_ticks = static_cast<long>(parse_numeric_csv(plan.law_csv, "the built-in law").rows.size());
+    s.batch = 10;
+    s.rest_seconds = std::max(1.0, static_cast<double>(ticks - kHilLawTick - law_ticks) * 1e-3 + 0.2);
+    s.max_seconds = static_cast<double>(ticks) * 1e-3 + 30;
+    s.answer_timeout = 2.0;
+    return s;
+}
+
 // The board's built-in configuration, its setpoints repeated over `ticks`.
 SimScenario hil_scenario(const std::string &name, long ticks)
 {
@@ -130,6 +159,7 @@ int cmd_hil(const std::vector<std::string> &argv)
 {
     CommandLine cl(kHilHelp);
     std::string port, build = "float", scenario = "line", faults, out_dir, elf;
+    double plan_tol = 1e-6;
     int baud = 921600;
     int ticks = 60000;
     bool qemu = false;
@@ -143,11 +173,15 @@ int cmd_hil(const std::vector<std::string> &argv)
     cl.integer("ticks", ticks, 1000, 100000000, "N");
     cl.text("fault", faults, "NAME[,NAME...]");
     cl.text("elf", elf, "IMAGE");
+    const CLI::Option *o_ptol = cl.number("plan-tolerance", plan_tol, "M", true);
     cl.required("out-dir", out_dir, "DIR");
     cl.parse(argv);
     if (qemu == !port.empty()) throw UsageError("give exactly one of --port DEV and --qemu");
     if (build != "float" && build != "fixed") throw UsageError("--build must be float or fixed");
-    if (scenario != "line" && scenario != "planar") throw UsageError("--scenario must be line or planar");
+    if (scenario != "line" && scenario != "planar" && scenario != "law") throw UsageError("--scenario must be line, planar or law");
+    const bool law = scenario == "law";
+    if (law && !faults.empty()) throw UsageError("--fault goes with --scenario line or planar");
+    if (given(o_ptol) && !law) throw UsageError("--plan-tolerance goes with --scenario law");
     if (serial_speed(baud) == 0) throw UsageError("--baud " + std::to_string(baud) + " is not a serial rate (9600 ... 4000000, e.g. 115200, 921600)");
     std::vector<std::string> fault_list;
     bool outage = false;
@@ -176,10 +210,10 @@ int cmd_hil(const std::vector<std::string> &argv)
         throw UsageError("--ticks: " + std::to_string(fault_list.size()) + " faults need at least " +
                          std::to_string(fault_list.size() * 2500 + 3000) + " ticks");
 
-    const SimScenario s = hil_scenario(scenario, ticks);
     OutputTransaction txn;
     txn.folder("--out-dir", out_dir);
     TempDir dir("slosh_hil_");
+    const SimScenario s = law ? hil_law_scenario(dir.file("law.csv"), ticks) : hil_scenario(scenario, ticks);
     const std::string scen = dir.file("scenario.json"), sim_report = dir.file("sim.json"), bridge_report = dir.file("bridge.json"),
                       log = dir.file("run.lcmlog");
     write_file_atomic(scen, json_text(sim_scenario_json(s)));
@@ -204,6 +238,11 @@ int cmd_hil(const std::vector<std::string> &argv)
     std::vector<std::string> bargs = {bridge_exe, "--url", relay.url(), "--port", link, "--baud", std::to_string(baud), "--build", build,
                                       "--ticks", std::to_string(ticks), "--report", bridge_report};
     if (!fault_list.empty()) bargs.insert(bargs.end(), {"--faults", faults});
+    if (law) {
+        char tol[32];
+        std::snprintf(tol, sizeof tol, "%.17g", plan_tol);
+        bargs.insert(bargs.end(), {"--law-scenario", scen, "--law-tick", std::to_string(kHilLawTick), "--plan-tolerance", tol});
+    }
     ChildProcess bridge(bargs, dir.file("bridge.log"));
     ChildProcess sim({sim_exe, "--url", relay.url(), "--scenario", scen, "--report", sim_report, "--log", log}, dir.file("sim.log"));
     const double budget = 90.0 + 3.0 * static_cast<double>(ticks) * 1e-3;
@@ -241,6 +280,10 @@ int cmd_hil(const std::vector<std::string> &argv)
     } else if (sim_code != 0) {
         why.push_back("the simulator exited with " + std::to_string(sim_code) + ": " + sim.log_tail(2));
     }
+    if (law) {
+        const Json &pl = br.at("law");
+        if (!pl.at("ok").get<bool>()) why.push_back("the played law against the plan: " + json_text(pl));
+    }
     const bool ok = why.empty();
     Json summary{{"ticks", board_ticks},
                  {"deadline_overruns", br.at("deadline_overruns")},
@@ -264,6 +307,7 @@ int cmd_hil(const std::vector<std::string> &argv)
                  {"sim_exit", sim_code},
                  {"ok", ok},
                  {"problems", why}};
+    if (law) summary["law"] = br.at("law");
     txn.stream("--out-dir", out_dir + "/summary.json") << json_text(summary);
     for (const auto &[from, name] : {std::pair<std::string, std::string>{log, "run.lcmlog"}, {scen, "scenario.json"},
                                      {bridge_report, "bridge.json"}, {sim_report, "sim.json"}}) {
@@ -287,6 +331,14 @@ int cmd_hil(const std::vector<std::string> &argv)
                 br.at("deadline_overruns").get<long>(), br.at("missed_periods").get<long>(), br.at("worst_tick_us").get<double>(), 1e3 * rt.at("median").get<double>(),
                 1e3 * rt.at("p99").get<double>(), 1e3 * rt.at("max").get<double>(), br.at("frames_good").get<long>(),
                 br.at("frames_bad").get<long>(), br.at("timeouts").get<long>(), within ? "yes" : "no", ok ? "ok" : "FAILED");
+    if (law) {
+        const Json &pl = br.at("law");
+        std::printf("\nlaw started before board tick %ld: %ld OUTPUT samples against the plan, max |position - plan| %.3g m "
+                    "(tolerance %.3g), max |gamma - plan| %.3g rad; %ld samples with the law flag (plan %ld)\n",
+                    pl.at("start_tick").get<long>(), pl.at("samples").get<long>(), pl.at("max_position_error").get<double>(),
+                    plan_tol, pl.at("max_gamma_error").get<double>(), pl.at("law_flag_samples").get<long>(),
+                    pl.at("plan_flag_samples").get<long>());
+    }
     if (!br.at("fault_trials").empty()) {
         std::printf("\n| fault | trials | with the expected stop, resume and boot |\n|---|---:|---:|\n");
         for (const Json &t : br.at("fault_trials"))

@@ -116,6 +116,13 @@ SimScenario law_sim_scenario(const std::string &plan_dir)
     double off[2];
     read_vec(pr, "tray_offset", pn, off, 2);
     if (off[0] != 0 || off[1] != 0) throw InputError(pn + ": the simulation plays plans with the container at the tray origin");
+    slosh_container c;
+    slosh_container_water(&c, number(pr, "radius", pn), number(pr, "fill_height", pn));
+    return law_sim_scenario(law_path, c);
+}
+
+SimScenario law_sim_scenario(const std::string &law_path, const slosh_container &c)
+{
     const LawTable t = law_table_from_csv(law_path);
     const std::vector<slosh_law_knot> knots = law_knots(t);
     const slosh_law law = law_view(t, knots);
@@ -124,8 +131,6 @@ SimScenario law_sim_scenario(const std::string &plan_dir)
     SimScenario s;
     s.name = "law";
     s.law = law_path;
-    slosh_container c;
-    slosh_container_water(&c, number(pr, "radius", pn), number(pr, "fill_height", pn));
     s.ctrl = law_ctrl_config(t, c);  // the configuration the MCU images' built-in law plays under, too
     // Tick 0: tilt compensation off at rest (the planner plans upright
     // containers); the law starts on tick 1 (the controller node's --law-tick).

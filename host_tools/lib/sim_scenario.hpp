@@ -48,6 +48,10 @@ SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool piv
 // with a tray offset is refused (InputError), as is a law that does not fit.
 SimScenario law_sim_scenario(const std::string &plan_dir);
 
+// The same for a law.csv and the one container it was planned for (at the
+// tray origin), e.g. the MCU images' built-in law.
+SimScenario law_sim_scenario(const std::string &law_path, const slosh_container &c);
+
 // Where the arm reaches a 0.5 x 0.5 x 0.3 m box with the tray level at any
 // rotation about the vertical (robot base frame) [m].
 constexpr double kSimWorkspaceCentre[3] = {0.925, 0.0, 0.70};

@@ -38,11 +38,24 @@
 // controller) and drives the board alone until --ticks board ticks passed.
 // At the end it writes --report (JSON): counters, faults and their checks,
 // latency, tick rate, limit checks.
+//
+// --law-scenario FILE (a scenario.json of the built-in law, slosh hil
+// --scenario law): the board plays its built-in law. The configuration the
+// simulator must announce is the law's (law_ctrl_config of FILE's law.csv and
+// container), as are the fixed-point scales. Right after the status probe a
+// LAW_START with tick 0 re-initialises the board in it (slosh_hil_status.h);
+// at the first OUTPUT at or after plant tick --law-tick, with the board at
+// rest, a LAW_START names a board tick 30 ticks ahead, before which the law
+// starts. Every OUTPUT from there is compared with the plan's row (the
+// law's output of its start tick is law time dt, row 1; after the last row
+// the plan rests there): rotation centre (the base centre: d = 0) and gamma
+// within --plan-tolerance, the law flag on the plan's ticks.
 #include <lcm/lcm.h>
 #include <poll.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -57,7 +70,10 @@
 
 #include "atomic_file.hpp"
 #include "json.hpp"
+#include "law_source.hpp"
+#include "law_table.hpp"
 #include "line_scenario.hpp"
+#include "motion_csv.hpp"
 #include "msg_check.h"
 #include "node_common.h"
 #include "slosh/slosh_hil_status.h"
@@ -65,6 +81,7 @@
 #include "slosh/slosh_link_codec.h"
 #include "slosh/slosh_link_codec_q31.h"
 #include "slosh/slosh_qdesign.h"
+#include "sim_scenario.hpp"
 #include "target_link.hpp"
 
 using namespace slosh;
@@ -77,6 +94,7 @@ constexpr double kDt = 1e-3;
 constexpr int kStreamEvents = 5;
 constexpr double kDelayHold = 0.6;                   // s the delay fault holds every frame
 constexpr std::chrono::milliseconds kOutage{700};   // freeze, cut, host-restart
+constexpr long kLawLead = 30;                        // board ticks between a LAW_START and the law's start
 
 struct Sample {
     long tick = 0;  // board tick (this boot)
@@ -88,7 +106,18 @@ struct Options {
     long baud = 921600, ticks = 60000, fault_start = 700;
     std::vector<std::string> faults;
     double start_timeout = 30;
+    std::string law_scenario;  // empty: the line's configuration
+    long law_tick = 100;
+    double plan_tol = 1e-6;
 };
+
+std::string read_text(const std::string &path)
+{
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw InputError("cannot read " + path);
+    std::string t((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return t;
+}
 
 struct FaultEvent {
     std::string name;
@@ -144,6 +173,22 @@ public:
         cfg_ = line_scenario_config();
         fixed_ = o.build == "fixed";
         if (fixed_) cfg_q31_ = line_scenario_config_q31();
+        if (!o.law_scenario.empty()) {
+            law_ = true;
+            const SimScenario ls = sim_scenario_from_json(parse_json(read_text(o.law_scenario), o.law_scenario), o.law_scenario);
+            const LawTable t = law_table_from_csv(ls.law);
+            cfg_ = law_ctrl_config(t, ls.ctrl.container);
+            if (fixed_) cfg_q31_ = design_law_q31(t, cfg_)->cfg;
+            const CsvTable plan = parse_numeric_csv(read_text(ls.law), ls.law);
+            const char *names[4] = {"x", "y", "z", "theta"};
+            int c[4];
+            for (int i = 0; i < 4; ++i)
+                if ((c[i] = plan.column(names[i])) < 0) throw InputError(ls.law + ": no column " + names[i]);
+            for (const std::vector<double> &r : plan.rows)
+                plan_.push_back({r[static_cast<size_t>(c[0])], r[static_cast<size_t>(c[1])], r[static_cast<size_t>(c[2])],
+                                 r[static_cast<size_t>(c[3])]});
+            if (plan_.size() < 2) throw InputError(ls.law + ": fewer than two rows");
+        }
         auto c = std::make_unique<slosh_ctrl>();
         if (slosh_ctrl_init(c.get(), &cfg_) != SLOSH_OK) throw std::runtime_error("the built-in configuration is refused");
         centre_d_ = c->centre_height;
@@ -171,6 +216,14 @@ public:
         link_ = open_link(opt_.start_timeout);
         slosh_link_parser_init(&rx_);
         probe_board(opt_.start_timeout);
+        if (law_) {  // the board in the law's configuration, before the simulation steps
+            slosh_link_frame f;
+            slosh_hil_put_law_start(0, &f);
+            f.seq = seq_++;
+            std::vector<uint8_t> out;
+            put(f, out);
+            link_->write_all(out.data(), out.size(), 1.0);
+        }
         lcm_ = slosh_node_lcm_create(opt_.url.c_str(), why_, sizeof why_);
         if (!lcm_) {
             std::fprintf(stderr, "slosh-hil-bridge: %s\n", why_);
@@ -214,8 +267,14 @@ private:
     Options opt_;
     slosh_ctrl_config cfg_{};
     slosh_ctrl_q31_config cfg_q31_{};
-    bool fixed_ = false;
+    bool fixed_ = false, law_ = false;
     double centre_d_ = 0;
+    // The law: the plan's rows (x, y, z, theta), the board tick it starts before (-1: not yet asked).
+    std::vector<std::array<double, 4>> plan_;
+    long law_start_ = -1;
+    uint32_t law_boot_ = 0;
+    long law_samples_ = 0, law_flag_samples_ = 0, plan_flag_samples_ = 0;
+    double law_pos_err_ = 0, law_gamma_err_ = 0;
     lcm_t *lcm_ = nullptr;
     slosh_ctrl_config_t_subscription_t *sub_config_ = nullptr;
     slosh_setpoint_t_subscription_t *sub_setpoint_ = nullptr;
@@ -341,9 +400,22 @@ private:
             return;
         }
         // The board carries its configuration built in: the simulator's must be it.
-        const bool same = std::fabs(m->dt - b->cfg_.dt) < 1e-12 &&
-                          std::fabs(m->container.radius - b->cfg_.container.radius) < 1e-12 &&
-                          std::fabs(m->initial_position[0] - b->cfg_.initial_position[0]) < 1e-12;
+        bool same = std::fabs(m->dt - b->cfg_.dt) < 1e-12 &&
+                    std::fabs(m->container.radius - b->cfg_.container.radius) < 1e-12 &&
+                    std::fabs(m->initial_position[0] - b->cfg_.initial_position[0]) < 1e-12;
+        if (b->law_) {  // the law's: every member the law's configuration sets
+            const slosh_ctrl_config &c = b->cfg_;
+            auto near = [](double x, double y) { return std::fabs(x - y) <= 1e-12 * std::max(1.0, std::fabs(y)); };
+            same = same && near(m->container.fill_height, c.container.fill_height) && near(m->gamma_max, c.gamma_max) &&
+                   near(m->initial_gamma, c.initial_gamma) && near(m->centre_height, c.centre_height) &&
+                   m->centre_at_pendulum == c.centre_at_pendulum && m->zero_mode_periods == c.zero_mode_periods &&
+                   m->lin_order == c.lin_order && near(m->lin.vel, c.lin.vel) && near(m->lin.acc, c.lin.acc) &&
+                   near(m->lin.jerk, c.lin.jerk) && near(m->rot.vel, c.rot.vel) && near(m->rot.acc, c.rot.acc) &&
+                   near(m->rot.jerk, c.rot.jerk);
+            for (int i = 0; i < 3; ++i)
+                same = same && near(m->initial_position[i], c.initial_position[i]) && near(m->workspace_min[i], c.workspace_min[i]) &&
+                       near(m->workspace_max[i], c.workspace_max[i]);
+        }
         b->run_id_ = m->run_id;
         b->publish_status(same ? SLOSH_NODE_READY : SLOSH_NODE_FAILED);
         if (!same) b->failure_ = "the simulator's configuration is not the board's built-in one";
@@ -638,6 +710,7 @@ private:
         if (boot_ == 0 && totals_.last_by_boot.size() == 1) boot_ = totals_.last_by_boot.begin()->first;
         last_tick_ = s.tick;
         check(s);
+        if (law_) law_sample(s, now);
         moving_ = (s.o.flags & SLOSH_CTRL_MOVING) != 0;
         if (resume_wait_ && !moving_) {
             ++stops_at_rest_;
@@ -650,6 +723,37 @@ private:
             if (b0_ < 0) b0_ = board_ticks();
             samples_[board_ticks() - b0_] = s;
         }
+    }
+
+    // The law: asked for once the simulation is past --law-tick with the
+    // board at rest; its played samples against the plan.
+    void law_sample(const Sample &s, double now)
+    {
+        if (law_start_ < 0) {
+            if (!stepping_ || detached_ || b0_ < 0 || board_ticks() - b0_ < opt_.law_tick || !have_sp_ || sp_pending_ ||
+                (s.o.flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0)
+                return;
+            law_start_ = s.tick + kLawLead;
+            law_boot_ = boot_;
+            slosh_link_frame f;
+            slosh_hil_put_law_start(static_cast<uint32_t>(law_start_), &f);
+            f.seq = seq_++;
+            std::vector<uint8_t> out;
+            put(f, out);
+            send_bytes(out, now);
+            std::fprintf(stderr, "slosh-hil-bridge: law asked to start before board tick %ld\n", law_start_);
+            return;
+        }
+        if (boot_ != law_boot_ || s.tick < law_start_) return;
+        const size_t row = std::min(static_cast<size_t>(s.tick - law_start_ + 1), plan_.size() - 1);
+        const std::array<double, 4> &r = plan_[row];
+        ++law_samples_;
+        for (int i = 0; i < 3; ++i) law_pos_err_ = std::max(law_pos_err_, std::fabs(s.o.position[i] - r[static_cast<size_t>(i)]));
+        const double gamma = 2 * std::atan2(s.o.quat[3], s.o.quat[0]);
+        law_gamma_err_ = std::max(law_gamma_err_, std::fabs(std::remainder(gamma - r[3], 2 * M_PI)));
+        law_flag_samples_ += (s.o.flags & SLOSH_CTRL_LAW) != 0;
+        // The plan's ticks: law time dt .. (rows - 1) dt, i.e. start .. start + rows - 2.
+        plan_flag_samples_ += s.tick - law_start_ + 2 <= static_cast<long>(plan_.size());
     }
 
     // Finite outputs; the rotation centre (d above the base centre along the
@@ -881,6 +985,19 @@ private:
                {"final_moving", moving_},
                {"sim_finished", sim_finished_},
                {"failure", failure_}};
+        if (law_) {
+            const bool ok = law_start_ >= 0 && law_samples_ > 0 && law_flag_samples_ == plan_flag_samples_ &&
+                            law_pos_err_ <= opt_.plan_tol && law_gamma_err_ <= opt_.plan_tol && !moving_;
+            j["law"] = Json{{"start_tick", law_start_},
+                            {"samples", law_samples_},
+                            {"law_flag_samples", law_flag_samples_},
+                            {"plan_flag_samples", plan_flag_samples_},
+                            {"plan_rows", static_cast<long>(plan_.size())},
+                            {"max_position_error", json_number(law_pos_err_, "max_position_error")},
+                            {"max_gamma_error", json_number(law_gamma_err_, "max_gamma_error")},
+                            {"tolerance", opt_.plan_tol},
+                            {"ok", ok}};
+        }
         write_file_atomic(opt_.report, json_text(j));
     }
 };
@@ -890,6 +1007,7 @@ void usage(FILE *f)
     std::fprintf(f,
                  "usage: slosh-hil-bridge --url tcpq://127.0.0.1:PORT --port DEV|tcp:PORT [--baud B] [--build float|fixed]\n"
                  "                        [--ticks N] [--faults a,b,...] [--fault-start TICK] [--report FILE] [--start-timeout-s S]\n"
+                 "                        [--law-scenario FILE [--law-tick TICK] [--plan-tolerance M]]\n"
                  "Plays the controller towards slosh-arm-sim with a HIL board on the link (see the source's header).\n");
 }
 
@@ -918,6 +1036,9 @@ int main(int argc, char **argv)
             else if (a == "--fault-start") o.fault_start = std::stol(v);
             else if (a == "--report") o.report = v;
             else if (a == "--start-timeout-s") o.start_timeout = std::stod(v);
+            else if (a == "--law-scenario") o.law_scenario = v;
+            else if (a == "--law-tick") o.law_tick = std::stol(v);
+            else if (a == "--plan-tolerance") o.plan_tol = std::stod(v);
             else if (a == "--faults") {
                 size_t s = 0;
                 while (s <= v.size()) {
