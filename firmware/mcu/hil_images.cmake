@@ -55,13 +55,26 @@ if(slosh_have_qemu AND SLOSH_HOST_TOOL)
       set_tests_properties(hil_${build}_${fault} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
     endforeach()
   endforeach()
+  # The built-in planned law on both images (LAW_START): the verdict adds every OUTPUT sample of
+  # the played law against the plan (rotation centre and gamma within 1e-6 m, rad).
+  foreach(build float fixed)
+    set(elf $<TARGET_FILE:slosh_hil>)
+    if(build STREQUAL "fixed")
+      set(elf $<TARGET_FILE:slosh_hil_q31>)
+    endif()
+    add_test(NAME hil_${build}_law
+      COMMAND ${hil_run} --build ${build} --elf ${elf} --ticks 4000 --scenario law
+              --out-dir ${CMAKE_BINARY_DIR}/hil_runs/${build}_law)
+    set_tests_properties(hil_${build}_law PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  endforeach()
   add_test(NAME hil_float_60000_ticks_every_fault
     COMMAND ${hil_run} --build float --elf $<TARGET_FILE:slosh_hil> --ticks 60000
             --fault corrupt,drop,duplicate,reorder,delay,freeze,cut,host-restart,board-reset
             --out-dir ${CMAKE_BINARY_DIR}/hil_runs/float_60000)
   set_tests_properties(hil_float_60000_ticks_every_fault PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   foreach(bad "--port;/nonexistent/tty" "--port;/dev/null" "--qemu;--baud;12345" "--qemu;--fault;melt" "--qemu;--fault;cut,"
-              "--qemu;--port;/dev/null")
+              "--qemu;--port;/dev/null"
+              "--qemu;--scenario;law;--fault;cut" "--qemu;--plan-tolerance;1e-6")
     string(MAKE_C_IDENTIFIER "${bad}" id)
     add_test(NAME hil_bad_input${id}
       COMMAND sh -c "\"$0\" hil \"$@\" --out-dir ${CMAKE_BINARY_DIR}/hil_runs/bad; test $? -eq 2" ${SLOSH_HOST_TOOL} ${bad})

@@ -170,6 +170,25 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     EXPECT_EQ(token, 0xDEADBEEFu);
     f.len = 3;
     EXPECT_EQ(slosh_hil_get_request(&f, &token), SLOSH_E_RANGE);
+    // LAW_START: the start tick round-trips through the frame and the wire; another length or type is refused.
+    slosh_hil_put_law_start(0x01020304u, &f);
+    EXPECT_EQ(f.type, SLOSH_LINK_LAW_START);
+    f.seq = 7;
+    const size_t nl = slosh_link_encode(&f, bytes, sizeof bytes);
+    ASSERT_EQ(nl, SLOSH_LINK_OVERHEAD + SLOSH_LINK_LAW_START_SIZE);
+    slosh_link_parser lp;
+    slosh_link_parser_init(&lp);
+    slosh_link_frame got;
+    ASSERT_EQ(slosh_link_parser_take_slot(&lp, bytes, nl, &got), 1);
+    uint32_t start = 0;
+    ASSERT_EQ(slosh_hil_get_law_start(&got, &start), SLOSH_OK);
+    EXPECT_EQ(start, 0x01020304u);
+    got.len = 3;
+    EXPECT_EQ(slosh_hil_get_law_start(&got, &start), SLOSH_E_RANGE);
+    got.len = 4;
+    got.type = SLOSH_LINK_STATUS_REQUEST;
+    EXPECT_EQ(slosh_hil_get_law_start(&got, &start), SLOSH_E_RANGE);
+    EXPECT_EQ(slosh_hil_get_law_start(nullptr, &start), SLOSH_E_NULL);
     // The new types pass the parser; one beyond them is refused.
     for (uint8_t t : {SLOSH_LINK_STATUS_REQUEST, SLOSH_LINK_STATUS, SLOSH_LINK_TEST_STALL, SLOSH_LINK_LAW_START}) {
         slosh_link_frame k;
