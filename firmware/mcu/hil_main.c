@@ -90,7 +90,7 @@ static void law_start(const slosh_link_frame *f, uint32_t last_flags)
 {
     uint32_t at = 0;
     if (slosh_hil_get_law_start(f, &at) != SLOSH_OK || (last_flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0u ||
-        law_at != 0u || (at != 0u && at < st.tick)) {
+        law_at != 0u || (at != 0u && at <= st.tick)) {
         law_refused++;
         return;
     }
@@ -164,10 +164,6 @@ int main(void)
             }
         }
         if (have_cmd) armed = 1;
-        if (law_at != 0u && st.tick >= law_at) { /* st.tick: the number of the tick about to run */
-            if (st.tick != law_at || scenario_law_play(&ctrl) != SLOSH_OK) law_refused++;
-            law_at = 0;
-        }
         slosh_tick_output o;
         if (armed) (void)slosh_tick_session_step(&session, have_cmd ? &cmd : 0, &o);
         else (void)slosh_tick_step(&ctrl, 0, &o);
@@ -180,6 +176,14 @@ int main(void)
         slosh_tick_put_output(&o, st.tick++, &reply);
         if (st.tick % HIL_OUTPUT_EVERY == 0u) send_frame(&reply);
         if (request) send_status();
+        /* The law starts after the work of the tick before law_at, so that the
+         * law's first tick has a period of its own (the start checks the whole
+         * table; under QEMU it overruns this period, with the board at rest);
+         * st.tick is now the next tick's number. */
+        if (law_at != 0u && st.tick >= law_at) {
+            if (st.tick != law_at || scenario_law_play(&ctrl) != SLOSH_OK) law_refused++;
+            law_at = 0;
+        }
 
         const uint32_t left = hil_systick_value();
         const uint32_t used = pending_ticks ? period : period - left;

@@ -949,9 +949,10 @@ private:
             trials_ok += ok ? 1 : 0;
         }
         want("fault trials with their expected stop, resume and boot", trials_all, trials_ok);
-        // The law's start tick also runs slosh_ctrl_play_law's check of the whole
-        // table (13 300 core cycles in the float image, 1 900 in the fixed one,
-        // of the period's 25 000): an on-time overrun in the status window that
+        // The period before the law's start also runs slosh_ctrl_play_law, which
+        // checks the whole table: under QEMU (-icount shift=4) that period
+        // overruns in both images (the board at rest, so the law's first tick
+        // starts late, not wrong). An on-time overrun in the status window that
         // holds it (at most one) is reported under "law", not here.
         want("deadline overruns of ticks that started on time", 0,
              static_cast<long>(t.deadline_overruns) - t.late_start_overruns - std::min(1L, law_start_overruns_));
