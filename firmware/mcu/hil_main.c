@@ -19,13 +19,13 @@
  * (scenario_law.h): the first one after boot, at rest, re-initialises the
  * controller in the law's configuration (the position jumps to the law's
  * start), and the law starts right before the tick the frame names; one the
- * board cannot follow counts as a rejected setpoint. A tick whose work has not ended when the next period began
- * counts as a deadline overrun; a period that passed without a tick of its
- * own (after an overrun, or while the core slept and the clock jumped) as a
- * missed period; an overrun of a tick that began late (its interrupt came
- * more than an eighth of a period after the period began, as an emulator's
- * does when its host deschedules it) is also counted as a late start. The
- * longest tick is kept in core cycles.
+ * board cannot follow counts as a rejected setpoint. A tick whose work has
+ * not ended when the next period began counts as a deadline overrun; a period
+ * that passed without a tick of its own (after an overrun, or while the core
+ * slept and the clock jumped) as a missed period; an overrun of a tick that
+ * began late (its interrupt came more than an eighth of a period after the
+ * period began, as an emulator's does when its host deschedules it) is also
+ * counted as a late start. The longest tick is kept in core cycles.
  * The image never exits. Built float (slosh_hil.elf) and fixed point
  * (slosh_hil_q31.elf).
  */

@@ -54,7 +54,8 @@ const char *const kHilHelp =
     "tick 100 or just after. The verdict adds the played law against the plan: every OUTPUT sample\n"
     "(every 10th board tick) from the law's start, rotation centre and gamma within --plan-tolerance\n"
     "(m, rad; default 1e-6) of the plan's row, the law flag on the plan's ticks, the board at rest\n"
-    "at the end. No --fault with law).\n"
+    "at the end; an on-time overrun in the status window of the law's start (its period also checks\n"
+    "the whole table) is reported under \"law\" in summary.json instead. No --fault with law; DIR/law.csv).\n"
     "--fault injects, one after another from tick 700: corrupt, drop, duplicate, reorder, delay,\n"
     "freeze, cut, host-restart, board-reset (each with its expected response: see the README).\n"
     "Writes DIR/summary.json (ticks, deadline_overruns, missed_periods, frames_bad, timeouts, stopped_within_limits,\n"
@@ -310,7 +311,8 @@ int cmd_hil(const std::vector<std::string> &argv)
     if (law) summary["law"] = br.at("law");
     txn.stream("--out-dir", out_dir + "/summary.json") << json_text(summary);
     for (const auto &[from, name] : {std::pair<std::string, std::string>{log, "run.lcmlog"}, {scen, "scenario.json"},
-                                     {bridge_report, "bridge.json"}, {sim_report, "sim.json"}}) {
+                                     {bridge_report, "bridge.json"}, {sim_report, "sim.json"},
+                                     {dir.file("law.csv"), "law.csv"}}) {
         std::ifstream in(from, std::ios::binary);
         if (!in) continue;
         txn.stream("--out-dir", out_dir + "/" + name) << in.rdbuf();
