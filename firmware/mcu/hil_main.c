@@ -128,16 +128,17 @@ int main(void)
     slosh_link_parser_init(&parser);
     hil_systick_start();
     const uint32_t period = hil_systick_reload() + 1u;
-    int armed = 0;
+    int armed = 0, previous_overran = 0;
     uint32_t timeouts_seen = 0, last_flags = 0;
     for (;;) {
         while (pending_ticks == 0u) __asm volatile("wfi");
         __asm volatile("cpsid i" ::: "memory");
         const uint32_t due = pending_ticks;
         pending_ticks = 0;
-        __asm volatile("cpsie i" ::: "memory");
-        /* SysTick counts down from the reload: cycles since this period began. */
+        /* SysTick counts down from the reload: cycles since this period began
+         * (read with the interrupt masked, so no boundary passes unseen). */
         const uint32_t late = period - hil_systick_value();
+        __asm volatile("cpsie i" ::: "memory");
         if (due > 1u) st.missed_periods += due - 1u; /* periods that passed without a tick of their own */
         hil_watchdog_kick();
 
@@ -187,10 +188,15 @@ int main(void)
 
         const uint32_t left = hil_systick_value();
         const uint32_t used = pending_ticks ? period : period - left;
-        if (pending_ticks) {
+        const int overran = pending_ticks != 0u;
+        if (overran) {
             st.deadline_overruns++;
-            if (due > 1u || late > period / 8u) st.late_start_overruns++; /* due > 1: late by a period or more */
+            /* Late by a period or more (due > 1) or by more than an eighth -
+             * unless the board's own previous tick made it late: a cascade
+             * stays the board's. */
+            if (!previous_overran && (due > 1u || late > period / 8u)) st.late_start_overruns++;
         }
+        previous_overran = overran;
         if (used > st.worst_tick_cycles) st.worst_tick_cycles = used;
     }
 }

@@ -58,7 +58,10 @@ slosh_status slosh_liquid_model_init(slosh_liquid_model *m, const slosh_liquid_c
         r.decay[i] = SLOSH_R(1) - x * p1; /* e^-x */
         r.g1[i] = tau * p1;
         r.g2[i] = tau * tau * p2;
+        /* A spin-up time so short that the rate overflows gives no finite step. */
+        if (!slosh_isfinite(r.decay[i]) || !slosh_isfinite(r.g1[i]) || !slosh_isfinite(r.g2[i])) return SLOSH_E_RANGE;
     }
+    if (!slosh_isfinite(r.rate)) return SLOSH_E_RANGE;
     *m = r;
     return SLOSH_OK;
 }
@@ -69,6 +72,15 @@ void slosh_liquid_start(const slosh_liquid_model *m, const slosh_excitation *e0,
     s->rate = m->rotation == SLOSH_LIQUID_NONE ? -e0->w[2] : SLOSH_R(0);
 }
 
+/* The angle within half a turn of zero: a container that keeps turning one
+ * way (the rotation-free model follows its whole turn) keeps the angle's precision. */
+static slosh_real wrapped(slosh_real a)
+{
+    const slosh_real turn = SLOSH_R(6.283185307179586);
+    if (a > SLOSH_R(0.5) * turn || a < SLOSH_R(-0.5) * turn) a -= turn * slosh_floor(a / turn + SLOSH_R(0.5));
+    return a;
+}
+
 void slosh_liquid_advance(const slosh_liquid_model *m, const slosh_liquid_state *s, slosh_real wz0, slosh_real wz1,
                           int half, slosh_liquid_state *out)
 {
@@ -77,12 +89,12 @@ void slosh_liquid_advance(const slosh_liquid_model *m, const slosh_liquid_state 
     switch (m->rotation) {
     case SLOSH_LIQUID_VISCOUS:
         out->rate = s->rate * m->decay[i] - b * m->g1[i];
-        out->angle = s->angle + s->rate * m->g1[i] - b * m->g2[i];
+        out->angle = wrapped(s->angle + s->rate * m->g1[i] - b * m->g2[i]);
         return;
     case SLOSH_LIQUID_NONE: {
         const slosh_real tau = half ? SLOSH_R(0.5) * m->h : m->h;
         out->rate = -(wz0 + b * tau);
-        out->angle = s->angle - (wz0 + SLOSH_R(0.5) * b * tau) * tau;
+        out->angle = wrapped(s->angle - (wz0 + SLOSH_R(0.5) * b * tau) * tau);
         return;
     }
     default: *out = *s; return;

@@ -42,7 +42,7 @@ void slosh_liquid_q31_advance(const slosh_liquid_q31 *m, const slosh_mode_q31_fo
     const int64_t db = (int64_t)wz1 - wz0;
     switch (m->rotation) {
     case SLOSH_LIQUID_VISCOUS: {
-        out->rate = slosh_fx_sat32(((int64_t)s->rate * m->decay[i] - db * m->g1[i] + ((int64_t)1 << 30)) >> 31);
+        out->rate = slosh_fx_sat32(slosh_fx_asr64((int64_t)s->rate * m->decay[i] - db * m->g1[i] + ((int64_t)1 << 30), 31));
         const int64_t x = (int64_t)s->rate * m->g1[i] - db * m->g2[i];
         out->angle = (slosh_angle)((uint32_t)s->angle + (uint32_t)increment(fmt, step_shift, x));
         return;

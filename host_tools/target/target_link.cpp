@@ -136,6 +136,7 @@ public:
     void open(double timeout) override
     {
         // A non-blocking open of a FIFO's writing end fails (ENXIO) until its reader is there.
+        close();
         const auto end = after(timeout);
         while ((out_ = ::open(to_.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC)) < 0) {
             if (errno != ENXIO && errno != EINTR) throw std::runtime_error("cannot open " + to_ + ": " + err());
@@ -144,7 +145,11 @@ public:
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
         in_ = ::open(from_.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-        if (in_ < 0) throw std::runtime_error("cannot open " + from_ + ": " + err());
+        if (in_ < 0) {
+            const std::string why = err();
+            close();
+            throw std::runtime_error("cannot open " + from_ + ": " + why);
+        }
     }
     std::string describe() const override { return "fifos " + to_ + ", " + from_; }
 

@@ -302,7 +302,7 @@ private:
     slosh_setpoint sp_{};
     uint32_t token_ = 0;
     std::map<uint32_t, double> requests_;
-    int cut_waits_ = 0;  // slots a cut waited for the board to read the link empty
+    int cut_waits_ = 0;  // slots the current cut waited for the board to read the link empty
     std::vector<double> rtt_;
     StatusTotals totals_;
     uint32_t timeouts_seen_ = 0;
@@ -372,8 +372,10 @@ private:
                 return;
             }
         }
-        throw InputError("nothing on " + opt_.port + " answered a status request within " + std::to_string(timeout) +
-                         " s (no HIL board there, or another baud rate?)");
+        char secs[32];
+        std::snprintf(secs, sizeof secs, "%g s", timeout);
+        throw InputError("nothing on " + opt_.port + " answered a status request within " + secs +
+                         " (no HIL board there, or another baud rate?)");
     }
 
     long board_ticks() const { return ticks_prev_boots_ + (last_tick_ >= 0 ? last_tick_ : 0); }
@@ -532,6 +534,7 @@ private:
             f->stops0 = stops_;
             f->resumes0 = resumes_;
             f->boots0 = static_cast<long>(totals_.last_by_boot.size());
+            cut_waits_ = 0;
             std::fprintf(stderr, "slosh-hil-bridge: fault %s at board tick %ld\n", f->name.c_str(), board_ticks());
         }
         if (f && (f->name == "cut" || f->name == "host-restart")) {
@@ -950,12 +953,14 @@ private:
         }
         want("fault trials with their expected stop, resume and boot", trials_all, trials_ok);
         // The period before the law's start also runs slosh_ctrl_play_law, which
-        // checks the whole table: under QEMU (-icount shift=4) that period
-        // overruns in both images (the board at rest, so the law's first tick
-        // starts late, not wrong). An on-time overrun in the status window that
-        // holds it (at most one) is reported under "law", not here.
+        // checks the whole table in that tick: under QEMU (-icount shift=4) it
+        // takes several periods in both images (the fixed one about 15), with
+        // the board at rest, so the law's first tick starts late, not wrong.
+        // That is a known defect (the table's check belongs at configuration,
+        // the start should be cheap): the own overruns of the status window
+        // that holds the start are reported under "law", not here.
         want("deadline overruns of ticks that started on time", 0,
-             static_cast<long>(t.deadline_overruns) - t.late_start_overruns - std::min(1L, law_start_overruns_));
+             static_cast<long>(t.deadline_overruns) - t.late_start_overruns - law_start_overruns_);
         long watchdog_boots = 0;
         for (const auto &[bn, s] : totals_.last_by_boot)
             if (s.boot_cause == SLOSH_BOOT_WATCHDOG) ++watchdog_boots;

@@ -33,6 +33,7 @@ typedef double slosh_real;
 #define slosh_atan2 atan2
 #define slosh_hypot hypot
 #define slosh_expm1 expm1
+#define slosh_floor floor
 #else
 typedef float slosh_real;
 #define SLOSH_R(x) ((float)(x))
@@ -48,6 +49,7 @@ typedef float slosh_real;
 #define slosh_atan2 atan2f
 #define slosh_hypot hypotf
 #define slosh_expm1 expm1f
+#define slosh_floor floorf
 #endif
 
 /* Standard gravity [m/s^2]. */
