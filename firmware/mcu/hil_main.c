@@ -16,10 +16,11 @@
  * (counters, slosh_hil_status.h); TEST_STALL (a test hook) sends a last
  * STATUS and stops the loop, so the watchdog restarts the board
  * (hil_board.h). LAW_START (slosh_hil_status.h) plays the built-in law
- * (scenario_law.h): the first one after boot, at rest, re-initialises the
- * controller in the law's configuration (the position jumps to the law's
- * start), and the law starts right before the tick the frame names; one the
- * board cannot follow counts as a rejected setpoint. A tick whose work has
+ * (scenario_law.h, its table checked at boot): the first one after boot, at
+ * rest, re-initialises the controller in the law's configuration (the
+ * position jumps to the law's start), and the law starts right before the
+ * tick the frame names, at the cost of a tick; one the board cannot follow
+ * counts as a rejected setpoint. A tick whose work has
  * not ended when the next period began counts as a deadline overrun; a period
  * that passed without a tick of its own (after an overrun, or while the core
  * slept and the clock jumped) as a missed period; an overrun of a tick that
@@ -120,6 +121,7 @@ int main(void)
     st.boot_cause = (uint32_t)cause;
     st.core_hz = HIL_CORE_HZ;
     st.protocol = SLOSH_HIL_PROTOCOL;
+    (void)scenario_law_check(); /* every segment, before the clock runs; a failure refuses LAW_START */
     if (scenario_init(&ctrl) != SLOSH_OK) {
         for (;;) {
         } /* the watchdog restarts a board whose configuration fails */
@@ -177,10 +179,8 @@ int main(void)
         slosh_tick_put_output(&o, st.tick++, &reply);
         if (st.tick % HIL_OUTPUT_EVERY == 0u) send_frame(&reply);
         if (request) send_status();
-        /* The law starts after the work of the tick before law_at, so that the
-         * law's first tick has a period of its own (the start checks the whole
-         * table; under QEMU it overruns this period, with the board at rest);
-         * st.tick is now the next tick's number. */
+        /* The law starts after the work of the tick before law_at (O(1): the
+         * table was checked at boot); st.tick is now the next tick's number. */
         if (law_at != 0u && st.tick >= law_at) {
             if (st.tick != law_at || scenario_law_play(&ctrl) != SLOSH_OK) law_refused++;
             law_at = 0;

@@ -57,6 +57,7 @@ static int law_requested(void)
 int main(void)
 {
     const int law = law_requested();
+    if (law && scenario_law_check() != SLOSH_OK) semihosting_exit(2);
     if ((law ? scenario_law_init(&ctrl) : scenario_init(&ctrl)) != SLOSH_OK) semihosting_exit(2);
     int law_status = 1; /* 1: not started yet */
     slosh_tick_session_init(&session, &ctrl, 100u);

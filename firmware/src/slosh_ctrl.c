@@ -160,16 +160,31 @@ static void law_tick(slosh_ctrl *c, slosh_real C[3], slosh_real Cd[3], slosh_rea
     }
 }
 
+/* A law may start: at rest, none in play. */
+static int law_may_start(const slosh_ctrl *c)
+{
+    return c->ready && !slosh_law_player_active(&c->law) && !slosh_planner_moving(&c->lin) &&
+           !slosh_planner_moving(&c->rot);
+}
+
 slosh_status slosh_ctrl_play_law(slosh_ctrl *c, const slosh_law *law)
 {
     if (c == NULL || law == NULL) return SLOSH_E_NULL;
-    if (!c->ready) return SLOSH_E_STATE;
-    if (slosh_law_player_active(&c->law) || slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot))
-        return SLOSH_E_STATE;
+    if (!law_may_start(c)) return SLOSH_E_STATE;
+    slosh_law_bounds b;
+    const slosh_status st = slosh_law_check(law, &b);
+    if (st != SLOSH_OK) return st;
+    return slosh_ctrl_play_checked_law(c, law, &b);
+}
+
+slosh_status slosh_ctrl_play_checked_law(slosh_ctrl *c, const slosh_law *law, const slosh_law_bounds *bounds)
+{
+    if (c == NULL || law == NULL || bounds == NULL) return SLOSH_E_NULL;
+    if (!law_may_start(c)) return SLOSH_E_STATE;
     slosh_law_player p;
     slosh_law_player_reset(&p);
-    const slosh_status st =
-        slosh_law_player_start(&p, law, c->cfg.dt, &c->lin.active, &c->rot.active, c->cfg.lin_order == 4);
+    const slosh_status st = slosh_law_player_start_checked(&p, law, bounds, c->cfg.dt, &c->lin.active,
+                                                           &c->rot.active, c->cfg.lin_order == 4);
     if (st != SLOSH_OK) return st;
     for (int i = 0; i < 3; ++i)
         if (!(slosh_fabs(law->knots[0].p[i] - c->lin.fir.out[0][i]) <= SLOSH_CTRL_LAW_START_TOL) ||

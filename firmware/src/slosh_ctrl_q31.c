@@ -132,18 +132,33 @@ static int within(int32_t a, int32_t b, int32_t tol)
     return d <= tol && d >= -tol;
 }
 
+/* A law may start: at rest, none in play. */
+static int law_may_start(const slosh_ctrl_q31 *c)
+{
+    return c->ready && !slosh_law_q31_player_active(&c->law) && !slosh_planner_q31_moving(&c->lin) &&
+           !slosh_planner_q31_moving(&c->rot);
+}
+
 slosh_status slosh_ctrl_q31_play_law(slosh_ctrl_q31 *c, const slosh_law_q31 *law)
 {
     if (c == NULL || law == NULL) return SLOSH_E_NULL;
-    if (!c->ready) return SLOSH_E_STATE;
-    if (slosh_law_q31_player_active(&c->law) || slosh_planner_q31_moving(&c->lin) ||
-        slosh_planner_q31_moving(&c->rot))
-        return SLOSH_E_STATE;
+    if (!law_may_start(c)) return SLOSH_E_STATE;
+    slosh_law_q31_bounds b;
+    const slosh_status st = slosh_law_q31_check(law, c->cfg.lin_fmt.level_shift, c->cfg.rot_fmt.level_shift, &b);
+    if (st != SLOSH_OK) return st;
+    return slosh_ctrl_q31_play_checked_law(c, law, &b);
+}
+
+slosh_status slosh_ctrl_q31_play_checked_law(slosh_ctrl_q31 *c, const slosh_law_q31 *law,
+                                             const slosh_law_q31_bounds *bounds)
+{
+    if (c == NULL || law == NULL || bounds == NULL) return SLOSH_E_NULL;
+    if (!law_may_start(c)) return SLOSH_E_STATE;
     const slosh_ctrl_q31_config *cfg = &c->cfg;
     slosh_law_q31_player p;
     slosh_law_q31_player_reset(&p);
-    const slosh_status st = slosh_law_q31_player_start(&p, law, cfg->lin_fmt.level_shift, cfg->rot_fmt.level_shift,
-                                                       &c->lin.active, &c->rot.active, cfg->lin_order == 4);
+    const slosh_status st =
+        slosh_law_q31_player_start_checked(&p, law, bounds, &c->lin.active, &c->rot.active, cfg->lin_order == 4);
     if (st != SLOSH_OK) return st;
     for (int i = 0; i < 3; ++i)
         if (!within(p.last.p[i], c->lin.fir.out[0][i], SLOSH_CTRL_Q31_LAW_START_TOL) ||

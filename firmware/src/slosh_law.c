@@ -217,6 +217,15 @@ slosh_status slosh_law_player_start(slosh_law_player *p, const slosh_law *law, s
     slosh_law_bounds b;
     const slosh_status st = slosh_law_check(law, &b);
     if (st != SLOSH_OK) return st;
+    return slosh_law_player_start_checked(p, law, &b, dt, lin, rot, check_snap);
+}
+
+slosh_status slosh_law_player_start_checked(slosh_law_player *p, const slosh_law *law, const slosh_law_bounds *bounds,
+                                            slosh_real dt, const slosh_limits *lin, const slosh_limits *rot,
+                                            int check_snap)
+{
+    if (p == NULL || law == NULL || bounds == NULL || lin == NULL || rot == NULL) return SLOSH_E_NULL;
+    const slosh_law_bounds b = *bounds;
     if (!(slosh_fabs(law->dt - dt) <= SLOSH_R(1e-6) * dt)) return SLOSH_E_RANGE;
     if (b.vel[0] > lin->vel || b.acc[0] > lin->acc || b.jerk[0] > lin->jerk || b.vel[1] > rot->vel ||
         b.acc[1] > rot->acc || b.jerk[1] > rot->jerk || (check_snap && b.snap[0] > lin->snap))

@@ -209,6 +209,15 @@ slosh_status slosh_law_q31_player_start(slosh_law_q31_player *p, const slosh_law
     slosh_law_q31_bounds b;
     const slosh_status st = slosh_law_q31_check(law, lin_shift, rot_shift, &b);
     if (st != SLOSH_OK) return st;
+    return slosh_law_q31_player_start_checked(p, law, &b, lin, rot, check_snap);
+}
+
+slosh_status slosh_law_q31_player_start_checked(slosh_law_q31_player *p, const slosh_law_q31 *law,
+                                                const slosh_law_q31_bounds *bounds, const slosh_limits_q31 *lin,
+                                                const slosh_limits_q31 *rot, int check_snap)
+{
+    if (p == NULL || law == NULL || bounds == NULL || lin == NULL || rot == NULL) return SLOSH_E_NULL;
+    const slosh_law_q31_bounds b = *bounds;
     if (b.vel[0] > lin->vel || b.acc[0] > lin->acc || b.jerk[0] > lin->jerk || b.vel[1] > rot->vel ||
         b.acc[1] > rot->acc || b.jerk[1] > rot->jerk || (check_snap && b.snap[0] > lin->snap))
         return SLOSH_E_RANGE;

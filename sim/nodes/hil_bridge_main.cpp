@@ -952,15 +952,12 @@ private:
             trials_ok += ok ? 1 : 0;
         }
         want("fault trials with their expected stop, resume and boot", trials_all, trials_ok);
-        // The period before the law's start also runs slosh_ctrl_play_law, which
-        // checks the whole table in that tick: under QEMU (-icount shift=4) it
-        // takes several periods in both images (the fixed one about 15), with
-        // the board at rest, so the law's first tick starts late, not wrong.
-        // That is a known defect (the table's check belongs at configuration,
-        // the start should be cheap): the own overruns of the status window
-        // that holds the start are reported under "law", not here.
+        // The board checks its law table at boot and starts it in O(1)
+        // (scenario_law.h), so the law's start is held to the same deadline as
+        // every other tick; the status window around it is also reported
+        // under "law".
         want("deadline overruns of ticks that started on time", 0,
-             static_cast<long>(t.deadline_overruns) - t.late_start_overruns - law_start_overruns_);
+             static_cast<long>(t.deadline_overruns) - t.late_start_overruns);
         long watchdog_boots = 0;
         for (const auto &[bn, s] : totals_.last_by_boot)
             if (s.boot_cause == SLOSH_BOOT_WATCHDOG) ++watchdog_boots;

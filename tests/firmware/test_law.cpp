@@ -397,6 +397,48 @@ TEST(Law, PlayRefusalsChangeNothing)
     EXPECT_TRUE(same());
 }
 
+// A table checked at configuration starts in O(1) into the same controller
+// state, byte for byte, as play_law's own check; the checked start keeps the
+// rules that do not depend on the table (dt, limits, start point, state).
+TEST(Law, CheckedStartEqualsTheCheckingStart)
+{
+    const slosh_ctrl_config cfg = config();
+    const Analytic a(1.23, kStart, 0.4, 0.05, 0.05, 2.0);
+    const Table tb = tabulate(a, double(cfg.dt), 10);
+    slosh_law_bounds b;
+    ASSERT_EQ(slosh_law_check(&tb.law, &b), SLOSH_OK);
+    auto c = std::make_unique<slosh_ctrl>();
+    auto d = std::make_unique<slosh_ctrl>();
+    std::memset(c.get(), 0, sizeof *c);
+    std::memset(d.get(), 0, sizeof *d);
+    ASSERT_EQ(slosh_ctrl_init(c.get(), &cfg), SLOSH_OK);
+    ASSERT_EQ(slosh_ctrl_init(d.get(), &cfg), SLOSH_OK);
+    EXPECT_EQ(slosh_ctrl_play_checked_law(d.get(), &tb.law, nullptr), SLOSH_E_NULL);
+    Table other_dt = tb;
+    other_dt.law.dt = SLOSH_R(2e-3);
+    EXPECT_EQ(slosh_ctrl_play_checked_law(d.get(), &other_dt.law, &b), SLOSH_E_RANGE);
+    slosh_law_bounds fast = b;
+    fast.acc[0] = cfg.lin.acc * SLOSH_R(1.01);
+    EXPECT_EQ(slosh_ctrl_play_checked_law(d.get(), &tb.law, &fast), SLOSH_E_RANGE);
+    slosh_law_bounds out = b;
+    out.hi[0] = cfg.workspace_max[0] + SLOSH_R(0.01);
+    EXPECT_EQ(slosh_ctrl_play_checked_law(d.get(), &tb.law, &out), SLOSH_E_RANGE);
+    ASSERT_EQ(slosh_ctrl_play_law(c.get(), &tb.law), SLOSH_OK);
+    ASSERT_EQ(slosh_ctrl_play_checked_law(d.get(), &tb.law, &b), SLOSH_OK);
+    EXPECT_EQ(std::memcmp(&c->law.bounds, &d->law.bounds, sizeof b), 0);
+    EXPECT_EQ(c->law.brake_ticks, d->law.brake_ticks);
+    EXPECT_EQ(slosh_ctrl_play_checked_law(d.get(), &tb.law, &b), SLOSH_E_STATE);  // one at a time
+    long differ = 0;
+    for (long k = 1; k <= 1300; ++k) {
+        slosh_ctrl_output o, p;
+        ASSERT_EQ(slosh_ctrl_step(c.get(), nullptr, &o), SLOSH_OK);
+        ASSERT_EQ(slosh_ctrl_step(d.get(), nullptr, &p), SLOSH_OK);
+        differ += std::memcmp(o.centre, p.centre, sizeof o.centre) != 0 || o.gamma != p.gamma ||
+                  o.eta_pmd != p.eta_pmd || o.eta_pen != p.eta_pen || o.flags != p.flags;
+    }
+    EXPECT_EQ(differ, 0);
+}
+
 // The stop setpoint during a law: acceleration and jerk stay within the
 // active limits (jerk by differences of the planned acceleration), speed within
 // its limit, the centre stays on the law's path, and it comes to rest within the

@@ -232,3 +232,43 @@ TEST(LawQ31, BadTablesAreRejectedAndChangeNothing)
     EXPECT_EQ(slosh_ctrl_q31_play_law(y.get(), &tb.qlaw), SLOSH_E_RANGE);
     EXPECT_EQ(std::memcmp(snap.get(), x.get(), sizeof *x), 0);
 }
+
+// The checked start (bounds from a check at configuration) leaves the fixed
+// tick byte for byte as play_law's own check does, and refuses what does not
+// depend on the table.
+TEST(LawQ31, CheckedStartEqualsTheCheckingStart)
+{
+    const slosh_ctrl_config cfg = config();
+    slosh_ctrl_q31_config q;
+    ASSERT_EQ(slosh_qdesign_ctrl(&cfg, nullptr, nullptr, &q), SLOSH_OK);
+    Tables tb;
+    make(tb, 3.0, cfg, q);
+    slosh_law_q31_bounds b;
+    ASSERT_EQ(slosh_law_q31_check(&tb.qlaw, q.lin_fmt.level_shift, q.rot_fmt.level_shift, &b), SLOSH_OK);
+    auto x = std::make_unique<slosh_ctrl_q31>();
+    auto y = std::make_unique<slosh_ctrl_q31>();
+    std::memset(x.get(), 0, sizeof *x);
+    std::memset(y.get(), 0, sizeof *y);
+    ASSERT_EQ(slosh_ctrl_q31_init(x.get(), &q), SLOSH_OK);
+    ASSERT_EQ(slosh_ctrl_q31_init(y.get(), &q), SLOSH_OK);
+    EXPECT_EQ(slosh_ctrl_q31_play_checked_law(y.get(), &tb.qlaw, nullptr), SLOSH_E_NULL);
+    slosh_law_q31_bounds fast = b;
+    fast.jerk[1] = q.rot.jerk + 1;
+    EXPECT_EQ(slosh_ctrl_q31_play_checked_law(y.get(), &tb.qlaw, &fast), SLOSH_E_RANGE);
+    slosh_law_q31_bounds out = b;
+    out.lo[2] = q.workspace_min[2] - 1;
+    EXPECT_EQ(slosh_ctrl_q31_play_checked_law(y.get(), &tb.qlaw, &out), SLOSH_E_RANGE);
+    ASSERT_EQ(slosh_ctrl_q31_play_law(x.get(), &tb.qlaw), SLOSH_OK);
+    ASSERT_EQ(slosh_ctrl_q31_play_checked_law(y.get(), &tb.qlaw, &b), SLOSH_OK);
+    EXPECT_EQ(std::memcmp(&x->law.bounds, &y->law.bounds, sizeof b), 0);
+    EXPECT_EQ(slosh_ctrl_q31_play_checked_law(y.get(), &tb.qlaw, &b), SLOSH_E_STATE);
+    long differ = 0;
+    for (long k = 1; k <= 3100; ++k) {
+        slosh_ctrl_q31_output o, p;
+        ASSERT_EQ(slosh_ctrl_q31_step(x.get(), nullptr, &o), SLOSH_OK);
+        ASSERT_EQ(slosh_ctrl_q31_step(y.get(), nullptr, &p), SLOSH_OK);
+        differ += std::memcmp(o.centre, p.centre, sizeof o.centre) != 0 || o.gamma != p.gamma ||
+                  o.eta_pmd != p.eta_pmd || o.eta_pen != p.eta_pen || o.flags != p.flags;
+    }
+    EXPECT_EQ(differ, 0);
+}

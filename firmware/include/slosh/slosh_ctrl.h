@@ -162,6 +162,12 @@ slosh_status slosh_ctrl_rest_output(const slosh_ctrl *c, slosh_ctrl_output *out)
  */
 slosh_status slosh_ctrl_play_law(slosh_ctrl *c, const slosh_law *law);
 
+/* slosh_ctrl_play_law for a table checked before (slosh_law_check at
+ * configuration gave `bounds`; the table has not changed since): the same
+ * rules and statuses, in O(1), where slosh_ctrl_play_law checks every
+ * segment of the table in the calling tick. */
+slosh_status slosh_ctrl_play_checked_law(slosh_ctrl *c, const slosh_law *law, const slosh_law_bounds *bounds);
+
 /* The translation (rotation = 0) or rotation (1) planner, read-only: whether it
  * is at rest (slosh_planner_moving), its configuration and active limits. */
 const slosh_planner *slosh_ctrl_planner(const slosh_ctrl *c, int rotation);

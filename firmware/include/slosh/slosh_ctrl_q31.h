@@ -127,6 +127,12 @@ slosh_status slosh_ctrl_q31_stop_setpoint(const slosh_ctrl_q31 *c, slosh_setpoin
  * the active ones). */
 slosh_status slosh_ctrl_q31_play_law(slosh_ctrl_q31 *c, const slosh_law_q31 *law);
 
+/* slosh_ctrl_play_checked_law in fixed point: `bounds` from
+ * slosh_law_q31_check of this unchanged table for this configuration's
+ * formats (lin_fmt.level_shift, rot_fmt.level_shift), O(1). */
+slosh_status slosh_ctrl_q31_play_checked_law(slosh_ctrl_q31 *c, const slosh_law_q31 *law,
+                                             const slosh_law_q31_bounds *bounds);
+
 #ifdef __cplusplus
 }
 #endif

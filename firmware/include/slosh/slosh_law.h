@@ -141,6 +141,14 @@ void slosh_law_player_reset(slosh_law_player *p);
 slosh_status slosh_law_player_start(slosh_law_player *p, const slosh_law *law, slosh_real dt,
                                     const slosh_limits *lin, const slosh_limits *rot, int check_snap);
 
+/* slosh_law_player_start in O(1) for a table checked before: `bounds` are
+ * what slosh_law_check gave for this table, which has not changed since (a
+ * controller checks its tables at configuration, so that starting a law costs
+ * no more than a tick). Checks dt and the limits as above; SLOSH_E_NULL. */
+slosh_status slosh_law_player_start_checked(slosh_law_player *p, const slosh_law *law, const slosh_law_bounds *bounds,
+                                            slosh_real dt, const slosh_limits *lin, const slosh_limits *rot,
+                                            int check_snap);
+
 /* One tick: advances the law time and fills *out (also kept in p->last).
  * Returns 1 on the tick the law comes to rest (end or brake end; the player
  * then goes idle), 0 while it runs, SLOSH_E_STATE when idle. */

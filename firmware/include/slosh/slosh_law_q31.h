@@ -105,6 +105,12 @@ slosh_status slosh_law_q31_player_start(slosh_law_q31_player *p, const slosh_law
                                         const int rot_shift[4], const slosh_limits_q31 *lin,
                                         const slosh_limits_q31 *rot, int check_snap);
 
+/* slosh_law_player_start_checked in fixed point: `bounds` from
+ * slosh_law_q31_check of this unchanged table for the tick's formats. */
+slosh_status slosh_law_q31_player_start_checked(slosh_law_q31_player *p, const slosh_law_q31 *law,
+                                                const slosh_law_q31_bounds *bounds, const slosh_limits_q31 *lin,
+                                                const slosh_limits_q31 *rot, int check_snap);
+
 int slosh_law_q31_player_step(slosh_law_q31_player *p, slosh_law_q31_sample *out);
 void slosh_law_q31_player_brake(slosh_law_q31_player *p);
 int slosh_law_q31_player_active(const slosh_law_q31_player *p);
