@@ -256,8 +256,11 @@ SimScenario sim_scenario_from_json(const Json &j, const std::string &name)
     s.plant_modes = static_cast<int>(integer(j, "plant_modes", name, 1, 5));
     s.rest_seconds = number(j, "rest_seconds", name);
     s.max_seconds = number(j, "max_seconds", name);
-    if (!(s.rest_seconds >= 0 && s.rest_seconds <= 60) || !(s.max_seconds > 0 && s.max_seconds <= 3600))
-        throw InputError(name + ": \"rest_seconds\" (0..60) or \"max_seconds\" (0..3600) out of range");
+    // Up to about two days of simulated time: a HIL soak of 10^8 board ticks (`slosh hil --ticks`)
+    // rests and runs that long.
+    if (!(s.rest_seconds >= 0 && s.rest_seconds <= kSimMaxSeconds) || !(s.max_seconds > 0 && s.max_seconds <= kSimMaxSeconds))
+        throw InputError(name + ": \"rest_seconds\" or \"max_seconds\" out of range (0.." +
+                         std::to_string(static_cast<long>(kSimMaxSeconds)) + " s)");
     s.batch = static_cast<int>(integer(j, "batch", name, 1, 100));
     const Json &rt = member(j, "realtime", name);
     if (!rt.is_boolean()) throw InputError(name + ": \"realtime\" is not true or false");

@@ -14,6 +14,7 @@
 namespace slosh {
 
 constexpr int kSimMaxContainers = 8;
+constexpr double kSimMaxSeconds = 200000;  // longest run and rest a scenario may ask for [s]
 
 struct SimScenario {
     std::string name;                   // line, planar, 3d, law

@@ -22,6 +22,7 @@ add_dependencies(test_render_node slosh slosh-render slosh-arm-sim slosh-ctrl-no
 
 # URL rules and message content checks of the nodes.
 slosh_add_gtest(test_msg_check slosh_sim_node_common)
+slosh_add_gtest(test_sim_scenario slosh_host_lib)
 
 # The HIL serial transport against a pty pair, and the bridge's refusal of a
 # port without a board of its protocol (the test plays the board).
