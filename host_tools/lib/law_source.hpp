@@ -19,8 +19,13 @@ struct LawPlan {
     LawTable table;
 };
 
-// DIR/plan.json (its problem: one container at the tray origin, radius and
-// fill height) and DIR/law.csv. Throws InputError (naming the file) otherwise.
+// The container of a plan.json (`slosh plan`) whose problem is one container
+// at the tray origin: radius, fill height and, where the plan records them,
+// density, kinematic viscosity and gravity (water and g0 otherwise). Throws
+// InputError (naming the file) for any other plan.
+slosh_container read_plan_container(const std::string &plan_path);
+
+// DIR/plan.json (read_plan_container) and DIR/law.csv.
 LawPlan read_law_plan(const std::string &dir, int seg_ticks = 10);
 
 // The controller configuration a law plays under: the table's dt, rotation

@@ -108,17 +108,7 @@ SimScenario tilt_paper_sim_scenario(const std::string &path, bool tilt, bool piv
 
 SimScenario law_sim_scenario(const std::string &plan_dir)
 {
-    const std::string plan_path = plan_dir + "/plan.json", law_path = plan_dir + "/law.csv";
-    const Json plan = parse_json(read_text_file(plan_path), plan_path);
-    const Json &pr = member(plan, "problem", plan_path);
-    const std::string pn = plan_path + ": problem";
-    if (number(pr, "containers", pn) != 1) throw InputError(pn + ": the simulation plays plans for one container");
-    double off[2];
-    read_vec(pr, "tray_offset", pn, off, 2);
-    if (off[0] != 0 || off[1] != 0) throw InputError(pn + ": the simulation plays plans with the container at the tray origin");
-    slosh_container c;
-    slosh_container_water(&c, number(pr, "radius", pn), number(pr, "fill_height", pn));
-    return law_sim_scenario(law_path, c);
+    return law_sim_scenario(plan_dir + "/law.csv", read_plan_container(plan_dir + "/plan.json"));
 }
 
 SimScenario law_sim_scenario(const std::string &law_path, const slosh_container &c)

@@ -57,6 +57,9 @@ Json plan_json(const PlanSpec &spec, const SolveOptions &opt, const PlanResult &
     if (spec.model == PlanModel::Pmd) prob["pmd_modes"] = spec.pmd_modes;
     prob["radius"] = json_number(spec.container.radius, "radius");
     prob["fill_height"] = json_number(spec.container.fill_height, "fill_height");
+    prob["density"] = json_number(spec.container.density, "density");
+    prob["kinematic_viscosity"] = json_number(spec.container.kinematic_viscosity, "kinematic_viscosity");
+    prob["gravity"] = json_number(spec.container.gravity, "gravity");
     prob["eta_max"] = json_number(lim, "eta_max");
     prob["residual_max"] = json_number(res_lim, "residual_max");
     prob["jerk_weight"] = json_number(spec.jerk_weight, "jerk_weight");

@@ -188,7 +188,9 @@ PilRun run_pil(const std::string &qemu, const std::string &elf, const std::vecto
                double timeout, const std::vector<std::string> &image_args)
 {
     std::string semihosting = "enable=on,target=native";
-    if (!image_args.empty()) semihosting += ",arg=" + std::filesystem::path(elf).filename().string();
+    // argv[0] is a fixed word, not the image's file name: QEMU splits the option at commas, and the
+    // image reads its command line word by word.
+    if (!image_args.empty()) semihosting += ",arg=slosh_pil";
     for (const std::string &a : image_args) {
         if (a.empty() || a.find_first_of(", ") != std::string::npos)
             throw std::runtime_error("pil: an image argument must be one word without commas");

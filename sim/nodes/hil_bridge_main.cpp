@@ -348,7 +348,11 @@ private:
                 req.seq = seq_++;
                 std::vector<uint8_t> out;
                 put(req, out);
-                link_->write_all(out.data(), out.size(), 1.0);
+                try {
+                    link_->write_all(out.data(), out.size(), 1.0);
+                } catch (const std::exception &e) {  // a port that takes no bytes is bad input too
+                    throw InputError("cannot write a status request to " + opt_.port + ": " + e.what());
+                }
                 next_request = slosh_node_now() + 0.05;
             }
             pollfd p{link_->read_fd(), POLLIN, 0};

@@ -274,3 +274,37 @@ TEST(LawSourceCli, BadInputIsRefusedWithoutOutput)
     EXPECT_NE(slurp(dir() + "/stderr").find("rest"), std::string::npos) << slurp(dir() + "/stderr");
     EXPECT_FALSE(fs::exists(out));
 }
+
+// The container a plan was made for: the liquid and gravity it records, water
+// and g0 for a plan that records none, and a refusal of non-positive ones.
+TEST(LawSource, PlanContainerKeepsTheLiquid)
+{
+    const std::string water = plan_dir("water", kOneContainer);
+    const slosh_container w = read_plan_container(water + "/plan.json");
+    EXPECT_EQ(w.radius, 0.049);
+    EXPECT_EQ(w.density, SLOSH_WATER_DENSITY);
+    EXPECT_EQ(w.kinematic_viscosity, SLOSH_WATER_KINEMATIC_VISCOSITY);
+    EXPECT_EQ(w.gravity, SLOSH_G0);
+    const std::string oil = plan_dir("oil", "{\"containers\": 1, \"tray_offset\": [0, 0], \"radius\": 0.049, "
+                                            "\"fill_height\": 0.078, \"density\": 870, \"kinematic_viscosity\": 4e-5, "
+                                            "\"gravity\": 9.79}");
+    const slosh_container o = read_plan_container(oil + "/plan.json");
+    EXPECT_EQ(o.density, 870.0);
+    EXPECT_EQ(o.kinematic_viscosity, 4e-5);
+    EXPECT_EQ(o.gravity, 9.79);
+    EXPECT_EQ(read_law_plan(oil).container.kinematic_viscosity, 4e-5);
+    const std::string bad = plan_dir("nodensity", "{\"containers\": 1, \"tray_offset\": [0, 0], \"radius\": 0.049, "
+                                                  "\"fill_height\": 0.078, \"density\": -1}");
+    EXPECT_THROW(read_plan_container(bad + "/plan.json"), InputError);
+}
+
+// A plan folder's name cannot end the generated file's header comment early.
+TEST(LawSource, CommandInTheHeaderStaysInTheComment)
+{
+    const std::string src = law_f32_source(fresh().cfg, fresh().table, "slosh law --plan a*/b\n*/x");
+    const size_t open = src.find("/*"), close = src.find("*/");
+    ASSERT_NE(close, std::string::npos);
+    EXPECT_EQ(src.find("*/", open + 2), close);
+    EXPECT_NE(src.substr(open, close - open).find("a* /b"), std::string::npos);
+    EXPECT_EQ(src.find('\n', src.find("slosh law --plan")), close + 2);  // the command on one line
+}
