@@ -61,75 +61,118 @@ static void bernstein_deriv(const slosh_real b[6], int k, slosh_real out[5])
     for (int i = 0; i < 6 - k; ++i) out[i] = f * w[i];
 }
 
-slosh_status slosh_law_check(const slosh_law *law, slosh_law_bounds *b)
+/* Knot i: finite, and its increment leads to the next knot's position (0 at the last). */
+static slosh_status check_knot(const slosh_law *law, int32_t i)
 {
-    if (law == NULL || law->knots == NULL) return SLOSH_E_NULL;
+    const slosh_law_knot *k = law->knots;
+    for (int c = 0; c < 4; ++c)
+        if (!slosh_isfinite(k[i].p[c]) || !slosh_isfinite(k[i].v[c]) || !slosh_isfinite(k[i].a[c]) ||
+            !slosh_isfinite(k[i].d[c]))
+            return SLOSH_E_NONFINITE;
+    for (int c = 0; c < 4; ++c) {
+        if (i == law->n_seg) {
+            if (k[i].d[c] != SLOSH_R(0)) return SLOSH_E_RANGE;
+            continue;
+        }
+        if (!slosh_isfinite(k[i + 1].p[c])) return SLOSH_E_NONFINITE;
+        /* continuity: the increment leads to the next knot's position */
+        const slosh_real gap = slosh_fabs(k[i].p[c] + k[i].d[c] - k[i + 1].p[c]);
+        if (!(gap <= SLOSH_R(8) * LAW_EPS * (slosh_fabs(k[i].p[c]) + slosh_fabs(k[i + 1].p[c])) + LAW_TINY))
+            return SLOSH_E_RANGE;
+    }
+    return SLOSH_OK;
+}
+
+/* Segment i's Bernstein control points into the running bounds. */
+static void add_segment(const slosh_law *law, int32_t i, slosh_law_bounds *r)
+{
+    const slosh_law_knot *k = law->knots;
+    const slosh_real h = seg_len(law);
+    slosh_real inv_h[5];
+    inv_h[0] = SLOSH_R(1);
+    for (int d = 1; d < 5; ++d) inv_h[d] = inv_h[d - 1] / h;
+    slosh_real cp[4][5][6]; /* [coordinate][derivative][control point] */
+    for (int c = 0; c < 4; ++c) {
+        const seg_data s = seg_of(&k[i], &k[i + 1], c, h);
+        slosh_real bz[6];
+        bernstein(&s, bz);
+        for (int j = 0; j < 6; ++j) {
+            cp[c][0][j] = bz[j];
+            const slosh_real x = k[i].p[c] + bz[j];
+            if (x < r->lo[c]) r->lo[c] = x;
+            if (x > r->hi[c]) r->hi[c] = x;
+        }
+        for (int d = 1; d < 5; ++d) bernstein_deriv(bz, d, cp[c][d]);
+    }
+    for (int d = 1; d < 5; ++d) {
+        slosh_real *bound_lin = d == 1 ? &r->vel[0] : d == 2 ? &r->acc[0] : d == 3 ? &r->jerk[0] : &r->snap[0];
+        for (int j = 0; j < 6 - d; ++j) {
+            const slosh_real n =
+                slosh_sqrt(cp[0][d][j] * cp[0][d][j] + cp[1][d][j] * cp[1][d][j] + cp[2][d][j] * cp[2][d][j]) *
+                inv_h[d];
+            const slosh_real g = slosh_fabs(cp[3][d][j]) * inv_h[d];
+            if (n > bound_lin[0]) bound_lin[0] = n;
+            if (g > bound_lin[1]) bound_lin[1] = g;
+        }
+    }
+}
+
+slosh_status slosh_law_checker_start(slosh_law_checker *ck, const slosh_law *law)
+{
+    if (ck == NULL || law == NULL || law->knots == NULL) return SLOSH_E_NULL;
     if (!slosh_isfinite(law->dt)) return SLOSH_E_NONFINITE;
     if (!(law->dt > SLOSH_R(0)) || law->seg_sub < SLOSH_LAW_MIN_SEG_SUB || law->seg_sub > SLOSH_LAW_MAX_SEG_SUB ||
         law->n_seg < 1 || law->n_seg > SLOSH_LAW_MAX_SEGMENTS)
         return SLOSH_E_RANGE;
     const slosh_law_knot *k = law->knots;
-    for (int32_t i = 0; i <= law->n_seg; ++i)
-        for (int c = 0; c < 4; ++c)
-            if (!slosh_isfinite(k[i].p[c]) || !slosh_isfinite(k[i].v[c]) || !slosh_isfinite(k[i].a[c]))
-                return SLOSH_E_NONFINITE;
-    for (int32_t i = 0; i <= law->n_seg; ++i)
-        for (int c = 0; c < 4; ++c) {
-            if (!slosh_isfinite(k[i].d[c])) return SLOSH_E_NONFINITE;
-            if (i == law->n_seg) {
-                if (k[i].d[c] != SLOSH_R(0)) return SLOSH_E_RANGE;
-                continue;
-            }
-            /* continuity: the increment leads to the next knot's position */
-            const slosh_real gap = slosh_fabs(k[i].p[c] + k[i].d[c] - k[i + 1].p[c]);
-            if (!(gap <= SLOSH_R(8) * LAW_EPS * (slosh_fabs(k[i].p[c]) + slosh_fabs(k[i + 1].p[c])) + LAW_TINY))
-                return SLOSH_E_RANGE;
-        }
+    slosh_status st;
+    if ((st = check_knot(law, law->n_seg)) != SLOSH_OK) return st;
+    for (int c = 0; c < 4; ++c)
+        if (!slosh_isfinite(k[0].p[c]) || !slosh_isfinite(k[0].v[c]) || !slosh_isfinite(k[0].a[c]))
+            return SLOSH_E_NONFINITE;
     for (int c = 0; c < 4; ++c)
         if (k[0].v[c] != SLOSH_R(0) || k[0].a[c] != SLOSH_R(0) || k[law->n_seg].v[c] != SLOSH_R(0) ||
             k[law->n_seg].a[c] != SLOSH_R(0))
             return SLOSH_E_STATE;
-    slosh_law_bounds r;
-    for (int i = 0; i < 2; ++i) r.vel[i] = r.acc[i] = r.jerk[i] = r.snap[i] = SLOSH_R(0);
-    for (int c = 0; c < 4; ++c) r.lo[c] = r.hi[c] = k[0].p[c];
-    const slosh_real h = seg_len(law);
-    slosh_real inv_h[5];
-    inv_h[0] = SLOSH_R(1);
-    for (int d = 1; d < 5; ++d) inv_h[d] = inv_h[d - 1] / h;
-    for (int32_t i = 0; i < law->n_seg; ++i) {
-        slosh_real cp[4][5][6]; /* [coordinate][derivative][control point] */
-        for (int c = 0; c < 4; ++c) {
-            const seg_data s = seg_of(&k[i], &k[i + 1], c, h);
-            slosh_real bz[6];
-            bernstein(&s, bz);
-            for (int j = 0; j < 6; ++j) {
-                cp[c][0][j] = bz[j];
-                const slosh_real x = k[i].p[c] + bz[j];
-                if (x < r.lo[c]) r.lo[c] = x;
-                if (x > r.hi[c]) r.hi[c] = x;
-            }
-            for (int d = 1; d < 5; ++d) bernstein_deriv(bz, d, cp[c][d]);
+    ck->law = law;
+    ck->next = 0;
+    slosh_law_bounds *r = &ck->bounds;
+    for (int i = 0; i < 2; ++i) r->vel[i] = r->acc[i] = r->jerk[i] = r->snap[i] = SLOSH_R(0);
+    for (int c = 0; c < 4; ++c) r->lo[c] = r->hi[c] = k[0].p[c];
+    return SLOSH_OK;
+}
+
+int slosh_law_checker_run(slosh_law_checker *ck, int32_t segments, slosh_law_bounds *b)
+{
+    if (ck == NULL || ck->law == NULL) return SLOSH_E_NULL;
+    const slosh_law *law = ck->law;
+    for (int32_t m = 0; m < segments && ck->next < law->n_seg; ++m) {
+        const slosh_status st = check_knot(law, ck->next);
+        if (st != SLOSH_OK) {
+            ck->law = NULL;
+            return st;
         }
-        for (int d = 1; d < 5; ++d) {
-            slosh_real *bound_lin = d == 1 ? &r.vel[0] : d == 2 ? &r.acc[0] : d == 3 ? &r.jerk[0] : &r.snap[0];
-            for (int j = 0; j < 6 - d; ++j) {
-                const slosh_real n =
-                    slosh_sqrt(cp[0][d][j] * cp[0][d][j] + cp[1][d][j] * cp[1][d][j] + cp[2][d][j] * cp[2][d][j]) *
-                    inv_h[d];
-                const slosh_real g = slosh_fabs(cp[3][d][j]) * inv_h[d];
-                if (n > bound_lin[0]) bound_lin[0] = n;
-                if (g > bound_lin[1]) bound_lin[1] = g;
-            }
-        }
+        add_segment(law, ck->next++, &ck->bounds);
     }
+    if (ck->next < law->n_seg) return 1;
+    const slosh_law_bounds *r = &ck->bounds;
+    ck->law = NULL;
     for (int i = 0; i < 2; ++i)
-        if (!slosh_isfinite(r.vel[i]) || !slosh_isfinite(r.acc[i]) || !slosh_isfinite(r.jerk[i]) ||
-            !slosh_isfinite(r.snap[i]))
+        if (!slosh_isfinite(r->vel[i]) || !slosh_isfinite(r->acc[i]) || !slosh_isfinite(r->jerk[i]) ||
+            !slosh_isfinite(r->snap[i]))
             return SLOSH_E_NONFINITE;
     for (int c = 0; c < 4; ++c)
-        if (!slosh_isfinite(r.lo[c]) || !slosh_isfinite(r.hi[c])) return SLOSH_E_NONFINITE;
-    if (b != NULL) *b = r;
+        if (!slosh_isfinite(r->lo[c]) || !slosh_isfinite(r->hi[c])) return SLOSH_E_NONFINITE;
+    if (b != NULL) *b = *r;
     return SLOSH_OK;
+}
+
+slosh_status slosh_law_check(const slosh_law *law, slosh_law_bounds *b)
+{
+    slosh_law_checker ck;
+    const slosh_status st = slosh_law_checker_start(&ck, law);
+    if (st != SLOSH_OK) return st;
+    return (slosh_status)slosh_law_checker_run(&ck, SLOSH_LAW_MAX_SEGMENTS, b);
 }
 
 void slosh_law_eval(const slosh_law *law, int64_t sub, const slosh_law_rate *rate, slosh_law_sample *out)

@@ -74,10 +74,10 @@ static uint32_t norm3(int32_t x, int32_t y, int32_t z)
 
 static int32_t abs32(int32_t v) { return v == INT32_MIN ? INT32_MAX : (v < 0 ? -v : v); }
 
-slosh_status slosh_law_q31_check(const slosh_law_q31 *law, const int lin_shift[5], const int rot_shift[4],
-                                 slosh_law_q31_bounds *b)
+slosh_status slosh_law_q31_checker_start(slosh_law_q31_checker *ck, const slosh_law_q31 *law, const int lin_shift[5],
+                                         const int rot_shift[4])
 {
-    if (law == NULL || law->knots == NULL || lin_shift == NULL || rot_shift == NULL) return SLOSH_E_NULL;
+    if (ck == NULL || law == NULL || law->knots == NULL || lin_shift == NULL || rot_shift == NULL) return SLOSH_E_NULL;
     if (law->seg_sub < SLOSH_LAW_MIN_SEG_SUB || law->seg_sub > SLOSH_LAW_MAX_SEG_SUB || law->n_seg < 1 ||
         law->n_seg > SLOSH_LAW_MAX_SEGMENTS)
         return SLOSH_E_RANGE;
@@ -97,57 +97,91 @@ slosh_status slosh_law_q31_check(const slosh_law_q31 *law, const int lin_shift[5
     const int32_t n = law->n_seg;
     for (int c = 0; c < 4; ++c)
         if (k[0].v[c] != 0 || k[0].a[c] != 0 || k[n].v[c] != 0 || k[n].a[c] != 0) return SLOSH_E_STATE;
-    slosh_law_q31_bounds r;
-    for (int i = 0; i < 2; ++i) r.vel[i] = r.acc[i] = r.jerk[i] = r.snap[i] = 0;
-    int64_t lo[4], hi[4];
-    for (int c = 0; c < 4; ++c) lo[c] = hi[c] = k[0].p[c];
-    for (int32_t i = 0; i < n; ++i) {
-        int64_t cp[4][5][6]; /* 20 x Bernstein control points and their differences, fine units */
-        for (int c = 0; c < 4; ++c) {
-            const int64_t lim = (int64_t)1 << 40;
-            if (k[i].p[c] > lim * 256 || k[i].p[c] < -lim * 256) return SLOSH_E_RANGE;
-            const seg_q s = seg_of(law, i, c);
-            if (s.d >= SEG_MAX || s.d <= -SEG_MAX || s.v0 >= SEG_MAX || s.v0 <= -SEG_MAX || s.v1 >= SEG_MAX ||
-                s.v1 <= -SEG_MAX || s.a0 >= SEG_MAX || s.a0 <= -SEG_MAX || s.a1 >= SEG_MAX || s.a1 <= -SEG_MAX)
-                return SLOSH_E_RANGE;
-            int64_t B[6] = {0, 4 * s.v0, 8 * s.v0 + s.a0, 20 * s.d - 8 * s.v1 + s.a1, 20 * s.d - 4 * s.v1, 20 * s.d};
-            for (int j = 0; j < 6; ++j) {
-                cp[c][0][j] = B[j];
-                const int64_t x = k[i].p[c] + (B[j] >= 0 ? (B[j] + 19) / 20 : -((-B[j] + 19) / 20));
-                const int64_t y = k[i].p[c] + (B[j] >= 0 ? B[j] / 20 : -((-B[j]) / 20));
-                if (x > hi[c]) hi[c] = x;
-                if (y > hi[c]) hi[c] = y;
-                if (x < lo[c]) lo[c] = x;
-                if (y < lo[c]) lo[c] = y;
-            }
-            int64_t w[6];
-            for (int j = 0; j < 6; ++j) w[j] = B[j];
-            int64_t f = 1;
-            for (int d = 1; d < 5; ++d) {
-                for (int j = 0; j < 6 - d; ++j) w[j] = w[j + 1] - w[j];
-                f *= 6 - d;
-                /* 2 x (k-th derivative control point) = f Delta^k B / 10 */
-                for (int j = 0; j < 6 - d; ++j) cp[c][d][j] = div10_out(f * w[j]);
-            }
+    ck->law = law;
+    ck->next = 0;
+    for (int i = 0; i < 2; ++i) ck->bounds.vel[i] = ck->bounds.acc[i] = ck->bounds.jerk[i] = ck->bounds.snap[i] = 0;
+    for (int c = 0; c < 4; ++c) ck->lo[c] = ck->hi[c] = k[0].p[c];
+    return SLOSH_OK;
+}
+
+/* Segment i into the running bounds: SLOSH_E_RANGE for a knot or increment
+ * beyond the formats' budget. */
+static slosh_status add_segment(slosh_law_q31_checker *ck, int32_t i)
+{
+    const slosh_law_q31 *law = ck->law;
+    const slosh_law_q31_knot *k = law->knots;
+    slosh_law_q31_bounds *r = &ck->bounds;
+    int64_t *lo = ck->lo, *hi = ck->hi;
+    int64_t cp[4][5][6]; /* 20 x Bernstein control points and their differences, fine units */
+    for (int c = 0; c < 4; ++c) {
+        const int64_t lim = (int64_t)1 << 40;
+        if (k[i].p[c] > lim * 256 || k[i].p[c] < -lim * 256) return SLOSH_E_RANGE;
+        const seg_q s = seg_of(law, i, c);
+        if (s.d >= SEG_MAX || s.d <= -SEG_MAX || s.v0 >= SEG_MAX || s.v0 <= -SEG_MAX || s.v1 >= SEG_MAX ||
+            s.v1 <= -SEG_MAX || s.a0 >= SEG_MAX || s.a0 <= -SEG_MAX || s.a1 >= SEG_MAX || s.a1 <= -SEG_MAX)
+            return SLOSH_E_RANGE;
+        int64_t B[6] = {0, 4 * s.v0, 8 * s.v0 + s.a0, 20 * s.d - 8 * s.v1 + s.a1, 20 * s.d - 4 * s.v1, 20 * s.d};
+        for (int j = 0; j < 6; ++j) {
+            cp[c][0][j] = B[j];
+            const int64_t x = k[i].p[c] + (B[j] >= 0 ? (B[j] + 19) / 20 : -((-B[j] + 19) / 20));
+            const int64_t y = k[i].p[c] + (B[j] >= 0 ? B[j] / 20 : -((-B[j]) / 20));
+            if (x > hi[c]) hi[c] = x;
+            if (y > hi[c]) hi[c] = y;
+            if (x < lo[c]) lo[c] = x;
+            if (y < lo[c]) lo[c] = y;
         }
+        int64_t w[6];
+        for (int j = 0; j < 6; ++j) w[j] = B[j];
+        int64_t f = 1;
         for (int d = 1; d < 5; ++d) {
-            int32_t *bl = d == 1 ? r.vel : d == 2 ? r.acc : d == 3 ? r.jerk : r.snap;
-            for (int j = 0; j < 6 - d; ++j) {
-                const uint32_t nl = norm3(to_level(cp[0][d][j], law, 0, d), to_level(cp[1][d][j], law, 0, d),
-                                          to_level(cp[2][d][j], law, 0, d));
-                const int32_t nlv = nl > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)nl;
-                const int32_t g = d < 4 ? abs32(to_level(cp[3][d][j], law, 1, d)) : 0;
-                if (nlv > bl[0]) bl[0] = nlv;
-                if (g > bl[1]) bl[1] = g;
-            }
+            for (int j = 0; j < 6 - d; ++j) w[j] = w[j + 1] - w[j];
+            f *= 6 - d;
+            /* 2 x (k-th derivative control point) = f Delta^k B / 10 */
+            for (int j = 0; j < 6 - d; ++j) cp[c][d][j] = div10_out(f * w[j]);
         }
     }
+    for (int d = 1; d < 5; ++d) {
+        int32_t *bl = d == 1 ? r->vel : d == 2 ? r->acc : d == 3 ? r->jerk : r->snap;
+        for (int j = 0; j < 6 - d; ++j) {
+            const uint32_t nl = norm3(to_level(cp[0][d][j], law, 0, d), to_level(cp[1][d][j], law, 0, d),
+                                      to_level(cp[2][d][j], law, 0, d));
+            const int32_t nlv = nl > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)nl;
+            const int32_t g = d < 4 ? abs32(to_level(cp[3][d][j], law, 1, d)) : 0;
+            if (nlv > bl[0]) bl[0] = nlv;
+            if (g > bl[1]) bl[1] = g;
+        }
+    }
+    return SLOSH_OK;
+}
+
+int slosh_law_q31_checker_run(slosh_law_q31_checker *ck, int32_t segments, slosh_law_q31_bounds *b)
+{
+    if (ck == NULL || ck->law == NULL) return SLOSH_E_NULL;
+    for (int32_t m = 0; m < segments && ck->next < ck->law->n_seg; ++m) {
+        const slosh_status st = add_segment(ck, ck->next++);
+        if (st != SLOSH_OK) {
+            ck->law = NULL;
+            return st;
+        }
+    }
+    if (ck->next < ck->law->n_seg) return 1;
+    ck->law = NULL;
+    slosh_law_q31_bounds r = ck->bounds;
     for (int c = 0; c < 4; ++c) {
-        r.lo[c] = slosh_fx_sat32(slosh_fx_asr64(lo[c], SLOSH_LAW_Q31_FINE));
-        r.hi[c] = slosh_fx_sat32(-slosh_fx_asr64(-hi[c], SLOSH_LAW_Q31_FINE));
+        r.lo[c] = slosh_fx_sat32(slosh_fx_asr64(ck->lo[c], SLOSH_LAW_Q31_FINE));
+        r.hi[c] = slosh_fx_sat32(-slosh_fx_asr64(-ck->hi[c], SLOSH_LAW_Q31_FINE));
     }
     if (b != NULL) *b = r;
     return SLOSH_OK;
+}
+
+slosh_status slosh_law_q31_check(const slosh_law_q31 *law, const int lin_shift[5], const int rot_shift[4],
+                                 slosh_law_q31_bounds *b)
+{
+    slosh_law_q31_checker ck;
+    const slosh_status st = slosh_law_q31_checker_start(&ck, law, lin_shift, rot_shift);
+    if (st != SLOSH_OK) return st;
+    return (slosh_status)slosh_law_q31_checker_run(&ck, SLOSH_LAW_MAX_SEGMENTS, b);
 }
 
 void slosh_law_q31_eval(const slosh_law_q31 *law, int64_t sub, const slosh_law_q31_rate *rate,

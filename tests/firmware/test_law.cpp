@@ -397,6 +397,40 @@ TEST(Law, PlayRefusalsChangeNothing)
     EXPECT_TRUE(same());
 }
 
+// The check in parts gives the whole check's bounds bit for bit, whatever the
+// part size, and the same error on a table with one defect.
+TEST(Law, CheckInPartsEqualsTheWholeCheck)
+{
+    const Analytic a(1.23, kStart, 0.4, 0.05, 0.05, 2.0);
+    const Table tb = tabulate(a, 1e-3, 10);
+    slosh_law_bounds whole;
+    ASSERT_EQ(slosh_law_check(&tb.law, &whole), SLOSH_OK);
+    for (int32_t part : {1, 2, 7, 50, tb.law.n_seg, tb.law.n_seg + 5}) {
+        slosh_law_checker ck;
+        ASSERT_EQ(slosh_law_checker_start(&ck, &tb.law), SLOSH_OK);
+        slosh_law_bounds b;
+        int st, calls = 0;
+        while ((st = slosh_law_checker_run(&ck, part, &b)) == 1) ++calls;
+        ASSERT_EQ(st, SLOSH_OK) << part;
+        EXPECT_EQ(calls + 1, (tb.law.n_seg + part - 1) / part) << part;
+        EXPECT_EQ(std::memcmp(&b, &whole, sizeof b), 0) << part;
+        EXPECT_EQ(slosh_law_checker_run(&ck, part, &b), SLOSH_E_NULL);  // idle after the end
+    }
+    Table bad = tb;
+    bad.knots[40].p[2] += SLOSH_R(0.01);  // a jump between knots 39 and 40
+    bad.law.knots = bad.knots.data();
+    EXPECT_EQ(slosh_law_check(&bad.law, nullptr), SLOSH_E_RANGE);
+    slosh_law_checker ck;
+    ASSERT_EQ(slosh_law_checker_start(&ck, &bad.law), SLOSH_OK);
+    EXPECT_EQ(slosh_law_checker_run(&ck, 39, nullptr), 1);  // segments 0..38 pass
+    EXPECT_EQ(slosh_law_checker_run(&ck, 1, nullptr), SLOSH_E_RANGE);
+    bad = tb;
+    bad.knots[tb.law.n_seg].v[0] = SLOSH_R(0.1);  // does not end at rest: seen at the start
+    bad.law.knots = bad.knots.data();
+    EXPECT_EQ(slosh_law_checker_start(&ck, &bad.law), SLOSH_E_STATE);
+    EXPECT_EQ(slosh_law_checker_start(&ck, nullptr), SLOSH_E_NULL);
+}
+
 // A table checked at configuration starts in O(1) into the same controller
 // state, byte for byte, as play_law's own check; the checked start keeps the
 // rules that do not depend on the table (dt, limits, start point, state).

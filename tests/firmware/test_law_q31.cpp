@@ -233,6 +233,36 @@ TEST(LawQ31, BadTablesAreRejectedAndChangeNothing)
     EXPECT_EQ(std::memcmp(snap.get(), x.get(), sizeof *x), 0);
 }
 
+// The fixed check in parts gives the whole check's bounds, whatever the part size.
+TEST(LawQ31, CheckInPartsEqualsTheWholeCheck)
+{
+    const slosh_ctrl_config cfg = config();
+    slosh_ctrl_q31_config q;
+    ASSERT_EQ(slosh_qdesign_ctrl(&cfg, nullptr, nullptr, &q), SLOSH_OK);
+    Tables tb;
+    make(tb, 3.0, cfg, q);
+    slosh_law_q31_bounds whole;
+    ASSERT_EQ(slosh_law_q31_check(&tb.qlaw, q.lin_fmt.level_shift, q.rot_fmt.level_shift, &whole), SLOSH_OK);
+    for (int32_t part : {1, 3, 64, tb.qlaw.n_seg}) {
+        slosh_law_q31_checker ck;
+        ASSERT_EQ(slosh_law_q31_checker_start(&ck, &tb.qlaw, q.lin_fmt.level_shift, q.rot_fmt.level_shift), SLOSH_OK);
+        slosh_law_q31_bounds b;
+        int st, calls = 0;
+        while ((st = slosh_law_q31_checker_run(&ck, part, &b)) == 1) ++calls;
+        ASSERT_EQ(st, SLOSH_OK) << part;
+        EXPECT_EQ(calls + 1, (tb.qlaw.n_seg + part - 1) / part) << part;
+        EXPECT_EQ(std::memcmp(&b, &whole, sizeof b), 0) << part;
+    }
+    std::vector<slosh_law_q31_knot> k = tb.qknots;
+    slosh_law_q31 l = tb.qlaw;
+    l.knots = k.data();
+    k[7].p[0] += (int64_t)1 << 50;  // a jump no segment's format holds: segment 6
+    slosh_law_q31_checker ck;
+    ASSERT_EQ(slosh_law_q31_checker_start(&ck, &l, q.lin_fmt.level_shift, q.rot_fmt.level_shift), SLOSH_OK);
+    EXPECT_EQ(slosh_law_q31_checker_run(&ck, 6, nullptr), 1);
+    EXPECT_EQ(slosh_law_q31_checker_run(&ck, 1, nullptr), SLOSH_E_RANGE);
+}
+
 // The checked start (bounds from a check at configuration) leaves the fixed
 // tick byte for byte as play_law's own check does, and refuses what does not
 // depend on the table.

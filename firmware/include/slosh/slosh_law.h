@@ -104,6 +104,22 @@ typedef struct {
  */
 slosh_status slosh_law_check(const slosh_law *law, slosh_law_bounds *b);
 
+/* The same check in parts, for a controller that checks a table while it
+ * ticks (e.g. one loaded over its link): slosh_law_checker_start checks the
+ * header and both end knots in O(1) (the errors above that they show);
+ * slosh_law_checker_run then checks up to `segments` more segments and
+ * returns 1 while segments remain, SLOSH_OK when the whole table passed
+ * (*b filled as by slosh_law_check, b may be NULL) or the table's error
+ * (the checker is then idle; SLOSH_E_NULL when it was). The table must not
+ * change meanwhile. */
+typedef struct {
+    const slosh_law *law; /* NULL: idle */
+    int32_t next;         /* next segment to check */
+    slosh_law_bounds bounds;
+} slosh_law_checker;
+slosh_status slosh_law_checker_start(slosh_law_checker *ck, const slosh_law *law);
+int slosh_law_checker_run(slosh_law_checker *ck, int32_t segments, slosh_law_bounds *b);
+
 /* Law end in sub-ticks, n_seg seg_sub. */
 int64_t slosh_law_end(const slosh_law *law);
 

@@ -83,6 +83,17 @@ typedef struct {
 slosh_status slosh_law_q31_check(const slosh_law_q31 *law, const int lin_shift[5], const int rot_shift[4],
                                  slosh_law_q31_bounds *b);
 
+/* The check in parts (slosh_law_checker in slosh_law.h). */
+typedef struct {
+    const slosh_law_q31 *law; /* NULL: idle */
+    int32_t next;
+    slosh_law_q31_bounds bounds; /* levels 1..4 so far */
+    int64_t lo[4], hi[4];        /* position box so far, fine units */
+} slosh_law_q31_checker;
+slosh_status slosh_law_q31_checker_start(slosh_law_q31_checker *ck, const slosh_law_q31 *law, const int lin_shift[5],
+                                         const int rot_shift[4]);
+int slosh_law_q31_checker_run(slosh_law_q31_checker *ck, int32_t segments, slosh_law_q31_bounds *b);
+
 int64_t slosh_law_q31_end(const slosh_law_q31 *law);
 
 void slosh_law_q31_eval(const slosh_law_q31 *law, int64_t sub, const slosh_law_q31_rate *rate,
