@@ -37,6 +37,7 @@ set(SLOSH_FLOAT_SOURCES
   src/slosh_planner.c
   src/slosh_tilt.c
   src/slosh_law.c
+  src/slosh_law_image.c
   src/slosh_ctrl.c
   src/slosh_link_codec.c
   src/slosh_session.c
@@ -53,6 +54,7 @@ set(SLOSH_Q31_SOURCES
   src/slosh_fir_q31.c
   src/slosh_tilt_q31.c
   src/slosh_law_q31.c
+  src/slosh_law_image_q31.c
   src/slosh_limits_q31.c
   src/slosh_planner_q31.c
   src/slosh_ctrl_q31.c

@@ -36,6 +36,7 @@ static double height_gain(const slosh_params *p, int n, slosh_height_formula f)
     case SLOSH_HEIGHT_PEN_TAN_XY: return 1.0;
     case SLOSH_HEIGHT_PEN_RAD:
     case SLOSH_HEIGHT_PEN_VERT: return 2.0 / xi2m1;
+    case SLOSH_HEIGHT_FORMULA_INT32: break;
     }
     return 0.0;
 }

@@ -67,6 +67,35 @@ if(slosh_have_qemu AND SLOSH_HOST_TOOL)
               --out-dir ${CMAKE_BINARY_DIR}/hil_runs/${build}_law)
     set_tests_properties(hil_${build}_law PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   endforeach()
+  # A law planned here (`slosh plan`: a vertical arch with a quarter turn, PMD model), loaded
+  # into each image over the link (LAW_LOAD) and played; the same verdict against its plan.
+  set(hil_plan ${CMAKE_BINARY_DIR}/hil_runs/arch_plan)
+  add_test(NAME hil_plan_for_load
+    COMMAND ${SLOSH_HOST_TOOL} plan --path arch --arch-radius 0.2 --arch-gamma 90 --theta-end-deg 90
+            --eta-max 0.02 --model pmd --out-dir ${hil_plan})
+  set_tests_properties(hil_plan_for_load PROPERTIES FIXTURES_SETUP hil_plan TIMEOUT 120)
+  foreach(build float fixed)
+    set(elf $<TARGET_FILE:slosh_hil>)
+    if(build STREQUAL "fixed")
+      set(elf $<TARGET_FILE:slosh_hil_q31>)
+    endif()
+    add_test(NAME hil_${build}_law_loaded
+      COMMAND ${hil_run} --build ${build} --elf ${elf} --ticks 4000 --scenario law --law ${hil_plan}
+              --out-dir ${CMAKE_BINARY_DIR}/hil_runs/${build}_law_loaded)
+    set_tests_properties(hil_${build}_law_loaded PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE FIXTURES_REQUIRED hil_plan)
+  endforeach()
+  # --law without the law scenario, a folder that holds no plan, a plan of two containers.
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/hil_runs/two_containers)
+  file(WRITE ${CMAKE_BINARY_DIR}/hil_runs/two_containers/plan.json
+       "{\"problem\": {\"containers\": 2, \"tray_offset\": [0, 0], \"radius\": 0.049, \"fill_height\": 0.078}}\n")
+  file(WRITE ${CMAKE_BINARY_DIR}/hil_runs/two_containers/law.csv "t,x,y,z,theta\n")
+  foreach(bad "--law;${hil_plan}" "--scenario;law;--law;/nonexistent" "--scenario;law;--law;${CMAKE_BINARY_DIR}/hil_runs/two_containers")
+    string(REPLACE "${CMAKE_BINARY_DIR}/hil_runs/" "" id "${bad}")
+    string(MAKE_C_IDENTIFIER "${id}" id)
+    add_test(NAME hil_bad_law${id}
+      COMMAND sh -c "tool=\"$0\"; elf=\"$1\"; shift; \"$tool\" hil --qemu --elf \"$elf\" \"$@\" --out-dir ${CMAKE_BINARY_DIR}/hil_runs/bad_law; test $? -eq 2"
+              ${SLOSH_HOST_TOOL} $<TARGET_FILE:slosh_hil> ${bad})
+  endforeach()
   add_test(NAME hil_float_60000_ticks_every_fault
     COMMAND ${hil_run} --build float --elf $<TARGET_FILE:slosh_hil> --ticks 60000
             --fault corrupt,drop,duplicate,reorder,delay,freeze,cut,host-restart,board-reset

@@ -20,7 +20,12 @@
  * rest, re-initialises the controller in the law's configuration (the
  * position jumps to the law's start), and the law starts right before the
  * tick the frame names, at the cost of a tick; one the board cannot follow
- * counts as a rejected setpoint. A tick whose work has
+ * counts as a rejected setpoint. LAW_LOAD frames (at rest) carry a law image
+ * (a planned law and its configuration, slosh_law_image.h) into a staging
+ * buffer; LAW_LOAD_END has it decoded and its table checked a few segments
+ * per tick, then the controller re-initialised in the loaded configuration,
+ * and LAW_LOADED reports the outcome: LAW_START then plays the loaded law.
+ * A tick whose work has
  * not ended when the next period began counts as a deadline overrun; a period
  * that passed without a tick of its own (after an overrun, or while the core
  * slept and the clock jumped) as a missed period; an overrun of a tick that
@@ -54,6 +59,13 @@ static slosh_hil_status st;
 static uint32_t law_refused; /* LAW_START frames not followed (reported as rejected setpoints) */
 static int law_config;       /* 1 once the controller runs in the law's configuration */
 static uint32_t law_at;      /* the tick the law starts before (0: none pending) */
+
+/* A law image received over the link (LAW_LOAD frames), word-aligned. */
+#define HIL_LAW_IMAGE_BYTES 40960u
+static uint32_t law_image[HIL_LAW_IMAGE_BYTES / 4u];
+static uint32_t law_image_len;   /* bytes received in order */
+static int law_image_broken = 1; /* no image begun, or a frame out of order or beyond the buffer since offset 0 */
+static int law_loading;        /* the loaded table's check runs */
 
 void SysTick_Handler(void) { pending_ticks++; }
 
@@ -91,7 +103,7 @@ static void law_start(const slosh_link_frame *f, uint32_t last_flags)
 {
     uint32_t at = 0;
     if (slosh_hil_get_law_start(f, &at) != SLOSH_OK || (last_flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0u ||
-        law_at != 0u || (at != 0u && at <= st.tick)) {
+        law_at != 0u || law_loading || (at != 0u && at <= st.tick)) {
         law_refused++;
         return;
     }
@@ -104,6 +116,66 @@ static void law_start(const slosh_link_frame *f, uint32_t last_flags)
         law_config = 1;
     }
     law_at = at;
+}
+
+static void send_law_loaded(slosh_status result, uint32_t n_seg)
+{
+    slosh_link_frame f;
+    slosh_hil_put_law_loaded(result, n_seg, &f);
+    send_frame(&f);
+}
+
+/* LAW_LOAD: the next part of the image (offset 0 starts a new one); only at rest. */
+static void law_load(const slosh_link_frame *f, uint32_t last_flags)
+{
+    uint32_t offset = 0, n = 0;
+    const uint8_t *bytes = 0;
+    if (slosh_hil_get_law_load(f, &offset, &bytes, &n) != SLOSH_OK) return;
+    if (offset == 0u) {
+        law_image_len = 0;
+        law_image_broken = (last_flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0u || law_at != 0u || law_loading;
+    }
+    if (law_image_broken) return;
+    if (offset != law_image_len || n > HIL_LAW_IMAGE_BYTES - law_image_len) {
+        law_image_broken = 1;
+        return;
+    }
+    uint8_t *dst = (uint8_t *)law_image + law_image_len;
+    for (uint32_t i = 0; i < n; ++i) dst[i] = bytes[i];
+    law_image_len += n;
+}
+
+/* LAW_LOAD_END: decode the image and start its check (LAW_LOADED answers now on error, else when the check ends). */
+static void law_load_end(const slosh_link_frame *f)
+{
+    uint32_t len = 0;
+    if (slosh_hil_get_law_load_end(f, &len) != SLOSH_OK) return;
+    if (law_image_broken || law_loading || len != law_image_len) {
+        send_law_loaded(law_loading ? SLOSH_E_STATE : SLOSH_E_RANGE, 0);
+        return;
+    }
+    const slosh_status st = scenario_law_load((const uint8_t *)law_image, len);
+    if (st != SLOSH_OK) send_law_loaded(st, 0);
+    else law_loading = 1;
+    law_image_len = 0;
+    law_image_broken = 1; /* the next image starts at offset 0 */
+}
+
+/* A tick's part of the loaded table's check; at its end the controller runs
+ * in the loaded configuration (at rest: loads are refused while moving). */
+static void law_load_step(void)
+{
+    uint32_t n_seg = 0;
+    const int r = scenario_law_load_step(&n_seg);
+    if (r == 1) return;
+    law_loading = 0;
+    slosh_status st = (slosh_status)r;
+    if (st == SLOSH_OK) {
+        st = scenario_law_init(&ctrl);
+        if (st == SLOSH_OK) law_config = 1;
+        else (void)scenario_init(&ctrl);
+    }
+    send_law_loaded(st, n_seg);
 }
 
 static void send_status(void)
@@ -160,6 +232,10 @@ int main(void)
                     } /* no more kicks: the watchdog restarts the board */
                 } else if (f.type == SLOSH_LINK_LAW_START) {
                     law_start(&f, last_flags);
+                } else if (f.type == SLOSH_LINK_LAW_LOAD) {
+                    law_load(&f, last_flags);
+                } else if (f.type == SLOSH_LINK_LAW_LOAD_END) {
+                    law_load_end(&f);
                 } else if (f.type == SLOSH_LINK_SETPOINT || !have_cmd || cmd.type != SLOSH_LINK_SETPOINT) {
                     cmd = f; /* the newest command, a setpoint before plain ticks */
                     have_cmd = 1;
@@ -179,6 +255,7 @@ int main(void)
         slosh_tick_put_output(&o, st.tick++, &reply);
         if (st.tick % HIL_OUTPUT_EVERY == 0u) send_frame(&reply);
         if (request) send_status();
+        if (law_loading) law_load_step();
         /* The law starts after the work of the tick before law_at (O(1): the
          * table was checked at boot); st.tick is now the next tick's number. */
         if (law_at != 0u && st.tick >= law_at) {

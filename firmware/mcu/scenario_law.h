@@ -13,6 +13,9 @@
 
 #include "slosh/slosh_tick.h"
 
+/* Knots of a law loaded over the link (HIL image). */
+#define SCENARIO_LAW_MAX_KNOTS 512
+
 /* Checks the built-in table for its configuration and keeps its bounds. */
 slosh_status scenario_law_check(void);
 
@@ -22,5 +25,17 @@ slosh_status scenario_law_init(slosh_tick_ctrl *c);
 /* Starts the checked law from the next tick (slosh_ctrl_play_checked_law or
  * its fixed twin): SLOSH_E_STATE when scenario_law_check has not succeeded. */
 slosh_status scenario_law_play(slosh_tick_ctrl *c);
+
+/* A law image (slosh_law_image.h or its fixed twin) received over the link:
+ * decodes it and starts the check of its table in parts; the law in use is
+ * the built-in one until the check succeeds. Errors of the image's decoding
+ * (nothing changes then). */
+slosh_status scenario_law_load(const uint8_t *image, uint32_t len);
+
+/* One tick's part of the loaded table's check: 1 while it runs; when it
+ * ends, SLOSH_OK (from then on scenario_law_init and _play use the loaded
+ * configuration and law) or the table's error; SLOSH_E_STATE when no check
+ * runs. *n_seg: the loaded law's segments. */
+int scenario_law_load_step(uint32_t *n_seg);
 
 #endif /* SLOSH_MCU_SCENARIO_LAW_H */

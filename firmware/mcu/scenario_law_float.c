@@ -1,22 +1,64 @@
-/* scenario_law_float.c - the float images' built-in law (see scenario_law.h). */
+/* scenario_law_float.c - the float images' law: built in, or loaded over the link (see scenario_law.h). */
 #include "scenario_law.h"
 
 #include "slosh/slosh_builtin_law_f32.h"
+#include "slosh/slosh_law_image.h"
+
+/* Segments checked per tick while a loaded table is checked (the whole
+ * 95-segment table of the built-in law took about two periods under QEMU). */
+#define CHECK_SEGMENTS_PER_TICK 8
 
 static slosh_law_bounds bounds;
 static int checked;
+static const slosh_law *law = &slosh_builtin_law_f32;
+static const slosh_ctrl_config *config = &slosh_builtin_law_f32_config;
+
+static slosh_ctrl_config loaded_config;
+static slosh_law loaded_law;
+static slosh_law_knot loaded_knots[SCENARIO_LAW_MAX_KNOTS];
+static slosh_law_checker checker;
+static int loading;
 
 slosh_status scenario_law_check(void)
 {
-    const slosh_status st = slosh_law_check(&slosh_builtin_law_f32, &bounds);
+    const slosh_status st = slosh_law_check(law, &bounds);
     checked = st == SLOSH_OK;
     return st;
 }
 
-slosh_status scenario_law_init(slosh_tick_ctrl *c) { return slosh_ctrl_init(c, &slosh_builtin_law_f32_config); }
+slosh_status scenario_law_init(slosh_tick_ctrl *c) { return slosh_ctrl_init(c, config); }
 
 slosh_status scenario_law_play(slosh_tick_ctrl *c)
 {
     if (!checked) return SLOSH_E_STATE;
-    return slosh_ctrl_play_checked_law(c, &slosh_builtin_law_f32, &bounds);
+    return slosh_ctrl_play_checked_law(c, law, &bounds);
+}
+
+slosh_status scenario_law_load(const uint8_t *image, uint32_t len)
+{
+    if (law == &loaded_law) { /* a second load replaces the first: the built-in law meanwhile */
+        law = &slosh_builtin_law_f32;
+        config = &slosh_builtin_law_f32_config;
+        (void)scenario_law_check();
+    }
+    slosh_status st = slosh_law_get_image(image, len, &loaded_config, &loaded_law, loaded_knots, SCENARIO_LAW_MAX_KNOTS);
+    if (st == SLOSH_OK) st = slosh_law_checker_start(&checker, &loaded_law);
+    loading = st == SLOSH_OK;
+    return st;
+}
+
+int scenario_law_load_step(uint32_t *n_seg)
+{
+    if (!loading) return SLOSH_E_STATE;
+    slosh_law_bounds b;
+    const int r = slosh_law_checker_run(&checker, CHECK_SEGMENTS_PER_TICK, &b);
+    if (r == 1) return 1;
+    loading = 0;
+    *n_seg = (uint32_t)loaded_law.n_seg;
+    if (r != SLOSH_OK) return r;
+    law = &loaded_law;
+    config = &loaded_config;
+    bounds = b;
+    checked = 1;
+    return SLOSH_OK;
 }

@@ -1,24 +1,68 @@
-/* scenario_law_q31.c - the fixed-point images' built-in law (see scenario_law.h). */
+/* scenario_law_q31.c - the fixed-point images' law: built in, or loaded over the link (see scenario_law.h). */
 #include "scenario_law.h"
 
 #include "slosh/slosh_builtin_law_q31.h"
+#include "slosh/slosh_law_image_q31.h"
+
+/* Segments checked per tick while a loaded table is checked: the Bernstein
+ * bounds of a segment take 64-bit divisions and 20 exact roots; two segments
+ * beside the tick overran the period under QEMU at 62.5 M instructions/s. */
+#define CHECK_SEGMENTS_PER_TICK 1
 
 static slosh_law_q31_bounds bounds;
 static int checked;
+static const slosh_law_q31 *law = &slosh_builtin_law_q31;
+static const slosh_ctrl_q31_config *config = &slosh_builtin_law_q31_config;
+
+static slosh_ctrl_q31_config loaded_config;
+static slosh_law_q31 loaded_law;
+static slosh_law_q31_knot loaded_knots[SCENARIO_LAW_MAX_KNOTS];
+static slosh_law_q31_checker checker;
+static int loading;
 
 slosh_status scenario_law_check(void)
 {
-    const slosh_ctrl_q31_config *cfg = &slosh_builtin_law_q31_config;
-    const slosh_status st =
-        slosh_law_q31_check(&slosh_builtin_law_q31, cfg->lin_fmt.level_shift, cfg->rot_fmt.level_shift, &bounds);
+    const slosh_status st = slosh_law_q31_check(law, config->lin_fmt.level_shift, config->rot_fmt.level_shift, &bounds);
     checked = st == SLOSH_OK;
     return st;
 }
 
-slosh_status scenario_law_init(slosh_tick_ctrl *c) { return slosh_ctrl_q31_init(c, &slosh_builtin_law_q31_config); }
+slosh_status scenario_law_init(slosh_tick_ctrl *c) { return slosh_ctrl_q31_init(c, config); }
 
 slosh_status scenario_law_play(slosh_tick_ctrl *c)
 {
     if (!checked) return SLOSH_E_STATE;
-    return slosh_ctrl_q31_play_checked_law(c, &slosh_builtin_law_q31, &bounds);
+    return slosh_ctrl_q31_play_checked_law(c, law, &bounds);
+}
+
+slosh_status scenario_law_load(const uint8_t *image, uint32_t len)
+{
+    if (law == &loaded_law) { /* a second load replaces the first: the built-in law meanwhile */
+        law = &slosh_builtin_law_q31;
+        config = &slosh_builtin_law_q31_config;
+        (void)scenario_law_check();
+    }
+    slosh_status st =
+        slosh_law_q31_get_image(image, len, &loaded_config, &loaded_law, loaded_knots, SCENARIO_LAW_MAX_KNOTS);
+    if (st == SLOSH_OK)
+        st = slosh_law_q31_checker_start(&checker, &loaded_law, loaded_config.lin_fmt.level_shift,
+                                         loaded_config.rot_fmt.level_shift);
+    loading = st == SLOSH_OK;
+    return st;
+}
+
+int scenario_law_load_step(uint32_t *n_seg)
+{
+    if (!loading) return SLOSH_E_STATE;
+    slosh_law_q31_bounds b;
+    const int r = slosh_law_q31_checker_run(&checker, CHECK_SEGMENTS_PER_TICK, &b);
+    if (r == 1) return 1;
+    loading = 0;
+    *n_seg = (uint32_t)loaded_law.n_seg;
+    if (r != SLOSH_OK) return r;
+    law = &loaded_law;
+    config = &loaded_config;
+    bounds = b;
+    checked = 1;
+    return SLOSH_OK;
 }

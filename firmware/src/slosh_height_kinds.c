@@ -13,6 +13,7 @@ slosh_status slosh_height_check(slosh_model_kind kind, slosh_height_formula form
     case SLOSH_HEIGHT_PEN_TAN_XY:
     case SLOSH_HEIGHT_PEN_RAD:
     case SLOSH_HEIGHT_PEN_VERT: return pen ? SLOSH_OK : SLOSH_E_UNSUPPORTED;
+    case SLOSH_HEIGHT_FORMULA_INT32: break;
     }
     return SLOSH_E_UNSUPPORTED;
 }

@@ -88,3 +88,58 @@ uint32_t slosh_hil_frames_bad(const slosh_hil_status *s)
 {
     return s->bad_crc + s->oversized + s->bad_type + s->truncated + s->repeated + s->out_of_order;
 }
+
+slosh_status slosh_hil_put_law_load(uint32_t offset, const uint8_t *bytes, uint32_t n, slosh_link_frame *f)
+{
+    if (f == NULL || (bytes == NULL && n > 0u)) return SLOSH_E_NULL;
+    if (n == 0u || n > SLOSH_HIL_LAW_LOAD_CHUNK) return SLOSH_E_RANGE;
+    f->type = SLOSH_LINK_LAW_LOAD;
+    f->len = (uint8_t)(4u + n);
+    slosh_link_put_u32(f->payload, offset);
+    for (uint32_t i = 0; i < n; ++i) f->payload[4u + i] = bytes[i];
+    return SLOSH_OK;
+}
+
+slosh_status slosh_hil_get_law_load(const slosh_link_frame *f, uint32_t *offset, const uint8_t **bytes, uint32_t *n)
+{
+    if (f == NULL || offset == NULL || bytes == NULL || n == NULL) return SLOSH_E_NULL;
+    if (f->type != SLOSH_LINK_LAW_LOAD || f->len <= 4u || f->len > 4u + SLOSH_HIL_LAW_LOAD_CHUNK) return SLOSH_E_RANGE;
+    *offset = slosh_link_get_u32(f->payload);
+    *bytes = f->payload + 4;
+    *n = f->len - 4u;
+    return SLOSH_OK;
+}
+
+void slosh_hil_put_law_load_end(uint32_t length, slosh_link_frame *f)
+{
+    if (f == NULL) return;
+    f->type = SLOSH_LINK_LAW_LOAD_END;
+    f->len = 4u;
+    slosh_link_put_u32(f->payload, length);
+}
+
+slosh_status slosh_hil_get_law_load_end(const slosh_link_frame *f, uint32_t *length)
+{
+    if (f == NULL || length == NULL) return SLOSH_E_NULL;
+    if (f->type != SLOSH_LINK_LAW_LOAD_END || f->len != 4u) return SLOSH_E_RANGE;
+    *length = slosh_link_get_u32(f->payload);
+    return SLOSH_OK;
+}
+
+void slosh_hil_put_law_loaded(slosh_status st, uint32_t n_seg, slosh_link_frame *f)
+{
+    if (f == NULL) return;
+    f->type = SLOSH_LINK_LAW_LOADED;
+    f->len = (uint8_t)SLOSH_HIL_LAW_LOADED_SIZE;
+    slosh_link_put_u32(f->payload, (uint32_t)(int32_t)st);
+    slosh_link_put_u32(f->payload + 4, n_seg);
+}
+
+slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *st, uint32_t *n_seg)
+{
+    if (f == NULL || st == NULL || n_seg == NULL) return SLOSH_E_NULL;
+    if (f->type != SLOSH_LINK_LAW_LOADED || f->len != SLOSH_HIL_LAW_LOADED_SIZE) return SLOSH_E_RANGE;
+    *st = (slosh_status)(int32_t)slosh_link_get_u32(f->payload);
+    *n_seg = slosh_link_get_u32(f->payload + 4);
+    return SLOSH_OK;
+}

@@ -20,6 +20,7 @@
 #include "commands.hpp"
 #include "file_names.hpp"
 #include "json.hpp"
+#include "law_source.hpp"
 #include "lcm_relay.hpp"
 #include "line_scenario.hpp"
 #include "motion_csv.hpp"
@@ -32,7 +33,8 @@
 namespace slosh {
 
 const char *const kHilHelp =
-    "usage: slosh hil (--port DEV [--baud B] | --qemu [--qemu-shift N]) [--build float|fixed] [--scenario line|planar|law]\n"
+    "usage: slosh hil (--port DEV [--baud B] | --qemu [--qemu-shift N]) [--build float|fixed]\n"
+    "                 [--scenario line|planar|law [--law DIR]]\n"
     "                 [--ticks N] [--fault NAME[,NAME...]] [--plan-tolerance M] [--elf IMAGE] --out-dir DIR\n"
     "\n"
     "Hardware in the loop: the HIL image (firmware/mcu/hil_main.c: the controller tick on the\n"
@@ -55,7 +57,11 @@ const char *const kHilHelp =
     "(every 10th board tick) from the law's start, rotation centre and gamma within --plan-tolerance\n"
     "(m, rad; default 1e-6) of the plan's row, the law flag on the plan's ticks, the board at rest\n"
     "at the end (the board checks the table at boot and starts it within a tick, so the law's start\n"
-    "is held to the same deadline as every tick). No --fault with law; DIR/law.csv).\n"
+    "is held to the same deadline as every tick). No --fault with law; DIR/law.csv). With --law DIR\n"
+    "the law is a `slosh plan` folder's (one container at the tray origin) instead: the bridge loads it\n"
+    "and the configuration it plays under into the board over the link first (LAW_LOAD frames; the\n"
+    "board checks the table a segment per tick and re-initialises in it), then plays it as above; a\n"
+    "plan the board refuses (more than 512 knots, a configuration it rejects) is bad input (exit 2).\n"
     "--fault injects, one after another from tick 700: corrupt, drop, duplicate, reorder, delay,\n"
     "freeze, cut, host-restart, board-reset (each with its expected response: see the README).\n"
     "Writes DIR/summary.json (ticks, deadline_overruns, missed_periods, frames_bad, timeouts, stopped_within_limits,\n"
@@ -104,15 +110,25 @@ int free_port()
 // Plant tick at or after which the bridge has the board start its law.
 constexpr long kHilLawTick = 100;
 
-// The built-in law as a run (law.csv written to `law_path`, the law's
-// configuration and start pose, tilt compensation off at tick 0), resting
-// until the board has run `ticks` ticks.
-SimScenario hil_law_scenario(const std::string &law_path, long ticks)
+// The built-in law, or the law of the `slosh plan` folder `plan_dir`, as a
+// run (law.csv written to `law_path`, the law's configuration and start pose,
+// tilt compensation off at tick 0), resting until the board has run `ticks`
+// ticks.
+SimScenario hil_law_scenario(const std::string &law_path, long ticks, const std::string &plan_dir)
 {
-    const planner::BuiltinLaw plan = planner::builtin_law();
-    write_file_atomic(law_path, plan.law_csv);
-    SimScenario s = law_sim_scenario(law_path, plan.spec.container);
-    const long law_ticks = static_cast<long>(parse_numeric_csv(plan.law_csv, "the built-in law").rows.size());
+    std::string csv;
+    slosh_container container;
+    if (plan_dir.empty()) {
+        const planner::BuiltinLaw plan = planner::builtin_law();
+        csv = plan.law_csv;
+        container = plan.spec.container;
+    } else {
+        container = read_plan_container(plan_dir + "/plan.json");
+        csv = read_text_file(plan_dir + "/law.csv");
+    }
+    write_file_atomic(law_path, csv);
+    SimScenario s = law_sim_scenario(law_path, container);
+    const long law_ticks = static_cast<long>(parse_numeric_csv(csv, law_path).rows.size());
     s.batch = 10;
     s.rest_seconds = std::max(1.0, static_cast<double>(ticks - kHilLawTick - law_ticks) * 1e-3 + 0.2);
     s.max_seconds = static_cast<double>(ticks) * 1e-3 + 30;
@@ -159,7 +175,7 @@ SimScenario hil_scenario(const std::string &name, long ticks)
 int cmd_hil(const std::vector<std::string> &argv)
 {
     CommandLine cl(kHilHelp);
-    std::string port, build = "float", scenario = "line", faults, out_dir, elf;
+    std::string port, build = "float", scenario = "line", faults, out_dir, elf, law_dir;
     double plan_tol = 1e-6;
     int baud = 921600;
     int ticks = 60000;
@@ -171,6 +187,7 @@ int cmd_hil(const std::vector<std::string> &argv)
     cl.integer("qemu-shift", qemu_shift, 1, 8, "N");
     cl.text("build", build, "BUILD");
     cl.text("scenario", scenario, "NAME");
+    cl.text("law", law_dir, "DIR");
     cl.integer("ticks", ticks, 1000, 100000000, "N");
     cl.text("fault", faults, "NAME[,NAME...]");
     cl.text("elf", elf, "IMAGE");
@@ -183,6 +200,8 @@ int cmd_hil(const std::vector<std::string> &argv)
     const bool law = scenario == "law";
     if (law && !faults.empty()) throw UsageError("--fault goes with --scenario line or planar");
     if (given(o_ptol) && !law) throw UsageError("--plan-tolerance goes with --scenario law");
+    if (!law_dir.empty() && !law) throw UsageError("--law goes with --scenario law");
+    if (!law_dir.empty()) check_file_name("--law", law_dir);
     if (serial_speed(baud) == 0) throw UsageError("--baud " + std::to_string(baud) + " is not a serial rate (9600 ... 4000000, e.g. 115200, 921600)");
     std::vector<std::string> fault_list;
     bool outage = false;
@@ -214,7 +233,7 @@ int cmd_hil(const std::vector<std::string> &argv)
     OutputTransaction txn;
     txn.folder("--out-dir", out_dir);
     TempDir dir("slosh_hil_");
-    const SimScenario s = law ? hil_law_scenario(dir.file("law.csv"), ticks) : hil_scenario(scenario, ticks);
+    const SimScenario s = law ? hil_law_scenario(dir.file("law.csv"), ticks, law_dir) : hil_scenario(scenario, ticks);
     const std::string scen = dir.file("scenario.json"), sim_report = dir.file("sim.json"), bridge_report = dir.file("bridge.json"),
                       log = dir.file("run.lcmlog");
     write_file_atomic(scen, json_text(sim_scenario_json(s)));
@@ -242,7 +261,8 @@ int cmd_hil(const std::vector<std::string> &argv)
     if (law) {
         char tol[32];
         std::snprintf(tol, sizeof tol, "%.17g", plan_tol);
-        bargs.insert(bargs.end(), {"--law-scenario", scen, "--law-tick", std::to_string(kHilLawTick), "--plan-tolerance", tol});
+        bargs.insert(bargs.end(), {"--law-scenario", scen, "--law-source", law_dir.empty() ? "builtin" : "load", "--law-tick",
+                                   std::to_string(kHilLawTick), "--plan-tolerance", tol});
     }
     ChildProcess bridge(bargs, dir.file("bridge.log"));
     ChildProcess sim({sim_exe, "--url", relay.url(), "--scenario", scen, "--report", sim_report, "--log", log}, dir.file("sim.log"));

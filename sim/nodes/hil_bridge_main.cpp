@@ -50,6 +50,14 @@
 // law's output of its start tick is law time dt, row 1; after the last row
 // the plan rests there): rotation centre (the base centre: d = 0) and gamma
 // within --plan-tolerance, the law flag on the plan's ticks.
+//
+// --law-source load: the law is loaded into the board first (a planned law
+// that is not the image's built-in one): right after the probe the bridge
+// sends the law and its configuration as a law image (slosh_law_image.h, or
+// the fixed twin with the configuration and law designed here) in LAW_LOAD
+// frames, two at a time, each pair followed by a status request whose
+// answer it awaits (the board has taken the group), then LAW_LOAD_END, and
+// waits for LAW_LOADED: a board that refuses the law is bad input (exit 2).
 #include <lcm/lcm.h>
 #include <poll.h>
 #include <unistd.h>
@@ -77,6 +85,8 @@
 #include "msg_check.h"
 #include "node_common.h"
 #include "slosh/slosh_hil_status.h"
+#include "slosh/slosh_law_image.h"
+#include "slosh/slosh_law_image_q31.h"
 #include "slosh/slosh_watchdog.h"
 #include "slosh/slosh_link_codec.h"
 #include "slosh/slosh_link_codec_q31.h"
@@ -94,6 +104,11 @@ constexpr double kDt = 1e-3;
 constexpr int kStreamEvents = 5;
 constexpr double kDelayHold = 0.6;                   // s the delay fault holds every frame
 constexpr std::chrono::milliseconds kOutage{700};   // freeze, cut, host-restart
+// LAW_LOAD frames sent before each status round trip: two (210 bytes) are what
+// the fixed image parses beside its tick within a period under QEMU, whose
+// UART delivers a group at once (a board's UART at 921 600 baud brings 92
+// bytes per millisecond).
+constexpr int kLawLoadGroup = 2;
 constexpr long kLawLead = 30;                        // board ticks between a LAW_START and the law's start
 
 struct Sample {
@@ -107,6 +122,7 @@ struct Options {
     std::vector<std::string> faults;
     double start_timeout = 30;
     std::string law_scenario;  // empty: the line's configuration
+    std::string law_source = "builtin";  // builtin (the image's own law) or load (sent over the link first)
     long law_tick = 100;
     double plan_tol = 1e-6;
 };
@@ -178,7 +194,28 @@ public:
             const SimScenario ls = sim_scenario_from_json(parse_json(read_text(o.law_scenario), o.law_scenario), o.law_scenario);
             const LawTable t = law_table_from_csv(ls.law);
             cfg_ = law_ctrl_config(t, ls.ctrl.container);
-            if (fixed_) cfg_q31_ = design_law_q31(t, cfg_)->cfg;
+            std::unique_ptr<LawQ31> q;
+            if (fixed_) {
+                q = design_law_q31(t, cfg_);
+                cfg_q31_ = q->cfg;
+            }
+            if (o.law_source == "load") {
+                uint32_t len = 0;
+                slosh_status st;
+                if (fixed_) {
+                    law_image_.resize(slosh_law_q31_image_size(q->law.n_seg));
+                    st = slosh_law_q31_put_image(&q->cfg, &q->law, law_image_.data(),
+                                                 static_cast<uint32_t>(law_image_.size()), &len);
+                } else {
+                    const std::vector<slosh_law_knot> knots = law_knots(t);
+                    const slosh_law law = law_view(t, knots);
+                    law_image_.resize(slosh_law_image_size(law.n_seg));
+                    st = slosh_law_put_image(&cfg_, &law, law_image_.data(), static_cast<uint32_t>(law_image_.size()), &len);
+                }
+                if (st != SLOSH_OK || len == 0) throw InputError(ls.law + ": the law does not fit a law image");
+            } else if (o.law_source != "builtin") {
+                throw InputError("--law-source must be builtin or load");
+            }
             const CsvTable plan = parse_numeric_csv(read_text(ls.law), ls.law);
             const char *names[4] = {"x", "y", "z", "theta"};
             int c[4];
@@ -216,6 +253,7 @@ public:
         link_ = open_link(opt_.start_timeout);
         slosh_link_parser_init(&rx_);
         probe_board(opt_.start_timeout);
+        if (!law_image_.empty()) load_law();
         if (law_) {  // the board in the law's configuration, before the simulation steps
             slosh_link_frame f;
             slosh_hil_put_law_start(0, &f);
@@ -268,6 +306,8 @@ private:
     slosh_ctrl_config cfg_{};
     slosh_ctrl_q31_config cfg_q31_{};
     bool fixed_ = false, law_ = false;
+    std::vector<uint8_t> law_image_;  // --law-source load: the image sent before the run
+    Json law_load_ = Json::object();  // what loading it took
     double centre_d_ = 0;
     // The law: the plan's rows (x, y, z, theta), the board tick it starts before (-1: not yet asked).
     std::vector<std::array<double, 4>> plan_;
@@ -380,6 +420,77 @@ private:
         std::snprintf(secs, sizeof secs, "%g s", timeout);
         throw InputError("nothing on " + opt_.port + " answered a status request within " + secs +
                          " (no HIL board there, or another baud rate?)");
+    }
+
+    // Reads the link until `done` says so for a frame or `timeout` passed (false then).
+    template <class Done>
+    bool await_frame(double timeout, Done done)
+    {
+        const double start = slosh_node_now();
+        while (slosh_node_now() - start < timeout) {
+            pollfd p{link_->read_fd(), POLLIN, 0};
+            if (::poll(&p, 1, 5) <= 0) continue;
+            uint8_t buf[512];
+            const size_t n = link_->read_some(buf, sizeof buf);
+            for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&rx_, buf[i]);
+            slosh_link_frame f;
+            while (slosh_link_parser_next(&rx_, &f))
+                if (done(f)) return true;
+        }
+        return false;
+    }
+
+    void send(slosh_link_frame &f)
+    {
+        f.seq = seq_++;
+        std::vector<uint8_t> out;
+        put(f, out);
+        link_->write_all(out.data(), out.size(), 1.0);
+    }
+
+    // The law image into the board (--law-source load), before the simulation.
+    void load_law()
+    {
+        const double t0 = slosh_node_now();
+        const uint32_t size = static_cast<uint32_t>(law_image_.size());
+        uint32_t off = 0;
+        int frames = 0;
+        while (off < size) {
+            for (int g = 0; g < kLawLoadGroup && off < size; ++g) {
+                const uint32_t n = std::min<uint32_t>(SLOSH_HIL_LAW_LOAD_CHUNK, size - off);
+                slosh_link_frame f;
+                slosh_hil_put_law_load(off, law_image_.data() + off, n, &f);
+                send(f);
+                off += n;
+                ++frames;
+            }
+            slosh_link_frame req;
+            const uint32_t token = ++token_;
+            slosh_hil_put_request(token, &req);
+            send(req);
+            const bool answered = await_frame(2.0, [&](const slosh_link_frame &f) {
+                slosh_hil_status st;
+                return f.type == SLOSH_LINK_STATUS && slosh_hil_get_status(&f, &st) == SLOSH_OK && st.token == token;
+            });
+            if (!answered) throw std::runtime_error("the board stopped answering while the law was loaded");
+        }
+        slosh_link_frame end;
+        slosh_hil_put_law_load_end(size, &end);
+        send(end);
+        slosh_status result = SLOSH_E_STATE;
+        uint32_t n_seg = 0;
+        const bool loaded = await_frame(5.0, [&](const slosh_link_frame &f) {
+            return f.type == SLOSH_LINK_LAW_LOADED && slosh_hil_get_law_loaded(&f, &result, &n_seg) == SLOSH_OK;
+        });
+        if (!loaded) throw std::runtime_error("the board did not report the loaded law within 5 s");
+        if (result != SLOSH_OK)
+            throw InputError("the board refused the law (" + std::string(slosh_status_str(result)) + "): " +
+                             std::to_string(size) + " bytes; it holds a law image of at most 40960 bytes and 512 knots "
+                             "whose configuration it accepts");
+        law_load_ = Json{{"bytes", size}, {"frames", frames}, {"segments", n_seg},
+                         {"seconds", json_number(slosh_node_now() - t0, "seconds", 4)}};
+        std::fprintf(stderr, "slosh-hil-bridge: law loaded: %u bytes in %d frames, %u segments checked, %.3f s\n", size,
+                     frames, n_seg, slosh_node_now() - t0);
     }
 
     long board_ticks() const { return ticks_prev_boots_ + (last_tick_ >= 0 ? last_tick_ : 0); }
@@ -1021,6 +1132,8 @@ private:
                             {"max_gamma_error", json_number(law_gamma_err_, "max_gamma_error")},
                             {"tolerance", opt_.plan_tol},
                             {"start_window_on_time_overruns", law_start_overruns_},
+                            {"source", opt_.law_source},
+                            {"load", law_load_},
                             {"ok", ok}};
         }
         write_file_atomic(opt_.report, json_text(j));
@@ -1032,7 +1145,7 @@ void usage(FILE *f)
     std::fprintf(f,
                  "usage: slosh-hil-bridge --url tcpq://127.0.0.1:PORT --port DEV|tcp:PORT [--baud B] [--build float|fixed]\n"
                  "                        [--ticks N] [--faults a,b,...] [--fault-start TICK] [--report FILE] [--start-timeout-s S]\n"
-                 "                        [--law-scenario FILE [--law-tick TICK] [--plan-tolerance M]]\n"
+                 "                        [--law-scenario FILE [--law-source builtin|load] [--law-tick TICK] [--plan-tolerance M]]\n"
                  "Plays the controller towards slosh-arm-sim with a HIL board on the link (see the source's header).\n");
 }
 
@@ -1063,6 +1176,7 @@ int main(int argc, char **argv)
             else if (a == "--start-timeout-s") o.start_timeout = std::stod(v);
             else if (a == "--law-scenario") o.law_scenario = v;
             else if (a == "--law-tick") o.law_tick = std::stol(v);
+            else if (a == "--law-source") o.law_source = v;
             else if (a == "--plan-tolerance") o.plan_tol = std::stod(v);
             else if (a == "--faults") {
                 size_t s = 0;

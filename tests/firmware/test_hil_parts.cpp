@@ -190,7 +190,8 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     EXPECT_EQ(slosh_hil_get_law_start(&got, &start), SLOSH_E_RANGE);
     EXPECT_EQ(slosh_hil_get_law_start(nullptr, &start), SLOSH_E_NULL);
     // The new types pass the parser; one beyond them is refused.
-    for (uint8_t t : {SLOSH_LINK_STATUS_REQUEST, SLOSH_LINK_STATUS, SLOSH_LINK_TEST_STALL, SLOSH_LINK_LAW_START}) {
+    for (uint8_t t : {SLOSH_LINK_STATUS_REQUEST, SLOSH_LINK_STATUS, SLOSH_LINK_TEST_STALL, SLOSH_LINK_LAW_START,
+                      SLOSH_LINK_LAW_LOAD, SLOSH_LINK_LAW_LOAD_END, SLOSH_LINK_LAW_LOADED}) {
         slosh_link_frame k;
         std::memset(&k, 0, sizeof k);
         k.type = t;
@@ -198,6 +199,6 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     }
     slosh_link_frame k;
     std::memset(&k, 0, sizeof k);
-    k.type = SLOSH_LINK_LAW_START + 1;
+    k.type = SLOSH_LINK_LAW_LOADED + 1;
     EXPECT_EQ(slosh_link_encode(&k, bytes, sizeof bytes), 0u);
 }

@@ -7,10 +7,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstddef>
 #include <cstring>
 #include <memory>
 #include <vector>
 
+#include "slosh/slosh_law_image.h"
+#include "slosh/slosh_law_image_q31.h"
 #include "slosh/slosh_qdesign.h"
 
 namespace {
@@ -301,4 +304,111 @@ TEST(LawQ31, CheckedStartEqualsTheCheckingStart)
                   o.eta_pmd != p.eta_pmd || o.eta_pen != p.eta_pen || o.flags != p.flags;
     }
     EXPECT_EQ(differ, 0);
+}
+
+// The law image of the float build, written and read here by the double build:
+// every configuration member and knot value comes back as its single-precision
+// rounding, which is what the float build holds; images of another kind,
+// length or size are refused and write nothing.
+TEST(LawImage, FloatImageCarriesEveryValueInSinglePrecision)
+{
+    slosh_ctrl_config cfg = config();
+    cfg.zero_mode_periods = 2;
+    cfg.lin_order = 4;
+    cfg.centre_at_pendulum = 1;
+    cfg.rim_height = 0.11;
+    cfg.lin.snap = 123.456;
+    const slosh_ctrl_config base = config();
+    slosh_ctrl_q31_config q;
+    ASSERT_EQ(slosh_qdesign_ctrl(&base, nullptr, nullptr, &q), SLOSH_OK);
+    Tables tb;
+    make(tb, 1.5, base, q);
+    const uint32_t size = slosh_law_image_size(tb.law.n_seg);
+    ASSERT_EQ(size, 4u * (2 + SLOSH_LAW_IMAGE_CONFIG_WORDS + 3 + (tb.law.n_seg + 1) * SLOSH_LAW_IMAGE_KNOT_WORDS));
+    std::vector<uint8_t> img(size);
+    uint32_t len = 0;
+    EXPECT_EQ(slosh_law_put_image(&cfg, &tb.law, img.data(), size - 1, &len), SLOSH_E_RANGE);
+    ASSERT_EQ(slosh_law_put_image(&cfg, &tb.law, img.data(), size, &len), SLOSH_OK);
+    ASSERT_EQ(len, size);
+    slosh_ctrl_config c;
+    slosh_law l;
+    std::vector<slosh_law_knot> k(200);
+    ASSERT_EQ(slosh_law_get_image(img.data(), len, &c, &l, k.data(), 200), SLOSH_OK);
+    auto f = [](double v) { return static_cast<double>(static_cast<float>(v)); };
+    EXPECT_EQ(c.dt, f(cfg.dt));
+    EXPECT_EQ(c.container.radius, f(cfg.container.radius));
+    EXPECT_EQ(c.container.kinematic_viscosity, f(cfg.container.kinematic_viscosity));
+    EXPECT_EQ(c.container.gravity, f(cfg.container.gravity));
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(c.workspace_min[i], f(cfg.workspace_min[i]));
+        EXPECT_EQ(c.workspace_max[i], f(cfg.workspace_max[i]));
+        EXPECT_EQ(c.initial_position[i], f(cfg.initial_position[i]));
+    }
+    EXPECT_EQ(c.gamma_max, f(cfg.gamma_max));
+    EXPECT_EQ(c.tilt_max, f(cfg.tilt_max));
+    EXPECT_EQ(c.zero_mode_periods, 2);
+    EXPECT_EQ(c.lin_order, 4);
+    EXPECT_EQ(c.centre_at_pendulum, 1);
+    EXPECT_EQ(c.centre_height, f(cfg.centre_height));
+    EXPECT_EQ(c.rim_height, f(cfg.rim_height));
+    EXPECT_EQ(c.initial_gamma, f(cfg.initial_gamma));
+    EXPECT_EQ(c.lin.snap, f(cfg.lin.snap));
+    EXPECT_EQ(c.rot.jerk, f(cfg.rot.jerk));
+    EXPECT_EQ(l.dt, f(tb.law.dt));
+    EXPECT_EQ(l.seg_sub, tb.law.seg_sub);
+    ASSERT_EQ(l.n_seg, tb.law.n_seg);
+    EXPECT_EQ(l.knots, k.data());
+    long differ = 0;
+    for (int32_t j = 0; j <= l.n_seg; ++j)
+        for (int i = 0; i < 4; ++i)
+            differ += k[j].p[i] != f(tb.knots[j].p[i]) || k[j].v[i] != f(tb.knots[j].v[i]) ||
+                      k[j].a[i] != f(tb.knots[j].a[i]) || k[j].d[i] != f(tb.knots[j].d[i]);
+    EXPECT_EQ(differ, 0);
+    // Refusals: too many knots for the caller's table, a cut image, another magic; nothing written.
+    slosh_ctrl_config untouched;
+    std::memset(&untouched, 0x5A, sizeof untouched);
+    slosh_ctrl_config c2 = untouched;
+    EXPECT_EQ(slosh_law_get_image(img.data(), len, &c2, &l, k.data(), tb.law.n_seg), SLOSH_E_RANGE);
+    EXPECT_EQ(slosh_law_get_image(img.data(), len - 4, &c2, &l, k.data(), 200), SLOSH_E_RANGE);
+    std::vector<uint8_t> other = img;
+    other[0] ^= 1;
+    EXPECT_EQ(slosh_law_get_image(other.data(), len, &c2, &l, k.data(), 200), SLOSH_E_RANGE);
+    EXPECT_EQ(std::memcmp(&c2, &untouched, sizeof c2), 0);
+    EXPECT_EQ(slosh_law_get_image(nullptr, len, &c2, &l, k.data(), 200), SLOSH_E_NULL);
+}
+
+// The fixed image carries the designed configuration, the law's header and its
+// knots bit for bit; an image whose sizes are not this build's is refused.
+TEST(LawImage, FixedImageCarriesTheDesignBitForBit)
+{
+    const slosh_ctrl_config cfg = config();
+    slosh_ctrl_q31_config q;
+    ASSERT_EQ(slosh_qdesign_ctrl(&cfg, nullptr, nullptr, &q), SLOSH_OK);
+    Tables tb;
+    make(tb, 1.5, cfg, q);
+    const uint32_t size = slosh_law_q31_image_size(tb.qlaw.n_seg);
+    std::vector<uint8_t> img(size);
+    uint32_t len = 0;
+    ASSERT_EQ(slosh_law_q31_put_image(&q, &tb.qlaw, img.data(), size, &len), SLOSH_OK);
+    ASSERT_EQ(len, size);
+    auto c = std::make_unique<slosh_ctrl_q31_config>();
+    slosh_law_q31 l;
+    std::vector<slosh_law_q31_knot> k(200);
+    ASSERT_EQ(slosh_law_q31_get_image(img.data(), len, c.get(), &l, k.data(), 200), SLOSH_OK);
+    EXPECT_EQ(std::memcmp(c.get(), &q, sizeof q), 0);
+    EXPECT_EQ(std::memcmp(&l, &tb.qlaw, offsetof(slosh_law_q31, brake_rot) + sizeof(slosh_limits_q31)), 0);
+    EXPECT_EQ(l.knots, k.data());
+    EXPECT_EQ(std::memcmp(k.data(), tb.qknots.data(), (tb.qlaw.n_seg + 1) * sizeof(slosh_law_q31_knot)), 0);
+    // The loaded law plays as the original: the same bounds.
+    slosh_law_q31_bounds b0, b1;
+    ASSERT_EQ(slosh_law_q31_check(&tb.qlaw, q.lin_fmt.level_shift, q.rot_fmt.level_shift, &b0), SLOSH_OK);
+    ASSERT_EQ(slosh_law_q31_check(&l, c->lin_fmt.level_shift, c->rot_fmt.level_shift, &b1), SLOSH_OK);
+    EXPECT_EQ(std::memcmp(&b0, &b1, sizeof b0), 0);
+    for (int word : {1, 2, 3}) {  // another configuration, header or knot size: another layout
+        std::vector<uint8_t> other = img;
+        other[4 * word] ^= 4;
+        EXPECT_EQ(slosh_law_q31_get_image(other.data(), len, c.get(), &l, k.data(), 200), SLOSH_E_RANGE) << word;
+    }
+    EXPECT_EQ(slosh_law_q31_get_image(img.data(), len + 64, c.get(), &l, k.data(), 200), SLOSH_E_RANGE);
+    EXPECT_EQ(slosh_law_q31_get_image(img.data(), len, c.get(), &l, k.data(), tb.qlaw.n_seg), SLOSH_E_RANGE);
 }

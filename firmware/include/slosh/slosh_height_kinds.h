@@ -16,7 +16,8 @@ typedef enum {
     SLOSH_MODEL_PMSD = 0, /* paraboloidal mass-spring-damper */
     SLOSH_MODEL_PMD = 1,  /* paraboloidal mass-damper (alpha = 0) */
     SLOSH_MODEL_LMSD = 2, /* linear (planar) mass-spring-damper */
-    SLOSH_MODEL_PEN = 3   /* spherical pendulum */
+    SLOSH_MODEL_PEN = 3,  /* spherical pendulum */
+    SLOSH_MODEL_KIND_INT32 = 0x7FFFFFFF /* not a model: makes the type 32 bits wide under short enums as well (Cortex-M EABI), so configurations have one layout on host and board */
 } slosh_model_kind;
 
 typedef enum {
@@ -27,7 +28,8 @@ typedef enum {
     SLOSH_HEIGHT_PEN_VERT = 4,
     SLOSH_HEIGHT_L = 5,
     SLOSH_HEIGHT_NL = 6,
-    SLOSH_HEIGHT_LP = 7
+    SLOSH_HEIGHT_LP = 7,
+    SLOSH_HEIGHT_FORMULA_INT32 = 0x7FFFFFFF /* not a formula: 32 bits wide everywhere (see SLOSH_MODEL_KIND_INT32) */
 } slosh_height_formula;
 
 /*

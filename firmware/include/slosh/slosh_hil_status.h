@@ -89,6 +89,25 @@ void slosh_hil_put_law_start(uint32_t start_tick, slosh_link_frame *f);
 /* SLOSH_E_NULL, or SLOSH_E_RANGE for another type or length. */
 slosh_status slosh_hil_get_law_start(const slosh_link_frame *f, uint32_t *start_tick);
 
+/* Loading a law (slosh_law_image.h / slosh_law_image_q31.h) into the HIL
+ * image, at rest: LAW_LOAD frames (type 8) carry the image in order, each
+ * the byte offset (u32) and up to SLOSH_HIL_LAW_LOAD_CHUNK bytes, offset 0
+ * starting a new image; LAW_LOAD_END (type 9, u32: the image's length) ends
+ * it. The board checks the image and the law's table (a few segments per
+ * tick, slosh_law_checker) and answers LAW_LOADED (type 10: the status as
+ * i32, SLOSH_OK or why it refused, and the law's n_seg). From then on
+ * LAW_START plays the loaded law in the loaded configuration. */
+#define SLOSH_HIL_LAW_LOAD_CHUNK 96u
+#define SLOSH_HIL_LAW_LOADED_SIZE 8u
+/* SLOSH_E_RANGE for n above the chunk. */
+slosh_status slosh_hil_put_law_load(uint32_t offset, const uint8_t *bytes, uint32_t n, slosh_link_frame *f);
+/* The offset, a pointer to the bytes in the frame and their count; SLOSH_E_RANGE for another type or length. */
+slosh_status slosh_hil_get_law_load(const slosh_link_frame *f, uint32_t *offset, const uint8_t **bytes, uint32_t *n);
+void slosh_hil_put_law_load_end(uint32_t length, slosh_link_frame *f);
+slosh_status slosh_hil_get_law_load_end(const slosh_link_frame *f, uint32_t *length);
+void slosh_hil_put_law_loaded(slosh_status st, uint32_t n_seg, slosh_link_frame *f);
+slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *st, uint32_t *n_seg);
+
 /* Frames the board's parser refused: bad_crc + oversized + bad_type + truncated + repeated + out_of_order. */
 uint32_t slosh_hil_frames_bad(const slosh_hil_status *s);
 

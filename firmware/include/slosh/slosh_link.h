@@ -39,7 +39,10 @@ typedef enum {
     SLOSH_LINK_STATUS_REQUEST = 4, /* host -> controller: report the counters (4-byte token, slosh_hil_status.h) */
     SLOSH_LINK_STATUS = 5,         /* controller -> host: the counters, the token echoed (slosh_hil_status.h) */
     SLOSH_LINK_TEST_STALL = 6,     /* host -> controller, test hook of the HIL image: stop the loop (the watchdog restarts the board) */
-    SLOSH_LINK_LAW_START = 7       /* host -> controller, HIL image: its built-in law, started before a given tick (u32, SLOSH_LINK_LAW_START_SIZE) */
+    SLOSH_LINK_LAW_START = 7,      /* host -> controller, HIL image: its law, started before a given tick (u32, SLOSH_LINK_LAW_START_SIZE) */
+    SLOSH_LINK_LAW_LOAD = 8,       /* host -> controller, HIL image: part of a law image (u32 offset, bytes; slosh_hil_status.h) */
+    SLOSH_LINK_LAW_LOAD_END = 9,   /* host -> controller, HIL image: the law image is complete (u32 length) */
+    SLOSH_LINK_LAW_LOADED = 10     /* controller -> host, HIL image: the loaded law's check (i32 status, u32 n_seg) */
 } slosh_link_type;
 
 typedef struct {
