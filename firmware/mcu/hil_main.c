@@ -60,9 +60,7 @@ static uint32_t law_refused; /* LAW_START frames not followed (reported as rejec
 static int law_config;       /* 1 once the controller runs in the law's configuration */
 static uint32_t law_at;      /* the tick the law starts before (0: none pending) */
 
-/* A law image received over the link (LAW_LOAD frames), word-aligned. */
-#define HIL_LAW_IMAGE_BYTES 40960u
-static uint32_t law_image[HIL_LAW_IMAGE_BYTES / 4u];
+/* A law image received over the link (LAW_LOAD frames) into scenario_law_image(). */
 static uint32_t law_image_len;   /* bytes received in order */
 static int law_image_broken = 1; /* no image begun, or a frame out of order or beyond the buffer since offset 0 */
 static int law_loading;        /* the loaded table's check runs */
@@ -136,11 +134,11 @@ static void law_load(const slosh_link_frame *f, uint32_t last_flags)
         law_image_broken = (last_flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0u || law_at != 0u || law_loading;
     }
     if (law_image_broken) return;
-    if (offset != law_image_len || n > HIL_LAW_IMAGE_BYTES - law_image_len) {
+    if (offset != law_image_len || n > SCENARIO_LAW_IMAGE_BYTES - law_image_len) {
         law_image_broken = 1;
         return;
     }
-    uint8_t *dst = (uint8_t *)law_image + law_image_len;
+    uint8_t *dst = scenario_law_image() + law_image_len;
     for (uint32_t i = 0; i < n; ++i) dst[i] = bytes[i];
     law_image_len += n;
 }
@@ -154,7 +152,7 @@ static void law_load_end(const slosh_link_frame *f)
         send_law_loaded(law_loading ? SLOSH_E_STATE : SLOSH_E_RANGE, 0);
         return;
     }
-    const slosh_status st = scenario_law_load((const uint8_t *)law_image, len);
+    const slosh_status st = scenario_law_load(len);
     if (st != SLOSH_OK) send_law_loaded(st, 0);
     else law_loading = 1;
     law_image_len = 0;

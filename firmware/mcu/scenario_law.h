@@ -13,8 +13,10 @@
 
 #include "slosh/slosh_tick.h"
 
-/* Knots of a law loaded over the link (HIL image). */
-#define SCENARIO_LAW_MAX_KNOTS 512
+/* A law image loaded over the link (HIL image): at most this many bytes
+ * (about 370 knots, a law of 3.7 s at the planner's 10 ms segments), held
+ * in one buffer in which its knots are decoded in place (RAM budget). */
+#define SCENARIO_LAW_IMAGE_BYTES 24576u
 
 /* Checks the built-in table for its configuration and keeps its bounds. */
 slosh_status scenario_law_check(void);
@@ -26,11 +28,14 @@ slosh_status scenario_law_init(slosh_tick_ctrl *c);
  * its fixed twin): SLOSH_E_STATE when scenario_law_check has not succeeded. */
 slosh_status scenario_law_play(slosh_tick_ctrl *c);
 
-/* A law image (slosh_law_image.h or its fixed twin) received over the link:
- * decodes it and starts the check of its table in parts; the law in use is
- * the built-in one until the check succeeds. Errors of the image's decoding
- * (nothing changes then). */
-slosh_status scenario_law_load(const uint8_t *image, uint32_t len);
+/* The buffer a law image is received into (SCENARIO_LAW_IMAGE_BYTES). */
+uint8_t *scenario_law_image(void);
+
+/* The image of `len` bytes received into scenario_law_image() (slosh_law_image.h
+ * or its fixed twin): the law in use becomes the built-in one, the image is
+ * decoded (in place) and its table's check in parts begins; the loaded law is
+ * used once the check succeeds. Errors of the image's decoding. */
+slosh_status scenario_law_load(uint32_t len);
 
 /* One tick's part of the loaded table's check: 1 while it runs; when it
  * ends, SLOSH_OK (from then on scenario_law_init and _play use the loaded

@@ -15,7 +15,12 @@ static const slosh_ctrl_config *config = &slosh_builtin_law_f32_config;
 
 static slosh_ctrl_config loaded_config;
 static slosh_law loaded_law;
-static slosh_law_knot loaded_knots[SCENARIO_LAW_MAX_KNOTS];
+/* The received image, its knots decoded in place (slosh_law_get_image: single-precision knots only). */
+_Static_assert(sizeof(slosh_law_knot) == 4u * SLOSH_LAW_IMAGE_KNOT_WORDS, "in-place decoding needs 64-byte knots");
+static union {
+    uint8_t bytes[SCENARIO_LAW_IMAGE_BYTES];
+    slosh_law_knot knots[SCENARIO_LAW_IMAGE_BYTES / sizeof(slosh_law_knot)];
+} image;
 static slosh_law_checker checker;
 static int loading;
 
@@ -34,14 +39,18 @@ slosh_status scenario_law_play(slosh_tick_ctrl *c)
     return slosh_ctrl_play_checked_law(c, law, &bounds);
 }
 
-slosh_status scenario_law_load(const uint8_t *image, uint32_t len)
+uint8_t *scenario_law_image(void) { return image.bytes; }
+
+slosh_status scenario_law_load(uint32_t len)
 {
-    if (law == &loaded_law) { /* a second load replaces the first: the built-in law meanwhile */
+    if (len > SCENARIO_LAW_IMAGE_BYTES) return SLOSH_E_RANGE;
+    if (law == &loaded_law) { /* a load replaces the loaded law: the built-in law meanwhile */
         law = &slosh_builtin_law_f32;
         config = &slosh_builtin_law_f32_config;
         (void)scenario_law_check();
     }
-    slosh_status st = slosh_law_get_image(image, len, &loaded_config, &loaded_law, loaded_knots, SCENARIO_LAW_MAX_KNOTS);
+    slosh_status st = slosh_law_get_image(image.bytes, len, &loaded_config, &loaded_law, image.knots,
+                                         (int32_t)(sizeof image.knots / sizeof image.knots[0]));
     if (st == SLOSH_OK) st = slosh_law_checker_start(&checker, &loaded_law);
     loading = st == SLOSH_OK;
     return st;

@@ -16,7 +16,11 @@ static const slosh_ctrl_q31_config *config = &slosh_builtin_law_q31_config;
 
 static slosh_ctrl_q31_config loaded_config;
 static slosh_law_q31 loaded_law;
-static slosh_law_q31_knot loaded_knots[SCENARIO_LAW_MAX_KNOTS];
+/* The received image, its knots decoded in place. */
+static union {
+    uint8_t bytes[SCENARIO_LAW_IMAGE_BYTES];
+    slosh_law_q31_knot knots[SCENARIO_LAW_IMAGE_BYTES / sizeof(slosh_law_q31_knot)];
+} image;
 static slosh_law_q31_checker checker;
 static int loading;
 
@@ -35,15 +39,19 @@ slosh_status scenario_law_play(slosh_tick_ctrl *c)
     return slosh_ctrl_q31_play_checked_law(c, law, &bounds);
 }
 
-slosh_status scenario_law_load(const uint8_t *image, uint32_t len)
+uint8_t *scenario_law_image(void) { return image.bytes; }
+
+slosh_status scenario_law_load(uint32_t len)
 {
-    if (law == &loaded_law) { /* a second load replaces the first: the built-in law meanwhile */
+    if (len > SCENARIO_LAW_IMAGE_BYTES) return SLOSH_E_RANGE;
+    if (law == &loaded_law) { /* a load replaces the loaded law: the built-in law meanwhile */
         law = &slosh_builtin_law_q31;
         config = &slosh_builtin_law_q31_config;
         (void)scenario_law_check();
     }
     slosh_status st =
-        slosh_law_q31_get_image(image, len, &loaded_config, &loaded_law, loaded_knots, SCENARIO_LAW_MAX_KNOTS);
+        slosh_law_q31_get_image(image.bytes, len, &loaded_config, &loaded_law, image.knots,
+                                         (int32_t)(sizeof image.knots / sizeof image.knots[0]));
     if (st == SLOSH_OK)
         st = slosh_law_q31_checker_start(&checker, &loaded_law, loaded_config.lin_fmt.level_shift,
                                          loaded_config.rot_fmt.level_shift);

@@ -140,15 +140,16 @@ slosh_status slosh_law_get_image(const uint8_t *buf, uint32_t len, slosh_ctrl_co
     l.dt = get_real(&p);
     l.seg_sub = get_int(&p);
     l.n_seg = get_int(&p);
-    for (int32_t k = 0; k <= n_seg; ++k) {
-        slosh_law_knot *n = &knots[k];
-        for (int i = 0; i < 4; ++i) n->p[i] = get_real(&p);
-        for (int i = 0; i < 4; ++i) n->v[i] = get_real(&p);
-        for (int i = 0; i < 4; ++i) n->a[i] = get_real(&p);
-        for (int i = 0; i < 4; ++i) n->d[i] = get_real(&p);
-    }
+    *cfg = c; /* before the knots: cfg and law may not live in the image, the knots may */
     l.knots = knots;
-    *cfg = c;
     *law = l;
+    for (int32_t k = 0; k <= n_seg; ++k) {
+        slosh_law_knot n; /* read whole, then written: in place, knot k lands before byte p */
+        for (int i = 0; i < 4; ++i) n.p[i] = get_real(&p);
+        for (int i = 0; i < 4; ++i) n.v[i] = get_real(&p);
+        for (int i = 0; i < 4; ++i) n.a[i] = get_real(&p);
+        for (int i = 0; i < 4; ++i) n.d[i] = get_real(&p);
+        knots[k] = n;
+    }
     return SLOSH_OK;
 }

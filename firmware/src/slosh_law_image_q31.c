@@ -73,7 +73,8 @@ slosh_status slosh_law_q31_get_image(const uint8_t *buf, uint32_t len, slosh_ctr
     memcpy(&l, p + CFG_BYTES, LAW_BYTES);
     if (l.n_seg != n_seg) return SLOSH_E_RANGE;
     memcpy(cfg, p, CFG_BYTES);
-    memcpy(knots, p + CFG_BYTES + LAW_BYTES, (size_t)(n_seg + 1) * KNOT_BYTES);
+    /* memmove: the knots may be decoded into the image's own memory */
+    memmove(knots, p + CFG_BYTES + LAW_BYTES, (size_t)(n_seg + 1) * KNOT_BYTES);
     l.knots = knots;
     *law = l;
     return SLOSH_OK;

@@ -485,8 +485,8 @@ private:
         if (!loaded) throw std::runtime_error("the board did not report the loaded law within 5 s");
         if (result != SLOSH_OK)
             throw InputError("the board refused the law (" + std::string(slosh_status_str(result)) + "): " +
-                             std::to_string(size) + " bytes; it holds a law image of at most 40960 bytes and 512 knots "
-                             "whose configuration it accepts");
+                             std::to_string(size) + " bytes; the HIL image holds a law image of at most 24 576 bytes, "
+                             "about 370 knots, with a configuration it accepts");
         law_load_ = Json{{"bytes", size}, {"frames", frames}, {"segments", n_seg},
                          {"seconds", json_number(slosh_node_now() - t0, "seconds", 4)}};
         std::fprintf(stderr, "slosh-hil-bridge: law loaded: %u bytes in %d frames, %u segments checked, %.3f s\n", size,

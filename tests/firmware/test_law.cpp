@@ -15,6 +15,7 @@
 
 #include "slosh/slosh_ctrl.h"
 #include "slosh/slosh_law.h"
+#include "slosh/slosh_law_image.h"
 
 namespace {
 
@@ -429,6 +430,36 @@ TEST(Law, CheckInPartsEqualsTheWholeCheck)
     bad.law.knots = bad.knots.data();
     EXPECT_EQ(slosh_law_checker_start(&ck, &bad.law), SLOSH_E_STATE);
     EXPECT_EQ(slosh_law_checker_start(&ck, nullptr), SLOSH_E_NULL);
+}
+
+// The float build decodes a law image in place, as the HIL image does: the
+// knots land in the image's own memory, equal to the table's (exact: the image
+// holds single precision, which is this build's). The double build's knots
+// are twice as wide and decode into a separate table.
+TEST(Law, ImageDecodesInPlaceInTheFloatBuild)
+{
+    const slosh_ctrl_config cfg = config();
+    const Analytic a(1.23, kStart, 0.4, 0.05, 0.05, 2.0);
+    const Table tb = tabulate(a, double(cfg.dt), 10);
+    const uint32_t size = slosh_law_image_size(tb.law.n_seg);
+    union InPlace {
+        uint8_t bytes[32768];
+        slosh_law_knot knots[32768 / sizeof(slosh_law_knot)];
+    };
+    auto u = std::make_unique<InPlace>();
+    ASSERT_LE(size, sizeof u->bytes);
+    uint32_t len = 0;
+    ASSERT_EQ(slosh_law_put_image(&cfg, &tb.law, u->bytes, sizeof u->bytes, &len), SLOSH_OK);
+    slosh_ctrl_config c;
+    slosh_law l;
+    std::vector<slosh_law_knot> separate(tb.knots.size());
+    ASSERT_EQ(slosh_law_get_image(u->bytes, len, &c, &l, separate.data(), int32_t(separate.size())), SLOSH_OK);
+    if (kDouble) return;  // the double build's knots do not fit their image bytes
+    ASSERT_EQ(slosh_law_get_image(u->bytes, len, &c, &l, u->knots, 512), SLOSH_OK);
+    EXPECT_EQ(l.knots, u->knots);
+    EXPECT_EQ(std::memcmp(u->knots, tb.knots.data(), tb.knots.size() * sizeof(slosh_law_knot)), 0);
+    EXPECT_EQ(std::memcmp(separate.data(), tb.knots.data(), tb.knots.size() * sizeof(slosh_law_knot)), 0);
+    EXPECT_EQ(c.dt, cfg.dt);
 }
 
 // A table checked at configuration starts in O(1) into the same controller

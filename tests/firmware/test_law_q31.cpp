@@ -399,6 +399,16 @@ TEST(LawImage, FixedImageCarriesTheDesignBitForBit)
     EXPECT_EQ(std::memcmp(&l, &tb.qlaw, offsetof(slosh_law_q31, brake_rot) + sizeof(slosh_limits_q31)), 0);
     EXPECT_EQ(l.knots, k.data());
     EXPECT_EQ(std::memcmp(k.data(), tb.qknots.data(), (tb.qlaw.n_seg + 1) * sizeof(slosh_law_q31_knot)), 0);
+    union InPlace {
+        uint8_t bytes[16384];
+        slosh_law_q31_knot knots[16384 / sizeof(slosh_law_q31_knot)];
+    };
+    auto u = std::make_unique<InPlace>();
+    ASSERT_LE(len, sizeof u->bytes);
+    std::memcpy(u->bytes, img.data(), len);
+    slosh_law_q31 li;
+    ASSERT_EQ(slosh_law_q31_get_image(u->bytes, len, c.get(), &li, u->knots, 256), SLOSH_OK);
+    EXPECT_EQ(std::memcmp(u->knots, tb.qknots.data(), (tb.qlaw.n_seg + 1) * sizeof(slosh_law_q31_knot)), 0);
     // The loaded law plays as the original: the same bounds.
     slosh_law_q31_bounds b0, b1;
     ASSERT_EQ(slosh_law_q31_check(&tb.qlaw, q.lin_fmt.level_shift, q.rot_fmt.level_shift, &b0), SLOSH_OK);

@@ -40,7 +40,11 @@ slosh_status slosh_law_put_image(const slosh_ctrl_config *cfg, const slosh_law *
  * max_knots entries; law->knots points there). SLOSH_E_NULL, SLOSH_E_RANGE
  * (not an image of this build, a length that does not match its n_seg, more
  * knots than max_knots). The values are checked by the caller
- * (slosh_ctrl_init, slosh_law_check). Nothing is written on error. */
+ * (slosh_ctrl_init, slosh_law_check). Nothing is written on error. In the
+ * float build `knots` may be the image's own memory (a union of bytes and
+ * knots): a knot there takes its 64 image bytes, the knots are decoded front
+ * to back, each read whole before it is written, so none lands on bytes not
+ * yet read (not so in the double build, whose knots take 128 bytes). */
 slosh_status slosh_law_get_image(const uint8_t *buf, uint32_t len, slosh_ctrl_config *cfg, slosh_law *law,
                                  slosh_law_knot *knots, int32_t max_knots);
 

@@ -32,7 +32,8 @@ uint32_t slosh_law_q31_image_size(int32_t n_seg);
 slosh_status slosh_law_q31_put_image(const slosh_ctrl_q31_config *cfg, const slosh_law_q31 *law, uint8_t *buf,
                                      uint32_t cap, uint32_t *len);
 
-/* As slosh_law_get_image; also SLOSH_E_RANGE when the image's sizes are not
+/* As slosh_law_get_image (the knots may also be decoded into the image's own
+ * memory); also SLOSH_E_RANGE when the image's sizes are not
  * this build's (another layout). The values are checked by slosh_ctrl_q31_init
  * and slosh_law_q31_check. */
 slosh_status slosh_law_q31_get_image(const uint8_t *buf, uint32_t len, slosh_ctrl_q31_config *cfg,
