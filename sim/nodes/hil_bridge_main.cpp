@@ -257,10 +257,7 @@ public:
         if (law_) {  // the board in the law's configuration, before the simulation steps
             slosh_link_frame f;
             slosh_hil_put_law_start(0, &f);
-            f.seq = seq_++;
-            std::vector<uint8_t> out;
-            put(f, out);
-            link_->write_all(out.data(), out.size(), 1.0);
+            send(f);
         }
         lcm_ = slosh_node_lcm_create(opt_.url.c_str(), why_, sizeof why_);
         if (!lcm_) {
@@ -380,29 +377,20 @@ private:
     void probe_board(double timeout)
     {
         const double start = slosh_node_now();
-        double next_request = start;
         while (slosh_node_now() - start < timeout) {
-            if (slosh_node_now() >= next_request) {
-                slosh_link_frame req;
-                slosh_hil_put_request(++token_, &req);
-                req.seq = seq_++;
-                std::vector<uint8_t> out;
-                put(req, out);
-                try {
-                    link_->write_all(out.data(), out.size(), 1.0);
-                } catch (const std::exception &e) {  // a port that takes no bytes is bad input too
-                    throw InputError("cannot write a status request to " + opt_.port + ": " + e.what());
-                }
-                next_request = slosh_node_now() + 0.05;
+            slosh_link_frame req;
+            slosh_hil_put_request(++token_, &req);
+            try {
+                send(req);
+            } catch (const std::exception &e) {  // a port that takes no bytes is bad input too
+                throw InputError("cannot write a status request to " + opt_.port + ": " + e.what());
             }
-            pollfd p{link_->read_fd(), POLLIN, 0};
-            if (::poll(&p, 1, 5) <= 0) continue;
-            uint8_t buf[512];
-            const size_t n = link_->read_some(buf, sizeof buf);
-            for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&rx_, buf[i]);
             slosh_link_frame f;
-            while (slosh_link_parser_next(&rx_, &f)) {
-                if (f.type != SLOSH_LINK_STATUS) continue;
+            const bool answered = await_frame(std::min(0.05, timeout), [&](const slosh_link_frame &g) {
+                f = g;
+                return g.type == SLOSH_LINK_STATUS;
+            });
+            if (answered) {
                 const uint32_t version = slosh_hil_status_protocol(&f);
                 if (version != SLOSH_HIL_PROTOCOL)
                     throw InputError("the board on " + opt_.port + " speaks HIL protocol version " + std::to_string(version) +
