@@ -56,11 +56,40 @@ static void run_pen(int k)
     slosh_multirate_height(&ctrl.pen, &eta_sink, 0);
 }
 
+/* The exponential method (slosh_multirate.h) on the same estimators and inputs. */
+static slosh_multirate pmd_exp, pen_exp;
+static int prepare_exponential(void)
+{
+    if (prepare_estimators() != 0) return 1;
+    const slosh_multirate *pm = &ctrl.pmd, *pn = &ctrl.pen;
+    if (slosh_multirate_init(&pmd_exp, &pm->est.params, &pm->est.config, pm->est.dt,
+                             &slosh_multirate_tick_pmd_exponential, &exc) != SLOSH_OK)
+        return 1;
+    return slosh_multirate_init(&pen_exp, &pn->est.params, &pn->est.config, pn->est.dt,
+                                &slosh_multirate_tick_pen_exponential, &exc) == SLOSH_OK
+               ? 0
+               : 1;
+}
+static void run_pmd_exp(int k)
+{
+    (void)k;
+    slosh_multirate_step(&pmd_exp, &exc);
+    slosh_multirate_height(&pmd_exp, &eta_sink, 0);
+}
+static void run_pen_exp(int k)
+{
+    (void)k;
+    slosh_multirate_step(&pen_exp, &exc);
+    slosh_multirate_height(&pen_exp, &eta_sink, 0);
+}
+
 const bench_part bench_parts[] = {
     {"full tick", prepare_tick, run_tick, 2},
     {"FIR planners (3 axes + rotation)", prepare_planners, run_planners, 1},
     {"tilt law with rates", prepare_none, run_tilt, 1},
     {"PMD N=3 estimator (multirate tick with heights)", prepare_estimators, run_pmd, 1},
     {"PEN N=1 estimator (multirate tick with heights)", prepare_estimators, run_pen, 1},
+    {"PMD N=3 estimator (exponential method with heights)", prepare_exponential, run_pmd_exp, 1},
+    {"PEN N=1 estimator (exponential method with heights)", prepare_exponential, run_pen_exp, 1},
 };
 const int bench_part_count = (int)(sizeof bench_parts / sizeof bench_parts[0]);

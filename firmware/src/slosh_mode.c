@@ -134,6 +134,21 @@ slosh_status slosh_mode_accel(const slosh_mode_model *m, const slosh_real q[2], 
     return SLOSH_OK;
 }
 
+void slosh_mode_forcing(const slosh_mode_model *m, const slosh_excitation *e, slosh_real g[2])
+{
+    const slosh_real c0 = m->offset;
+    const slosh_real ax = e->f[0] + c0 * (e->dw[1] + e->w[2] * e->w[0]);
+    const slosh_real ay = e->f[1] + c0 * (e->w[2] * e->w[1] - e->dw[0]);
+    if (m->kind == SLOSH_MODEL_PEN) {
+        const slosh_real il = SLOSH_R(1) / m->length;
+        g[0] = ax * il;
+        g[1] = -ay * il;
+    } else {
+        g[0] = -ax;
+        g[1] = -ay;
+    }
+}
+
 slosh_real slosh_mode_energy(const slosh_mode_model *m, const slosh_real q[2], const slosh_real qd[2],
                              slosh_real g)
 {

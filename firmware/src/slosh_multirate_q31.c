@@ -175,6 +175,7 @@ slosh_status slosh_multirate_q31_init(slosh_multirate_q31 *mr, const slosh_estim
     slosh_status st = slosh_estimator_q31_init(&mr->est, cfg, initial);
     if (st != SLOSH_OK) return st;
     if ((st = slosh_multirate_schedule_check(schedule, cfg->n_modes)) != SLOSH_OK) return st;
+    if (schedule->method != SLOSH_MULTIRATE_RK4) return SLOSH_E_UNSUPPORTED;
     if (cfg->step_shift > 21) return SLOSH_E_RANGE;
     mr->schedule = *schedule;
     for (int n = 0; n < cfg->n_modes; ++n) {

@@ -92,6 +92,7 @@ HeightTrace empty_trace(double motion_end, long n, const slosh_params &params, c
 
 const slosh_multirate_schedule *tick_schedule(const EstimateSettings &s)
 {
+    if (s.schedule != nullptr) return s.schedule;
     return s.config.model == SLOSH_MODEL_PEN ? &slosh_multirate_tick_pen : &slosh_multirate_tick_pmd;
 }
 

@@ -48,6 +48,8 @@ struct EstimateSettings {
     // fixed-point twin with fixed_point) with the tick's schedule for the model
     // instead of RK4 at every sample: what the tick predicts, for comparisons.
     bool multirate = false;
+    // With multirate: this schedule (and its method) instead of the tick's.
+    const slosh_multirate_schedule *schedule = nullptr;
     // Container wall height above its base [m] (> fill height), 0 if unknown:
     // with the fill height it sets the trace's height limit (slosh_height_limit).
     double rim_height = 0.0;

@@ -258,3 +258,227 @@ TEST(Multirate, BadInputChangesNothing)
     EXPECT_EQ(slosh_multirate_height(&mr, &eta, nullptr), SLOSH_OK);
     EXPECT_GT(eta, 0.0);
 }
+
+// The exponential method (SLOSH_MULTIRATE_EXPONENTIAL: exact linear part, the excitation's forcing integrated
+// exactly between the samples, the remainder by second-order Adams-Bashforth, one evaluation per step), with the
+// tick's ratios: the same guard against the same reference.
+namespace {
+
+const slosh_multirate_schedule *exponential_schedule(slosh_model_kind model)
+{
+    return model == SLOSH_MODEL_PEN ? &slosh_multirate_tick_pen_exponential : &slosh_multirate_tick_pmd_exponential;
+}
+
+}  // namespace
+
+TEST(MultirateExponential, PaperPathsWithinBoundsOfRk4AtEverySample)
+{
+    const slosh_params p = container_params(0.049, 0.078, 3);
+    Worst dbl;
+    for (const Cfg &c : kConfigs)
+        for (PaperPath path : all_paper_paths()) {
+            const double T = paper_path_duration(path);
+            const Motion m = PaperPathMotion(path, T).sample(1000.0, T);
+            EstimateSettings s;
+            s.config = {c.model, c.formula, 0.0, 1};
+            s.rest = 0.5 * T;
+            const HeightTrace ref = estimate_motion(m, p, s);
+            s.multirate = true;
+            s.schedule = exponential_schedule(c.model);
+            const Deviation d = compare_traces(ref, estimate_motion(m, p, s), ref.motion_end);
+            std::printf("%-10s %-3s peak %7.2f mm  exponential |peak diff| double %.1e mm  trace double %.1e mm\n",
+                        c.name, paper_path_name(path), d.peak_ref * 1e3, d.peak_diff * 1e3, d.trace_diff * 1e3);
+            EXPECT_LE(d.peak_diff, kPeakBound) << c.name << " " << paper_path_name(path);
+            EXPECT_LE(d.trace_diff, kTraceBound) << c.name << " " << paper_path_name(path);
+            dbl.add(d);
+        }
+    std::printf("exponential, paper paths (48 runs): worst |peak diff| double %.3e mm (bound 0.05); worst trace diff "
+                "double %.3e mm (bound 0.1)\n",
+                dbl.peak * 1e3, dbl.trace * 1e3);
+}
+
+TEST(MultirateExponential, ValidationMotionsWithinBoundsOfRk4AtEverySample)
+{
+    const std::vector<std::string> runs = list_validation_runs(std::string(SLOSH_TEST_DATA_DIR) + "/validation");
+    ASSERT_EQ(runs.size(), 24u);
+    Worst dbl;
+    for (const Cfg &c : kConfigs)
+        for (const std::string &r : runs) {
+            ValidationConfig vc;
+            vc.label = c.name;
+            vc.n_modes = 3;
+            vc.settings.config = {c.model, c.formula, 0.0, 1};
+            const ValidationRun ref = validate_run(r, vc);
+            vc.settings.multirate = true;
+            vc.settings.schedule = exponential_schedule(c.model);
+            const ValidationRun mr = validate_run(r, vc);
+            const Deviation d = compare_traces(ref.trace, mr.trace, ref.duration);
+            EXPECT_LE(d.peak_diff, kPeakBound) << c.name << " " << ref.name;
+            EXPECT_LE(d.trace_diff, kTraceBound) << c.name << " " << ref.name;
+            dbl.add(d);
+        }
+    std::printf("exponential, measured motions (24 runs x 8 configurations): worst |peak diff| double %.3e mm "
+                "(bound 0.05); worst trace diff double %.3e mm (bound 0.1)\n",
+                dbl.peak * 1e3, dbl.trace * 1e3);
+}
+
+TEST(MultirateExponential, TickExcitationOfTiltExperimentsWithinBoundsOfRk4AtEverySample)
+{
+    // The controller tick's commanded excitation samples (as above), fed to the exponential method and to RK4.
+    slosh_container c;
+    slosh_container_water(&c, 0.049, 0.078);
+    const slosh_params p = container_params(0.049, 0.078, 3);
+    slosh_params p1 = p;
+    p1.n_modes = 1;
+    const slosh_estimator_config cfg[2] = {{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1},
+                                           {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 0.0, 1}};
+    Worst worst[3];
+    for (const TiltExperiment &x : tilt_paper_experiments())
+        for (int mode = 0; mode < 3; ++mode) {
+            const TiltScenario sc = tilt_experiment_scenario(x, c, static_cast<TiltMode>(mode));
+            const CommandedRun run = run_scenario(sc.cfg, sc.setpoints, 1.0);
+            ASSERT_TRUE(run.finished && run.rejected == 0) << x.path;
+            slosh_excitation e;
+            const double zero[3] = {0, 0, 0};
+            slosh_excitation_scara(&e, zero, sc.cfg.initial_gamma, 0, 0, c.gravity);
+            slosh_estimator ref[2];
+            slosh_multirate mr[2];
+            for (int j = 0; j < 2; ++j) {
+                const slosh_params &pj = j == 0 ? p : p1;
+                ASSERT_EQ(slosh_estimator_init(&ref[j], &pj, &cfg[j], sc.cfg.dt, &e), SLOSH_OK);
+                ASSERT_EQ(slosh_multirate_init(&mr[j], &pj, &cfg[j], sc.cfg.dt, exponential_schedule(cfg[j].model), &e),
+                          SLOSH_OK);
+            }
+            double peak_ref[2] = {0, 0}, peak[2] = {0, 0}, trace[2] = {0, 0};
+            for (size_t k = 1; k < run.samples.size(); ++k) {
+                const slosh_ctrl_output &o = run.samples[k].out;
+                double wb[3], dwb[3];
+                for (int i = 0; i < 3; ++i) {
+                    wb[i] = o.rot[i] * o.omega[0] + o.rot[3 + i] * o.omega[1] + o.rot[6 + i] * o.omega[2];
+                    dwb[i] = o.rot[i] * o.domega[0] + o.rot[3 + i] * o.domega[1] + o.rot[6 + i] * o.domega[2];
+                }
+                ASSERT_EQ(slosh_excitation_from_matrix(&e, o.acceleration, o.rot, wb, dwb, c.gravity), SLOSH_OK);
+                for (int j = 0; j < 2; ++j) {
+                    double eta, got;
+                    ASSERT_EQ(slosh_estimator_step(&ref[j], &e), SLOSH_OK);
+                    ASSERT_EQ(slosh_estimator_height(&ref[j], &eta, nullptr), SLOSH_OK);
+                    ASSERT_EQ(slosh_multirate_step(&mr[j], &e), SLOSH_OK);
+                    ASSERT_EQ(slosh_multirate_height(&mr[j], &got, nullptr), SLOSH_OK);
+                    if (run.samples[k].t <= run.motion_end) {
+                        peak_ref[j] = std::max(peak_ref[j], eta);
+                        peak[j] = std::max(peak[j], got);
+                    }
+                    trace[j] = std::max(trace[j], std::fabs(got - eta));
+                }
+            }
+            for (int j = 0; j < 2; ++j) {
+                Deviation d;
+                d.peak_diff = std::fabs(peak[j] - peak_ref[j]);
+                d.trace_diff = trace[j];
+                if (mode != 2) {  // C-base: see below
+                    EXPECT_LE(d.peak_diff, kPeakBound) << x.path << " " << x.duration << " mode " << mode;
+                    EXPECT_LE(d.trace_diff, kTraceBound) << x.path << " " << x.duration << " mode " << mode;
+                }
+                worst[mode].add(d);
+            }
+        }
+    // Compensated about the base centre the angular acceleration jumps where the profile switches stage; the
+    // remainder (dw x (p - p0) and u (dw x p)_z, proportional to the state) then jumps too, and the
+    // Adams-Bashforth polynomial through it does not see the jump: PMD's trace moves by 0.54 mm, beyond the
+    // guard. That is why RK4 stays the tick's method; the figures are printed, not asserted.
+    const char *names[3] = {"NC", "C-pen", "C-base"};
+    for (int mode = 0; mode < 3; ++mode)
+        std::printf("exponential, tilt experiments %-6s (12 x PMD, PEN-tan): worst |peak diff| %.3e mm, worst trace "
+                    "diff %.3e mm\n",
+                    names[mode], worst[mode].peak * 1e3, worst[mode].trace * 1e3);
+}
+
+TEST(MultirateExponential, ScheduleMakesTwoEvaluationsPerTick)
+{
+    const int lcm = 12;
+    for (int k = 0; k < lcm; ++k) {
+        int updates = 0;
+        for (int n = 0; n < 3; ++n) {
+            const slosh_multirate_schedule &s = slosh_multirate_tick_pmd_exponential;
+            updates += (k + s.phase[n]) % s.ratio[n] == 0;
+        }
+        const slosh_multirate_schedule &s = slosh_multirate_tick_pen_exponential;
+        updates += (k + s.phase[0]) % s.ratio[0] == 0;
+        EXPECT_EQ(updates, 2) << "tick " << k;
+    }
+    EXPECT_EQ(slosh_multirate_schedule_check(&slosh_multirate_tick_pmd_exponential, 5), SLOSH_OK);
+    slosh_multirate_schedule odd = slosh_multirate_tick_pmd_exponential;
+    odd.ratio[0] = 5;  // any ratio for this method
+    odd.phase[0] = 4;
+    EXPECT_EQ(slosh_multirate_schedule_check(&odd, 3), SLOSH_OK);
+    odd.method = static_cast<slosh_multirate_method>(7);
+    EXPECT_EQ(slosh_multirate_schedule_check(&odd, 3), SLOSH_E_RANGE);
+}
+
+TEST(MultirateExponential, ForcingIsTheAccelerationAtTheZeroState)
+{
+    // slosh_mode_forcing against the general equation of motion (slosh_mode_accel) at q = q_d = 0.
+    const slosh_params p = container_params(0.049, 0.078, 3);
+    slosh_excitation e;
+    const double f[3] = {1.3, -0.7, 9.6}, w[3] = {0.4, -0.9, 1.7}, dw[3] = {2.1, 0.8, -3.3};
+    for (int i = 0; i < 3; ++i) e.f[i] = f[i], e.w[i] = w[i], e.dw[i] = dw[i];
+    for (slosh_model_kind kind : {SLOSH_MODEL_PMD, SLOSH_MODEL_PEN, SLOSH_MODEL_PMSD, SLOSH_MODEL_LMSD})
+        for (int n = 0; n < 3; ++n) {
+            slosh_mode_model m;
+            ASSERT_EQ(slosh_mode_model_init(&m, &p, n, kind, 0.58, 2), SLOSH_OK);
+            const double zero[2] = {0, 0};
+            double a[2], g[2];
+            ASSERT_EQ(slosh_mode_accel(&m, zero, zero, &e, a), SLOSH_OK);
+            slosh_mode_forcing(&m, &e, g);
+            for (int i = 0; i < 2; ++i) EXPECT_NEAR(g[i], a[i], 1e-12 * (1 + std::fabs(a[i]))) << kind << " " << n;
+        }
+}
+
+TEST(MultirateExponential, BadInputChangesNothing)
+{
+    const slosh_params p = container_params(0.049, 0.078, 3);
+    const slosh_estimator_config cfg{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    slosh_excitation rest;
+    slosh_excitation_rest(&rest, 9.81);
+    slosh_multirate mr;
+    ASSERT_EQ(slosh_multirate_init(&mr, &p, &cfg, 1e-3, &slosh_multirate_tick_pmd_exponential, &rest), SLOSH_OK);
+    slosh_excitation e = rest;
+    e.f[0] = 2.0;
+    for (int k = 0; k < 7; ++k) ASSERT_EQ(slosh_multirate_step(&mr, &e), SLOSH_OK);
+    const slosh_multirate before = mr;
+    slosh_excitation nan = e;
+    nan.dw[0] = std::nan("");
+    EXPECT_EQ(slosh_multirate_step(&mr, &nan), SLOSH_E_NONFINITE);
+    EXPECT_EQ(std::memcmp(&before, &mr, sizeof mr), 0);
+    double eta;
+    EXPECT_EQ(slosh_multirate_height(&mr, &eta, nullptr), SLOSH_OK);
+    EXPECT_GT(eta, 0.0);
+    slosh_multirate_linear l;
+    EXPECT_EQ(slosh_multirate_linear_design(100.0, 1.0, 1e-3, 0, &l), SLOSH_E_RANGE);
+    EXPECT_EQ(slosh_multirate_linear_design(100.0, 1.0, -1e-3, 2, &l), SLOSH_E_RANGE);
+    EXPECT_EQ(slosh_multirate_linear_design(std::nan(""), 1.0, 1e-3, 2, &l), SLOSH_E_NONFINITE);
+}
+
+TEST(MultirateExponential, LinearConstantsMatchTheDampedOscillator)
+{
+    // Phi(H) against the closed-form solution of q_dd = -omega^2 q - c q_d; the forcing weights and the
+    // remainder's weights against the response to a constant input from rest, z_eq - Phi z_eq.
+    const double w2 = 900.0, c = 3.0, dt = 1e-3;
+    const double w = std::sqrt(w2), a = 0.5 * c, wd = std::sqrt(w2 - a * a);
+    for (int ratio : {1, 2, 6, 16}) {
+        slosh_multirate_linear l;
+        ASSERT_EQ(slosh_multirate_linear_design(w2, c, dt, ratio, &l), SLOSH_OK);
+        const double H = ratio * dt, e = std::exp(-a * H), cs = std::cos(wd * H), sn = std::sin(wd * H);
+        const double phi[2][2] = {{e * (cs + a / wd * sn), e * sn / wd}, {-e * w2 / wd * sn, e * (cs - a / wd * sn)}};
+        for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2; ++j) EXPECT_NEAR(l.phi[i][j], phi[i][j], 1e-12 * (1 + std::fabs(phi[i][j] * w)));
+        const double step[2] = {(1.0 - phi[0][0]) / w2, -phi[1][0] / w2};
+        for (int i = 0; i < 2; ++i) {
+            double sw = 0, sr = 0;
+            for (int j = 0; j <= ratio; ++j) sw += l.w[j][i];
+            for (int h = 0; h < SLOSH_MULTIRATE_REMAINDER_ORDER; ++h) sr += l.rc[h][i];
+            EXPECT_NEAR(sw, step[i], 1e-12 * std::fabs(step[i])) << ratio;
+            EXPECT_NEAR(sr, step[i], 1e-12 * std::fabs(step[i])) << ratio;
+        }
+    }
+}

@@ -63,6 +63,15 @@ slosh_status slosh_mode_accel(const slosh_mode_model *m, const slosh_real q[2], 
                               const slosh_excitation *e, slosh_real qdd[2]);
 
 /*
+ * The accelerations at q = q_d = 0 (the mode's forcing by the excitation):
+ * with A0 = f + dw x p0 + w x (w x p0), p0 = [0, 0, c0] the rest position,
+ *   surfaces: -A0_xy;  PEN: (A0_x / l, -A0_y / l);
+ * A0_xy = (f_x + c0 (dw_y + w_z w_x), f_y + c0 (w_z w_y - dw_x)).
+ * Equal to slosh_mode_accel at the zero state.
+ */
+void slosh_mode_forcing(const slosh_mode_model *m, const slosh_excitation *e, slosh_real g[2]);
+
+/*
  * Mechanical energy per unit mass in the container frame for a container at
  * rest (f = [0,0,g], w = 0): 0.5 |J q_d|^2 + g p_z + V_e/m. Conserved by the
  * undamped free motion.

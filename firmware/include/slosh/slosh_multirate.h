@@ -32,6 +32,23 @@
  * motions, the heights differ by far less than 0.05 mm at the peak and
  * 0.1 mm anywhere (tests/host/test_multirate.cpp prints the figures).
  *
+ * Exponential method (schedule.method = SLOSH_MULTIRATE_EXPONENTIAL). Each
+ * coordinate of mode n is written
+ *   q_dd = -omega^2 q - c q_d + g(e) + r,   c = 2 zeta omega,
+ * with g(e) the accelerations at the zero state (slosh_mode_forcing: linear
+ * in f and dw, the excitation's fast part) and r the remainder (the
+ * nonlinear, rotation and tilt terms, small and smooth). Over a step
+ * z = (q, q_d) advances exactly for the linear part and for g taken linear
+ * between the samples:
+ *   z(H) = Phi z(0) + sum_j W_j g_j + G0 r_0 + G1 (r_0 - r_-1),
+ * Phi = exp(L H), W_j the responses to the tick samples' hat functions, and
+ * r linear through its values at this step's start and the last one's
+ * (second-order Adams-Bashforth on the remainder). The constants come from
+ * exp of the 4x4 system (z, u, u') over one tick, computed at init. One mode
+ * evaluation per step, on the tick of its end sample (the update lands on
+ * that tick): the accelerations there give r_0 of the next step and the
+ * extrapolation's qdd (the cubic above, age c ticks, c = 0 on the update).
+ *
  * A tick whose evaluations fail (non-finite input, singular state) returns
  * the error and changes nothing; the step in progress then waits for the
  * next tick's sample.
@@ -46,6 +63,10 @@
 extern "C" {
 #endif
 
+/* Exponential method: the remainder is the polynomial through its values at
+ * the last this many step starts (Adams-Bashforth of this order, 1..4). */
+#define SLOSH_MULTIRATE_REMAINDER_ORDER 4
+
 /* One mode's integrator. */
 typedef struct {
     slosh_mode_state y;       /* state at the last step's end */
@@ -56,14 +77,33 @@ typedef struct {
     slosh_excitation e4;      /* k4's matched sample, from the tick of the step's end */
     slosh_excitation sum, sum2; /* interior samples: their sum, the sum of the running sums */
     int phase;                /* cycle position c, 0..ratio-1 (0: the step's end sample) */
+    /* exponential method: k[0] holds the accelerations at y */
+    slosh_real r[SLOSH_MULTIRATE_REMAINDER_ORDER][2]; /* remainder at the last step starts, newest first */
+    slosh_real zf[2][2];      /* sum_j W_j g_j so far: [coordinate][q, q_d] */
 } slosh_multirate_mode;
+
+/* The exponential method's constants of one mode (init). */
+typedef struct {
+    slosh_real phi[2][2];     /* exp(L H) */
+    slosh_real rc[SLOSH_MULTIRATE_REMAINDER_ORDER][2]; /* responses to those remainders (Adams-Bashforth) */
+    slosh_real w[SLOSH_MULTIRATE_MAX_RATIO + 1][2]; /* W_j, j = 0..ratio */
+    slosh_real omega2, c;     /* the linear part */
+    slosh_real gs[2], c0;     /* g = (gs0 A0_x, gs1 A0_y), A0 with the rest height c0 */
+} slosh_multirate_linear;
 
 typedef struct {
     slosh_estimator est;      /* parameters, configuration, mode models (its state is unused) */
     slosh_multirate_schedule schedule;
     slosh_multirate_mode mode[SLOSH_MAX_MODES];
+    slosh_multirate_linear lin[SLOSH_MAX_MODES]; /* exponential method only */
     int ready;
 } slosh_multirate;
+
+/* The exponential method's constants for the linear part q_dd = -omega2 q - c q_d
+ * (+ u) stepped ratio ticks of dt (phi, rc, w, omega2, c; for the float init and
+ * the fixed-point design). SLOSH_E_RANGE / SLOSH_E_NONFINITE for bad values. */
+slosh_status slosh_multirate_linear_design(slosh_real omega2, slosh_real c, slosh_real dt, int ratio,
+                                           slosh_multirate_linear *l);
 
 /* As slosh_estimator_init, with the schedule: the liquid at rest and `initial`
  * the excitation at t = 0 and before. Errors: those of slosh_estimator_init,

@@ -12,6 +12,10 @@
  * c = 2, k2 on c = max(ratio/2, 3) (with the sample of the step's middle);
  * the mode's phase shifts that pattern by phase[n] ticks, so that modes of
  * one or several estimators can share the evaluations out evenly.
+ *
+ * With the exponential method (SLOSH_MULTIRATE_EXPONENTIAL, see
+ * slosh_multirate.h) a step makes one evaluation, on the tick of its end
+ * sample (c = 0), and ratio[n] may be any value 1..SLOSH_MULTIRATE_MAX_RATIO.
  */
 #ifndef SLOSH_MULTIRATE_SCHEDULE_H
 #define SLOSH_MULTIRATE_SCHEDULE_H
@@ -25,9 +29,17 @@ extern "C" {
 #define SLOSH_MULTIRATE_MAX_MODES 5  /* = SLOSH_MAX_MODES */
 #define SLOSH_MULTIRATE_MAX_RATIO 16
 
+/* How a step advances a mode. */
+typedef enum {
+    SLOSH_MULTIRATE_RK4 = 0,        /* classical RK4, four evaluations per step (the default) */
+    SLOSH_MULTIRATE_EXPONENTIAL = 1 /* exact linear part, excitation integrated exactly, the rest
+                                     * by second-order Adams-Bashforth: one evaluation per step */
+} slosh_multirate_method;
+
 typedef struct {
-    int ratio[SLOSH_MULTIRATE_MAX_MODES]; /* ticks per step, even, 4..SLOSH_MULTIRATE_MAX_RATIO */
+    int ratio[SLOSH_MULTIRATE_MAX_MODES]; /* ticks per step: RK4 even, 4..MAX_RATIO; exponential 1..MAX_RATIO */
     int phase[SLOSH_MULTIRATE_MAX_MODES]; /* 0..ratio-1 */
+    slosh_multirate_method method;        /* zero (an initialiser without it): RK4 */
 } slosh_multirate_schedule;
 
 /* The controller tick's schedules for its PMD (N = 3) and PEN (N = 1)
@@ -38,6 +50,13 @@ typedef struct {
  * Modes 4 and 5 (host runs only) step every 4 ticks. */
 extern const slosh_multirate_schedule slosh_multirate_tick_pmd;
 extern const slosh_multirate_schedule slosh_multirate_tick_pen;
+
+/* The exponential method for the same estimators: every mode steps every 2
+ * ticks (longer steps fail the accuracy guard of tests/host/test_multirate.cpp
+ * on the paper's paths Sc and Tc), phased so that every tick makes two of the
+ * four modes' evaluations. */
+extern const slosh_multirate_schedule slosh_multirate_tick_pmd_exponential;
+extern const slosh_multirate_schedule slosh_multirate_tick_pen_exponential;
 
 /* SLOSH_OK when the first n_modes entries are usable, else SLOSH_E_RANGE. */
 slosh_status slosh_multirate_schedule_check(const slosh_multirate_schedule *s, int n_modes);
