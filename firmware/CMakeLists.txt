@@ -32,6 +32,7 @@ set(SLOSH_FLOAT_SOURCES
   src/slosh_liquid.c
   src/slosh_estimator.c
   src/slosh_multirate.c
+  src/slosh_multirate_exponential.c
   src/slosh_fir.c
   src/slosh_limits.c
   src/slosh_planner.c

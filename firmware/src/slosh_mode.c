@@ -43,8 +43,8 @@ typedef struct {
     slosh_real p[3], j0[3], j1[3], jdqd[3];
 } surface_eval;
 
-static void eval_surface(const slosh_mode_model *m, const slosh_real q[2], const slosh_real qd[2],
-                         surface_eval *s)
+static inline void eval_surface(const slosh_mode_model *m, const slosh_real q[2], const slosh_real qd[2],
+                                surface_eval *s)
 {
     const slosh_real l = m->length;
     if (m->kind == SLOSH_MODEL_PEN) {
@@ -107,24 +107,23 @@ static void spring_gradient(const slosh_mode_model *m, const slosh_real q[2], sl
     grad[1] = k * q[1];
 }
 
-slosh_status slosh_mode_accel(const slosh_mode_model *m, const slosh_real q[2], const slosh_real qd[2],
-                              const slosh_excitation *e, slosh_real qdd[2])
+/* q_dd from an evaluated surface. */
+static inline slosh_status accel_at(const slosh_mode_model *m, const surface_eval *s, const slosh_real q[2],
+                                    const slosh_real qd[2], const slosh_excitation *e, slosh_real qdd[2])
 {
-    surface_eval s;
-    eval_surface(m, q, qd, &s);
     slosh_real vrel[3], t1[3], t2[3], t3[3], a[3];
-    for (int i = 0; i < 3; ++i) vrel[i] = s.j0[i] * qd[0] + s.j1[i] * qd[1];
-    cross(e->dw, s.p, t1);    /* dw x p */
-    cross(e->w, s.p, t3);
+    for (int i = 0; i < 3; ++i) vrel[i] = s->j0[i] * qd[0] + s->j1[i] * qd[1];
+    cross(e->dw, s->p, t1);    /* dw x p */
+    cross(e->w, s->p, t3);
     cross(e->w, t3, t2);      /* w x (w x p) */
     cross(e->w, vrel, t3);    /* w x v_rel */
-    for (int i = 0; i < 3; ++i) a[i] = e->f[i] + t1[i] + t2[i] + SLOSH_R(2) * t3[i] + s.jdqd[i];
-    const slosh_real m00 = dot(s.j0, s.j0), m01 = dot(s.j0, s.j1), m11 = dot(s.j1, s.j1);
+    for (int i = 0; i < 3; ++i) a[i] = e->f[i] + t1[i] + t2[i] + SLOSH_R(2) * t3[i] + s->jdqd[i];
+    const slosh_real m00 = dot(s->j0, s->j0), m01 = dot(s->j0, s->j1), m11 = dot(s->j1, s->j1);
     slosh_real grad[2];
     spring_gradient(m, q, grad);
     const slosh_real c = SLOSH_R(2) * m->zeta * m->omega;
-    const slosh_real b0 = -dot(s.j0, a) - grad[0] - c * (m00 * qd[0] + m01 * qd[1]);
-    const slosh_real b1 = -dot(s.j1, a) - grad[1] - c * (m01 * qd[0] + m11 * qd[1]);
+    const slosh_real b0 = -dot(s->j0, a) - grad[0] - c * (m00 * qd[0] + m01 * qd[1]);
+    const slosh_real b1 = -dot(s->j1, a) - grad[1] - c * (m01 * qd[0] + m11 * qd[1]);
     const slosh_real det = m00 * m11 - m01 * m01;
     const slosh_real trace = m00 + m11;
     if (!(det > SLOSH_R(1e-9) * trace * trace)) return SLOSH_E_SINGULAR;
@@ -132,6 +131,14 @@ slosh_status slosh_mode_accel(const slosh_mode_model *m, const slosh_real q[2], 
     qdd[0] = (m11 * b0 - m01 * b1) * inv;
     qdd[1] = (m00 * b1 - m01 * b0) * inv;
     return SLOSH_OK;
+}
+
+slosh_status slosh_mode_accel(const slosh_mode_model *m, const slosh_real q[2], const slosh_real qd[2],
+                              const slosh_excitation *e, slosh_real qdd[2])
+{
+    surface_eval s;
+    eval_surface(m, q, qd, &s);
+    return accel_at(m, &s, q, qd, e, qdd);
 }
 
 void slosh_mode_forcing(const slosh_mode_model *m, const slosh_excitation *e, slosh_real g[2])
@@ -147,6 +154,44 @@ void slosh_mode_forcing(const slosh_mode_model *m, const slosh_excitation *e, sl
         g[0] = -ax;
         g[1] = -ay;
     }
+}
+
+/* d q_dd / d dw = (J^T J)^-1 J^T [p]x from an evaluated surface. */
+static void dw_gain_at(const surface_eval *s, slosh_real k[2][3])
+{
+    const slosh_real m00 = dot(s->j0, s->j0), m01 = dot(s->j0, s->j1), m11 = dot(s->j1, s->j1);
+    const slosh_real inv = SLOSH_R(1) / (m00 * m11 - m01 * m01);
+    /* (J^T J)^-1 J^T: rows r0, r1 */
+    slosh_real r[2][3];
+    for (int i = 0; i < 3; ++i) {
+        r[0][i] = (m11 * s->j0[i] - m01 * s->j1[i]) * inv;
+        r[1][i] = (m00 * s->j1[i] - m01 * s->j0[i]) * inv;
+    }
+    /* times [p]x = [[0, -p2, p1], [p2, 0, -p0], [-p1, p0, 0]] */
+    for (int i = 0; i < 2; ++i) {
+        k[i][0] = r[i][1] * s->p[2] - r[i][2] * s->p[1];
+        k[i][1] = r[i][2] * s->p[0] - r[i][0] * s->p[2];
+        k[i][2] = r[i][0] * s->p[1] - r[i][1] * s->p[0];
+    }
+}
+
+void slosh_mode_dw_gain(const slosh_mode_model *m, const slosh_real q[2], slosh_real k[2][3])
+{
+    const slosh_real zero[2] = {0, 0};
+    surface_eval s;
+    eval_surface(m, q, zero, &s);
+    dw_gain_at(&s, k);
+}
+
+slosh_status slosh_mode_accel_dw(const slosh_mode_model *m, const slosh_real q[2], const slosh_real qd[2],
+                                 const slosh_excitation *e, slosh_real qdd[2], slosh_real k[2][3])
+{
+    surface_eval s;
+    eval_surface(m, q, qd, &s);
+    const slosh_status st = accel_at(m, &s, q, qd, e, qdd);
+    if (st != SLOSH_OK) return st;
+    dw_gain_at(&s, k);
+    return SLOSH_OK;
 }
 
 slosh_real slosh_mode_energy(const slosh_mode_model *m, const slosh_real q[2], const slosh_real qd[2],

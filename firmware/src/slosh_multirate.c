@@ -30,199 +30,7 @@ typedef struct {
     int phase;
     slosh_mode_state k, y;
     slosh_excitation e4;
-    slosh_real r[2], zf[2][2]; /* exponential method */
 } pending;
-
-/* Exponential method: mode n's forcing g(e) (slosh_mode_forcing, the constants from init). */
-static void forcing(const slosh_multirate_linear *l, const slosh_excitation *e, slosh_real g[2])
-{
-    g[0] = l->gs[0] * (e->f[0] + l->c0 * (e->dw[1] + e->w[2] * e->w[0]));
-    g[1] = l->gs[1] * (e->f[1] + l->c0 * (e->w[2] * e->w[1] - e->dw[0]));
-}
-
-/* Exponential method: the forcing sums, and on the step's end sample the update
- * and its evaluation (the accelerations in k, the remainder in r). */
-static slosh_status evaluate_exponential(const slosh_multirate *mr, int n, const slosh_excitation *e,
-                                         const slosh_multirate_mode *m, pending *p)
-{
-    const slosh_multirate_linear *l = &mr->lin[n];
-    const int ratio = mr->schedule.ratio[n];
-    p->phase = (m->phase + 1 == ratio) ? 0 : m->phase + 1;
-    slosh_real g[2];
-    forcing(l, e, g);
-    if (p->phase != 0) {
-        for (int i = 0; i < 2; ++i)
-            for (int j = 0; j < 2; ++j) p->zf[i][j] = m->zf[i][j] + l->w[p->phase][j] * g[i];
-        return SLOSH_OK;
-    }
-    for (int i = 0; i < 2; ++i) {
-        const slosh_real q = m->y.s[i], v = m->y.s[2 + i];
-        for (int j = 0; j < 2; ++j) {
-            slosh_real z = l->phi[j][0] * q + l->phi[j][1] * v + m->zf[i][j] + l->w[ratio][j] * g[i];
-            for (int h = 0; h < SLOSH_MULTIRATE_REMAINDER_ORDER; ++h) z += l->rc[h][j] * m->r[h][i];
-            if (!slosh_isfinite(z)) return SLOSH_E_NONFINITE;
-            p->y.s[2 * j + i] = z;
-        }
-    }
-    const slosh_status st = derivative(&mr->est, n, &p->y, e, &p->k);
-    if (st != SLOSH_OK) return st;
-    for (int i = 0; i < 2; ++i) {
-        p->r[i] = p->k.s[2 + i] + l->omega2 * p->y.s[i] + l->c * p->y.s[2 + i] - g[i];
-        p->zf[i][0] = l->w[0][0] * g[i];
-        p->zf[i][1] = l->w[0][1] * g[i];
-    }
-    return SLOSH_OK;
-}
-
-static void commit_exponential(const pending *p, slosh_multirate_mode *m)
-{
-    m->phase = p->phase;
-    for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j) m->zf[i][j] = p->zf[i][j];
-    if (p->phase != 0) return;
-    m->y = p->y;
-    m->qdd_prev[0] = m->k[0].s[2];
-    m->qdd_prev[1] = m->k[0].s[3];
-    m->k[0] = p->k;
-    for (int h = SLOSH_MULTIRATE_REMAINDER_ORDER - 1; h > 0; --h) {
-        m->r[h][0] = m->r[h - 1][0];
-        m->r[h][1] = m->r[h - 1][1];
-    }
-    m->r[0][0] = p->r[0];
-    m->r[0][1] = p->r[1];
-}
-
-#define AUG 6 /* (q, q_d, u, u', u'', u''') */
-
-/* o = a b. */
-static void mul_aug(slosh_real a[AUG][AUG], slosh_real b[AUG][AUG], slosh_real o[AUG][AUG])
-{
-    for (int i = 0; i < AUG; ++i)
-        for (int j = 0; j < AUG; ++j) {
-            slosh_real v = SLOSH_R(0);
-            for (int k = 0; k < AUG; ++k) v += a[i][k] * b[k][j];
-            o[i][j] = v;
-        }
-}
-
-/* e = exp(a): Taylor series of a / 2^s (max row sum <= 1/2) to order 14, squared s times. */
-static void expm_aug(slosh_real a[AUG][AUG], slosh_real e[AUG][AUG])
-{
-    slosh_real norm = SLOSH_R(0);
-    for (int i = 0; i < AUG; ++i) {
-        slosh_real r = SLOSH_R(0);
-        for (int j = 0; j < AUG; ++j) r += slosh_fabs(a[i][j]);
-        if (r > norm) norm = r;
-    }
-    int s = 0;
-    slosh_real scale = SLOSH_R(1);
-    while (norm * scale > SLOSH_R(0.5) && s < 60) {
-        scale *= SLOSH_R(0.5);
-        ++s;
-    }
-    slosh_real x[AUG][AUG], term[AUG][AUG], t2[AUG][AUG];
-    for (int i = 0; i < AUG; ++i)
-        for (int j = 0; j < AUG; ++j) {
-            x[i][j] = a[i][j] * scale;
-            term[i][j] = e[i][j] = (i == j) ? SLOSH_R(1) : SLOSH_R(0);
-        }
-    for (int k = 1; k <= 14; ++k) {
-        mul_aug(term, x, t2);
-        for (int i = 0; i < AUG; ++i)
-            for (int j = 0; j < AUG; ++j) {
-                term[i][j] = t2[i][j] / (slosh_real)k;
-                e[i][j] += term[i][j];
-            }
-    }
-    for (; s > 0; --s) {
-        mul_aug(e, e, t2);
-        for (int i = 0; i < AUG; ++i)
-            for (int j = 0; j < AUG; ++j) e[i][j] = t2[i][j];
-    }
-}
-
-slosh_status slosh_multirate_linear_design(slosh_real omega2, slosh_real c, slosh_real dt, int ratio,
-                                           slosh_multirate_linear *l)
-{
-    if (l == NULL) return SLOSH_E_NULL;
-    if (!slosh_isfinite(omega2) || !slosh_isfinite(c) || !slosh_isfinite(dt)) return SLOSH_E_NONFINITE;
-    if (!(dt > SLOSH_R(0)) || omega2 < SLOSH_R(0) || c < SLOSH_R(0) || ratio < 1 || ratio > SLOSH_MULTIRATE_MAX_RATIO)
-        return SLOSH_E_RANGE;
-    l->omega2 = omega2;
-    l->c = c;
-    /* (q, q_d, u, u', u'', u'''): q_dd = -omega^2 q - c q_d + u, u a cubic in time */
-    slosh_real a[AUG][AUG];
-    for (int i = 0; i < AUG; ++i)
-        for (int j = 0; j < AUG; ++j) a[i][j] = SLOSH_R(0);
-    a[0][1] = dt;
-    a[1][0] = -omega2 * dt;
-    a[1][1] = -c * dt;
-    for (int k = 1; k < AUG - 1; ++k) a[k][k + 1] = dt;
-    slosh_real e1[AUG][AUG], eh[AUG][AUG], t[AUG][AUG];
-    expm_aug(a, e1);
-    /* one tick, u from u_a to u_b: z = Phi1 z + p0 u_a + p1 u_b */
-    slosh_real p0[2], p1[2], pw[SLOSH_MULTIRATE_MAX_RATIO + 1][2][2];
-    for (int j = 0; j < 2; ++j) {
-        p1[j] = e1[j][3] / dt;
-        p0[j] = e1[j][2] - p1[j];
-    }
-    /* pw[k] = Phi1^k, eh = e1^ratio */
-    for (int i = 0; i < AUG; ++i)
-        for (int j = 0; j < AUG; ++j) eh[i][j] = e1[i][j];
-    for (int k = 1; k < ratio; ++k) {
-        mul_aug(eh, e1, t);
-        for (int i = 0; i < AUG; ++i)
-            for (int j = 0; j < AUG; ++j) eh[i][j] = t[i][j];
-    }
-    pw[0][0][0] = pw[0][1][1] = SLOSH_R(1);
-    pw[0][0][1] = pw[0][1][0] = SLOSH_R(0);
-    for (int k = 1; k <= ratio; ++k)
-        for (int i = 0; i < 2; ++i)
-            for (int j = 0; j < 2; ++j) pw[k][i][j] = e1[i][0] * pw[k - 1][0][j] + e1[i][1] * pw[k - 1][1][j];
-    /* W_j = Phi1^(R-1-j) p0 (j < R) + Phi1^(R-j) p1 (j > 0) */
-    for (int jj = 0; jj <= ratio; ++jj)
-        for (int i = 0; i < 2; ++i) {
-            slosh_real v = SLOSH_R(0);
-            if (jj < ratio) v += pw[ratio - 1 - jj][i][0] * p0[0] + pw[ratio - 1 - jj][i][1] * p0[1];
-            if (jj > 0) v += pw[ratio - jj][i][0] * p1[0] + pw[ratio - jj][i][1] * p1[1];
-            l->w[jj][i] = v;
-        }
-    /* G_k = int_0^H Phi(H - s) B (s/H)^k ds = k! / H^k eh[.][2 + k]; the remainder through its
-     * values at s = 0, -H, -2H, -3H in Newton's backward form, x = s/H:
-     *   r0 + x D1 + x (x + 1) / 2 D2 + x (x + 1) (x + 2) / 6 D3 */
-    const slosh_real H = (slosh_real)ratio * dt;
-    for (int i = 0; i < 2; ++i) {
-        l->phi[i][0] = eh[i][0];
-        l->phi[i][1] = eh[i][1];
-        const slosh_real G0 = eh[i][2], G1 = eh[i][3] / H, G2 = SLOSH_R(2) * eh[i][4] / (H * H),
-                         G3 = SLOSH_R(6) * eh[i][5] / (H * H * H);
-        slosh_real B[4] = {G0, G1, SLOSH_R(0.5) * (G2 + G1), (G3 + SLOSH_R(3) * G2 + SLOSH_R(2) * G1) / SLOSH_R(6)};
-        for (int k = SLOSH_MULTIRATE_REMAINDER_ORDER; k < 4; ++k) B[k] = SLOSH_R(0);
-        /* D1 = r0 - r1, D2 = r0 - 2 r1 + r2, D3 = r0 - 3 r1 + 3 r2 - r3 */
-        const slosh_real rc[4] = {B[0] + B[1] + B[2] + B[3], -B[1] - SLOSH_R(2) * B[2] - SLOSH_R(3) * B[3],
-                                  B[2] + SLOSH_R(3) * B[3], -B[3]};
-        for (int h = 0; h < SLOSH_MULTIRATE_REMAINDER_ORDER; ++h) l->rc[h][i] = rc[h];
-    }
-    for (int i = 0; i < 2; ++i) {
-        if (!slosh_isfinite(l->phi[i][0]) || !slosh_isfinite(l->phi[i][1])) return SLOSH_E_RANGE;
-        for (int h = 0; h < SLOSH_MULTIRATE_REMAINDER_ORDER; ++h)
-            if (!slosh_isfinite(l->rc[h][i])) return SLOSH_E_RANGE;
-    }
-    return SLOSH_OK;
-}
-
-/* The constants of mode n: the linear part and the forcing's factors. */
-static slosh_status linear_init(const slosh_mode_model *mm, slosh_real dt, int ratio, slosh_multirate_linear *l)
-{
-    l->c0 = mm->offset;
-    if (mm->kind == SLOSH_MODEL_PEN) {
-        l->gs[0] = SLOSH_R(1) / mm->length;
-        l->gs[1] = -l->gs[0];
-    } else {
-        l->gs[0] = l->gs[1] = SLOSH_R(-1);
-    }
-    return slosh_multirate_linear_design(mm->omega * mm->omega, SLOSH_R(2) * mm->zeta * mm->omega, dt, ratio, l);
-}
 
 /* Mode n's work on a tick with sample e, reading *m only (errors change nothing). */
 static slosh_status evaluate(const slosh_multirate *mr, int n, const slosh_excitation *e, const slosh_multirate_mode *m,
@@ -307,14 +115,10 @@ static void commit(const slosh_multirate *mr, int n, const slosh_excitation *e, 
     }
 }
 
-static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excitation *e, slosh_multirate_mode *m)
+static slosh_status advance(slosh_multirate *mr, int n, const slosh_excitation *e, slosh_multirate_mode *m)
 {
+    if (mr->schedule.method == SLOSH_MULTIRATE_EXPONENTIAL) return slosh_multirate_exponential_advance(mr, n, e);
     pending p;
-    if (mr->schedule.method == SLOSH_MULTIRATE_EXPONENTIAL) {
-        const slosh_status st = evaluate_exponential(mr, n, e, m, &p);
-        if (st == SLOSH_OK) commit_exponential(&p, m);
-        return st;
-    }
     const slosh_status st = evaluate(mr, n, e, m, &p);
     if (st == SLOSH_OK) commit(mr, n, e, &p, m);
     return st;
@@ -343,17 +147,9 @@ slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *param
         for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
         m->sum2 = m->sum;
         m->phase = 0;
-        if (schedule->method == SLOSH_MULTIRATE_EXPONENTIAL) {
-            slosh_multirate_linear *l = &mr->lin[n];
-            if ((st = linear_init(&mr->est.mode[n], dt, schedule->ratio[n], l)) != SLOSH_OK) return st;
-            slosh_real g[2];
-            forcing(l, initial, g);
-            for (int i = 0; i < 2; ++i) {
-                for (int h = 0; h < SLOSH_MULTIRATE_REMAINDER_ORDER; ++h) m->r[h][i] = m->k[0].s[2 + i] - g[i];
-                m->zf[i][0] = l->w[0][0] * g[i];
-                m->zf[i][1] = l->w[0][1] * g[i];
-            }
-        }
+        if (schedule->method == SLOSH_MULTIRATE_EXPONENTIAL &&
+            (st = slosh_multirate_exponential_start(mr, n, initial)) != SLOSH_OK)
+            return st;
         for (int k = 0; k < schedule->phase[n]; ++k)
             if ((st = advance(mr, n, initial, m)) != SLOSH_OK) return st;
     }
@@ -366,21 +162,14 @@ slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *n
     if (mr == NULL || next == NULL) return SLOSH_E_NULL;
     if (!mr->ready) return SLOSH_E_STATE;
     if (!slosh_excitation_is_finite(next)) return SLOSH_E_NONFINITE;
+    if (mr->schedule.method == SLOSH_MULTIRATE_EXPONENTIAL) return slosh_multirate_exponential_step(mr, next);
     const int nm = mr->est.params.n_modes;
     pending p[SLOSH_MAX_MODES]; /* every mode evaluated before any is written */
-    if (mr->schedule.method == SLOSH_MULTIRATE_EXPONENTIAL) {
-        for (int n = 0; n < nm; ++n) {
-            const slosh_status st = evaluate_exponential(mr, n, next, &mr->mode[n], &p[n]);
-            if (st != SLOSH_OK) return st;
-        }
-        for (int n = 0; n < nm; ++n) commit_exponential(&p[n], &mr->mode[n]);
-    } else {
-        for (int n = 0; n < nm; ++n) {
-            const slosh_status st = evaluate(mr, n, next, &mr->mode[n], &p[n]);
-            if (st != SLOSH_OK) return st;
-        }
-        for (int n = 0; n < nm; ++n) commit(mr, n, next, &p[n], &mr->mode[n]);
+    for (int n = 0; n < nm; ++n) {
+        const slosh_status st = evaluate(mr, n, next, &mr->mode[n], &p[n]);
+        if (st != SLOSH_OK) return st;
     }
+    for (int n = 0; n < nm; ++n) commit(mr, n, next, &p[n], &mr->mode[n]);
     mr->est.last = *next;
     mr->est.steps++;
     return SLOSH_OK;

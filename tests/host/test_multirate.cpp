@@ -260,8 +260,9 @@ TEST(Multirate, BadInputChangesNothing)
 }
 
 // The exponential method (SLOSH_MULTIRATE_EXPONENTIAL: exact linear part, the excitation's forcing integrated
-// exactly between the samples, the remainder by second-order Adams-Bashforth, one evaluation per step), with the
-// tick's ratios: the same guard against the same reference.
+// exactly between the samples, the remainder by fourth-order Adams-Bashforth, one evaluation per step), with its
+// tick schedules (every mode every 2 ticks): the same guard against the same reference. (Every 4 ticks the
+// paper path Tc's trace moves by 1.3 mm and the C-base tilt experiments' by 0.12 mm: not used.)
 namespace {
 
 const slosh_multirate_schedule *exponential_schedule(slosh_model_kind model)
@@ -375,17 +376,14 @@ TEST(MultirateExponential, TickExcitationOfTiltExperimentsWithinBoundsOfRk4AtEve
                 Deviation d;
                 d.peak_diff = std::fabs(peak[j] - peak_ref[j]);
                 d.trace_diff = trace[j];
-                if (mode != 2) {  // C-base: see below
-                    EXPECT_LE(d.peak_diff, kPeakBound) << x.path << " " << x.duration << " mode " << mode;
-                    EXPECT_LE(d.trace_diff, kTraceBound) << x.path << " " << x.duration << " mode " << mode;
-                }
+                EXPECT_LE(d.peak_diff, kPeakBound) << x.path << " " << x.duration << " mode " << mode;
+                EXPECT_LE(d.trace_diff, kTraceBound) << x.path << " " << x.duration << " mode " << mode;
                 worst[mode].add(d);
             }
         }
-    // Compensated about the base centre the angular acceleration jumps where the profile switches stage; the
-    // remainder (dw x (p - p0) and u (dw x p)_z, proportional to the state) then jumps too, and the
-    // Adams-Bashforth polynomial through it does not see the jump: PMD's trace moves by 0.54 mm, beyond the
-    // guard. That is why RK4 stays the tick's method; the figures are printed, not asserted.
+    // Compensated about the base centre the angular acceleration jumps where the profile switches stage: its
+    // state-dependent terms (slosh_mode_dw_gain, frozen over a step) are integrated with the forcing, not
+    // extrapolated with the remainder (with them in the remainder this case moved by 0.48 mm).
     const char *names[3] = {"NC", "C-pen", "C-base"};
     for (int mode = 0; mode < 3; ++mode)
         std::printf("exponential, tilt experiments %-6s (12 x PMD, PEN-tan): worst |peak diff| %.3e mm, worst trace "
@@ -413,6 +411,34 @@ TEST(MultirateExponential, ScheduleMakesTwoEvaluationsPerTick)
     EXPECT_EQ(slosh_multirate_schedule_check(&odd, 3), SLOSH_OK);
     odd.method = static_cast<slosh_multirate_method>(7);
     EXPECT_EQ(slosh_multirate_schedule_check(&odd, 3), SLOSH_E_RANGE);
+}
+
+TEST(MultirateExponential, DwGainIsTheDerivativeOfTheAcceleration)
+{
+    // slosh_mode_dw_gain against central differences of slosh_mode_accel in dw (q_dd is affine in dw).
+    const slosh_params p = container_params(0.049, 0.078, 3);
+    slosh_excitation e;
+    const double f[3] = {1.3, -0.7, 9.6}, w[3] = {0.4, -0.9, 1.7}, dw[3] = {2.1, 0.8, -3.3};
+    for (int i = 0; i < 3; ++i) e.f[i] = f[i], e.w[i] = w[i], e.dw[i] = dw[i];
+    for (slosh_model_kind kind : {SLOSH_MODEL_PMD, SLOSH_MODEL_PEN, SLOSH_MODEL_PMSD, SLOSH_MODEL_LMSD})
+        for (int n = 0; n < 3; ++n) {
+            slosh_mode_model m;
+            ASSERT_EQ(slosh_mode_model_init(&m, &p, n, kind, 0.58, 2), SLOSH_OK);
+            const double q[2] = {kind == SLOSH_MODEL_PEN ? 0.3 : 0.012, kind == SLOSH_MODEL_PEN ? -0.2 : -0.008};
+            const double qd[2] = {0.4, 0.7};
+            double k[2][3];
+            slosh_mode_dw_gain(&m, q, k);
+            for (int c = 0; c < 3; ++c) {
+                slosh_excitation ep = e, em = e;
+                ep.dw[c] += 1.0;
+                em.dw[c] -= 1.0;
+                double ap[2], am[2];
+                ASSERT_EQ(slosh_mode_accel(&m, q, qd, &ep, ap), SLOSH_OK);
+                ASSERT_EQ(slosh_mode_accel(&m, q, qd, &em, am), SLOSH_OK);
+                for (int i = 0; i < 2; ++i)
+                    EXPECT_NEAR(k[i][c], 0.5 * (ap[i] - am[i]), 1e-10 * (1 + std::fabs(k[i][c]))) << kind << n << c;
+            }
+        }
 }
 
 TEST(MultirateExponential, ForcingIsTheAccelerationAtTheZeroState)

@@ -72,6 +72,16 @@ slosh_status slosh_mode_accel(const slosh_mode_model *m, const slosh_real q[2], 
 void slosh_mode_forcing(const slosh_mode_model *m, const slosh_excitation *e, slosh_real g[2]);
 
 /*
+ * d q_dd / d dw at q (q_dd is affine in the angular acceleration):
+ * k = (J^T J)^-1 J^T [p]x, so that the dw terms of q_dd are k dw.
+ */
+void slosh_mode_dw_gain(const slosh_mode_model *m, const slosh_real q[2], slosh_real k[2][3]);
+
+/* slosh_mode_accel and slosh_mode_dw_gain at one state, the surface evaluated once. */
+slosh_status slosh_mode_accel_dw(const slosh_mode_model *m, const slosh_real q[2], const slosh_real qd[2],
+                                 const slosh_excitation *e, slosh_real qdd[2], slosh_real k[2][3]);
+
+/*
  * Mechanical energy per unit mass in the container frame for a container at
  * rest (f = [0,0,g], w = 0): 0.5 |J q_d|^2 + g p_z + V_e/m. Conserved by the
  * undamped free motion.

@@ -34,20 +34,27 @@
  *
  * Exponential method (schedule.method = SLOSH_MULTIRATE_EXPONENTIAL). Each
  * coordinate of mode n is written
- *   q_dd = -omega^2 q - c q_d + g(e) + r,   c = 2 zeta omega,
- * with g(e) the accelerations at the zero state (slosh_mode_forcing: linear
- * in f and dw, the excitation's fast part) and r the remainder (the
- * nonlinear, rotation and tilt terms, small and smooth). Over a step
- * z = (q, q_d) advances exactly for the linear part and for g taken linear
- * between the samples:
- *   z(H) = Phi z(0) + sum_j W_j g_j + G0 r_0 + G1 (r_0 - r_-1),
- * Phi = exp(L H), W_j the responses to the tick samples' hat functions, and
- * r linear through its values at this step's start and the last one's
- * (second-order Adams-Bashforth on the remainder). The constants come from
- * exp of the 4x4 system (z, u, u') over one tick, computed at init. One mode
- * evaluation per step, on the tick of its end sample (the update lands on
- * that tick): the accelerations there give r_0 of the next step and the
- * extrapolation's qdd (the cubic above, age c ticks, c = 0 on the update).
+ *   q_dd = -omega^2 q - c q_d + h(t) + r,   c = 2 zeta omega,
+ * h = g_f(e) + K dw: g_f the f and w terms of the accelerations at the zero
+ * state (slosh_mode_forcing without its dw terms) and K = d q_dd / d dw at
+ * the step's start state (slosh_mode_dw_gain), frozen over the step; r the
+ * remainder (nonlinear, rotation and tilt terms, smooth: the angular
+ * acceleration, which jumps where a jerk-limited profile switches stage, is
+ * all in h). Over a step z = (q, q_d) advances exactly for the linear part and
+ * for h taken linear between the tick samples:
+ *   z(H) = Phi z(0) + sum_j W_j h_j + sum_k C_k r_k,
+ * Phi = exp(L H), W_j the responses to the samples' hat functions, r_k the
+ * remainder at the last four step starts (with this step's K), C_k its
+ * fourth-order Adams-Bashforth weights for the exact linear part. The
+ * constants come from exp of the 6x6 system (z, u, u', u'', u''') over one
+ * tick, computed at init (slosh_multirate_linear_design). One evaluation per
+ * step, on the tick of its end sample, where the update lands: its
+ * accelerations give the next remainder and the extrapolation's qdd (the
+ * cubic above, age c ticks, c = 0 on the update). Against the same reference
+ * it meets the same bounds with every mode stepping every 2 ticks
+ * (slosh_multirate_tick_pmd_exponential, _pen_exponential): two evaluations per
+ * tick for the tick's four modes instead of RK4's three plus the matched
+ * samples. Float build only (the fixed twin refuses it: SLOSH_E_UNSUPPORTED).
  *
  * A tick whose evaluations fail (non-finite input, singular state) returns
  * the error and changes nothing; the step in progress then waits for the
@@ -77,10 +84,16 @@ typedef struct {
     slosh_excitation e4;      /* k4's matched sample, from the tick of the step's end */
     slosh_excitation sum, sum2; /* interior samples: their sum, the sum of the running sums */
     int phase;                /* cycle position c, 0..ratio-1 (0: the step's end sample) */
-    /* exponential method: k[0] holds the accelerations at y */
-    slosh_real r[SLOSH_MULTIRATE_REMAINDER_ORDER][2]; /* remainder at the last step starts, newest first */
-    slosh_real zf[2][2];      /* sum_j W_j g_j so far: [coordinate][q, q_d] */
 } slosh_multirate_mode;
+
+/* The exponential method's further state of one mode (y, k[0]: the
+ * accelerations at y, qdd_prev and phase are in slosh_multirate_mode). */
+typedef struct {
+    slosh_real r[SLOSH_MULTIRATE_REMAINDER_ORDER][2];  /* a + omega^2 q + c q_d - g_f at the last step starts */
+    slosh_real dw[SLOSH_MULTIRATE_REMAINDER_ORDER][3]; /* dw there (newest first) */
+    slosh_real kdw[2][3];     /* d q_dd / d dw at y (slosh_mode_dw_gain) */
+    slosh_real zf[2][2];      /* sum_j W_j h_j so far: [coordinate][q, q_d] */
+} slosh_multirate_exp_state;
 
 /* The exponential method's constants of one mode (init). */
 typedef struct {
@@ -96,6 +109,7 @@ typedef struct {
     slosh_multirate_schedule schedule;
     slosh_multirate_mode mode[SLOSH_MAX_MODES];
     slosh_multirate_linear lin[SLOSH_MAX_MODES]; /* exponential method only */
+    slosh_multirate_exp_state xs[SLOSH_MAX_MODES]; /* exponential method only */
     int ready;
 } slosh_multirate;
 
@@ -104,6 +118,13 @@ typedef struct {
  * the fixed-point design). SLOSH_E_RANGE / SLOSH_E_NONFINITE for bad values. */
 slosh_status slosh_multirate_linear_design(slosh_real omega2, slosh_real c, slosh_real dt, int ratio,
                                            slosh_multirate_linear *l);
+
+/* The exponential method (slosh_multirate_exponential.c), for slosh_multirate.c:
+ * mode n's start at rest (after its RK4 fields are set), one tick of mode n,
+ * one tick of every mode (with the sample bookkeeping of slosh_multirate_step). */
+slosh_status slosh_multirate_exponential_start(slosh_multirate *mr, int n, const slosh_excitation *initial);
+slosh_status slosh_multirate_exponential_advance(slosh_multirate *mr, int n, const slosh_excitation *e);
+slosh_status slosh_multirate_exponential_step(slosh_multirate *mr, const slosh_excitation *next);
 
 /* As slosh_estimator_init, with the schedule: the liquid at rest and `initial`
  * the excitation at t = 0 and before. Errors: those of slosh_estimator_init,
