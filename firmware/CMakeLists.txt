@@ -33,6 +33,7 @@ set(SLOSH_FLOAT_SOURCES
   src/slosh_estimator.c
   src/slosh_multirate.c
   src/slosh_multirate_exponential.c
+  src/slosh_multirate_linear.c
   src/slosh_fir.c
   src/slosh_limits.c
   src/slosh_planner.c
@@ -82,6 +83,9 @@ function(slosh_add_fw_common name soft)
   target_compile_options(${name} PRIVATE ${SLOSH_FW_WARNINGS} -Wdouble-promotion -Wfloat-conversion)
   slosh_fw_abi(${name} ${soft})
 endfunction()
+
+# The exponential method's constants are computed at init only: compiled for size.
+set_source_files_properties(src/slosh_multirate_linear.c PROPERTIES COMPILE_OPTIONS -Os)
 
 function(slosh_add_fw_float name real_double common soft)
   add_library(${name} STATIC ${SLOSH_FLOAT_SOURCES})

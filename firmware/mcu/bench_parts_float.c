@@ -62,11 +62,11 @@ static int prepare_exponential(void)
 {
     if (prepare_estimators() != 0) return 1;
     const slosh_multirate *pm = &ctrl.pmd, *pn = &ctrl.pen;
-    if (slosh_multirate_init(&pmd_exp, &pm->est.params, &pm->est.config, pm->est.dt,
-                             &slosh_multirate_tick_pmd_exponential, &exc) != SLOSH_OK)
+    if (slosh_multirate_exponential_init(&pmd_exp, &pm->est.params, &pm->est.config, pm->est.dt,
+                                         &slosh_multirate_tick_pmd_exponential, &exc) != SLOSH_OK)
         return 1;
-    return slosh_multirate_init(&pen_exp, &pn->est.params, &pn->est.config, pn->est.dt,
-                                &slosh_multirate_tick_pen_exponential, &exc) == SLOSH_OK
+    return slosh_multirate_exponential_init(&pen_exp, &pn->est.params, &pn->est.config, pn->est.dt,
+                                            &slosh_multirate_tick_pen_exponential, &exc) == SLOSH_OK
                ? 0
                : 1;
 }

@@ -115,9 +115,8 @@ static void commit(const slosh_multirate *mr, int n, const slosh_excitation *e, 
     }
 }
 
-static slosh_status advance(slosh_multirate *mr, int n, const slosh_excitation *e, slosh_multirate_mode *m)
+static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excitation *e, slosh_multirate_mode *m)
 {
-    if (mr->schedule.method == SLOSH_MULTIRATE_EXPONENTIAL) return slosh_multirate_exponential_advance(mr, n, e);
     pending p;
     const slosh_status st = evaluate(mr, n, e, m, &p);
     if (st == SLOSH_OK) commit(mr, n, e, &p, m);
@@ -133,7 +132,9 @@ slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *param
     slosh_status st = slosh_estimator_init(&mr->est, params, cfg, dt, initial);
     if (st != SLOSH_OK) return st;
     if ((st = slosh_multirate_schedule_check(schedule, params->n_modes)) != SLOSH_OK) return st;
+    if (schedule->method != SLOSH_MULTIRATE_RK4) return SLOSH_E_UNSUPPORTED;
     mr->schedule = *schedule;
+    mr->exponential_step = NULL;
     for (int n = 0; n < params->n_modes; ++n) {
         /* At rest since before t = 0 under `initial`: a step ended at the mode's
          * cycle origin (its k3 done); run its ticks up to t = 0 on the initial sample. */
@@ -147,9 +148,6 @@ slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *param
         for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
         m->sum2 = m->sum;
         m->phase = 0;
-        if (schedule->method == SLOSH_MULTIRATE_EXPONENTIAL &&
-            (st = slosh_multirate_exponential_start(mr, n, initial)) != SLOSH_OK)
-            return st;
         for (int k = 0; k < schedule->phase[n]; ++k)
             if ((st = advance(mr, n, initial, m)) != SLOSH_OK) return st;
     }
@@ -162,7 +160,7 @@ slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *n
     if (mr == NULL || next == NULL) return SLOSH_E_NULL;
     if (!mr->ready) return SLOSH_E_STATE;
     if (!slosh_excitation_is_finite(next)) return SLOSH_E_NONFINITE;
-    if (mr->schedule.method == SLOSH_MULTIRATE_EXPONENTIAL) return slosh_multirate_exponential_step(mr, next);
+    if (mr->exponential_step != NULL) return mr->exponential_step(mr, next);
     const int nm = mr->est.params.n_modes;
     pending p[SLOSH_MAX_MODES]; /* every mode evaluated before any is written */
     for (int n = 0; n < nm; ++n) {

@@ -95,125 +95,6 @@ static void commit_exponential(const pending_exp *p, const slosh_excitation *e, 
     }
 }
 
-#define AUG 6 /* (q, q_d, u, u', u'', u''') */
-
-/* o = a b. */
-static void mul_aug(slosh_real a[AUG][AUG], slosh_real b[AUG][AUG], slosh_real o[AUG][AUG])
-{
-    for (int i = 0; i < AUG; ++i)
-        for (int j = 0; j < AUG; ++j) {
-            slosh_real v = SLOSH_R(0);
-            for (int k = 0; k < AUG; ++k) v += a[i][k] * b[k][j];
-            o[i][j] = v;
-        }
-}
-
-/* e = exp(a): Taylor series of a / 2^s (max row sum <= 1/2) to order 14, squared s times. */
-static void expm_aug(slosh_real a[AUG][AUG], slosh_real e[AUG][AUG])
-{
-    slosh_real norm = SLOSH_R(0);
-    for (int i = 0; i < AUG; ++i) {
-        slosh_real r = SLOSH_R(0);
-        for (int j = 0; j < AUG; ++j) r += slosh_fabs(a[i][j]);
-        if (r > norm) norm = r;
-    }
-    int s = 0;
-    slosh_real scale = SLOSH_R(1);
-    while (norm * scale > SLOSH_R(0.5) && s < 60) {
-        scale *= SLOSH_R(0.5);
-        ++s;
-    }
-    slosh_real x[AUG][AUG], term[AUG][AUG], t2[AUG][AUG];
-    for (int i = 0; i < AUG; ++i)
-        for (int j = 0; j < AUG; ++j) {
-            x[i][j] = a[i][j] * scale;
-            term[i][j] = e[i][j] = (i == j) ? SLOSH_R(1) : SLOSH_R(0);
-        }
-    for (int k = 1; k <= 14; ++k) {
-        mul_aug(term, x, t2);
-        for (int i = 0; i < AUG; ++i)
-            for (int j = 0; j < AUG; ++j) {
-                term[i][j] = t2[i][j] / (slosh_real)k;
-                e[i][j] += term[i][j];
-            }
-    }
-    for (; s > 0; --s) {
-        mul_aug(e, e, t2);
-        for (int i = 0; i < AUG; ++i)
-            for (int j = 0; j < AUG; ++j) e[i][j] = t2[i][j];
-    }
-}
-
-slosh_status slosh_multirate_linear_design(slosh_real omega2, slosh_real c, slosh_real dt, int ratio,
-                                           slosh_multirate_linear *l)
-{
-    if (l == NULL) return SLOSH_E_NULL;
-    if (!slosh_isfinite(omega2) || !slosh_isfinite(c) || !slosh_isfinite(dt)) return SLOSH_E_NONFINITE;
-    if (!(dt > SLOSH_R(0)) || omega2 < SLOSH_R(0) || c < SLOSH_R(0) || ratio < 1 || ratio > SLOSH_MULTIRATE_MAX_RATIO)
-        return SLOSH_E_RANGE;
-    l->omega2 = omega2;
-    l->c = c;
-    /* (q, q_d, u, u', u'', u'''): q_dd = -omega^2 q - c q_d + u, u a cubic in time */
-    slosh_real a[AUG][AUG];
-    for (int i = 0; i < AUG; ++i)
-        for (int j = 0; j < AUG; ++j) a[i][j] = SLOSH_R(0);
-    a[0][1] = dt;
-    a[1][0] = -omega2 * dt;
-    a[1][1] = -c * dt;
-    for (int k = 1; k < AUG - 1; ++k) a[k][k + 1] = dt;
-    slosh_real e1[AUG][AUG], eh[AUG][AUG], t[AUG][AUG];
-    expm_aug(a, e1);
-    /* one tick, u from u_a to u_b: z = Phi1 z + p0 u_a + p1 u_b */
-    slosh_real p0[2], p1[2], pw[SLOSH_MULTIRATE_MAX_RATIO + 1][2][2];
-    for (int j = 0; j < 2; ++j) {
-        p1[j] = e1[j][3] / dt;
-        p0[j] = e1[j][2] - p1[j];
-    }
-    /* pw[k] = Phi1^k, eh = e1^ratio */
-    for (int i = 0; i < AUG; ++i)
-        for (int j = 0; j < AUG; ++j) eh[i][j] = e1[i][j];
-    for (int k = 1; k < ratio; ++k) {
-        mul_aug(eh, e1, t);
-        for (int i = 0; i < AUG; ++i)
-            for (int j = 0; j < AUG; ++j) eh[i][j] = t[i][j];
-    }
-    pw[0][0][0] = pw[0][1][1] = SLOSH_R(1);
-    pw[0][0][1] = pw[0][1][0] = SLOSH_R(0);
-    for (int k = 1; k <= ratio; ++k)
-        for (int i = 0; i < 2; ++i)
-            for (int j = 0; j < 2; ++j) pw[k][i][j] = e1[i][0] * pw[k - 1][0][j] + e1[i][1] * pw[k - 1][1][j];
-    /* W_j = Phi1^(R-1-j) p0 (j < R) + Phi1^(R-j) p1 (j > 0) */
-    for (int jj = 0; jj <= ratio; ++jj)
-        for (int i = 0; i < 2; ++i) {
-            slosh_real v = SLOSH_R(0);
-            if (jj < ratio) v += pw[ratio - 1 - jj][i][0] * p0[0] + pw[ratio - 1 - jj][i][1] * p0[1];
-            if (jj > 0) v += pw[ratio - jj][i][0] * p1[0] + pw[ratio - jj][i][1] * p1[1];
-            l->w[jj][i] = v;
-        }
-    /* G_k = int_0^H Phi(H - s) B (s/H)^k ds = k! / H^k eh[.][2 + k]; the remainder through its
-     * values at s = 0, -H, -2H, -3H in Newton's backward form, x = s/H:
-     *   r0 + x D1 + x (x + 1) / 2 D2 + x (x + 1) (x + 2) / 6 D3 */
-    const slosh_real H = (slosh_real)ratio * dt;
-    for (int i = 0; i < 2; ++i) {
-        l->phi[i][0] = eh[i][0];
-        l->phi[i][1] = eh[i][1];
-        const slosh_real G0 = eh[i][2], G1 = eh[i][3] / H, G2 = SLOSH_R(2) * eh[i][4] / (H * H),
-                         G3 = SLOSH_R(6) * eh[i][5] / (H * H * H);
-        slosh_real B[4] = {G0, G1, SLOSH_R(0.5) * (G2 + G1), (G3 + SLOSH_R(3) * G2 + SLOSH_R(2) * G1) / SLOSH_R(6)};
-        for (int k = SLOSH_MULTIRATE_REMAINDER_ORDER; k < 4; ++k) B[k] = SLOSH_R(0);
-        /* D1 = r0 - r1, D2 = r0 - 2 r1 + r2, D3 = r0 - 3 r1 + 3 r2 - r3 */
-        const slosh_real rc[4] = {B[0] + B[1] + B[2] + B[3], -B[1] - SLOSH_R(2) * B[2] - SLOSH_R(3) * B[3],
-                                  B[2] + SLOSH_R(3) * B[3], -B[3]};
-        for (int h = 0; h < SLOSH_MULTIRATE_REMAINDER_ORDER; ++h) l->rc[h][i] = rc[h];
-    }
-    for (int i = 0; i < 2; ++i) {
-        if (!slosh_isfinite(l->phi[i][0]) || !slosh_isfinite(l->phi[i][1])) return SLOSH_E_RANGE;
-        for (int h = 0; h < SLOSH_MULTIRATE_REMAINDER_ORDER; ++h)
-            if (!slosh_isfinite(l->rc[h][i])) return SLOSH_E_RANGE;
-    }
-    return SLOSH_OK;
-}
-
 /* The constants of mode n: the linear part and the forcing's factors. */
 static slosh_status linear_init(const slosh_mode_model *mm, slosh_real dt, int ratio, slosh_multirate_linear *l)
 {
@@ -228,7 +109,7 @@ static slosh_status linear_init(const slosh_mode_model *mm, slosh_real dt, int r
 }
 
 /* The exponential method's start of mode n at rest under `initial` (y = 0, k[0] set). */
-slosh_status slosh_multirate_exponential_start(slosh_multirate *mr, int n, const slosh_excitation *initial)
+static slosh_status start(slosh_multirate *mr, int n, const slosh_excitation *initial)
 {
     slosh_multirate_mode *m = &mr->mode[n];
     slosh_status st;
@@ -251,7 +132,7 @@ slosh_status slosh_multirate_exponential_start(slosh_multirate *mr, int n, const
     return SLOSH_OK;
 }
 
-slosh_status slosh_multirate_exponential_advance(slosh_multirate *mr, int n, const slosh_excitation *e)
+static slosh_status advance(slosh_multirate *mr, int n, const slosh_excitation *e)
 {
     pending_exp p;
     slosh_multirate_mode *m = &mr->mode[n];
@@ -261,8 +142,8 @@ slosh_status slosh_multirate_exponential_advance(slosh_multirate *mr, int n, con
     return st;
 }
 
-/* Every mode evaluated before any is written. */
-slosh_status slosh_multirate_exponential_step(slosh_multirate *mr, const slosh_excitation *next)
+/* One tick (the sample checked by slosh_multirate_step): every mode evaluated before any is written. */
+static slosh_status step(slosh_multirate *mr, const slosh_excitation *next)
 {
     const int nm = mr->est.params.n_modes;
     pending_exp p[SLOSH_MAX_MODES];
@@ -276,3 +157,34 @@ slosh_status slosh_multirate_exponential_step(slosh_multirate *mr, const slosh_e
     return SLOSH_OK;
 }
 
+
+slosh_status slosh_multirate_exponential_init(slosh_multirate *mr, const slosh_params *params,
+                                              const slosh_estimator_config *cfg, slosh_real dt,
+                                              const slosh_multirate_schedule *schedule,
+                                              const slosh_excitation *initial)
+{
+    if (mr == NULL || params == NULL || cfg == NULL || schedule == NULL || initial == NULL) return SLOSH_E_NULL;
+    mr->ready = 0;
+    slosh_status st = slosh_estimator_init(&mr->est, params, cfg, dt, initial);
+    if (st != SLOSH_OK) return st;
+    if ((st = slosh_multirate_schedule_check(schedule, params->n_modes)) != SLOSH_OK) return st;
+    if (schedule->method != SLOSH_MULTIRATE_EXPONENTIAL) return SLOSH_E_UNSUPPORTED;
+    mr->schedule = *schedule;
+    for (int n = 0; n < params->n_modes; ++n) {
+        /* at rest since before t = 0 under `initial`: a step ended at the cycle origin */
+        slosh_multirate_mode *m = &mr->mode[n];
+        for (int i = 0; i < 4; ++i) m->y.s[i] = SLOSH_R(0);
+        slosh_real qdd[2];
+        if ((st = slosh_mode_accel(&mr->est.mode[n], &m->y.s[0], &m->y.s[2], initial, qdd)) != SLOSH_OK) return st;
+        m->k[0].s[0] = m->k[0].s[1] = SLOSH_R(0);
+        m->k[0].s[2] = m->qdd_prev[0] = qdd[0];
+        m->k[0].s[3] = m->qdd_prev[1] = qdd[1];
+        m->phase = 0;
+        if ((st = start(mr, n, initial)) != SLOSH_OK) return st;
+        for (int k = 0; k < schedule->phase[n]; ++k)
+            if ((st = advance(mr, n, initial)) != SLOSH_OK) return st;
+    }
+    mr->exponential_step = step;
+    mr->ready = 1;
+    return SLOSH_OK;
+}

@@ -213,8 +213,11 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
     slosh_estimator est;
     slosh_multirate mr;
     slosh_excitation e0 = exc(t0);
-    slosh_status st = s.multirate ? slosh_multirate_init(&mr, &params, &s.config, dt, tick_schedule(s), &e0)
-                                  : slosh_estimator_init(&est, &params, &s.config, dt, &e0);
+    const slosh_multirate_schedule *sched = tick_schedule(s);
+    slosh_status st = !s.multirate ? slosh_estimator_init(&est, &params, &s.config, dt, &e0)
+                      : sched->method == SLOSH_MULTIRATE_EXPONENTIAL
+                          ? slosh_multirate_exponential_init(&mr, &params, &s.config, dt, sched, &e0)
+                          : slosh_multirate_init(&mr, &params, &s.config, dt, sched, &e0);
     if (st != SLOSH_OK) throw EstimateError(std::string("estimator init: ") + slosh_status_str(st));
     if (!s.multirate && (st = slosh_estimator_set_liquid(&est, &s.liquid)) != SLOSH_OK)
         throw EstimateError(std::string("liquid rotation: ") + slosh_status_str(st));

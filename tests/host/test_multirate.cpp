@@ -347,7 +347,8 @@ TEST(MultirateExponential, TickExcitationOfTiltExperimentsWithinBoundsOfRk4AtEve
             for (int j = 0; j < 2; ++j) {
                 const slosh_params &pj = j == 0 ? p : p1;
                 ASSERT_EQ(slosh_estimator_init(&ref[j], &pj, &cfg[j], sc.cfg.dt, &e), SLOSH_OK);
-                ASSERT_EQ(slosh_multirate_init(&mr[j], &pj, &cfg[j], sc.cfg.dt, exponential_schedule(cfg[j].model), &e),
+                ASSERT_EQ(slosh_multirate_exponential_init(&mr[j], &pj, &cfg[j], sc.cfg.dt,
+                                                           exponential_schedule(cfg[j].model), &e),
                           SLOSH_OK);
             }
             double peak_ref[2] = {0, 0}, peak[2] = {0, 0}, trace[2] = {0, 0};
@@ -467,7 +468,16 @@ TEST(MultirateExponential, BadInputChangesNothing)
     slosh_excitation rest;
     slosh_excitation_rest(&rest, 9.81);
     slosh_multirate mr;
-    ASSERT_EQ(slosh_multirate_init(&mr, &p, &cfg, 1e-3, &slosh_multirate_tick_pmd_exponential, &rest), SLOSH_OK);
+    // each init takes its own method only
+    EXPECT_EQ(slosh_multirate_init(&mr, &p, &cfg, 1e-3, &slosh_multirate_tick_pmd_exponential, &rest),
+              SLOSH_E_UNSUPPORTED);
+    EXPECT_EQ(slosh_multirate_exponential_init(&mr, &p, &cfg, 1e-3, &slosh_multirate_tick_pmd, &rest),
+              SLOSH_E_UNSUPPORTED);
+    slosh_multirate_schedule bad = slosh_multirate_tick_pmd_exponential;
+    bad.ratio[2] = 17;
+    EXPECT_EQ(slosh_multirate_exponential_init(&mr, &p, &cfg, 1e-3, &bad, &rest), SLOSH_E_RANGE);
+    ASSERT_EQ(slosh_multirate_exponential_init(&mr, &p, &cfg, 1e-3, &slosh_multirate_tick_pmd_exponential, &rest),
+              SLOSH_OK);
     slosh_excitation e = rest;
     e.f[0] = 2.0;
     for (int k = 0; k < 7; ++k) ASSERT_EQ(slosh_multirate_step(&mr, &e), SLOSH_OK);

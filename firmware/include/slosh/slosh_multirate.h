@@ -104,12 +104,15 @@ typedef struct {
     slosh_real gs[2], c0;     /* g = (gs0 A0_x, gs1 A0_y), A0 with the rest height c0 */
 } slosh_multirate_linear;
 
-typedef struct {
+typedef struct slosh_multirate_s {
     slosh_estimator est;      /* parameters, configuration, mode models (its state is unused) */
     slosh_multirate_schedule schedule;
     slosh_multirate_mode mode[SLOSH_MAX_MODES];
     slosh_multirate_linear lin[SLOSH_MAX_MODES]; /* exponential method only */
     slosh_multirate_exp_state xs[SLOSH_MAX_MODES]; /* exponential method only */
+    /* the exponential method's tick (slosh_multirate_exponential_init), NULL for RK4: an
+     * image that never starts the method does not link it */
+    slosh_status (*exponential_step)(struct slosh_multirate_s *mr, const slosh_excitation *next);
     int ready;
 } slosh_multirate;
 
@@ -119,19 +122,21 @@ typedef struct {
 slosh_status slosh_multirate_linear_design(slosh_real omega2, slosh_real c, slosh_real dt, int ratio,
                                            slosh_multirate_linear *l);
 
-/* The exponential method (slosh_multirate_exponential.c), for slosh_multirate.c:
- * mode n's start at rest (after its RK4 fields are set), one tick of mode n,
- * one tick of every mode (with the sample bookkeeping of slosh_multirate_step). */
-slosh_status slosh_multirate_exponential_start(slosh_multirate *mr, int n, const slosh_excitation *initial);
-slosh_status slosh_multirate_exponential_advance(slosh_multirate *mr, int n, const slosh_excitation *e);
-slosh_status slosh_multirate_exponential_step(slosh_multirate *mr, const slosh_excitation *next);
-
 /* As slosh_estimator_init, with the schedule: the liquid at rest and `initial`
  * the excitation at t = 0 and before. Errors: those of slosh_estimator_init,
- * SLOSH_E_RANGE for a schedule slosh_multirate_schedule_check refuses. */
+ * SLOSH_E_RANGE for a schedule slosh_multirate_schedule_check refuses,
+ * SLOSH_E_UNSUPPORTED for the exponential method (its own init below). */
 slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *params, const slosh_estimator_config *cfg,
                                   slosh_real dt, const slosh_multirate_schedule *schedule,
                                   const slosh_excitation *initial);
+
+/* As slosh_multirate_init for a schedule with the exponential method
+ * (slosh_multirate_exponential.c; step and height are the common functions).
+ * Errors as slosh_multirate_init, SLOSH_E_UNSUPPORTED for an RK4 schedule. */
+slosh_status slosh_multirate_exponential_init(slosh_multirate *mr, const slosh_params *params,
+                                              const slosh_estimator_config *cfg, slosh_real dt,
+                                              const slosh_multirate_schedule *schedule,
+                                              const slosh_excitation *initial);
 
 /* One tick: the sample `next` one dt after the previous one. */
 slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *next);
