@@ -127,11 +127,11 @@ if(slosh_have_qemu)
   slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
   slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
   slosh_count_test(controller_instruction_counts slosh_bench "float build, Cortex-M4F"
-    "full tick=6289|full tick worst=8920|(after the setpoint) full tick worst=6680|FIR planners (3 axes + rotation)=2504|tilt law with rates=740|PMD N=3 estimator (multirate tick with heights)=1617|PEN N=1 estimator (multirate tick with heights)=860|PMD N=3 estimator (exponential method with heights)=1782|PEN N=1 estimator (exponential method with heights)=932")
+    "full tick=6301|full tick worst=8920|(after the setpoint) full tick worst=6680|FIR planners (3 axes + rotation)=2504|tilt law with rates=740|PMD N=3 estimator (multirate tick with heights)=1625|PEN N=1 estimator (multirate tick with heights)=865|PMD N=3 estimator (exponential method with heights)=1782|PEN N=1 estimator (exponential method with heights)=932")
   slosh_count_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build, Cortex-M4F"
     "full tick=19399|full tick worst=31640|(after the setpoint) full tick worst=21920|FIR planners (3 axes + rotation)=4469|tilt law with rates=5234|PMD N=3 estimator (multirate tick with heights)=5484|PEN N=1 estimator (multirate tick with heights)=3110|PMD mode acceleration (one evaluation)=861|PEN mode acceleration (one evaluation)=1719|primitive: exact 64-bit square root=138|primitive: CORDIC atan2=448|primitive: polynomial sin and cos=282|primitive: Newton reciprocal=72|primitive: 64-bit division (slosh_fx_div)=89")
   slosh_count_test(controller_softfloat_instruction_counts slosh_bench_softfloat "float build, emulated float"
-    "full tick=64536|full tick worst=80600|(after the setpoint) full tick worst=80600|FIR planners (3 axes + rotation)=10754|tilt law with rates=18087|PMD N=3 estimator (multirate tick with heights)=25059|PEN N=1 estimator (multirate tick with heights)=13389|PMD N=3 estimator (exponential method with heights)=29275|PEN N=1 estimator (exponential method with heights)=14877")
+    "full tick=64566|full tick worst=80640|(after the setpoint) full tick worst=80640|FIR planners (3 axes + rotation)=10754|tilt law with rates=18087|PMD N=3 estimator (multirate tick with heights)=25059|PEN N=1 estimator (multirate tick with heights)=13389|PMD N=3 estimator (exponential method with heights)=29275|PEN N=1 estimator (exponential method with heights)=14877")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first):
