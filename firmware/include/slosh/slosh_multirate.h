@@ -54,7 +54,10 @@
  * it meets the same bounds with every mode stepping every 2 ticks
  * (slosh_multirate_tick_pmd_exponential, _pen_exponential): two evaluations per
  * tick for the tick's four modes instead of RK4's three plus the matched
- * samples. Float build only (the fixed twin refuses it: SLOSH_E_UNSUPPORTED).
+ * samples, but with K, the remainder history and the forcing sums it measures
+ * dearer than RK4 on the Cortex-M4F (README), so the tick keeps RK4. Started
+ * by slosh_multirate_exponential_init. Float build only (the fixed twin
+ * refuses it: SLOSH_E_UNSUPPORTED).
  *
  * A tick whose evaluations fail (non-finite input, singular state) returns
  * the error and changes nothing; the step in progress then waits for the
