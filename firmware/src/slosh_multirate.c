@@ -132,7 +132,9 @@ slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *param
     slosh_status st = slosh_estimator_init(&mr->est, params, cfg, dt, initial);
     if (st != SLOSH_OK) return st;
     if ((st = slosh_multirate_schedule_check(schedule, params->n_modes)) != SLOSH_OK) return st;
+    if (schedule->method != SLOSH_MULTIRATE_RK4) return SLOSH_E_UNSUPPORTED;
     mr->schedule = *schedule;
+    mr->exponential_step = NULL;
     for (int n = 0; n < params->n_modes; ++n) {
         /* At rest since before t = 0 under `initial`: a step ended at the mode's
          * cycle origin (its k3 done); run its ticks up to t = 0 on the initial sample. */
@@ -158,6 +160,7 @@ slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *n
     if (mr == NULL || next == NULL) return SLOSH_E_NULL;
     if (!mr->ready) return SLOSH_E_STATE;
     if (!slosh_excitation_is_finite(next)) return SLOSH_E_NONFINITE;
+    if (mr->exponential_step != NULL) return mr->exponential_step(mr, next);
     const int nm = mr->est.params.n_modes;
     pending p[SLOSH_MAX_MODES]; /* every mode evaluated before any is written */
     for (int n = 0; n < nm; ++n) {
@@ -181,10 +184,12 @@ slosh_status slosh_multirate_height(const slosh_multirate *mr, slosh_real *eta, 
     for (int n = 0; n < est->params.n_modes; ++n) {
         const slosh_multirate_mode *m = &mr->mode[n];
         slosh_real q[2] = {m->y.s[0], m->y.s[1]};
-        /* The state is that of the cycle's start, updated on c = 1: age c, or ratio on c = 0. */
-        const int ratio = mr->schedule.ratio[n];
-        const slosh_real tau = (slosh_real)(m->phase == 0 ? ratio : m->phase) * est->dt;
-        const slosh_real j6 = (m->phase == 1) ? SLOSH_R(0) : SLOSH_R(1) / (SLOSH_R(6) * (slosh_real)ratio * est->dt);
+        /* RK4: the state is that of the cycle's start, updated on c = 1: age c, or ratio on c = 0.
+         * Exponential: updated on c = 0, age c. */
+        const int ratio = mr->schedule.ratio[n], rk4 = mr->schedule.method == SLOSH_MULTIRATE_RK4;
+        const slosh_real tau = (slosh_real)(m->phase == 0 && rk4 ? ratio : m->phase) * est->dt;
+        const slosh_real j6 =
+            (m->phase == 1 && rk4) ? SLOSH_R(0) : SLOSH_R(1) / (SLOSH_R(6) * (slosh_real)ratio * est->dt);
         for (int i = 0; i < 2; ++i)
             q[i] += tau * (m->y.s[2 + i] +
                            tau * (SLOSH_R(0.5) * m->k[0].s[2 + i] + tau * (m->k[0].s[2 + i] - m->qdd_prev[i]) * j6));

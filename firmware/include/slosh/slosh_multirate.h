@@ -32,6 +32,33 @@
  * motions, the heights differ by far less than 0.05 mm at the peak and
  * 0.1 mm anywhere (tests/host/test_multirate.cpp prints the figures).
  *
+ * Exponential method (schedule.method = SLOSH_MULTIRATE_EXPONENTIAL). Each
+ * coordinate of mode n is written
+ *   q_dd = -omega^2 q - c q_d + h(t) + r,   c = 2 zeta omega,
+ * h = g_f(e) + K dw: g_f the f and w terms of the accelerations at the zero
+ * state (slosh_mode_forcing without its dw terms) and K = d q_dd / d dw at
+ * the step's start state (slosh_mode_dw_gain), frozen over the step; r the
+ * remainder (nonlinear, rotation and tilt terms, smooth: the angular
+ * acceleration, which jumps where a jerk-limited profile switches stage, is
+ * all in h). Over a step z = (q, q_d) advances exactly for the linear part and
+ * for h taken linear between the tick samples:
+ *   z(H) = Phi z(0) + sum_j W_j h_j + sum_k C_k r_k,
+ * Phi = exp(L H), W_j the responses to the samples' hat functions, r_k the
+ * remainder at the last four step starts (with this step's K), C_k its
+ * fourth-order Adams-Bashforth weights for the exact linear part. The
+ * constants come from exp of the 6x6 system (z, u, u', u'', u''') over one
+ * tick, computed at init (slosh_multirate_linear_design). One evaluation per
+ * step, on the tick of its end sample, where the update lands: its
+ * accelerations give the next remainder and the extrapolation's qdd (the
+ * cubic above, age c ticks, c = 0 on the update). Against the same reference
+ * it meets the same bounds with every mode stepping every 2 ticks
+ * (slosh_multirate_tick_pmd_exponential, _pen_exponential): two evaluations per
+ * tick for the tick's four modes instead of RK4's three plus the matched
+ * samples, but with K, the remainder history and the forcing sums it measures
+ * dearer than RK4 on the Cortex-M4F (README), so the tick keeps RK4. Started
+ * by slosh_multirate_exponential_init. Float build only (the fixed twin
+ * refuses it: SLOSH_E_UNSUPPORTED).
+ *
  * A tick whose evaluations fail (non-finite input, singular state) returns
  * the error and changes nothing; the step in progress then waits for the
  * next tick's sample.
@@ -46,6 +73,10 @@
 extern "C" {
 #endif
 
+/* Exponential method: the remainder is the polynomial through its values at
+ * the last this many step starts (Adams-Bashforth of this order, 1..4). */
+#define SLOSH_MULTIRATE_REMAINDER_ORDER 4
+
 /* One mode's integrator. */
 typedef struct {
     slosh_mode_state y;       /* state at the last step's end */
@@ -58,19 +89,57 @@ typedef struct {
     int phase;                /* cycle position c, 0..ratio-1 (0: the step's end sample) */
 } slosh_multirate_mode;
 
+/* The exponential method's further state of one mode (y, k[0]: the
+ * accelerations at y, qdd_prev and phase are in slosh_multirate_mode). */
 typedef struct {
+    slosh_real r[SLOSH_MULTIRATE_REMAINDER_ORDER][2];  /* a + omega^2 q + c q_d - g_f at the last step starts */
+    slosh_real dw[SLOSH_MULTIRATE_REMAINDER_ORDER][3]; /* dw there (newest first) */
+    slosh_real kdw[2][3];     /* d q_dd / d dw at y (slosh_mode_dw_gain) */
+    slosh_real zf[2][2];      /* sum_j W_j h_j so far: [coordinate][q, q_d] */
+} slosh_multirate_exp_state;
+
+/* The exponential method's constants of one mode (init). */
+typedef struct {
+    slosh_real phi[2][2];     /* exp(L H) */
+    slosh_real rc[SLOSH_MULTIRATE_REMAINDER_ORDER][2]; /* responses to those remainders (Adams-Bashforth) */
+    slosh_real w[SLOSH_MULTIRATE_MAX_RATIO + 1][2]; /* W_j, j = 0..ratio */
+    slosh_real omega2, c;     /* the linear part */
+    slosh_real gs[2], c0;     /* g = (gs0 A0_x, gs1 A0_y), A0 with the rest height c0 */
+} slosh_multirate_linear;
+
+typedef struct slosh_multirate_s {
     slosh_estimator est;      /* parameters, configuration, mode models (its state is unused) */
     slosh_multirate_schedule schedule;
     slosh_multirate_mode mode[SLOSH_MAX_MODES];
+    slosh_multirate_linear lin[SLOSH_MAX_MODES]; /* exponential method only */
+    slosh_multirate_exp_state xs[SLOSH_MAX_MODES]; /* exponential method only */
+    /* the exponential method's tick (slosh_multirate_exponential_init), NULL for RK4: an
+     * image that never starts the method does not link it */
+    slosh_status (*exponential_step)(struct slosh_multirate_s *mr, const slosh_excitation *next);
     int ready;
 } slosh_multirate;
 
+/* The exponential method's constants for the linear part q_dd = -omega2 q - c q_d
+ * (+ u) stepped ratio ticks of dt (phi, rc, w, omega2, c; for the float init and
+ * the fixed-point design). SLOSH_E_RANGE / SLOSH_E_NONFINITE for bad values. */
+slosh_status slosh_multirate_linear_design(slosh_real omega2, slosh_real c, slosh_real dt, int ratio,
+                                           slosh_multirate_linear *l);
+
 /* As slosh_estimator_init, with the schedule: the liquid at rest and `initial`
  * the excitation at t = 0 and before. Errors: those of slosh_estimator_init,
- * SLOSH_E_RANGE for a schedule slosh_multirate_schedule_check refuses. */
+ * SLOSH_E_RANGE for a schedule slosh_multirate_schedule_check refuses,
+ * SLOSH_E_UNSUPPORTED for the exponential method (its own init below). */
 slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *params, const slosh_estimator_config *cfg,
                                   slosh_real dt, const slosh_multirate_schedule *schedule,
                                   const slosh_excitation *initial);
+
+/* As slosh_multirate_init for a schedule with the exponential method
+ * (slosh_multirate_exponential.c; step and height are the common functions).
+ * Errors as slosh_multirate_init, SLOSH_E_UNSUPPORTED for an RK4 schedule. */
+slosh_status slosh_multirate_exponential_init(slosh_multirate *mr, const slosh_params *params,
+                                              const slosh_estimator_config *cfg, slosh_real dt,
+                                              const slosh_multirate_schedule *schedule,
+                                              const slosh_excitation *initial);
 
 /* One tick: the sample `next` one dt after the previous one. */
 slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *next);
