@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "motion_law.hpp"
@@ -95,7 +96,8 @@ const char *result_name(nlopt::result r)
 }
 
 // One local solve from x (in: the start, out: the end, or the start if the end is infeasible).
-StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions &opt, std::vector<double> &x)
+StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions &opt, std::vector<double> &x,
+                     bool restore_start = true)
 {
     StartReport r;
     r.shape = name;
@@ -139,7 +141,7 @@ StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions 
     r.evaluations = data.evals;
     r.max_violation = p.max_constraint(x.data());
     r.feasible = std::isfinite(r.max_violation) && r.max_violation <= kFeasibleTol;
-    if (!r.feasible) {  // fall back to the feasible start
+    if (!r.feasible && restore_start) {  // fall back to the feasible start
         x = x0;
         r.max_violation = p.max_constraint(x.data());
         r.feasible = r.max_violation <= kFeasibleTol;
@@ -166,59 +168,88 @@ const char *algorithm_name(Algorithm a)
 
 namespace {
 
-// One multi-start solve with the heights constrained at the grid samples to
-// eta_plan (and the residual to residual_plan); `warm`, if given, is one more
-// start (a law of an earlier solve).
+// A law of an earlier solve made feasible at the current limits: the same
+// control points, the duration stretched (heights fall about as 1/stretch^2)
+// until every constraint holds; false if no stretch up to 2x does.
+bool stretch_feasible(const PlanProblem &p, std::vector<double> &x)
+{
+    const double t0 = x[0];
+    for (double f = 1.0; f <= 2.0; f = 1.0 + 2.0 * std::max(f - 1.0, 5e-4)) {
+        x[0] = std::min(kMaxDuration, t0 * f);
+        if (p.max_constraint(x.data()) <= 0.0) return true;
+    }
+    x[0] = t0;
+    return false;
+}
+
+// One solve with the heights constrained at the grid samples to eta_plan (and
+// the residual to residual_plan). With `warm` (a law of an earlier solve, on
+// `steps` grid steps), that law is the start: SLSQP from it as it is (slightly
+// infeasible after a tightening; SLSQP restores feasibility on its way),
+// restarted from its end while that is nearly feasible. Only if that ends
+// infeasible are the law stretched to feasibility and all initial laws
+// started (each from its shortest feasible duration), the best end winning;
+// without `warm`, all initial laws.
 PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
-                      const std::vector<double> *warm = nullptr)
+                      const std::vector<double> *warm = nullptr, int steps = 0)
 {
     const auto t0 = std::chrono::steady_clock::now();
+    PlanResult best;
+    best.cost = 1e300;
+    std::shared_ptr<const PlanProblem> best_p;
+    auto keep = [&](const StartReport &r, const std::vector<double> &x, const std::shared_ptr<const PlanProblem> &p) {
+        best.evaluations += r.evaluations;
+        if (r.feasible && r.cost < best.cost) {
+            best.cost = r.cost;
+            best.x = x;
+            best_p = p;
+        }
+        best.starts.push_back(r);
+    };
+    auto finish = [&]() {
+        if (best.x.empty()) throw PlanInfeasible("no start led to a feasible law (limits too tight for the solver)");
+        best.control = best_p->control_points(best.x.data());
+        best.t_end = best.x[0];
+        best.steps = best_p->steps();
+        best.eta_plan = eta_plan;
+        best.residual_plan = residual_plan;
+        best.max_constraint = best_p->max_constraint(best.x.data());
+        best.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return best;
+    };
+    if (warm && steps > 0) {
+        const auto pw = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, steps);
+        if (static_cast<int>(warm->size()) == pw->n_params()) {
+            std::vector<double> x = *warm;
+            for (int k = 0; k < 3 && best.x.empty(); ++k) {
+                const StartReport r = run_from(*pw, k == 0 ? "previous solve" : "previous solve, restarted", opt, x, false);
+                keep(r, x, pw);
+                if (!(r.max_violation < 1e-2)) break;
+            }
+            if (!best.x.empty()) return finish();
+            x = *warm;
+            if (stretch_feasible(*pw, x)) keep(run_from(*pw, "previous solve, stretched", opt, x), x, pw);
+        }
+    }
     const size_t n_shapes = opt.multi_start ? sizeof kShapes / sizeof kShapes[0] : 1;
     std::vector<double> t_feas(n_shapes);
     for (size_t i = 0; i < n_shapes; ++i)
         t_feas[i] = feasible_duration(spec, eta_plan, residual_plan, kShapes[i].fn, opt.step_seconds);
     const double t_min = *std::min_element(t_feas.begin(), t_feas.end());
-    const PlanProblem p(spec, eta_plan, residual_plan, grid_steps(t_min, opt.step_seconds));
-    PlanResult best;
-    best.cost = 1e300;
+    const auto p = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, grid_steps(t_min, opt.step_seconds));
     for (size_t i = 0; i < n_shapes; ++i) {
         std::vector<double> x;
         // The start just above the shortest feasible duration on this grid.
         // or at the shape's own unconstrained optimum (5 k int s_tautautau^2)^(1/6) if that is longer.
-        const std::vector<double> xf = p.fit(kShapes[i].fn, 1.0);
-        const double t_free = std::pow(5.0 * spec.jerk_weight * p.jerk_integral(xf.data()), 1.0 / 6.0);
-        StartReport r = run_start(p, kShapes[i], std::max(t_feas[i] * 1.01, t_free), opt, x);
-        best.evaluations += r.evaluations;
-        if (r.feasible && r.cost < best.cost) {
-            best.cost = r.cost;
-            best.x = x;
-        }
-        best.starts.push_back(r);
+        const std::vector<double> xf = p->fit(kShapes[i].fn, 1.0);
+        const double t_free = std::pow(5.0 * spec.jerk_weight * p->jerk_integral(xf.data()), 1.0 / 6.0);
+        keep(run_start(*p, kShapes[i], std::max(t_feas[i] * 1.01, t_free), opt, x), x, p);
     }
-    if (warm && static_cast<int>(warm->size()) == p.n_params()) {
-        std::vector<double> x = *warm;
-        StartReport r = run_from(p, "previous solve", opt, x);
-        best.evaluations += r.evaluations;
-        if (r.feasible && r.cost < best.cost) {
-            best.cost = r.cost;
-            best.x = x;
-        }
-        best.starts.push_back(r);
-    }
-    if (best.x.empty()) throw PlanInfeasible("no start led to a feasible law (limits too tight for the solver)");
-    best.control = p.control_points(best.x.data());
-    best.t_end = best.x[0];
-    best.steps = p.steps();
-    best.eta_plan = eta_plan;
-    best.residual_plan = residual_plan;
-    best.max_constraint = p.max_constraint(best.x.data());
-    best.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return best;
+    return finish();
 }
 
-
 PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
-                      const std::vector<double> *warm)
+                      const std::vector<double> *warm, int warm_steps)
 {
     // The grid constrains the heights at its samples only (about 8 ms apart) and
     // integrates with that step: the planning model re-simulated at the dense
@@ -232,9 +263,10 @@ PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_pla
     PlanResult prev;
     for (int round = 0;; ++round) {
         PlanResult r;
-        // After a dense round the previous law is one more start (the same local optimum,
-        // moved by the small tightening).
-        r = solve_grid(spec, eta_grid, res_grid, opt, round == 0 ? warm : &prev.x);
+        // After a dense round the previous law is the start (the same local optimum,
+        // moved by the small tightening, on the same grid).
+        r = round == 0 ? solve_grid(spec, eta_grid, res_grid, opt, warm, warm_steps)
+                       : solve_grid(spec, eta_grid, res_grid, opt, &prev.x, prev.steps);
         seconds += r.solve_seconds;
         evals += r.evaluations;
         const PlanProblem p(spec, eta_grid, res_grid, r.steps);
@@ -269,7 +301,8 @@ PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_pla
 
 PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt)
 {
-    return solve_from(spec, eta_plan, residual_plan, opt, nullptr);
+    const bool w = !opt.warm_start.empty() && opt.warm_steps > 0;
+    return solve_from(spec, eta_plan, residual_plan, opt, w ? &opt.warm_start : nullptr, opt.warm_steps);
 }
 
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
@@ -279,10 +312,13 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
     int evals = 0;
     std::vector<double> factors, round_t, round_peak;
     PlanSpec work = spec;
+    std::vector<double> warm = opt.warm_start;
+    int warm_steps = warm.empty() ? 0 : opt.warm_steps;
     for (int round = 0;; ++round) {
-        // All starts again after a tightening: starting from the last law as well was tried and
-        // changes which local optimum wins, better on some benchmarks, worse on others.
-        PlanResult r = solve_from(work, eta_plan, res_plan, opt, nullptr);
+        // After a tightening the last law is the start (stretched to feasibility): the
+        // tightening is small, and the local optimum it moves is kept, where all starts
+        // again would often land in a slower one. All starts only if that fails.
+        PlanResult r = solve_from(work, eta_plan, res_plan, opt, warm_steps > 0 ? &warm : nullptr, warm_steps);
         r.lp_residual_modes = work.lp_residual_modes;
         seconds += r.solve_seconds;
         evals += r.evaluations;
@@ -309,12 +345,29 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
                 next_eta = std::min(next_eta, std::min(eta_plan, c.planned_peak) * 0.99 * eta_lim / c.verified_peak);
             // The residual the verifier sees also holds modes 2 and 3, which an Lp plan does not
             // model and barely moves: that excess is taken off additively.
-            if (c.verified_residual > res_lim)
-                next_res = std::min(next_res, std::min(res_plan, c.planned_residual) -
-                                                  1.05 * (c.verified_residual - res_lim) - 0.002 * res_lim);
+            if (c.verified_residual > res_lim) {
+                // An Lp law whose residual bound already models modes 2 and 3 and still
+                // verifies well above it (by 25 % or more) leaves the nonlinear mode 1
+                // oscillating: an amplitude effect, which grows about as the 3.5th power
+                // of the height (README), so the planning peak is lowered by
+                // (limit / verified)^(1/3.5) instead, the residual bound kept.
+                const bool amplitude = work.model == PlanModel::Lp && work.lp_residual_modes >= 3 &&
+                                       c.verified_residual > 1.25 * c.planned_residual && opt.warm_tightening;
+                if (amplitude)
+                    next_eta = std::min(next_eta, std::min(eta_plan, c.planned_peak) * 0.995 *
+                                                      std::pow(res_lim / c.verified_residual, 1.0 / 3.5));
+                else
+                    next_res = std::min(next_res, std::min(res_plan, c.planned_residual) -
+                                                      1.05 * (c.verified_residual - res_lim) - 0.002 * res_lim);
+            }
             r.containers.push_back(c);
         }
         r.verified = r.dense_ok && worst_peak <= 1.0 && worst_res <= 1.0;
+        if (std::getenv("SLOSH_PLAN_DEBUG")) {
+            for (const auto &c : r.containers)
+                if (c.constrained)
+                    std::fprintf(stderr, "round %d T %.4f modes %d eta_plan %.3f res_plan %.3f | planned %.3f %.3f verified %.3f %.3f\n", round, r.t_end, work.lp_residual_modes, eta_plan*1e3, res_plan*1e3, c.planned_peak*1e3, c.planned_residual*1e3, c.verified_peak*1e3, c.verified_residual*1e3);
+        }
         round_t.push_back(r.t_end);
         round_peak.push_back(worst_peak * eta_lim);
         if (r.verified || round >= opt.max_tightenings) {
@@ -326,7 +379,13 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
             r.round_peak = round_peak;
             return r;
         }
-        if (!(next_res > 0.05 * res_lim)) {
+        if (worst_res > 1.0 && work.model == PlanModel::Lp && work.lp_residual_modes < 3 && opt.warm_tightening) {
+            // The verifier's residual holds modes 2 and 3, which the thesis' Lp residual
+            // does not: model them (linearly) in the residual bound from the next round on,
+            // at the user's residual limit, starting from the last law.
+            work.lp_residual_modes = 3;
+            next_res = res_lim;
+        } else if (!(next_res > 0.05 * res_lim)) {
             // The additive correction for modes 2 and 3 would leave no residual budget for mode 1:
             // an Lp plan then models them (linearly) in its residual bound and starts again.
             if (work.model == PlanModel::Lp && work.lp_residual_modes < 3) {
@@ -347,6 +406,13 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
         }
         eta_plan = next_eta;
         res_plan = next_res;
+        if (opt.warm_tightening) {
+            warm = r.x;
+            warm_steps = r.steps;
+        } else {
+            warm.clear();
+            warm_steps = 0;
+        }
         factors.push_back(eta_plan / eta_lim);
     }
 }

@@ -32,6 +32,13 @@ struct SolveOptions {
     int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
     bool multi_start = true;  // all initial laws, else the quintic only
     double verify_rate = 1000.0;
+    // plan(): after a tightening, start from the last law only (all initial laws
+    // if that fails); false: all initial laws every round.
+    bool warm_tightening = true;
+    // A law to start from instead of the initial laws (x of a PlanResult on
+    // warm_steps grid steps, e.g. from a joint path and law solve); empty: none.
+    std::vector<double> warm_start;
+    int warm_steps = 0;
 };
 
 struct StartReport {

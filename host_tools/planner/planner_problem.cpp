@@ -89,12 +89,22 @@ std::vector<int> constrained_containers(const PlanSpec &spec)
     return w;
 }
 
-PlanProblem::PlanProblem(const PlanSpec &spec, double eta_plan, double residual_plan, int steps)
+PlanProblem::PlanProblem(const PlanSpec &spec, double eta_plan, double residual_plan, int steps,
+                         const FreePath *free_path)
     : spec_(spec), eta_plan_(eta_plan), residual_plan_(residual_plan), M_(steps), n_ctrl_(spec.law_points)
 {
     if (n_ctrl_ < 8 || n_ctrl_ > 50) throw std::invalid_argument("law points must be 8..50");
     if (M_ < 10) throw std::invalid_argument("at least 10 grid steps");
     n_free_ = n_ctrl_ - 6;
+    if (free_path) {
+        const int np = static_cast<int>(free_path->control.size());
+        if (free_path->degree < 3 || free_path->degree > 7 || np < free_path->degree + 1)
+            throw std::invalid_argument("free path: degree 3..7 and at least degree + 1 control points");
+        free_path_ = *free_path;
+        path_knots_ = clamped_uniform_knots(np, free_path->degree);
+        n_path_ = 3 * (np - 2);
+        if (1 + n_free_ + n_path_ > 48) throw std::invalid_argument("free path: at most 48 unknowns in all");
+    }
     if (spec.lp_residual_modes < 1 || spec.lp_residual_modes > 5) throw std::invalid_argument("lp residual modes 1..5");
     const int modes = spec.model == PlanModel::Lp ? spec.lp_residual_modes : spec.pmd_modes;
     if (slosh_params_compute(&spec.container, modes, &params_) < 0)
@@ -171,13 +181,15 @@ double PlanProblem::cost(const double *x, double *grad) const
     if (grad) {
         grad[0] = 1.0 - 5.0 * k * cQc / (T5 * T);
         for (int j = 0; j < n_free_; ++j) grad[1 + j] = 2.0 * k * Qc[static_cast<size_t>(3 + j)] / T5;
+        for (int j = 0; j < n_path_; ++j) grad[1 + n_free_ + j] = 0.0;
     }
     return T + k * cQc / T5;
 }
 
 template <class S>
 void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std::vector<int> &which,
-                      std::vector<std::vector<S>> *eta, std::vector<S> *residual) const
+                      std::vector<std::vector<S>> *eta, std::vector<S> *residual,
+                      const std::vector<std::array<S, 3>> *P) const
 {
     using std::cos;
     using std::sin;
@@ -194,6 +206,7 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
     const S dt = T / static_cast<double>(steps);
     const S iT = 1.0 / T, iT2 = iT * iT;
 
+    std::vector<std::vector<double>> pders;
     // Tray excitation at grid point j, for container offset d (tray frame).
     auto excite_tray = [&](int j, std::array<S, 3> &acc, S &th, S &w, S &dw) {
         const size_t J = static_cast<size_t>(j);
@@ -206,12 +219,32 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
         }
         const S sd = s1 * iT, sdd = s2 * iT2;
         const double sv = value_of(s);
-        const PathPoint pp = spec_.path.at(sv);
         const S ds = s - sv;  // carries the gradient of s, value 0
-        for (size_t i = 0; i < 3; ++i) {
-            const S r1 = pp.d1[i] + pp.d2[i] * ds;
-            const S r2 = pp.d2[i] + pp.d3[i] * ds;
-            acc[i] = r2 * sd * sd + r1 * sdd;
+        if (P) {  // free path: r^(k)(s) = sum_j N_j^(k)(s) P_j, its gradient in P exact
+            const double sc = std::fmin(1.0, std::fmax(0.0, sv));
+            const int np = static_cast<int>(P->size()), deg = free_path_.degree;
+            const int span = bspline_span(path_knots_, deg, np, sc);
+            bspline_basis(path_knots_, deg, span, sc, 3, pders);
+            for (size_t i = 0; i < 3; ++i) {
+                S d1 = 0.0, d2 = 0.0, d3 = 0.0;
+                for (int m = 0; m <= deg; ++m) {
+                    const S &pj = (*P)[static_cast<size_t>(span - deg + m)][i];
+                    const size_t M = static_cast<size_t>(m);
+                    d1 += pders[1][M] * pj;
+                    d2 += pders[2][M] * pj;
+                    d3 += pders[3][M] * pj;
+                }
+                const S r1 = d1 + d2 * ds;
+                const S r2 = d2 + d3 * ds;
+                acc[i] = r2 * sd * sd + r1 * sdd;
+            }
+        } else {
+            const PathPoint pp = spec_.path.at(sv);
+            for (size_t i = 0; i < 3; ++i) {
+                const S r1 = pp.d1[i] + pp.d2[i] * ds;
+                const S r2 = pp.d2[i] + pp.d3[i] * ds;
+                acc[i] = r2 * sd * sd + r1 * sdd;
+            }
         }
         th = spec_.tray.theta0 + s * dtheta;
         w = sd * dtheta;
@@ -339,9 +372,20 @@ void PlanProblem::constraints_n(const double *x, double *cv, double *grad) const
         else c[static_cast<size_t>(j)] = D(0.0);
     }
     const D T = grad ? D::variable(x[0], 0) : D(x[0]);
+    std::vector<std::array<D, 3>> P;
+    if (n_path_) {
+        const std::vector<Vec3> pc = path_control(x);
+        P.resize(pc.size());
+        for (size_t j = 0; j < pc.size(); ++j)
+            for (size_t i = 0; i < 3; ++i) {
+                const int k = 1 + n_free_ + 3 * (static_cast<int>(j) - 1) + static_cast<int>(i);
+                const bool free = j > 0 && j + 1 < pc.size();
+                P[j][i] = free && grad ? D::variable(pc[j][i], k) : D(pc[j][i]);
+            }
+    }
     std::vector<std::vector<D>> eta;
     std::vector<D> res;
-    run(c, T, M_, constrained_, &eta, &res);
+    run(c, T, M_, constrained_, &eta, &res, n_path_ ? &P : nullptr);
     size_t m = 0;
     auto put = [&](const D &v) {
         cv[m] = v.v;
@@ -425,7 +469,17 @@ std::vector<double> PlanProblem::fit(double (*shape)(double), double t_end) cons
         prev = std::min(1.0, std::max(prev, c(j)));
         x[static_cast<size_t>(1 + j)] = prev;
     }
+    for (size_t j = 1; n_path_ && j + 1 < free_path_.control.size(); ++j)
+        for (size_t i = 0; i < 3; ++i) x[static_cast<size_t>(n_free_) + 3 * (j - 1) + i + 1] = free_path_.control[j][i];
     return x;
+}
+
+std::vector<Vec3> PlanProblem::path_control(const double *x) const
+{
+    std::vector<Vec3> pc = free_path_.control;
+    for (size_t j = 1; n_path_ && j + 1 < pc.size(); ++j)
+        for (size_t i = 0; i < 3; ++i) pc[j][i] = x[static_cast<size_t>(n_free_) + 3 * (j - 1) + i + 1];
+    return pc;
 }
 
 LawValue PlanProblem::law(const double *x, double t) const
@@ -491,7 +545,10 @@ PlanProblem::Dense PlanProblem::simulate(const double *x, int steps) const
     std::vector<int> all;
     for (int i = 0; i < spec_.tray.n_containers; ++i) all.push_back(i);
     Dense d;
-    run(control_points(x), x[0], steps, all, &d.eta, &d.residual);
+    std::vector<std::array<double, 3>> P;
+    if (n_path_)
+        for (const Vec3 &v : path_control(x)) P.push_back({v[0], v[1], v[2]});
+    run(control_points(x), x[0], steps, all, &d.eta, &d.residual, n_path_ ? &P : nullptr);
     return d;
 }
 

@@ -104,13 +104,30 @@ struct ContainerState {
     Vec3 r{}, v{}, a{};  // base centre of a container
 };
 
+// A free path for the joint path and law problem (way-volumes): a clamped
+// uniform B-spline of `degree` whose first and last control points stay where
+// `control` puts them and whose interior ones are unknowns, appended to the
+// law's: x = [t_end, law points, P_1x, P_1y, P_1z, ..., P_{n-2}z]. spec.path
+// is then ignored.
+struct FreePath {
+    int degree = 3;
+    std::vector<Vec3> control;  // all control points (the interior ones: the start of x)
+};
+
 class PlanProblem {
 public:
     // eta_plan, residual_plan: the limits the planning model must respect [m]
-    // (the user's, tightened after a failed verification); steps: grid M.
-    PlanProblem(const PlanSpec &spec, double eta_plan, double residual_plan, int steps);
+    // (the user's, tightened after a failed verification); steps: grid M;
+    // free_path: the path's interior control points are unknowns too (at most
+    // 48 unknowns in all).
+    PlanProblem(const PlanSpec &spec, double eta_plan, double residual_plan, int steps,
+                const FreePath *free_path = nullptr);
 
-    int n_params() const { return 1 + n_free_; }
+    int n_params() const { return 1 + n_free_ + n_path_; }
+    int n_law_params() const { return 1 + n_free_; }
+    int n_path_params() const { return n_path_; }
+    // The path's control points of x (free path only).
+    std::vector<Vec3> path_control(const double *x) const;
     int n_constraints() const;
     int steps() const { return M_; }
     int law_points() const { return n_ctrl_; }
@@ -150,7 +167,9 @@ private:
     PlanSpec spec_;
     slosh_params params_;
     double eta_plan_, residual_plan_;
-    int M_, n_ctrl_, n_free_;
+    int M_, n_ctrl_, n_free_, n_path_ = 0;
+    FreePath free_path_;
+    std::vector<double> path_knots_;
     std::vector<double> knots_;
     std::vector<double> offsets_;
     std::vector<int> constrained_;
@@ -158,9 +177,11 @@ private:
     std::vector<std::vector<double>> D3_;  // third-derivative control points (n_ctrl - 3 x n_ctrl)
     std::shared_ptr<const LawGrid> grid_;  // the law's basis on the planning grid
 
+    // P: the path's control points (free path), else spec.path.
     template <class S>
     void run(const std::vector<S> &c, const S &T, int steps, const std::vector<int> &which,
-             std::vector<std::vector<S>> *eta, std::vector<S> *residual) const;
+             std::vector<std::vector<S>> *eta, std::vector<S> *residual,
+             const std::vector<std::array<S, 3>> *P = nullptr) const;
     template <int N>
     void constraints_n(const double *x, double *c, double *grad_c) const;
 };

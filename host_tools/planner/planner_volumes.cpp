@@ -310,6 +310,86 @@ double volume_con(unsigned, const double *x, double *, void *data)
     }
 }
 
+// The joint problem's constraints: the law's (PlanProblem, on the free path)
+// followed by the volumes' (sphere and z bounds; waypoints apart, as
+// equalities), with exact gradients (the volumes' are linear or quadratic in
+// the control points).
+struct Joint {
+    const PlanProblem *p;
+    const WayProblem *w;
+    const std::vector<double> *s;
+    const std::vector<double> *knots;
+    int np;
+    int evals = 0;
+    std::vector<std::pair<size_t, int>> ineq, eq;  // (volume, kind) as in VolumeCon
+};
+
+// Path point at s_j of volume j and its basis row.
+Vec3 joint_point(const Joint &J, const double *x, size_t j, std::vector<double> &b)
+{
+    b = basis(*J.knots, J.np, (*J.s)[j]);
+    const std::vector<Vec3> c = J.p->path_control(x);
+    Vec3 r{0, 0, 0};
+    for (size_t k = 0; k < c.size(); ++k)
+        for (size_t i = 0; i < 3; ++i) r[i] += b[k] * c[k][i];
+    return r;
+}
+
+// Value and gradient row (size n) of volume constraint (j, kind) at x.
+double joint_volume(const Joint &J, const double *x, size_t j, int kind, double *row)
+{
+    const WayVolume &v = J.w->volumes[j];
+    std::vector<double> b;
+    const Vec3 r = joint_point(J, x, j, b);
+    const int n = J.p->n_params(), off = J.p->n_law_params();
+    if (row) std::fill(row, row + n, 0.0);
+    auto dP = [&](size_t i, double f) {  // d/dP_k[i] of a term f * r_i, interior k only
+        if (!row) return;
+        for (int k = 1; k + 1 < J.np; ++k) row[off + 3 * (k - 1) + static_cast<int>(i)] += f * b[static_cast<size_t>(k)];
+    };
+    switch (kind) {
+    case 0: {
+        const double sc = 1.0 / (v.radius * v.radius + 1e-4);
+        double d2 = 0;
+        for (size_t i = 0; i < 3; ++i) {
+            d2 += (r[i] - v.centre[i]) * (r[i] - v.centre[i]);
+            dP(i, 2.0 * (r[i] - v.centre[i]) * sc);
+        }
+        return (d2 - v.radius * v.radius) * sc;
+    }
+    case 1: dP(2, -1.0); return v.z_min - r[2];
+    case 2: dP(2, 1.0); return r[2] - v.z_max;
+    default: {
+        const size_t i = static_cast<size_t>(kind - 3);
+        dP(i, 1.0);
+        return r[i] - v.centre[i];
+    }
+    }
+}
+
+double joint_cost(unsigned, const double *x, double *grad, void *data)
+{
+    Joint &J = *static_cast<Joint *>(data);
+    ++J.evals;
+    return J.p->cost(x, grad);
+}
+
+void joint_ineq(unsigned m, double *result, unsigned n, const double *x, double *grad, void *data)
+{
+    const Joint &J = *static_cast<const Joint *>(data);
+    const size_t m1 = static_cast<size_t>(J.p->n_constraints());
+    J.p->constraints(x, result, grad);
+    for (size_t q = 0; q < J.ineq.size() && m1 + q < m; ++q)
+        result[m1 + q] = joint_volume(J, x, J.ineq[q].first, J.ineq[q].second, grad ? grad + (m1 + q) * n : nullptr);
+}
+
+void joint_eq(unsigned, double *result, unsigned n, const double *x, double *grad, void *data)
+{
+    const Joint &J = *static_cast<const Joint *>(data);
+    for (size_t q = 0; q < J.eq.size(); ++q)
+        result[q] = joint_volume(J, x, J.eq[q].first, J.eq[q].second, grad ? grad + q * n : nullptr);
+}
+
 }  // namespace
 
 WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const SolveOptions &opt, const WayOptions &wopt)
@@ -365,6 +445,113 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
 
     const std::vector<double> x0 = x;
     Outer o{&spec, &w, &s, &knots, np, opt, 0};
+    if (wopt.joint && spec.sdot_limit.empty() && 1 + (spec.law_points - 6) + nx <= 48) {
+        // Joint solve: the law on the starting path (all starts), then SLSQP over
+        // the law and the path's control points together, the volumes as
+        // constraints, every gradient exact (the forward sensitivities carry the
+        // control points too); the path found is planned and verified from that
+        // law, the starting path only if it does not verify.
+        const auto t0 = std::chrono::steady_clock::now();
+        WayResult res;
+        res.s = s;
+        const std::vector<Vec3> c0 = controls(o, x0.data());
+        PlanSpec start_spec = spec;
+        start_spec.path = Path::spline(kPathDegree, c0);
+        const PlanResult r0 = solve(start_spec, spec.eta_max, spec.residual_fraction * spec.eta_max, opt);
+        res.initial_cost = r0.cost;
+        FreePath fp;
+        fp.degree = kPathDegree;
+        fp.control = c0;
+        const PlanProblem P(spec, r0.eta_grid, r0.residual_grid, r0.steps, &fp);
+        std::vector<double> xj = r0.x;
+        xj.insert(xj.end(), x0.begin(), x0.end());
+        const unsigned n = static_cast<unsigned>(P.n_params());
+        std::vector<double> jl(n, 0.0), ju(n, 1.0);
+        jl[0] = 0.02;
+        ju[0] = 60.0;
+        for (int k = 0; k < nx; ++k) {
+            const size_t K = static_cast<size_t>(P.n_law_params() + k);
+            const bool z = k % 3 == 2;
+            jl[K] = z && std::isfinite(w.z_min) ? w.z_min : -100.0;
+            ju[K] = z && std::isfinite(w.z_max) ? w.z_max : 100.0;
+        }
+        Joint J{&P, &w, &s, &knots, np, 0, {}, {}};
+        for (size_t j = 0; j < nv; ++j) {
+            const WayVolume &v = w.volumes[j];
+            if (v.radius > 0) {
+                J.ineq.push_back({j, 0});
+                if (std::isfinite(v.z_min)) J.ineq.push_back({j, 1});
+                if (std::isfinite(v.z_max)) J.ineq.push_back({j, 2});
+            } else {
+                for (int k = 3; k < 6; ++k) J.eq.push_back({j, k});
+            }
+        }
+        nlopt::opt jo(nlopt::LD_SLSQP, n);
+        jo.set_lower_bounds(jl);
+        jo.set_upper_bounds(ju);
+        jo.set_min_objective(joint_cost, &J);
+        const size_t m = static_cast<size_t>(P.n_constraints()) + J.ineq.size();
+        jo.add_inequality_mconstraint(joint_ineq, &J, std::vector<double>(m, 1e-7));
+        if (!J.eq.empty()) jo.add_equality_mconstraint(joint_eq, &J, std::vector<double>(J.eq.size(), 1e-9));
+        jo.set_xtol_rel(opt.xtol_rel);
+        jo.set_maxeval(opt.max_evals);
+        double f = 0;
+        try {
+            jo.optimize(xj, f);
+        } catch (const nlopt::roundoff_limited &) {
+        } catch (const std::exception &) {
+        }
+        res.outer_evaluations = J.evals;
+        res.final_cost = P.cost(xj.data(), nullptr);
+        res.joint = true;
+        // The end counts if the law's constraints hold (0.01 % of a limit) and the geometry to 1 um.
+        std::vector<double> cv(m);
+        joint_ineq(static_cast<unsigned>(m), cv.data(), n, xj.data(), nullptr, &J);
+        bool ok = *std::max_element(cv.begin(), cv.begin() + P.n_constraints()) <= 1e-4;
+        res.control = P.path_control(xj.data());
+        for (size_t j = 0; j < nv; ++j) {
+            const WayVolume &v = w.volumes[j];
+            const Vec3 r = point_at(o, res.control, s[j]);
+            double d2 = 0;
+            for (size_t i = 0; i < 3; ++i) d2 += (r[i] - v.centre[i]) * (r[i] - v.centre[i]);
+            res.distance.push_back(std::sqrt(d2));
+            if (std::sqrt(d2) > v.radius + kGeomTol || r[2] < v.z_min - kGeomTol || r[2] > v.z_max + kGeomTol ||
+                r[2] < w.z_min - kGeomTol || r[2] > w.z_max + kGeomTol)
+                ok = false;
+        }
+        res.outer_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (ok) {
+            try {
+                res.path = Path::spline(kPathDegree, res.control);
+                PlanSpec final_spec = spec;
+                final_spec.path = res.path;
+                SolveOptions warm = opt;
+                warm.warm_start.assign(xj.begin(), xj.begin() + P.n_law_params());
+                warm.warm_steps = r0.steps;
+                res.plan = plan(final_spec, warm);
+                if (res.plan.verified) return res;
+            } catch (const InputError &) {
+            }
+        }
+        // The starting path: planned with all starts and verified.
+        WayResult st = res;
+        st.control = c0;
+        st.path = start_spec.path;
+        st.kept_start = true;
+        st.final_cost = st.initial_cost;
+        st.distance.clear();
+        for (size_t j = 0; j < nv; ++j) {
+            const Vec3 r = point_at(o, c0, s[j]);
+            double d2 = 0;
+            for (size_t i = 0; i < 3; ++i) d2 += (r[i] - w.volumes[j].centre[i]) * (r[i] - w.volumes[j].centre[i]);
+            st.distance.push_back(std::sqrt(d2));
+        }
+        st.plan = plan(start_spec, opt);
+        if (!st.plan.verified)
+            throw PlanInfeasible("no verified plan through the way-volumes (the limits are too tight on the paths "
+                                 "found); nothing planned");
+        return st;
+    }
     o.inner.multi_start = false;
     o.inner.max_dense_rounds = 0;
     WayResult res;

@@ -68,6 +68,9 @@ WayProblem parse_way_volumes_csv(const std::string &text, const std::string &nam
 std::vector<double> check_way_problem(const WayProblem &w);
 
 struct WayOptions {
+    // Joint SLSQP over the law and the path (exact gradients); false, or more
+    // than 48 unknowns, or a path-speed limit: the nested COBYLA search below.
+    bool joint = true;
     int max_outer_evals = 250;
     double initial_step = 0.02;  // [m] outer search's first control-point moves
 };
@@ -81,7 +84,9 @@ struct WayResult {
     double final_cost = 0;       // ... and on the path found
     int outer_evaluations = 0;
     double outer_seconds = 0;
-    bool kept_start = false;     // the starting path verified faster than the one found
+    bool kept_start = false;     // the starting path verified faster than the one found (nested), or
+                                 // the path found did not verify (joint)
+    bool joint = false;          // found by the joint path and law solve
     PlanResult plan;             // the verified plan on the best path
 };
 

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -50,12 +52,26 @@ std::vector<double> wiggled(const PlanProblem &p, double T)
     return x;
 }
 
-void check_gradients(PlanModel model, int lp_residual_modes = 1)
+// A cubic path for the joint problem: 6 control points, an arch-like polygon.
+FreePath free_arch()
+{
+    FreePath f;
+    f.degree = 3;
+    f.control = {{0, 0, 0}, {0.05, 0.02, 0.25}, {0.3, 0.05, 0.45}, {0.55, -0.03, 0.42}, {0.75, 0, 0.2}, {0.8, 0, 0}};
+    return f;
+}
+
+void check_gradients(PlanModel model, int lp_residual_modes = 1, const FreePath *free_path = nullptr)
 {
     PlanSpec spec = turning_arch(model);
     spec.lp_residual_modes = lp_residual_modes;
-    const PlanProblem p(spec, 0.02, 0.004, 120);
+    const PlanProblem p(spec, 0.02, 0.004, 120, free_path);
     std::vector<double> x = wiggled(p, 1.8);
+    if (free_path) {  // wiggled() moved the path's points too; put them back (a smooth path) and move them a little
+        x = p.fit(poly7, 1.8);
+        for (int i = 1; i < p.n_law_params(); ++i) x[static_cast<size_t>(i)] = std::fmin(1.0, std::fmax(0.0, x[static_cast<size_t>(i)] + 0.01 * std::sin(3.0 * i)));
+        for (int k = 0; k < p.n_path_params(); ++k) x[static_cast<size_t>(p.n_law_params() + k)] += 0.01 * std::cos(2.0 * k);
+    }
     const size_t n = x.size(), m = static_cast<size_t>(p.n_constraints());
     std::vector<double> c(m), J(m * n), gc(n);
     p.constraints(x.data(), c.data(), J.data());
@@ -91,6 +107,38 @@ void check_gradients(PlanModel model, int lp_residual_modes = 1)
 TEST(PlannerProblem, LpGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Lp); }
 TEST(PlannerProblem, PmdGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Pmd); }
 TEST(PlannerProblem, LpWithResidualModesGradientsMatchFiniteDifferences) { check_gradients(PlanModel::Lp, 3); }
+// The joint path and law problem: the gradients in the path's control points as well.
+TEST(PlannerProblem, FreePathGradientsMatchFiniteDifferences)
+{
+    const FreePath f = free_arch();
+    ASSERT_EQ(PlanProblem(turning_arch(PlanModel::Lp), 0.02, 0.004, 120, &f).n_path_params(), 12);
+    check_gradients(PlanModel::Lp, 1, &f);
+    check_gradients(PlanModel::Pmd, 1, &f);
+}
+
+// The free path evaluated from x equals the assigned spline path through the
+// same control points (Path::spline, its own basis evaluation): every
+// constraint and every dense height within 1e-12.
+TEST(PlannerProblem, FreePathEqualsTheAssignedSplineThroughItsPoints)
+{
+    const FreePath f = free_arch();
+    PlanSpec a = turning_arch(PlanModel::Pmd);
+    a.jerk_max = std::numeric_limits<double>::infinity();
+    PlanSpec b = a;
+    b.path = Path::spline(3, f.control);
+    const PlanProblem pa(a, 0.02, 0.004, 120, &f), pb(b, 0.02, 0.004, 120);
+    const std::vector<double> xa = pa.fit(poly7, 1.8);
+    const std::vector<double> xb(xa.begin(), xa.begin() + pb.n_params());
+    ASSERT_EQ(pa.n_constraints(), pb.n_constraints());
+    std::vector<double> ca(static_cast<size_t>(pa.n_constraints())), cb(ca.size());
+    pa.constraints(xa.data(), ca.data(), nullptr);
+    pb.constraints(xb.data(), cb.data(), nullptr);
+    for (size_t i = 0; i < ca.size(); ++i) ASSERT_NEAR(ca[i], cb[i], 1e-12) << i;
+    const PlanProblem::Dense da = pa.simulate(xa.data(), 900), db = pb.simulate(xb.data(), 900);
+    for (size_t i = 0; i < da.eta.size(); ++i)
+        for (size_t k = 0; k < da.eta[i].size(); ++k) ASSERT_NEAR(da.eta[i][k], db.eta[i][k], 1e-12);
+    EXPECT_EQ(pa.path_control(xa.data())[2], f.control[2]);
+}
 
 // Lp with modes 2 and 3 in the residual: the heights during the motion are the
 // thesis' L_p ones unchanged (mode 1 only), and the residual bound grows by
@@ -112,33 +160,45 @@ TEST(PlannerProblem, LpResidualModesLeaveTheHeightsAlone)
 // with the linear mode-1 oscillation cancelled, but at these amplitudes the
 // nonlinear PMD keeps oscillating after the stop (residual about 13 mm against
 // the 6 mm limit, and bounding modes 2 and 3 in the Lp residual hardly changes
-// that), so plan() refuses the Lp plan and names the PMD model; the PMD plan
-// itself verifies, checked here again by the firmware estimator (PMD N = 3,
-// 1 kHz, 2 s of rest).
-TEST(PlannerSolve, LpResidualOnTheLineAt30mmIsRefusedAndThePmdPlanVerifies)
+// that). plan() lowers the Lp planning peak by (limit / verified)^(1/3.5) until
+// the residual verifies; with the tightening restarted from all initial laws
+// and no peak scaling (warm_tightening false) it refuses the Lp plan and names
+// the PMD model. Both the Lp plan and the PMD plan are checked here again by
+// the firmware estimator (PMD N = 3, 1 kHz, 2 s of rest).
+TEST(PlannerSolve, LpResidualOnTheLineAt30mmNeedsALowerPlanningPeak)
 {
     PlanSpec spec;
     spec.path = Path::line(0.5, {1, 0, 0});
     spec.eta_max = 0.030;
     spec.jerk_weight = 1e-4;
-    try {
-        plan(spec);
-        FAIL() << "the Lp plan verified";
-    } catch (const PlanInfeasible &e) {
-        EXPECT_NE(std::string(e.what()).find("--model pmd"), std::string::npos) << e.what();
-    }
-    spec.model = PlanModel::Pmd;
-    const PlanResult r = plan(spec);
-    ASSERT_TRUE(r.verified);
-    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
     slosh_params par;
     ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
     EstimateSettings s;
     s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
     s.rest = 2.0;
-    const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), 0, 1000.0), par, s));
-    EXPECT_LE(sum.max_motion, spec.eta_max);
-    EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max);
+    auto recheck = [&](const PlanSpec &sp, const PlanResult &r) {
+        const PlanProblem p(sp, r.eta_plan, r.residual_plan, r.steps);
+        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), 0, 1000.0), par, s));
+        EXPECT_LE(sum.max_motion, sp.eta_max);
+        EXPECT_LE(sum.max_rest, 0.2 * sp.eta_max);
+    };
+    SolveOptions cold;
+    cold.warm_tightening = false;
+    try {
+        plan(spec, cold);
+        FAIL() << "the Lp plan verified";
+    } catch (const PlanInfeasible &e) {
+        EXPECT_NE(std::string(e.what()).find("--model pmd"), std::string::npos) << e.what();
+    }
+    const PlanResult lp = plan(spec);
+    ASSERT_TRUE(lp.verified);
+    EXPECT_LT(lp.eta_plan, 0.9 * spec.eta_max);  // the planning peak was lowered
+    recheck(spec, lp);
+    spec.model = PlanModel::Pmd;
+    const PlanResult r = plan(spec);
+    ASSERT_TRUE(r.verified);
+    recheck(spec, r);
+    std::printf("Lp plan t_end %.4f s (planning peak %.2f mm), PMD plan %.4f s\n", lp.t_end, lp.eta_plan * 1e3, r.t_end);
 }
 
 TEST(PlannerPath, DerivativesMatchDifferences)
