@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 
 #include "motion_law.hpp"
@@ -363,11 +362,6 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
             r.containers.push_back(c);
         }
         r.verified = r.dense_ok && worst_peak <= 1.0 && worst_res <= 1.0;
-        if (std::getenv("SLOSH_PLAN_DEBUG")) {
-            for (const auto &c : r.containers)
-                if (c.constrained)
-                    std::fprintf(stderr, "round %d T %.4f modes %d eta_plan %.3f res_plan %.3f | planned %.3f %.3f verified %.3f %.3f\n", round, r.t_end, work.lp_residual_modes, eta_plan*1e3, res_plan*1e3, c.planned_peak*1e3, c.planned_residual*1e3, c.verified_peak*1e3, c.verified_residual*1e3);
-        }
         round_t.push_back(r.t_end);
         round_peak.push_back(worst_peak * eta_lim);
         if (r.verified || round >= opt.max_tightenings) {

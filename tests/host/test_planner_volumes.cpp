@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "estimate_run.hpp"
+#include "planner_verify.hpp"
 #include "planner_volumes.hpp"
 
 using namespace slosh;
@@ -103,26 +106,73 @@ TEST(PlannerVolumes, InfeasibleVolumesAreRefusedWithTheirName)
     EXPECT_NEAR(check_way_problem(apex_volume(0.05))[0], 0.5, 1e-12);
 }
 
+namespace {
+
 // The free path through a 50 mm volume at the apex against the path through
-// its centre the search starts from: the law's cost (same inner solve) no
-// higher, the volume met (de Boor here), and the plan verified.
-TEST(PlannerVolumes, FreePathThroughAVolumeBeatsItsStartingPath)
+// its centre the search starts from: the law's cost no higher, the volume met
+// (de Boor here), and the plan verified and re-checked by the firmware
+// estimator (PMD N = 3, 1 kHz, 2 s of rest). Both searches: the joint SLSQP of
+// law and path (which reaches the sphere's surface: the path cuts the corner)
+// and the nested COBYLA one; the joint solve (a local optimum in all unknowns
+// at once) ends no slower than the nested one (within 0.1 % of the cost).
+WayResult check_apex(bool joint)
 {
     PlanSpec spec;
     spec.eta_max = 0.03;
     spec.jerk_weight = 1e-3;
     WayOptions wo;
-    wo.max_outer_evals = 120;
+    wo.joint = joint;
+    wo.max_outer_evals = 40;
     const WayResult r = plan_way_volumes(spec, apex_volume(0.05), SolveOptions(), wo);
-    ASSERT_TRUE(r.plan.verified);
+    EXPECT_TRUE(r.plan.verified);
+    EXPECT_EQ(r.joint, joint);
     const Vec3 p = de_boor(r.control, r.s[0]);
     const double d = std::sqrt((p[0] - 0.4) * (p[0] - 0.4) + p[1] * p[1] + (p[2] - 0.4) * (p[2] - 0.4));
     EXPECT_LE(d, 0.05 + 1e-6);
     EXPECT_NEAR(d, r.distance[0], 1e-9);
     EXPECT_LE(r.final_cost, r.initial_cost);
+    if (joint) EXPECT_FALSE(r.kept_start);
     // The two ends are the given points.
     EXPECT_EQ(r.control.front()[0], 0.0);
     EXPECT_EQ(r.control.back()[0], 0.8);
-    std::printf("initial cost %.4f, final %.4f (t_end %.4f s), distance %.4f m, %d outer evaluations, %.1f s\n",
-                r.initial_cost, r.plan.cost, r.plan.t_end, d, r.outer_evaluations, r.outer_seconds);
+    PlanSpec final_spec = spec;
+    final_spec.path = Path::spline(3, r.control);
+    const PlanProblem pp(final_spec, r.plan.eta_plan, r.plan.residual_plan, r.plan.steps);
+    slosh_params par;
+    EXPECT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings es;
+    es.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    es.rest = 2.0;
+    const TraceSummary sum = summarize(estimate_motion(container_motion(pp, r.plan.x.data(), 0, 1000.0), par, es));
+    EXPECT_LE(sum.max_motion, spec.eta_max);
+    EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max);
+    std::printf("%s: initial cost %.4f, final %.4f (t_end %.4f s), distance %.4f m, %d search evaluations, %.1f s\n",
+                joint ? "joint" : "nested", r.initial_cost, r.plan.cost, r.plan.t_end, d, r.outer_evaluations,
+                r.outer_seconds);
+    return r;
+}
+
+}  // namespace
+
+TEST(PlannerVolumes, FreePathThroughAVolumeBeatsItsStartingPath)
+{
+    const WayResult joint = check_apex(true), nested = check_apex(false);
+    EXPECT_LE(joint.plan.cost, nested.plan.cost * 1.001);
+}
+
+// A waypoint (radius 0) is an equality of the joint solve: the path passes it
+// to 1 um (de Boor here), and the plan verifies.
+TEST(PlannerVolumes, JointSolveMeetsAWaypoint)
+{
+    PlanSpec spec;
+    spec.eta_max = 0.03;
+    spec.jerk_weight = 1e-3;
+    WayProblem w = apex_volume(0.0);
+    w.volumes[0].centre = {0.35, 0.05, 0.3};
+    const WayResult r = plan_way_volumes(spec, w);
+    ASSERT_TRUE(r.plan.verified);
+    EXPECT_TRUE(r.joint);
+    const Vec3 p = de_boor(r.control, r.s[0]);
+    for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(p[i], w.volumes[0].centre[i], 1e-6);
+    EXPECT_LE(r.final_cost, r.initial_cost);
 }
