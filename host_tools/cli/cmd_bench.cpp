@@ -1,6 +1,7 @@
 // cmd_bench.cpp - `slosh bench`: estimator throughput on one core.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <vector>
 
@@ -178,18 +179,21 @@ void bench_planner()
             s.tray.n_containers = n;
             s.tray.spacing = 0.15;
             s.tray.theta_end = turn;
+            const std::clock_t c0 = std::clock();
             const PlanResult r = plan(s);
+            const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
             const PlanProblem p(s, r.eta_plan, r.residual_plan, r.steps);
             double opt = 0;
             for (const auto &c : r.containers) opt = std::max(opt, c.verified_peak);
             const double trap = trapezoid(p, r.t_end);
-            std::printf("    theta 0..%s n_c %d: t_end %.3f s, solve %.3f s (%d tightenings) %s; peak %.2f mm vs "
+            std::printf("    theta 0..%s n_c %d: t_end %.3f s, solve %.3f s (CPU %.3f s, %d tightenings) %s; peak %.2f mm vs "
                         "trapezoid %.2f mm (-%.0f %%)\n",
-                        turn < 4 ? "pi " : "2pi", n, r.t_end, r.solve_seconds, r.tightenings,
+                        turn < 4 ? "pi " : "2pi", n, r.t_end, r.solve_seconds, cpu, r.tightenings,
                         r.verified ? "verified" : "NOT verified", opt * 1e3, trap * 1e3, 100 * (1 - opt / trap));
         }
     std::printf("(5) way-volumes: the semicircle of (1) replaced by its ends and one sphere of rho = 50 mm at its apex\n");
-    std::printf("    (s = 0.5), the path free (cubic B-spline, 5 control points); eta_lim 15 mm, i_c 150 mm, IC and EC,\n");
+    std::printf("    (s = 0.5), the path free (cubic B-spline, 5 control points, joint SLSQP of law and path);\n");
+    std::printf("    eta_lim 15 mm, i_c 150 mm, IC and EC,\n");
     std::printf("    Lp, k = 1e-3 (thesis Tables 4.4/4.5, its Path 1: assigned 2.28/2.45/2.63 and 2.87/3.33/3.71 s,\n");
     std::printf("    volumes 2.15/2.33/2.49 and 2.51/2.93/3.32 s)\n");
     for (double turn : {kPi, 2 * kPi})
@@ -207,14 +211,17 @@ void bench_planner()
             v.radius = 0.05;
             w.volumes.push_back(v);
             try {
+                const std::clock_t c0 = std::clock();
                 const WayResult r = plan_way_volumes(s, w);
+                const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
                 double opt = 0;
                 for (const auto &c : r.plan.containers) opt = std::max(opt, c.verified_peak);
                 std::printf("    theta 0..%s n_c %d: t_end %.3f s, cost %.4f (starting path %.4f), %s, peak %.2f mm; "
-                            "apex point %.1f mm from the centre; path search %d evaluations %.1f s, total %.1f s\n",
+                            "apex point %.1f mm from the centre; %s path search %d evaluations %.2f s, total %.2f s (CPU %.2f s)\n",
                             turn < 4 ? "pi " : "2pi", n, r.plan.t_end, r.plan.cost, r.initial_cost,
                             r.plan.verified ? "verified" : "NOT verified", opt * 1e3, r.distance[0] * 1e3,
-                            r.outer_evaluations, r.outer_seconds, r.outer_seconds + r.plan.solve_seconds);
+                            r.joint ? "joint" : "nested", r.outer_evaluations, r.outer_seconds,
+                            r.outer_seconds + r.plan.solve_seconds, cpu);
             } catch (const std::exception &e) {
                 std::printf("    theta 0..%s n_c %d: %s\n", turn < 4 ? "pi " : "2pi", n, e.what());
             }

@@ -25,7 +25,7 @@ const char *algorithm_name(Algorithm a);
 
 struct SolveOptions {
     Algorithm algorithm = Algorithm::Slsqp;  // measured fastest here (README)
-    double xtol_rel = 1e-6;
+    double xtol_rel = 1e-8;
     int max_evals = 3000;
     double step_seconds = 0.008;  // planning grid: steps of about this length at the start duration
     int max_tightenings = 6;

@@ -2,9 +2,14 @@
 #include "planner_bspline.hpp"
 
 #include <algorithm>
+#include <array>
+#include <stdexcept>
 
 namespace slosh {
 namespace planner {
+namespace {
+constexpr int kMaxOrder = 8;  // degree 7 at most (paths 3..7, the law 5)
+}  // namespace
 
 std::vector<double> clamped_uniform_knots(int n_control, int degree)
 {
@@ -37,9 +42,12 @@ int bspline_span(const std::vector<double> &knots, int degree, int n_control, do
 void bspline_basis(const std::vector<double> &U, int p, int span, double x, int n_deriv,
                    std::vector<std::vector<double>> &ders)
 {
+    // Fixed-size work arrays (no allocation: the planner evaluates the path at
+    // every half step of every simulation).
+    if (p < 0 || p >= kMaxOrder) throw std::invalid_argument("bspline_basis: degree 0..7");
     const size_t P = static_cast<size_t>(p);
-    std::vector<std::vector<double>> ndu(P + 1, std::vector<double>(P + 1, 0.0));
-    std::vector<double> left(P + 1), right(P + 1);
+    std::array<std::array<double, kMaxOrder>, kMaxOrder> ndu{};
+    std::array<double, kMaxOrder> left{}, right{};
     ndu[0][0] = 1.0;
     for (size_t j = 1; j <= P; ++j) {
         left[j] = x - U[static_cast<size_t>(span) + 1 - j];
@@ -54,9 +62,10 @@ void bspline_basis(const std::vector<double> &U, int p, int span, double x, int 
         ndu[j][j] = saved;
     }
     const size_t K = static_cast<size_t>(n_deriv);
-    ders.assign(K + 1, std::vector<double>(P + 1, 0.0));
+    if (ders.size() != K + 1) ders.resize(K + 1);
+    for (auto &row : ders) row.assign(P + 1, 0.0);  // keeps the rows' storage
     for (size_t j = 0; j <= P; ++j) ders[0][j] = ndu[j][P];
-    std::vector<std::vector<double>> a(2, std::vector<double>(P + 1, 0.0));
+    std::array<std::array<double, kMaxOrder>, 2> a{};
     for (int r = 0; r <= p; ++r) {
         int s1 = 0, s2 = 1;
         a[0][0] = 1.0;

@@ -116,7 +116,7 @@ PathPoint Path::at(double s) const
     case Kind::Spline: {
         const int n = static_cast<int>(ctrl_.size());
         const int span = bspline_span(knots_, degree_, n, s);
-        std::vector<std::vector<double>> ders;
+        thread_local std::vector<std::vector<double>> ders;  // reused: no allocation per point
         bspline_basis(knots_, degree_, span, s, 3, ders);
         Vec3 *out[4] = {&q.r, &q.d1, &q.d2, &q.d3};
         for (size_t k = 0; k < 4; ++k)

@@ -495,11 +495,19 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         if (!J.eq.empty()) jo.add_equality_mconstraint(joint_eq, &J, std::vector<double>(J.eq.size(), 1e-9));
         jo.set_xtol_rel(opt.xtol_rel);
         jo.set_maxeval(opt.max_evals);
-        double f = 0;
-        try {
-            jo.optimize(xj, f);
-        } catch (const nlopt::roundoff_limited &) {
-        } catch (const std::exception &) {
+        // SLSQP can stall at a start on the boundary of many sampled constraints (it
+        // returns the start): then once more from the law stretched by 2 %, inside.
+        const std::vector<double> xs = xj;
+        for (int attempt = 0; attempt < 2; ++attempt) {
+            double f = 0;
+            try {
+                jo.optimize(xj, f);
+            } catch (const nlopt::roundoff_limited &) {
+            } catch (const std::exception &) {
+            }
+            if (P.cost(xj.data(), nullptr) < r0.cost - 1e-6) break;
+            xj = xs;
+            xj[0] *= 1.02;
         }
         res.outer_evaluations = J.evals;
         res.final_cost = P.cost(xj.data(), nullptr);
