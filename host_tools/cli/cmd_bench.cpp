@@ -136,20 +136,25 @@ void bench_planner()
     for (Algorithm a : {Algorithm::Slsqp, Algorithm::AuglagLbfgs}) {
         SolveOptions o;
         o.algorithm = a;
+        const std::clock_t c0 = std::clock();
         const PlanResult r = solve(arch, arch.eta_max, 0.2 * arch.eta_max, o);
+        const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
         std::printf("    %-13s t_end %.4f s  cost %.4f  Lp peak at 1 kHz %.4f mm (grid limit %.4f mm, %d re-solve(s))"
-                    "  solve %.3f s  %d evaluations (4 starts)\n",
+                    "  solve %.3f s (CPU %.3f s)  %d evaluations (4 starts)\n",
                     algorithm_name(a), r.t_end, r.cost, r.dense_peak * 1e3, r.eta_grid * 1e3, r.dense_rounds,
-                    r.solve_seconds, r.evaluations);
+                    r.solve_seconds, cpu, r.evaluations);
     }
     for (PlanModel m : {PlanModel::Lp, PlanModel::Pmd}) {
         PlanSpec s = arch;
         s.model = m;
+        const std::clock_t c0 = std::clock();
         const PlanResult r = plan(s);
+        const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
         std::printf("    verified plan, %s model: t_end %.4f s, cost %.4f, planning model at 1 kHz %.4f mm, PMD N=3 peak "
-                    "%.3f mm, %d tightening(s) to %.1f %%, %.3f s\n",
+                    "%.3f mm, %d tightening(s) to %.1f %%, %.3f s (CPU %.3f s)\n",
                     plan_model_name(m), r.t_end, r.cost, r.containers[0].planned_peak * 1e3,
-                    r.containers[0].verified_peak * 1e3, r.tightenings, 100 * r.eta_plan / s.eta_max, r.solve_seconds);
+                    r.containers[0].verified_peak * 1e3, r.tightenings, 100 * r.eta_plan / s.eta_max, r.solve_seconds,
+                    cpu);
     }
     std::printf("(2) straight line 0.5 m, k = 1e-4 (reference t_end 1.1833 / 0.9540 / 0.8723 s)\n");
     const double ref[3] = {1.1833, 0.9540, 0.8723};
@@ -160,12 +165,16 @@ void bench_planner()
         s.eta_max = eta;
         s.jerk_weight = 1e-4;
         const PlanResult r = solve(s, eta, 0.2 * eta, SolveOptions());
+        const PlanResult l = plan(s);  // the verified Lp plan
         s.model = PlanModel::Pmd;
         const PlanResult v = plan(s);
         std::printf("    eta_lim %2.0f mm: Lp t_end %.4f s (ref %.4f), cost %.4f, 1 kHz peak %.4f mm, solve %.3f s; verified PMD "
-                    "plan t_end %.4f s, 1 kHz %.4f mm, PMD N=3 %.4f mm, %.3f s\n",
+                    "plan t_end %.4f s, 1 kHz %.4f mm, PMD N=3 %.4f mm, %.3f s; verified Lp plan t_end %.4f s "
+                    "(planning peak %.2f mm, PMD N=3 %.3f mm, residual %.3f mm), %.3f s\n",
                     eta * 1e3, r.t_end, ref[i++], r.cost, r.dense_peak * 1e3, r.solve_seconds, v.t_end,
-                    v.containers[0].planned_peak * 1e3, v.containers[0].verified_peak * 1e3, v.solve_seconds);
+                    v.containers[0].planned_peak * 1e3, v.containers[0].verified_peak * 1e3, v.solve_seconds,
+                    l.t_end, l.eta_plan * 1e3, l.containers[0].verified_peak * 1e3,
+                    l.containers[0].verified_residual * 1e3, l.solve_seconds);
     }
     std::printf("(3) n_c containers, i_c = 150 mm, eta_lim 15 mm, IC and EC constrained, semicircle of (1), Lp, k = 1e-3\n");
     std::printf("    (the thesis' Path 1 is given only as a figure; its Tables 4.1/4.2, assigned path: 1A 2.28/2.45/2.63 s,\n");

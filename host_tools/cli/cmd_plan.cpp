@@ -36,7 +36,8 @@ const char *const kPlanHelp =
     "                  \"end\": [x,y,z], \"volumes\": [{\"centre\": [x,y,z], \"radius\": rho, \"z_min\": z,\n"
     "                  \"z_max\": z, \"s\": s}], \"z_min\", \"z_max\", \"path_points\"} or CSV with the header\n"
     "                  kind,x,y,z,radius,z_min,z_max,s (kinds start, end, volume, point, bounds);\n"
-    "                  also writes DIR/path.json (the path found, a --bspline file)\n"
+    "                  the law and the path's control points are solved together (SLSQP, exact\n"
+    "                  gradients); also writes DIR/path.json (the path found, a --bspline file)\n"
     "  --model         lp: linearised mode 1 + forced-vortex term (thesis L_p, default);\n"
     "                  pmd: the nonlinear paraboloidal mass-damper, --pmd-modes N (default 3)\n"
     "  --containers N  in a row on the tray's x' axis at --spacing [m], centred on O' (+ --tray-offset);\n"
@@ -50,7 +51,9 @@ const char *const kPlanHelp =
     "                  refused (exit 2, their s listed); joint speeds are kept within the limits\n"
     "Every plan is re-simulated for every container by the nonlinear PMD (N = 3, RK4 at 1 kHz); if\n"
     "a verified peak exceeds ETA (or the residual 0.2 ETA), the planning limit is tightened by the\n"
-    "ratio found and the law solved again (plan.json reports how often and by how much).\n"
+    "ratio found and the law solved again from the last law (plan.json reports how often and by\n"
+    "how much); an Lp law whose residual stays above 0.2 ETA models modes 2 and 3 in its residual\n"
+    "bound, then plans a lower peak (the nonlinear mode 1 keeps oscillating at large amplitudes).\n"
     "Writes DIR/plan.json, DIR/law.csv (t,s,ds,dds,ddds and the tray pose at 1 kHz),\n"
     "DIR/container_<i>.csv (motion CSVs for slosh estimate --motion) and with --plot DIR/heights.png.\n"
     "slosh law --plan DIR --c-source FILE.c turns a one-container plan into C source for the MCU images.\n"
@@ -241,6 +244,7 @@ int cmd_plan(const std::vector<std::string> &argv)
         jw["starting_path_cost"] = json_number(wr.initial_cost, "starting_path_cost");
         jw["found_path_cost"] = json_number(wr.final_cost, "found_path_cost");
         jw["kept_starting_path"] = wr.kept_start;
+        jw["path_search"] = wr.joint ? "joint" : "nested";
         jw["path_search_evaluations"] = wr.outer_evaluations;
         jw["path_search_seconds"] = json_number(wr.outer_seconds, "path_search_seconds", 4);
         report["way_volumes"] = jw;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 
 #include "motion_law.hpp"
@@ -247,8 +248,12 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     return finish();
 }
 
+// skip_dense, if given, is asked after each solve whether the dense rounds can
+// be left out (plan(): the nonlinear verification fails anyway, so the law is
+// solved again with tightened limits regardless of the dense excess).
 PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
-                      const std::vector<double> *warm, int warm_steps)
+                      const std::vector<double> *warm, int warm_steps,
+                      const std::function<bool(const PlanResult &)> &skip_dense = nullptr)
 {
     // The grid constrains the heights at its samples only (about 8 ms apart) and
     // integrates with that step: the planning model re-simulated at the dense
@@ -284,7 +289,7 @@ PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_pla
         r.dense_residual = res;
         r.dense_rounds = round;
         r.dense_ok = peak <= eta_plan && res <= residual_plan;
-        if (r.dense_ok || round >= opt.max_dense_rounds) {
+        if (r.dense_ok || round >= opt.max_dense_rounds || (skip_dense && skip_dense(r))) {
             r.solve_seconds = seconds;
             r.evaluations = evals;
             return r;
@@ -317,7 +322,18 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
         // After a tightening the last law is the start (stretched to feasibility): the
         // tightening is small, and the local optimum it moves is kept, where all starts
         // again would often land in a slower one. All starts only if that fails.
-        PlanResult r = solve_from(work, eta_plan, res_plan, opt, warm_steps > 0 ? &warm : nullptr, warm_steps);
+        // The dense rounds are left out for a law the nonlinear verifier refuses by more
+        // than the dense excess (which the dense rounds take off) explains, with 0.5 % to spare.
+        auto fails_verification = [&](const PlanResult &g) {
+            const PlanProblem pg(work, g.eta_grid, g.residual_grid, g.steps);
+            const double fp = g.eta_plan / std::max(g.dense_peak, g.eta_plan);
+            const double fr = g.residual_plan / std::max(g.dense_residual, g.residual_plan);
+            for (const Verified &c : verify(pg, g.x.data(), opt.verify_rate))
+                if (c.peak * fp > 1.005 * eta_lim || c.residual * fr > 1.005 * res_lim) return true;
+            return false;
+        };
+        PlanResult r = solve_from(work, eta_plan, res_plan, opt, warm_steps > 0 ? &warm : nullptr, warm_steps,
+                                  fails_verification);
         r.lp_residual_modes = work.lp_residual_modes;
         seconds += r.solve_seconds;
         evals += r.evaluations;
@@ -357,7 +373,7 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
                                                       std::pow(res_lim / c.verified_residual, 1.0 / 3.5));
                 else
                     next_res = std::min(next_res, std::min(res_plan, c.planned_residual) -
-                                                      1.05 * (c.verified_residual - res_lim) - 0.002 * res_lim);
+                                                      1.5 * (c.verified_residual - res_lim) - 0.005 * res_lim);
             }
             r.containers.push_back(c);
         }

@@ -2,7 +2,11 @@
 // multi-start, and every plan verified by the nonlinear PMD (N = 3, 1 kHz)
 // on every container; a plan the verifier finds above eta_lim (or above the
 // residual limit) is re-solved with the planning limit tightened by the
-// ratio found.
+// ratio found, starting from the last law (all initial laws only if that
+// fails). An Lp plan whose verified residual is too high first models modes
+// 2 and 3 in its residual bound; if the verified residual still exceeds that
+// bound by 25 % or more (the nonlinear mode 1's amplitude effect), the
+// planning peak is lowered by (limit / verified residual)^(1/3.5).
 #pragma once
 
 #include <string>

@@ -15,13 +15,18 @@
 // the whole path (eq. 4.3i) bound the control points' z (the curve lies in
 // their convex hull, so the bound holds everywhere).
 //
-// The solve is nested: an outer derivative-free search (NLopt COBYLA) over
-// the free control points with the volume constraints (linear in the control
-// points, so cheap), whose objective is the cost of the inner time-optimal law
-// on that path (solve(), the quintic start only); the path found and the
-// starting path (least squares through the volumes' centres) are then both
-// planned by plan() with all starts and the nonlinear verification, and the
-// faster verified plan is returned (so never slower than the starting path).
+// The solve is joint: the law on the starting path (least squares through
+// the volumes' centres) is solved with all starts, then SLSQP moves the law and
+// the path's free control points together, with the volume constraints
+// (linear or quadratic in the control points) beside the law's, every
+// gradient exact (the forward sensitivities carry the control points:
+// PlanProblem's FreePath). The path found is planned by plan() from that law
+// and verified; only if it does not verify is the starting path planned. A
+// problem of more than 48 unknowns, or one with a path-speed limit, falls back
+// to the nested search (WayOptions::joint false): an outer derivative-free
+// search (NLopt COBYLA) over the control points whose objective is the cost of
+// the inner law (solve(), the quintic start only); the path found and the
+// starting path are both planned and verified, the faster returned.
 #pragma once
 
 #include <limits>
