@@ -183,4 +183,14 @@ TEST(PlannerCli, WayVolumeFiles)
     EXPECT_NEAR(d, plan["way_volumes"]["volumes"][0]["distance"].get<double>(), 1e-6);
     EXPECT_EQ(path["control_points"].size(), 5u);
     EXPECT_TRUE(fs::exists(out + "/law.csv"));
+    EXPECT_EQ(plan["way_volumes"]["path_search"].get<std::string>(), "joint");
+    EXPECT_TRUE(plan["verified"].get<bool>());
+    // Non-finite numbers in a way-volume file: exit 2, nothing written.
+    const std::string nan_file = dir() + "/wv_nan.json";
+    std::ofstream(nan_file) << R"({"start": [0,0,0], "end": [0.4,0,0],
+                                  "volumes": [{"centre": [0.2,0,0.15], "radius": 1e999}]})";
+    std::vector<std::string> bad = base;
+    bad.insert(bad.end(), {"--way-volumes", nan_file, "--out-dir", dir() + "/wv_nan"});
+    EXPECT_EQ(run(bad), 2) << slurp(dir() + "/stderr");
+    EXPECT_FALSE(fs::exists(dir() + "/wv_nan"));
 }
