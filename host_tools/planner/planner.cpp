@@ -95,7 +95,8 @@ const char *result_name(nlopt::result r)
     }
 }
 
-// One local solve from x (in: the start, out: the end, or the start if the end is infeasible).
+// One local solve from x (in: the start, out: the end; if the end is infeasible, the start
+// again unless restore_start is false).
 StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions &opt, std::vector<double> &x,
                      bool restore_start = true)
 {
@@ -319,9 +320,9 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
     std::vector<double> warm = opt.warm_start;
     int warm_steps = warm.empty() ? 0 : opt.warm_steps;
     for (int round = 0;; ++round) {
-        // After a tightening the last law is the start (stretched to feasibility): the
-        // tightening is small, and the local optimum it moves is kept, where all starts
-        // again would often land in a slower one. All starts only if that fails.
+        // After a tightening the last law is the start (solve_grid): the tightening is
+        // small, and the local optimum it moves is kept, where all starts again would
+        // often land in a slower one. All starts only if that fails.
         // The dense rounds are left out for a law the nonlinear verifier refuses by more
         // than the dense excess (which the dense rounds take off) explains, with 0.5 % to spare.
         auto fails_verification = [&](const PlanResult &g) {
