@@ -2,7 +2,11 @@
 // multi-start, and every plan verified by the nonlinear PMD (N = 3, 1 kHz)
 // on every container; a plan the verifier finds above eta_lim (or above the
 // residual limit) is re-solved with the planning limit tightened by the
-// ratio found.
+// ratio found, starting from the last law (all initial laws only if that
+// fails). An Lp plan whose verified residual is too high first models modes
+// 2 and 3 in its residual bound; if the verified residual still exceeds that
+// bound by 25 % or more (the nonlinear mode 1's amplitude effect), the
+// planning peak is lowered by (limit / verified residual)^(1/3.5).
 #pragma once
 
 #include <string>
@@ -25,13 +29,20 @@ const char *algorithm_name(Algorithm a);
 
 struct SolveOptions {
     Algorithm algorithm = Algorithm::Slsqp;  // measured fastest here (README)
-    double xtol_rel = 1e-6;
+    double xtol_rel = 1e-8;
     int max_evals = 3000;
     double step_seconds = 0.008;  // planning grid: steps of about this length at the start duration
     int max_tightenings = 6;
     int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
     bool multi_start = true;  // all initial laws, else the quintic only
     double verify_rate = 1000.0;
+    // plan(): after a tightening, start from the last law only (all initial laws
+    // if that fails); false: all initial laws every round.
+    bool warm_tightening = true;
+    // A law to start from instead of the initial laws (x of a PlanResult on
+    // warm_steps grid steps, e.g. from a joint path and law solve); empty: none.
+    std::vector<double> warm_start;
+    int warm_steps = 0;
 };
 
 struct StartReport {
