@@ -131,7 +131,9 @@ WayResult check_apex(bool joint)
     EXPECT_LE(d, 0.05 + 1e-6);
     EXPECT_NEAR(d, r.distance[0], 1e-9);
     EXPECT_LE(r.final_cost, r.initial_cost);
-    if (joint) EXPECT_FALSE(r.kept_start);
+    if (joint) {
+        EXPECT_FALSE(r.kept_start);
+    }
     // The two ends are the given points.
     EXPECT_EQ(r.control.front()[0], 0.0);
     EXPECT_EQ(r.control.back()[0], 0.8);
