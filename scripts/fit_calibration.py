@@ -2,14 +2,20 @@
 """Fits the calibrated estimator's constants to the measured runs, honestly.
 
 Runs `slosh validate --json` over a small grid of physically meaningful
-choices and constants (see host_tools/lib/calibration.hpp for their meaning):
-  structure            PMD N=3 with viscous dragging (t99 = R^2/nu, no constant), its height
-                       taken around the wall or at the cameras' wall points (PEN-tan-xy
-                       structures were tried in an earlier grid and never selected)
-  K  damping scale     every zeta_n times K (the rest-phase decay)
+constants (see host_tools/lib/calibration.cpp for their meaning) on one
+structure without constants:
+  pmd3-axes-viscous-static  PMD N=3 with viscous dragging (t99 = R^2/nu), the height at the
+                       cameras' wall points (the liquid frame's x/y axes) and the static
+                       correction of the modes above N; eq. 17's damping unscaled (K = 1)
+The four constants:
+  B  spin damping      zeta_n + B |w_z| / omega_n (the container's wall spinning under the liquid)
+  D  drag damping      zeta_n + D |d eta_n/dt| / (omega_n R) (quadratic drag of the waves)
   G  height gain       the height map times G (wall run-up against the modal height)
-  B  spin damping      zeta_n + B |w_z| / omega_n (the container's wall spinning under the
-                       liquid sweeps the waves; the vortex gain C of an earlier grid fitted to 0)
+  c  height floor      eta -> sqrt(eta^2 + c^2) (the records' residual level at rest)
+Earlier grids also tried PEN-tan-xy, heights around the whole wall, a damping
+scale K (1 or 2: 2 was chosen before the floor and the drag existed), a
+forced-vortex gain (fitted to 0) and D up to 1.6 (which fits the 24 runs
+better and holds out worse); none is in this grid.
 Objective on a set of runs: mean |eps| + 0.5 mean |lambda| + 5 x (points of the
 conservative fraction below 90 %), i.e. the goal's three figures together.
 Cross-validation: leave one motion family out (LE / RD / TRD x SCARA / tilt),
@@ -37,9 +43,9 @@ def family(name):
 
 
 def run_point(slosh, data, point, tmp):
-    structure, K, G, B = point
+    structure, K, B, D, G, c = point
     args = [slosh, "validate", "--data", data, "--json", tmp, "--damping-scale", str(K), "--height-gain", str(G),
-            "--spin-damping", str(B)] + structure["args"]
+            "--spin-damping", str(B), "--drag-damping", str(D), "--height-floor", str(1e3 * c)] + structure["args"]
     r = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
         raise SystemExit(" ".join(args) + ": " + r.stderr)
@@ -67,8 +73,9 @@ def objective(f):
 
 
 def describe(point):
-    s, K, G, B = point
-    return {"structure": s["name"], "damping_scale": K, "height_gain": G, "spin_damping": B}
+    s, K, B, D, G, c = point
+    return {"structure": s["name"], "damping_scale": K, "height_gain": G, "spin_damping": B, "drag_damping": D,
+            "height_floor": c}
 
 
 def main():
@@ -79,14 +86,16 @@ def main():
     ap.add_argument("--quick", action="store_true", help="a coarser grid (for a smoke run)")
     a = ap.parse_args()
     structures = [
-        {"name": "pmd3-viscous", "args": ["--model", "pmd", "--modes", "3", "--liquid-rotation", "viscous"]},
-        {"name": "pmd3-axes-viscous",
-         "args": ["--model", "pmd", "--modes", "3", "--liquid-rotation", "viscous", "--axis-heights"]},
+        {"name": "pmd3-axes-viscous-static",
+         "args": ["--model", "pmd", "--modes", "3", "--liquid-rotation", "viscous", "--axis-heights",
+                  "--static-correction"]},
     ]
-    Ks = [1.0] if a.quick else [1.0, 2.0]
-    Gs = [1.0, 1.1] if a.quick else [0.95, 1.0, 1.05, 1.1, 1.15]
-    Bs = [0.0, 2.0] if a.quick else [0.0, 1.0, 2.0, 3.0]
-    grid = list(itertools.product(structures, Ks, Gs, Bs))
+    Ks = [1.0]
+    Bs = [3.0] if a.quick else [2.0, 3.0, 4.0]
+    Ds = [0.0, 0.8] if a.quick else [0.0, 0.1, 0.2, 0.4, 0.8]
+    Gs = [1.05] if a.quick else [1.0, 1.05, 1.1]
+    cs = [2e-3] if a.quick else [1e-3, 1.5e-3, 2e-3]
+    grid = list(itertools.product(structures, Ks, Bs, Ds, Gs, cs))
     fd, tmp = tempfile.mkstemp(suffix=".json")
     os.close(fd)
     try:

@@ -206,8 +206,11 @@ int cmd_estimate(const std::vector<std::string> &argv)
     if (s.liquid.rotation != SLOSH_LIQUID_CONTAINER)
         std::printf("liquid rotation: %s\n", liquid_rotation_name(s.liquid.rotation));
     if (given(opt_preset))
-        std::printf("preset calibrated: damping x %g, height gain %g, spin damping %g%s\n", s.damping_scale,
-                    s.height_gain, s.spin_damping, s.axis_heights ? ", heights at the x/y wall points" : "");
+        std::printf("preset calibrated: damping x %g, height gain %g, spin damping %g, drag damping %g, height floor "
+                    "%g mm%s%s\n",
+                    s.damping_scale, s.height_gain, s.spin_damping, s.drag_damping, s.height_floor * 1e3,
+                    s.axis_heights ? ", heights at the x/y wall points" : "",
+                    s.static_correction ? ", static correction" : "");
     std::printf("max eta during motion: %s mm at t = %.3f s\n", mm(sum.max_motion).c_str(), t_peak);
     std::printf("max eta at rest:       %s mm\n", mm(sum.max_rest).c_str());
     std::printf("mean eta at rest:      %s mm\n", mm(sum.mean_rest).c_str());

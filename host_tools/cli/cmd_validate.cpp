@@ -22,8 +22,9 @@ const char *const kValidateHelp =
     "usage: slosh validate --data DIR [--model M --height-formula F --modes N --alpha A --w W]\n"
     "                      [--liquid-rotation container|viscous|none [--spin-up-time T]]\n"
     "                      [--damping-scale K --height-gain G --vortex-gain C --axis-heights]\n"
+    "                      [--spin-damping B --drag-damping D --static-correction --height-floor MM]\n"
     "                      [--standard | --preset calibrated] [--json FILE] [--plot-dir DIR]\n"
-    "                      [--worst-plot-dir DIR] [--markdown]\n"
+    "                      [--worst-plot-dir DIR] [--trace-dir DIR] [--markdown]\n"
     "\n"
     "Runs the estimator on every experiment folder in DIR (motion.csv, measured.csv,\n"
     "meta.json; layout as tests/data/validation) and prints the paper's accuracy indices\n"
@@ -38,11 +39,16 @@ const char *const kValidateHelp =
     "  --spin-damping B     every zeta_n plus B |w_z| / omega_n (the container spinning under the liquid)\n"
     "  --axis-heights       the height at the wall points on the liquid frame's x and y axes (where\n"
     "                       the cameras see the wall) instead of the largest around it (surface models)\n"
+    "  --static-correction  adds the quasi-static height of the modes above N (pmsd height map)\n"
+    "  --drag-damping D     every zeta_n plus D |d eta_n/dt| / (omega_n R) (quadratic drag of the waves)\n"
+    "  --height-floor MM    the height -> sqrt(eta^2 + MM^2): the records' residual level at rest [mm]\n"
     "  --json FILE    write every index and the summary as JSON\n"
     "  --plot-dir D   one PNG per run: model against measured eta(t), <run>_<config>.png\n"
     "                 (created if missing; other files in D are left alone)\n"
     "The JSON file and all plots are written together, only if every run succeeds: a failed\n"
     "run leaves D and the JSON file as they were.\n"
+    "  --trace-dir D  one CSV per run: t,eta (model, metres) over the analysed window,\n"
+    "                 <run>_<config>.csv (created if missing; written with the plots)\n"
     "  --markdown     print the tables as Markdown\n"
     "  --preset calibrated  the calibrated estimator (host_tools/lib/calibration.cpp) instead of --model ...\n"
     "  --worst-plot-dir D   one PNG per configuration: its worst run (largest |eps|), measured against model\n"
@@ -102,6 +108,21 @@ void plot_run(OutputTransaction &txn, const std::string &dir, const ValidationRu
     plot_png(txn.file("--plot-dir", (std::filesystem::path(dir) / (r.name + "_" + fname + ".png")).string()), clipped);
 }
 
+// The model's trace of a run as CSV t,eta (metres) over [0, 1.5 T].
+void write_trace(OutputTransaction &txn, const std::string &dir, const ValidationRun &r, const std::string &label)
+{
+    std::string fname = label;
+    for (char &c : fname)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    std::ostream &os = txn.stream("--trace-dir", (std::filesystem::path(dir) / (r.name + "_" + fname + ".csv")).string());
+    os << "t,eta\n";
+    char line[64];
+    for (size_t i = 0; i < r.trace.t.size(); ++i) {
+        std::snprintf(line, sizeof line, "%.4f,%.9g\n", r.trace.t[i], r.trace.eta[i]);
+        os << line;
+    }
+}
+
 }  // namespace
 
 int cmd_validate(const std::vector<std::string> &argv)
@@ -113,11 +134,16 @@ int cmd_validate(const std::vector<std::string> &argv)
     const CLI::Option *opt_ds = cl.number("damping-scale", damping_scale, "K", true);
     const CLI::Option *opt_hg = cl.number("height-gain", height_gain, "G", true);
     const CLI::Option *opt_vg = cl.number("vortex-gain", vortex_gain, "C", false);
-    bool axis_heights = false;
+    bool axis_heights = false, static_correction = false;
     cl.flag("axis-heights", axis_heights);
+    cl.flag("static-correction", static_correction);
+    double height_floor_mm = 0.0;
+    const CLI::Option *opt_hf = cl.number("height-floor", height_floor_mm, "MM", false);
+    double drag_damping = 0.0;
+    const CLI::Option *opt_dd = cl.number("drag-damping", drag_damping, "D", false);
     double spin_damping = 0.0;
     const CLI::Option *opt_sd = cl.number("spin-damping", spin_damping, "B", false);
-    std::string data, json_file, plot_dir, worst_dir, preset;
+    std::string data, json_file, plot_dir, worst_dir, trace_dir, preset;
     bool standard = false, md = false;
     const CLI::Option *opt_preset = cl.text("preset", preset, "P");
     cl.text("worst-plot-dir", worst_dir, "DIR");
@@ -125,6 +151,7 @@ int cmd_validate(const std::vector<std::string> &argv)
     cl.flag("standard", standard);
     cl.text("json", json_file, "FILE");
     cl.text("plot-dir", plot_dir, "DIR");
+    cl.text("trace-dir", trace_dir, "DIR");
     cl.flag("markdown", md);
     cl.parse(argv);
     std::vector<ValidationConfig> configs;
@@ -133,7 +160,7 @@ int cmd_validate(const std::vector<std::string> &argv)
         if (o.empty()) o = liquid.first_given();
         const std::pair<const CLI::Option *, const char *> cal[] = {
             {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"},
-            {opt_sd, "--spin-damping"}};
+            {opt_sd, "--spin-damping"}, {opt_hf, "--height-floor"}, {opt_dd, "--drag-damping"}};
         for (const auto &x : cal)
             if (o.empty() && given(x.first)) o = x.second;
         if (o.empty() && given(opt_preset)) o = "--preset";
@@ -146,7 +173,7 @@ int cmd_validate(const std::vector<std::string> &argv)
         if (o.empty()) o = liquid.first_given();
         const std::pair<const CLI::Option *, const char *> cal[] = {
             {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"},
-            {opt_sd, "--spin-damping"}};
+            {opt_sd, "--spin-damping"}, {opt_hf, "--height-floor"}, {opt_dd, "--drag-damping"}};
         for (const auto &x : cal)
             if (o.empty() && given(x.first)) o = x.second;
         if (!o.empty()) throw UsageError("--preset fixes the model; drop " + o);
@@ -161,6 +188,11 @@ int cmd_validate(const std::vector<std::string> &argv)
         c.settings.height_gain = height_gain;
         c.settings.vortex_gain = vortex_gain;
         c.settings.axis_heights = axis_heights;
+        c.settings.static_correction = static_correction;
+        if (!(height_floor_mm >= 0) || !std::isfinite(height_floor_mm)) throw UsageError("--height-floor: must be >= 0");
+        c.settings.height_floor = 1e-3 * height_floor_mm;
+        if (!(drag_damping >= 0) || !std::isfinite(drag_damping)) throw UsageError("--drag-damping: must be >= 0");
+        c.settings.drag_damping = drag_damping;
         if (spin_damping < 0) throw UsageError("--spin-damping: must be >= 0");
         c.settings.spin_damping = spin_damping;
         c.n_modes = mc.n_modes;
@@ -181,11 +213,13 @@ int cmd_validate(const std::vector<std::string> &argv)
     std::ostream *json = json_file.empty() ? nullptr : &txn.stream("--json", json_file);
     if (!plot_dir.empty()) txn.folder("--plot-dir", plot_dir);
     if (!worst_dir.empty()) txn.folder("--worst-plot-dir", worst_dir);
+    if (!trace_dir.empty()) txn.folder("--trace-dir", trace_dir);
     std::vector<std::vector<ValidationRun>> results(configs.size());
     for (size_t c = 0; c < configs.size(); ++c)
         for (const auto &d : dirs) {
             ValidationRun r = validate_run(d, configs[c]);
             if (!plot_dir.empty()) plot_run(txn, plot_dir, r, configs[c].label);
+            if (!trace_dir.empty()) write_trace(txn, trace_dir, r, configs[c].label);
             r.trace = HeightTrace();  // keep memory bounded
             results[c].push_back(std::move(r));
         }
@@ -248,7 +282,7 @@ int cmd_validate(const std::vector<std::string> &argv)
     std::vector<RestDecay> decay;
     std::vector<double> zeta_model;
     if (standard) {
-        const double K = calibrated_constants().damping_scale;
+        const double K = calibrated_constants().values.damping_scale;
         std::printf("\ndecay at rest (mode 1, rest phase [T, T + 4 s], windows of one period above 0.5 mm):\n");
         std::printf("%s%-28s%s%7s%s%10s%s%10s%s%10s%s%10s%s\n", row_start(), "run", sep, "windows", sep, "zeta meas",
                     sep, "delta meas", sep, "zeta_1 eq17", sep, "calibrated", row_end());

@@ -12,62 +12,81 @@ namespace {
 
 // The calibrated estimator: fitted by scripts/fit_calibration.py (the grid,
 // the objective and the cross-validation are there; its output is
-// tests/data/calibration_fit.json). Every constant has a physical meaning:
-//   damping_scale K  every mode's damping ratio (paper eq. 17) times K
-//   height_gain G    the wall height over the modal height map: run-up of the
-//                    wave at the wall that the linear map leaves out
+// tests/data/calibration_fit.json).
+// Structure (no constant): PMD N = 3 on the liquid's frame with viscous
+// dragging at the thesis' spin-up time t99 = R^2/nu; the height taken at the
+// wall points on the frame's x and y axes, where the experiments' two cameras
+// see the wall, instead of the largest around the wall; the static
+// correction: the quasi-static height of the modes above N, (1 - sum_{n<=3}
+// 2/(xi_n^2 - 1)) R f_perp / f_z = 6.2 % of the flat tilted surface, which the
+// three modes leave out; damping ratios of eq. 17 unscaled (K = 1: the decay
+// measured at rest is of that order). Four constants, each with a physical
+// meaning:
 //   spin_damping B   zeta_n + B |w_z| / omega_n: the container's wall turning
 //                    under a liquid that does not turn with it (t99 = R^2/nu is
 //                    thousands of seconds) sweeps its boundary layer through the
 //                    waves and damps them in proportion to the relative spin
-// Structure (no constant): PMD N = 3 on the liquid's frame with viscous
-// dragging at the thesis' spin-up time t99 = R^2/nu, its height taken at the
-// wall points on the frame's x and y axes, where the experiments' two cameras
-// see the wall, instead of the largest around the wall. Fit on all 24 runs
-// (objective: mean |eps| + 0.5 mean |lambda| + 5 per point of conservative
-// fraction below 90 %): mean |eps| 7.30 %, mean |lambda| 16.21 %, eps >= -2 %
-// on 22 of 24 runs; held out (leave one family out): 9.70 %, 17.02 %, 20 of
-// 24. Better than the published models on eps (best 9.98 %) and safer (92 %
-// against 88 %), but it does NOT reach the goal (6 %, 10 %): SCARA RD 6.5 s
-// stays 6 % low and lambda is not improved.
+//   drag_damping D   zeta_n + D |d eta_n/dt| / (omega_n R): a damping force that
+//                    grows with the square of the wave's velocity (breaking and
+//                    separation at large amplitudes): the equivalent ratio of a
+//                    cycle of height amplitude A is 8/(3 pi) D A / R, 0.26 at
+//                    A = 20 mm with D = 0.8, the order of the fastest decays the
+//                    records show after the largest waves
+//   height_gain G    the wall height over the modal map: run-up of the wave at
+//                    the wall that the linear map leaves out
+//   height_floor c   eta -> sqrt(eta^2 + c^2): the surface motion the records
+//                    carry at rest, 1-3 mm where the models predict none (robot
+//                    vibration, meniscus, the cameras' noise; before the motion
+//                    the records read 0.2-1.6 mm): what lambda compares
+// Fit on all 24 runs (objective: mean |eps| + 0.5 mean |lambda| + 5 per point
+// of conservative fraction below 90 %, grid in the script): mean |eps| 5.51 %,
+// mean |lambda| 6.10 %, eps >= -2 % on 22 of 24 runs; held out (leave one
+// family out, pooled): 5.72 %, 6.75 %, 21 of 24 (the three SCARA RD runs
+// fitted without their family fall below -2 %: -2.5 to -6.6 %).
 const CalibratedConstants kCalibrated = {
-    "pmd3-axes-viscous", SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 3, SLOSH_LIQUID_VISCOUS, true,
-    2.0,  // K: the rest-phase heights want twice eq. 17's damping (the measured decay at
-          //    rest, slosh validate --standard, scatters around 0.7 x eq. 17)
-    1.1,  // G: wall run-up 10 % above the modal map (keeps the RD runs on the safe side)
-    2.0,  // B: spin damping (the LE and TRD SCARA runs, whose container turns by 900 and 270 deg)
+    "pmd3-axes-viscous-static",
+    {
+        1.0,     // K: eq. 17 as published
+        1.05,    // G: wall run-up 5 % above the modal map
+        3.0,     // B: spin damping (the SCARA runs, whose container turns by 270 to 900 deg)
+        0.8,     // D: quadratic drag of the waves
+        2.0e-3,  // c: residual height floor [m]
+    },
 };
 
 }  // namespace
 
 const CalibratedConstants &calibrated_constants() { return kCalibrated; }
 
-ValidationConfig calibrated_config(const std::string &structure, double K, double G, double B)
+ValidationConfig calibrated_config(const std::string &structure, const CalibratedValues &v)
 {
     ValidationConfig c;
     EstimateSettings &s = c.settings;
-    if (structure == "pmd3" || structure == "pmd3-viscous" || structure == "pmd3-axes-viscous") {
+    if (structure == "pmd3" || structure == "pmd3-viscous" || structure == "pmd3-axes-viscous" ||
+        structure == "pmd3-axes-viscous-static") {
         c.n_modes = 3;
         s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
         if (structure != "pmd3") s.liquid = {SLOSH_LIQUID_VISCOUS, 0.0};
-        s.axis_heights = structure == "pmd3-axes-viscous";
+        s.axis_heights = structure == "pmd3-axes-viscous" || structure == "pmd3-axes-viscous-static";
+        s.static_correction = structure == "pmd3-axes-viscous-static";
     } else if (structure == "pen1-tan-xy") {
         c.n_modes = 1;
         s.config = {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN_XY, 0.0, 1};
     } else {
         throw std::invalid_argument("unknown calibrated structure " + structure);
     }
-    s.damping_scale = K;
-    s.height_gain = G;
-    s.spin_damping = B;
+    s.damping_scale = v.damping_scale;
+    s.height_gain = v.height_gain;
+    s.spin_damping = v.spin_damping;
+    s.drag_damping = v.drag_damping;
+    s.height_floor = v.height_floor;
     c.label = "calibrated";
     return c;
 }
 
 ValidationConfig calibrated_validation_config()
 {
-    const CalibratedConstants &k = kCalibrated;
-    return calibrated_config(k.structure, k.damping_scale, k.height_gain, k.spin_damping);
+    return calibrated_config(kCalibrated.structure, kCalibrated.values);
 }
 
 std::vector<ValidationConfig> fidelity_validation_configs()

@@ -15,24 +15,32 @@
 
 namespace slosh {
 
+// The constants of a calibrated configuration (the names of
+// scripts/fit_calibration.py and tests/data/calibration_fit.json).
+struct CalibratedValues {
+    double damping_scale = 1.0;  // K: every zeta_n (eq. 17) times K
+    double height_gain = 1.0;    // G: the height times G
+    double spin_damping = 0.0;   // B: zeta_n + B |w_z| / omega_n
+    double drag_damping = 0.0;   // D: zeta_n + D |d eta_n/dt| / (omega_n R)
+    double height_floor = 0.0;   // c [m]: eta -> sqrt(eta^2 + c^2)
+};
+
 struct CalibratedConstants {
     const char *structure;  // the grid's structure name (scripts/fit_calibration.py)
-    slosh_model_kind model;
-    slosh_height_formula formula;
-    int n_modes;
-    slosh_liquid_rotation liquid;
-    bool axis_heights;
-    double damping_scale;  // K
-    double height_gain;    // G
-    double spin_damping;   // B
+    CalibratedValues values;
 };
 
 // The constants of `--preset calibrated`.
 const CalibratedConstants &calibrated_constants();
 
-// The settings (and mode count) of a structure name with constants K, G, B;
-// throws std::invalid_argument for an unknown structure.
-ValidationConfig calibrated_config(const std::string &structure, double K, double G, double B);
+// The settings (and mode count) of a structure name with its constants;
+// throws std::invalid_argument for an unknown structure. Structures:
+//   pmd3                      PMD N = 3 (published)
+//   pmd3-viscous              with viscous dragging (t99 = R^2/nu)
+//   pmd3-axes-viscous         and the heights at the wall points on the liquid frame's x/y axes
+//   pmd3-axes-viscous-static  and the static correction of the modes above N (EstimateSettings)
+//   pen1-tan-xy               PEN-tan-xy
+ValidationConfig calibrated_config(const std::string &structure, const CalibratedValues &v);
 
 // --preset calibrated.
 ValidationConfig calibrated_validation_config();

@@ -159,12 +159,16 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
 HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end, double t_end,
                           const slosh_params &params_in, const EstimateSettings &s)
 {
-    const bool neutral = s.damping_scale == 1.0 && s.height_gain == 1.0 && s.vortex_gain == 0.0 && s.spin_damping == 0.0;
+    const bool neutral = s.damping_scale == 1.0 && s.height_gain == 1.0 && s.vortex_gain == 0.0 &&
+                         s.spin_damping == 0.0 && s.height_floor == 0.0 && s.drag_damping == 0.0;
     if (neutral) return run_plain(exc, t0, motion_end, t_end, params_in, s);
     if (!(s.damping_scale > 0) || !std::isfinite(s.damping_scale) || !(s.height_gain > 0) ||
         !std::isfinite(s.height_gain) || !(s.vortex_gain >= 0) || !std::isfinite(s.vortex_gain) ||
-        !(s.spin_damping >= 0) || !std::isfinite(s.spin_damping))
-        throw EstimateError("calibration: damping scale and height gain must be positive, the vortex gain >= 0");
+        !(s.spin_damping >= 0) || !std::isfinite(s.spin_damping) || !(s.height_floor >= 0) ||
+        !std::isfinite(s.height_floor) || !(s.drag_damping >= 0) || !std::isfinite(s.drag_damping))
+        throw EstimateError(
+            "calibration: damping scale and height gain must be positive, the vortex gain, spin and drag damping and "
+            "height floor finite and >= 0");
     slosh_params params = params_in;
     for (int n = 0; n < params.n_modes; ++n) params.mode[n].zeta *= s.damping_scale;
     HeightTrace tr = run_plain(exc, t0, motion_end, t_end, params, s);
@@ -172,6 +176,7 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
     for (size_t k = 0; k < tr.t.size(); ++k) {
         const double wz = exc(tr.t[k]).w[2];
         tr.eta[k] = s.height_gain * tr.eta[k] + s.vortex_gain * R * R * wz * wz / (4.0 * g);
+        if (s.height_floor > 0) tr.eta[k] = std::hypot(tr.eta[k], s.height_floor);
         for (auto &m : tr.mode) m[k] *= s.height_gain;
     }
     return tr;
@@ -179,10 +184,39 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
 
 namespace {
 
+const double kStaticSign = -1.0;
+
+// The share of the linear wall height of a steady specific force that the
+// first N modes carry: sum_{n<=N} 2 / (xi_n^2 - 1) (the series over all modes
+// sums to 1, the flat tilted surface).
+double static_share(const slosh_params &p)
+{
+    double sum = 0;
+    for (int n = 0; n < p.n_modes; ++n) sum += 2.0 / (p.mode[n].xi * p.mode[n].xi - 1.0);
+    return sum;
+}
+
+// The quasi-static height vector of the modes above N in the liquid's frame:
+// (1 - share) R f_perp / f_z, pointing where the first mode's static
+// displacement points (the wall where the surface rises).
+void static_residual(const slosh_estimator &est, double share, double out[2])
+{
+    const slosh_excitation &e = est.last;
+    const double d = est.liquid_state.angle, c = std::cos(d), sn = std::sin(d);
+    const double fx = c * e.f[0] + sn * e.f[1], fy = -sn * e.f[0] + c * e.f[1];
+    // The flat surface's tilt needs the liquid pressed onto the base (f_z > 0);
+    // below a tenth of g the correction (and the linear map) no longer stand.
+    if (!(e.f[2] > 0.1 * est.params.container.gravity))
+        throw EstimateError("static correction: the vertical specific force is below 0.1 g");
+    const double k = (1.0 - share) * est.params.container.radius / e.f[2];
+    out[0] = kStaticSign * k * fx;
+    out[1] = kStaticSign * k * fy;
+}
+
 // The height at the four wall points on the liquid frame's x and y axes:
 // max(|sum_n g_n x_n|, |sum_n g_n y_n|) with g_n the map's factor (eta_n = g_n r_n),
 // plus whatever the total adds beyond the modes (the forced vortex).
-double axis_height(const slosh_estimator &est, double eta_total)
+double axis_height(const slosh_estimator &est, double eta_total, const double extra[2])
 {
     const int sum = slosh_height_sums_modes(est.config.formula);
     double X = 0, Y = 0, modes = 0;
@@ -196,6 +230,8 @@ double axis_height(const slosh_estimator &est, double eta_total)
         Y += g * est.state[n].s[1];
         modes += e;
     }
+    X += extra[0];
+    Y += extra[1];
     return std::max(std::fabs(X), std::fabs(Y)) + (eta_total - modes);
 }
 
@@ -204,6 +240,20 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
 {
     if (s.axis_heights && (s.fixed_point || s.multirate || s.config.model == SLOSH_MODEL_PEN))
         throw EstimateError("axis heights: the double RK4 estimator of a surface model (pmd, pmsd, lmsd) only");
+    if (s.static_correction && (s.fixed_point || s.multirate || s.config.model == SLOSH_MODEL_PEN ||
+                                s.config.formula != SLOSH_HEIGHT_PMSD))
+        throw EstimateError("static correction: the double RK4 estimator of a surface model with the pmsd height only");
+    const double share = static_share(params);
+    // The wall height per unit displacement of each mode (its map's factor).
+    double drag_gain[SLOSH_MAX_MODES] = {0};
+    if (s.drag_damping > 0) {
+        if (s.fixed_point || s.multirate || s.config.model == SLOSH_MODEL_PEN || s.config.formula != SLOSH_HEIGHT_PMSD)
+            throw EstimateError("drag damping: the double RK4 estimator of a surface model with the pmsd height only");
+        for (int m = 0; m < params.n_modes; ++m) {
+            const double unit[2] = {1.0, 0.0};
+            slosh_height_mode(&params, m, s.config.formula, unit, &drag_gain[m]);
+        }
+    }
     const long n = checked_sample_count(t_end - t0, s.rate_hz, "simulation");
     if (s.multirate && s.liquid.rotation != SLOSH_LIQUID_CONTAINER)
         throw EstimateError("the multirate estimator has the liquid turning with the container only");
@@ -222,11 +272,16 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
         const double t = t0 + static_cast<double>(k) * dt;
         if (k > 0) {
             const slosh_excitation e = exc(t);
-            if (s.spin_damping > 0 && !s.multirate) {
-                // damping of the spin: zeta_n + beta |w_z| / omega_n over this step
+            if ((s.spin_damping > 0 || s.drag_damping > 0) && !s.multirate) {
+                // damping of the spin: zeta_n + B |w_z| / omega_n over this step, and the
+                // quadratic drag: + D |d eta_n / dt| / (omega_n R) at the step's start
                 const double wz = 0.5 * (std::fabs(est.last.w[2]) + std::fabs(e.w[2]));
-                for (int m = 0; m < params.n_modes; ++m)
-                    est.mode[m].zeta = params.mode[m].zeta + s.spin_damping * wz / params.mode[m].omega;
+                for (int m = 0; m < params.n_modes; ++m) {
+                    const double *q = est.state[m].s;
+                    const double rate = drag_gain[m] * std::hypot(q[2], q[3]);
+                    est.mode[m].zeta = params.mode[m].zeta + s.spin_damping * wz / params.mode[m].omega +
+                                       s.drag_damping * rate / (params.mode[m].omega * params.container.radius);
+                }
             }
             st = s.multirate ? slosh_multirate_step(&mr, &e) : slosh_estimator_step(&est, &e);
             if (st != SLOSH_OK) {
@@ -242,7 +297,12 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
             os << "height at t = " << t << " s: " << slosh_status_str(st);
             throw EstimateError(os.str());
         }
-        if (s.axis_heights) eta = axis_height(est, eta);
+        double extra[2] = {0.0, 0.0};
+        if (s.static_correction) static_residual(est, share, extra);
+        if (s.axis_heights)
+            eta = axis_height(est, eta, extra);
+        else
+            eta += std::hypot(extra[0], extra[1]);
         tr.t.push_back(t);
         tr.eta.push_back(eta);
         for (int m = 0; m < params.n_modes; ++m) tr.mode[static_cast<size_t>(m)].push_back(eta_mode[m]);

@@ -35,9 +35,27 @@ struct EstimateSettings {
     // Damping of the container's spin under the liquid: zeta_n + spin_damping
     // |w_z| / omega_n (the wall's boundary layer sweeping the waves), double RK4.
     double spin_damping = 0.0;
+    // Quadratic drag of the waves: zeta_n + drag_damping |d eta_n/dt| / (omega_n R),
+    // with eta_n the mode's wall height (a damping force growing with the square
+    // of the velocity: breaking and separation at the wall at large amplitudes;
+    // the equivalent linear ratio of a cycle of height amplitude A is
+    // 8/(3 pi) drag_damping A / R). Surface models, pmsd height, double RK4.
+    double drag_damping = 0.0;
     // The height at the four wall points on the liquid frame's x and y axes
     // instead of the largest around the wall (surface models, double RK4).
     bool axis_heights = false;
+    // Adds the quasi-static height of the modes above N that the model leaves
+    // out (static correction): the linear wall height of a steady specific
+    // force is R |f_perp| / f_z, of which mode n carries 2 / (xi_n^2 - 1)
+    // (the shares sum to 1 over all modes); modes above N (> 7 Hz in these
+    // containers) follow the motion quasi-statically, so their share
+    // (1 - sum_{n<=N}) is added with the direction of f_perp in the liquid's
+    // frame. Surface models with the pmsd height map, double RK4.
+    bool static_correction = false;
+    // Residual height floor [m]: eta -> sqrt(eta^2 + floor^2), the surface
+    // motion at rest that the records carry and no model of the commanded
+    // motion produces (robot vibration, meniscus, camera noise).
+    double height_floor = 0.0;
     double rate_hz = 1000.0;
     double rest = -1.0;  // seconds after the motion; < 0: half the motion duration
     // Run the fixed-point twin (slosh_estimator_q31.h) instead of the double

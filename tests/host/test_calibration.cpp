@@ -10,10 +10,18 @@
 //    and the conservative fraction is what the file states.
 // 3. The rest-decay measurement recovers the damping ratio of a synthetic
 //    damped oscillation sampled like the camera (60 frames/s).
+// 4. The calibrated estimator's terms against independent references: the
+//    static correction makes a steady lateral specific force give the flat
+//    tilted surface R |f_perp| / f_z (R tan psi for a tilt), the modal shares
+//    2 / (xi_n^2 - 1) over the roots of J1' (found here by bisection) sum to 1,
+//    the floor is the quadrature sum, and the quadratic drag's free decay
+//    follows the averaged envelope equation dH/dt = -zeta w H - 8/(3 pi) D w H^2 / R.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
+
+#include "estimate_run.hpp"
 
 #include "calibration.hpp"
 #include "json.hpp"
@@ -57,10 +65,42 @@ Figures figures(const std::vector<AccuracyIndices> &v)
     return f;
 }
 
-ValidationConfig from_fit(const Json &c)
+CalibratedValues values_of(const Json &c)
 {
-    return calibrated_config(json_string_at(c, "structure"), json_number_at(c, "damping_scale"),
-                             json_number_at(c, "height_gain"), json_number_at(c, "spin_damping"));
+    CalibratedValues v;
+    v.damping_scale = json_number_at(c, "damping_scale");
+    v.height_gain = json_number_at(c, "height_gain");
+    v.spin_damping = json_number_at(c, "spin_damping");
+    v.drag_damping = json_number_at(c, "drag_damping");
+    v.height_floor = json_number_at(c, "height_floor");
+    return v;
+}
+
+ValidationConfig from_fit(const Json &c) { return calibrated_config(json_string_at(c, "structure"), values_of(c)); }
+
+slosh_params container_params(int n_modes)
+{
+    slosh_container c;
+    slosh_container_water(&c, 0.049, 0.08);
+    slosh_params p;
+    EXPECT_GE(slosh_params_compute(&c, n_modes, &p), 0);  // h/R = 1.63: a warning, not an error
+    return p;
+}
+
+// A steady motion over [0, T] at 1 kHz: constant acceleration (ax, ay) of a
+// SCARA motion, or a constant tilt psi.
+Motion steady(RotationKind kind, double ax, double ay, double psi, double T)
+{
+    Motion m;
+    m.kind = kind;
+    for (int i = 0; i <= static_cast<int>(T * 1000); ++i) {
+        MotionSample s;
+        s.t = 1e-3 * i;
+        s.acc = {ax, ay, 0.0};
+        s.angle = psi;
+        m.samples.push_back(s);
+    }
+    return m;
 }
 
 }  // namespace
@@ -90,9 +130,14 @@ TEST(Calibration, ConstantsAndCrossValidationAsStated)
     const Json &all = fit["all_data"];
     const CalibratedConstants &k = calibrated_constants();
     EXPECT_EQ(json_string_at(all["constants"], "structure"), k.structure);
-    EXPECT_DOUBLE_EQ(json_number_at(all["constants"], "damping_scale"), k.damping_scale);
-    EXPECT_DOUBLE_EQ(json_number_at(all["constants"], "height_gain"), k.height_gain);
-    EXPECT_DOUBLE_EQ(json_number_at(all["constants"], "spin_damping"), k.spin_damping);
+    const CalibratedValues v = values_of(all["constants"]);
+    EXPECT_DOUBLE_EQ(v.damping_scale, k.values.damping_scale);
+    EXPECT_DOUBLE_EQ(v.height_gain, k.values.height_gain);
+    EXPECT_DOUBLE_EQ(v.spin_damping, k.values.spin_damping);
+    EXPECT_DOUBLE_EQ(v.drag_damping, k.values.drag_damping);
+    EXPECT_DOUBLE_EQ(v.height_floor, k.values.height_floor);
+    // At most four fitted constants: eq. 17's damping stays unscaled.
+    EXPECT_EQ(k.values.damping_scale, 1.0);
 
     const std::vector<std::string> runs = list_validation_runs(kData);
     ASSERT_EQ(runs.size(), 24u);
@@ -151,4 +196,86 @@ TEST(Calibration, RestDecayOfASyntheticOscillation)
     quiet.duration = 1.0;
     for (double t = 0; t < 6; t += 1.0 / 60) quiet.meas_t.push_back(t), quiet.meas_eta.push_back(1e-4);
     EXPECT_TRUE(std::isnan(measured_rest_decay(quiet, omega).zeta_measured));
+}
+
+TEST(Calibration, StaticCorrectionGivesTheFlatTiltedSurface)
+{
+    const slosh_params p = container_params(3);
+    const double R = p.container.radius, g = p.container.gravity;
+    double share = 0;
+    for (int n = 0; n < 3; ++n) share += 2.0 / (p.mode[n].xi * p.mode[n].xi - 1.0);
+    EstimateSettings s;
+    s.rest = 0.0;
+    s.damping_scale = 150.0;  // zeta_1 ~ 0.8: settled long before the end
+    const double a = 2.0, c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
+    const Motion acc = steady(RotationKind::Scara, a * c30, a * s30, 0.0, 4.0);
+    const double flat = R * a / g;
+    EXPECT_NEAR(estimate_motion(acc, p, s).eta.back(), share * flat, 1e-6 * flat);  // the modes alone
+    s.static_correction = true;
+    EXPECT_NEAR(estimate_motion(acc, p, s).eta.back(), flat, 1e-6 * flat);
+    s.axis_heights = true;  // the wall point on the x axis sees cos 30 deg of it
+    EXPECT_NEAR(estimate_motion(acc, p, s).eta.back(), c30 * flat, 1e-6 * flat);
+    s.axis_heights = false;
+    const double psi = 0.3;
+    EXPECT_NEAR(estimate_motion(steady(RotationKind::Tilt, 0, 0, psi, 4.0), p, s).eta.back(), R * std::tan(psi),
+                1e-6 * R * std::tan(psi));
+    // The floor adds in quadrature; at rest the height is the floor itself.
+    s.height_floor = 2e-3;
+    EXPECT_NEAR(estimate_motion(acc, p, s).eta.back(), std::hypot(flat, 2e-3), 1e-6 * flat);
+    for (double e : estimate_motion(steady(RotationKind::Scara, 0, 0, 0, 1.0), p, s).eta) EXPECT_DOUBLE_EQ(e, 2e-3);
+    // Only where the correction's map holds.
+    s.config = {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN_XY, 0.0, 1};
+    EXPECT_THROW(estimate_motion(acc, p, s), EstimateError);
+}
+
+TEST(Calibration, ModalSharesOfTheStaticHeightSumToOne)
+{
+    // Roots of J1'(x) = (J0(x) - J2(x)) / 2 by bisection on a fine grid.
+    auto d1 = [](double x) { return 0.5 * (std::cyl_bessel_j(0.0, x) - std::cyl_bessel_j(2.0, x)); };
+    const int N = 300;
+    std::vector<double> xi;
+    for (double x = 0.5; static_cast<int>(xi.size()) < N; x += 0.05) {
+        double lo = x, hi = x + 0.05;
+        if (d1(lo) * d1(hi) > 0) continue;
+        for (int k = 0; k < 60; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            (d1(lo) * d1(mid) <= 0 ? hi : lo) = mid;
+        }
+        xi.push_back(0.5 * (lo + hi));
+    }
+    const slosh_params p = container_params(3);
+    for (int n = 0; n < 3; ++n) EXPECT_NEAR(xi[n], p.mode[n].xi, 1e-9);
+    double sum = 0;
+    for (double x : xi) sum += 2.0 / (x * x - 1.0);
+    // tail: xi_n ~ (n + 1/4) pi, so sum_{n > N} 2 / xi_n^2 ~ 2 / (pi^2 N)
+    EXPECT_NEAR(sum + 2.0 / (M_PI * M_PI * N), 1.0, 2e-5);
+}
+
+TEST(Calibration, DragDampingFollowsTheAveragedEnvelope)
+{
+    const slosh_params p = container_params(1);
+    const double R = p.container.radius, w = p.mode[0].omega, z0 = p.mode[0].zeta;
+    // A short push along x (0.1 s at 3 m/s^2), then free decay for 3 s.
+    Motion m = steady(RotationKind::Scara, 0, 0, 0, 3.1);
+    for (auto &s : m.samples)
+        if (s.t < 0.1) s.acc = {3.0, 0.0, 0.0};
+    for (double D : {0.2, 0.8}) {
+        EstimateSettings s;
+        s.rest = 0.0;
+        s.drag_damping = D;
+        const HeightTrace tr = estimate_motion(m, p, s);
+        std::vector<std::pair<double, double>> peaks;  // (t, H) after the push
+        for (size_t i = 1; i + 1 < tr.t.size(); ++i)
+            if (tr.t[i] > 0.2 && tr.eta[i] > tr.eta[i - 1] && tr.eta[i] >= tr.eta[i + 1]) peaks.push_back({tr.t[i], tr.eta[i]});
+        ASSERT_GE(peaks.size(), 10u);
+        const double a = z0 * w, b = 8.0 / (3.0 * M_PI) * D * w / R;
+        const double t0 = peaks[0].first, H0 = peaks[0].second;
+        for (const auto &pk : peaks) {
+            const double e = std::exp(-a * (pk.first - t0));
+            const double H = a * H0 * e / (a + b * H0 * (1.0 - e));
+            // the averaging over a cycle misses by at most 0.5 % of H0 here (measured); bound 1.5 %
+            EXPECT_NEAR(pk.second, H, 0.015 * H0) << "D " << D << " t " << pk.first;
+        }
+        EXPECT_LT(peaks.back().second, 0.5 * H0);  // the drag did act
+    }
 }
