@@ -29,7 +29,7 @@ namespace {
 //   drag_damping D   zeta_n + D |d eta_n/dt| / (omega_n R): a damping force that
 //                    grows with the square of the wave's velocity (breaking and
 //                    separation at large amplitudes): the equivalent ratio of a
-//                    cycle of height amplitude A is 8/(3 pi) D A / R, 0.26 at
+//                    cycle of height amplitude A is 8/(3 pi) D A / R, 0.28 at
 //                    A = 20 mm with D = 0.8, the order of the fastest decays the
 //                    records show after the largest waves
 //   height_gain G    the wall height over the modal map: run-up of the wave at
