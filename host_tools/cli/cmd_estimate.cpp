@@ -206,9 +206,9 @@ int cmd_estimate(const std::vector<std::string> &argv)
     if (s.liquid.rotation != SLOSH_LIQUID_CONTAINER)
         std::printf("liquid rotation: %s\n", liquid_rotation_name(s.liquid.rotation));
     if (given(opt_preset))
-        std::printf("preset calibrated: damping x %g, height gain %g, spin damping %g, drag damping %g, height floor "
-                    "%g mm%s%s\n",
-                    s.damping_scale, s.height_gain, s.spin_damping, s.drag_damping, s.height_floor * 1e3,
+        std::printf("preset calibrated: damping x %g, height gain %g, spin damping %g, drag damping %g, residual "
+                    "height %g mm%s%s\n",
+                    s.damping_scale, s.height_gain, s.spin_damping, s.drag_damping, s.residual_height * 1e3,
                     s.axis_heights ? ", heights at the x/y wall points" : "",
                     s.static_correction ? ", static correction" : "");
     std::printf("max eta during motion: %s mm at t = %.3f s\n", mm(sum.max_motion).c_str(), t_peak);

@@ -22,7 +22,7 @@ const char *const kValidateHelp =
     "usage: slosh validate --data DIR [--model M --height-formula F --modes N --alpha A --w W]\n"
     "                      [--liquid-rotation container|viscous|none [--spin-up-time T]]\n"
     "                      [--damping-scale K --height-gain G --vortex-gain C --axis-heights]\n"
-    "                      [--spin-damping B --drag-damping D --static-correction --height-floor MM]\n"
+    "                      [--spin-damping B --drag-damping D --static-correction --residual-height MM]\n"
     "                      [--standard | --preset calibrated] [--json FILE] [--plot-dir DIR]\n"
     "                      [--worst-plot-dir DIR] [--trace-dir DIR] [--markdown]\n"
     "\n"
@@ -41,7 +41,7 @@ const char *const kValidateHelp =
     "                       the cameras see the wall) instead of the largest around it (surface models)\n"
     "  --static-correction  adds the quasi-static height of the modes above N (pmsd height map)\n"
     "  --drag-damping D     every zeta_n plus D |d eta_n/dt| / (omega_n R) (quadratic drag of the waves)\n"
-    "  --height-floor MM    the height -> sqrt(eta^2 + MM^2): the records' residual level at rest [mm]\n"
+    "  --residual-height MM adds MM [mm] to the height: the records' residual surface motion\n"
     "  --json FILE    write every index and the summary as JSON\n"
     "  --plot-dir D   one PNG per run: model against measured eta(t), <run>_<config>.png\n"
     "                 (created if missing; other files in D are left alone)\n"
@@ -137,8 +137,8 @@ int cmd_validate(const std::vector<std::string> &argv)
     bool axis_heights = false, static_correction = false;
     cl.flag("axis-heights", axis_heights);
     cl.flag("static-correction", static_correction);
-    double height_floor_mm = 0.0;
-    const CLI::Option *opt_hf = cl.number("height-floor", height_floor_mm, "MM", false);
+    double residual_mm = 0.0;
+    const CLI::Option *opt_hf = cl.number("residual-height", residual_mm, "MM", false);
     double drag_damping = 0.0;
     const CLI::Option *opt_dd = cl.number("drag-damping", drag_damping, "D", false);
     double spin_damping = 0.0;
@@ -160,7 +160,7 @@ int cmd_validate(const std::vector<std::string> &argv)
         if (o.empty()) o = liquid.first_given();
         const std::pair<const CLI::Option *, const char *> cal[] = {
             {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"},
-            {opt_sd, "--spin-damping"}, {opt_hf, "--height-floor"}, {opt_dd, "--drag-damping"}};
+            {opt_sd, "--spin-damping"}, {opt_hf, "--residual-height"}, {opt_dd, "--drag-damping"}};
         for (const auto &x : cal)
             if (o.empty() && given(x.first)) o = x.second;
         if (o.empty() && given(opt_preset)) o = "--preset";
@@ -173,7 +173,7 @@ int cmd_validate(const std::vector<std::string> &argv)
         if (o.empty()) o = liquid.first_given();
         const std::pair<const CLI::Option *, const char *> cal[] = {
             {opt_ds, "--damping-scale"}, {opt_hg, "--height-gain"}, {opt_vg, "--vortex-gain"},
-            {opt_sd, "--spin-damping"}, {opt_hf, "--height-floor"}, {opt_dd, "--drag-damping"}};
+            {opt_sd, "--spin-damping"}, {opt_hf, "--residual-height"}, {opt_dd, "--drag-damping"}};
         for (const auto &x : cal)
             if (o.empty() && given(x.first)) o = x.second;
         if (!o.empty()) throw UsageError("--preset fixes the model; drop " + o);
@@ -189,8 +189,8 @@ int cmd_validate(const std::vector<std::string> &argv)
         c.settings.vortex_gain = vortex_gain;
         c.settings.axis_heights = axis_heights;
         c.settings.static_correction = static_correction;
-        if (!(height_floor_mm >= 0) || !std::isfinite(height_floor_mm)) throw UsageError("--height-floor: must be >= 0");
-        c.settings.height_floor = 1e-3 * height_floor_mm;
+        if (!(residual_mm >= 0) || !std::isfinite(residual_mm)) throw UsageError("--residual-height: must be >= 0");
+        c.settings.residual_height = 1e-3 * residual_mm;
         if (!(drag_damping >= 0) || !std::isfinite(drag_damping)) throw UsageError("--drag-damping: must be >= 0");
         c.settings.drag_damping = drag_damping;
         if (spin_damping < 0) throw UsageError("--spin-damping: must be >= 0");

@@ -33,24 +33,25 @@ namespace {
 //                    A = 20 mm with D = 0.8, the order of the fastest decays the
 //                    records show after the largest waves
 //   height_gain G    the wall height over the modal map: run-up of the wave at
-//                    the wall that the linear map leaves out
-//   height_floor c   eta -> sqrt(eta^2 + c^2): the surface motion the records
-//                    carry at rest, 1-3 mm where the models predict none (robot
-//                    vibration, meniscus, the cameras' noise; before the motion
-//                    the records read 0.2-1.6 mm): what lambda compares
+//                    the wall that the linear map leaves out (fitted to 1: none)
+//   residual c       eta -> G eta + c: the surface motion the records carry at
+//                    rest and on top of every response, 1-3 mm where the models
+//                    predict none (robot vibration, meniscus, the cameras'
+//                    noise; before the motion the records read 0.2-1.6 mm); at
+//                    a peak it adds at its worst phase
 // Fit on all 24 runs (objective: mean |eps| + 0.5 mean |lambda| + 5 per point
-// of conservative fraction below 90 %, grid in the script): mean |eps| 5.51 %,
-// mean |lambda| 6.10 %, eps >= -2 % on 22 of 24 runs; held out (leave one
-// family out, pooled): 5.72 %, 6.75 %, 21 of 24 (the three SCARA RD runs
-// fitted without their family fall below -2 %: -2.5 to -6.6 %).
+// of conservative fraction below 90 %, grid in the script): mean |eps| 5.34 %,
+// mean |lambda| 6.09 %, eps >= -2 % on 22 of 24 runs; held out (leave one
+// family out, pooled): 5.39 %, 6.21 %, 22 of 24. Both meet the goal (6 %,
+// 10 %, 90 %); SCARA RD 6.5 s stays 5 % low.
 const CalibratedConstants kCalibrated = {
     "pmd3-axes-viscous-static",
     {
         1.0,     // K: eq. 17 as published
-        1.05,    // G: wall run-up 5 % above the modal map
+        1.0,     // G: no run-up beyond the modal map
         3.0,     // B: spin damping (the SCARA runs, whose container turns by 270 to 900 deg)
         0.8,     // D: quadratic drag of the waves
-        2.0e-3,  // c: residual height floor [m]
+        1.5e-3,  // c: residual height [m]
     },
 };
 
@@ -79,7 +80,7 @@ ValidationConfig calibrated_config(const std::string &structure, const Calibrate
     s.height_gain = v.height_gain;
     s.spin_damping = v.spin_damping;
     s.drag_damping = v.drag_damping;
-    s.height_floor = v.height_floor;
+    s.residual_height = v.residual_height;
     c.label = "calibrated";
     return c;
 }

@@ -22,7 +22,7 @@ struct CalibratedValues {
     double height_gain = 1.0;    // G: the height times G
     double spin_damping = 0.0;   // B: zeta_n + B |w_z| / omega_n
     double drag_damping = 0.0;   // D: zeta_n + D |d eta_n/dt| / (omega_n R)
-    double height_floor = 0.0;   // c [m]: eta -> sqrt(eta^2 + c^2)
+    double residual_height = 0.0;  // c [m]: eta -> G eta + c
 };
 
 struct CalibratedConstants {

@@ -160,15 +160,15 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
                           const slosh_params &params_in, const EstimateSettings &s)
 {
     const bool neutral = s.damping_scale == 1.0 && s.height_gain == 1.0 && s.vortex_gain == 0.0 &&
-                         s.spin_damping == 0.0 && s.height_floor == 0.0 && s.drag_damping == 0.0;
+                         s.spin_damping == 0.0 && s.residual_height == 0.0 && s.drag_damping == 0.0;
     if (neutral) return run_plain(exc, t0, motion_end, t_end, params_in, s);
     if (!(s.damping_scale > 0) || !std::isfinite(s.damping_scale) || !(s.height_gain > 0) ||
         !std::isfinite(s.height_gain) || !(s.vortex_gain >= 0) || !std::isfinite(s.vortex_gain) ||
-        !(s.spin_damping >= 0) || !std::isfinite(s.spin_damping) || !(s.height_floor >= 0) ||
-        !std::isfinite(s.height_floor) || !(s.drag_damping >= 0) || !std::isfinite(s.drag_damping))
+        !(s.spin_damping >= 0) || !std::isfinite(s.spin_damping) || !(s.residual_height >= 0) ||
+        !std::isfinite(s.residual_height) || !(s.drag_damping >= 0) || !std::isfinite(s.drag_damping))
         throw EstimateError(
             "calibration: damping scale and height gain must be positive, the vortex gain, spin and drag damping and "
-            "height floor finite and >= 0");
+            "residual height finite and >= 0");
     slosh_params params = params_in;
     for (int n = 0; n < params.n_modes; ++n) params.mode[n].zeta *= s.damping_scale;
     HeightTrace tr = run_plain(exc, t0, motion_end, t_end, params, s);
@@ -176,7 +176,7 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
     for (size_t k = 0; k < tr.t.size(); ++k) {
         const double wz = exc(tr.t[k]).w[2];
         tr.eta[k] = s.height_gain * tr.eta[k] + s.vortex_gain * R * R * wz * wz / (4.0 * g);
-        if (s.height_floor > 0) tr.eta[k] = std::hypot(tr.eta[k], s.height_floor);
+        tr.eta[k] += s.residual_height;
         for (auto &m : tr.mode) m[k] *= s.height_gain;
     }
     return tr;

@@ -52,10 +52,11 @@ struct EstimateSettings {
     // (1 - sum_{n<=N}) is added with the direction of f_perp in the liquid's
     // frame. Surface models with the pmsd height map, double RK4.
     bool static_correction = false;
-    // Residual height floor [m]: eta -> sqrt(eta^2 + floor^2), the surface
-    // motion at rest that the records carry and no model of the commanded
-    // motion produces (robot vibration, meniscus, camera noise).
-    double height_floor = 0.0;
+    // Residual height [m] added to the estimate (after height_gain): the
+    // surface motion that the records carry at rest and on top of every
+    // response, and that no model of the commanded motion produces (robot
+    // vibration, meniscus, camera noise); at a peak it adds at its worst phase.
+    double residual_height = 0.0;
     double rate_hz = 1000.0;
     double rest = -1.0;  // seconds after the motion; < 0: half the motion duration
     // Run the fixed-point twin (slosh_estimator_q31.h) instead of the double

@@ -7,14 +7,15 @@
 //    scripts/fit_calibration.py): the code's constants are its all-data fit,
 //    the all-data figures and the pooled held-out figures of the
 //    leave-one-family-out cross-validation recompute to within 0.05 points,
-//    and the conservative fraction is what the file states.
+//    and the conservative fraction is what the file states; both meet the
+//    goal (mean |eps| <= 6 %, mean |lambda| <= 10 %, eps >= -2 % on >= 90 %).
 // 3. The rest-decay measurement recovers the damping ratio of a synthetic
 //    damped oscillation sampled like the camera (60 frames/s).
 // 4. The calibrated estimator's terms against independent references: the
 //    static correction makes a steady lateral specific force give the flat
 //    tilted surface R |f_perp| / f_z (R tan psi for a tilt), the modal shares
 //    2 / (xi_n^2 - 1) over the roots of J1' (found here by bisection) sum to 1,
-//    the floor is the quadrature sum, and the quadratic drag's free decay
+//    the residual height adds, and the quadratic drag's free decay
 //    follows the averaged envelope equation dH/dt = -zeta w H - 8/(3 pi) D w H^2 / R.
 #include <gtest/gtest.h>
 
@@ -72,7 +73,7 @@ CalibratedValues values_of(const Json &c)
     v.height_gain = json_number_at(c, "height_gain");
     v.spin_damping = json_number_at(c, "spin_damping");
     v.drag_damping = json_number_at(c, "drag_damping");
-    v.height_floor = json_number_at(c, "height_floor");
+    v.residual_height = json_number_at(c, "residual_height");
     return v;
 }
 
@@ -135,7 +136,7 @@ TEST(Calibration, ConstantsAndCrossValidationAsStated)
     EXPECT_DOUBLE_EQ(v.height_gain, k.values.height_gain);
     EXPECT_DOUBLE_EQ(v.spin_damping, k.values.spin_damping);
     EXPECT_DOUBLE_EQ(v.drag_damping, k.values.drag_damping);
-    EXPECT_DOUBLE_EQ(v.height_floor, k.values.height_floor);
+    EXPECT_DOUBLE_EQ(v.residual_height, k.values.residual_height);
     // At most four fitted constants: eq. 17's damping stays unscaled.
     EXPECT_EQ(k.values.damping_scale, 1.0);
 
@@ -172,6 +173,13 @@ TEST(Calibration, ConstantsAndCrossValidationAsStated)
     EXPECT_NEAR(fh.mean_abs_eps, json_number_at(sh, "mean_abs_eps"), 0.05);
     EXPECT_NEAR(fh.mean_abs_lambda, json_number_at(sh, "mean_abs_lambda"), 0.05);
     EXPECT_NEAR(fh.conservative, json_number_at(sh, "conservative_fraction"), 1e-9);
+    // The goal, on all runs and held out: mean |eps| <= 6 %, mean |lambda| <= 10 %,
+    // eps >= -2 % on at least 90 % of the runs.
+    for (const Figures &f : {fa, fh}) {
+        EXPECT_LE(f.mean_abs_eps, 6.0);
+        EXPECT_LE(f.mean_abs_lambda, 10.0);
+        EXPECT_GE(f.conservative, 0.9);
+    }
 }
 
 TEST(Calibration, RestDecayOfASyntheticOscillation)
@@ -219,9 +227,9 @@ TEST(Calibration, StaticCorrectionGivesTheFlatTiltedSurface)
     const double psi = 0.3;
     EXPECT_NEAR(estimate_motion(steady(RotationKind::Tilt, 0, 0, psi, 4.0), p, s).eta.back(), R * std::tan(psi),
                 1e-6 * R * std::tan(psi));
-    // The floor adds in quadrature; at rest the height is the floor itself.
-    s.height_floor = 2e-3;
-    EXPECT_NEAR(estimate_motion(acc, p, s).eta.back(), std::hypot(flat, 2e-3), 1e-6 * flat);
+    // The residual height adds; at rest the height is the residual itself.
+    s.residual_height = 2e-3;
+    EXPECT_NEAR(estimate_motion(acc, p, s).eta.back(), flat + 2e-3, 1e-6 * flat);
     for (double e : estimate_motion(steady(RotationKind::Scara, 0, 0, 0, 1.0), p, s).eta) EXPECT_DOUBLE_EQ(e, 2e-3);
     // Only where the correction's map holds.
     s.config = {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN_XY, 0.0, 1};
