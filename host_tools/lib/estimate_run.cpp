@@ -184,6 +184,10 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
 
 namespace {
 
+// The modes' coordinates point where the surface rises, which is against the
+// lateral specific force (f = a + g e_z in the container frame: accelerating
+// along +x raises the -x wall). test_calibration checks the sign against a
+// steady force in the axis-height case.
 const double kStaticSign = -1.0;
 
 // The share of the linear wall height of a steady specific force that the
