@@ -20,7 +20,8 @@
  * rest, re-initialises the controller in the law's configuration (the
  * position jumps to the law's start), and the law starts right before the
  * tick the frame names, at the cost of a tick; one the board cannot follow
- * counts as a rejected setpoint. LAW_LOAD frames (at rest) carry a law image
+ * counts as a rejected setpoint. LAW_LOAD frames (at rest, before the first
+ * command arms the session; the built-in law is in use from the first) carry a law image
  * (a planned law and its configuration, slosh_law_image.h) into a staging
  * buffer; LAW_LOAD_END has it decoded and its table checked a few segments
  * per tick, then the controller re-initialised in the loaded configuration,
@@ -123,15 +124,23 @@ static void send_law_loaded(slosh_status result, uint32_t n_seg)
     send_frame(&f);
 }
 
-/* LAW_LOAD: the next part of the image (offset 0 starts a new one); only at rest. */
-static void law_load(const slosh_link_frame *f, uint32_t last_flags)
+/* LAW_LOAD: the next part of the image (offset 0 starts a new one); only at
+ * rest and before the host's commands arm the session (loading re-initialises
+ * the controller where the law starts). A new image makes the built-in law
+ * the one in use until it is loaded (the buffer holds the loaded law's knots). */
+static void law_load(const slosh_link_frame *f, uint32_t last_flags, int armed)
 {
     uint32_t offset = 0, n = 0;
     const uint8_t *bytes = 0;
     if (slosh_hil_get_law_load(f, &offset, &bytes, &n) != SLOSH_OK) return;
     if (offset == 0u) {
         law_image_len = 0;
-        law_image_broken = (last_flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0u || law_at != 0u || law_loading;
+        law_image_broken =
+            (last_flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0u || law_at != 0u || law_loading || armed;
+        if (!law_image_broken) {
+            scenario_law_forget();
+            law_config = 0; /* the next LAW_START re-initialises in the configuration then in use */
+        }
     }
     if (law_image_broken) return;
     if (offset != law_image_len || n > SCENARIO_LAW_IMAGE_BYTES - law_image_len) {
@@ -231,7 +240,7 @@ int main(void)
                 } else if (f.type == SLOSH_LINK_LAW_START) {
                     law_start(&f, last_flags);
                 } else if (f.type == SLOSH_LINK_LAW_LOAD) {
-                    law_load(&f, last_flags);
+                    law_load(&f, last_flags, armed);
                 } else if (f.type == SLOSH_LINK_LAW_LOAD_END) {
                     law_load_end(&f);
                 } else if (f.type == SLOSH_LINK_SETPOINT || !have_cmd || cmd.type != SLOSH_LINK_SETPOINT) {

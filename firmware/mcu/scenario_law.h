@@ -28,8 +28,14 @@ slosh_status scenario_law_init(slosh_tick_ctrl *c);
  * its fixed twin): SLOSH_E_STATE when scenario_law_check has not succeeded. */
 slosh_status scenario_law_play(slosh_tick_ctrl *c);
 
-/* The buffer a law image is received into (SCENARIO_LAW_IMAGE_BYTES). */
+/* The buffer a law image is received into (SCENARIO_LAW_IMAGE_BYTES). It
+ * also holds the loaded law's knots: call scenario_law_forget before writing
+ * into it. */
 uint8_t *scenario_law_image(void);
+
+/* The built-in law and configuration are the ones in use again (a loaded law
+ * is forgotten and any check of one stops). */
+void scenario_law_forget(void);
 
 /* The image of `len` bytes received into scenario_law_image() (slosh_law_image.h
  * or its fixed twin): the law in use becomes the built-in one, the image is

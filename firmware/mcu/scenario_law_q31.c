@@ -41,14 +41,19 @@ slosh_status scenario_law_play(slosh_tick_ctrl *c)
 
 uint8_t *scenario_law_image(void) { return image.bytes; }
 
+void scenario_law_forget(void)
+{
+    loading = 0;
+    if (law != &loaded_law) return;
+    law = &slosh_builtin_law_q31;
+    config = &slosh_builtin_law_q31_config;
+    (void)scenario_law_check();
+}
+
 slosh_status scenario_law_load(uint32_t len)
 {
+    scenario_law_forget();
     if (len > SCENARIO_LAW_IMAGE_BYTES) return SLOSH_E_RANGE;
-    if (law == &loaded_law) { /* a load replaces the loaded law: the built-in law meanwhile */
-        law = &slosh_builtin_law_q31;
-        config = &slosh_builtin_law_q31_config;
-        (void)scenario_law_check();
-    }
     slosh_status st =
         slosh_law_q31_get_image(image.bytes, len, &loaded_config, &loaded_law, image.knots,
                                          (int32_t)(sizeof image.knots / sizeof image.knots[0]));

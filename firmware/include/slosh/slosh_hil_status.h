@@ -90,7 +90,7 @@ void slosh_hil_put_law_start(uint32_t start_tick, slosh_link_frame *f);
 slosh_status slosh_hil_get_law_start(const slosh_link_frame *f, uint32_t *start_tick);
 
 /* Loading a law (slosh_law_image.h / slosh_law_image_q31.h) into the HIL
- * image, at rest: LAW_LOAD frames (type 8) carry the image in order, each
+ * image, at rest and before the host's first command: LAW_LOAD frames (type 8) carry the image in order, each
  * the byte offset (u32) and up to SLOSH_HIL_LAW_LOAD_CHUNK bytes, offset 0
  * starting a new image; LAW_LOAD_END (type 9, u32: the image's length) ends
  * it. The board checks the image and the law's table (a few segments per
