@@ -305,6 +305,8 @@ private:
     bool fixed_ = false, law_ = false;
     std::vector<uint8_t> law_image_;  // --law-source load: the image sent before the run
     Json law_load_ = Json::object();  // what loading it took
+    long load_own_overruns_ = 0;      // the board's own overruns until the load ended (configuration, before the run)
+    uint32_t load_boots_ = 0;         // the boot they were counted in
     double centre_d_ = 0;
     // The law: the plan's rows (x, y, z, theta), the board tick it starts before (-1: not yet asked).
     std::vector<std::array<double, 4>> plan_;
@@ -471,11 +473,24 @@ private:
             return f.type == SLOSH_LINK_LAW_LOADED && slosh_hil_get_law_loaded(&f, &result, &n_seg) == SLOSH_OK;
         });
         if (!loaded) throw std::runtime_error("the board did not report the loaded law within 5 s");
+        // The board's counters at the end of the load: loading is a configuration step before the run
+        // (the board at rest, no plant yet), and its own overruns are reported apart from the run's.
+        slosh_link_frame req;
+        const uint32_t token = ++token_;
+        slosh_hil_put_request(token, &req);
+        send(req);
+        slosh_hil_status after{};
+        const bool counted = await_frame(2.0, [&](const slosh_link_frame &f) {
+            return f.type == SLOSH_LINK_STATUS && slosh_hil_get_status(&f, &after) == SLOSH_OK && after.token == token;
+        });
+        if (!counted) throw std::runtime_error("the board stopped answering after the law was loaded");
+        load_own_overruns_ = static_cast<long>(after.deadline_overruns) - static_cast<long>(after.late_start_overruns);
+        load_boots_ = after.boots;
         if (result != SLOSH_OK)
             throw InputError("the board refused the law (" + std::string(slosh_status_str(result)) + "): " +
                              std::to_string(size) + " bytes; the HIL image holds a law image of at most 24 576 bytes, "
                              "about 370 knots, with a configuration it accepts");
-        law_load_ = Json{{"bytes", size}, {"frames", frames}, {"segments", n_seg},
+        law_load_ = Json{{"bytes", size}, {"frames", frames}, {"segments", n_seg}, {"own_overruns", load_own_overruns_},
                          {"seconds", json_number(slosh_node_now() - t0, "seconds", 4)}};
         std::fprintf(stderr, "slosh-hil-bridge: law loaded: %u bytes in %d frames, %u segments checked, %.3f s\n", size,
                      frames, n_seg, slosh_node_now() - t0);
@@ -1059,8 +1074,12 @@ private:
         // (scenario_law.h), so the law's start is held to the same deadline as
         // every other tick; the status window around it is also reported
         // under "law".
+        // A law loaded before the run (--law-source load) was checked at rest before the simulation
+        // began: the own overruns until its LAW_LOADED are the configuration's, reported under
+        // "law"/"load", not the run's (only while the board has not rebooted since).
+        const bool same_boot = !totals_.last_by_boot.empty() && totals_.last_by_boot.rbegin()->first == load_boots_;
         want("deadline overruns of ticks that started on time", 0,
-             static_cast<long>(t.deadline_overruns) - t.late_start_overruns);
+             static_cast<long>(t.deadline_overruns) - t.late_start_overruns - (same_boot ? load_own_overruns_ : 0));
         long watchdog_boots = 0;
         for (const auto &[bn, s] : totals_.last_by_boot)
             if (s.boot_cause == SLOSH_BOOT_WATCHDOG) ++watchdog_boots;
