@@ -36,6 +36,7 @@
 static uint8_t rx_storage[1024], tx_storage[4096];
 slosh_byte_ring hil_rx, hil_tx;
 static volatile int tx_busy;
+static volatile uint32_t rx_budget = HIL_RX_BYTES_PER_PERIOD; /* bytes the UART may still take this period */
 
 const slosh_boot_record *hil_boot(void) { return BOOT_RECORD; }
 
@@ -54,10 +55,39 @@ static void tx_next(void)
     }
 }
 
+/* Takes received bytes while the period's budget lasts; with interrupts masked or from the RX handler. */
+static void rx_take(void)
+{
+    while ((UART_STATE & UART_RX_FULL) && rx_budget > 0u) {
+        (void)slosh_byte_ring_put(&hil_rx, (uint8_t)UART_DATA);
+        rx_budget--;
+    }
+    /* Budget spent: the byte stays in the data register and the link holds
+     * the rest until the next period (hil_uart_rx_period). */
+    if (rx_budget == 0u) UART_CTRL &= ~8u;
+}
+
 void UART0_RX_Handler(void)
 {
     UART_INTCLEAR = 2u;
-    while (UART_STATE & UART_RX_FULL) (void)slosh_byte_ring_put(&hil_rx, (uint8_t)UART_DATA);
+    rx_take();
+}
+
+uint32_t hil_uart_rx_taken(void) { return HIL_RX_BYTES_PER_PERIOD - rx_budget; }
+
+uint32_t hil_uart_rx_period(int *paced)
+{
+    irq_disable();
+    const uint32_t taken = HIL_RX_BYTES_PER_PERIOD - rx_budget;
+    *paced = rx_budget == 0u;
+    rx_budget = HIL_RX_BYTES_PER_PERIOD;
+    UART_CTRL |= 8u;
+    /* A byte that waited while the interrupt was off raises none by itself
+     * (the UART flags arrivals only): take it here; reading it lets the
+     * next one in, whose arrival interrupts as usual. */
+    rx_take();
+    irq_enable();
+    return taken;
 }
 
 void UART0_TX_Handler(void)

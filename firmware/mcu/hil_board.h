@@ -20,6 +20,13 @@
 #define HIL_WATCHDOG_US 500000u /* a loop that completes no tick for 500 ms is restarted (QEMU on a loaded
                                    host can pause its virtual CPU for ~100 ms while its clock runs on) */
 
+/* Bytes the UART takes per period at most: twice what 921 600 baud brings in a
+ * millisecond (92), so a real board's line never meets the bound. QEMU's UART
+ * has no line rate: it hands over whatever its host sent as fast as the core
+ * reads, so a burst from a host that was descheduled would otherwise be taken
+ * (an interrupt per byte) and parsed within one period. */
+#define HIL_RX_BYTES_PER_PERIOD 192u
+
 extern slosh_byte_ring hil_rx, hil_tx;
 
 /* This boot's record (boots, cause): valid after hil_board_init. */
@@ -28,6 +35,13 @@ const slosh_boot_record *hil_boot(void);
 /* UART0 (CTRL = 3: TX and RX enabled, plus their interrupts), the rings,
  * the watchdog and the NVIC lines; returns this boot's cause. */
 slosh_boot_cause hil_board_init(void);
+
+/* Starts a period's receive budget (once per tick, before the ring is read):
+ * returns the bytes taken in the period before, *paced = 1 if its budget ran
+ * out (the link held bytes back). */
+uint32_t hil_uart_rx_period(int *paced);
+/* The bytes the UART took since the current budget began. */
+uint32_t hil_uart_rx_taken(void);
 
 /* Starts sending what the TX ring holds if the UART is idle. */
 void hil_uart_kick_tx(void);

@@ -101,6 +101,18 @@ if(slosh_have_qemu AND SLOSH_HOST_TOOL)
             --fault corrupt,drop,duplicate,reorder,delay,freeze,cut,host-restart,board-reset
             --out-dir ${CMAKE_BINARY_DIR}/hil_runs/float_60000)
   set_tests_properties(hil_float_60000_ticks_every_fault PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  # The image over its UART alone (tests/sim/test_hil_board.cpp, a host-build program).
+  get_filename_component(host_bin "${SLOSH_HOST_TOOL}" DIRECTORY)
+  foreach(build float fixed)
+    set(elf $<TARGET_FILE:slosh_hil>)
+    if(build STREQUAL "fixed")
+      set(elf $<TARGET_FILE:slosh_hil_q31>)
+    endif()
+    add_test(NAME hil_${build}_board_link
+      COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns_run.sh ${CMAKE_COMMAND} -E env SLOSH_HIL_ELF=${elf}
+              ${host_bin}/test_hil_board)
+    set_tests_properties(hil_${build}_board_link PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  endforeach()
   foreach(bad "--port;/nonexistent/tty" "--port;/dev/null" "--qemu;--baud;12345" "--qemu;--fault;melt" "--qemu;--fault;cut,"
               "--qemu;--port;/dev/null"
               "--qemu;--scenario;law;--fault;cut" "--qemu;--plan-tolerance;1e-6")

@@ -31,8 +31,12 @@
  * that passed without a tick of its own (after an overrun, or while the core
  * slept and the clock jumped) as a missed period; an overrun of a tick that
  * began late (its interrupt came more than an eighth of a period after the
- * period began, as an emulator's does when its host deschedules it) is also
- * counted as a late start. The longest tick is kept in core cycles.
+ * period began, as an emulator's does when its host deschedules it), and
+ * every overrun that follows it without a tick in time between, is also
+ * counted as a late start; the others, the board's own, are recorded with
+ * their tick (TIMING frame, after every STATUS). The UART takes at most
+ * HIL_RX_BYTES_PER_PERIOD bytes per period (hil_board.h): the link holds the
+ * rest back, as a real line's rate does. The longest tick is kept in core cycles.
  * The image never exits. Built float (slosh_hil.elf) and fixed point
  * (slosh_hil_q31.elf).
  */
@@ -57,6 +61,7 @@ static slosh_tick_ctrl ctrl;
 static slosh_tick_session session;
 static slosh_link_parser parser;
 static slosh_hil_status st;
+static slosh_hil_timing timing; /* where the own overruns were, the receive pacing (TIMING frame) */
 static uint32_t law_refused; /* LAW_START frames not followed (reported as rejected setpoints) */
 static int law_config;       /* 1 once the controller runs in the law's configuration */
 static uint32_t law_at;      /* the tick the law starts before (0: none pending) */
@@ -64,6 +69,7 @@ static uint32_t law_at;      /* the tick the law starts before (0: none pending)
 /* A law image received over the link (LAW_LOAD frames) into scenario_law_image(). */
 static uint32_t law_image_len;   /* bytes received in order */
 static int law_image_broken = 1; /* no image begun, or a frame out of order or beyond the buffer since offset 0 */
+static int law_image_refused;    /* the image began while the board could not take one (moving, a law pending, armed) */
 static int law_loading;        /* the loaded table's check runs */
 
 void SysTick_Handler(void) { pending_ticks++; }
@@ -135,8 +141,9 @@ static void law_load(const slosh_link_frame *f, uint32_t last_flags, int armed)
     if (slosh_hil_get_law_load(f, &offset, &bytes, &n) != SLOSH_OK) return;
     if (offset == 0u) {
         law_image_len = 0;
-        law_image_broken =
+        law_image_refused =
             (last_flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0u || law_at != 0u || law_loading || armed;
+        law_image_broken = law_image_refused;
         if (!law_image_broken) {
             scenario_law_forget();
             law_config = 0; /* the next LAW_START re-initialises in the configuration then in use */
@@ -158,7 +165,9 @@ static void law_load_end(const slosh_link_frame *f)
     uint32_t len = 0;
     if (slosh_hil_get_law_load_end(f, &len) != SLOSH_OK) return;
     if (law_image_broken || law_loading || len != law_image_len) {
-        send_law_loaded(law_loading ? SLOSH_E_STATE : SLOSH_E_RANGE, 0);
+        /* SLOSH_E_STATE: not now (a check runs, or the image began while
+         * the board could not take one); SLOSH_E_RANGE: a broken image. */
+        send_law_loaded(law_loading || law_image_refused ? SLOSH_E_STATE : SLOSH_E_RANGE, 0);
         return;
     }
     const slosh_status st = scenario_law_load(len);
@@ -166,6 +175,7 @@ static void law_load_end(const slosh_link_frame *f)
     else law_loading = 1;
     law_image_len = 0;
     law_image_broken = 1; /* the next image starts at offset 0 */
+    law_image_refused = 0;
 }
 
 /* A tick's part of the loaded table's check; at its end the controller runs
@@ -191,6 +201,9 @@ static void send_status(void)
     slosh_link_frame f;
     slosh_hil_put_status(&st, &f);
     send_frame(&f);
+    timing.token = st.token;
+    slosh_hil_put_timing(&timing, &f);
+    send_frame(&f);
 }
 
 int main(void)
@@ -209,7 +222,7 @@ int main(void)
     slosh_link_parser_init(&parser);
     hil_systick_start();
     const uint32_t period = hil_systick_reload() + 1u;
-    int armed = 0, previous_overran = 0;
+    int armed = 0, previous_overran = 0, cascade_late = 0;
     uint32_t timeouts_seen = 0, last_flags = 0;
     for (;;) {
         while (pending_ticks == 0u) __asm volatile("wfi");
@@ -222,6 +235,11 @@ int main(void)
         __asm volatile("cpsie i" ::: "memory");
         if (due > 1u) st.missed_periods += due - 1u; /* periods that passed without a tick of their own */
         hil_watchdog_kick();
+        /* The UART's bytes of the period before; a new budget for this one. */
+        int paced = 0;
+        const uint32_t rx_bytes = hil_uart_rx_period(&paced); /* the period before's */
+        if (rx_bytes > timing.rx_bytes_worst) timing.rx_bytes_worst = rx_bytes;
+        if (paced) timing.rx_paced_periods++;
 
         uint8_t b;
         slosh_link_frame f, cmd;
@@ -275,10 +293,15 @@ int main(void)
         const int overran = pending_ticks != 0u;
         if (overran) {
             st.deadline_overruns++;
-            /* Late by a period or more (due > 1) or by more than an eighth -
-             * unless the board's own previous tick made it late: a cascade
-             * stays the board's. */
-            if (!previous_overran && (due > 1u || late > period / 8u)) st.late_start_overruns++;
+            /* The first overrun of a run of consecutive ones is a late start
+             * when its tick began late by a period or more (due > 1) or by
+             * more than an eighth; every later overrun of the run began late
+             * because of the one before and takes its class: a cascade that
+             * a late interrupt began is the emulator host's, one that a tick
+             * of the board's began stays the board's. */
+            if (!previous_overran) cascade_late = due > 1u || late > period / 8u;
+            if (cascade_late) st.late_start_overruns++;
+            else slosh_hil_timing_record(&timing, st.tick - 1u, hil_uart_rx_taken(), late);
         }
         previous_overran = overran;
         if (used > st.worst_tick_cycles) st.worst_tick_cycles = used;

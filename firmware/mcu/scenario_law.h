@@ -18,7 +18,8 @@
  * in one buffer in which its knots are decoded in place (RAM budget). */
 #define SCENARIO_LAW_IMAGE_BYTES 24576u
 
-/* Checks the built-in table for its configuration and keeps its bounds. */
+/* Checks the built-in table for its configuration and keeps its bounds
+ * (apart from a loaded law's, so forgetting a loaded law needs no check). */
 slosh_status scenario_law_check(void);
 
 /* Initialises the controller with the law's configuration (at rest where the law starts). */

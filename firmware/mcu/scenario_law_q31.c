@@ -9,8 +9,11 @@
  * beside the tick overran the period under QEMU at 62.5 M instructions/s. */
 #define CHECK_SEGMENTS_PER_TICK 1
 
-static slosh_law_q31_bounds bounds;
-static int checked;
+/* The built-in law's bounds, checked once at boot and kept: forgetting a
+ * loaded law costs nothing. */
+static slosh_law_q31_bounds builtin_bounds, loaded_bounds;
+static int builtin_checked;
+static const slosh_law_q31_bounds *bounds = &builtin_bounds;
 static const slosh_law_q31 *law = &slosh_builtin_law_q31;
 static const slosh_ctrl_q31_config *config = &slosh_builtin_law_q31_config;
 
@@ -26,8 +29,9 @@ static int loading;
 
 slosh_status scenario_law_check(void)
 {
-    const slosh_status st = slosh_law_q31_check(law, config->lin_fmt.level_shift, config->rot_fmt.level_shift, &bounds);
-    checked = st == SLOSH_OK;
+    const slosh_status st = slosh_law_q31_check(&slosh_builtin_law_q31, slosh_builtin_law_q31_config.lin_fmt.level_shift,
+                                                 slosh_builtin_law_q31_config.rot_fmt.level_shift, &builtin_bounds);
+    builtin_checked = st == SLOSH_OK;
     return st;
 }
 
@@ -35,8 +39,8 @@ slosh_status scenario_law_init(slosh_tick_ctrl *c) { return slosh_ctrl_q31_init(
 
 slosh_status scenario_law_play(slosh_tick_ctrl *c)
 {
-    if (!checked) return SLOSH_E_STATE;
-    return slosh_ctrl_q31_play_checked_law(c, law, &bounds);
+    if (bounds == &builtin_bounds && !builtin_checked) return SLOSH_E_STATE;
+    return slosh_ctrl_q31_play_checked_law(c, law, bounds);
 }
 
 uint8_t *scenario_law_image(void) { return image.bytes; }
@@ -47,7 +51,7 @@ void scenario_law_forget(void)
     if (law != &loaded_law) return;
     law = &slosh_builtin_law_q31;
     config = &slosh_builtin_law_q31_config;
-    (void)scenario_law_check();
+    bounds = &builtin_bounds;
 }
 
 slosh_status scenario_law_load(uint32_t len)
@@ -75,7 +79,7 @@ int scenario_law_load_step(uint32_t *n_seg)
     if (r != SLOSH_OK) return r;
     law = &loaded_law;
     config = &loaded_config;
-    bounds = b;
-    checked = 1;
+    loaded_bounds = b;
+    bounds = &loaded_bounds;
     return SLOSH_OK;
 }

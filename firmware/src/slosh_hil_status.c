@@ -143,3 +143,54 @@ slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *s
     *n_seg = slosh_link_get_u32(f->payload + 4);
     return SLOSH_OK;
 }
+
+void slosh_hil_timing_record(slosh_hil_timing *t, uint32_t tick, uint32_t rx_bytes, uint32_t late)
+{
+    if (t == NULL) return;
+    /* The records are a ring kept in place: record n goes to slot n % SLOSH_HIL_TIMING_RECORDS. */
+    const uint32_t slot = t->own_overruns % SLOSH_HIL_TIMING_RECORDS;
+    t->own_tick[slot] = tick;
+    t->own_rx_bytes[slot] = rx_bytes;
+    t->own_late[slot] = late;
+    t->own_overruns++;
+}
+
+void slosh_hil_put_timing(const slosh_hil_timing *t, slosh_link_frame *f)
+{
+    if (t == NULL || f == NULL) return;
+    f->type = SLOSH_LINK_TIMING;
+    f->len = (uint8_t)SLOSH_HIL_TIMING_SIZE;
+    uint8_t *p = f->payload;
+    slosh_link_put_u32(p, t->token);
+    slosh_link_put_u32(p + 4, t->rx_bytes_worst);
+    slosh_link_put_u32(p + 8, t->rx_paced_periods);
+    slosh_link_put_u32(p + 12, t->own_overruns);
+    p += 16;
+    /* Oldest first: with n records, the oldest sits at slot n % SLOSH_HIL_TIMING_RECORDS once the ring is full. */
+    const uint32_t n = t->own_overruns;
+    const uint32_t first = n > SLOSH_HIL_TIMING_RECORDS ? n % SLOSH_HIL_TIMING_RECORDS : 0u;
+    for (uint32_t i = 0; i < SLOSH_HIL_TIMING_RECORDS; ++i) {
+        const uint32_t k = (first + i) % SLOSH_HIL_TIMING_RECORDS;
+        slosh_link_put_u32(p + 4u * i, t->own_tick[k]);
+        slosh_link_put_u32(p + 4u * (SLOSH_HIL_TIMING_RECORDS + i), t->own_rx_bytes[k]);
+        slosh_link_put_u32(p + 4u * (2u * SLOSH_HIL_TIMING_RECORDS + i), t->own_late[k]);
+    }
+}
+
+slosh_status slosh_hil_get_timing(const slosh_link_frame *f, slosh_hil_timing *t)
+{
+    if (f == NULL || t == NULL) return SLOSH_E_NULL;
+    if (f->type != SLOSH_LINK_TIMING || f->len != SLOSH_HIL_TIMING_SIZE) return SLOSH_E_RANGE;
+    const uint8_t *p = f->payload;
+    t->token = slosh_link_get_u32(p);
+    t->rx_bytes_worst = slosh_link_get_u32(p + 4);
+    t->rx_paced_periods = slosh_link_get_u32(p + 8);
+    t->own_overruns = slosh_link_get_u32(p + 12);
+    p += 16;
+    for (uint32_t i = 0; i < SLOSH_HIL_TIMING_RECORDS; ++i) {
+        t->own_tick[i] = slosh_link_get_u32(p + 4u * i);
+        t->own_rx_bytes[i] = slosh_link_get_u32(p + 4u * (SLOSH_HIL_TIMING_RECORDS + i));
+        t->own_late[i] = slosh_link_get_u32(p + 4u * (2u * SLOSH_HIL_TIMING_RECORDS + i));
+    }
+    return SLOSH_OK;
+}

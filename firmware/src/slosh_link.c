@@ -29,7 +29,7 @@ void slosh_link_parser_idle(slosh_link_parser *p)
 
 static int valid_type(uint8_t t)
 {
-    return t >= SLOSH_LINK_SETPOINT && t <= SLOSH_LINK_LAW_LOADED;
+    return t >= SLOSH_LINK_SETPOINT && t <= SLOSH_LINK_TIMING;
 }
 
 /* Removes the first n bytes of the window. */

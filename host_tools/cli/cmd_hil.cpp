@@ -1,9 +1,6 @@
 // cmd_hil.cpp - `slosh hil`: the HIL image on a board (or under QEMU) in the
 // controller's place, the LCM simulation (arm + plant) as its plant, faults
 // injected on the host side of the link; summary, log and the run's verdict.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -91,22 +88,6 @@ std::string slurp(const std::string &path)
     std::stringstream s;
     s << f.rdbuf();
     return s.str();
-}
-
-int free_port()
-{
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    socklen_t n = sizeof a;
-    if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr *>(&a), sizeof a) != 0 ||
-        ::getsockname(fd, reinterpret_cast<sockaddr *>(&a), &n) != 0) {
-        if (fd >= 0) ::close(fd);
-        throw std::runtime_error("hil: no free loopback port");
-    }
-    ::close(fd);
-    return ntohs(a.sin_port);
 }
 
 // Plant tick at or after which the bridge has the board start its law.
@@ -248,7 +229,7 @@ int cmd_hil(const std::vector<std::string> &argv)
     std::unique_ptr<ChildProcess> board;
     std::string link = port;
     if (qemu) {
-        const int p = free_port();
+        const int p = free_loopback_port();
         link = "tcp:" + std::to_string(p);
         board = std::make_unique<ChildProcess>(
             std::vector<std::string>{"qemu-system-arm", "-M", "mps2-an386", "-icount", "shift=" + std::to_string(qemu_shift) + ",align=on,sleep=on", "-display", "none", "-monitor", "none", "-serial",
@@ -318,6 +299,7 @@ int cmd_hil(const std::vector<std::string> &argv)
                  {"round_trip_s", br.at("round_trip_s")},
                  {"tick_rate_hz", br.at("tick_rate_hz")},
                  {"worst_tick_us", br.at("worst_tick_us")},
+                 {"timing", br.at("timing")},
                  {"build", build},
                  {"scenario", scenario},
                  {"transport", qemu ? "qemu tcp serial, -icount shift=" + std::to_string(qemu_shift) : port + " at " + std::to_string(baud) + " baud"},
@@ -355,6 +337,19 @@ int cmd_hil(const std::vector<std::string> &argv)
                 br.at("deadline_overruns").get<long>(), br.at("missed_periods").get<long>(), br.at("worst_tick_us").get<double>(), 1e3 * rt.at("median").get<double>(),
                 1e3 * rt.at("p99").get<double>(), 1e3 * rt.at("max").get<double>(), br.at("frames_good").get<long>(),
                 br.at("frames_bad").get<long>(), br.at("timeouts").get<long>(), within ? "yes" : "no", ok ? "ok" : "FAILED");
+    {
+        const Json &tm = br.at("timing");
+        std::printf("\nreceive: at most %ld bytes in a period (budget %ld), %ld periods paced; own overruns %ld",
+                    tm.at("rx_bytes_per_period_worst").get<long>(), tm.at("rx_budget_per_period").get<long>(),
+                    tm.at("rx_paced_periods").get<long>(), tm.at("own_overruns").get<long>());
+        const char *sep = ":";
+        for (const Json &r : tm.at("own_overrun_records")) {
+            std::printf("%s boot %ld tick %ld (%ld bytes, began %.0f us late)", sep, r.at("boot").get<long>(), r.at("tick").get<long>(),
+                        r.at("rx_bytes").get<long>(), r.at("late_us").get<double>());
+            sep = ",";
+        }
+        std::printf("\n");
+    }
     if (law) {
         const Json &pl = br.at("law");
         std::printf("\nlaw started before board tick %ld: %ld OUTPUT samples against the plan, max |position - plan| %.3g m "

@@ -23,21 +23,6 @@ sockaddr_in loopback(int port)
     return a;
 }
 
-// A port the kernel just gave out on 127.0.0.1 (closed again: the relay binds it).
-int free_port()
-{
-    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    if (fd < 0) throw std::runtime_error("lcm relay: no socket");
-    sockaddr_in a = loopback(0);
-    socklen_t n = sizeof a;
-    if (::bind(fd, reinterpret_cast<sockaddr *>(&a), sizeof a) != 0 ||
-        ::getsockname(fd, reinterpret_cast<sockaddr *>(&a), &n) != 0) {
-        ::close(fd);
-        throw std::runtime_error("lcm relay: no free loopback port (is the loopback interface up?)");
-    }
-    ::close(fd);
-    return ntohs(a.sin_port);
-}
 
 bool accepts(int port)
 {
@@ -51,11 +36,26 @@ bool accepts(int port)
 
 }  // namespace
 
+int free_loopback_port()
+{
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd < 0) throw std::runtime_error("no socket");
+    sockaddr_in a = loopback(0);
+    socklen_t n = sizeof a;
+    if (::bind(fd, reinterpret_cast<sockaddr *>(&a), sizeof a) != 0 ||
+        ::getsockname(fd, reinterpret_cast<sockaddr *>(&a), &n) != 0) {
+        ::close(fd);
+        throw std::runtime_error("no free loopback port (is the loopback interface up?)");
+    }
+    ::close(fd);
+    return ntohs(a.sin_port);
+}
+
 LcmRelay::LcmRelay(const std::string &shim, const std::string &log, double timeout)
 {
     if (::access(kLcmJar, R_OK) != 0)
         throw std::runtime_error(std::string("lcm relay: ") + kLcmJar + " missing (install liblcm-java; scripts/setup.sh does)");
-    port_ = free_port();
+    port_ = free_loopback_port();
     std::vector<std::string> env;
     if (!shim.empty()) env.push_back("LD_PRELOAD=" + shim);
     proc_ = std::make_unique<ChildProcess>(

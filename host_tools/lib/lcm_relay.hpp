@@ -12,6 +12,11 @@
 
 namespace slosh {
 
+// A TCP port the kernel just gave out on 127.0.0.1, closed again for the
+// caller's server to bind (the relay's, QEMU's serial port); throws
+// std::runtime_error when there is none.
+int free_loopback_port();
+
 class LcmRelay {
 public:
     // Starts the relay (log: its output) and waits until it accepts

@@ -24,14 +24,17 @@
 //   drop         5 TICK frames not sent                  gaps +5
 //   duplicate    5 TICK frames sent twice                repeated +5
 //   reorder      5 times a STATUS_REQUEST before its TICK gaps +5, out_of_order +5
-//   delay        frames held 600 ms, then sent           timeouts +1 (the board's timeout: 250 ms)
-//   freeze       the bridge does nothing for 700 ms      timeouts +1
-//   cut          the link closed for 700 ms, reopened     timeouts +1
-//   host-restart link closed, state dropped (sequence numbers from 0), reopened after 700 ms: timeouts +1
-// The outages are wall-clock times, longer than the board's timeout with a
-// margin: QEMU's instruction-counted clock can run behind the wall clock on
-// a loaded host (0.55 of it at a load of 7 on two cores), and the board's
-// 250 ms are its own.
+//   delay        frames held for the outage, then sent   timeouts +1 (the board's timeout: 250 board ticks)
+//   freeze       the bridge sends nothing for the outage timeouts +1
+//   cut          the link closed for the outage, reopened timeouts +1
+//   host-restart link closed, state dropped (sequence numbers from 0), reopened after the outage: timeouts +1
+// An outage lasts kOutageTicks (400) of the board's ticks, and at least
+// 600 ms (delay) or 700 ms of wall time: QEMU's instruction-counted clock can
+// run behind the wall clock on a loaded host (0.55 of it at a load of 7 on
+// two cores), and the board's 250 ms are its own. A frozen bridge reads the
+// board's frames (and answers nothing) until the board's clock has passed
+// them; a delay or a closed link cannot watch that clock, so they last the
+// ticks at the board's tick rate of the last seconds, with a quarter margin.
 //   board-reset  TEST_STALL: the board stops its loop, the watchdog restarts it: boots +1 (cause watchdog)
 // cut, host-restart and board-reset lose board outputs: from then on the
 // bridge leaves the simulator unanswered (it brakes the arm as for a silent
@@ -102,13 +105,17 @@ constexpr long kOutputEvery = 10;      // board ticks per OUTPUT frame (hil_main
 constexpr double kSlot = 0.020;        // s between heartbeats / status requests
 constexpr double kDt = 1e-3;
 constexpr int kStreamEvents = 5;
-constexpr double kDelayHold = 0.6;                   // s the delay fault holds every frame
-constexpr std::chrono::milliseconds kOutage{700};   // freeze, cut, host-restart
-// LAW_LOAD frames sent before each status round trip: two (210 bytes) are what
-// the fixed image parses beside its tick within a period under QEMU, whose
-// UART delivers a group at once (a board's UART at 921 600 baud brings 92
-// bytes per millisecond).
+constexpr double kDelayHold = 0.6;                   // s at least the delay fault holds every frame
+constexpr double kOutageWall = 0.7;                  // s at least a freeze, cut or host-restart lasts
+constexpr long kOutageTicks = 400;                   // board ticks every outage lasts: the board's timeout (250) and a margin
+constexpr double kOutageMaxWall = 20;                // s a freeze waits for the board's clock at most
+constexpr double kRateWindow = 3;                    // s of OUTPUT frames the board's tick rate is taken over
+// LAW_LOAD frames sent before each status round trip: two (210 bytes), a few
+// periods of the board's receive budget (192 bytes per period, hil_board.h;
+// a board's UART at 921 600 baud brings 92 bytes per millisecond, QEMU's
+// about 46).
 constexpr int kLawLoadGroup = 2;
+constexpr long kRxBudget = 192;                      // bytes the board's UART takes per period (HIL_RX_BYTES_PER_PERIOD, hil_board.h)
 constexpr long kLawLead = 30;                        // board ticks between a LAW_START and the law's start
 
 struct Sample {
@@ -344,6 +351,9 @@ private:
     int cut_waits_ = 0;  // slots the current cut waited for the board to read the link empty
     std::vector<double> rtt_;
     StatusTotals totals_;
+    std::map<uint32_t, slosh_hil_timing> timing_by_boot_;  // the last TIMING of every boot
+    std::deque<std::pair<double, long>> clock_;           // (wall s, board ticks) of the recent OUTPUT frames
+    bool frozen_ = false;                                  // within a freeze fault: the board is heard, not answered
     uint32_t timeouts_seen_ = 0;
     bool resume_wait_ = false;
     long resumes_ = 0, stops_ = 0, stops_at_rest_ = 0;
@@ -704,13 +714,13 @@ private:
         f.done = 1;
         f.finished = true;
         if (f.name == "delay") {
-            delay_until_ = now + kDelayHold;
+            delay_until_ = now + std::max(kDelayHold, outage_at_board_rate());
         } else if (f.name == "freeze") {
-            std::this_thread::sleep_for(kOutage);
+            freeze(now);
         } else if (f.name == "cut" || f.name == "host-restart") {
             detach("link " + f.name);
             link_->close();
-            std::this_thread::sleep_for(kOutage);
+            std::this_thread::sleep_for(std::chrono::duration<double>(std::max(kOutageWall, outage_at_board_rate())));
             if (f.name == "host-restart") {
                 seq_ = 0;
                 slosh_link_parser_init(&rx_);
@@ -729,6 +739,38 @@ private:
             put(s, out);
             send_bytes(out, now);
         }
+    }
+
+    // The board's ticks per wall second over the last kRateWindow seconds (1 kHz before there are two frames).
+    double board_rate() const
+    {
+        if (clock_.size() < 2) return 1000.0;
+        const double dw = clock_.back().first - clock_.front().first;
+        const double dt = static_cast<double>(clock_.back().second - clock_.front().second);
+        if (dw < 0.1 || dt <= 0) return 1000.0;
+        return dt / dw;
+    }
+
+    // Wall seconds for kOutageTicks of the board at its recent rate, a quarter more for its changes.
+    double outage_at_board_rate() const { return 1.25 * static_cast<double>(kOutageTicks) / std::min(board_rate(), 1000.0); }
+
+    // A frozen host: nothing sent, nothing answered, until the board's clock
+    // (read from its OUTPUT frames) has run kOutageTicks and kOutageWall passed.
+    void freeze(double now)
+    {
+        frozen_ = true;
+        const long t0 = board_ticks();
+        for (;;) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            if (link_ && link_->is_open()) read_link();
+            const double waited = slosh_node_now() - now;
+            if (board_ticks() - t0 >= kOutageTicks && waited >= kOutageWall) break;
+            if (waited >= kOutageMaxWall) {
+                std::fprintf(stderr, "slosh-hil-bridge: freeze: the board's clock ran %ld ticks in %.0f s\n", board_ticks() - t0, waited);
+                break;
+            }
+        }
+        frozen_ = false;
     }
 
     void detach(const std::string &why)
@@ -824,6 +866,17 @@ private:
             }
             return;
         }
+        if (f.type == SLOSH_LINK_TIMING) {
+            slosh_hil_timing t;
+            if (slosh_hil_get_timing(&f, &t) != SLOSH_OK) return;
+            // It follows its STATUS (the same token): the boot is that STATUS's.
+            for (auto it = totals_.last_by_boot.rbegin(); it != totals_.last_by_boot.rend(); ++it)
+                if (it->second.token == t.token) {
+                    timing_by_boot_[it->first] = t;
+                    break;
+                }
+            return;
+        }
         if (f.type != SLOSH_LINK_OUTPUT) return;
         Sample s;
         if (!decode(f, s)) return;
@@ -841,10 +894,12 @@ private:
         }
         if (boot_ == 0 && totals_.last_by_boot.size() == 1) boot_ = totals_.last_by_boot.begin()->first;
         last_tick_ = s.tick;
+        clock_.emplace_back(now, board_ticks());
+        while (clock_.size() > 2 && clock_.front().first < now - kRateWindow) clock_.pop_front();
         check(s);
         if (law_) law_sample(s, now);
         moving_ = (s.o.flags & SLOSH_CTRL_MOVING) != 0;
-        if (resume_wait_ && !moving_) {
+        if (resume_wait_ && !moving_ && !frozen_) {
             ++stops_at_rest_;
             ++resumes_;
             resume_wait_ = false;
@@ -862,7 +917,7 @@ private:
     void law_sample(const Sample &s, double now)
     {
         if (law_start_ < 0) {
-            if (!stepping_ || detached_ || b0_ < 0 || board_ticks() - b0_ < opt_.law_tick || !have_sp_ || sp_pending_ ||
+            if (frozen_ || !stepping_ || detached_ || b0_ < 0 || board_ticks() - b0_ < opt_.law_tick || !have_sp_ || sp_pending_ ||
                 (s.o.flags & (SLOSH_CTRL_MOVING | SLOSH_CTRL_LAW)) != 0)
                 return;
             law_start_ = s.tick + kLawLead;
@@ -1021,6 +1076,29 @@ private:
     }
 
     // ---- report ----
+    // The boards' TIMING frames: the receive pacing, and the tick of every own overrun kept.
+    Json timing_report(double core) const
+    {
+        long worst = 0, paced = 0, own = 0;
+        Json records = Json::array();
+        for (const auto &[boot, t] : timing_by_boot_) {
+            worst = std::max(worst, static_cast<long>(t.rx_bytes_worst));
+            paced += t.rx_paced_periods;
+            own += t.own_overruns;
+            const uint32_t kept = std::min(t.own_overruns, SLOSH_HIL_TIMING_RECORDS);
+            for (uint32_t i = 0; i < kept; ++i)
+                records.push_back(Json{{"boot", static_cast<long>(boot)},
+                                       {"tick", static_cast<long>(t.own_tick[i])},
+                                       {"rx_bytes", static_cast<long>(t.own_rx_bytes[i])},
+                                       {"late_us", json_number(static_cast<double>(t.own_late[i]) / core * 1e6, "late_us")}});
+        }
+        return Json{{"rx_bytes_per_period_worst", worst},
+                    {"rx_budget_per_period", static_cast<long>(kRxBudget)},
+                    {"rx_paced_periods", paced},
+                    {"own_overruns", own},
+                    {"own_overrun_records", records}};
+    }
+
     void write_report()
     {
         if (opt_.report.empty()) return;
@@ -1104,6 +1182,7 @@ private:
                {"missed_periods", t.missed_periods},
                {"late_start_overruns", t.late_start_overruns},
                {"worst_tick_us", json_number(static_cast<double>(t.worst_tick_cycles) / core * 1e6, "worst_tick_us")},
+               {"timing", timing_report(core)},
                {"tick_rate_hz", json_number(rate, "tick_rate_hz")},
                {"round_trip_s", Json{{"median", json_number(percentile(rtt_, 0.5), "median")},
                                      {"p99", json_number(percentile(rtt_, 0.99), "p99")},

@@ -7,6 +7,7 @@
 // parser).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <deque>
 #include <random>
@@ -120,6 +121,51 @@ TEST(Watchdog, BootRecordAcrossResets)
     EXPECT_EQ(r.boots, 1u);
 }
 
+// The TIMING frame keeps the last SLOSH_HIL_TIMING_RECORDS (7) own overruns and carries them oldest
+// first, through the link's encoder and parser.
+TEST(HilTiming, KeepsTheLastRecordsOldestFirst)
+{
+    for (uint32_t recorded : {0u, 3u, 7u, 8u, 11u, 35u}) {
+        slosh_hil_timing t;
+        std::memset(&t, 0, sizeof t);
+        t.token = 77;
+        t.rx_bytes_worst = 191;
+        t.rx_paced_periods = 4;
+        for (uint32_t i = 0; i < recorded; ++i) slosh_hil_timing_record(&t, 1000u + i, 10u + i, 100u + i);
+        EXPECT_EQ(t.own_overruns, recorded);
+        slosh_link_frame f;
+        slosh_hil_put_timing(&t, &f);
+        f.seq = 3;
+        uint8_t bytes[SLOSH_LINK_MAX_FRAME];
+        const size_t n = slosh_link_encode(&f, bytes, sizeof bytes);
+        ASSERT_EQ(n, SLOSH_HIL_TIMING_SIZE + SLOSH_LINK_OVERHEAD);
+        slosh_link_parser p;
+        slosh_link_parser_init(&p);
+        for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&p, bytes[i]);
+        slosh_link_frame g;
+        ASSERT_EQ(slosh_link_parser_next(&p, &g), 1);
+        slosh_hil_timing back;
+        ASSERT_EQ(slosh_hil_get_timing(&g, &back), SLOSH_OK);
+        EXPECT_EQ(back.token, 77u);
+        EXPECT_EQ(back.rx_bytes_worst, 191u);
+        EXPECT_EQ(back.rx_paced_periods, 4u);
+        EXPECT_EQ(back.own_overruns, recorded);
+        const uint32_t kept = std::min(recorded, SLOSH_HIL_TIMING_RECORDS);
+        const uint32_t oldest = recorded - kept;  // the index of the oldest record kept
+        for (uint32_t i = 0; i < kept; ++i) {
+            EXPECT_EQ(back.own_tick[i], 1000u + oldest + i) << recorded << " records, slot " << i;
+            EXPECT_EQ(back.own_rx_bytes[i], 10u + oldest + i);
+            EXPECT_EQ(back.own_late[i], 100u + oldest + i);
+        }
+        g.len--;
+        EXPECT_EQ(slosh_hil_get_timing(&g, &back), SLOSH_E_RANGE);
+        g.len++;
+        g.type = SLOSH_LINK_STATUS;
+        EXPECT_EQ(slosh_hil_get_timing(&g, &back), SLOSH_E_RANGE);
+        EXPECT_EQ(slosh_hil_get_timing(nullptr, &back), SLOSH_E_NULL);
+    }
+}
+
 TEST(HilStatus, RoundTripsThroughTheLink)
 {
     slosh_hil_status s;
@@ -191,7 +237,7 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     EXPECT_EQ(slosh_hil_get_law_start(nullptr, &start), SLOSH_E_NULL);
     // The new types pass the parser; one beyond them is refused.
     for (uint8_t t : {SLOSH_LINK_STATUS_REQUEST, SLOSH_LINK_STATUS, SLOSH_LINK_TEST_STALL, SLOSH_LINK_LAW_START,
-                      SLOSH_LINK_LAW_LOAD, SLOSH_LINK_LAW_LOAD_END, SLOSH_LINK_LAW_LOADED}) {
+                      SLOSH_LINK_LAW_LOAD, SLOSH_LINK_LAW_LOAD_END, SLOSH_LINK_LAW_LOADED, SLOSH_LINK_TIMING}) {
         slosh_link_frame k;
         std::memset(&k, 0, sizeof k);
         k.type = t;
@@ -199,6 +245,6 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     }
     slosh_link_frame k;
     std::memset(&k, 0, sizeof k);
-    k.type = SLOSH_LINK_LAW_LOADED + 1;
+    k.type = SLOSH_LINK_TIMING + 1;
     EXPECT_EQ(slosh_link_encode(&k, bytes, sizeof bytes), 0u);
 }

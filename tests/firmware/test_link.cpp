@@ -72,7 +72,7 @@ TEST(Link, RoundTripAllSizes)
     uint8_t out[256];
     EXPECT_EQ(slosh_link_encode(&big, out, sizeof out), 0u);
     big.len = 4;
-    big.type = SLOSH_LINK_LAW_LOADED + 1;  // beyond the last type
+    big.type = SLOSH_LINK_TIMING + 1;  // beyond the last type
     EXPECT_EQ(slosh_link_encode(&big, out, sizeof out), 0u);
     big.type = SLOSH_LINK_TICK;
     EXPECT_EQ(slosh_link_encode(&big, out, 11), 0u);  // capacity too small

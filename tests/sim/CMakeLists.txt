@@ -29,3 +29,11 @@ slosh_add_gtest(test_sim_scenario slosh_host_lib)
 slosh_add_gtest(test_hil_serial slosh_host_target slosh_fw_common)
 target_compile_definitions(test_hil_serial PRIVATE SLOSH_BRIDGE_PATH="$<TARGET_FILE:slosh-hil-bridge>")
 add_dependencies(test_hil_serial slosh-hil-bridge)
+
+# The HIL image over its UART with no simulator (receive pacing, TIMING frames,
+# a law load refused once armed): built here, run by the arm-m4f preset with
+# the image in SLOSH_HIL_ELF (firmware/mcu/hil_images.cmake, bin/test_hil_board); no CTest entry in
+# the host suite, which has no image.
+add_executable(test_hil_board test_hil_board.cpp)
+target_link_libraries(test_hil_board PRIVATE slosh_host_target slosh_fw_common GTest::gtest_main)
+target_compile_options(test_hil_board PRIVATE -Wall -Wextra)

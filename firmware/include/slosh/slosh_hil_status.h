@@ -29,13 +29,16 @@
  *                    or more late (missed periods before them) (the timer's
  *                    interrupt came late: a real core enters it within cycles;
  *                    an emulator whose host descheduled it can be late by
- *                    most of a period). The board's own overruns, of ticks that
+ *                    most of a period), and the overruns that follow such a
+ *                    one without a tick in time between (a cascade takes the
+ *                    class of its first overrun). The board's own overruns, of ticks that
  *                    started on time and whose work did not fit, are
  *                    deadline_overruns - late_start_overruns.
  *   stopped          1 while the command-timeout stop is in force
  * (25 words: the link's largest payload. Version 1 had no protocol,
  * missed_periods or late_start_overruns word, but last_seq and a last word
- * status_requests.)
+ * status_requests. Version 3 added the TIMING frame below; STATUS is
+ * unchanged.)
  * Counters start at zero on every boot.
  */
 #ifndef SLOSH_HIL_STATUS_H
@@ -61,7 +64,7 @@ typedef struct {
     uint32_t late_start_overruns, stopped;
 } slosh_hil_status;
 
-#define SLOSH_HIL_PROTOCOL 2u
+#define SLOSH_HIL_PROTOCOL 3u
 #define SLOSH_HIL_STATUS_WORDS 25u
 #define SLOSH_HIL_STATUS_SIZE (4u * SLOSH_HIL_STATUS_WORDS)
 #define SLOSH_HIL_REQUEST_SIZE 4u
@@ -95,7 +98,9 @@ slosh_status slosh_hil_get_law_start(const slosh_link_frame *f, uint32_t *start_
  * starting a new image; LAW_LOAD_END (type 9, u32: the image's length) ends
  * it. The board checks the image and the law's table (a few segments per
  * tick, slosh_law_checker) and answers LAW_LOADED (type 10: the status as
- * i32, SLOSH_OK or why it refused, and the law's n_seg). From then on
+ * i32, SLOSH_OK or why it refused, and the law's n_seg: SLOSH_E_STATE when
+ * the board cannot take a law now - moving, a law pending or checked, or the
+ * session armed by the host's commands -, SLOSH_E_RANGE for a broken image). From then on
  * LAW_START plays the loaded law in the loaded configuration. */
 #define SLOSH_HIL_LAW_LOAD_CHUNK 96u
 #define SLOSH_HIL_LAW_LOADED_SIZE 8u
@@ -107,6 +112,40 @@ void slosh_hil_put_law_load_end(uint32_t length, slosh_link_frame *f);
 slosh_status slosh_hil_get_law_load_end(const slosh_link_frame *f, uint32_t *length);
 void slosh_hil_put_law_loaded(slosh_status st, uint32_t n_seg, slosh_link_frame *f);
 slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *st, uint32_t *n_seg);
+
+/* TIMING (board -> host, type 11): sent right after every STATUS, the same
+ * token first, then SLOSH_HIL_TIMING_WORDS little-endian u32 in this order:
+ *   token            the STATUS's token
+ *   rx_bytes_worst   most bytes the UART took in one period (the board takes
+ *                    at most a receive budget per period and leaves the rest
+ *                    waiting in the link, as a real UART's line rate would)
+ *   rx_paced_periods periods in which the budget ran out
+ *   own_overruns     deadline overruns of ticks that started on time
+ *                    (deadline_overruns - late_start_overruns of STATUS)
+ *   own_tick[7]      the board ticks of the last 7 of them, oldest first
+ *                    (fewer than 7 so far: the first own_overruns are valid)
+ *   own_rx_bytes[7]  the bytes the UART took in each of those periods
+ *   own_late[7]      how far into its period each of those ticks began [core cycles]
+ * Counters start at zero on every boot. */
+#define SLOSH_HIL_TIMING_RECORDS 7u /* 25 words: the link's largest payload */
+#define SLOSH_HIL_TIMING_WORDS (4u + 3u * SLOSH_HIL_TIMING_RECORDS)
+#define SLOSH_HIL_TIMING_SIZE (4u * SLOSH_HIL_TIMING_WORDS)
+typedef struct {
+    uint32_t token;
+    uint32_t rx_bytes_worst, rx_paced_periods;
+    uint32_t own_overruns;
+    uint32_t own_tick[SLOSH_HIL_TIMING_RECORDS];
+    uint32_t own_rx_bytes[SLOSH_HIL_TIMING_RECORDS];
+    uint32_t own_late[SLOSH_HIL_TIMING_RECORDS];
+} slosh_hil_timing;
+
+/* Records an own overrun of the tick `tick` (the oldest record gives way). */
+void slosh_hil_timing_record(slosh_hil_timing *t, uint32_t tick, uint32_t rx_bytes, uint32_t late);
+/* The records oldest first, as the frame carries them. */
+void slosh_hil_put_timing(const slosh_hil_timing *t, slosh_link_frame *f);
+/* The records oldest first (own_tick[0] the oldest of those kept);
+ * SLOSH_E_NULL, or SLOSH_E_RANGE for another type or length. */
+slosh_status slosh_hil_get_timing(const slosh_link_frame *f, slosh_hil_timing *t);
 
 /* Frames the board's parser refused: bad_crc + oversized + bad_type + truncated + repeated + out_of_order. */
 uint32_t slosh_hil_frames_bad(const slosh_hil_status *s);

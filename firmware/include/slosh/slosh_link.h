@@ -42,7 +42,8 @@ typedef enum {
     SLOSH_LINK_LAW_START = 7,      /* host -> controller, HIL image: its law, started before a given tick (u32, SLOSH_LINK_LAW_START_SIZE) */
     SLOSH_LINK_LAW_LOAD = 8,       /* host -> controller, HIL image: part of a law image (u32 offset, bytes; slosh_hil_status.h) */
     SLOSH_LINK_LAW_LOAD_END = 9,   /* host -> controller, HIL image: the law image is complete (u32 length) */
-    SLOSH_LINK_LAW_LOADED = 10     /* controller -> host, HIL image: the loaded law's check (i32 status, u32 n_seg) */
+    SLOSH_LINK_LAW_LOADED = 10,    /* controller -> host, HIL image: the loaded law's check (i32 status, u32 n_seg) */
+    SLOSH_LINK_TIMING = 11         /* controller -> host, HIL image: where its own overruns were, the receive pacing (slosh_hil_status.h) */
 } slosh_link_type;
 
 typedef struct {

@@ -1,0 +1,170 @@
+// test_hil_board.cpp - the HIL image itself under QEMU, over its UART with no
+// simulator: the receive pacing against a burst, the TIMING frame after
+// every STATUS, and a law load refused once the host's commands armed the
+// session. Run by the arm-m4f preset (hil_images.cmake) with the image in
+// SLOSH_HIL_ELF, inside a private network namespace; without that variable
+// (the host suite) there is no image to run and the test says so.
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "child_process.hpp"
+#include "lcm_relay.hpp"
+#include "slosh/slosh_hil_status.h"
+#include "slosh/slosh_link.h"
+#include "target_link.hpp"
+#include "temp_dir.hpp"
+
+using namespace slosh;
+
+namespace {
+
+// The bytes the board's UART takes per period (HIL_RX_BYTES_PER_PERIOD in
+// firmware/mcu/hil_board.h: twice a 921 600-baud line's millisecond).
+constexpr uint32_t kRxBudget = 192;
+
+double now_s()
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+class Board {
+public:
+    explicit Board(const std::string &elf) : dir_("slosh_hil_board_")
+    {
+        const int port = free_loopback_port();
+        qemu_ = std::make_unique<ChildProcess>(
+            std::vector<std::string>{"qemu-system-arm", "-M", "mps2-an386", "-icount", "shift=4,align=on,sleep=on", "-display", "none",
+                                     "-monitor", "none", "-serial",
+                                     "tcp:127.0.0.1:" + std::to_string(port) + ",server=on,wait=on,nodelay=on", "-kernel", elf},
+            dir_.file("qemu.log"));
+        link_ = open_tcp_link(port, 20.0);
+        slosh_link_parser_init(&parser_);
+    }
+
+    void send(std::vector<slosh_link_frame> frames)
+    {
+        std::vector<uint8_t> out;
+        for (slosh_link_frame &f : frames) {
+            f.seq = seq_++;
+            uint8_t b[SLOSH_LINK_MAX_FRAME];
+            const size_t n = slosh_link_encode(&f, b, sizeof b);
+            EXPECT_GT(n, 0u);
+            out.insert(out.end(), b, b + n);
+        }
+        link_->write_all(out.data(), out.size(), 5.0);  // one write: QEMU's UART gets it as one burst
+    }
+
+    // The next frame of `type` within `timeout` s (others are passed over).
+    bool await(uint8_t type, slosh_link_frame &f, double timeout)
+    {
+        const double end = now_s() + timeout;
+        while (now_s() < end) {
+            while (slosh_link_parser_next(&parser_, &f))
+                if (f.type == type) return true;
+            uint8_t buf[512];
+            const size_t n = link_->read_some(buf, sizeof buf);
+            for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&parser_, buf[i]);
+            if (n == 0) ::usleep(1000);
+        }
+        return false;
+    }
+
+    // A STATUS_REQUEST answered: the STATUS and the TIMING frame right after it.
+    void status(slosh_hil_status &st, slosh_hil_timing &tm)
+    {
+        slosh_link_frame f;
+        const uint32_t token = ++token_;
+        slosh_hil_put_request(token, &f);
+        send({f});
+        for (;;) {
+            ASSERT_TRUE(await(SLOSH_LINK_STATUS, f, 10.0)) << "no STATUS";
+            ASSERT_EQ(slosh_hil_get_status(&f, &st), SLOSH_OK);
+            if (st.token == token) break;
+        }
+        ASSERT_TRUE(await(SLOSH_LINK_TIMING, f, 2.0)) << "no TIMING after the STATUS";
+        ASSERT_EQ(slosh_hil_get_timing(&f, &tm), SLOSH_OK);
+        EXPECT_EQ(tm.token, token);
+    }
+
+private:
+    TempDir dir_;
+    std::unique_ptr<ChildProcess> qemu_;  // ended by its pid when the board goes out of scope
+    std::unique_ptr<TargetLink> link_;
+    slosh_link_parser parser_;
+    uint16_t seq_ = 0;
+    uint32_t token_ = 0;
+};
+
+slosh_link_frame tick_frame()
+{
+    slosh_link_frame f;
+    std::memset(&f, 0, sizeof f);
+    f.type = SLOSH_LINK_TICK;
+    return f;
+}
+
+std::string image()
+{
+    const char *e = std::getenv("SLOSH_HIL_ELF");
+    return e ? e : "";
+}
+
+}  // namespace
+
+TEST(HilBoard, TakesABurstWithinItsBudgetAndRefusesALoadOnceArmed)
+{
+    const std::string elf = image();
+    if (elf.empty()) GTEST_SKIP() << "SLOSH_HIL_ELF names no HIL image (the arm-m4f preset runs this test with one)";
+    ASSERT_TRUE(std::filesystem::exists(elf)) << elf;
+    Board board(elf);
+    slosh_hil_status st0, st1;
+    slosh_hil_timing tm0, tm1;
+    board.status(st0, tm0);
+    ASSERT_EQ(st0.protocol, SLOSH_HIL_PROTOCOL);
+    EXPECT_EQ(tm0.own_overruns, st0.deadline_overruns - st0.late_start_overruns);
+
+    // 300 TICK frames (2 400 bytes) in one write: a host that was descheduled
+    // and sent its backlog at once. The board takes at most its budget per
+    // period and the link holds the rest: nothing is lost, every frame is
+    // parsed, and no tick misses its deadline. (QEMU's UART on a TCP port was
+    // measured to hand over about 46 bytes per millisecond by itself, so the
+    // budget is a bound here, not a brake; the figures are printed.)
+    std::vector<slosh_link_frame> burst(300, tick_frame());
+    board.send(burst);
+    board.status(st1, tm1);
+    std::printf("burst of 2400 bytes: at most %u bytes taken in a period (budget %u), %u periods paced, board ticks %u -> %u\n",
+                tm1.rx_bytes_worst, kRxBudget, tm1.rx_paced_periods - tm0.rx_paced_periods, st0.tick, st1.tick);
+    EXPECT_EQ(st1.frames - st0.frames, 300u + 1u) << "every TICK and the request parsed";
+    EXPECT_EQ(st1.rx_overrun, 0u) << "no byte lost";
+    EXPECT_EQ(slosh_hil_frames_bad(&st1), 0u);
+    EXPECT_EQ(st1.gaps, 0u);
+    EXPECT_LE(tm1.rx_bytes_worst, kRxBudget);
+    EXPECT_GE(st1.tick - st0.tick, 2400u / kRxBudget) << "the burst cannot have been taken faster than the budget allows";
+    EXPECT_EQ(tm1.own_overruns, st1.deadline_overruns - st1.late_start_overruns);
+    EXPECT_EQ(st1.deadline_overruns - st1.late_start_overruns, st0.deadline_overruns - st0.late_start_overruns)
+        << "the burst cost the board no deadline";
+
+    // The TICKs armed the session: a law image is refused as out of its state
+    // (SLOSH_E_STATE; a broken image is SLOSH_E_RANGE), the built-in law stays.
+    slosh_link_frame load, end, loaded;
+    const std::vector<uint8_t> part(64, 0x5A);
+    ASSERT_EQ(slosh_hil_put_law_load(0, part.data(), static_cast<uint32_t>(part.size()), &load), SLOSH_OK);
+    slosh_hil_put_law_load_end(static_cast<uint32_t>(part.size()), &end);
+    board.send({load, end});
+    ASSERT_TRUE(board.await(SLOSH_LINK_LAW_LOADED, loaded, 10.0)) << "no LAW_LOADED";
+    slosh_status result = SLOSH_OK;
+    uint32_t n_seg = 1;
+    ASSERT_EQ(slosh_hil_get_law_loaded(&loaded, &result, &n_seg), SLOSH_OK);
+    EXPECT_EQ(result, SLOSH_E_STATE);
+    EXPECT_EQ(n_seg, 0u);
+}
