@@ -30,7 +30,7 @@
  * not ended when the next period began counts as a deadline overrun; a period
  * that passed without a tick of its own (after an overrun, or while the core
  * slept and the clock jumped) as a missed period; an overrun of a tick that
- * began late (its interrupt came more than an eighth of a period after the
+ * began late (its interrupt came more than HIL_LATE_START_CYCLES after the
  * period began, as an emulator's does when its host deschedules it), and
  * every overrun that follows it without a tick in time between, is also
  * counted as a late start; the others, the board's own, are recorded with
@@ -55,6 +55,14 @@
 /* The command timeout: 250 ms (not the session's default 100 ms), so that a host
  * heartbeat every 20 ms survives the scheduling pauses of a loaded host. */
 #define HIL_TIMEOUT_TICKS 250u
+/* A tick that began more than this many core cycles after its period did
+ * began late: 1/32 of the period, 781 cycles (31 us). A core enters its
+ * SysTick interrupt within 12 cycles and this image's interrupts are a few
+ * dozen instructions (the UART's one byte each), so a real board begins
+ * within about a hundred; an emulator's clock that jumped while its host
+ * descheduled it can put the start anywhere in the period (a start 119 us
+ * late was seen under QEMU, below the eighth of a period used before). */
+#define HIL_LATE_START_CYCLES (HIL_CORE_HZ / HIL_TICK_HZ / 32u)
 
 static volatile uint32_t pending_ticks;
 static slosh_tick_ctrl ctrl;
@@ -295,11 +303,11 @@ int main(void)
             st.deadline_overruns++;
             /* The first overrun of a run of consecutive ones is a late start
              * when its tick began late by a period or more (due > 1) or by
-             * more than an eighth; every later overrun of the run began late
+             * more than HIL_LATE_START_CYCLES; every later overrun of the run began late
              * because of the one before and takes its class: a cascade that
              * a late interrupt began is the emulator host's, one that a tick
              * of the board's began stays the board's. */
-            if (!previous_overran) cascade_late = due > 1u || late > period / 8u;
+            if (!previous_overran) cascade_late = due > 1u || late > HIL_LATE_START_CYCLES;
             if (cascade_late) st.late_start_overruns++;
             else slosh_hil_timing_record(&timing, st.tick - 1u, hil_uart_rx_taken(), late);
         }

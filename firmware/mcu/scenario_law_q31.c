@@ -4,10 +4,10 @@
 #include "slosh/slosh_builtin_law_q31.h"
 #include "slosh/slosh_law_image_q31.h"
 
-/* Segments checked per tick while a loaded table is checked: the Bernstein
- * bounds of a segment take 64-bit divisions and 20 exact roots; two segments
- * beside the tick overran the period under QEMU at 62.5 M instructions/s. */
-#define CHECK_SEGMENTS_PER_TICK 1
+/* Half a segment is checked per tick while a loaded table is checked
+ * (slosh_law_q31_checker_step): a segment's Bernstein bounds take 64-bit
+ * divisions and 20 exact roots, and a whole one beside the tick could
+ * overrun the period under QEMU at 62.5 M instructions/s. */
 
 /* The built-in law's bounds, checked once at boot and kept: forgetting a
  * loaded law costs nothing. */
@@ -72,7 +72,7 @@ int scenario_law_load_step(uint32_t *n_seg)
 {
     if (!loading) return SLOSH_E_STATE;
     slosh_law_q31_bounds b;
-    const int r = slosh_law_q31_checker_run(&checker, CHECK_SEGMENTS_PER_TICK, &b);
+    const int r = slosh_law_q31_checker_step(&checker, &b);
     if (r == 1) return 1;
     loading = 0;
     *n_seg = (uint32_t)loaded_law.n_seg;

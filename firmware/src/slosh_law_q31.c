@@ -99,20 +99,20 @@ slosh_status slosh_law_q31_checker_start(slosh_law_q31_checker *ck, const slosh_
         if (k[0].v[c] != 0 || k[0].a[c] != 0 || k[n].v[c] != 0 || k[n].a[c] != 0) return SLOSH_E_STATE;
     ck->law = law;
     ck->next = 0;
+    ck->half = 0;
     for (int i = 0; i < 2; ++i) ck->bounds.vel[i] = ck->bounds.acc[i] = ck->bounds.jerk[i] = ck->bounds.snap[i] = 0;
     for (int c = 0; c < 4; ++c) ck->lo[c] = ck->hi[c] = k[0].p[c];
     return SLOSH_OK;
 }
 
-/* Segment i into the running bounds: SLOSH_E_RANGE for a knot or increment
- * beyond the formats' budget. */
-static slosh_status add_segment(slosh_law_q31_checker *ck, int32_t i)
+/* The first half of segment i: its Bernstein control points and their
+ * differences into ck->cp, its position box into the running box;
+ * SLOSH_E_RANGE for a knot or increment beyond the formats' budget. */
+static slosh_status seg_points(slosh_law_q31_checker *ck, int32_t i)
 {
     const slosh_law_q31 *law = ck->law;
     const slosh_law_q31_knot *k = law->knots;
-    slosh_law_q31_bounds *r = &ck->bounds;
     int64_t *lo = ck->lo, *hi = ck->hi;
-    int64_t cp[4][5][6]; /* 20 x Bernstein control points and their differences, fine units */
     for (int c = 0; c < 4; ++c) {
         const int64_t lim = (int64_t)1 << 40;
         if (k[i].p[c] > lim * 256 || k[i].p[c] < -lim * 256) return SLOSH_E_RANGE;
@@ -122,7 +122,7 @@ static slosh_status add_segment(slosh_law_q31_checker *ck, int32_t i)
             return SLOSH_E_RANGE;
         int64_t B[6] = {0, 4 * s.v0, 8 * s.v0 + s.a0, 20 * s.d - 8 * s.v1 + s.a1, 20 * s.d - 4 * s.v1, 20 * s.d};
         for (int j = 0; j < 6; ++j) {
-            cp[c][0][j] = B[j];
+            ck->cp[c][0][j] = B[j];
             const int64_t x = k[i].p[c] + (B[j] >= 0 ? (B[j] + 19) / 20 : -((-B[j] + 19) / 20));
             const int64_t y = k[i].p[c] + (B[j] >= 0 ? B[j] / 20 : -((-B[j]) / 20));
             if (x > hi[c]) hi[c] = x;
@@ -137,33 +137,34 @@ static slosh_status add_segment(slosh_law_q31_checker *ck, int32_t i)
             for (int j = 0; j < 6 - d; ++j) w[j] = w[j + 1] - w[j];
             f *= 6 - d;
             /* 2 x (k-th derivative control point) = f Delta^k B / 10 */
-            for (int j = 0; j < 6 - d; ++j) cp[c][d][j] = div10_out(f * w[j]);
-        }
-    }
-    for (int d = 1; d < 5; ++d) {
-        int32_t *bl = d == 1 ? r->vel : d == 2 ? r->acc : d == 3 ? r->jerk : r->snap;
-        for (int j = 0; j < 6 - d; ++j) {
-            const uint32_t nl = norm3(to_level(cp[0][d][j], law, 0, d), to_level(cp[1][d][j], law, 0, d),
-                                      to_level(cp[2][d][j], law, 0, d));
-            const int32_t nlv = nl > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)nl;
-            const int32_t g = d < 4 ? abs32(to_level(cp[3][d][j], law, 1, d)) : 0;
-            if (nlv > bl[0]) bl[0] = nlv;
-            if (g > bl[1]) bl[1] = g;
+            for (int j = 0; j < 6 - d; ++j) ck->cp[c][d][j] = div10_out(f * w[j]);
         }
     }
     return SLOSH_OK;
 }
 
-int slosh_law_q31_checker_run(slosh_law_q31_checker *ck, int32_t segments, slosh_law_q31_bounds *b)
+/* The second half: the derivative bounds of the control points in ck->cp
+ * (the exact norms of the linear part) into the running bounds. */
+static void seg_norms(slosh_law_q31_checker *ck)
 {
-    if (ck == NULL || ck->law == NULL) return SLOSH_E_NULL;
-    for (int32_t m = 0; m < segments && ck->next < ck->law->n_seg; ++m) {
-        const slosh_status st = add_segment(ck, ck->next++);
-        if (st != SLOSH_OK) {
-            ck->law = NULL;
-            return st;
+    const slosh_law_q31 *law = ck->law;
+    slosh_law_q31_bounds *r = &ck->bounds;
+    for (int d = 1; d < 5; ++d) {
+        int32_t *bl = d == 1 ? r->vel : d == 2 ? r->acc : d == 3 ? r->jerk : r->snap;
+        for (int j = 0; j < 6 - d; ++j) {
+            const uint32_t nl = norm3(to_level(ck->cp[0][d][j], law, 0, d), to_level(ck->cp[1][d][j], law, 0, d),
+                                      to_level(ck->cp[2][d][j], law, 0, d));
+            const int32_t nlv = nl > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)nl;
+            const int32_t g = d < 4 ? abs32(to_level(ck->cp[3][d][j], law, 1, d)) : 0;
+            if (nlv > bl[0]) bl[0] = nlv;
+            if (g > bl[1]) bl[1] = g;
         }
     }
+}
+
+/* The check's end: 1 while segments remain, else SLOSH_OK and the bounds (the checker idle). */
+static int checker_finish(slosh_law_q31_checker *ck, slosh_law_q31_bounds *b)
+{
     if (ck->next < ck->law->n_seg) return 1;
     ck->law = NULL;
     slosh_law_q31_bounds r = ck->bounds;
@@ -173,6 +174,42 @@ int slosh_law_q31_checker_run(slosh_law_q31_checker *ck, int32_t segments, slosh
     }
     if (b != NULL) *b = r;
     return SLOSH_OK;
+}
+
+int slosh_law_q31_checker_run(slosh_law_q31_checker *ck, int32_t segments, slosh_law_q31_bounds *b)
+{
+    if (ck == NULL || ck->law == NULL) return SLOSH_E_NULL;
+    for (int32_t m = 0; m < segments && ck->next < ck->law->n_seg; ++m) {
+        if (!ck->half) { /* else a step left the segment half checked */
+            const slosh_status st = seg_points(ck, ck->next);
+            if (st != SLOSH_OK) {
+                ck->law = NULL;
+                return st;
+            }
+        }
+        seg_norms(ck);
+        ck->half = 0;
+        ck->next++;
+    }
+    return checker_finish(ck, b);
+}
+
+int slosh_law_q31_checker_step(slosh_law_q31_checker *ck, slosh_law_q31_bounds *b)
+{
+    if (ck == NULL || ck->law == NULL) return SLOSH_E_NULL;
+    if (!ck->half) {
+        const slosh_status st = seg_points(ck, ck->next);
+        if (st != SLOSH_OK) {
+            ck->law = NULL;
+            return st;
+        }
+        ck->half = 1;
+        return 1;
+    }
+    seg_norms(ck);
+    ck->half = 0;
+    ck->next++;
+    return checker_finish(ck, b);
 }
 
 slosh_status slosh_law_q31_check(const slosh_law_q31 *law, const int lin_shift[5], const int rot_shift[4],

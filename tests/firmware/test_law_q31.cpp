@@ -256,6 +256,25 @@ TEST(LawQ31, CheckInPartsEqualsTheWholeCheck)
         EXPECT_EQ(calls + 1, (tb.qlaw.n_seg + part - 1) / part) << part;
         EXPECT_EQ(std::memcmp(&b, &whole, sizeof b), 0) << part;
     }
+    // Half a segment per step: two steps a segment, the same bounds; steps
+    // and runs mixed (a run completes a half-checked segment first).
+    for (int mix : {0, 1}) {
+        slosh_law_q31_checker ck;
+        ASSERT_EQ(slosh_law_q31_checker_start(&ck, &tb.qlaw, q.lin_fmt.level_shift, q.rot_fmt.level_shift), SLOSH_OK);
+        slosh_law_q31_bounds b;
+        int st, calls = 0;
+        for (;;) {
+            st = mix && calls % 3 == 2 ? slosh_law_q31_checker_run(&ck, 2, &b) : slosh_law_q31_checker_step(&ck, &b);
+            if (st != 1) break;
+            ++calls;
+        }
+        ASSERT_EQ(st, SLOSH_OK) << mix;
+        if (!mix) {
+            EXPECT_EQ(calls + 1, 2 * tb.qlaw.n_seg);
+        }
+        EXPECT_EQ(std::memcmp(&b, &whole, sizeof b), 0) << mix;
+        EXPECT_EQ(slosh_law_q31_checker_step(&ck, &b), SLOSH_E_NULL) << "idle after its end";
+    }
     std::vector<slosh_law_q31_knot> k = tb.qknots;
     slosh_law_q31 l = tb.qlaw;
     l.knots = k.data();
@@ -264,6 +283,10 @@ TEST(LawQ31, CheckInPartsEqualsTheWholeCheck)
     ASSERT_EQ(slosh_law_q31_checker_start(&ck, &l, q.lin_fmt.level_shift, q.rot_fmt.level_shift), SLOSH_OK);
     EXPECT_EQ(slosh_law_q31_checker_run(&ck, 6, nullptr), 1);
     EXPECT_EQ(slosh_law_q31_checker_run(&ck, 1, nullptr), SLOSH_E_RANGE);
+    ASSERT_EQ(slosh_law_q31_checker_start(&ck, &l, q.lin_fmt.level_shift, q.rot_fmt.level_shift), SLOSH_OK);
+    for (int i = 0; i < 12; ++i) ASSERT_EQ(slosh_law_q31_checker_step(&ck, nullptr), 1) << i;
+    EXPECT_EQ(slosh_law_q31_checker_step(&ck, nullptr), SLOSH_E_RANGE) << "the points of segment 6, the 13th step";
+    EXPECT_EQ(slosh_law_q31_checker_step(&ck, nullptr), SLOSH_E_NULL);
 }
 
 // The checked start (bounds from a check at configuration) leaves the fixed

@@ -24,8 +24,8 @@
  *   worst_tick_cycles longest tick, SysTick start to the end of its work [core cycles]
  *   core_hz          the core clock (cycles per second)
  *   timeouts, rejected_setpoints, bad_frames  the link session (slosh_session_link.h)
- *   late_start_overruns  the deadline overruns of ticks that began more than an
- *                    eighth of a period after their period did, or a period
+ *   late_start_overruns  the deadline overruns of ticks that began more than
+ *                    1/32 of a period after their period did, or a period
  *                    or more late (missed periods before them) (the timer's
  *                    interrupt came late: a real core enters it within cycles;
  *                    an emulator whose host descheduled it can be late by

@@ -87,12 +87,18 @@ slosh_status slosh_law_q31_check(const slosh_law_q31 *law, const int lin_shift[5
 typedef struct {
     const slosh_law_q31 *law; /* NULL: idle */
     int32_t next;
+    int32_t half;                /* 1: segment `next` has its control points, not yet its bounds */
     slosh_law_q31_bounds bounds; /* levels 1..4 so far */
     int64_t lo[4], hi[4];        /* position box so far, fine units */
+    int64_t cp[4][5][6];         /* segment `next`'s control points and their differences (half = 1) */
 } slosh_law_q31_checker;
 slosh_status slosh_law_q31_checker_start(slosh_law_q31_checker *ck, const slosh_law_q31 *law, const int lin_shift[5],
                                          const int rot_shift[4]);
 int slosh_law_q31_checker_run(slosh_law_q31_checker *ck, int32_t segments, slosh_law_q31_bounds *b);
+/* Half a segment per call (its control points, then its bounds: each about
+ * half a segment's work, for a tick that cannot afford a whole one); returns
+ * as checker_run does, and may be mixed with it. */
+int slosh_law_q31_checker_step(slosh_law_q31_checker *ck, slosh_law_q31_bounds *b);
 
 int64_t slosh_law_q31_end(const slosh_law_q31 *law);
 
