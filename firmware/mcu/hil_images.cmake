@@ -37,14 +37,20 @@ add_test(NAME hil_q31_image_check COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_imag
 # holds: every counter equals the count the injected faults must cause, every board output
 # finite and within the active limits, every stop at rest before the resume, the simulator's
 # expected exit, the board at rest at the end. Bad input exits 2.
+# The image of a build (float or fixed) as a generator expression, into `var`.
+function(hil_image var build)
+  if(build STREQUAL "fixed")
+    set(${var} $<TARGET_FILE:slosh_hil_q31> PARENT_SCOPE)
+  else()
+    set(${var} $<TARGET_FILE:slosh_hil> PARENT_SCOPE)
+  endif()
+endfunction()
+
 if(slosh_have_qemu AND SLOSH_HOST_TOOL)
   set(hil_run ${CMAKE_SOURCE_DIR}/scripts/netns_run.sh ${SLOSH_HOST_TOOL} hil --qemu)
   foreach(fault corrupt drop duplicate reorder delay freeze cut host-restart board-reset)
     foreach(build float fixed)
-      set(elf $<TARGET_FILE:slosh_hil>)
-      if(build STREQUAL "fixed")
-        set(elf $<TARGET_FILE:slosh_hil_q31>)
-      endif()
+      hil_image(elf ${build})
       # The float image for the stream faults, both images for the rest (CI time).
       if(build STREQUAL "fixed" AND fault MATCHES "^(drop|duplicate|reorder)$")
         continue()
@@ -58,10 +64,7 @@ if(slosh_have_qemu AND SLOSH_HOST_TOOL)
   # The built-in planned law on both images (LAW_START): the verdict adds every OUTPUT sample of
   # the played law against the plan (rotation centre and gamma within 1e-6 m, rad).
   foreach(build float fixed)
-    set(elf $<TARGET_FILE:slosh_hil>)
-    if(build STREQUAL "fixed")
-      set(elf $<TARGET_FILE:slosh_hil_q31>)
-    endif()
+    hil_image(elf ${build})
     add_test(NAME hil_${build}_law
       COMMAND ${hil_run} --build ${build} --elf ${elf} --ticks 4000 --scenario law
               --out-dir ${CMAKE_BINARY_DIR}/hil_runs/${build}_law)
@@ -75,10 +78,7 @@ if(slosh_have_qemu AND SLOSH_HOST_TOOL)
             --eta-max 0.02 --model pmd --out-dir ${hil_plan})
   set_tests_properties(hil_plan_for_load PROPERTIES FIXTURES_SETUP hil_plan TIMEOUT 120)
   foreach(build float fixed)
-    set(elf $<TARGET_FILE:slosh_hil>)
-    if(build STREQUAL "fixed")
-      set(elf $<TARGET_FILE:slosh_hil_q31>)
-    endif()
+    hil_image(elf ${build})
     add_test(NAME hil_${build}_law_loaded
       COMMAND ${hil_run} --build ${build} --elf ${elf} --ticks 4000 --scenario law --law ${hil_plan}
               --out-dir ${CMAKE_BINARY_DIR}/hil_runs/${build}_law_loaded)
@@ -104,10 +104,7 @@ if(slosh_have_qemu AND SLOSH_HOST_TOOL)
   # The image over its UART alone (tests/sim/test_hil_board.cpp, a host-build program).
   get_filename_component(host_bin "${SLOSH_HOST_TOOL}" DIRECTORY)
   foreach(build float fixed)
-    set(elf $<TARGET_FILE:slosh_hil>)
-    if(build STREQUAL "fixed")
-      set(elf $<TARGET_FILE:slosh_hil_q31>)
-    endif()
+    hil_image(elf ${build})
     add_test(NAME hil_${build}_board_link
       COMMAND ${CMAKE_SOURCE_DIR}/scripts/netns_run.sh ${CMAKE_COMMAND} -E env SLOSH_HIL_ELF=${elf}
               ${host_bin}/test_hil_board)
