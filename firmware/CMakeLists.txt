@@ -70,6 +70,10 @@ function(slosh_fw_abi name soft)
   if(NOT CMAKE_CROSSCOMPILING)
     return()
   endif()
+  # Short copy and zeroing loops (the planners' 1- and 3-component vectors, the
+  # cascade's levels) stay inline: as calls to newlib's memcpy/memset they took
+  # 560 (float) and 490 (fixed) instructions per tick. Same results.
+  target_compile_options(${name} PRIVATE -fno-tree-loop-distribute-patterns)
   if(soft)
     target_compile_options(${name} PUBLIC -mfloat-abi=soft)
     target_link_options(${name} PUBLIC -mfloat-abi=soft)
