@@ -78,6 +78,61 @@ int slosh_fir_at_rest(const slosh_fir *f)
     return 1;
 }
 
+/* Stage j on lv (levels 0..j of its input, replaced by its output levels
+ * 0..j+1). Inlined with dim a constant at each call site of slosh_fir_step,
+ * so the component loops unroll; each element is read (newest, oldest)
+ * before its slot is written, as the separate loops did (the newest and the
+ * written slot are one when len = 1). */
+static inline __attribute__((always_inline)) void step_stage(slosh_fir_stage *st, int j, int dim, slosh_real dt,
+                                                             slosh_real (*lv)[SLOSH_FIR_MAX_DIM])
+{
+    const slosh_real inv_len = SLOSH_R(1) / (slosh_real)st->len;
+    const slosh_real inv_t = SLOSH_R(1) / ((slosh_real)st->len * dt);
+    /* Same input as the newest in the window (all levels)? */
+    const slosh_real *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
+    const slosh_real *old = slot_read(st, j, dim, st->head);
+    slosh_real *put = slot_write(st, j, dim, st->head);
+    int same = 1;
+    slosh_real top[SLOSH_FIR_MAX_DIM];
+    for (int l = 0; l < j; ++l)
+        for (int i = 0; i < dim; ++i) {
+            const int x = l * dim + i;
+            const slosh_real v = lv[l][i];
+            same &= (newest[x] == v);
+            const slosh_real d = v - old[x];
+            st->sum[l][i] += d;
+            put[x] = v;
+        }
+    for (int i = 0; i < dim; ++i) { /* the top level also makes the next derivative */
+        const int x = j * dim + i;
+        const slosh_real v = lv[j][i];
+        same &= (newest[x] == v);
+        const slosh_real d = v - old[x];
+        top[i] = d * inv_t;
+        st->sum[j][i] += d;
+        put[x] = v;
+    }
+    if (st->filled < st->len) st->filled++;
+    st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
+    st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
+    if (st->quiet >= st->len) {
+        /* Whole window identical: make the sums exact; the average is the input itself. */
+        for (int l = 0; l <= j; ++l)
+            for (int i = 0; i < dim; ++i) st->sum[l][i] = (slosh_real)st->len * lv[l][i];
+    } else {
+        for (int l = 0; l <= j; ++l)
+            for (int i = 0; i < dim; ++i) lv[l][i] = st->sum[l][i] * inv_len;
+    }
+    for (int i = 0; i < dim; ++i) lv[j + 1][i] = top[i];
+}
+
+static inline __attribute__((always_inline)) void step_cascade(slosh_fir *f, int dim, const slosh_real *input)
+{
+    /* f->out is the working signal: levels 0..j enter stage j, 0..n_stages leave the last. */
+    for (int i = 0; i < dim; ++i) f->out[0][i] = input[i];
+    for (int j = 0; j < f->n_stages; ++j) step_stage(&f->stage[j], j, dim, f->dt, f->out);
+}
+
 slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
 {
     if (f == NULL || input == NULL) return SLOSH_E_NULL;
@@ -85,47 +140,12 @@ slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
     const int dim = f->dim;
     for (int i = 0; i < dim; ++i)
         if (!slosh_isfinite(input[i])) return SLOSH_E_NONFINITE;
-    /* lv[l][i]: the signal entering the current stage, levels 0..j. */
-    slosh_real lv[SLOSH_FIR_MAX_STAGES + 1][SLOSH_FIR_MAX_DIM];
-    for (int i = 0; i < dim; ++i) lv[0][i] = input[i];
-    for (int j = 0; j < f->n_stages; ++j) {
-        slosh_fir_stage *st = &f->stage[j];
-        const slosh_real inv_len = SLOSH_R(1) / (slosh_real)st->len;
-        const slosh_real inv_t = SLOSH_R(1) / ((slosh_real)st->len * f->dt);
-        /* Same input as the newest in the window (all levels)? */
-        const slosh_real *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
-        int same = 1;
-        for (int l = 0; l <= j && same; ++l)
-            for (int i = 0; i < dim; ++i)
-                if (newest[l * dim + i] != lv[l][i]) {
-                    same = 0;
-                    break;
-                }
-        slosh_real top[SLOSH_FIR_MAX_DIM];
-        const slosh_real *old = slot_read(st, j, dim, st->head);
-        slosh_real *put = slot_write(st, j, dim, st->head);
-        for (int l = 0; l <= j; ++l)
-            for (int i = 0; i < dim; ++i) {
-                const slosh_real o = old[l * dim + i];
-                if (l == j) top[i] = (lv[l][i] - o) * inv_t;
-                st->sum[l][i] += lv[l][i] - o;
-                put[l * dim + i] = lv[l][i];
-            }
-        if (st->filled < st->len) st->filled++;
-        st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
-        st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
-        if (st->quiet >= st->len) {
-            /* Whole window identical: make the sums exact; the average is the input itself. */
-            for (int l = 0; l <= j; ++l)
-                for (int i = 0; i < dim; ++i) st->sum[l][i] = (slosh_real)st->len * lv[l][i];
-        } else {
-            for (int l = 0; l <= j; ++l)
-                for (int i = 0; i < dim; ++i) lv[l][i] = st->sum[l][i] * inv_len;
-        }
-        for (int i = 0; i < dim; ++i) lv[j + 1][i] = top[i];
-    }
-    for (int k = 0; k <= f->n_stages; ++k)
-        for (int i = 0; i < dim; ++i) f->out[k][i] = lv[k][i];
+    if (dim == 3)
+        step_cascade(f, 3, input);
+    else if (dim == 1)
+        step_cascade(f, 1, input);
+    else
+        step_cascade(f, dim, input);
     return SLOSH_OK;
 }
 

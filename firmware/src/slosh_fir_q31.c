@@ -138,41 +138,54 @@ int slosh_fir_q31_at_rest(const slosh_fir_q31 *f)
     return 1;
 }
 
-slosh_status slosh_fir_q31_step(slosh_fir_q31 *f, const int32_t *input)
+/* The cascade on lv (level l component i at [l dim + i], the layout of a slot
+ * and of the sums, so each stage is one flat loop); inlined with dim a
+ * constant at each call site of slosh_fir_q31_step. Each element is compared
+ * with the newest slot and read from the oldest before its slot is written,
+ * as separate loops would (the newest and the written slot are one when len = 1). */
+static inline __attribute__((always_inline)) void step_cascade(slosh_fir_q31 *f, int dim, const int32_t *input)
 {
-    if (f == NULL || input == NULL) return SLOSH_E_NULL;
-    if (!f->ready) return SLOSH_E_STATE;
-    const int dim = f->dim;
-    /* lv: the signal entering the current stage, level l component i at [l dim + i]
-     * (the layout of a slot and of the sums, so each stage is one flat loop). */
     int32_t lv[(SLOSH_FIR_Q31_MAX_STAGES + 1) * SLOSH_FIR_Q31_MAX_DIM];
     for (int i = 0; i < dim; ++i) lv[i] = input[i];
     for (int j = 0; j < f->n_stages; ++j) {
         slosh_fir_q31_stage *st = &f->stage[j];
         const int n = (j + 1) * dim, top0 = j * dim; /* values of a slot; where level j starts */
         const int32_t *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
-        int same = 1;
-        for (int k = 0; k < n; ++k)
-            if (newest[k] != lv[k]) {
-                same = 0;
-                break;
-            }
         const int32_t *old = slot_read(st, j, dim, st->head);
         int32_t *put = slot_write(st, j, dim, st->head);
-        for (int k = 0; k < n; ++k) {
+        int same = 1;
+        for (int k = 0; k < top0; ++k) {
+            same &= (newest[k] == lv[k]);
+            st->sum[k] += (int64_t)lv[k] - old[k]; /* |sum| <= N 2^31: exact */
+            put[k] = lv[k];
+        }
+        for (int k = top0; k < n; ++k) { /* level j also makes level j + 1 */
+            same &= (newest[k] == lv[k]);
             const int64_t diff = (int64_t)lv[k] - old[k];
-            if (k >= top0) lv[n + k - top0] = slosh_fx_mul64(diff, st->diff_mul, st->diff_shift); /* level j + 1 */
-            st->sum[k] += diff; /* |sum| <= N 2^31: exact */
+            lv[dim + k] = slosh_fx_mul64_inline(diff, st->diff_mul, st->diff_shift);
+            st->sum[k] += diff;
             put[k] = lv[k];
         }
         if (st->filled < st->len) st->filled++;
         st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
         st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
         if (st->quiet < st->len && st->len > 1)
-            for (int k = 0; k < n; ++k) lv[k] = slosh_fx_mul64(st->sum[k], st->avg_mul, st->avg_shift);
+            for (int k = 0; k < n; ++k) lv[k] = slosh_fx_mul64_inline(st->sum[k], st->avg_mul, st->avg_shift);
         /* else: a uniform window (or N = 1) averages to the input itself */
     }
     for (int k = 0; k <= f->n_stages; ++k)
         for (int i = 0; i < dim; ++i) f->out[k][i] = lv[k * dim + i];
+}
+
+slosh_status slosh_fir_q31_step(slosh_fir_q31 *f, const int32_t *input)
+{
+    if (f == NULL || input == NULL) return SLOSH_E_NULL;
+    if (!f->ready) return SLOSH_E_STATE;
+    if (f->dim == 3)
+        step_cascade(f, 3, input);
+    else if (f->dim == 1)
+        step_cascade(f, 1, input);
+    else
+        step_cascade(f, f->dim, input);
     return SLOSH_OK;
 }

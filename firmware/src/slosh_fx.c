@@ -8,15 +8,7 @@
 
 int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
 {
-    if (s >= 17 && a < ((int64_t)1 << 46) && a > -((int64_t)1 << 46)) {
-        /* Fast exact path (running sums of up to 2^15 int32 samples): a = ah 2^16 + al,
-         * t = floor(a r / 2^16) = ah r + floor(al r / 2^16) (|ah r| < 2^62), and since
-         * 2^(s-1) is a multiple of 2^16, round(a r / 2^s) = floor((t + 2^(s-17)) / 2^(s-16)). */
-        const int32_t ah = (int32_t)slosh_fx_asr64(a, 16); /* |ah| < 2^30 */
-        const uint32_t al = (uint32_t)a & 0xFFFFu;
-        const int64_t t = (int64_t)ah * (int64_t)r + (int64_t)(((uint64_t)al * r) >> 16);
-        return slosh_fx_sat32(slosh_fx_asr64(t + ((int64_t)1 << (s - 17)), s - 16));
-    }
+    if (slosh_fx_mul64_fast_ok(a, s)) return slosh_fx_mul64_fast(a, r, s); /* slosh_fx.h */
     /* a = ah 2^32 + al with ah in [-2^31, 2^31), al in [0, 2^32): a r = P 2^32 + Q. */
     const int64_t ah = slosh_fx_asr64(a, 32);
     const uint64_t al = (uint64_t)a & 0xFFFFFFFFu;

@@ -118,6 +118,27 @@ static inline slosh_q31 slosh_fx_mul31(slosh_q31 a, slosh_q31 b) { return slosh_
  * Used to scale running sums (a = sum of samples, r = 2^s / N). */
 int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s);
 
+/* slosh_fx_mul64's common case (the cascade's running sums and scalings:
+ * s >= 17, |a| < 2^46), exact: a = ah 2^16 + al, t = floor(a r / 2^16) =
+ * ah r + floor(al r / 2^16) (|ah r| < 2^62), and since 2^(s-1) is a multiple
+ * of 2^16, round(a r / 2^s) = floor((t + 2^(s-17)) / 2^(s-16)). */
+static inline int slosh_fx_mul64_fast_ok(int64_t a, int s)
+{
+    return s >= 17 && a < ((int64_t)1 << 46) && a > -((int64_t)1 << 46);
+}
+static inline int32_t slosh_fx_mul64_fast(int64_t a, uint32_t r, int s)
+{
+    const int32_t ah = (int32_t)slosh_fx_asr64(a, 16); /* |ah| < 2^30 */
+    const uint32_t al = (uint32_t)a & 0xFFFFu;
+    const int64_t t = (int64_t)ah * (int64_t)r + (int64_t)(((uint64_t)al * r) >> 16);
+    return slosh_fx_sat32(slosh_fx_asr64(t + ((int64_t)1 << (s - 17)), s - 16));
+}
+/* slosh_fx_mul64 with the common case inline (the same value for every argument). */
+static inline int32_t slosh_fx_mul64_inline(int64_t a, uint32_t r, int s)
+{
+    return slosh_fx_mul64_fast_ok(a, s) ? slosh_fx_mul64_fast(a, r, s) : slosh_fx_mul64(a, r, s);
+}
+
 /* floor(n / d) for d >= 1 and n < d 2^32 (the quotient fits 32 bits), and the
  * remainder in *rem (may be NULL): long division in two 16-bit digits with
  * 32-bit divisions (UDIV) instead of a 64-bit division routine. */
