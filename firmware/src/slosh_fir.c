@@ -78,8 +78,17 @@ int slosh_fir_at_rest(const slosh_fir *f)
     return 1;
 }
 
+/* The soft-float build (the emulated-float comparison image, which must fit
+ * the same flash budget) keeps the level loops as loops; the FPU build lets
+ * the compiler peel them (faster, 1.5 KB more code). */
+#if defined(__SOFTFP__)
+#define FIR_LEVEL_LOOP _Pragma("GCC unroll 1")
+#else
+#define FIR_LEVEL_LOOP
+#endif
+
 /* Stage j on lv (levels 0..j of its input, replaced by its output levels
- * 0..j+1). Inlined with dim a constant at each call site of slosh_fir_step,
+ * 0..j+1). Inlined, with dim a constant for one and three components,
  * so the component loops unroll; each element is read (newest, oldest)
  * before its slot is written, as the separate loops did (the newest and the
  * written slot are one when len = 1). */
@@ -94,6 +103,7 @@ static inline __attribute__((always_inline)) void step_stage(slosh_fir_stage *st
     slosh_real *put = slot_write(st, j, dim, st->head);
     int same = 1;
     slosh_real top[SLOSH_FIR_MAX_DIM];
+    FIR_LEVEL_LOOP
     for (int l = 0; l < j; ++l)
         for (int i = 0; i < dim; ++i) {
             const int x = l * dim + i;
@@ -117,9 +127,11 @@ static inline __attribute__((always_inline)) void step_stage(slosh_fir_stage *st
     st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
     if (st->quiet >= st->len) {
         /* Whole window identical: make the sums exact; the average is the input itself. */
+        FIR_LEVEL_LOOP
         for (int l = 0; l <= j; ++l)
             for (int i = 0; i < dim; ++i) st->sum[l][i] = (slosh_real)st->len * lv[l][i];
     } else {
+        FIR_LEVEL_LOOP
         for (int l = 0; l <= j; ++l)
             for (int i = 0; i < dim; ++i) lv[l][i] = st->sum[l][i] * inv_len;
     }
@@ -133,6 +145,12 @@ static inline __attribute__((always_inline)) void step_cascade(slosh_fir *f, int
     for (int j = 0; j < f->n_stages; ++j) step_stage(&f->stage[j], j, dim, f->dt, f->out);
 }
 
+/* Other component counts (no planner uses them): compiled for size. */
+static __attribute__((noinline, cold)) void step_cascade_any(slosh_fir *f, int dim, const slosh_real *input)
+{
+    step_cascade(f, dim, input);
+}
+
 slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
 {
     if (f == NULL || input == NULL) return SLOSH_E_NULL;
@@ -140,12 +158,12 @@ slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
     const int dim = f->dim;
     for (int i = 0; i < dim; ++i)
         if (!slosh_isfinite(input[i])) return SLOSH_E_NONFINITE;
-    if (dim == 3)
+    if (dim == 3) /* the translation planner's and the rotation planner's: component loops unrolled */
         step_cascade(f, 3, input);
     else if (dim == 1)
         step_cascade(f, 1, input);
     else
-        step_cascade(f, dim, input);
+        step_cascade_any(f, dim, input);
     return SLOSH_OK;
 }
 
