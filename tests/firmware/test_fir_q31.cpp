@@ -155,3 +155,71 @@ TEST(FirQ31, RejectsBadConfiguration)
     f.ready = 0;
     EXPECT_EQ(slosh_fir_q31_step(&f, x0), SLOSH_E_STATE);
 }
+
+// The step has separate code paths for one, three and other component counts
+// (unrolled for 1 and 3): a cascade of any width must give, component by
+// component, exactly what a one-component cascade gives on that component,
+// in both builds. Components are multiples of one signal, so every component
+// rests (and the stages' sums reset) on the same ticks; a stage of one sample
+// makes the newest slot the written one.
+TEST(FirQ31, EveryComponentCountGivesTheOneComponentCascadeExactly)
+{
+    const double dt = 1e-3;
+    const int len[3] = {9, 4, 1}, n = 3;
+    const double bound[4] = {4.0, 40.0, 2000.0, 2e5};
+    slosh_fir_q31_format fmt;
+    ASSERT_EQ(slosh_qdesign_fir(dt, bound, n + 1, &fmt), SLOSH_OK);
+    std::mt19937_64 rng(14);
+    std::uniform_real_distribution<double> ud(-1.0, 1.0);
+    // s(t): holds longer than the cascade (rest), ramps, and noise.
+    std::vector<double> s;
+    double v = 0;
+    for (int seg = 0; seg < 12; ++seg) {
+        const int kind = seg % 3, ticks = 10 + seg * 3;
+        const double to = ud(rng);
+        for (int k = 0; k < ticks; ++k) {
+            if (kind == 1) v += (to - v) / (ticks - k);
+            if (kind == 2) v = to + 0.1 * ud(rng);
+            s.push_back(v);
+        }
+    }
+    for (int dim = 1; dim <= 3; ++dim) {
+        const size_t need = slosh_fir_memory_size(len, n, dim), need1 = slosh_fir_memory_size(len, n, 1);
+        std::vector<double> mem(need), mem1[3];
+        std::vector<int32_t> memq(need), memq1[3];
+        const double x0[3] = {0, 0, 0};
+        const int32_t q0[3] = {0, 0, 0};
+        slosh_fir f, f1[3];
+        slosh_fir_q31 q, q1[3];
+        ASSERT_EQ(slosh_fir_init(&f, n, dim, len, dt, mem.data(), need, x0), SLOSH_OK);
+        ASSERT_EQ(slosh_fir_q31_init(&q, n, dim, len, &fmt, memq.data(), need, q0), SLOSH_OK);
+        for (int c = 0; c < dim; ++c) {
+            mem1[c].resize(need1);
+            memq1[c].resize(need1);
+            ASSERT_EQ(slosh_fir_init(&f1[c], n, 1, len, dt, mem1[c].data(), need1, x0), SLOSH_OK);
+            ASSERT_EQ(slosh_fir_q31_init(&q1[c], n, 1, len, &fmt, memq1[c].data(), need1, q0), SLOSH_OK);
+        }
+        int moving = 0, resting = 0;
+        for (size_t k = 0; k < s.size(); ++k) {
+            double in[3];
+            int32_t inq[3];
+            for (int c = 0; c < dim; ++c) {
+                inq[c] = slosh_qdesign_quantize(s[k], fmt.level_shift[0]) * (c + 1);
+                in[c] = std::ldexp(static_cast<double>(inq[c]), -fmt.level_shift[0]);
+            }
+            ASSERT_EQ(slosh_fir_step(&f, in), SLOSH_OK);
+            ASSERT_EQ(slosh_fir_q31_step(&q, inq), SLOSH_OK);
+            for (int c = 0; c < dim; ++c) {
+                ASSERT_EQ(slosh_fir_step(&f1[c], &in[c]), SLOSH_OK);
+                ASSERT_EQ(slosh_fir_q31_step(&q1[c], &inq[c]), SLOSH_OK);
+                for (int l = 0; l <= n; ++l) {
+                    ASSERT_EQ(f.out[l][c], f1[c].out[l][0]) << "dim " << dim << " tick " << k << " level " << l;
+                    ASSERT_EQ(q.out[l][c], q1[c].out[l][0]) << "dim " << dim << " tick " << k << " level " << l;
+                }
+            }
+            (slosh_fir_at_rest(&f) ? resting : moving)++;
+        }
+        EXPECT_GT(moving, 100);  // the sequence exercises both the moving and the resting paths
+        EXPECT_GT(resting, 10);
+    }
+}
