@@ -67,11 +67,16 @@ static int scaled_quotient(uint32_t num, uint32_t den, uint32_t *mant)
 
 static void reset_stage(slosh_fir_q31_stage *st, int j, int dim, const int32_t *value)
 {
-    for (int l = 0; l <= j; ++l)
-        for (int i = 0; i < dim; ++i) st->rest[l * dim + i] = (l == 0) ? value[i] : 0;
+    /* level 0 (the first dim values) holds the value, levels 1..j (the only others the stage uses) zero */
+    for (int i = 0; i < dim; ++i) {
+        st->rest[i] = value[i];
+        st->sum[i] = (int64_t)st->len * value[i];
+    }
+    for (int k = dim; k < (j + 1) * dim; ++k) {
+        st->rest[k] = 0;
+        st->sum[k] = 0;
+    }
     st->filled = 0;
-    for (int k = 0; k < (j + 1) * dim; ++k) /* the sums of levels 0..j (the only ones the stage uses) */
-        st->sum[k] = (k < dim) ? (int64_t)st->len * value[k] : 0; /* level 0: the first dim */
     st->head = 0;
     st->quiet = st->len;
 }
@@ -118,8 +123,9 @@ slosh_status slosh_fir_q31_init(slosh_fir_q31 *f, int n_stages, int dim, const i
         p += (size_t)len[j] * (size_t)(j + 1) * (size_t)dim;
         reset_stage(&f->stage[j], j, dim, initial);
     }
-    for (int k = 0; k <= SLOSH_FIR_Q31_MAX_STAGES; ++k)
-        for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i) f->out[k][i] = (k == 0 && i < dim) ? initial[i] : 0;
+    for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i) f->out[0][i] = (i < dim) ? initial[i] : 0;
+    for (int k = 1; k <= SLOSH_FIR_Q31_MAX_STAGES; ++k)
+        for (int i = 0; i < SLOSH_FIR_Q31_MAX_DIM; ++i) f->out[k][i] = 0;
     f->ready = 1;
     return SLOSH_OK;
 }
