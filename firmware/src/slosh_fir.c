@@ -158,9 +158,9 @@ slosh_status slosh_fir_step(slosh_fir *f, const slosh_real *input)
     const int dim = f->dim;
     for (int i = 0; i < dim; ++i)
         if (!slosh_isfinite(input[i])) return SLOSH_E_NONFINITE;
-    if (dim == 3) /* the translation planner's and the rotation planner's: component loops unrolled */
+    if (dim == 3) /* the translation planner: component loops unrolled */
         step_cascade(f, 3, input);
-    else if (dim == 1)
+    else if (dim == 1) /* the rotation planner */
         step_cascade(f, 1, input);
     else
         step_cascade_any(f, dim, input);
