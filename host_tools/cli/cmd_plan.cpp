@@ -21,7 +21,8 @@ const char *const kPlanHelp =
     "                  [--arch-radius r --arch-gamma DEG] [--bspline FILE.json] [--way-volumes FILE]\n"
     "                  [--radius R --height H] --eta-max ETA [--model lp|pmd] [--jerk-weight K]\n"
     "                  [--jerk-max U] [--containers N --spacing IC --constrain all|ec|ic-ec\n"
-    "                  --theta0-deg A --theta-end-deg B --tray-offset DX,DY]\n"
+    "                  --theta0-deg A --theta-end-deg B --tray-offset DX,DY\n"
+    "                  --theta-law linear|free --theta-points M]\n"
     "                  [--robot smart-six --robot-origin X,Y,Z] --out-dir DIR [--plot]\n"
     "\n"
     "Plans the time-optimal rest-to-rest law s(t) along an assigned path of the tray origin O'\n"
@@ -41,7 +42,13 @@ const char *const kPlanHelp =
     "  --model         lp: linearised mode 1 + forced-vortex term (thesis L_p, default);\n"
     "                  pmd: the nonlinear paraboloidal mass-damper, --pmd-modes N (default 3)\n"
     "  --containers N  in a row on the tray's x' axis at --spacing [m], centred on O' (+ --tray-offset);\n"
-    "                  the tray turns about z from --theta0-deg to --theta-end-deg linearly in s;\n"
+    "                  the tray turns about z from --theta0-deg to --theta-end-deg, linearly in s\n"
+    "                  (--theta-law linear, default) or along a free law (--theta-law free): theta(s)\n"
+    "                  a cubic B-spline of --theta-points M control points (4..12, default 6), the\n"
+    "                  ends at the given angles, the M - 2 others unknowns solved with the law (exact\n"
+    "                  gradients); planned from the verified linear plan and kept only if it verifies\n"
+    "                  no slower (plan.json: theta_law, with the linear plan's t_end); not with\n"
+    "                  --robot or --path way-volumes\n"
     "                  --constrain ic-ec (default: containers 1 and N), ec (N only) or all\n"
     "  --algorithm     slsqp (default), auglag-lbfgs or mma; --single-start: the quintic start only;\n"
     "  --law-points N  control points of the law's degree-5 B-spline (8..50, default 20)\n"
@@ -85,7 +92,8 @@ int cmd_plan(const std::vector<std::string> &argv)
                 algorithm = "slsqp", offset = "0,0", robot, robot_origin = "0.8,0,0.3";
     double length = 0.5, arch_radius = 0.4, arch_gamma = 90, eta_max = 0, jerk_weight = 1e-3, jerk_max = 0,
            spacing = 0.15, theta0 = 0, theta_end = 0;
-    int containers = 1, pmd_modes = 3, law_points = 20;
+    int containers = 1, pmd_modes = 3, law_points = 20, theta_points = 6;
+    std::string theta_law = "linear";
     bool plot = false, single = false;
     cl.required("path", path_kind, "line|arch|bspline");
     const CLI::Option *o_len = cl.number("length", length, "L", true);
@@ -106,6 +114,8 @@ int cmd_plan(const std::vector<std::string> &argv)
     cl.number("theta0-deg", theta0, "A", false);
     const CLI::Option *o_te = cl.number("theta-end-deg", theta_end, "B", false, "theta0");
     cl.text("tray-offset", offset, "DX,DY");
+    cl.text("theta-law", theta_law, "linear|free");
+    const CLI::Option *o_tp = cl.integer("theta-points", theta_points, 4, 12, "M");
     cl.text("algorithm", algorithm, "NAME");
     cl.integer("law-points", law_points, 8, 50, "N");
     cl.flag("single-start", single);
@@ -141,6 +151,10 @@ int cmd_plan(const std::vector<std::string> &argv)
     else if (constrain == "ic-ec") spec.constrain = Constrain::IcEc;
     else throw UsageError("--constrain: all, ec or ic-ec, got '" + printable(constrain) + "'");
     spec.law_points = law_points;
+    if (theta_law == "free") spec.tray.theta_law = ThetaLaw::Free;
+    else if (theta_law != "linear") throw UsageError("--theta-law: linear or free, got '" + printable(theta_law) + "'");
+    if (given(o_tp) && spec.tray.theta_law != ThetaLaw::Free) throw UsageError("--theta-points goes with --theta-law free");
+    spec.tray.theta_points = theta_points;
     SolveOptions opt;
     if (algorithm == "auglag-lbfgs") opt.algorithm = Algorithm::AuglagLbfgs;
     else if (algorithm == "slsqp") opt.algorithm = Algorithm::Slsqp;
@@ -154,6 +168,8 @@ int cmd_plan(const std::vector<std::string> &argv)
         throw UsageError("--path: line, arch, bspline or way-volumes, got '" + printable(path_kind) + "'");
     if (given(o_wv) != volumes) throw UsageError("--path way-volumes needs --way-volumes FILE (and only it)");
     if (volumes && given(o_robot)) throw UsageError("--robot does not go with --path way-volumes (the path is free)");
+    if (spec.tray.theta_law == ThetaLaw::Free && (volumes || given(o_robot)))
+        throw UsageError("--theta-law free does not go with --path way-volumes or --robot (not implemented)");
     if ((given(o_len) || given(o_dir)) && !line) throw UsageError("--length and --direction go with --path line");
     if ((given(o_ar) || given(o_ag)) && !arch) throw UsageError("--arch-radius and --arch-gamma go with --path arch");
     if (given(o_bs) != spline) throw UsageError("--path bspline needs --bspline FILE (and only it)");
@@ -271,6 +287,10 @@ int cmd_plan(const std::vector<std::string> &argv)
                     wr.kept_start ? " (kept: it verified faster)" : "");
     std::printf("t_end = %.4f s, cost = %.4f, solve %.3f s, %d evaluations, %s, grid %d steps\n", r.t_end, r.cost,
                 r.solve_seconds, r.evaluations, algorithm_name(opt.algorithm), r.steps);
+    if (spec.tray.theta_law == ThetaLaw::Free)
+        std::printf("free theta law: %s; linear theta t_end = %.4f s (solve %.3f s of the total)\n",
+                    r.theta_kept_linear ? "no faster verified law found, the linear one kept" : "kept", r.linear_t_end,
+                    r.linear_seconds);
     if (r.tightenings > 0)
         std::printf("tightened %d time(s): planning limit %.2f mm (%.2f %% of eta_lim); first solve t_end = %.4f s, "
                     "verified peak %.2f mm\n",

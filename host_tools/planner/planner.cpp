@@ -108,6 +108,12 @@ StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions 
     std::vector<double> lb(n, 0.0), ub(n, 1.0);
     lb[0] = kMinDuration;
     ub[0] = kMaxDuration;
+    // A free rotation law's control points: within pi of the turn's range.
+    const TraySpec &tray = p.spec().tray;
+    for (int j = 0; j < p.n_theta_params(); ++j) {
+        lb[static_cast<size_t>(p.theta_index() + j)] = std::min(tray.theta0, tray.theta_end) - kPi;
+        ub[static_cast<size_t>(p.theta_index() + j)] = std::max(tray.theta0, tray.theta_end) + kPi;
+    }
     Counted data{&p};
     std::unique_ptr<nlopt::opt> o;
     if (opt.algorithm == Algorithm::AuglagLbfgs) {
@@ -210,6 +216,7 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     auto finish = [&]() {
         if (best.x.empty()) throw PlanInfeasible("no start led to a feasible law (limits too tight for the solver)");
         best.control = best_p->control_points(best.x.data());
+        best.theta_control = best_p->theta_control(best.x.data());
         best.t_end = best.x[0];
         best.steps = best_p->steps();
         best.eta_plan = eta_plan;
@@ -310,10 +317,15 @@ PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, co
     return solve_from(spec, eta_plan, residual_plan, opt, w ? &opt.warm_start : nullptr, opt.warm_steps);
 }
 
-PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
+namespace {
+
+// plan() for a given rotation law, the first solve at the planning limits
+// eta_start, res_start (0: the user's).
+PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta_start, double res_start)
 {
     const double eta_lim = spec.eta_max, res_lim = spec.residual_fraction * spec.eta_max;
-    double eta_plan = eta_lim, res_plan = res_lim, seconds = 0;
+    double eta_plan = eta_start > 0 ? eta_start : eta_lim, res_plan = res_start > 0 ? res_start : res_lim,
+           seconds = 0;
     int evals = 0;
     std::vector<double> factors, round_t, round_peak;
     PlanSpec work = spec;
@@ -426,6 +438,63 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
         }
         factors.push_back(eta_plan / eta_lim);
     }
+}
+
+}  // namespace
+
+PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
+{
+    if (spec.tray.theta_law != ThetaLaw::Free) return plan_rounds(spec, opt, 0, 0);
+    // A free rotation law: first the linear law's plan, then the free law from
+    // it (its law, theta linear, its planning limits and residual modes: a
+    // feasible start that the dense and nonlinear checks already accepted);
+    // the free plan is kept if it verifies no slower.
+    PlanSpec lin = spec;
+    lin.tray.theta_law = ThetaLaw::Linear;
+    lin.tray.theta_control.clear();
+    PlanResult rl = plan_rounds(lin, opt, 0, 0);
+    PlanSpec free_spec = spec;
+    free_spec.lp_residual_modes = std::max(spec.lp_residual_modes, rl.lp_residual_modes);
+    const PlanProblem pf(free_spec, rl.eta_grid, rl.residual_grid, rl.steps);
+    std::vector<double> x = pf.fit(shape_quintic, 1.0);  // the starting theta(s) (linear unless given)
+    for (int j = 0; j < pf.n_law_params(); ++j) x[static_cast<size_t>(j)] = rl.x[static_cast<size_t>(j)];
+    SolveOptions of = opt;
+    of.warm_start = x;
+    of.warm_steps = rl.steps;
+    PlanResult rf;
+    bool ok = false;
+    try {
+        rf = plan_rounds(free_spec, of, rl.eta_plan, rl.residual_plan);
+        ok = rf.verified && rf.t_end <= rl.t_end;
+    } catch (const PlanInfeasible &) {
+        ok = false;
+    }
+    const double lin_seconds = rl.solve_seconds;
+    if (ok) {
+        rf.linear_t_end = rl.t_end;
+        rf.linear_cost = rl.cost;
+        rf.linear_seconds = lin_seconds;
+        rf.solve_seconds += lin_seconds;
+        rf.evaluations += rl.evaluations;
+        return rf;
+    }
+    // The linear plan, in the free problem's parameters (theta at the linear law's points).
+    PlanSpec greville = free_spec;
+    greville.tray.theta_control.clear();
+    const PlanProblem pg(greville, rl.eta_grid, rl.residual_grid, rl.steps);
+    std::vector<double> xl = pg.fit(shape_quintic, 1.0);
+    for (int j = 0; j < pg.n_law_params(); ++j) xl[static_cast<size_t>(j)] = rl.x[static_cast<size_t>(j)];
+    rl.x = xl;
+    rl.theta_control = pg.theta_control(xl.data());
+    rl.theta_kept_linear = true;
+    rl.linear_t_end = rl.t_end;
+    rl.linear_cost = rl.cost;
+    rl.linear_seconds = lin_seconds;
+    if (!rf.x.empty()) {
+        rl.solve_seconds += rf.solve_seconds;
+        rl.evaluations += rf.evaluations;
+    }
+    return rl;
 }
 
 }  // namespace planner

@@ -86,6 +86,13 @@ struct PlanResult {
     std::vector<ContainerReport> containers;
     double max_constraint = 0;  // largest scaled planning constraint at the solution
     bool verified = false;      // every container within eta_lim and the residual limit
+    // The rotation law: all control points of theta(s) (free law: the solution;
+    // empty: linear in s). A free law is planned from the verified linear plan
+    // (its law and theta linear, at its planning limits) and kept only if it
+    // verifies no slower; else the linear plan is returned (theta_kept_linear).
+    std::vector<double> theta_control;
+    bool theta_kept_linear = false;
+    double linear_t_end = 0, linear_cost = 0, linear_seconds = 0;  // the linear plan (free law only)
 };
 
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt = SolveOptions());

@@ -69,6 +69,8 @@ Json plan_json(const PlanSpec &spec, const SolveOptions &opt, const PlanResult &
     prob["tray_offset"] = {json_number(spec.tray.offset_x, "tray_offset"), json_number(spec.tray.offset_y, "tray_offset")};
     prob["theta0"] = json_number(spec.tray.theta0, "theta0");
     prob["theta_end"] = json_number(spec.tray.theta_end, "theta_end");
+    prob["theta_law"] = spec.tray.theta_law == ThetaLaw::Free ? "free" : "linear";
+    if (spec.tray.theta_law == ThetaLaw::Free) prob["theta_points"] = spec.tray.theta_points;
     prob["constrain"] = constrain_name(spec.constrain);
     prob["law_points"] = spec.law_points;
     j["problem"] = prob;
@@ -109,6 +111,20 @@ Json plan_json(const PlanSpec &spec, const SolveOptions &opt, const PlanResult &
     }
     solver["starts"] = starts;
     j["solver"] = solver;
+    if (!r.theta_control.empty()) {
+        // theta(s) = sum_j theta_control[j] B_j(s), clamped uniform cubic B-spline [rad].
+        Json th, tc = Json::array();
+        for (double v : r.theta_control) tc.push_back(json_number(v, "theta_control"));
+        th["degree"] = 3;
+        th["control_points"] = tc;
+        if (spec.tray.theta_law == ThetaLaw::Free) {
+            th["kept_linear"] = r.theta_kept_linear;
+            th["linear_t_end"] = json_number(r.linear_t_end, "linear_t_end");
+            th["linear_cost"] = json_number(r.linear_cost, "linear_cost");
+            th["linear_solve_seconds"] = json_number(r.linear_seconds, "linear_solve_seconds", 4);
+        }
+        j["theta_law"] = th;
+    }
     Json cs = Json::array();
     for (size_t i = 0; i < r.containers.size(); ++i) {
         const ContainerReport &c = r.containers[i];

@@ -105,6 +105,27 @@ PlanProblem::PlanProblem(const PlanSpec &spec, double eta_plan, double residual_
         n_path_ = 3 * (np - 2);
         if (1 + n_free_ + n_path_ > 48) throw std::invalid_argument("free path: at most 48 unknowns in all");
     }
+    const TraySpec &tr = spec.tray;
+    if (tr.theta_law == ThetaLaw::Free || !tr.theta_control.empty()) {
+        const int m = tr.theta_law == ThetaLaw::Free ? tr.theta_points : static_cast<int>(tr.theta_control.size());
+        if (m < 4 || m > 12) throw std::invalid_argument("rotation law: 4..12 control points");
+        theta_knots_ = clamped_uniform_knots(m, 3);
+        if (tr.theta_control.empty()) {  // the linear law: control points at the Greville abscissae
+            for (size_t j = 0; j < static_cast<size_t>(m); ++j)
+                theta_ctrl_.push_back(tr.theta0 + (theta_knots_[j + 1] + theta_knots_[j + 2] + theta_knots_[j + 3]) /
+                                                      3.0 * (tr.theta_end - tr.theta0));
+        } else {
+            if (static_cast<int>(tr.theta_control.size()) != m)
+                throw std::invalid_argument("rotation law: theta_control needs theta_points control points");
+            theta_ctrl_ = tr.theta_control;
+        }
+        for (double v : theta_ctrl_)
+            if (!std::isfinite(v)) throw std::invalid_argument("rotation law: non-finite control point");
+        theta_ctrl_.front() = tr.theta0;  // the ends are the given angles
+        theta_ctrl_.back() = tr.theta_end;
+        if (tr.theta_law == ThetaLaw::Free) n_theta_ = m - 2;
+        if (1 + n_free_ + n_path_ + n_theta_ > 48) throw std::invalid_argument("at most 48 unknowns in all");
+    }
     if (spec.lp_residual_modes < 1 || spec.lp_residual_modes > 5) throw std::invalid_argument("lp residual modes 1..5");
     const int modes = spec.model == PlanModel::Lp ? spec.lp_residual_modes : spec.pmd_modes;
     if (slosh_params_compute(&spec.container, modes, &params_) < 0)
@@ -181,7 +202,7 @@ double PlanProblem::cost(const double *x, double *grad) const
     if (grad) {
         grad[0] = 1.0 - 5.0 * k * cQc / (T5 * T);
         for (int j = 0; j < n_free_; ++j) grad[1 + j] = 2.0 * k * Qc[static_cast<size_t>(3 + j)] / T5;
-        for (int j = 0; j < n_path_; ++j) grad[1 + n_free_ + j] = 0.0;
+        for (int j = 0; j < n_path_ + n_theta_; ++j) grad[1 + n_free_ + j] = 0.0;
     }
     return T + k * cQc / T5;
 }
@@ -189,7 +210,7 @@ double PlanProblem::cost(const double *x, double *grad) const
 template <class S>
 void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std::vector<int> &which,
                       std::vector<std::vector<S>> *eta, std::vector<S> *residual,
-                      const std::vector<std::array<S, 3>> *P) const
+                      const std::vector<std::array<S, 3>> *P, const std::vector<S> *Th) const
 {
     using std::cos;
     using std::sin;
@@ -206,7 +227,8 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
     const S dt = T / static_cast<double>(steps);
     const S iT = 1.0 / T, iT2 = iT * iT;
 
-    std::vector<std::vector<double>> pders;
+    std::vector<std::vector<double>> pders, tders;
+    const int nt = static_cast<int>(theta_ctrl_.size());
     // Tray excitation at grid point j, for container offset d (tray frame).
     auto excite_tray = [&](int j, std::array<S, 3> &acc, S &th, S &w, S &dw) {
         const size_t J = static_cast<size_t>(j);
@@ -246,9 +268,28 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
                 acc[i] = r2 * sd * sd + r1 * sdd;
             }
         }
-        th = spec_.tray.theta0 + s * dtheta;
-        w = sd * dtheta;
-        dw = sdd * dtheta;
+        if (nt) {  // theta(s) spline: theta^(k)(s) exact to first order in s as the path's
+            const double sc = std::fmin(1.0, std::fmax(0.0, sv));
+            const int span = bspline_span(theta_knots_, 3, nt, sc);
+            bspline_basis(theta_knots_, 3, span, sc, 3, tders);
+            S t0 = 0.0, t1 = 0.0, t2 = 0.0, t3 = 0.0;
+            for (int m = 0; m <= 3; ++m) {
+                const size_t idx = static_cast<size_t>(span - 3 + m), M = static_cast<size_t>(m);
+                const S q = Th ? (*Th)[idx] : S(theta_ctrl_[idx]);
+                t0 += tders[0][M] * q;
+                t1 += tders[1][M] * q;
+                t2 += tders[2][M] * q;
+                t3 += tders[3][M] * q;
+            }
+            th = t0 + t1 * ds;
+            const S th1 = t1 + t2 * ds, th2 = t2 + t3 * ds;
+            w = th1 * sd;
+            dw = th2 * sd * sd + th1 * sdd;
+        } else {
+            th = spec_.tray.theta0 + s * dtheta;
+            w = sd * dtheta;
+            dw = sdd * dtheta;
+        }
     };
     // Excitation of the watched containers at grid point j.
     auto excite = [&](int j, std::vector<Excite<S>> &out, S &w_out) {
@@ -383,9 +424,17 @@ void PlanProblem::constraints_n(const double *x, double *cv, double *grad) const
                 P[j][i] = free && grad ? D::variable(pc[j][i], k) : D(pc[j][i]);
             }
     }
+    std::vector<D> Th;
+    if (n_theta_) {
+        const std::vector<double> tc = theta_control(x);
+        for (size_t j = 0; j < tc.size(); ++j) {
+            const bool free = j > 0 && j + 1 < tc.size();
+            Th.push_back(free && grad ? D::variable(tc[j], theta_index() + static_cast<int>(j) - 1) : D(tc[j]));
+        }
+    }
     std::vector<std::vector<D>> eta;
     std::vector<D> res;
-    run(c, T, M_, constrained_, &eta, &res, n_path_ ? &P : nullptr);
+    run(c, T, M_, constrained_, &eta, &res, n_path_ ? &P : nullptr, n_theta_ ? &Th : nullptr);
     size_t m = 0;
     auto put = [&](const D &v) {
         cv[m] = v.v;
@@ -471,7 +520,15 @@ std::vector<double> PlanProblem::fit(double (*shape)(double), double t_end) cons
     }
     for (size_t j = 1; n_path_ && j + 1 < free_path_.control.size(); ++j)
         for (size_t i = 0; i < 3; ++i) x[static_cast<size_t>(n_free_) + 3 * (j - 1) + i + 1] = free_path_.control[j][i];
+    for (int j = 0; j < n_theta_; ++j) x[static_cast<size_t>(theta_index() + j)] = theta_ctrl_[static_cast<size_t>(j + 1)];
     return x;
+}
+
+std::vector<double> PlanProblem::theta_control(const double *x) const
+{
+    std::vector<double> tc = theta_ctrl_;
+    for (int j = 0; j < n_theta_; ++j) tc[static_cast<size_t>(j + 1)] = x[theta_index() + j];
+    return tc;
 }
 
 std::vector<Vec3> PlanProblem::path_control(const double *x) const
@@ -503,7 +560,7 @@ LawValue PlanProblem::law(const double *x, double t) const
     return v;
 }
 
-TrayState PlanProblem::tray(const double *x, double t) const { return tray_at(law(x, t)); }
+TrayState PlanProblem::tray(const double *x, double t) const { return tray_with(law(x, t), theta_control(x)); }
 
 double PlanProblem::jerk_integral(const double *x) const
 {
@@ -511,7 +568,9 @@ double PlanProblem::jerk_integral(const double *x) const
     return k > 0 ? (cost(x, nullptr) - T) * std::pow(T, 5) / k : 0.0;
 }
 
-TrayState PlanProblem::tray_at(const LawValue &l) const
+TrayState PlanProblem::tray_at(const LawValue &l) const { return tray_with(l, theta_ctrl_); }
+
+TrayState PlanProblem::tray_with(const LawValue &l, const std::vector<double> &tc) const
 {
     const PathPoint p = spec_.path.at(l.s);
     TrayState st;
@@ -519,6 +578,16 @@ TrayState PlanProblem::tray_at(const LawValue &l) const
         st.r[i] = p.r[i];
         st.v[i] = p.d1[i] * l.ds;
         st.a[i] = p.d2[i] * l.ds * l.ds + p.d1[i] * l.dds;
+    }
+    if (!tc.empty()) {
+        const auto rows = bspline_rows(theta_knots_, 3, static_cast<int>(tc.size()), std::fmin(1.0, std::fmax(0.0, l.s)), 2);
+        double d[3] = {0, 0, 0};
+        for (size_t k = 0; k < 3; ++k)
+            for (size_t j = 0; j < tc.size(); ++j) d[k] += rows[k][j] * tc[j];
+        st.theta = d[0];
+        st.dtheta = d[1] * l.ds;
+        st.ddtheta = d[2] * l.ds * l.ds + d[1] * l.dds;
+        return st;
     }
     const double dth = spec_.tray.theta_end - spec_.tray.theta0;
     st.theta = spec_.tray.theta0 + l.s * dth;
@@ -548,7 +617,8 @@ PlanProblem::Dense PlanProblem::simulate(const double *x, int steps) const
     std::vector<std::array<double, 3>> P;
     if (n_path_)
         for (const Vec3 &v : path_control(x)) P.push_back({v[0], v[1], v[2]});
-    run(control_points(x), x[0], steps, all, &d.eta, &d.residual, n_path_ ? &P : nullptr);
+    const std::vector<double> Th = theta_control(x);
+    run(control_points(x), x[0], steps, all, &d.eta, &d.residual, n_path_ ? &P : nullptr, n_theta_ ? &Th : nullptr);
     return d;
 }
 

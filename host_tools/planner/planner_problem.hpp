@@ -5,6 +5,13 @@
 // centre distance i_c, the row centred on O' plus an offset; the tray turns
 // about z by theta = theta0 + s (theta_end - theta0) (eq. 3.8), so container i
 // (base centre r_i = r(s) + Rz(theta) d_i) moves as eqs. 2.41-2.43 say.
+// Free rotation law (ThetaLaw::Free): theta(s) = sum_j Theta_j B_j(s), a clamped
+// uniform cubic B-spline in s with Theta_0 = theta0, Theta_{m-1} = theta_end and
+// the m - 2 interior control points unknowns appended to x. Rest to rest holds
+// for any Theta (theta_dot = theta'(s) s_dot, theta_ddot = theta'' s_dot^2 +
+// theta' s_ddot vanish with s_dot, s_ddot); Theta_j = theta0 + g_j (theta_end -
+// theta0) at the Greville abscissae g_j is exactly the linear law (a B-spline
+// reproduces linear functions), so the linear law is a feasible point.
 //
 // Unknowns x = [t_end, c_3 .. c_{n-4}]: the law s(tau) = sum_j c_j N_j(tau),
 // tau = t/t_end, is a clamped uniform B-spline of degree 5 with n control
@@ -55,11 +62,20 @@ enum class Constrain { All, Ec, IcEc };
 const char *plan_model_name(PlanModel m);
 const char *constrain_name(Constrain c);
 
+enum class ThetaLaw { Linear, Free };
+
 struct TraySpec {
     int n_containers = 1;
     double spacing = 0.15;  // i_c [m]
     double offset_x = 0, offset_y = 0;  // row centre relative to O', tray frame [m]
     double theta0 = 0, theta_end = 0;   // [rad]
+    // Linear: theta linear in s, or, if theta_control is given, the cubic
+    // B-spline theta(s) through those control points (all of them, the first
+    // theta0, the last theta_end). Free: theta_points control points, the
+    // interior ones unknowns, starting at theta_control (empty: the linear law).
+    ThetaLaw theta_law = ThetaLaw::Linear;
+    int theta_points = 6;  // 4..12
+    std::vector<double> theta_control;  // [rad]
 };
 
 struct PlanSpec {
@@ -123,9 +139,16 @@ public:
     PlanProblem(const PlanSpec &spec, double eta_plan, double residual_plan, int steps,
                 const FreePath *free_path = nullptr);
 
-    int n_params() const { return 1 + n_free_ + n_path_; }
+    int n_params() const { return 1 + n_free_ + n_path_ + n_theta_; }
     int n_law_params() const { return 1 + n_free_; }
     int n_path_params() const { return n_path_; }
+    // Free rotation law: the interior control points of theta(s), the last
+    // n_theta_params() entries of x; 0 otherwise.
+    int n_theta_params() const { return n_theta_; }
+    int theta_index() const { return 1 + n_free_ + n_path_; }
+    // All control points of theta(s) for x (from x with a free law, else the
+    // fixed ones: given, or the linear law's); empty for the plain linear law.
+    std::vector<double> theta_control(const double *x) const;
     // The path's control points of x (free path only).
     std::vector<Vec3> path_control(const double *x) const;
     int n_constraints() const;
@@ -150,8 +173,10 @@ public:
     std::vector<double> fit(double (*shape)(double), double t_end) const;
 
     LawValue law(const double *x, double t) const;
-    TrayState tray(const double *x, double t) const;
-    TrayState tray_at(const LawValue &l) const;  // the tray for any law value
+    TrayState tray(const double *x, double t) const;  // theta from x if the rotation law is free
+    // The tray for any law value, theta from the spec (TraySpec::theta_control,
+    // else linear): for a free rotation law the starting one, not x's.
+    TrayState tray_at(const LawValue &l) const;
     ContainerState container(const TrayState &tray, int i) const;
 
     // The planning model re-simulated on `steps` steps (e.g. 1 kHz): heights of
@@ -167,7 +192,8 @@ private:
     PlanSpec spec_;
     slosh_params params_;
     double eta_plan_, residual_plan_;
-    int M_, n_ctrl_, n_free_, n_path_ = 0;
+    int M_, n_ctrl_, n_free_, n_path_ = 0, n_theta_ = 0;
+    std::vector<double> theta_knots_, theta_ctrl_;  // theta(s) spline (empty: linear)
     FreePath free_path_;
     std::vector<double> path_knots_;
     std::vector<double> knots_;
@@ -181,7 +207,8 @@ private:
     template <class S>
     void run(const std::vector<S> &c, const S &T, int steps, const std::vector<int> &which,
              std::vector<std::vector<S>> *eta, std::vector<S> *residual,
-             const std::vector<std::array<S, 3>> *P = nullptr) const;
+             const std::vector<std::array<S, 3>> *P = nullptr, const std::vector<S> *Th = nullptr) const;
+    TrayState tray_with(const LawValue &l, const std::vector<double> &theta_ctrl) const;
     template <int N>
     void constraints_n(const double *x, double *c, double *grad_c) const;
 };

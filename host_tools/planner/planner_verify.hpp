@@ -13,10 +13,12 @@ namespace slosh {
 namespace planner {
 
 // Container i's motion (Scara: theta about its vertical axis) sampled at
-// `rate` from t = 0 to the first sample at or after t_end, which is at rest.
+// `rate` from t = 0 to the first sample at or after t_end, which is at rest;
+// the tray's rotation from x (PlanProblem::tray: a free rotation law's too).
 Motion container_motion(const PlanProblem &p, const double *x, int i, double rate);
 
-// The same for any law s(t) of duration t_end on the problem's path and tray.
+// The same for any law s(t) of duration t_end on the problem's path and tray
+// (the rotation from the spec: PlanProblem::tray_at).
 using LawFn = std::function<LawValue(double t)>;
 Motion container_motion(const PlanProblem &p, const LawFn &law, double t_end, int i, double rate);
 

@@ -49,6 +49,8 @@ target_link_libraries(test_planner_cli PRIVATE slosh_planner_lib)
 add_dependencies(test_planner_cli slosh)
 slosh_add_host_test(test_planner_volumes)
 target_link_libraries(test_planner_volumes PRIVATE slosh_planner_lib)
+slosh_add_host_test(test_planner_theta)
+target_link_libraries(test_planner_theta PRIVATE slosh_planner_lib)
 slosh_add_host_test(test_planner_robot)
 target_link_libraries(test_planner_robot PRIVATE slosh_planner_lib slosh_robot)
 

@@ -1,0 +1,204 @@
+// The free rotation law theta(s) (TraySpec::theta_law = Free): its exact
+// gradients against central differences, the linear law as its feasible
+// point (equal constraints and heights), and plans with it: verified on every
+// container by the firmware estimator, at rest at both ends, never slower
+// than the linear law's plan from the same start.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "estimate_run.hpp"
+#include "planner.hpp"
+#include "planner_bspline.hpp"
+#include "planner_problem.hpp"
+#include "planner_verify.hpp"
+
+using namespace slosh;
+using namespace slosh::planner;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double poly7(double t) { return t * t * t * t * (35.0 + t * (-84.0 + t * (70.0 - 20.0 * t))); }
+
+PlanSpec turning_tray(PlanModel model, ThetaLaw law)
+{
+    PlanSpec s;
+    s.path = Path::arch(0.4, 60.0 * kPi / 180.0);
+    s.model = model;
+    s.tray.n_containers = 3;
+    s.tray.spacing = 0.15;
+    s.tray.offset_x = 0.02;
+    s.tray.offset_y = 0.01;
+    s.tray.theta0 = 0.3;
+    s.tray.theta_end = 0.3 + kPi;
+    s.tray.theta_law = law;
+    s.tray.theta_points = 7;
+    s.constrain = Constrain::IcEc;
+    s.jerk_max = 400.0;
+    s.law_points = 14;
+    return s;
+}
+
+void check_theta_gradients(PlanModel model)
+{
+    const PlanProblem p(turning_tray(model, ThetaLaw::Free), 0.02, 0.004, 120);
+    ASSERT_EQ(p.n_theta_params(), 5);
+    ASSERT_EQ(p.theta_index() + p.n_theta_params(), p.n_params());
+    std::vector<double> x = p.fit(poly7, 1.8);
+    for (int i = 1; i < p.n_law_params(); ++i)
+        x[static_cast<size_t>(i)] = std::fmin(1.0, std::fmax(0.0, x[static_cast<size_t>(i)] + 0.01 * std::sin(3.0 * i)));
+    for (int j = 0; j < p.n_theta_params(); ++j) x[static_cast<size_t>(p.theta_index() + j)] += 0.3 * std::cos(2.0 * j + 1.0);
+    const size_t n = x.size(), m = static_cast<size_t>(p.n_constraints());
+    std::vector<double> c(m), J(m * n), gc(n);
+    p.constraints(x.data(), c.data(), J.data());
+    p.cost(x.data(), gc.data());
+    // Step 1e-7: the PMD with this fast, wiggled rotation is strongly nonlinear and
+    // the central differences' truncation error (~h^2) was measured at 7e-3 for
+    // h = 1e-5 and 7e-5 for 1e-6 (relative); round-off at 1e-7 is ~1e-9.
+    const double h = 1e-7;
+    double worst = 0, worst_theta = 0;
+    for (size_t j = 0; j < n; ++j) {
+        std::vector<double> xp = x, xm = x;
+        xp[j] += h;
+        xm[j] -= h;
+        std::vector<double> cp(m), cm(m);
+        p.constraints(xp.data(), cp.data(), nullptr);
+        p.constraints(xm.data(), cm.data(), nullptr);
+        for (size_t i = 0; i < m; ++i) {
+            const double fd = (cp[i] - cm[i]) / (2 * h);
+            const double e = std::fabs(fd - J[i * n + j]) / std::fmax(1.0, std::fabs(fd));
+            worst = std::fmax(worst, e);
+            if (static_cast<int>(j) >= p.theta_index()) worst_theta = std::fmax(worst_theta, std::fabs(fd));
+        }
+        if (static_cast<int>(j) >= p.theta_index()) {
+            EXPECT_EQ(gc[j], 0.0);  // the cost is the law's only
+        }
+    }
+    EXPECT_LT(worst, 1e-6) << plan_model_name(model);
+    EXPECT_GT(worst_theta, 1e-2) << "the heights depend on the rotation law";
+}
+
+}  // namespace
+
+TEST(PlannerTheta, LpGradientsMatchFiniteDifferences) { check_theta_gradients(PlanModel::Lp); }
+TEST(PlannerTheta, PmdGradientsMatchFiniteDifferences) { check_theta_gradients(PlanModel::Pmd); }
+
+// At its starting point (the control points at the Greville abscissae) the
+// free law is the linear one: every constraint and dense height within 1e-12,
+// and the tray angle of tray() equals theta0 + s (theta_end - theta0).
+TEST(PlannerTheta, TheLinearLawIsTheFreeLawsStart)
+{
+    for (PlanModel model : {PlanModel::Lp, PlanModel::Pmd}) {
+        const PlanProblem pf(turning_tray(model, ThetaLaw::Free), 0.02, 0.004, 120),
+            pl(turning_tray(model, ThetaLaw::Linear), 0.02, 0.004, 120);
+        const std::vector<double> xf = pf.fit(poly7, 1.8);
+        const std::vector<double> xl(xf.begin(), xf.begin() + pl.n_params());
+        ASSERT_EQ(pf.n_constraints(), pl.n_constraints());
+        std::vector<double> cf(static_cast<size_t>(pf.n_constraints())), cl(cf.size());
+        pf.constraints(xf.data(), cf.data(), nullptr);
+        pl.constraints(xl.data(), cl.data(), nullptr);
+        for (size_t i = 0; i < cf.size(); ++i) ASSERT_NEAR(cf[i], cl[i], 1e-12) << i;
+        const PlanProblem::Dense df = pf.simulate(xf.data(), 900), dl = pl.simulate(xl.data(), 900);
+        for (size_t i = 0; i < df.eta.size(); ++i)
+            for (size_t k = 0; k < df.eta[i].size(); ++k) ASSERT_NEAR(df.eta[i][k], dl.eta[i][k], 1e-12);
+        for (double t = 0; t < 1.8; t += 0.1) {
+            const TrayState a = pf.tray(xf.data(), t), b = pl.tray(xl.data(), t);
+            EXPECT_NEAR(a.theta, b.theta, 1e-12);
+            EXPECT_NEAR(a.dtheta, b.dtheta, 1e-11);
+            EXPECT_NEAR(a.ddtheta, b.ddtheta, 1e-10);
+        }
+    }
+}
+
+// tray() of a free law against an independent evaluation: theta(s) by de
+// Boor's algorithm on the control points, theta_dot and theta_ddot by central
+// differences of theta(s(t)) in time.
+TEST(PlannerTheta, TrayAngleIsTheSplineOfItsControlPoints)
+{
+    const PlanProblem p(turning_tray(PlanModel::Lp, ThetaLaw::Free), 0.02, 0.004, 120);
+    std::vector<double> x = p.fit(poly7, 1.8);
+    for (int j = 0; j < p.n_theta_params(); ++j) x[static_cast<size_t>(p.theta_index() + j)] += 0.4 * std::sin(1.0 + j);
+    const std::vector<double> P = p.theta_control(x.data());
+    ASSERT_EQ(P.size(), 7u);
+    EXPECT_EQ(P.front(), 0.3);
+    EXPECT_EQ(P.back(), 0.3 + kPi);
+    const std::vector<double> U = clamped_uniform_knots(7, 3);
+    auto de_boor = [&](double s) {
+        int k = 3;
+        while (k + 1 < 7 && s >= U[static_cast<size_t>(k + 1)]) ++k;
+        double d[4];
+        for (int j = 0; j < 4; ++j) d[j] = P[static_cast<size_t>(j + k - 3)];
+        for (int r = 1; r <= 3; ++r)
+            for (int j = 3; j >= r; --j) {
+                const size_t i = static_cast<size_t>(j + k - 3);
+                const double a = (s - U[i]) / (U[i + 4 - static_cast<size_t>(r)] - U[i]);
+                d[j] = (1.0 - a) * d[j - 1] + a * d[j];
+            }
+        return d[3];
+    };
+    auto theta_t = [&](double t) { return de_boor(p.law(x.data(), t).s); };
+    const double h = 1e-4;
+    for (double t = 0.05; t < 1.8; t += 0.0913) {
+        const TrayState tr = p.tray(x.data(), t);
+        EXPECT_NEAR(tr.theta, theta_t(t), 1e-12) << t;
+        EXPECT_NEAR(tr.dtheta, (theta_t(t + h) - theta_t(t - h)) / (2 * h), 1e-6) << t;
+        EXPECT_NEAR(tr.ddtheta, (theta_t(t + h) - 2 * theta_t(t) + theta_t(t - h)) / (h * h), 2e-3) << t;
+    }
+    const TrayState a = p.tray(x.data(), 0.0), b = p.tray(x.data(), 1.8);
+    EXPECT_EQ(a.theta, 0.3);
+    EXPECT_NEAR(b.theta, 0.3 + kPi, 1e-15);
+    EXPECT_EQ(a.dtheta, 0.0);
+    EXPECT_EQ(b.dtheta, 0.0);
+}
+
+// Plans with a free rotation law on the tray problem of the thesis' Trajectory
+// 1A conditions (4 containers at i_c 150 mm, theta 0 -> pi, eta_lim 15 mm, IC
+// and EC constrained, Lp, k = 1e-3, the semicircle of benchmark 1): the free
+// plan is verified, never slower than the linear plan from the same start
+// (plan() starts it there), and checked here again by the firmware estimator
+// (PMD N = 3, 1 kHz) on every container, from rest to rest with theta at its
+// ends.
+TEST(PlannerThetaSolve, FreeLawIsVerifiedAndNeverSlowerThanTheLinearOne)
+{
+    PlanSpec spec;
+    spec.path = Path::arch(0.4, kPi / 2);
+    spec.tray.n_containers = 4;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = kPi;
+    spec.constrain = Constrain::IcEc;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    const PlanResult lin = plan(spec);
+    ASSERT_TRUE(lin.verified);
+    spec.tray.theta_law = ThetaLaw::Free;
+    const PlanResult r = plan(spec);
+    ASSERT_TRUE(r.verified);
+    EXPECT_EQ(r.linear_t_end, lin.t_end);  // the same linear plan is its start
+    EXPECT_LE(r.t_end, lin.t_end);
+    ASSERT_EQ(r.theta_control.size(), 6u);
+    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
+    ASSERT_EQ(static_cast<int>(r.x.size()), p.n_params());
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    for (int i = 0; i < 4; ++i) {
+        const Motion m = container_motion(p, r.x.data(), i, 1000.0);
+        EXPECT_EQ(m.samples.front().angle, 0.0);
+        EXPECT_NEAR(m.samples.back().angle, kPi, 1e-12);
+        EXPECT_EQ(m.samples.back().rate, 0.0);
+        EXPECT_EQ(m.samples.back().accel, 0.0);
+        const TraceSummary sum = summarize(estimate_motion(m, par, s));
+        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
+        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
+    }
+    std::printf("linear theta: t_end %.4f s; free theta: t_end %.4f s%s; theta control points:", lin.t_end, r.t_end,
+                r.theta_kept_linear ? " (linear kept)" : "");
+    for (double v : r.theta_control) std::printf(" %.4f", v);
+    std::printf("\n");
+}
