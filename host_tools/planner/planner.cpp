@@ -107,7 +107,8 @@ StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions 
     const std::vector<double> x0 = x;
     std::vector<double> lb(n, 0.0), ub(n, 1.0);
     lb[0] = kMinDuration;
-    ub[0] = kMaxDuration;
+    ub[0] = opt.t_end_max > 0 ? std::min(kMaxDuration, opt.t_end_max) : kMaxDuration;
+    x[0] = std::min(x[0], ub[0]);
     // A free rotation law's control points: within pi of the turn's range.
     const TraySpec &tray = p.spec().tray;
     for (int j = 0; j < p.n_theta_params(); ++j) {
@@ -448,7 +449,8 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
     // A free rotation law: first the linear law's plan, then the free law from
     // it (its law, theta linear, its planning limits and residual modes: a
     // feasible start that the dense and nonlinear checks already accepted);
-    // the free plan is kept if it verifies no slower.
+    // the free plan is kept if it verifies no slower and at no higher cost (its
+    // t_end is bounded by the linear plan's: else SLSQP may trade time for jerk).
     PlanSpec lin = spec;
     lin.tray.theta_law = ThetaLaw::Linear;
     lin.tray.theta_control.clear();
@@ -461,11 +463,12 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
     SolveOptions of = opt;
     of.warm_start = x;
     of.warm_steps = rl.steps;
+    of.t_end_max = rl.t_end;  // the linear plan stays feasible: the free one can only be faster
     PlanResult rf;
     bool ok = false;
     try {
         rf = plan_rounds(free_spec, of, rl.eta_plan, rl.residual_plan);
-        ok = rf.verified && rf.t_end <= rl.t_end;
+        ok = rf.verified && rf.t_end <= rl.t_end && rf.cost <= rl.cost;
     } catch (const PlanInfeasible &) {
         ok = false;
     }

@@ -43,6 +43,9 @@ struct SolveOptions {
     // warm_steps grid steps, e.g. from a joint path and law solve); empty: none.
     std::vector<double> warm_start;
     int warm_steps = 0;
+    // Upper bound on t_end in every solve [s] (0: 60 s): plan() holds a free
+    // rotation law to the linear plan's duration this way.
+    double t_end_max = 0;
 };
 
 struct StartReport {
@@ -89,7 +92,8 @@ struct PlanResult {
     // The rotation law: all control points of theta(s) (free law: the solution;
     // empty: linear in s). A free law is planned from the verified linear plan
     // (its law and theta linear, at its planning limits) and kept only if it
-    // verifies no slower; else the linear plan is returned (theta_kept_linear).
+    // verifies no slower (t_end bounded by the linear plan's in its solves) and
+    // at no higher cost; else the linear plan is returned (theta_kept_linear).
     std::vector<double> theta_control;
     bool theta_kept_linear = false;
     double linear_t_end = 0, linear_cost = 0, linear_seconds = 0;  // the linear plan (free law only)

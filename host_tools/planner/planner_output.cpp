@@ -114,7 +114,7 @@ Json plan_json(const PlanSpec &spec, const SolveOptions &opt, const PlanResult &
     if (!r.theta_control.empty()) {
         // theta(s) = sum_j theta_control[j] B_j(s), clamped uniform cubic B-spline [rad].
         Json th, tc = Json::array();
-        for (double v : r.theta_control) tc.push_back(json_number(v, "theta_control"));
+        for (double v : r.theta_control) tc.push_back(json_number(v, "theta_control", 15));
         th["degree"] = 3;
         th["control_points"] = tc;
         if (spec.tray.theta_law == ThetaLaw::Free) {

@@ -128,6 +128,11 @@ TEST(PlannerCli, BadInputExitsWithTwoAndWritesNothing)
         {"--path", "line", "--eta-max", "0.02", "--model", "pen"},
         {"--path", "line", "--eta-max", "0.02", "--constrain", "middle"},
         {"--path", "line", "--eta-max", "0.02", "--containers", "0"},
+        {"--path", "line", "--eta-max", "0.02", "--theta-law", "spin"},
+        {"--path", "line", "--eta-max", "0.02", "--theta-law", "free", "--theta-points", "3"},
+        {"--path", "line", "--eta-max", "0.02", "--theta-law", "free", "--theta-points", "nan"},
+        {"--path", "line", "--eta-max", "0.02", "--theta-points", "6"},  // only with a free law
+        {"--path", "line", "--eta-max", "0.02", "--theta-law", "free", "--robot", "smart-six"},
     };
     int n = 0;
     for (const auto &c : cases) {
@@ -193,4 +198,61 @@ TEST(PlannerCli, WayVolumeFiles)
     bad.insert(bad.end(), {"--way-volumes", nan_file, "--out-dir", dir() + "/wv_nan"});
     EXPECT_EQ(run(bad), 2) << slurp(dir() + "/stderr");
     EXPECT_FALSE(fs::exists(dir() + "/wv_nan"));
+}
+
+// A free rotation law end to end: plan.json reports it (its control points,
+// the linear plan it started from, no slower), the law file's theta is the
+// spline of those points (de Boor here) at the law's s, from theta0 to
+// theta_end at rest, and the container CSVs re-estimate within the limit.
+TEST(PlannerCli, FreeRotationLaw)
+{
+    const std::string out = dir() + "/free_theta";
+    ASSERT_EQ(run({"plan", "--path", "line", "--length", "0.4", "--direction", "1,1,0", "--containers", "3",
+                   "--spacing", "0.12", "--theta-end-deg", "180", "--theta-law", "free", "--theta-points", "5",
+                   "--eta-max", "0.02", "--radius", "0.049", "--height", "0.08", "--out-dir", out}),
+              0)
+        << slurp(dir() + "/stderr");
+    const Json j = parse_json(slurp(out + "/plan.json"), "plan.json");
+    EXPECT_TRUE(j["verified"].get<bool>());
+    EXPECT_EQ(j["problem"]["theta_law"].get<std::string>(), "free");
+    const Json &th = j["theta_law"];
+    ASSERT_EQ(th["control_points"].size(), 5u);
+    std::vector<double> P;
+    for (const auto &v : th["control_points"]) P.push_back(v.get<double>());
+    EXPECT_EQ(P.front(), 0.0);
+    EXPECT_NEAR(P.back(), 3.14159265358979, 1e-12);  // written with 15 digits
+    EXPECT_LE(json_number_at(j, "t_end"), json_number_at(th, "linear_t_end"));
+    // de Boor on the clamped uniform cubic knots 0 0 0 0 0.5 1 1 1 1.
+    const std::vector<double> U = {0, 0, 0, 0, 0.5, 1, 1, 1, 1};
+    auto theta_of = [&](double s) {
+        const int k = s < 0.5 ? 3 : 4;
+        double d[4];
+        for (int m = 0; m < 4; ++m) d[m] = P[static_cast<size_t>(m + k - 3)];
+        for (int r = 1; r <= 3; ++r)
+            for (int m = 3; m >= r; --m) {
+                const size_t i = static_cast<size_t>(m + k - 3);
+                const double a = (s - U[i]) / (U[i + 4 - static_cast<size_t>(r)] - U[i]);
+                d[m] = (1.0 - a) * d[m - 1] + a * d[m];
+            }
+        return d[3];
+    };
+    const CsvTable law = parse_numeric_csv(slurp(out + "/law.csv"), "law.csv");
+    const size_t cs = static_cast<size_t>(law.column("s")), ct = static_cast<size_t>(law.column("theta")),
+                 cw = static_cast<size_t>(law.column("dtheta"));
+    for (const auto &row : law.rows) EXPECT_NEAR(row[ct], theta_of(row[cs]), 1e-9) << "s " << row[cs];
+    EXPECT_NEAR(law.rows.back()[ct], 3.14159265358979, 1e-9);
+    EXPECT_DOUBLE_EQ(law.rows.back()[cw], 0.0);
+    slosh_container c;
+    slosh_container_water(&c, 0.049, 0.08);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&c, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    for (int i = 1; i <= 3; ++i) {
+        const Motion m = read_motion_csv(out + "/container_" + std::to_string(i) + ".csv", MotionCsvOptions(), nullptr);
+        const TraceSummary sum = summarize(estimate_motion(m, par, s));
+        EXPECT_LE(sum.max_motion, 0.02 + 1e-9) << "container " << i;
+        EXPECT_LE(sum.max_rest, 0.004 + 1e-9) << "container " << i;
+    }
 }
