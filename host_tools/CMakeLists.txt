@@ -60,6 +60,7 @@ add_library(slosh_planner_lib STATIC
   planner/planner_output.cpp
   planner/planner_volumes.cpp
   planner/planner_builtin.cpp
+  planner/planner_thesis_paths.cpp
   planner/robot_constraint.cpp
 )
 target_include_directories(slosh_planner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/planner)

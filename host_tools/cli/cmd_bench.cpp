@@ -14,6 +14,7 @@
 
 #include "motion_law.hpp"
 #include "planner.hpp"
+#include "planner_thesis_paths.hpp"
 #include "planner_verify.hpp"
 #include "planner_volumes.hpp"
 
@@ -235,6 +236,56 @@ void bench_planner()
                 std::printf("    theta 0..%s n_c %d: %s\n", turn < 4 ? "pi " : "2pi", n, e.what());
             }
         }
+    auto wall_since = [](const std::chrono::steady_clock::time_point &t0) {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    std::printf("(6) free rotation law theta(s) (cubic B-spline, 6 control points, 4 unknowns), from the linear plan;\n");
+    std::printf("    semicircle of (1), 4 containers at i_c 120 mm, theta 0..pi, IC and EC, Lp, k = 1e-3 (thesis Table 3.1,\n");
+    std::printf("    its Fig. 3.2 path, theta range not given: u = [s''', theta'''] 2.82 / 2.29 / 2.08 s against\n");
+    std::printf("    theta linear in s 3.07 / 2.45 / 2.18 s at eta_lim 10 / 20 / 30 mm)\n");
+    for (double eta : {0.010, 0.020, 0.030}) {
+        PlanSpec s = arch;
+        s.eta_max = eta;
+        s.tray.n_containers = 4;
+        s.tray.spacing = 0.12;
+        s.tray.theta_end = kPi;
+        s.tray.theta_law = ThetaLaw::Free;
+        const auto w0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
+        const PlanResult r = plan(s);
+        const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+        double opt = 0;
+        for (const auto &c : r.containers) opt = std::max(opt, c.verified_peak);
+        std::printf("    eta_lim %2.0f mm: theta linear t_end %.4f s, cost %.4f; free t_end %.4f s (%+.1f %%), cost %.4f%s, %s, "
+                    "peak %.2f mm; solve %.2f s wall, %.2f s CPU (both plans)\n",
+                    eta * 1e3, r.linear_t_end, r.linear_cost, r.t_end, 100 * (r.t_end / r.linear_t_end - 1), r.cost,
+                    r.theta_kept_linear ? " (linear kept)" : "", r.verified ? "verified" : "NOT verified", opt * 1e3,
+                    wall_since(w0), cpu);
+    }
+    std::printf("(7) Trajectory 2: the thesis' Path 2 (Fig. 3.11, no coordinates given) reconstructed (README: up 0.3 m,\n");
+    std::printf("    seven 0.2 m legs at right angles, down 0.3 m), theta 0..pi, i_c 150 mm, eta_lim 15 mm, IC and EC, Lp,\n");
+    std::printf("    k = 1e-3 (thesis Table 4.3, assigned path, Lp optimum not re-verified: 4.73 / 4.87 / 5.01 s in\n");
+    std::printf("    89.7 / 71.6 / 129.9 s for 4 / 6 / 8 containers)\n");
+    const double thesis2[3] = {4.73, 4.87, 5.01};
+    int k2 = 0;
+    for (int n : {4, 6, 8}) {
+        PlanSpec s = arch;
+        s.path = thesis_path2();
+        s.eta_max = 0.015;
+        s.tray.n_containers = n;
+        s.tray.spacing = 0.15;
+        s.tray.theta_end = kPi;
+        const auto w0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
+        const PlanResult r = plan(s);
+        const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+        std::printf("    n_c %d: t_end %.3f s (first Lp solve %.3f s; thesis %.2f s), %s after %d tightening(s), solve %.2f s "
+                    "wall, %.2f s CPU; verified peaks [mm]:",
+                    n, r.t_end, r.round_t_end.empty() ? r.t_end : r.round_t_end[0], thesis2[k2++],
+                    r.verified ? "verified" : "NOT verified", r.tightenings, wall_since(w0), cpu);
+        for (const auto &c : r.containers) std::printf(" %.2f", c.verified_peak * 1e3);
+        std::printf("\n");
+    }
 }
 
 }  // namespace

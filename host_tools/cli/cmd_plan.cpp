@@ -10,6 +10,7 @@
 #include "planner.hpp"
 #include "planner_output.hpp"
 #include "planner_verify.hpp"
+#include "planner_thesis_paths.hpp"
 #include "planner_volumes.hpp"
 #include "robot_constraint.hpp"
 #include "text_escape.hpp"
@@ -17,7 +18,8 @@
 namespace slosh {
 
 const char *const kPlanHelp =
-    "usage: slosh plan --path line|arch|bspline|way-volumes [--length L --direction x|y|z|X,Y,Z]\n"
+    "usage: slosh plan --path line|arch|bspline|thesis-path2|way-volumes\n"
+    "                  [--length L --direction x|y|z|X,Y,Z]\n"
     "                  [--arch-radius r --arch-gamma DEG] [--bspline FILE.json] [--way-volumes FILE]\n"
     "                  [--radius R --height H] --eta-max ETA [--model lp|pmd] [--jerk-weight K]\n"
     "                  [--jerk-max U] [--containers N --spacing IC --constrain all|ec|ic-ec\n"
@@ -32,6 +34,8 @@ const char *const kPlanHelp =
     "  --path arch     semicircle of radius r (diameter 2r on x from the origin), its plane turned\n"
     "                  by --arch-gamma degrees about x (90: vertical)\n"
     "  --path bspline  {\"degree\": 3..7, \"control_points\": [[x,y,z],...], \"knots\": [...] optional}\n"
+    "  --path thesis-path2  the thesis' Path 2 (Trajectory 2 with --theta-end-deg 180), reconstructed:\n"
+    "                  up 0.3 m, seven 0.2 m legs at right angles at z = 0.3 m, down 0.3 m (README)\n"
     "  --path way-volumes  the path is free: from start to end through the spheres (radius rho, optional\n"
     "                  z bounds; rho 0: a waypoint) of --way-volumes FILE, JSON {\"start\": [x,y,z],\n"
     "                  \"end\": [x,y,z], \"volumes\": [{\"centre\": [x,y,z], \"radius\": rho, \"z_min\": z,\n"
@@ -95,7 +99,7 @@ int cmd_plan(const std::vector<std::string> &argv)
     int containers = 1, pmd_modes = 3, law_points = 20, theta_points = 6;
     std::string theta_law = "linear";
     bool plot = false, single = false;
-    cl.required("path", path_kind, "line|arch|bspline");
+    cl.required("path", path_kind, "line|arch|bspline|thesis-path2|way-volumes");
     const CLI::Option *o_len = cl.number("length", length, "L", true);
     const CLI::Option *o_dir = cl.text("direction", direction, "x|y|z|X,Y,Z");
     const CLI::Option *o_ar = cl.number("arch-radius", arch_radius, "r", true);
@@ -163,9 +167,9 @@ int cmd_plan(const std::vector<std::string> &argv)
     opt.multi_start = !single;
 
     const bool line = path_kind == "line", arch = path_kind == "arch", spline = path_kind == "bspline",
-               volumes = path_kind == "way-volumes";
-    if (!line && !arch && !spline && !volumes)
-        throw UsageError("--path: line, arch, bspline or way-volumes, got '" + printable(path_kind) + "'");
+               volumes = path_kind == "way-volumes", path2 = path_kind == "thesis-path2";
+    if (!line && !arch && !spline && !volumes && !path2)
+        throw UsageError("--path: line, arch, bspline, thesis-path2 or way-volumes, got '" + printable(path_kind) + "'");
     if (given(o_wv) != volumes) throw UsageError("--path way-volumes needs --way-volumes FILE (and only it)");
     if (volumes && given(o_robot)) throw UsageError("--robot does not go with --path way-volumes (the path is free)");
     if (spec.tray.theta_law == ThetaLaw::Free && (volumes || given(o_robot)))
@@ -190,6 +194,7 @@ int cmd_plan(const std::vector<std::string> &argv)
         if (line) spec.path = Path::line(length, parse_direction(direction));
         else if (arch) spec.path = Path::arch(arch_radius, arch_gamma * kDeg);
         else if (spline) spec.path = read_spline_file(bspline);
+        else if (path2) spec.path = thesis_path2();
     } catch (const PathError &e) {
         throw UsageError(std::string("--path ") + path_kind + ": " + e.what());
     }
