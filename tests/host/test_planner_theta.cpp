@@ -2,7 +2,8 @@
 // gradients against central differences, the linear law as its feasible
 // point (equal constraints and heights), and plans with it: verified on every
 // container by the firmware estimator, at rest at both ends, never slower
-// than the linear law's plan from the same start.
+// than the linear law's plan from the same start. And the thesis' Path 2 as
+// reconstructed (Trajectory 2): its geometry and a plan on it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include "planner.hpp"
 #include "planner_bspline.hpp"
 #include "planner_problem.hpp"
+#include "planner_thesis_paths.hpp"
 #include "planner_verify.hpp"
 
 using namespace slosh;
@@ -201,4 +203,63 @@ TEST(PlannerThetaSolve, FreeLawIsVerifiedAndNeverSlowerThanTheLinearOne)
                 r.theta_kept_linear ? " (linear kept)" : "");
     for (double v : r.theta_control) std::printf(" %.4f", v);
     std::printf("\n");
+}
+
+// The reconstructed Path 2 (planner_thesis_paths.hpp) against its closed form:
+// where the clamped knots are uniform (corners 3..6), the segment of control
+// points (previous corner, corner, corner, next corner) has its midpoint at
+// (A + 46 V + B)/48, about 5.9 mm from the corner V on the inner side, so the
+// path turns through a right angle within a few centimetres; it starts and
+// ends at the polygon's ends.
+TEST(PlannerThesisPath2, CornersOfTheReconstruction)
+{
+    const std::vector<Vec3> v = thesis_path2_polygon();
+    ASSERT_EQ(v.size(), 10u);
+    const Path p = thesis_path2();
+    for (size_t i = 0; i < 3; ++i) {
+        EXPECT_NEAR(p.at(0).r[i], v.front()[i], 1e-15);
+        EXPECT_NEAR(p.at(1).r[i], v.back()[i], 1e-12);
+    }
+    for (size_t c = 3; c <= 6; ++c) {
+        const double s = (2.0 * static_cast<double>(c) - 1.5) / 15.0;  // mid-span of knots (2c-2)/15, (2c-1)/15
+        const Vec3 r = p.at(s).r;
+        double d = 0;
+        for (size_t i = 0; i < 3; ++i) {
+            EXPECT_NEAR(r[i], (v[c - 1][i] + 46.0 * v[c][i] + v[c + 1][i]) / 48.0, 1e-12) << "corner " << c;
+            d += (r[i] - v[c][i]) * (r[i] - v[c][i]);
+        }
+        EXPECT_NEAR(std::sqrt(d), 0.2 * std::sqrt(2.0) / 48.0, 1e-12);
+    }
+    EXPECT_EQ(thesis_path2_volumes().volumes.size(), 8u);
+}
+
+// Trajectory 2 (Path 2, theta 0 -> pi) with 4 containers at i_c 150 mm,
+// eta_lim 15 mm, only IC and EC constrained (the thesis' strategy, section
+// 3.4): the plan verifies, and the firmware estimator finds every container,
+// the unconstrained middle ones too, within the limits. The thesis' t_end
+// (Table 4.3: 4.73 s) is for its own Path 2, whose coordinates it does not
+// give, so it is not a reference for this path (README, benchmark 7).
+TEST(PlannerThesisPath2, Trajectory2PlanHoldsForEveryContainer)
+{
+    PlanSpec spec;
+    spec.path = thesis_path2();
+    spec.tray.n_containers = 4;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = kPi;
+    spec.constrain = Constrain::IcEc;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    const PlanResult r = plan(spec);
+    ASSERT_TRUE(r.verified);
+    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    for (int i = 0; i < 4; ++i) {
+        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), i, 1000.0), par, s));
+        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
+        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
+    }
 }
