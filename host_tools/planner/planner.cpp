@@ -332,6 +332,12 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
     PlanSpec work = spec;
     std::vector<double> warm = opt.warm_start;
     int warm_steps = warm.empty() ? 0 : opt.warm_steps;
+    // Relaxation after a tightening verified: the limits of the last refused
+    // round (hi, same planning model) and of the fastest verified one (lo, best).
+    bool have_hi = false, relaxing = false;
+    double hi_eta = 0, hi_res = 0, lo_eta = 0, lo_res = 0;
+    int relax_left = 0, relaxations = 0;
+    PlanResult best;
     for (int round = 0;; ++round) {
         // After a tightening the last law is the start (solve_grid): the tightening is
         // small, and the local optimum it moves is kept, where all starts again would
@@ -394,6 +400,42 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
         r.verified = r.dense_ok && worst_peak <= 1.0 && worst_res <= 1.0;
         round_t.push_back(r.t_end);
         round_peak.push_back(worst_peak * eta_lim);
+        // A tightening overshoots when the residual falls faster than the rule assumes
+        // (the 3.5th power of the peak): once a tightened law verifies, bisect the limits
+        // between it and the last refused round (same planning model), each solve from the
+        // fastest verified law, keeping the fastest verified plan.
+        if (relaxing || (r.verified && have_hi && opt.relax_rounds > 0)) {
+            if (!relaxing) {
+                relaxing = true;
+                relax_left = opt.relax_rounds;
+            } else {
+                ++relaxations;
+            }
+            if (r.verified) {
+                lo_eta = eta_plan;
+                lo_res = res_plan;
+                if (best.x.empty() || r.t_end < best.t_end) best = r;
+            } else {
+                hi_eta = eta_plan;
+                hi_res = res_plan;
+            }
+            if (relax_left-- > 0 && (hi_eta > 1.002 * lo_eta || hi_res > 1.002 * lo_res)) {
+                eta_plan = 0.5 * (lo_eta + hi_eta);
+                res_plan = 0.5 * (lo_res + hi_res);
+                warm = best.x;
+                warm_steps = best.steps;
+                factors.push_back(eta_plan / eta_lim);
+                continue;
+            }
+            best.solve_seconds = seconds;
+            best.evaluations = evals;
+            best.tightenings = round - relaxations;
+            best.relaxations = relaxations;
+            best.tightening_factors = factors;
+            best.round_t_end = round_t;
+            best.round_peak = round_peak;
+            return best;
+        }
         if (r.verified || round >= opt.max_tightenings) {
             r.solve_seconds = seconds;
             r.evaluations = evals;
@@ -428,6 +470,10 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
                 throw PlanInfeasible(b);
             }
         }
+        // The refused limits, for the relaxation (not across a change of the planning model).
+        have_hi = work.lp_residual_modes == r.lp_residual_modes;
+        hi_eta = eta_plan;
+        hi_res = res_plan;
         eta_plan = next_eta;
         res_plan = next_res;
         if (opt.warm_tightening) {

@@ -33,6 +33,10 @@ struct SolveOptions {
     int max_evals = 3000;
     double step_seconds = 0.008;  // planning grid: steps of about this length at the start duration
     int max_tightenings = 6;
+    // After a tightened law verifies: up to this many re-solves bisecting the
+    // planning limits between it and the last refused round (the fastest
+    // verified plan kept); 0: none.
+    int relax_rounds = 3;
     int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
     bool multi_start = true;  // all initial laws, else the quintic only
     double verify_rate = 1000.0;
@@ -82,6 +86,7 @@ struct PlanResult {
     int dense_rounds = 0;   // re-solves the dense check asked for
     bool dense_ok = false;  // dense_peak <= eta_plan and dense_residual <= residual_plan
     int tightenings = 0;
+    int relaxations = 0;    // re-solves of the relaxation after the tightenings (SolveOptions::relax_rounds)
     int lp_residual_modes = 1;  // modes of the Lp residual bound in the final solve (PlanSpec)
     std::vector<double> tightening_factors;  // eta_plan / eta_lim after each
     std::vector<double> round_t_end, round_peak;  // t_end and worst verified peak [m] of every solve

@@ -87,6 +87,7 @@ Json plan_json(const PlanSpec &spec, const SolveOptions &opt, const PlanResult &
     solver["dense_rounds"] = r.dense_rounds;
     if (spec.model == PlanModel::Lp) solver["lp_residual_modes"] = r.lp_residual_modes;
     solver["tightenings"] = r.tightenings;
+    solver["relaxations"] = r.relaxations;
     Json f = Json::array();
     for (double v : r.tightening_factors) f.push_back(json_number(v, "tightening_factors"));
     solver["tightening_factors"] = f;
