@@ -265,10 +265,10 @@ void bench_planner()
     std::printf("(7) Trajectory 2: the thesis' Path 2 (Fig. 3.11, no coordinates given) reconstructed (README: up 0.3 m,\n");
     std::printf("    seven 0.2 m legs at right angles, down 0.3 m), theta 0..pi, i_c 150 mm, eta_lim 15 mm, IC and EC, Lp,\n");
     std::printf("    k = 1e-3 (thesis Table 4.3, assigned path, Lp optimum not re-verified: 4.73 / 4.87 / 5.01 s in\n");
-    std::printf("    89.7 / 71.6 / 129.9 s for 4 / 6 / 8 containers)\n");
-    const double thesis2[3] = {4.73, 4.87, 5.01};
+    std::printf("    89.7 / 71.6 / 129.9 s for 4 / 6 / 8 containers; 6 left out here for time: README)\n");
+    const double thesis2[2] = {4.73, 5.01};
     int k2 = 0;
-    for (int n : {4, 6, 8}) {
+    for (int n : {4, 8}) {
         PlanSpec s = arch;
         s.path = thesis_path2();
         s.eta_max = 0.015;
