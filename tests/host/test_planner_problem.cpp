@@ -410,3 +410,40 @@ TEST(PlannerSolve, DenseResimulationKeepsTheLimit)
     const PlanProblem::Dense e = q.simulate(v.x.data(), static_cast<int>(std::ceil(v.t_end * 4000)));
     EXPECT_LE(*std::max_element(e.eta[0].begin(), e.eta[0].end()), v.eta_plan + 2.5e-7);
 }
+
+// The relaxation after the tightenings (SolveOptions::relax_rounds): on the
+// tray row where the amplitude rule overshot (semicircle, 8 containers at
+// i_c 150 mm, theta 0 -> 2 pi, eta_lim 15 mm, IC and EC, Lp, k = 1e-3: the
+// tightened law verified at 3.818 s with residuals of 2.3 mm against 3 mm),
+// the relaxed plan is verified, re-checked here by the firmware estimator on
+// every container, and faster than the plan without relaxation.
+TEST(PlannerSolve, RelaxationAfterTighteningIsFasterAndVerified)
+{
+    PlanSpec spec;
+    spec.path = Path::arch(0.4, kPi / 2);
+    spec.tray.n_containers = 8;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = 2 * kPi;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    SolveOptions none;
+    none.relax_rounds = 0;
+    const PlanResult r0 = plan(spec, none);
+    const PlanResult r = plan(spec);
+    ASSERT_TRUE(r0.verified);
+    ASSERT_TRUE(r.verified);
+    EXPECT_EQ(r0.relaxations, 0);
+    EXPECT_GT(r.relaxations, 0);
+    EXPECT_LT(r.t_end, r0.t_end);
+    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    for (int i = 0; i < 8; ++i) {
+        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), i, 1000.0), par, s));
+        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
+        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
+    }
+}
