@@ -33,6 +33,10 @@ struct SolveOptions {
     int max_evals = 3000;
     double step_seconds = 0.008;  // planning grid: steps of about this length at the start duration
     int max_tightenings = 6;
+    // After a tightened law verifies: up to this many re-solves bisecting the
+    // planning limits between it and the last refused round (the fastest
+    // verified plan kept); 0: none.
+    int relax_rounds = 3;
     int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
     bool multi_start = true;  // all initial laws, else the quintic only
     double verify_rate = 1000.0;
@@ -43,6 +47,9 @@ struct SolveOptions {
     // warm_steps grid steps, e.g. from a joint path and law solve); empty: none.
     std::vector<double> warm_start;
     int warm_steps = 0;
+    // Upper bound on t_end in every solve [s] (0: 60 s): plan() holds a free
+    // rotation law to the linear plan's duration this way.
+    double t_end_max = 0;
 };
 
 struct StartReport {
@@ -79,6 +86,7 @@ struct PlanResult {
     int dense_rounds = 0;   // re-solves the dense check asked for
     bool dense_ok = false;  // dense_peak <= eta_plan and dense_residual <= residual_plan
     int tightenings = 0;
+    int relaxations = 0;    // re-solves of the relaxation after the tightenings (SolveOptions::relax_rounds)
     int lp_residual_modes = 1;  // modes of the Lp residual bound in the final solve (PlanSpec)
     std::vector<double> tightening_factors;  // eta_plan / eta_lim after each
     std::vector<double> round_t_end, round_peak;  // t_end and worst verified peak [m] of every solve
@@ -86,6 +94,14 @@ struct PlanResult {
     std::vector<ContainerReport> containers;
     double max_constraint = 0;  // largest scaled planning constraint at the solution
     bool verified = false;      // every container within eta_lim and the residual limit
+    // The rotation law: all control points of theta(s) (free law: the solution;
+    // empty: linear in s). A free law is planned from the verified linear plan
+    // (its law and theta linear, at its planning limits) and kept only if it
+    // verifies no slower (t_end bounded by the linear plan's in its solves) and
+    // at no higher cost; else the linear plan is returned (theta_kept_linear).
+    std::vector<double> theta_control;
+    bool theta_kept_linear = false;
+    double linear_t_end = 0, linear_cost = 0, linear_seconds = 0;  // the linear plan (free law only)
 };
 
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt = SolveOptions());
