@@ -524,3 +524,38 @@ slosh_status slosh_qdesign_liquid(const slosh_params *p, const slosh_liquid_conf
     *out = r;
     return SLOSH_OK;
 }
+
+slosh_status slosh_qdesign_calibration(const slosh_params *p, const slosh_estimator_config *cfg,
+                                       const slosh_calibration *cal, const slosh_estimator_q31_config *qc,
+                                       const slosh_qdesign_units *units, slosh_calibration_q31 *out)
+{
+    if (p == NULL || cfg == NULL || cal == NULL || qc == NULL || units == NULL || out == NULL) return SLOSH_E_NULL;
+    slosh_status st = slosh_calibration_check(cal, cfg);
+    if (st != SLOSH_OK) return st;
+    if (qc->n_modes != p->n_modes) return SLOSH_E_RANGE;
+    const int F = units->frac_bits;
+    slosh_calibration_q31 r;
+    slosh_calibration_q31_off(&r);
+    /* damping in 1/tau: 2 zeta omega tau + 2 B |w_z| tau + 2 D g_n |q_d| tau / R, with
+     * w_z in 1/tau and q_d in R/tau */
+    if ((st = slosh_qdesign_from_real(2.0 * cal->spin_damping, F, &r.spin_gain)) != SLOSH_OK) return st;
+    double share = 0;
+    for (int n = 0; n < p->n_modes; ++n) {
+        share += 2.0 / (p->mode[n].xi * p->mode[n].xi - 1.0);
+        const double g = cal->drag_damping > 0 ? ldexp((double)qc->mode[n].height_gain, -F) : 0.0;
+        if ((st = slosh_qdesign_from_real(2.0 * cal->drag_damping * g, F, &r.drag_gain[n])) != SLOSH_OK) return st;
+    }
+    r.static_correction = cal->static_correction;
+    r.axis_heights = cal->axis_heights;
+    if (cal->static_correction) {
+        if ((st = slosh_qdesign_from_real(1.0 - share, F, &r.static_share)) != SLOSH_OK) return st;
+        const double fz_min = 0.1 * p->container.gravity * units->time * units->time / units->length;
+        if ((st = slosh_qdesign_from_real(fz_min, F, &r.fz_min)) != SLOSH_OK) return st;
+        if (r.fz_min <= 0) return SLOSH_E_RANGE;
+    }
+    if ((st = slosh_qdesign_from_real(cal->height_gain, F, &r.height_gain)) != SLOSH_OK) return st;
+    if (r.height_gain <= 0) return SLOSH_E_RANGE;
+    if ((st = slosh_qdesign_from_real(cal->residual_height / units->length, F, &r.residual)) != SLOSH_OK) return st;
+    *out = r;
+    return SLOSH_OK;
+}

@@ -5,6 +5,16 @@
 
 #define ONE_SIXTH_Q31 357913941 /* round(2^31 / 6) */
 
+static int64_t abs64(int32_t v) { return v < 0 ? -(int64_t)v : (int64_t)v; }
+
+/* floor(sqrt(a^2 + b^2)) for QF a, b: QF (exact integer root of the 64-bit sum). */
+static int32_t hypot_fx(int32_t a, int32_t b)
+{
+    const uint64_t s = (uint64_t)((int64_t)a * a) + (uint64_t)((int64_t)b * b); /* < 2^63 */
+    const uint32_t r = slosh_fx_isqrt64(s);
+    return r > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)r;
+}
+
 static int within_range(int32_t v) { return v <= SLOSH_Q31_RANGE_LIMIT && v >= -SLOSH_Q31_RANGE_LIMIT; }
 
 static int excitation_in_range(const slosh_excitation_q31 *e)
@@ -47,7 +57,50 @@ slosh_status slosh_estimator_q31_init(slosh_estimator_q31 *est, const slosh_esti
     const slosh_liquid_q31 with_container = {SLOSH_LIQUID_CONTAINER, 0, {0, 0}, {0, 0}, {0, 0}, 0};
     est->liquid = with_container;
     slosh_liquid_q31_start(&est->liquid, initial, &est->liquid_state);
+    slosh_calibration_q31_off(&est->cal);
+    est->calibrated = 0;
     est->ready = 1;
+    return SLOSH_OK;
+}
+
+void slosh_calibration_q31_off(slosh_calibration_q31 *cal)
+{
+    cal->spin_gain = 0;
+    for (int n = 0; n < SLOSH_MAX_MODES; ++n) cal->drag_gain[n] = 0;
+    cal->static_correction = cal->axis_heights = 0;
+    cal->static_share = cal->fz_min = 0;
+    cal->height_gain = (int32_t)1 << SLOSH_Q31_FRAC;
+    cal->residual = 0;
+}
+
+static int calibration_is_off(const slosh_calibration_q31 *c, int n_modes)
+{
+    for (int n = 0; n < n_modes; ++n)
+        if (c->drag_gain[n] != 0) return 0;
+    return c->spin_gain == 0 && !c->static_correction && !c->axis_heights &&
+           c->height_gain == ((int32_t)1 << SLOSH_Q31_FRAC) && c->residual == 0;
+}
+
+slosh_status slosh_estimator_q31_set_calibration(slosh_estimator_q31 *est, const slosh_calibration_q31 *cal)
+{
+    if (est == NULL || cal == NULL) return SLOSH_E_NULL;
+    if (!est->ready || est->steps != 0) return SLOSH_E_STATE;
+    const slosh_estimator_q31_config *c = &est->cfg;
+    int drag = 0;
+    for (int n = 0; n < c->n_modes; ++n) {
+        if (cal->drag_gain[n] < 0) return SLOSH_E_RANGE;
+        drag |= cal->drag_gain[n] != 0;
+    }
+    if (cal->spin_gain < 0 || cal->height_gain <= 0 || cal->residual < 0 || cal->static_share < 0) return SLOSH_E_RANGE;
+    if ((cal->static_correction != 0 && cal->static_correction != 1) ||
+        (cal->axis_heights != 0 && cal->axis_heights != 1))
+        return SLOSH_E_RANGE;
+    if (cal->static_correction && cal->fz_min <= 0) return SLOSH_E_RANGE;
+    if ((drag || cal->static_correction) && !(c->model == SLOSH_MODEL_PMD && c->formula == SLOSH_HEIGHT_PMSD))
+        return SLOSH_E_UNSUPPORTED;
+    if (cal->axis_heights && c->model == SLOSH_MODEL_PEN) return SLOSH_E_UNSUPPORTED;
+    est->cal = *cal;
+    est->calibrated = !calibration_is_off(cal, c->n_modes);
     return SLOSH_OK;
 }
 
@@ -72,14 +125,15 @@ static void excitation_midpoint(const slosh_excitation_q31 *a, const slosh_excit
     }
 }
 
-static slosh_status derivative(const slosh_estimator_q31 *est, const slosh_mode_q31_state *state,
-                               const slosh_excitation_q31 *e, slosh_mode_q31_state *ds)
+static slosh_status derivative(const slosh_estimator_q31 *est, const slosh_mode_q31 *modes,
+                               const slosh_mode_q31_state *state, const slosh_excitation_q31 *e,
+                               slosh_mode_q31_state *ds)
 {
     const slosh_estimator_q31_config *c = &est->cfg;
     for (int n = 0; n < c->n_modes; ++n) {
         int32_t qdd[2];
         const slosh_status st =
-            slosh_mode_q31_accel(&c->mode[n], c->model, &c->fmt, &state[n].s[0], &state[n].s[2], e, qdd);
+            slosh_mode_q31_accel(&modes[n], c->model, &c->fmt, &state[n].s[0], &state[n].s[2], e, qdd);
         if (st != SLOSH_OK) return st;
         ds[n].s[0] = state[n].s[2];
         ds[n].s[1] = state[n].s[3];
@@ -107,6 +161,21 @@ slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_exci
     slosh_liquid_q31_frame(lq, &est->liquid_state, &est->last, &stage_e[0]);
     slosh_liquid_q31_frame(lq, &l_mid, &mid, &stage_e[1]);
     slosh_liquid_q31_frame(lq, &l_end, next, &stage_e[2]);
+    /* the calibrated damping over this step (the published modes otherwise) */
+    slosh_mode_q31 cal_modes[SLOSH_MAX_MODES];
+    const slosh_mode_q31 *modes = est->cfg.mode;
+    if (est->calibrated) {
+        const slosh_calibration_q31 *cal = &est->cal;
+        const int32_t wz = (int32_t)slosh_fx_asr64(abs64(est->last.w[2]) + abs64(next->w[2]), 1);
+        for (int n = 0; n < nm; ++n) {
+            const int32_t *qd = &est->state[n].s[2];
+            int64_t d = (int64_t)est->cfg.mode[n].damping + slosh_fx_mul(cal->spin_gain, wz, SLOSH_Q31_FRAC);
+            if (cal->drag_gain[n] != 0) d += slosh_fx_mul(cal->drag_gain[n], hypot_fx(qd[0], qd[1]), SLOSH_Q31_FRAC);
+            cal_modes[n] = est->cfg.mode[n];
+            cal_modes[n].damping = slosh_fx_sat32(d);
+        }
+        modes = cal_modes;
+    }
     slosh_mode_q31_state k[4][SLOSH_MAX_MODES], tmp[SLOSH_MAX_MODES];
     /* Stage j evaluates at state + c_j h k[j-1]: c_j h = 2^-(m+1), 2^-(m+1), 2^-m. */
     static const int half_step[4] = {0, 1, 1, 0};
@@ -120,7 +189,7 @@ slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_exci
                                               slosh_fx_round_shift(k[j - 1][n].s[i], m + half_step[j]));
             at = tmp;
         }
-        const slosh_status st = derivative(est, at, ej, k[j]);
+        const slosh_status st = derivative(est, modes, at, ej, k[j]);
         if (st != SLOSH_OK) return st;
     }
     for (int n = 0; n < nm; ++n)
@@ -143,19 +212,46 @@ slosh_status slosh_estimator_q31_height(const slosh_estimator_q31 *est, int32_t 
     if (est == NULL || eta == NULL) return SLOSH_E_NULL;
     if (!est->ready) return SLOSH_E_STATE;
     const slosh_estimator_q31_config *c = &est->cfg;
+    const slosh_calibration_q31 *cal = &est->cal;
+    const int F = SLOSH_Q31_FRAC;
     const int sum = slosh_height_sums_modes(c->formula);
-    int64_t total = 0;
+    int64_t total = 0, X = 0, Y = 0;
     for (int n = 0; n < c->n_modes; ++n) {
         int32_t e;
         const slosh_status st = slosh_height_q31_mode(&c->mode[n], c->model, c->formula, &c->fmt,
                                                       &est->state[n].s[0], &e);
         if (st != SLOSH_OK) return st;
-        if (eta_mode != NULL) eta_mode[n] = e;
-        if (sum || n == 0) total += e;
+        if (eta_mode != NULL) eta_mode[n] = est->calibrated ? slosh_fx_mul(cal->height_gain, e, F) : e;
+        if (sum || n == 0) {
+            total += e;
+            if (cal->axis_heights) {
+                X += slosh_fx_mul(c->mode[n].height_gain, est->state[n].s[0], F);
+                Y += slosh_fx_mul(c->mode[n].height_gain, est->state[n].s[1], F);
+            }
+        }
     }
+    const int64_t modes = total;
     if (slosh_height_adds_vortex(c->formula, est->liquid.rotation)) {
         const int32_t gain = c->formula == SLOSH_HEIGHT_LP ? c->vortex_gain : est->liquid.vortex_gain;
         total += slosh_height_q31_vortex(gain, est->last.w[2]);
+    }
+    if (est->calibrated) {
+        /* the static correction along -f_perp in the liquid's frame */
+        int32_t sx = 0, sy = 0;
+        if (cal->static_correction) {
+            slosh_excitation_q31 fl;
+            slosh_liquid_q31_frame(&est->liquid, &est->liquid_state, &est->last, &fl);
+            if (fl.f[2] <= cal->fz_min) return SLOSH_E_RANGE;
+            sx = slosh_fx_neg(slosh_fx_mul(cal->static_share, slosh_fx_div(fl.f[0], fl.f[2], F), F));
+            sy = slosh_fx_neg(slosh_fx_mul(cal->static_share, slosh_fx_div(fl.f[1], fl.f[2], F), F));
+        }
+        if (cal->axis_heights) {
+            const int64_t ax = X + sx < 0 ? -(X + sx) : X + sx, ay = Y + sy < 0 ? -(Y + sy) : Y + sy;
+            total = (ax < ay ? ay : ax) + (total - modes);
+        } else {
+            total += hypot_fx(sx, sy);
+        }
+        total = (int64_t)slosh_fx_mul(cal->height_gain, slosh_fx_sat32(total), F) + cal->residual;
     }
     *eta = slosh_fx_sat32(total);
     return SLOSH_OK;

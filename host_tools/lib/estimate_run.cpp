@@ -126,6 +126,17 @@ HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, 
         st = slosh_qdesign_liquid(&params, &s.liquid, &qc, &units, &lq);
         if (st == SLOSH_OK) st = slosh_estimator_q31_set_liquid(&est, &lq);
         if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point liquid rotation: ") + slosh_status_str(st));
+        slosh_calibration cal = slosh_calibration_off;
+        cal.spin_damping = s.spin_damping;
+        cal.drag_damping = s.drag_damping;
+        cal.static_correction = s.static_correction ? 1 : 0;
+        cal.axis_heights = s.axis_heights ? 1 : 0;
+        cal.height_gain = s.height_gain;
+        cal.residual_height = s.residual_height;
+        slosh_calibration_q31 qcal;
+        st = slosh_qdesign_calibration(&params, &s.config, &cal, &qc, &units, &qcal);
+        if (st == SLOSH_OK) st = slosh_estimator_q31_set_calibration(&est, &qcal);
+        if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point calibration: ") + slosh_status_str(st));
     }
     HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
@@ -160,105 +171,58 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
 HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end, double t_end,
                           const slosh_params &params_in, const EstimateSettings &s)
 {
-    const bool neutral = s.damping_scale == 1.0 && s.height_gain == 1.0 && s.vortex_gain == 0.0 &&
-                         s.spin_damping == 0.0 && s.residual_height == 0.0 && s.drag_damping == 0.0;
-    if (neutral) return run_plain(exc, t0, motion_end, t_end, params_in, s);
-    if (!(s.damping_scale > 0) || !std::isfinite(s.damping_scale) || !(s.height_gain > 0) ||
-        !std::isfinite(s.height_gain) || !(s.vortex_gain >= 0) || !std::isfinite(s.vortex_gain) ||
-        !(s.spin_damping >= 0) || !std::isfinite(s.spin_damping) || !(s.residual_height >= 0) ||
-        !std::isfinite(s.residual_height) || !(s.drag_damping >= 0) || !std::isfinite(s.drag_damping))
-        throw EstimateError(
-            "calibration: damping scale and height gain must be positive, the vortex gain, spin and drag damping and "
-            "residual height finite and >= 0");
+    // Host-side only: the damping scale (the parameters) and the vortex gain
+    // (after the estimate); the calibrated terms are the firmware estimator's
+    // (slosh_calibration, slosh_estimator.h), checked there.
+    const bool host_neutral = s.damping_scale == 1.0 && s.vortex_gain == 0.0;
+    if (host_neutral) return run_plain(exc, t0, motion_end, t_end, params_in, s);
+    if (!(s.damping_scale > 0) || !std::isfinite(s.damping_scale) || !(s.vortex_gain >= 0) ||
+        !std::isfinite(s.vortex_gain))
+        throw EstimateError("calibration: the damping scale must be positive, the vortex gain finite and >= 0");
     slosh_params params = params_in;
     for (int n = 0; n < params.n_modes; ++n) params.mode[n].zeta *= s.damping_scale;
     HeightTrace tr = run_plain(exc, t0, motion_end, t_end, params, s);
     const double R = params.container.radius, g = params.container.gravity;
     for (size_t k = 0; k < tr.t.size(); ++k) {
         const double wz = exc(tr.t[k]).w[2];
-        tr.eta[k] = s.height_gain * tr.eta[k] + s.vortex_gain * R * R * wz * wz / (4.0 * g);
-        tr.eta[k] += s.residual_height;
-        for (auto &m : tr.mode) m[k] *= s.height_gain;
+        tr.eta[k] += s.vortex_gain * R * R * wz * wz / (4.0 * g);
     }
     return tr;
 }
 
 namespace {
 
-// The modes' coordinates point where the surface rises, which is against the
-// lateral specific force (f = a + g e_z in the container frame: accelerating
-// along +x raises the -x wall). test_calibration checks the sign against a
-// steady force in the axis-height case.
-const double kStaticSign = -1.0;
-
-// The share of the linear wall height of a steady specific force that the
-// first N modes carry: sum_{n<=N} 2 / (xi_n^2 - 1) (the series over all modes
-// sums to 1, the flat tilted surface).
-double static_share(const slosh_params &p)
+slosh_calibration calibration_of(const EstimateSettings &s)
 {
-    double sum = 0;
-    for (int n = 0; n < p.n_modes; ++n) sum += 2.0 / (p.mode[n].xi * p.mode[n].xi - 1.0);
-    return sum;
+    slosh_calibration c = slosh_calibration_off;
+    c.spin_damping = s.spin_damping;
+    c.drag_damping = s.drag_damping;
+    c.static_correction = s.static_correction ? 1 : 0;
+    c.axis_heights = s.axis_heights ? 1 : 0;
+    c.height_gain = s.height_gain;
+    c.residual_height = s.residual_height;
+    return c;
 }
 
-// The quasi-static height vector of the modes above N in the liquid's frame:
-// (1 - share) R f_perp / f_z, pointing where the first mode's static
-// displacement points (the wall where the surface rises).
-void static_residual(const slosh_estimator &est, double share, double out[2])
+std::string calibration_error(slosh_status st)
 {
-    const slosh_excitation &e = est.last;
-    const double d = est.liquid_state.angle, c = std::cos(d), sn = std::sin(d);
-    const double fx = c * e.f[0] + sn * e.f[1], fy = -sn * e.f[0] + c * e.f[1];
-    // The flat surface's tilt needs the liquid pressed onto the base (f_z > 0);
-    // below a tenth of g the correction (and the linear map) no longer stand.
-    if (!(e.f[2] > 0.1 * est.params.container.gravity))
-        throw EstimateError("static correction: the vertical specific force is below 0.1 g");
-    const double k = (1.0 - share) * est.params.container.radius / e.f[2];
-    out[0] = kStaticSign * k * fx;
-    out[1] = kStaticSign * k * fy;
-}
-
-// The height at the four wall points on the liquid frame's x and y axes:
-// max(|sum_n g_n x_n|, |sum_n g_n y_n|) with g_n the map's factor (eta_n = g_n r_n),
-// plus whatever the total adds beyond the modes (the forced vortex).
-double axis_height(const slosh_estimator &est, double eta_total, const double extra[2])
-{
-    const int sum = slosh_height_sums_modes(est.config.formula);
-    double X = 0, Y = 0, modes = 0;
-    for (int n = 0; n < est.params.n_modes; ++n) {
-        if (!sum && n > 0) break;
-        const double unit[2] = {1.0, 0.0};
-        double g = 0, e = 0;
-        slosh_height_mode(&est.params, n, est.config.formula, unit, &g);
-        slosh_height_mode(&est.params, n, est.config.formula, est.state[n].s, &e);
-        X += g * est.state[n].s[0];
-        Y += g * est.state[n].s[1];
-        modes += e;
-    }
-    X += extra[0];
-    Y += extra[1];
-    return std::max(std::fabs(X), std::fabs(Y)) + (eta_total - modes);
+    if (st == SLOSH_E_UNSUPPORTED)
+        return "calibration: the drag damping and the static correction need a surface model (pmd, pmsd, lmsd) with "
+               "the pmsd height, axis heights a surface model";
+    return std::string("calibration: the spin and drag damping and the residual height must be finite and >= 0, the "
+                       "height gain positive (") +
+           slosh_status_str(st) + ")";
 }
 
 HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, double t_end, const slosh_params &params,
                       const EstimateSettings &s)
 {
-    if (s.axis_heights && (s.fixed_point || s.multirate || s.config.model == SLOSH_MODEL_PEN))
-        throw EstimateError("axis heights: the double RK4 estimator of a surface model (pmd, pmsd, lmsd) only");
-    if (s.static_correction && (s.fixed_point || s.multirate || s.config.model == SLOSH_MODEL_PEN ||
-                                s.config.formula != SLOSH_HEIGHT_PMSD))
-        throw EstimateError("static correction: the double RK4 estimator of a surface model with the pmsd height only");
-    const double share = static_share(params);
-    // The wall height per unit displacement of each mode (its map's factor).
-    double drag_gain[SLOSH_MAX_MODES] = {0};
-    if (s.drag_damping > 0) {
-        if (s.fixed_point || s.multirate || s.config.model == SLOSH_MODEL_PEN || s.config.formula != SLOSH_HEIGHT_PMSD)
-            throw EstimateError("drag damping: the double RK4 estimator of a surface model with the pmsd height only");
-        for (int m = 0; m < params.n_modes; ++m) {
-            const double unit[2] = {1.0, 0.0};
-            slosh_height_mode(&params, m, s.config.formula, unit, &drag_gain[m]);
-        }
-    }
+    const slosh_calibration cal = calibration_of(s);
+    slosh_status st = slosh_calibration_check(&cal, &s.config);
+    if (st != SLOSH_OK) throw EstimateError(calibration_error(st));
+    const bool calibrated = !slosh_calibration_is_off(&cal);
+    if (calibrated && s.multirate)
+        throw EstimateError("calibration: the RK4 estimator only (not the tick's multirate one)");
     const long n = checked_sample_count(t_end - t0, s.rate_hz, "simulation");
     if (s.multirate && s.liquid.rotation != SLOSH_LIQUID_CONTAINER)
         throw EstimateError("the multirate estimator has the liquid turning with the container only");
@@ -268,29 +232,20 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
     slosh_multirate mr;
     slosh_excitation e0 = exc(t0);
     const slosh_multirate_schedule *sched = tick_schedule(s);
-    slosh_status st = !s.multirate ? slosh_estimator_init(&est, &params, &s.config, dt, &e0)
-                      : sched->method == SLOSH_MULTIRATE_EXPONENTIAL
-                          ? slosh_multirate_exponential_init(&mr, &params, &s.config, dt, sched, &e0)
-                          : slosh_multirate_init(&mr, &params, &s.config, dt, sched, &e0);
+    st = !s.multirate ? slosh_estimator_init(&est, &params, &s.config, dt, &e0)
+         : sched->method == SLOSH_MULTIRATE_EXPONENTIAL
+             ? slosh_multirate_exponential_init(&mr, &params, &s.config, dt, sched, &e0)
+             : slosh_multirate_init(&mr, &params, &s.config, dt, sched, &e0);
     if (st != SLOSH_OK) throw EstimateError(std::string("estimator init: ") + slosh_status_str(st));
     if (!s.multirate && (st = slosh_estimator_set_liquid(&est, &s.liquid)) != SLOSH_OK)
         throw EstimateError(std::string("liquid rotation: ") + slosh_status_str(st));
+    if (!s.multirate && (st = slosh_estimator_set_calibration(&est, &cal)) != SLOSH_OK)
+        throw EstimateError(calibration_error(st));
     HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
         const double t = t0 + static_cast<double>(k) * dt;
         if (k > 0) {
             const slosh_excitation e = exc(t);
-            if ((s.spin_damping > 0 || s.drag_damping > 0) && !s.multirate) {
-                // damping of the spin: zeta_n + B |w_z| / omega_n over this step, and the
-                // quadratic drag: + D |d eta_n / dt| / (omega_n R) at the step's start
-                const double wz = 0.5 * (std::fabs(est.last.w[2]) + std::fabs(e.w[2]));
-                for (int m = 0; m < params.n_modes; ++m) {
-                    const double *q = est.state[m].s;
-                    const double rate = drag_gain[m] * std::hypot(q[2], q[3]);
-                    est.mode[m].zeta = params.mode[m].zeta + s.spin_damping * wz / params.mode[m].omega +
-                                       s.drag_damping * rate / (params.mode[m].omega * params.container.radius);
-                }
-            }
             st = s.multirate ? slosh_multirate_step(&mr, &e) : slosh_estimator_step(&est, &e);
             if (st != SLOSH_OK) {
                 std::ostringstream os;
@@ -303,14 +258,9 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
         if (st != SLOSH_OK) {
             std::ostringstream os;
             os << "height at t = " << t << " s: " << slosh_status_str(st);
+            if (st == SLOSH_E_RANGE && cal.static_correction) os << " (static correction: vertical specific force below 0.1 g)";
             throw EstimateError(os.str());
         }
-        double extra[2] = {0.0, 0.0};
-        if (s.static_correction) static_residual(est, share, extra);
-        if (s.axis_heights)
-            eta = axis_height(est, eta, extra);
-        else
-            eta += std::hypot(extra[0], extra[1]);
         tr.t.push_back(t);
         tr.eta.push_back(eta);
         for (int m = 0; m < params.n_modes; ++m) tr.mode[static_cast<size_t>(m)].push_back(eta_mode[m]);

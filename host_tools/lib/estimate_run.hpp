@@ -25,24 +25,28 @@ struct EstimateSettings {
     // container (the published models), viscous dragging, or not at all (with
     // the forced-vortex term). Not for the multirate estimator.
     slosh_liquid_config liquid{SLOSH_LIQUID_CONTAINER, 0.0};
-    // Host-side corrections of a calibrated estimator (all neutral by default):
-    // every mode's damping ratio zeta_n times damping_scale, the height map
-    // times height_gain, plus vortex_gain x R^2 w_z^2 / (4 g) (the container's
-    // spin about its axis). See calibration.hpp.
+    // Corrections of a calibrated estimator (all neutral by default). Host-side:
+    // every mode's damping ratio zeta_n times damping_scale, plus vortex_gain x
+    // R^2 w_z^2 / (4 g) (the container's spin about its axis). The others are
+    // the firmware estimator's calibration (slosh_calibration, slosh_estimator.h;
+    // slosh_calibration_q31 with fixed_point), one implementation for host and
+    // board: the height times height_gain, spin and drag damping, axis heights,
+    // static correction, residual height. RK4 estimators (double, float, fixed);
+    // the multirate one refuses them. See calibration.hpp.
     double damping_scale = 1.0;
     double height_gain = 1.0;
     double vortex_gain = 0.0;
     // Damping of the container's spin under the liquid: zeta_n + spin_damping
-    // |w_z| / omega_n (the wall's boundary layer sweeping the waves), double RK4.
+    // |w_z| / omega_n (the wall's boundary layer sweeping the waves).
     double spin_damping = 0.0;
     // Quadratic drag of the waves: zeta_n + drag_damping |d eta_n/dt| / (omega_n R),
     // with eta_n the mode's wall height (a damping force growing with the square
     // of the velocity: breaking and separation at the wall at large amplitudes;
     // the equivalent linear ratio of a cycle of height amplitude A is
-    // 8/(3 pi) drag_damping A / R). Surface models, pmsd height, double RK4.
+    // 8/(3 pi) drag_damping A / R). Surface models, pmsd height.
     double drag_damping = 0.0;
     // The height at the four wall points on the liquid frame's x and y axes
-    // instead of the largest around the wall (surface models, double RK4).
+    // instead of the largest around the wall (surface models).
     bool axis_heights = false;
     // Adds the quasi-static height of the modes above N that the model leaves
     // out (static correction): the linear wall height of a steady specific
@@ -50,7 +54,7 @@ struct EstimateSettings {
     // (the shares sum to 1 over all modes); modes above N (> 7 Hz in these
     // containers) follow the motion quasi-statically, so their share
     // (1 - sum_{n<=N}) is added with the direction of f_perp in the liquid's
-    // frame. Surface models with the pmsd height map, double RK4.
+    // frame. Surface models with the pmsd height map.
     bool static_correction = false;
     // Residual height [m] added to the estimate (after height_gain): the
     // surface motion that the records carry at rest and on top of every

@@ -19,6 +19,7 @@ target_link_libraries(test_line_scenario PRIVATE slosh_fw_scenario_q31)
 
 slosh_add_host_test(test_float_build)
 add_dependencies(test_float_build float_trace_dump)
+add_dependencies(test_calibration float_trace_dump)
 
 # End to end through the tool.
 foreach(t test_cli test_cli_robustness test_cli_input)

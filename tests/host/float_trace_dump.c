@@ -3,9 +3,11 @@
  * excitation samples and writes the height trace, so that tests can compare
  * it with the double build without linking both into one program.
  *
- * usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT [LIQUID T99]
+ * usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT [LIQUID T99 [B D STATIC AXES G C]]
  *   MODEL, FORMULA (, LIQUID): the integer enum values, T99 the spin-up time
- *   (slosh_liquid.h); IN: 9 numbers per line
+ *   (slosh_liquid.h); B D STATIC AXES G C the calibration (slosh_calibration
+ *   in slosh_estimator.h: spin and drag damping, the two flags, gain,
+ *   residual height [m]); IN: 9 numbers per line
  *   (f[3] w[3] dw[3]); OUT: one height per line (metres).
  * usage: float_trace_dump ctrl TILT CENTRE_AT_PENDULUM OUT
  *   runs the controller tick on the straight line (0.5 m, 180 deg) and writes
@@ -45,8 +47,8 @@ static int run_ctrl(int tilt, int centre, const char *path)
 int main(int argc, char **argv)
 {
     if (argc == 5 && strcmp(argv[1], "ctrl") == 0) return run_ctrl(atoi(argv[2]), atoi(argv[3]), argv[4]);
-    if (argc != 9 && argc != 11) {
-        fprintf(stderr, "usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT [LIQUID T99]\n"
+    if (argc != 9 && argc != 11 && argc != 17) {
+        fprintf(stderr, "usage: float_trace_dump MODEL FORMULA MODES RADIUS HEIGHT RATE_HZ IN OUT [LIQUID T99 [B D STATIC AXES G C]]\n"
                         "       float_trace_dump ctrl TILT CENTRE_AT_PENDULUM OUT\n");
         return 2;
     }
@@ -76,9 +78,14 @@ int main(int argc, char **argv)
         }
         slosh_status st = first ? slosh_estimator_init(&est, &p, &cfg, 1.0f / (float)atof(argv[6]), &e)
                                 : slosh_estimator_step(&est, &e);
-        if (first && st == SLOSH_OK && argc == 11) {
+        if (first && st == SLOSH_OK && argc >= 11) {
             const slosh_liquid_config lc = {(slosh_liquid_rotation)atoi(argv[9]), (float)atof(argv[10])};
             st = slosh_estimator_set_liquid(&est, &lc);
+            if (st == SLOSH_OK && argc == 17) {
+                const slosh_calibration cal = {(float)atof(argv[11]), (float)atof(argv[12]), atoi(argv[13]),
+                                               atoi(argv[14]), (float)atof(argv[15]), (float)atof(argv[16])};
+                st = slosh_estimator_set_calibration(&est, &cal);
+            }
         }
         first = 0;
         if (st != SLOSH_OK) return 1;

@@ -20,13 +20,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <map>
+#include <unistd.h>
 
 #include "estimate_run.hpp"
 
 #include "calibration.hpp"
 #include "json.hpp"
 #include "motion_csv.hpp"
+#include "slosh/slosh_qdesign.h"
 
 using namespace slosh;
 
@@ -286,4 +291,170 @@ TEST(Calibration, DragDampingFollowsTheAveragedEnvelope)
         }
         EXPECT_LT(peaks.back().second, 0.5 * H0);  // the drag did act
     }
+}
+
+// 5. The firmware's twins of the calibrated estimator (slosh_calibration,
+//    slosh_calibration_q31) on the 24 measured runs: the host preset runs the
+//    firmware core built in double; the float build (the MCU's, run as
+//    float_trace_dump) must match it within 0.05 mm at the peak over [0, T]
+//    and 0.1 mm anywhere, and the fixed-point twin must match the float build
+//    within the same bounds (q31 resolution: R 2^-23 = 5.8e-6 mm per LSB, a
+//    few LSB per step of accumulated rounding); each with a regression guard a
+//    few times the measured worst case (printed). 6. Every refusal of both twins.
+TEST(Calibration, FirmwareTwinsAgreeOnMeasuredRuns)
+{
+    ASSERT_EQ(sizeof(slosh_real), sizeof(double));  // this binary links the double build
+    const ValidationConfig cal = calibrated_validation_config();
+    ValidationConfig fixed = cal;
+    fixed.settings.fixed_point = true;
+    const slosh_calibration c = {cal.settings.spin_damping, cal.settings.drag_damping, cal.settings.static_correction,
+                                 cal.settings.axis_heights, cal.settings.height_gain, cal.settings.residual_height};
+    const std::string dir = ::testing::TempDir();
+    const std::string tag = std::to_string(static_cast<long>(::getpid()));
+    const std::string in = dir + "/cal_in_" + tag + ".txt", out = dir + "/cal_out_" + tag + ".txt";
+    double worst[4] = {0, 0, 0, 0};  // float-double peak, trace; fixed-float peak, trace [m]
+    for (const std::string &run : list_validation_runs(kData)) {
+        const ValidationRun d = validate_run(run, cal);
+        const ValidationRun q = validate_run(run, fixed);
+        // the same excitation samples as the double run (estimate_motion over the same span)
+        const Motion motion = read_motion_csv(run + "/motion.csv");
+        const slosh_params p = container_params(3);
+        ASSERT_DOUBLE_EQ(d.radius, p.container.radius);
+        const ExcitationFn exc = sampled_excitation(motion, p.container.gravity);
+        {
+            std::ofstream f(in);
+            f.precision(17);
+            for (double t : d.trace.t) {
+                const slosh_excitation e = exc(t);
+                for (double v : e.f) f << v << ' ';
+                for (double v : e.w) f << v << ' ';
+                for (double v : e.dw) f << v << ' ';
+                f << '\n';
+            }
+        }
+        char args[512];
+        std::snprintf(args, sizeof args, " %d %d 3 %.17g %.17g 1000 %s %s %d %.17g %.17g %.17g %d %d %.17g %.17g",
+                      static_cast<int>(cal.settings.config.model), static_cast<int>(cal.settings.config.formula),
+                      d.radius, d.height, in.c_str(), out.c_str(), static_cast<int>(cal.settings.liquid.rotation),
+                      cal.settings.liquid.spin_up_time, c.spin_damping, c.drag_damping, c.static_correction,
+                      c.axis_heights, c.height_gain, c.residual_height);
+        const std::string cmd = std::string(SLOSH_FLOAT_DUMP_PATH) + args;
+        ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        std::ifstream f(out);
+        std::vector<double> fl;
+        for (double v; f >> v;) fl.push_back(v);
+        ASSERT_EQ(fl.size(), d.trace.eta.size());
+        ASSERT_EQ(q.trace.eta.size(), d.trace.eta.size());
+        double pk_d = 0, pk_f = 0, pk_q = 0, tr_fd = 0, tr_qf = 0;
+        for (size_t k = 0; k < fl.size(); ++k) {
+            if (d.trace.t[k] <= d.duration) {
+                pk_d = std::max(pk_d, d.trace.eta[k]);
+                pk_f = std::max(pk_f, fl[k]);
+                pk_q = std::max(pk_q, q.trace.eta[k]);
+            }
+            tr_fd = std::max(tr_fd, std::fabs(fl[k] - d.trace.eta[k]));
+            tr_qf = std::max(tr_qf, std::fabs(q.trace.eta[k] - fl[k]));
+        }
+        const double v[4] = {std::fabs(pk_f - pk_d), tr_fd, std::fabs(pk_q - pk_f), tr_qf};
+        for (int i = 0; i < 4; ++i) worst[i] = std::max(worst[i], v[i]);
+        EXPECT_LT(v[0], 0.05e-3) << d.name;
+        EXPECT_LT(v[1], 0.1e-3) << d.name;
+        EXPECT_LT(v[2], 0.05e-3) << d.name;
+        EXPECT_LT(v[3], 0.1e-3) << d.name;
+        std::printf("%-30s peak %.4f mm: float-double peak %.2e trace %.2e mm, fixed-float peak %.2e trace %.2e mm\n",
+                    d.name.c_str(), pk_d * 1e3, v[0] * 1e3, v[1] * 1e3, v[2] * 1e3, v[3] * 1e3);
+    }
+    std::printf("worst: float-double peak %.2e trace %.2e mm, fixed-float peak %.2e trace %.2e mm\n", worst[0] * 1e3,
+                worst[1] * 1e3, worst[2] * 1e3, worst[3] * 1e3);
+    // regression guards (measured 9.4e-4 / 2.4e-3 mm float, 9.4e-4 / 3.8e-3 mm fixed; the SCARA
+    // runs' 900 deg of liquid angle in float dominate)
+    EXPECT_LT(worst[0], 4e-6);
+    EXPECT_LT(worst[1], 1e-5);
+    EXPECT_LT(worst[2], 4e-6);
+    EXPECT_LT(worst[3], 1.5e-5);
+}
+
+// The firmware refuses bad calibrations with a status code, in both twins.
+TEST(Calibration, FirmwareRefusesBadCalibrations)
+{
+    const slosh_params p = container_params(3);
+    const slosh_estimator_config pmd{SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    const slosh_estimator_config pen{SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 0.0, 1};
+    const slosh_calibration good = {3.0, 0.8, 1, 1, 1.0, 1.5e-3};
+    EXPECT_EQ(slosh_calibration_check(&good, &pmd), SLOSH_OK);
+    EXPECT_EQ(slosh_calibration_check(nullptr, &pmd), SLOSH_E_NULL);
+    auto with = [&](auto set) {
+        slosh_calibration c = good;
+        set(c);
+        return slosh_calibration_check(&c, &pmd);
+    };
+    EXPECT_EQ(with([](slosh_calibration &c) { c.spin_damping = NAN; }), SLOSH_E_NONFINITE);
+    EXPECT_EQ(with([](slosh_calibration &c) { c.drag_damping = INFINITY; }), SLOSH_E_NONFINITE);
+    EXPECT_EQ(with([](slosh_calibration &c) { c.residual_height = NAN; }), SLOSH_E_NONFINITE);
+    EXPECT_EQ(with([](slosh_calibration &c) { c.spin_damping = -1; }), SLOSH_E_RANGE);
+    EXPECT_EQ(with([](slosh_calibration &c) { c.drag_damping = -0.1; }), SLOSH_E_RANGE);
+    EXPECT_EQ(with([](slosh_calibration &c) { c.height_gain = 0; }), SLOSH_E_RANGE);
+    EXPECT_EQ(with([](slosh_calibration &c) { c.residual_height = -1e-3; }), SLOSH_E_RANGE);
+    EXPECT_EQ(with([](slosh_calibration &c) { c.static_correction = 2; }), SLOSH_E_RANGE);
+    EXPECT_EQ(with([](slosh_calibration &c) { c.axis_heights = -1; }), SLOSH_E_RANGE);
+    EXPECT_EQ(slosh_calibration_check(&good, &pen), SLOSH_E_UNSUPPORTED);
+    slosh_calibration spin_only = slosh_calibration_off;
+    spin_only.spin_damping = 3.0;
+    spin_only.residual_height = 1e-3;
+    EXPECT_EQ(slosh_calibration_check(&spin_only, &pen), SLOSH_OK);
+    // the estimator: before the first step only, nothing changed on a refusal
+    slosh_excitation e0{{0, 0, SLOSH_G0}, {0, 0, 0}, {0, 0, 0}};
+    slosh_estimator est;
+    ASSERT_EQ(slosh_estimator_init(&est, &p, &pmd, 1e-3, &e0), SLOSH_OK);
+    slosh_calibration bad = good;
+    bad.height_gain = -1;
+    EXPECT_EQ(slosh_estimator_set_calibration(&est, &bad), SLOSH_E_RANGE);
+    EXPECT_TRUE(slosh_calibration_is_off(&est.cal));
+    ASSERT_EQ(slosh_estimator_set_calibration(&est, &good), SLOSH_OK);
+    ASSERT_EQ(slosh_estimator_step(&est, &e0), SLOSH_OK);
+    EXPECT_EQ(slosh_estimator_set_calibration(&est, &good), SLOSH_E_STATE);
+    // a height the static correction cannot give (f_z below 0.1 g) is refused
+    slosh_estimator fall;
+    const slosh_excitation free_fall{{0, 0, 0.05 * SLOSH_G0}, {0, 0, 0}, {0, 0, 0}};
+    ASSERT_EQ(slosh_estimator_init(&fall, &p, &pmd, 1e-3, &free_fall), SLOSH_OK);
+    ASSERT_EQ(slosh_estimator_set_calibration(&fall, &good), SLOSH_OK);
+    double eta = -1;
+    EXPECT_EQ(slosh_estimator_height(&fall, &eta, nullptr), SLOSH_E_RANGE);
+    EXPECT_EQ(eta, -1);
+    // the fixed twin: its design refuses what the float check refuses, its setter bad integers
+    slosh_qdesign_bounds b{SLOSH_G0, 0.0, 0.0};
+    b.max_specific_force = 2 * SLOSH_G0;
+    b.max_omega = 10;
+    b.max_domega = 100;
+    slosh_estimator_q31_config qc;
+    slosh_qdesign_units units;
+    ASSERT_EQ(slosh_qdesign_estimator(&p, &pmd, 1e-3, &b, &qc, &units), SLOSH_OK);
+    slosh_calibration_q31 qcal;
+    EXPECT_EQ(slosh_qdesign_calibration(&p, &pmd, &bad, &qc, &units, &qcal), SLOSH_E_RANGE);
+    ASSERT_EQ(slosh_qdesign_calibration(&p, &pmd, &good, &qc, &units, &qcal), SLOSH_OK);
+    slosh_excitation_q31 q0;
+    ASSERT_EQ(slosh_qdesign_excitation(&units, &e0, &q0), SLOSH_OK);
+    slosh_estimator_q31 qe;
+    ASSERT_EQ(slosh_estimator_q31_init(&qe, &qc, &q0), SLOSH_OK);
+    auto q_with = [&](auto set) {
+        slosh_calibration_q31 c = qcal;
+        set(c);
+        return slosh_estimator_q31_set_calibration(&qe, &c);
+    };
+    EXPECT_EQ(q_with([](slosh_calibration_q31 &c) { c.spin_gain = -1; }), SLOSH_E_RANGE);
+    EXPECT_EQ(q_with([](slosh_calibration_q31 &c) { c.drag_gain[2] = -1; }), SLOSH_E_RANGE);
+    EXPECT_EQ(q_with([](slosh_calibration_q31 &c) { c.height_gain = 0; }), SLOSH_E_RANGE);
+    EXPECT_EQ(q_with([](slosh_calibration_q31 &c) { c.residual = -1; }), SLOSH_E_RANGE);
+    EXPECT_EQ(q_with([](slosh_calibration_q31 &c) { c.fz_min = 0; }), SLOSH_E_RANGE);
+    EXPECT_EQ(q_with([](slosh_calibration_q31 &c) { c.axis_heights = 2; }), SLOSH_E_RANGE);
+    EXPECT_FALSE(qe.calibrated);
+    ASSERT_EQ(slosh_estimator_q31_set_calibration(&qe, &qcal), SLOSH_OK);
+    EXPECT_TRUE(qe.calibrated);
+    ASSERT_EQ(slosh_estimator_q31_step(&qe, &q0), SLOSH_OK);
+    EXPECT_EQ(slosh_estimator_q31_set_calibration(&qe, &qcal), SLOSH_E_STATE);
+    slosh_estimator_q31_config qpen;
+    ASSERT_EQ(slosh_qdesign_estimator(&p, &pen, 1e-3, &b, &qpen, &units), SLOSH_OK);
+    slosh_estimator_q31 qp;
+    ASSERT_EQ(slosh_estimator_q31_init(&qp, &qpen, &q0), SLOSH_OK);
+    EXPECT_EQ(slosh_estimator_q31_set_calibration(&qp, &qcal), SLOSH_E_UNSUPPORTED);
 }

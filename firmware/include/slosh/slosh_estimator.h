@@ -32,6 +32,51 @@ typedef struct {
     int spring_order;        /* PMSD only, 1..SLOSH_SPRING_ORDER_MAX */
 } slosh_estimator_config;
 
+/*
+ * The calibrated estimator's terms (README, "Liquid rotation and the
+ * calibrated estimator"; the constants of `--preset calibrated` are in
+ * host_tools/lib/calibration.cpp). slosh_estimator_init selects
+ * slosh_calibration_off (the published models, bit for bit);
+ * slosh_estimator_set_calibration chooses others before the first step.
+ *   spin_damping B     zeta_n + B |w_z| / omega_n over a step (w_z the
+ *                      container's body rate about its axis, the mean of
+ *                      |w_z| at the step's two samples)
+ *   drag_damping D     + D |d eta_n/dt| / (omega_n R) at the step's start,
+ *                      d eta_n/dt = g_n |q_d| with g_n the mode's height
+ *                      factor (quadratic drag; surface model, PMSD map)
+ *   static_correction  1: adds the quasi-static height of the modes above N,
+ *                      (1 - sum_{n<=N} 2/(xi_n^2 - 1)) R f_perp / f_z along
+ *                      -f_perp in the liquid's frame (surface model, PMSD
+ *                      map); a height with f_z <= 0.1 g is SLOSH_E_RANGE
+ *   axis_heights       1: the height at the four wall points on the liquid
+ *                      frame's x and y axes, max(|sum g_n x_n + s_x|,
+ *                      |sum g_n y_n + s_y|) (s the static correction), plus
+ *                      what the map adds beyond the modes (surface model)
+ *   height_gain G      eta -> G eta + c (and every mode's value times G)
+ *   residual_height c  [m]
+ * Constant over a step, the damping ratios enter all four RK4 stages.
+ */
+typedef struct {
+    slosh_real spin_damping;    /* B >= 0 */
+    slosh_real drag_damping;    /* D >= 0 */
+    int static_correction;      /* 0 or 1 */
+    int axis_heights;           /* 0 or 1 */
+    slosh_real height_gain;     /* G > 0 */
+    slosh_real residual_height; /* c >= 0 [m] */
+} slosh_calibration;
+
+/* B = D = 0, no correction, G = 1, c = 0: the published models. */
+extern const slosh_calibration slosh_calibration_off;
+
+/* SLOSH_OK, or SLOSH_E_NULL, SLOSH_E_NONFINITE (a non-finite constant),
+ * SLOSH_E_RANGE (B, D or c negative, G not positive, a flag not 0/1),
+ * SLOSH_E_UNSUPPORTED (drag or static correction without a surface model
+ * and the PMSD map, axis heights without a surface model). */
+slosh_status slosh_calibration_check(const slosh_calibration *cal, const slosh_estimator_config *cfg);
+
+/* 1 when cal is slosh_calibration_off's values. */
+int slosh_calibration_is_off(const slosh_calibration *cal);
+
 /* State of one mode: q0, q1, dq0, dq1. */
 typedef struct {
     slosh_real s[4];
@@ -48,6 +93,9 @@ typedef struct {
     int ready;
     slosh_liquid_model liquid;             /* rotation of the liquid (slosh_estimator_set_liquid) */
     slosh_liquid_state liquid_state;       /* at the current time */
+    slosh_calibration cal;                 /* slosh_estimator_set_calibration */
+    slosh_real height_factor[SLOSH_MAX_MODES]; /* g_n: the map's height per unit displacement */
+    slosh_real static_share;               /* 1 - sum_{n<=N} 2/(xi_n^2 - 1) */
 } slosh_estimator;
 
 /*
@@ -67,6 +115,18 @@ slosh_status slosh_estimator_init(slosh_estimator *est, const slosh_params *para
  */
 slosh_status slosh_estimator_set_liquid(slosh_estimator *est, const slosh_liquid_config *cfg);
 
+/*
+ * Chooses the calibrated terms (slosh_calibration above); init selects
+ * slosh_calibration_off. Only before the first step: SLOSH_E_STATE after it,
+ * and the errors of slosh_calibration_check, with nothing changed.
+ */
+slosh_status slosh_estimator_set_calibration(slosh_estimator *est, const slosh_calibration *cal);
+
+/* The calibrated damping ratio of mode n over a step from the current state
+ * to a sample with container spin wz_next (the estimator's own zeta_n when
+ * the calibration has no damping term). */
+slosh_real slosh_estimator_step_zeta(const slosh_estimator *est, int n, slosh_real wz_next);
+
 /* Advances by dt to the sample `next`. */
 slosh_status slosh_estimator_step(slosh_estimator *est, const slosh_excitation *next);
 
@@ -75,6 +135,15 @@ slosh_status slosh_estimator_step(slosh_estimator *est, const slosh_excitation *
  * values in eta_mode[0..n_modes-1] (eta_mode may be NULL).
  */
 slosh_status slosh_estimator_height(const slosh_estimator *est, slosh_real *eta, slosh_real *eta_mode);
+
+/* The calibrated height (slosh_calibration) from the modes' map values summed
+ * as the formula sums them (`modes`), the map's total (`total`: modes plus
+ * the vortex, if any) and the axis sums X = sum g_n q_n0, Y = sum g_n q_n1 of
+ * the same modes, at the estimator's current excitation and liquid angle
+ * (for the RK4 estimator and the tick's multirate one). SLOSH_E_RANGE for the
+ * static correction with f_z <= 0.1 g; *eta unchanged then. */
+slosh_status slosh_calibration_height(const slosh_estimator *est, slosh_real modes, slosh_real total, slosh_real X,
+                                      slosh_real Y, slosh_real *eta);
 
 /* Right-hand side of the state equation of all modes (for references and tests):
  * ds[n] = d/dt state[n] under excitation e, n < n_modes. e acts on the masses

@@ -43,6 +43,31 @@ typedef struct {
     int32_t vortex_gain;          /* LP formula's vortex factor (QF) */
 } slosh_estimator_q31_config;
 
+/*
+ * The calibrated estimator's terms (slosh_calibration in slosh_estimator.h),
+ * designed by slosh_qdesign_calibration; init selects all off (the published
+ * models, bit for bit). Over a step, mode n's damping c_n = 2 zeta_n omega_n
+ * [1/tau] becomes
+ *   c_n + spin_gain |w_z| + drag_gain[n] |q_d|
+ * (spin_gain = 2 B, drag_gain = 2 D g_n: B |w_z| / omega_n and
+ * D g_n |q_d| / (omega_n R) in the float build; |w_z| the floor of the mean of
+ * the step's two samples, |q_d| the exact integer root at the step's start).
+ * Heights: the static correction -static_share (f_x, f_y) / f_z in the
+ * liquid's frame (one 64-bit division each; f_z <= fz_min is SLOSH_E_RANGE),
+ * the axis heights max(|sum g_n x_n + s_x|, |sum g_n y_n + s_y|), else
+ * + |s| (exact root), then G eta + c. Products rounded half up, saturating.
+ */
+typedef struct {
+    int32_t spin_gain;                  /* 2 B, QF */
+    int32_t drag_gain[SLOSH_MAX_MODES]; /* 2 D g_n, QF */
+    int static_correction;              /* 0 or 1 */
+    int axis_heights;                   /* 0 or 1 */
+    int32_t static_share;               /* 1 - sum_{n<=N} 2/(xi_n^2 - 1), QF */
+    int32_t fz_min;                     /* 0.1 g, QF [R/tau^2] */
+    int32_t height_gain;                /* G, QF */
+    int32_t residual;                   /* c, QF [R] */
+} slosh_calibration_q31;
+
 /* State of one mode (q0, q1, dq0, dq1), QF. */
 typedef struct {
     int32_t s[4];
@@ -56,7 +81,12 @@ typedef struct {
     int ready;
     slosh_liquid_q31 liquid;             /* rotation of the liquid (slosh_estimator_q31_set_liquid) */
     slosh_liquid_q31_state liquid_state; /* at the current time */
+    slosh_calibration_q31 cal;           /* slosh_estimator_q31_set_calibration */
+    int calibrated;                      /* cal is not all off */
 } slosh_estimator_q31;
+
+/* All terms off: gains 0, flags 0, G = 1 (2^F), c = 0. */
+void slosh_calibration_q31_off(slosh_calibration_q31 *cal);
 
 /*
  * Validates the configuration and starts with the liquid at rest, `initial`
@@ -72,6 +102,13 @@ slosh_status slosh_estimator_q31_init(slosh_estimator_q31 *est, const slosh_esti
  * first step: SLOSH_E_STATE after it; SLOSH_E_RANGE / SLOSH_E_UNSUPPORTED for
  * bad constants, with nothing changed. */
 slosh_status slosh_estimator_q31_set_liquid(slosh_estimator_q31 *est, const slosh_liquid_q31 *liquid);
+
+/* Chooses the calibrated terms (designed by slosh_qdesign_calibration). Only
+ * before the first step: SLOSH_E_STATE after it; SLOSH_E_RANGE for negative
+ * gains, G not positive, flags not 0/1, fz_min not positive with the static
+ * correction; SLOSH_E_UNSUPPORTED for the drag or the static correction
+ * without PMD and the PMSD map, axis heights with PEN; nothing changed then. */
+slosh_status slosh_estimator_q31_set_calibration(slosh_estimator_q31 *est, const slosh_calibration_q31 *cal);
 
 /* Advances one step to the sample `next`. */
 slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_excitation_q31 *next);

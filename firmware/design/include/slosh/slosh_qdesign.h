@@ -66,6 +66,16 @@ slosh_status slosh_qdesign_liquid(const slosh_params *p, const slosh_liquid_conf
                                   const slosh_estimator_q31_config *qc, const slosh_qdesign_units *units,
                                   slosh_liquid_q31 *out);
 
+/*
+ * The calibrated terms (slosh_calibration_q31, slosh_estimator_q31.h) of the
+ * float calibration (slosh_estimator.h) for the designed estimator qc of the
+ * float configuration cfg. Errors: SLOSH_E_NULL, those of
+ * slosh_calibration_check, SLOSH_E_RANGE when a constant does not fit.
+ */
+slosh_status slosh_qdesign_calibration(const slosh_params *p, const slosh_estimator_config *cfg,
+                                       const slosh_calibration *cal, const slosh_estimator_q31_config *qc,
+                                       const slosh_qdesign_units *units, slosh_calibration_q31 *out);
+
 /* round(v 2^F) with a range check: SLOSH_E_NONFINITE, or SLOSH_E_RANGE beyond +-SLOSH_Q31_RANGE_LIMIT. */
 slosh_status slosh_qdesign_from_real(double v, int frac_bits, int32_t *out);
 
