@@ -125,6 +125,14 @@ static void excitation_midpoint(const slosh_excitation_q31 *a, const slosh_excit
     }
 }
 
+int32_t slosh_calibration_q31_damping(const slosh_estimator_q31 *est, int n, int32_t wz, const int32_t qd[2])
+{
+    const slosh_calibration_q31 *cal = &est->cal;
+    int64_t d = (int64_t)est->cfg.mode[n].damping + slosh_fx_mul(cal->spin_gain, wz, SLOSH_Q31_FRAC);
+    if (cal->drag_gain[n] != 0) d += slosh_fx_mul(cal->drag_gain[n], hypot_fx(qd[0], qd[1]), SLOSH_Q31_FRAC);
+    return slosh_fx_sat32(d);
+}
+
 static slosh_status derivative(const slosh_estimator_q31 *est, const slosh_mode_q31 *modes,
                                const slosh_mode_q31_state *state, const slosh_excitation_q31 *e,
                                slosh_mode_q31_state *ds)
@@ -165,14 +173,10 @@ slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_exci
     slosh_mode_q31 cal_modes[SLOSH_MAX_MODES];
     const slosh_mode_q31 *modes = est->cfg.mode;
     if (est->calibrated) {
-        const slosh_calibration_q31 *cal = &est->cal;
         const int32_t wz = (int32_t)slosh_fx_asr64(abs64(est->last.w[2]) + abs64(next->w[2]), 1);
         for (int n = 0; n < nm; ++n) {
-            const int32_t *qd = &est->state[n].s[2];
-            int64_t d = (int64_t)est->cfg.mode[n].damping + slosh_fx_mul(cal->spin_gain, wz, SLOSH_Q31_FRAC);
-            if (cal->drag_gain[n] != 0) d += slosh_fx_mul(cal->drag_gain[n], hypot_fx(qd[0], qd[1]), SLOSH_Q31_FRAC);
             cal_modes[n] = est->cfg.mode[n];
-            cal_modes[n].damping = slosh_fx_sat32(d);
+            cal_modes[n].damping = slosh_calibration_q31_damping(est, n, wz, &est->state[n].s[2]);
         }
         modes = cal_modes;
     }
@@ -207,6 +211,31 @@ slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_exci
     return SLOSH_OK;
 }
 
+slosh_status slosh_calibration_q31_height(const slosh_estimator_q31 *est, int64_t modes, int64_t total, int64_t X,
+                                          int64_t Y, int32_t *eta)
+{
+    const slosh_calibration_q31 *cal = &est->cal;
+    const int F = SLOSH_Q31_FRAC;
+    /* the static correction along -f_perp in the liquid's frame */
+    int32_t sx = 0, sy = 0;
+    if (cal->static_correction) {
+        slosh_excitation_q31 fl;
+        slosh_liquid_q31_frame(&est->liquid, &est->liquid_state, &est->last, &fl);
+        if (fl.f[2] <= cal->fz_min) return SLOSH_E_RANGE;
+        sx = slosh_fx_neg(slosh_fx_mul(cal->static_share, slosh_fx_div(fl.f[0], fl.f[2], F), F));
+        sy = slosh_fx_neg(slosh_fx_mul(cal->static_share, slosh_fx_div(fl.f[1], fl.f[2], F), F));
+    }
+    if (cal->axis_heights) {
+        const int64_t ax = X + sx < 0 ? -(X + sx) : X + sx, ay = Y + sy < 0 ? -(Y + sy) : Y + sy;
+        total = (ax < ay ? ay : ax) + (total - modes);
+    } else {
+        total += hypot_fx(sx, sy);
+    }
+    total = (int64_t)slosh_fx_mul(cal->height_gain, slosh_fx_sat32(total), F) + cal->residual;
+    *eta = slosh_fx_sat32(total);
+    return SLOSH_OK;
+}
+
 slosh_status slosh_estimator_q31_height(const slosh_estimator_q31 *est, int32_t *eta, int32_t *eta_mode)
 {
     if (est == NULL || eta == NULL) return SLOSH_E_NULL;
@@ -235,24 +264,7 @@ slosh_status slosh_estimator_q31_height(const slosh_estimator_q31 *est, int32_t 
         const int32_t gain = c->formula == SLOSH_HEIGHT_LP ? c->vortex_gain : est->liquid.vortex_gain;
         total += slosh_height_q31_vortex(gain, est->last.w[2]);
     }
-    if (est->calibrated) {
-        /* the static correction along -f_perp in the liquid's frame */
-        int32_t sx = 0, sy = 0;
-        if (cal->static_correction) {
-            slosh_excitation_q31 fl;
-            slosh_liquid_q31_frame(&est->liquid, &est->liquid_state, &est->last, &fl);
-            if (fl.f[2] <= cal->fz_min) return SLOSH_E_RANGE;
-            sx = slosh_fx_neg(slosh_fx_mul(cal->static_share, slosh_fx_div(fl.f[0], fl.f[2], F), F));
-            sy = slosh_fx_neg(slosh_fx_mul(cal->static_share, slosh_fx_div(fl.f[1], fl.f[2], F), F));
-        }
-        if (cal->axis_heights) {
-            const int64_t ax = X + sx < 0 ? -(X + sx) : X + sx, ay = Y + sy < 0 ? -(Y + sy) : Y + sy;
-            total = (ax < ay ? ay : ax) + (total - modes);
-        } else {
-            total += hypot_fx(sx, sy);
-        }
-        total = (int64_t)slosh_fx_mul(cal->height_gain, slosh_fx_sat32(total), F) + cal->residual;
-    }
+    if (est->calibrated) return slosh_calibration_q31_height(est, modes, total, X, Y, eta);
     *eta = slosh_fx_sat32(total);
     return SLOSH_OK;
 }

@@ -3,12 +3,19 @@
 
 #include <stddef.h>
 
-/* ds = d/dt s for mode n under e. */
-static slosh_status derivative(const slosh_estimator *est, int n, const slosh_mode_state *s, const slosh_excitation *e,
-                               slosh_mode_state *ds)
+/* ds = d/dt s for mode n under e, with the damping ratio zeta of the step in progress. */
+static slosh_status derivative(const slosh_estimator *est, int n, slosh_real zeta, const slosh_mode_state *s,
+                               const slosh_excitation *e, slosh_mode_state *ds)
 {
     slosh_real qdd[2];
-    const slosh_status st = slosh_mode_accel(&est->mode[n], &s->s[0], &s->s[2], e, qdd);
+    slosh_mode_model calibrated;
+    const slosh_mode_model *mm = &est->mode[n];
+    if (zeta != mm->zeta) { /* the calibrated damping (slosh_calibration) */
+        calibrated = *mm;
+        calibrated.zeta = zeta;
+        mm = &calibrated;
+    }
+    const slosh_status st = slosh_mode_accel(mm, &s->s[0], &s->s[2], e, qdd);
     if (st != SLOSH_OK) return st;
     ds->s[0] = s->s[2];
     ds->s[1] = s->s[3];
@@ -62,28 +69,41 @@ static slosh_status evaluate(const slosh_multirate *mr, int n, const slosh_excit
                                        SLOSH_R(4) * R * xm[j][i] - SLOSH_R(2) * R * d3) * iR;
             }
         along(&m->y, SLOSH_R(0.5) * H, &m->k[1], &t);
-        return derivative(&mr->est, n, &t, &e3, &p->k);
+        return derivative(&mr->est, n, m->zeta, &t, &e3, &p->k);
     }
     case SLOSH_MULTIRATE_K4: {
         slosh_status st;
         along(&m->y, H, &m->k[2], &t);
-        if ((st = derivative(&mr->est, n, &t, &m->e4, &p->k)) != SLOSH_OK) return st;
+        if ((st = derivative(&mr->est, n, m->zeta, &t, &m->e4, &p->k)) != SLOSH_OK) return st;
         for (int i = 0; i < 4; ++i) {
             p->y.s[i] = m->y.s[i] + H / SLOSH_R(6) * (m->k[0].s[i] + SLOSH_R(2) * (m->k[1].s[i] + m->k[2].s[i]) + p->k.s[i]);
             if (!slosh_isfinite(p->y.s[i])) return SLOSH_E_NONFINITE;
         }
         return SLOSH_OK;
     }
-    case SLOSH_MULTIRATE_K1: return derivative(&mr->est, n, &m->y, &m->start, &p->k);
+    case SLOSH_MULTIRATE_K1: return derivative(&mr->est, n, m->zeta, &m->y, &m->start, &p->k);
     case SLOSH_MULTIRATE_K2: /* with the middle sample, this tick's when it is the middle */
         along(&m->y, SLOSH_R(0.5) * H, &m->k[0], &t);
-        return derivative(&mr->est, n, &t, p->phase == ratio / 2 ? e : &m->mid, &p->k);
+        return derivative(&mr->est, n, m->zeta, &t, p->phase == ratio / 2 ? e : &m->mid, &p->k);
     default: return SLOSH_OK;
     }
 }
 
-/* Writes an evaluated tick into the mode (cannot fail). */
-static void commit(const slosh_multirate *mr, int n, const slosh_excitation *e, const pending *p,
+/* The calibrated damping ratio of mode n over a step from state y, the
+ * container's spin |w_z| wz at the step's start (slosh_calibration; as the RK4
+ * estimator's slosh_estimator_step_zeta with the spin of the step's start). */
+static slosh_real step_zeta(const slosh_estimator *est, int n, const slosh_mode_state *y, slosh_real wz)
+{
+    const slosh_calibration *c = &est->cal;
+    const slosh_mode_params *mp = &est->params.mode[n];
+    if (c->spin_damping == SLOSH_R(0) && c->drag_damping == SLOSH_R(0)) return est->mode[n].zeta;
+    const slosh_real rate = est->height_factor[n] * slosh_hypot(y->s[2], y->s[3]);
+    return mp->zeta + c->spin_damping * wz / mp->omega + c->drag_damping * rate / (mp->omega * est->params.container.radius);
+}
+
+/* Writes an evaluated tick into the mode (cannot fail); wz = |w_z| of the
+ * container at this tick's sample. */
+static void commit(const slosh_multirate *mr, int n, const slosh_excitation *e, slosh_real wz, const pending *p,
                    slosh_multirate_mode *m)
 {
     const int ratio = mr->schedule.ratio[n];
@@ -100,6 +120,7 @@ static void commit(const slosh_multirate *mr, int n, const slosh_excitation *e, 
         m->k[2] = p->k;
         m->e4 = p->e4;
         m->start = *e;
+        m->wz_start = wz;
         for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
         m->sum2 = m->sum;
         break;
@@ -108,6 +129,7 @@ static void commit(const slosh_multirate *mr, int n, const slosh_excitation *e, 
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
         m->k[0] = p->k; /* k4: the extrapolation's accelerations until k1 */
+        m->zeta = step_zeta(&mr->est, n, &m->y, m->wz_start); /* for the step that starts at y */
         break;
     case SLOSH_MULTIRATE_K1: m->k[0] = p->k; break;
     case SLOSH_MULTIRATE_K2: m->k[1] = p->k; break;
@@ -115,12 +137,38 @@ static void commit(const slosh_multirate *mr, int n, const slosh_excitation *e, 
     }
 }
 
-static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excitation *e, slosh_multirate_mode *m)
+static slosh_status advance(const slosh_multirate *mr, int n, const slosh_excitation *e, slosh_real wz,
+                            slosh_multirate_mode *m)
 {
     pending p;
     const slosh_status st = evaluate(mr, n, e, m, &p);
-    if (st == SLOSH_OK) commit(mr, n, e, &p, m);
+    if (st == SLOSH_OK) commit(mr, n, e, wz, &p, m);
     return st;
+}
+
+/* Every mode at rest since before t = 0 under `initial` (in the liquid's frame),
+ * the container spinning at wz: a step ended at the mode's cycle origin (its k3
+ * done); its ticks run up to t = 0 on the initial sample. */
+static slosh_status start_modes(slosh_multirate *mr, const slosh_excitation *initial, slosh_real wz)
+{
+    slosh_status st;
+    for (int n = 0; n < mr->est.params.n_modes; ++n) {
+        slosh_multirate_mode *m = &mr->mode[n];
+        for (int i = 0; i < 4; ++i) m->y.s[i] = SLOSH_R(0);
+        m->wz_start = wz;
+        m->zeta = step_zeta(&mr->est, n, &m->y, wz);
+        if ((st = derivative(&mr->est, n, m->zeta, &m->y, initial, &m->k[0])) != SLOSH_OK) return st;
+        m->k[1] = m->k[2] = m->k[0];
+        m->qdd_prev[0] = m->k[0].s[2];
+        m->qdd_prev[1] = m->k[0].s[3];
+        m->start = m->mid = m->e4 = *initial;
+        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
+        m->sum2 = m->sum;
+        m->phase = 0;
+        for (int k = 0; k < mr->schedule.phase[n]; ++k)
+            if ((st = advance(mr, n, initial, wz, m)) != SLOSH_OK) return st;
+    }
+    return SLOSH_OK;
 }
 
 slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *params, const slosh_estimator_config *cfg,
@@ -135,24 +183,41 @@ slosh_status slosh_multirate_init(slosh_multirate *mr, const slosh_params *param
     if (schedule->method != SLOSH_MULTIRATE_RK4) return SLOSH_E_UNSUPPORTED;
     mr->schedule = *schedule;
     mr->exponential_step = NULL;
-    for (int n = 0; n < params->n_modes; ++n) {
-        /* At rest since before t = 0 under `initial`: a step ended at the mode's
-         * cycle origin (its k3 done); run its ticks up to t = 0 on the initial sample. */
-        slosh_multirate_mode *m = &mr->mode[n];
-        for (int i = 0; i < 4; ++i) m->y.s[i] = SLOSH_R(0);
-        if ((st = derivative(&mr->est, n, &m->y, initial, &m->k[0])) != SLOSH_OK) return st;
-        m->k[1] = m->k[2] = m->k[0];
-        m->qdd_prev[0] = m->k[0].s[2];
-        m->qdd_prev[1] = m->k[0].s[3];
-        m->start = m->mid = m->e4 = *initial;
-        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = SLOSH_R(0);
-        m->sum2 = m->sum;
-        m->phase = 0;
-        for (int k = 0; k < schedule->phase[n]; ++k)
-            if ((st = advance(mr, n, initial, m)) != SLOSH_OK) return st;
-    }
+    if ((st = start_modes(mr, initial, slosh_fabs(initial->w[2]))) != SLOSH_OK) return st;
     mr->ready = 1;
     return SLOSH_OK;
+}
+
+/* After a setter: the modes restarted at rest under the initial sample in the new liquid frame. */
+static slosh_status restart(slosh_multirate *mr)
+{
+    slosh_excitation e0;
+    slosh_liquid_frame(&mr->est.liquid, &mr->est.liquid_state, &mr->est.last, &e0);
+    return start_modes(mr, &e0, slosh_fabs(mr->est.last.w[2]));
+}
+
+slosh_status slosh_multirate_set_liquid(slosh_multirate *mr, const slosh_liquid_config *cfg)
+{
+    if (mr == NULL || cfg == NULL) return SLOSH_E_NULL;
+    if (!mr->ready) return SLOSH_E_STATE;
+    if (mr->exponential_step != NULL) /* the published model only */
+        return cfg->rotation == SLOSH_LIQUID_CONTAINER ? SLOSH_OK : SLOSH_E_UNSUPPORTED;
+    const slosh_estimator saved = mr->est;
+    slosh_status st = slosh_estimator_set_liquid(&mr->est, cfg);
+    if (st == SLOSH_OK && (st = restart(mr)) != SLOSH_OK) mr->est = saved; /* (cannot fail at rest) */
+    return st;
+}
+
+slosh_status slosh_multirate_set_calibration(slosh_multirate *mr, const slosh_calibration *cal)
+{
+    if (mr == NULL || cal == NULL) return SLOSH_E_NULL;
+    if (!mr->ready) return SLOSH_E_STATE;
+    if (mr->exponential_step != NULL) /* the published model only */
+        return slosh_calibration_is_off(cal) ? SLOSH_OK : SLOSH_E_UNSUPPORTED;
+    const slosh_estimator saved = mr->est;
+    slosh_status st = slosh_estimator_set_calibration(&mr->est, cal);
+    if (st == SLOSH_OK && (st = restart(mr)) != SLOSH_OK) mr->est = saved;
+    return st;
 }
 
 slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *next)
@@ -162,12 +227,25 @@ slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *n
     if (!slosh_excitation_is_finite(next)) return SLOSH_E_NONFINITE;
     if (mr->exponential_step != NULL) return mr->exponential_step(mr, next);
     const int nm = mr->est.params.n_modes;
+    /* the masses see the sample in the liquid's frame (the sample itself when the
+     * liquid turns with the container) */
+    const slosh_excitation *e = next;
+    slosh_excitation in_liquid;
+    slosh_liquid_state l_end = mr->est.liquid_state;
+    if (mr->est.liquid.rotation != SLOSH_LIQUID_CONTAINER) {
+        slosh_liquid_advance(&mr->est.liquid, &mr->est.liquid_state, mr->est.last.w[2], next->w[2], 0, &l_end);
+        if (!slosh_isfinite(l_end.angle) || !slosh_isfinite(l_end.rate)) return SLOSH_E_NONFINITE;
+        slosh_liquid_frame(&mr->est.liquid, &l_end, next, &in_liquid);
+        e = &in_liquid;
+    }
     pending p[SLOSH_MAX_MODES]; /* every mode evaluated before any is written */
     for (int n = 0; n < nm; ++n) {
-        const slosh_status st = evaluate(mr, n, next, &mr->mode[n], &p[n]);
+        const slosh_status st = evaluate(mr, n, e, &mr->mode[n], &p[n]);
         if (st != SLOSH_OK) return st;
     }
-    for (int n = 0; n < nm; ++n) commit(mr, n, next, &p[n], &mr->mode[n]);
+    const slosh_real wz = slosh_fabs(next->w[2]);
+    for (int n = 0; n < nm; ++n) commit(mr, n, e, wz, &p[n], &mr->mode[n]);
+    mr->est.liquid_state = l_end;
     mr->est.last = *next;
     mr->est.steps++;
     return SLOSH_OK;
@@ -180,7 +258,8 @@ slosh_status slosh_multirate_height(const slosh_multirate *mr, slosh_real *eta, 
     const slosh_estimator *est = &mr->est;
     const slosh_height_formula f = est->config.formula;
     const int sum = slosh_height_sums_modes(f);
-    slosh_real total = SLOSH_R(0);
+    const int calibrated = !slosh_calibration_is_off(&est->cal);
+    slosh_real total = SLOSH_R(0), X = SLOSH_R(0), Y = SLOSH_R(0);
     for (int n = 0; n < est->params.n_modes; ++n) {
         const slosh_multirate_mode *m = &mr->mode[n];
         slosh_real q[2] = {m->y.s[0], m->y.s[1]};
@@ -196,10 +275,23 @@ slosh_status slosh_multirate_height(const slosh_multirate *mr, slosh_real *eta, 
         slosh_real e;
         const slosh_status st = slosh_height_mode(&est->params, n, f, q, &e);
         if (st != SLOSH_OK) return st;
-        if (eta_mode != NULL) eta_mode[n] = e;
-        if (sum || n == 0) total += e;
+        if (eta_mode != NULL) eta_mode[n] = calibrated ? est->cal.height_gain * e : e;
+        if (sum || n == 0) {
+            total += e;
+            if (calibrated) {
+                X += est->height_factor[n] * q[0];
+                Y += est->height_factor[n] * q[1];
+            }
+        }
     }
-    if (f == SLOSH_HEIGHT_LP) total += slosh_height_vortex(&est->params, est->last.w[2]);
+    if (!calibrated) {
+        if (f == SLOSH_HEIGHT_LP) total += slosh_height_vortex(&est->params, est->last.w[2]);
+    } else {
+        const slosh_real modes = total;
+        if (slosh_height_adds_vortex(f, est->liquid.rotation)) total += slosh_height_vortex(&est->params, est->last.w[2]);
+        const slosh_status st = slosh_calibration_height(est, modes, total, X, Y, &total);
+        if (st != SLOSH_OK) return st;
+    }
     if (!slosh_isfinite(total)) return SLOSH_E_SINGULAR;
     *eta = total;
     return SLOSH_OK;

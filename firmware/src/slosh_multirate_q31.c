@@ -12,11 +12,19 @@ static int excitation_in_range(const slosh_excitation_q31 *e)
     return 1;
 }
 
-static slosh_status derivative(const slosh_estimator_q31_config *c, int n, const slosh_mode_q31_state *s,
-                               const slosh_excitation_q31 *e, slosh_mode_q31_state *ds)
+/* ds = d/dt s for mode n under e, with the damping of the step in progress. */
+static slosh_status derivative(const slosh_estimator_q31_config *c, int n, int32_t damping,
+                               const slosh_mode_q31_state *s, const slosh_excitation_q31 *e, slosh_mode_q31_state *ds)
 {
     int32_t qdd[2];
-    const slosh_status st = slosh_mode_q31_accel(&c->mode[n], c->model, &c->fmt, &s->s[0], &s->s[2], e, qdd);
+    slosh_mode_q31 calibrated;
+    const slosh_mode_q31 *mm = &c->mode[n];
+    if (damping != mm->damping) { /* the calibrated damping (slosh_calibration_q31) */
+        calibrated = *mm;
+        calibrated.damping = damping;
+        mm = &calibrated;
+    }
+    const slosh_status st = slosh_mode_q31_accel(mm, c->model, &c->fmt, &s->s[0], &s->s[2], e, qdd);
     if (st != SLOSH_OK) return st;
     ds->s[0] = s->s[2];
     ds->s[1] = s->s[3];
@@ -102,12 +110,12 @@ static slosh_status evaluate(const slosh_multirate_q31 *mr, int n, const slosh_e
         slosh_excitation_q31 e3;
         matched_samples(m, ratio, e, &e3, &p->e4);
         along(&m->y, ratio, sh + 1, &m->k[1], &t);
-        return derivative(c, n, &t, &e3, &p->k);
+        return derivative(c, n, m->damping, &t, &e3, &p->k);
     }
     case SLOSH_MULTIRATE_K4: {
         slosh_status st;
         along(&m->y, ratio, sh, &m->k[2], &t);
-        if ((st = derivative(c, n, &t, &m->e4, &p->k)) != SLOSH_OK) return st;
+        if ((st = derivative(c, n, m->damping, &t, &m->e4, &p->k)) != SLOSH_OK) return st;
         for (int i = 0; i < 4; ++i) {
             const int64_t sum = (int64_t)m->k[0].s[i] + 2 * ((int64_t)m->k[1].s[i] + m->k[2].s[i]) + p->k.s[i];
             /* |sum| <= 6 2^31, times ratio <= 16: < 2^38 */
@@ -117,16 +125,23 @@ static slosh_status evaluate(const slosh_multirate_q31 *mr, int n, const slosh_e
         }
         return SLOSH_OK;
     }
-    case SLOSH_MULTIRATE_K1: return derivative(c, n, &m->y, &m->start, &p->k);
+    case SLOSH_MULTIRATE_K1: return derivative(c, n, m->damping, &m->y, &m->start, &p->k);
     case SLOSH_MULTIRATE_K2: /* with the middle sample, this tick's when it is the middle */
         along(&m->y, ratio, sh + 1, &m->k[0], &t);
-        return derivative(c, n, &t, p->phase == ratio / 2 ? e : &m->mid, &p->k);
+        return derivative(c, n, m->damping, &t, p->phase == ratio / 2 ? e : &m->mid, &p->k);
     default: return SLOSH_OK;
     }
 }
 
-/* Writes an evaluated tick into the mode (cannot fail). */
-static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e, const pending *p,
+/* The damping of mode n over a step from state y with the container's spin |w_z| wz at its start. */
+static int32_t step_damping(const slosh_estimator_q31 *est, int n, const slosh_mode_q31_state *y, int32_t wz)
+{
+    return est->calibrated ? slosh_calibration_q31_damping(est, n, wz, &y->s[2]) : est->cfg.mode[n].damping;
+}
+
+/* Writes an evaluated tick into the mode (cannot fail); wz = |w_z| of the
+ * container at this tick's sample. */
+static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e, int32_t wz, const pending *p,
                    slosh_multirate_q31_mode *m)
 {
     const int ratio = mr->schedule.ratio[n];
@@ -143,6 +158,7 @@ static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_
         m->k[2] = p->k;
         m->e4 = p->e4;
         m->start = *e;
+        m->wz_start = wz;
         for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
         m->sum2 = m->sum;
         break;
@@ -151,6 +167,7 @@ static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
         m->k[0] = p->k; /* k4: the extrapolation's accelerations until k1 */
+        m->damping = step_damping(&mr->est, n, &m->y, m->wz_start); /* for the step that starts at y */
         break;
     case SLOSH_MULTIRATE_K1: m->k[0] = p->k; break;
     case SLOSH_MULTIRATE_K2: m->k[1] = p->k; break;
@@ -158,13 +175,40 @@ static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_
     }
 }
 
-static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e,
+static slosh_status advance(const slosh_multirate_q31 *mr, int n, const slosh_excitation_q31 *e, int32_t wz,
                             slosh_multirate_q31_mode *m)
 {
     pending p;
     const slosh_status st = evaluate(mr, n, e, m, &p);
-    if (st == SLOSH_OK) commit(mr, n, e, &p, m);
+    if (st == SLOSH_OK) commit(mr, n, e, wz, &p, m);
     return st;
+}
+
+static int32_t abs32(int32_t v) { return v < 0 ? slosh_fx_neg(v) : v; }
+
+/* Every mode at rest since before t = 0 under `initial` (liquid frame), the
+ * container spinning at |w_z| wz; its ticks run up to t = 0 on that sample. */
+static slosh_status start_modes(slosh_multirate_q31 *mr, const slosh_excitation_q31 *initial, int32_t wz)
+{
+    const slosh_estimator_q31_config *cfg = &mr->est.cfg;
+    slosh_status st;
+    for (int n = 0; n < cfg->n_modes; ++n) {
+        slosh_multirate_q31_mode *m = &mr->mode[n];
+        for (int i = 0; i < 4; ++i) m->y.s[i] = 0;
+        m->wz_start = wz;
+        m->damping = step_damping(&mr->est, n, &m->y, wz);
+        if ((st = derivative(cfg, n, m->damping, &m->y, initial, &m->k[0])) != SLOSH_OK) return st;
+        m->k[1] = m->k[2] = m->k[0];
+        m->qdd_prev[0] = m->k[0].s[2];
+        m->qdd_prev[1] = m->k[0].s[3];
+        m->start = m->mid = m->e4 = *initial;
+        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
+        m->sum2 = m->sum;
+        m->phase = 0;
+        for (int k = 0; k < mr->schedule.phase[n]; ++k)
+            if ((st = advance(mr, n, initial, wz, m)) != SLOSH_OK) return st;
+    }
+    return SLOSH_OK;
 }
 
 slosh_status slosh_multirate_q31_init(slosh_multirate_q31 *mr, const slosh_estimator_q31_config *cfg,
@@ -178,22 +222,37 @@ slosh_status slosh_multirate_q31_init(slosh_multirate_q31 *mr, const slosh_estim
     if (schedule->method != SLOSH_MULTIRATE_RK4) return SLOSH_E_UNSUPPORTED;
     if (cfg->step_shift > 21) return SLOSH_E_RANGE;
     mr->schedule = *schedule;
-    for (int n = 0; n < cfg->n_modes; ++n) {
-        slosh_multirate_q31_mode *m = &mr->mode[n];
-        for (int i = 0; i < 4; ++i) m->y.s[i] = 0;
-        if ((st = derivative(cfg, n, &m->y, initial, &m->k[0])) != SLOSH_OK) return st;
-        m->k[1] = m->k[2] = m->k[0];
-        m->qdd_prev[0] = m->k[0].s[2];
-        m->qdd_prev[1] = m->k[0].s[3];
-        m->start = m->mid = m->e4 = *initial;
-        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
-        m->sum2 = m->sum;
-        m->phase = 0;
-        for (int k = 0; k < schedule->phase[n]; ++k)
-            if ((st = advance(mr, n, initial, m)) != SLOSH_OK) return st;
-    }
+    if ((st = start_modes(mr, initial, abs32(initial->w[2]))) != SLOSH_OK) return st;
     mr->ready = 1;
     return SLOSH_OK;
+}
+
+/* After a setter: the modes restarted at rest under the initial sample in the new liquid frame. */
+static slosh_status restart(slosh_multirate_q31 *mr)
+{
+    slosh_excitation_q31 e0;
+    slosh_liquid_q31_frame(&mr->est.liquid, &mr->est.liquid_state, &mr->est.last, &e0);
+    return start_modes(mr, &e0, abs32(mr->est.last.w[2]));
+}
+
+slosh_status slosh_multirate_q31_set_liquid(slosh_multirate_q31 *mr, const slosh_liquid_q31 *liquid)
+{
+    if (mr == NULL || liquid == NULL) return SLOSH_E_NULL;
+    if (!mr->ready) return SLOSH_E_STATE;
+    const slosh_estimator_q31 saved = mr->est;
+    slosh_status st = slosh_estimator_q31_set_liquid(&mr->est, liquid);
+    if (st == SLOSH_OK && (st = restart(mr)) != SLOSH_OK) mr->est = saved;
+    return st;
+}
+
+slosh_status slosh_multirate_q31_set_calibration(slosh_multirate_q31 *mr, const slosh_calibration_q31 *cal)
+{
+    if (mr == NULL || cal == NULL) return SLOSH_E_NULL;
+    if (!mr->ready) return SLOSH_E_STATE;
+    const slosh_estimator_q31 saved = mr->est;
+    slosh_status st = slosh_estimator_q31_set_calibration(&mr->est, cal);
+    if (st == SLOSH_OK && (st = restart(mr)) != SLOSH_OK) mr->est = saved;
+    return st;
 }
 
 slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excitation_q31 *next)
@@ -202,12 +261,25 @@ slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excit
     if (!mr->ready) return SLOSH_E_STATE;
     if (!excitation_in_range(next)) return SLOSH_E_RANGE;
     const int nm = mr->est.cfg.n_modes;
+    /* the masses see the sample in the liquid's frame (the sample itself when the
+     * liquid turns with the container) */
+    const slosh_excitation_q31 *e = next;
+    slosh_excitation_q31 in_liquid;
+    slosh_liquid_q31_state l_end = mr->est.liquid_state;
+    if (mr->est.liquid.rotation != SLOSH_LIQUID_CONTAINER) {
+        slosh_liquid_q31_advance(&mr->est.liquid, &mr->est.cfg.fmt, mr->est.cfg.step_shift, &mr->est.liquid_state,
+                                 mr->est.last.w[2], next->w[2], 0, &l_end);
+        slosh_liquid_q31_frame(&mr->est.liquid, &l_end, next, &in_liquid);
+        e = &in_liquid;
+    }
     pending p[SLOSH_MAX_MODES]; /* every mode evaluated before any is written */
     for (int n = 0; n < nm; ++n) {
-        const slosh_status st = evaluate(mr, n, next, &mr->mode[n], &p[n]);
+        const slosh_status st = evaluate(mr, n, e, &mr->mode[n], &p[n]);
         if (st != SLOSH_OK) return st;
     }
-    for (int n = 0; n < nm; ++n) commit(mr, n, next, &p[n], &mr->mode[n]);
+    const int32_t wz = abs32(next->w[2]);
+    for (int n = 0; n < nm; ++n) commit(mr, n, e, wz, &p[n], &mr->mode[n]);
+    mr->est.liquid_state = l_end;
     mr->est.last = *next;
     mr->est.steps++;
     return SLOSH_OK;
@@ -219,7 +291,8 @@ slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *
     if (!mr->ready) return SLOSH_E_STATE;
     const slosh_estimator_q31_config *c = &mr->est.cfg;
     const int sum = slosh_height_sums_modes(c->formula), sh = c->step_shift;
-    int64_t total = 0;
+    const int calibrated = mr->est.calibrated, F = SLOSH_Q31_FRAC;
+    int64_t total = 0, X = 0, Y = 0;
     for (int n = 0; n < c->n_modes; ++n) {
         const slosh_multirate_q31_mode *m = &mr->mode[n];
         int32_t q[2] = {m->y.s[0], m->y.s[1]};
@@ -240,10 +313,25 @@ slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *
         int32_t e;
         const slosh_status st = slosh_height_q31_mode(&c->mode[n], c->model, c->formula, &c->fmt, q, &e);
         if (st != SLOSH_OK) return st;
-        if (eta_mode != NULL) eta_mode[n] = e;
-        if (sum || n == 0) total += e;
+        if (eta_mode != NULL) eta_mode[n] = calibrated ? slosh_fx_mul(mr->est.cal.height_gain, e, F) : e;
+        if (sum || n == 0) {
+            total += e;
+            if (calibrated && mr->est.cal.axis_heights) {
+                X += slosh_fx_mul(c->mode[n].height_gain, q[0], F);
+                Y += slosh_fx_mul(c->mode[n].height_gain, q[1], F);
+            }
+        }
     }
-    if (c->formula == SLOSH_HEIGHT_LP) total += slosh_height_q31_vortex(c->vortex_gain, mr->est.last.w[2]);
-    *eta = slosh_fx_sat32(total);
+    if (!calibrated) {
+        if (c->formula == SLOSH_HEIGHT_LP) total += slosh_height_q31_vortex(c->vortex_gain, mr->est.last.w[2]);
+        *eta = slosh_fx_sat32(total);
+        return SLOSH_OK;
+    }
+    const int64_t modes = total;
+    if (slosh_height_adds_vortex(c->formula, mr->est.liquid.rotation)) {
+        const int32_t gain = c->formula == SLOSH_HEIGHT_LP ? c->vortex_gain : mr->est.liquid.vortex_gain;
+        total += slosh_height_q31_vortex(gain, mr->est.last.w[2]);
+    }
+    return slosh_calibration_q31_height(&mr->est, modes, total, X, Y, eta);
     return SLOSH_OK;
 }

@@ -96,6 +96,18 @@ const slosh_multirate_schedule *tick_schedule(const EstimateSettings &s)
     return s.config.model == SLOSH_MODEL_PEN ? &slosh_multirate_tick_pen : &slosh_multirate_tick_pmd;
 }
 
+slosh_calibration calibration_of(const EstimateSettings &s)
+{
+    slosh_calibration c = slosh_calibration_off;
+    c.spin_damping = s.spin_damping;
+    c.drag_damping = s.drag_damping;
+    c.static_correction = s.static_correction ? 1 : 0;
+    c.axis_heights = s.axis_heights ? 1 : 0;
+    c.height_gain = s.height_gain;
+    c.residual_height = s.residual_height;
+    return c;
+}
+
 HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, long n, double dt,
                          const slosh_params &params, const EstimateSettings &s)
 {
@@ -121,21 +133,16 @@ HeightTrace estimate_q31(const ExcitationFn &exc, double t0, double motion_end, 
     slosh_multirate_q31 mr;
     st = s.multirate ? slosh_multirate_q31_init(&mr, &qc, tick_schedule(s), &q) : slosh_estimator_q31_init(&est, &qc, &q);
     if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point estimator init: ") + slosh_status_str(st));
-    if (!s.multirate) {
+    {
         slosh_liquid_q31 lq;
         st = slosh_qdesign_liquid(&params, &s.liquid, &qc, &units, &lq);
-        if (st == SLOSH_OK) st = slosh_estimator_q31_set_liquid(&est, &lq);
+        if (st == SLOSH_OK) st = s.multirate ? slosh_multirate_q31_set_liquid(&mr, &lq) : slosh_estimator_q31_set_liquid(&est, &lq);
         if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point liquid rotation: ") + slosh_status_str(st));
-        slosh_calibration cal = slosh_calibration_off;
-        cal.spin_damping = s.spin_damping;
-        cal.drag_damping = s.drag_damping;
-        cal.static_correction = s.static_correction ? 1 : 0;
-        cal.axis_heights = s.axis_heights ? 1 : 0;
-        cal.height_gain = s.height_gain;
-        cal.residual_height = s.residual_height;
+        const slosh_calibration cal = calibration_of(s);
         slosh_calibration_q31 qcal;
         st = slosh_qdesign_calibration(&params, &s.config, &cal, &qc, &units, &qcal);
-        if (st == SLOSH_OK) st = slosh_estimator_q31_set_calibration(&est, &qcal);
+        if (st == SLOSH_OK)
+            st = s.multirate ? slosh_multirate_q31_set_calibration(&mr, &qcal) : slosh_estimator_q31_set_calibration(&est, &qcal);
         if (st != SLOSH_OK) throw EstimateError(std::string("fixed-point calibration: ") + slosh_status_str(st));
     }
     HeightTrace tr = empty_trace(motion_end, n, params, s);
@@ -192,18 +199,6 @@ HeightTrace run_estimator(const ExcitationFn &exc, double t0, double motion_end,
 
 namespace {
 
-slosh_calibration calibration_of(const EstimateSettings &s)
-{
-    slosh_calibration c = slosh_calibration_off;
-    c.spin_damping = s.spin_damping;
-    c.drag_damping = s.drag_damping;
-    c.static_correction = s.static_correction ? 1 : 0;
-    c.axis_heights = s.axis_heights ? 1 : 0;
-    c.height_gain = s.height_gain;
-    c.residual_height = s.residual_height;
-    return c;
-}
-
 std::string calibration_error(slosh_status st)
 {
     if (st == SLOSH_E_UNSUPPORTED)
@@ -220,12 +215,7 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
     const slosh_calibration cal = calibration_of(s);
     slosh_status st = slosh_calibration_check(&cal, &s.config);
     if (st != SLOSH_OK) throw EstimateError(calibration_error(st));
-    const bool calibrated = !slosh_calibration_is_off(&cal);
-    if (calibrated && s.multirate)
-        throw EstimateError("calibration: the RK4 estimator only (not the tick's multirate one)");
     const long n = checked_sample_count(t_end - t0, s.rate_hz, "simulation");
-    if (s.multirate && s.liquid.rotation != SLOSH_LIQUID_CONTAINER)
-        throw EstimateError("the multirate estimator has the liquid turning with the container only");
     const double dt = 1.0 / s.rate_hz;
     if (s.fixed_point) return estimate_q31(exc, t0, motion_end, n, dt, params, s);
     slosh_estimator est;
@@ -237,10 +227,11 @@ HeightTrace run_plain(const ExcitationFn &exc, double t0, double motion_end, dou
              ? slosh_multirate_exponential_init(&mr, &params, &s.config, dt, sched, &e0)
              : slosh_multirate_init(&mr, &params, &s.config, dt, sched, &e0);
     if (st != SLOSH_OK) throw EstimateError(std::string("estimator init: ") + slosh_status_str(st));
-    if (!s.multirate && (st = slosh_estimator_set_liquid(&est, &s.liquid)) != SLOSH_OK)
-        throw EstimateError(std::string("liquid rotation: ") + slosh_status_str(st));
-    if (!s.multirate && (st = slosh_estimator_set_calibration(&est, &cal)) != SLOSH_OK)
-        throw EstimateError(calibration_error(st));
+    // (the exponential method has the published models only: its setters refuse)
+    st = s.multirate ? slosh_multirate_set_liquid(&mr, &s.liquid) : slosh_estimator_set_liquid(&est, &s.liquid);
+    if (st != SLOSH_OK) throw EstimateError(std::string("liquid rotation: ") + slosh_status_str(st));
+    st = s.multirate ? slosh_multirate_set_calibration(&mr, &cal) : slosh_estimator_set_calibration(&est, &cal);
+    if (st != SLOSH_OK) throw EstimateError(calibration_error(st));
     HeightTrace tr = empty_trace(motion_end, n, params, s);
     for (long k = 0; k <= n; ++k) {
         const double t = t0 + static_cast<double>(k) * dt;

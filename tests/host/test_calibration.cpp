@@ -458,3 +458,43 @@ TEST(Calibration, FirmwareRefusesBadCalibrations)
     ASSERT_EQ(slosh_estimator_q31_init(&qp, &qpen, &q0), SLOSH_OK);
     EXPECT_EQ(slosh_estimator_q31_set_calibration(&qp, &qcal), SLOSH_E_UNSUPPORTED);
 }
+
+// 7. The tick's multirate estimator with the calibrated terms (both twins)
+//    against the RK4 estimator at every 1 kHz sample in double on the 24
+//    measured runs: the multirate steps each mode every 4-6 ticks with its
+//    damping fixed on the update that starts the step (the RK4 estimator
+//    re-evaluates it every tick); bounds as for the published models
+//    (test_multirate): 0.05 mm at the peak over [0, T], 0.1 mm anywhere, for
+//    the double multirate against RK4 and the fixed multirate against it;
+//    guards a few times the measured worst case.
+TEST(Calibration, MultirateTickEstimatorMatchesRk4OnMeasuredRuns)
+{
+    const ValidationConfig rk4 = calibrated_validation_config();
+    ValidationConfig mr = rk4, mrq = rk4;
+    mr.settings.multirate = true;
+    mrq.settings.multirate = true;
+    mrq.settings.fixed_point = true;
+    double worst[4] = {0, 0, 0, 0};  // multirate-RK4 peak, trace; fixed multirate-multirate peak, trace [m]
+    for (const std::string &run : list_validation_runs(kData)) {
+        const ValidationRun a = validate_run(run, rk4), b = validate_run(run, mr), q = validate_run(run, mrq);
+        ASSERT_EQ(b.trace.eta.size(), a.trace.eta.size());
+        ASSERT_EQ(q.trace.eta.size(), a.trace.eta.size());
+        double tr_b = 0, tr_q = 0;
+        for (size_t k = 0; k < a.trace.eta.size(); ++k) {
+            tr_b = std::max(tr_b, std::fabs(b.trace.eta[k] - a.trace.eta[k]));
+            tr_q = std::max(tr_q, std::fabs(q.trace.eta[k] - b.trace.eta[k]));
+        }
+        const double v[4] = {std::fabs(b.idx.peak_model - a.idx.peak_model), tr_b,
+                             std::fabs(q.idx.peak_model - b.idx.peak_model), tr_q};
+        for (int i = 0; i < 4; ++i) worst[i] = std::max(worst[i], v[i]);
+        EXPECT_LT(v[0], 0.05e-3) << a.name;
+        EXPECT_LT(v[1], 0.1e-3) << a.name;
+        EXPECT_LT(v[2], 0.05e-3) << a.name;
+        EXPECT_LT(v[3], 0.1e-3) << a.name;
+        std::printf("%-30s multirate-RK4 peak %.2e trace %.2e mm, fixed-double multirate peak %.2e trace %.2e mm; "
+                    "eps %.2f / %.2f %%\n",
+                    a.name.c_str(), v[0] * 1e3, v[1] * 1e3, v[2] * 1e3, v[3] * 1e3, a.idx.eps, b.idx.eps);
+    }
+    std::printf("worst: multirate-RK4 peak %.2e trace %.2e mm, fixed-double multirate peak %.2e trace %.2e mm\n",
+                worst[0] * 1e3, worst[1] * 1e3, worst[2] * 1e3, worst[3] * 1e3);
+}

@@ -110,6 +110,18 @@ slosh_status slosh_estimator_q31_set_liquid(slosh_estimator_q31 *est, const slos
  * without PMD and the PMSD map, axis heights with PEN; nothing changed then. */
 slosh_status slosh_estimator_q31_set_calibration(slosh_estimator_q31 *est, const slosh_calibration_q31 *cal);
 
+/* The calibrated damping of mode n over a step with container spin |w_z| wz
+ * (QF, 1/tau) and rates qd at its start: c_n + spin_gain wz + drag_gain[n] |qd|,
+ * saturated (for the RK4 estimator and the tick's multirate one). */
+int32_t slosh_calibration_q31_damping(const slosh_estimator_q31 *est, int n, int32_t wz, const int32_t qd[2]);
+
+/* The calibrated height (QF) from the modes' map values summed as the formula
+ * sums them (`modes`), the total with the vortex (`total`) and the axis sums
+ * X = sum g_n q_n0, Y = sum g_n q_n1 (QF), at the estimator's last sample and
+ * liquid angle. SLOSH_E_RANGE for the static correction with f_z <= fz_min. */
+slosh_status slosh_calibration_q31_height(const slosh_estimator_q31 *est, int64_t modes, int64_t total, int64_t X,
+                                          int64_t Y, int32_t *eta);
+
 /* Advances one step to the sample `next`. */
 slosh_status slosh_estimator_q31_step(slosh_estimator_q31 *est, const slosh_excitation_q31 *next);
 

@@ -87,6 +87,8 @@ typedef struct {
     slosh_excitation e4;      /* k4's matched sample, from the tick of the step's end */
     slosh_excitation sum, sum2; /* interior samples: their sum, the sum of the running sums */
     int phase;                /* cycle position c, 0..ratio-1 (0: the step's end sample) */
+    slosh_real zeta;          /* damping ratio of the step in progress (calibrated: set on the update) */
+    slosh_real wz_start;      /* |w_z| of the container at the step's start */
 } slosh_multirate_mode;
 
 /* The exponential method's further state of one mode (y, k[0]: the
@@ -140,6 +142,23 @@ slosh_status slosh_multirate_exponential_init(slosh_multirate *mr, const slosh_p
                                               const slosh_estimator_config *cfg, slosh_real dt,
                                               const slosh_multirate_schedule *schedule,
                                               const slosh_excitation *initial);
+
+/* The liquid's rotation (slosh_liquid.h) and the calibrated terms
+ * (slosh_calibration, slosh_estimator.h), as the RK4 estimator's setters: only
+ * before the first tick (SLOSH_E_STATE after it), the RK4 method only
+ * (the exponential one accepts the published choice and refuses any other
+ * with SLOSH_E_UNSUPPORTED), the estimator setters'
+ * errors with nothing changed; the modes restart at rest. Each tick's sample
+ * is taken into the liquid's frame (advanced exactly over the tick as in
+ * slosh_estimator_step) before the stages use it. A mode's damping ratio is
+ * fixed for each of its steps on the update that starts it: zeta_n +
+ * B |w_z| / omega_n + D g_n |q_d| / (omega_n R) with w_z the container's spin
+ * at the step's start sample and q_d the updated state's (the RK4 estimator
+ * takes the mean |w_z| of its tick). The heights add the static correction,
+ * the axis heights, G and c on the extrapolated coordinates
+ * (slosh_calibration_height). */
+slosh_status slosh_multirate_set_liquid(slosh_multirate *mr, const slosh_liquid_config *cfg);
+slosh_status slosh_multirate_set_calibration(slosh_multirate *mr, const slosh_calibration *cal);
 
 /* One tick: the sample `next` one dt after the previous one. */
 slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *next);

@@ -41,6 +41,8 @@ typedef struct {
         int64_t f[3], w[3], dw[3];
     } sum, sum2;                 /* interior samples: their sum, the sum of the running sums */
     int phase;                   /* cycle position c, 0..ratio-1 (0: the step's end sample) */
+    int32_t damping;             /* c_n of the step in progress (calibrated: set on the update) */
+    int32_t wz_start;            /* |w_z| of the container at the step's start (QF) */
 } slosh_multirate_q31_mode;
 
 typedef struct {
@@ -54,6 +56,15 @@ typedef struct {
  * schedule slosh_multirate_schedule_check refuses or a step shift above 21. */
 slosh_status slosh_multirate_q31_init(slosh_multirate_q31 *mr, const slosh_estimator_q31_config *cfg,
                                       const slosh_multirate_schedule *schedule, const slosh_excitation_q31 *initial);
+
+/* The liquid's rotation and the calibrated terms (as slosh_multirate_set_liquid /
+ * _set_calibration in slosh_multirate.h, designed by slosh_qdesign_liquid and
+ * slosh_qdesign_calibration): only before the first tick, the estimator
+ * setters' errors with nothing changed; the modes restart at rest. The
+ * damping of a mode's step is slosh_calibration_q31_damping with |w_z| of the
+ * step's start sample and the updated state's rates. */
+slosh_status slosh_multirate_q31_set_liquid(slosh_multirate_q31 *mr, const slosh_liquid_q31 *liquid);
+slosh_status slosh_multirate_q31_set_calibration(slosh_multirate_q31 *mr, const slosh_calibration_q31 *cal);
 
 /* One tick: the sample `next` one tick after the previous one. */
 slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excitation_q31 *next);
