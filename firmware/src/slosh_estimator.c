@@ -4,6 +4,7 @@
 #include <stddef.h>
 
 const slosh_calibration slosh_calibration_off = {SLOSH_R(0), SLOSH_R(0), 0, 0, SLOSH_R(1), SLOSH_R(0)};
+const slosh_calibration slosh_calibration_tick = {SLOSH_R(3), SLOSH_R(0.8), 1, 1, SLOSH_R(1), SLOSH_R(1.5e-3)};
 
 int slosh_calibration_is_off(const slosh_calibration *c)
 {

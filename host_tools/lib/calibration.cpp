@@ -44,14 +44,16 @@ namespace {
 // mean |lambda| 6.09 %, eps >= -2 % on 22 of 24 runs; held out (leave one
 // family out, pooled): 5.39 %, 6.21 %, 22 of 24. Both meet the goal (6 %,
 // 10 %, 90 %); SCARA RD 6.5 s stays 5 % low.
+// The values live in the firmware (slosh_calibration_tick, slosh_estimator.c),
+// where they are the controller tick's default PMD estimator.
 const CalibratedConstants kCalibrated = {
     "pmd3-axes-viscous-static",
     {
-        1.0,     // K: eq. 17 as published
-        1.0,     // G: no run-up beyond the modal map
-        3.0,     // B: spin damping (the SCARA runs, whose container turns by 270 to 900 deg)
-        0.8,     // D: quadratic drag of the waves
-        1.5e-3,  // c: residual height [m]
+        1.0,                                    // K: eq. 17 as published
+        slosh_calibration_tick.height_gain,     // G = 1: no run-up beyond the modal map
+        slosh_calibration_tick.spin_damping,    // B = 3: spin damping (the SCARA runs, whose container turns by 270 to 900 deg)
+        slosh_calibration_tick.drag_damping,    // D = 0.8: quadratic drag of the waves
+        slosh_calibration_tick.residual_height, // c = 1.5 mm: residual height [m]
     },
 };
 

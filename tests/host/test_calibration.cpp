@@ -31,6 +31,8 @@
 #include "calibration.hpp"
 #include "json.hpp"
 #include "motion_csv.hpp"
+#include "slosh/slosh_multirate.h"
+#include "slosh/slosh_multirate_q31.h"
 #include "slosh/slosh_qdesign.h"
 
 using namespace slosh;
@@ -457,6 +459,31 @@ TEST(Calibration, FirmwareRefusesBadCalibrations)
     slosh_estimator_q31 qp;
     ASSERT_EQ(slosh_estimator_q31_init(&qp, &qpen, &q0), SLOSH_OK);
     EXPECT_EQ(slosh_estimator_q31_set_calibration(&qp, &qcal), SLOSH_E_UNSUPPORTED);
+    // the tick's multirate estimators: the estimator's refusals, before the first tick only;
+    // the exponential method takes the published choice only
+    slosh_multirate mr;
+    ASSERT_EQ(slosh_multirate_init(&mr, &p, &pmd, 1e-3, &slosh_multirate_tick_pmd, &e0), SLOSH_OK);
+    EXPECT_EQ(slosh_multirate_set_calibration(&mr, &bad), SLOSH_E_RANGE);
+    EXPECT_TRUE(slosh_calibration_is_off(&mr.est.cal));
+    ASSERT_EQ(slosh_multirate_set_calibration(&mr, &good), SLOSH_OK);
+    ASSERT_EQ(slosh_multirate_step(&mr, &e0), SLOSH_OK);
+    EXPECT_EQ(slosh_multirate_set_calibration(&mr, &good), SLOSH_E_STATE);
+    const slosh_liquid_config viscous{SLOSH_LIQUID_VISCOUS, 0.0};
+    EXPECT_EQ(slosh_multirate_set_liquid(&mr, &viscous), SLOSH_E_STATE);
+    slosh_multirate ex;
+    ASSERT_EQ(slosh_multirate_exponential_init(&ex, &p, &pmd, 1e-3, &slosh_multirate_tick_pmd_exponential, &e0), SLOSH_OK);
+    EXPECT_EQ(slosh_multirate_set_calibration(&ex, &slosh_calibration_off), SLOSH_OK);
+    EXPECT_EQ(slosh_multirate_set_calibration(&ex, &good), SLOSH_E_UNSUPPORTED);
+    EXPECT_EQ(slosh_multirate_set_liquid(&ex, &viscous), SLOSH_E_UNSUPPORTED);
+    slosh_multirate_q31 mq;
+    ASSERT_EQ(slosh_multirate_q31_init(&mq, &qc, &slosh_multirate_tick_pmd, &q0), SLOSH_OK);
+    slosh_calibration_q31 qbad = qcal;
+    qbad.spin_gain = -1;
+    EXPECT_EQ(slosh_multirate_q31_set_calibration(&mq, &qbad), SLOSH_E_RANGE);
+    EXPECT_FALSE(mq.est.calibrated);
+    ASSERT_EQ(slosh_multirate_q31_set_calibration(&mq, &qcal), SLOSH_OK);
+    ASSERT_EQ(slosh_multirate_q31_step(&mq, &q0), SLOSH_OK);
+    EXPECT_EQ(slosh_multirate_q31_set_calibration(&mq, &qcal), SLOSH_E_STATE);
 }
 
 // 7. The tick's multirate estimator with the calibrated terms (both twins)

@@ -68,6 +68,12 @@ typedef struct {
 /* B = D = 0, no correction, G = 1, c = 0: the published models. */
 extern const slosh_calibration slosh_calibration_off;
 
+/* The calibrated estimator's constants (`--preset calibrated`, fitted by
+ * scripts/fit_calibration.py; host_tools/lib/calibration.cpp takes them from
+ * here): B = 3, D = 0.8, static correction, axis heights, G = 1, c = 1.5 mm,
+ * for PMD N = 3 with viscous dragging at t99 = R^2/nu. */
+extern const slosh_calibration slosh_calibration_tick;
+
 /* SLOSH_OK, or SLOSH_E_NULL, SLOSH_E_NONFINITE (a non-finite constant),
  * SLOSH_E_RANGE (B, D or c negative, G not positive, a flag not 0/1),
  * SLOSH_E_UNSUPPORTED (drag or static correction without a surface model
