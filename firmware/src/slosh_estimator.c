@@ -59,6 +59,7 @@ slosh_status slosh_estimator_init(slosh_estimator *est, const slosh_params *para
     if (st != SLOSH_OK) return st;
     slosh_liquid_start(&est->liquid, initial, &est->liquid_state);
     est->cal = slosh_calibration_off;
+    est->calibrated = est->cal_damping = 0;
     /* the modes' height factors (the map of a unit displacement) and the share of
      * the quasi-static height the modes leave out (the shares sum to 1 over all modes) */
     slosh_real share = SLOSH_R(0);
@@ -84,6 +85,8 @@ slosh_status slosh_estimator_set_calibration(slosh_estimator *est, const slosh_c
     const slosh_status st = slosh_calibration_check(cal, &est->config);
     if (st != SLOSH_OK) return st;
     est->cal = *cal;
+    est->calibrated = !slosh_calibration_is_off(cal);
+    est->cal_damping = cal->spin_damping != SLOSH_R(0) || cal->drag_damping != SLOSH_R(0);
     return SLOSH_OK;
 }
 
@@ -91,7 +94,7 @@ slosh_real slosh_estimator_step_zeta(const slosh_estimator *est, int n, slosh_re
 {
     const slosh_calibration *c = &est->cal;
     const slosh_mode_params *mp = &est->params.mode[n];
-    if (c->spin_damping == SLOSH_R(0) && c->drag_damping == SLOSH_R(0)) return est->mode[n].zeta;
+    if (!est->cal_damping) return est->mode[n].zeta;
     const slosh_real wz = SLOSH_R(0.5) * (slosh_fabs(est->last.w[2]) + slosh_fabs(wz_next));
     const slosh_real *q = est->state[n].s;
     const slosh_real rate = est->height_factor[n] * slosh_hypot(q[2], q[3]);
@@ -155,7 +158,7 @@ slosh_status slosh_estimator_step(slosh_estimator *est, const slosh_excitation *
     /* the calibrated damping over this step (the published modes otherwise) */
     slosh_mode_model cal_modes[SLOSH_MAX_MODES];
     const slosh_mode_model *modes = est->mode;
-    if (est->cal.spin_damping != SLOSH_R(0) || est->cal.drag_damping != SLOSH_R(0)) {
+    if (est->cal_damping) {
         for (int n = 0; n < nm; ++n) {
             cal_modes[n] = est->mode[n];
             cal_modes[n].zeta = slosh_estimator_step_zeta(est, n, next->w[2]);
@@ -239,7 +242,7 @@ slosh_status slosh_estimator_height(const slosh_estimator *est, slosh_real *eta,
     }
     const slosh_real modes = total;
     if (slosh_height_adds_vortex(f, est->liquid.rotation)) total += slosh_height_vortex(&est->params, est->last.w[2]);
-    if (!slosh_calibration_is_off(c)) {
+    if (est->calibrated) {
         const slosh_status st = slosh_calibration_height(est, modes, total, X, Y, &total);
         if (st != SLOSH_OK) return st;
     }

@@ -10,7 +10,7 @@ static slosh_status derivative(const slosh_estimator *est, int n, slosh_real zet
     slosh_real qdd[2];
     slosh_mode_model calibrated;
     const slosh_mode_model *mm = &est->mode[n];
-    if (zeta != mm->zeta) { /* the calibrated damping (slosh_calibration) */
+    if (est->cal_damping) { /* the calibrated damping (slosh_calibration) */
         calibrated = *mm;
         calibrated.zeta = zeta;
         mm = &calibrated;
@@ -94,9 +94,9 @@ static slosh_status evaluate(const slosh_multirate *mr, int n, const slosh_excit
  * estimator's slosh_estimator_step_zeta with the spin of the step's start). */
 static slosh_real step_zeta(const slosh_estimator *est, int n, const slosh_mode_state *y, slosh_real wz)
 {
+    if (!est->cal_damping) return est->mode[n].zeta;
     const slosh_calibration *c = &est->cal;
     const slosh_mode_params *mp = &est->params.mode[n];
-    if (c->spin_damping == SLOSH_R(0) && c->drag_damping == SLOSH_R(0)) return est->mode[n].zeta;
     const slosh_real rate = est->height_factor[n] * slosh_hypot(y->s[2], y->s[3]);
     return mp->zeta + c->spin_damping * wz / mp->omega + c->drag_damping * rate / (mp->omega * est->params.container.radius);
 }
@@ -231,7 +231,7 @@ slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *n
      * liquid turns with the container) */
     const slosh_excitation *e = next;
     slosh_excitation in_liquid;
-    slosh_liquid_state l_end = mr->est.liquid_state;
+    slosh_liquid_state l_end;
     if (mr->est.liquid.rotation != SLOSH_LIQUID_CONTAINER) {
         slosh_liquid_advance(&mr->est.liquid, &mr->est.liquid_state, mr->est.last.w[2], next->w[2], 0, &l_end);
         if (!slosh_isfinite(l_end.angle) || !slosh_isfinite(l_end.rate)) return SLOSH_E_NONFINITE;
@@ -245,7 +245,7 @@ slosh_status slosh_multirate_step(slosh_multirate *mr, const slosh_excitation *n
     }
     const slosh_real wz = slosh_fabs(next->w[2]);
     for (int n = 0; n < nm; ++n) commit(mr, n, e, wz, &p[n], &mr->mode[n]);
-    mr->est.liquid_state = l_end;
+    if (e != next) mr->est.liquid_state = l_end;
     mr->est.last = *next;
     mr->est.steps++;
     return SLOSH_OK;
@@ -258,7 +258,7 @@ slosh_status slosh_multirate_height(const slosh_multirate *mr, slosh_real *eta, 
     const slosh_estimator *est = &mr->est;
     const slosh_height_formula f = est->config.formula;
     const int sum = slosh_height_sums_modes(f);
-    const int calibrated = !slosh_calibration_is_off(&est->cal);
+    const int calibrated = est->calibrated;
     slosh_real total = SLOSH_R(0), X = SLOSH_R(0), Y = SLOSH_R(0);
     for (int n = 0; n < est->params.n_modes; ++n) {
         const slosh_multirate_mode *m = &mr->mode[n];

@@ -265,7 +265,7 @@ slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excit
      * liquid turns with the container) */
     const slosh_excitation_q31 *e = next;
     slosh_excitation_q31 in_liquid;
-    slosh_liquid_q31_state l_end = mr->est.liquid_state;
+    slosh_liquid_q31_state l_end;
     if (mr->est.liquid.rotation != SLOSH_LIQUID_CONTAINER) {
         slosh_liquid_q31_advance(&mr->est.liquid, &mr->est.cfg.fmt, mr->est.cfg.step_shift, &mr->est.liquid_state,
                                  mr->est.last.w[2], next->w[2], 0, &l_end);
@@ -279,7 +279,7 @@ slosh_status slosh_multirate_q31_step(slosh_multirate_q31 *mr, const slosh_excit
     }
     const int32_t wz = abs32(next->w[2]);
     for (int n = 0; n < nm; ++n) commit(mr, n, e, wz, &p[n], &mr->mode[n]);
-    mr->est.liquid_state = l_end;
+    if (e != next) mr->est.liquid_state = l_end;
     mr->est.last = *next;
     mr->est.steps++;
     return SLOSH_OK;

@@ -102,6 +102,8 @@ typedef struct {
     slosh_calibration cal;                 /* slosh_estimator_set_calibration */
     slosh_real height_factor[SLOSH_MAX_MODES]; /* g_n: the map's height per unit displacement */
     slosh_real static_share;               /* 1 - sum_{n<=N} 2/(xi_n^2 - 1) */
+    int calibrated;                        /* cal is not slosh_calibration_off */
+    int cal_damping;                       /* cal has a spin or drag damping */
 } slosh_estimator;
 
 /*
