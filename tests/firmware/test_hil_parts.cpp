@@ -121,6 +121,19 @@ TEST(Watchdog, BootRecordAcrossResets)
     EXPECT_EQ(r.boots, 1u);
 }
 
+// A frame of `payload` bytes encoded and parsed back: the frame the parser gives.
+static void through_link(slosh_link_frame f, size_t payload, slosh_link_frame &g)
+{
+    f.seq = 9;
+    uint8_t bytes[SLOSH_LINK_MAX_FRAME];
+    const size_t n = slosh_link_encode(&f, bytes, sizeof bytes);
+    ASSERT_EQ(n, payload + SLOSH_LINK_OVERHEAD);
+    slosh_link_parser p;
+    slosh_link_parser_init(&p);
+    for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&p, bytes[i]);
+    ASSERT_EQ(slosh_link_parser_next(&p, &g), 1);
+}
+
 // The TIMING frame keeps the last SLOSH_HIL_TIMING_RECORDS (7) own overruns and carries them oldest
 // first, through the link's encoder and parser.
 TEST(HilTiming, KeepsTheLastRecordsOldestFirst)
@@ -133,17 +146,9 @@ TEST(HilTiming, KeepsTheLastRecordsOldestFirst)
         t.rx_paced_periods = 4;
         for (uint32_t i = 0; i < recorded; ++i) slosh_hil_timing_record(&t, 1000u + i, 10u + i, 100u + i);
         EXPECT_EQ(t.own_overruns, recorded);
-        slosh_link_frame f;
+        slosh_link_frame f, g;
         slosh_hil_put_timing(&t, &f);
-        f.seq = 3;
-        uint8_t bytes[SLOSH_LINK_MAX_FRAME];
-        const size_t n = slosh_link_encode(&f, bytes, sizeof bytes);
-        ASSERT_EQ(n, SLOSH_HIL_TIMING_SIZE + SLOSH_LINK_OVERHEAD);
-        slosh_link_parser p;
-        slosh_link_parser_init(&p);
-        for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&p, bytes[i]);
-        slosh_link_frame g;
-        ASSERT_EQ(slosh_link_parser_next(&p, &g), 1);
+        ASSERT_NO_FATAL_FAILURE(through_link(f, SLOSH_HIL_TIMING_SIZE, g));
         slosh_hil_timing back;
         ASSERT_EQ(slosh_hil_get_timing(&g, &back), SLOSH_OK);
         EXPECT_EQ(back.token, 77u);
@@ -173,17 +178,9 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     static_assert(sizeof(slosh_hil_status) == 4 * SLOSH_HIL_STATUS_WORDS, "one u32 per word");
     for (uint32_t i = 0; i < SLOSH_HIL_STATUS_WORDS; ++i) w[i] = 0x01020304u * (i + 1);  // every word distinct
     s.protocol = SLOSH_HIL_PROTOCOL;
-    slosh_link_frame f;
+    slosh_link_frame f, g;
     slosh_hil_put_status(&s, &f);
-    f.seq = 9;
-    uint8_t bytes[SLOSH_LINK_MAX_FRAME];
-    const size_t n = slosh_link_encode(&f, bytes, sizeof bytes);
-    ASSERT_EQ(n, SLOSH_HIL_STATUS_SIZE + SLOSH_LINK_OVERHEAD);
-    slosh_link_parser p;
-    slosh_link_parser_init(&p);
-    for (size_t i = 0; i < n; ++i) slosh_link_parser_push(&p, bytes[i]);
-    slosh_link_frame g;
-    ASSERT_EQ(slosh_link_parser_next(&p, &g), 1);
+    ASSERT_NO_FATAL_FAILURE(through_link(f, SLOSH_HIL_STATUS_SIZE, g));
     slosh_hil_status back;
     ASSERT_EQ(slosh_hil_get_status(&g, &back), SLOSH_OK);
     EXPECT_EQ(std::memcmp(&s, &back, sizeof s), 0);
@@ -220,6 +217,7 @@ TEST(HilStatus, RoundTripsThroughTheLink)
     slosh_hil_put_law_start(0x01020304u, &f);
     EXPECT_EQ(f.type, SLOSH_LINK_LAW_START);
     f.seq = 7;
+    uint8_t bytes[SLOSH_LINK_MAX_FRAME];
     const size_t nl = slosh_link_encode(&f, bytes, sizeof bytes);
     ASSERT_EQ(nl, SLOSH_LINK_OVERHEAD + SLOSH_LINK_LAW_START_SIZE);
     slosh_link_parser lp;
