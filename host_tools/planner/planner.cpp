@@ -160,11 +160,37 @@ StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions 
     return r;
 }
 
+// SLSQP started on the feasibility boundary (an initial law at its shortest
+// feasible duration, a stretched law) often stops after a few tiny steps
+// ("xtol") far from the optimum: restarted from its end (a fresh quasi-Newton
+// model) while that lowers the cost by more than 0.1 %, up to opt.restarts times.
+StartReport run_restarting(const PlanProblem &p, const char *name, const SolveOptions &opt, std::vector<double> &x)
+{
+    StartReport r = run_from(p, name, opt, x);
+    for (int k = 0; k < opt.restarts && r.feasible; ++k) {
+        std::vector<double> y = x;
+        const StartReport q = run_from(p, name, opt, y);
+        const bool better = q.feasible && q.cost < r.cost * (1.0 - 1e-3);
+        const int evals = r.evaluations + q.evaluations;
+        const double seconds = r.seconds + q.seconds;
+        if (q.feasible && q.cost < r.cost) {
+            const double t_start = r.t_start;
+            r = q;
+            r.t_start = t_start;
+            x = y;
+        }
+        r.evaluations = evals;
+        r.seconds = seconds;
+        if (!better) break;
+    }
+    return r;
+}
+
 StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, const SolveOptions &opt,
                       std::vector<double> &x)
 {
     x = p.fit(shape.fn, t_start);
-    return run_from(p, shape.name, opt, x);
+    return run_restarting(p, shape.name, opt, x);
 }
 
 }  // namespace
@@ -183,6 +209,12 @@ bool stretch_feasible(const PlanProblem &p, std::vector<double> &x)
 {
     const double t0 = x[0];
     for (double f = 1.0; f <= 2.0; f = 1.0 + 2.0 * std::max(f - 1.0, 5e-4)) {
+        x[0] = std::min(kMaxDuration, t0 * f);
+        if (p.max_constraint(x.data()) <= 0.0) return true;
+    }
+    // The residual after the stop oscillates with the duration: feasible windows
+    // the doubling steps above miss, in steps of 0.5 %.
+    for (double f = 1.005; f <= 2.0; f += 0.005) {
         x[0] = std::min(kMaxDuration, t0 * f);
         if (p.max_constraint(x.data()) <= 0.0) return true;
     }
@@ -233,11 +265,11 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
             for (int k = 0; k < 3 && best.x.empty(); ++k) {
                 const StartReport r = run_from(*pw, k == 0 ? "previous solve" : "previous solve, restarted", opt, x, false);
                 keep(r, x, pw);
-                if (!(r.max_violation < 1e-2)) break;
+                if (!(r.max_violation < opt.warm_restart_violation)) break;
             }
             if (!best.x.empty()) return finish();
             x = *warm;
-            if (stretch_feasible(*pw, x)) keep(run_from(*pw, "previous solve, stretched", opt, x), x, pw);
+            if (stretch_feasible(*pw, x)) keep(run_restarting(*pw, "previous solve, stretched", opt, x), x, pw);
         }
     }
     const size_t n_shapes = opt.multi_start ? sizeof kShapes / sizeof kShapes[0] : 1;
@@ -245,7 +277,8 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     for (size_t i = 0; i < n_shapes; ++i)
         t_feas[i] = feasible_duration(spec, eta_plan, residual_plan, kShapes[i].fn, opt.step_seconds);
     const double t_min = *std::min_element(t_feas.begin(), t_feas.end());
-    const auto p = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, grid_steps(t_min, opt.step_seconds));
+    const double start_step = opt.start_step_factor > 1.0 ? opt.start_step_factor * opt.step_seconds : opt.step_seconds;
+    const auto p = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, grid_steps(t_min, start_step));
     for (size_t i = 0; i < n_shapes; ++i) {
         std::vector<double> x;
         // The start just above the shortest feasible duration on this grid.
@@ -253,6 +286,31 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
         const std::vector<double> xf = p->fit(kShapes[i].fn, 1.0);
         const double t_free = std::pow(5.0 * spec.jerk_weight * p->jerk_integral(xf.data()), 1.0 / 6.0);
         keep(run_start(*p, kShapes[i], std::max(t_feas[i] * 1.01, t_free), opt, x), x, p);
+    }
+    if (best.x.empty() || !(opt.regrid_ratio > 0)) return finish();
+    // The grid was sized from the initial laws' shortest feasible duration, which
+    // may be far above the optimum's (a 9.4 s start for a 5.3 s law on Path 2):
+    // steps much shorter than step_seconds (or longer, after coarse starts) at the
+    // solution. The best law is then solved again on the grid sized from its own
+    // t_end, from that law (the same local optimum, moved by the change of grid).
+    const int target = grid_steps(best.x[0], opt.step_seconds);
+    if (target >= opt.regrid_ratio * best_p->steps() && target <= best_p->steps()) return finish();
+    const auto pr = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, target);
+    std::vector<double> x = best.x;
+    PlanResult coarse = best;
+    const std::shared_ptr<const PlanProblem> coarse_p = best_p;
+    best.cost = 1e300;
+    best.x.clear();
+    StartReport r = run_from(*pr, "regridded", opt, x, false);
+    if (!r.feasible) {
+        x = coarse.x;
+        if (stretch_feasible(*pr, x)) r = run_restarting(*pr, "regridded, stretched", opt, x);
+    }
+    keep(r, x, pr);
+    if (best.x.empty()) {  // keep the law of the starting grid
+        best.x = coarse.x;
+        best.cost = coarse.cost;
+        best_p = coarse_p;
     }
     return finish();
 }

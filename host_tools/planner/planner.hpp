@@ -32,6 +32,20 @@ struct SolveOptions {
     double xtol_rel = 1e-8;
     int max_evals = 3000;
     double step_seconds = 0.008;  // planning grid: steps of about this length at the start duration
+    // A cold solve (all initial laws) whose solution's grid, sized from the initial
+    // laws' shortest feasible duration, has fewer than regrid_ratio times the
+    // steps it has (or more steps: coarse starts) is solved again on the grid sized
+    // from its own t_end, from its law; 0: never.
+    double regrid_ratio = 0.8;
+    // The initial laws on a grid of start_step_factor x step_seconds (1: the planning
+    // grid), the best of them regridded (regrid_ratio > 0 only).
+    double start_step_factor = 2.0;
+    // Restarts of SLSQP from its end after a start on the feasibility boundary
+    // (initial laws, stretched laws) while the cost falls by more than 0.1 %.
+    int restarts = 3;
+    // A warm solve ending infeasible is restarted from its end (up to twice) while
+    // its largest scaled violation is below this.
+    double warm_restart_violation = 1e-2;
     int max_tightenings = 6;
     // After a tightened law verifies: up to this many re-solves bisecting the
     // planning limits between it and the last refused round (the fastest

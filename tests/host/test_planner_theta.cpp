@@ -263,3 +263,34 @@ TEST(PlannerThesisPath2, Trajectory2PlanHoldsForEveryContainer)
         EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
     }
 }
+
+// The grid sized from the solution (SolveOptions::regrid_ratio, start_step_factor):
+// the initial laws' shortest feasible durations on Path 2 (about 9.4 s) are far
+// above the optimum's (about 5 s), so the fixed grid ran 4.5 ms steps there.
+// The regridded solve lands on steps of step_seconds (within one step) at its
+// t_end, keeps the planning limits on the dense re-simulation, and is no slower
+// than the solve on the grid sized from the starts (0.1 % allowed).
+TEST(PlannerThesisPath2, GridSizedFromTheSolutionNoSlowerThanTheFineGrid)
+{
+    PlanSpec spec;
+    spec.path = thesis_path2();
+    spec.tray.n_containers = 4;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = kPi;
+    spec.constrain = Constrain::IcEc;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    SolveOptions fine;
+    fine.regrid_ratio = 0;
+    fine.start_step_factor = 1;
+    fine.restarts = 0;
+    const PlanResult rf = solve(spec, spec.eta_max, 0.2 * spec.eta_max, fine);
+    const PlanResult rg = solve(spec, spec.eta_max, 0.2 * spec.eta_max, SolveOptions());
+    ASSERT_TRUE(rf.dense_ok);
+    ASSERT_TRUE(rg.dense_ok);
+    const double step = SolveOptions().step_seconds;
+    EXPECT_GT(rf.steps * step, 1.5 * rf.t_end);  // the fine grid: much shorter steps than asked
+    EXPECT_NEAR(rg.steps * step, rg.t_end, 2 * step);
+    EXPECT_LE(rg.t_end, rf.t_end * 1.001);
+    EXPECT_LE(rg.cost, rf.cost * 1.001);
+}
