@@ -164,10 +164,11 @@ StartReport run_from(const PlanProblem &p, const char *name, const SolveOptions 
 // feasible duration, a stretched law) often stops after a few tiny steps
 // ("xtol") far from the optimum: restarted from its end (a fresh quasi-Newton
 // model) while that lowers the cost by more than 0.1 %, up to opt.restarts times.
-StartReport run_restarting(const PlanProblem &p, const char *name, const SolveOptions &opt, std::vector<double> &x)
+StartReport run_restarting(const PlanProblem &p, const char *name, const SolveOptions &opt, std::vector<double> &x,
+                           int restarts)
 {
     StartReport r = run_from(p, name, opt, x);
-    for (int k = 0; k < opt.restarts && r.feasible; ++k) {
+    for (int k = 0; k < restarts && r.feasible; ++k) {
         std::vector<double> y = x;
         const StartReport q = run_from(p, name, opt, y);
         const bool better = q.feasible && q.cost < r.cost * (1.0 - 1e-3);
@@ -187,10 +188,10 @@ StartReport run_restarting(const PlanProblem &p, const char *name, const SolveOp
 }
 
 StartReport run_start(const PlanProblem &p, const Shape &shape, double t_start, const SolveOptions &opt,
-                      std::vector<double> &x)
+                      std::vector<double> &x, int restarts)
 {
     x = p.fit(shape.fn, t_start);
-    return run_restarting(p, shape.name, opt, x);
+    return run_restarting(p, shape.name, opt, x, restarts);
 }
 
 }  // namespace
@@ -231,7 +232,7 @@ bool stretch_feasible(const PlanProblem &p, std::vector<double> &x)
 // started (each from its shortest feasible duration), the best end winning;
 // without `warm`, all initial laws.
 PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
-                      const std::vector<double> *warm = nullptr, int steps = 0)
+                      const std::vector<double> *warm = nullptr, int steps = 0, const double *warm_lim = nullptr)
 {
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult best;
@@ -258,6 +259,7 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
         best.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         return best;
     };
+    auto large = [&](int n) { return opt.regrid_min_steps >= 0 && n > opt.regrid_min_steps; };
     if (warm && steps > 0) {
         const auto pw = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, steps);
         if (static_cast<int>(warm->size()) == pw->n_params()) {
@@ -268,8 +270,28 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
                 if (!(r.max_violation < opt.warm_restart_violation)) break;
             }
             if (!best.x.empty()) return finish();
+            // A long motion whose warm law no longer solves at the new limits (a large
+            // tightening): continuation, first at the limits halfway between the warm
+            // law's own (warm_lim: its grid limits) and the new ones, then at the new
+            // ones from there; cheaper than all initial laws again.
+            if (warm_lim && large(steps) && opt.continuation &&
+                (std::fabs(warm_lim[0] - eta_plan) > 1e-3 * eta_plan ||
+                 std::fabs(warm_lim[1] - residual_plan) > 1e-3 * residual_plan)) {
+                const PlanProblem pm(spec, 0.5 * (warm_lim[0] + eta_plan), 0.5 * (warm_lim[1] + residual_plan), steps);
+                x = *warm;
+                const StartReport a = run_from(pm, "previous solve, halfway", opt, x, false);
+                if (a.feasible) {
+                    StartReport b = run_from(*pw, "previous solve, from halfway", opt, x, false);
+                    b.evaluations += a.evaluations;
+                    b.seconds += a.seconds;
+                    keep(b, x, pw);
+                    if (!best.x.empty()) return finish();
+                } else {
+                    best.evaluations += a.evaluations;
+                }
+            }
             x = *warm;
-            if (stretch_feasible(*pw, x)) keep(run_restarting(*pw, "previous solve, stretched", opt, x), x, pw);
+            if (stretch_feasible(*pw, x)) keep(run_restarting(*pw, "previous solve, stretched", opt, x, large(steps) ? opt.restarts : 0), x, pw);
         }
     }
     const size_t n_shapes = opt.multi_start ? sizeof kShapes / sizeof kShapes[0] : 1;
@@ -277,7 +299,12 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     for (size_t i = 0; i < n_shapes; ++i)
         t_feas[i] = feasible_duration(spec, eta_plan, residual_plan, kShapes[i].fn, opt.step_seconds);
     const double t_min = *std::min_element(t_feas.begin(), t_feas.end());
-    const double start_step = opt.start_step_factor > 1.0 ? opt.start_step_factor * opt.step_seconds : opt.step_seconds;
+    // Coarse starts, restarts and the regridding for long motions only (a grid of more
+    // than opt.regrid_min_steps steps at the starts' duration); shorter ones as before.
+    const bool big = large(grid_steps(t_min, opt.step_seconds));
+    const int restarts = big ? opt.restarts : 0;
+    const double start_step =
+        big && opt.start_step_factor > 1.0 ? opt.start_step_factor * opt.step_seconds : opt.step_seconds;
     const auto p = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, grid_steps(t_min, start_step));
     for (size_t i = 0; i < n_shapes; ++i) {
         std::vector<double> x;
@@ -285,9 +312,9 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
         // or at the shape's own unconstrained optimum (5 k int s_tautautau^2)^(1/6) if that is longer.
         const std::vector<double> xf = p->fit(kShapes[i].fn, 1.0);
         const double t_free = std::pow(5.0 * spec.jerk_weight * p->jerk_integral(xf.data()), 1.0 / 6.0);
-        keep(run_start(*p, kShapes[i], std::max(t_feas[i] * 1.01, t_free), opt, x), x, p);
+        keep(run_start(*p, kShapes[i], std::max(t_feas[i] * 1.01, t_free), opt, x, restarts), x, p);
     }
-    if (best.x.empty() || !(opt.regrid_ratio > 0)) return finish();
+    if (best.x.empty() || !big || !(opt.regrid_ratio > 0)) return finish();
     // The grid was sized from the initial laws' shortest feasible duration, which
     // may be far above the optimum's (a 9.4 s start for a 5.3 s law on Path 2):
     // steps much shorter than step_seconds (or longer, after coarse starts) at the
@@ -304,7 +331,7 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     StartReport r = run_from(*pr, "regridded", opt, x, false);
     if (!r.feasible) {
         x = coarse.x;
-        if (stretch_feasible(*pr, x)) r = run_restarting(*pr, "regridded, stretched", opt, x);
+        if (stretch_feasible(*pr, x)) r = run_restarting(*pr, "regridded, stretched", opt, x, restarts);
     }
     keep(r, x, pr);
     if (best.x.empty()) {  // keep the law of the starting grid
@@ -320,7 +347,8 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
 // solved again with tightened limits regardless of the dense excess).
 PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt,
                       const std::vector<double> *warm, int warm_steps,
-                      const std::function<bool(const PlanResult &)> &skip_dense = nullptr)
+                      const std::function<bool(const PlanResult &)> &skip_dense = nullptr,
+                      const double *warm_lim = nullptr)
 {
     // The grid constrains the heights at its samples only (about 8 ms apart) and
     // integrates with that step: the planning model re-simulated at the dense
@@ -336,8 +364,9 @@ PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_pla
         PlanResult r;
         // After a dense round the previous law is the start (the same local optimum,
         // moved by the small tightening, on the same grid).
-        r = round == 0 ? solve_grid(spec, eta_grid, res_grid, opt, warm, warm_steps)
-                       : solve_grid(spec, eta_grid, res_grid, opt, &prev.x, prev.steps);
+        const double prev_lim[2] = {prev.eta_grid, prev.residual_grid};
+        r = round == 0 ? solve_grid(spec, eta_grid, res_grid, opt, warm, warm_steps, warm_lim)
+                       : solve_grid(spec, eta_grid, res_grid, opt, &prev.x, prev.steps, prev_lim);
         seconds += r.solve_seconds;
         evals += r.evaluations;
         const PlanProblem p(spec, eta_grid, res_grid, r.steps);
@@ -390,6 +419,7 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
     PlanSpec work = spec;
     std::vector<double> warm = opt.warm_start;
     int warm_steps = warm.empty() ? 0 : opt.warm_steps;
+    double warm_lim[2] = {0, 0};  // the grid limits the warm law was solved at (0: unknown)
     // Relaxation after a tightening verified: the limits of the last refused
     // round (hi, same planning model) and of the fastest verified one (lo, best).
     bool have_hi = false, relaxing = false;
@@ -411,7 +441,7 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
             return false;
         };
         PlanResult r = solve_from(work, eta_plan, res_plan, opt, warm_steps > 0 ? &warm : nullptr, warm_steps,
-                                  fails_verification);
+                                  fails_verification, warm_lim[0] > 0 ? warm_lim : nullptr);
         r.lp_residual_modes = work.lp_residual_modes;
         seconds += r.solve_seconds;
         evals += r.evaluations;
@@ -482,6 +512,8 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
                 res_plan = 0.5 * (lo_res + hi_res);
                 warm = best.x;
                 warm_steps = best.steps;
+                warm_lim[0] = best.eta_grid;
+                warm_lim[1] = best.residual_grid;
                 factors.push_back(eta_plan / eta_lim);
                 continue;
             }
@@ -537,6 +569,8 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
         if (opt.warm_tightening) {
             warm = r.x;
             warm_steps = r.steps;
+            warm_lim[0] = r.eta_grid;
+            warm_lim[1] = r.residual_grid;
         } else {
             warm.clear();
             warm_steps = 0;

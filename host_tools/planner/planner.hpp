@@ -37,6 +37,10 @@ struct SolveOptions {
     // steps it has (or more steps: coarse starts) is solved again on the grid sized
     // from its own t_end, from its law; 0: never.
     double regrid_ratio = 0.8;
+    // regrid_ratio, start_step_factor and restarts act only where the grid at the
+    // initial laws' shortest feasible duration has more than this many steps (long
+    // motions, e.g. Path 2; the short ones solve fast as they are); -1: never.
+    int regrid_min_steps = 600;
     // The initial laws on a grid of start_step_factor x step_seconds (1: the planning
     // grid), the best of them regridded (regrid_ratio > 0 only).
     double start_step_factor = 2.0;
@@ -46,6 +50,9 @@ struct SolveOptions {
     // A warm solve ending infeasible is restarted from its end (up to twice) while
     // its largest scaled violation is below this.
     double warm_restart_violation = 1e-2;
+    // A long motion's warm solve that ends infeasible (regrid_min_steps): solved
+    // first at the limits halfway from the warm law's, then at the new ones.
+    bool continuation = true;
     int max_tightenings = 6;
     // After a tightened law verifies: up to this many re-solves bisecting the
     // planning limits between it and the last refused round (the fastest
