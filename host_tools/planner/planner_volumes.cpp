@@ -392,8 +392,13 @@ void joint_eq(unsigned, double *result, unsigned n, const double *x, double *gra
 
 }  // namespace
 
-WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const SolveOptions &opt, const WayOptions &wopt)
+WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const SolveOptions &opt_in, const WayOptions &wopt)
 {
+    // The long-motion regridding (SolveOptions::regrid_min_steps) is left out here:
+    // the joint path and law solve runs on the starting path's grid, and on the
+    // way-volume Path 2 the regridded start led to a slower search (README).
+    SolveOptions opt = opt_in;
+    if (!opt.regrid_way_volumes) opt.regrid_min_steps = -1;
     const std::vector<double> s = check_way_problem(w);
     const int np = w.path_points ? w.path_points : static_cast<int>(w.volumes.size()) + 4;
     const std::vector<double> knots = clamped_uniform_knots(np, kPathDegree);
