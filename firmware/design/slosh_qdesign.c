@@ -394,6 +394,13 @@ slosh_status slosh_qdesign_ctrl(const slosh_ctrl_config *cfg, const slosh_limits
     if ((st = slosh_qdesign_estimator(&p1, &pen, dt, &eb, &c.pen, &u_pen)) != SLOSH_OK) return st;
     if ((st = design_link(&u_pmd, &c.lin_fmt, &c.tilt, &c.pmd_link)) != SLOSH_OK) return st;
     if ((st = design_link(&u_pen, &c.lin_fmt, &c.tilt, &c.pen_link)) != SLOSH_OK) return st;
+    /* the PMD estimator's preset: its liquid rotation and calibrated terms for c.pmd's units */
+    slosh_liquid_config liquid;
+    slosh_calibration cal;
+    if ((st = slosh_ctrl_estimator_terms(cfg->estimator, &liquid, &cal)) != SLOSH_OK) return st;
+    c.estimator = cfg->estimator;
+    if ((st = slosh_qdesign_liquid(p, &liquid, &c.pmd, &u_pmd, &c.pmd_liquid)) != SLOSH_OK) return st;
+    if ((st = slosh_qdesign_calibration(p, &pmd, &cal, &c.pmd, &u_pmd, &c.pmd_cal)) != SLOSH_OK) return st;
     *out = c;
     return SLOSH_OK;
 }

@@ -35,6 +35,7 @@ const slosh_ctrl_config slosh_builtin_law_f32_config = {
         .jerk = SLOSH_R(418.71722511296173),
         .snap = SLOSH_R(0),
     },
+    .estimator = SLOSH_CTRL_ESTIMATOR_CALIBRATED,
 };
 
 /* 95 knots every 10 ticks: p, v, a, d (x, y, z [m], gamma [rad]) */

@@ -122,6 +122,25 @@ const slosh_ctrl_q31_config slosh_builtin_law_q31_config = {
         .eta_shift = 30,
     },
     .eta_limit = 10468983,
+    .estimator = SLOSH_CTRL_ESTIMATOR_CALIBRATED,
+    .pmd_liquid = {
+        .rotation = 1,
+        .rate = 1030,
+        .decay = {2147479529, 2147481589},
+        .g1 = {2147481589, 1073741309},
+        .g2 = {1073741138, 268435370},
+        .vortex_gain = 0,
+    },
+    .pmd_cal = {
+        .spin_gain = 50331648,
+        .drag_gain = {20562434, 5218544, 3188384, 0, 0},
+        .static_correction = 1,
+        .axis_heights = 1,
+        .static_share = 523521,
+        .fz_min = 687661,
+        .height_gain = 8388608,
+        .residual = 256794,
+    },
 };
 
 /* 95 knots: p (fine units, level 0 << 8), v (level 1), a (level 2) */

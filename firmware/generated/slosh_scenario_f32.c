@@ -36,6 +36,7 @@ const slosh_ctrl_config slosh_scenario_f32_config = {
         .jerk = SLOSH_R(400),
         .snap = SLOSH_R(0),
     },
+    .estimator = SLOSH_CTRL_ESTIMATOR_CALIBRATED,
 };
 
 const slosh_setpoint slosh_scenario_f32_line = {

@@ -68,8 +68,12 @@ foreach(image controller pil bench)
   add_test(NAME ${image}_q31_image_check
     COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_${image}_q31>)
 endforeach()
+# The emulated-float bench is a cost comparison, not a deployable image: with the
+# calibrated estimator (the tick's default) its soft-float code is 67 KB, so its
+# flash budget is 96 KiB (the deployable images keep 64 KiB).
 add_test(NAME bench_softfloat_image_check
-  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_bench_softfloat>)
+  COMMAND ${CMAKE_COMMAND} -E env TEXT_DATA_BUDGET=98304
+          ${CMAKE_SOURCE_DIR}/scripts/check_image.sh $<TARGET_FILE:slosh_bench_softfloat>)
 # ... and the check must notice one (the float image).
 add_test(NAME no_float_check_rejects_float_image
   COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_image.sh --no-float $<TARGET_FILE:slosh_controller>)
@@ -124,14 +128,14 @@ function(slosh_count_test name image header counts)
   set_tests_properties(${name} PROPERTIES TIMEOUT 150)
 endfunction()
 if(slosh_have_qemu)
-  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
-  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 555, PEN-tan \\[um\\] 0, ok")
+  slosh_qemu_test(controller_qemu_smoke slosh_controller "\\(float\\): ticks 1762, peak eta PMD \\[um\\] 1851, PEN-tan \\[um\\] 0, ok")
+  slosh_qemu_test(controller_q31_qemu_smoke slosh_controller_q31 "\\(fixed\\): ticks 1762, peak eta PMD \\[um\\] 1851, PEN-tan \\[um\\] 0, ok")
   slosh_count_test(controller_instruction_counts slosh_bench "float build, Cortex-M4F"
-    "full tick=5518|full tick worst=7440|(after the setpoint) full tick worst=5800|FIR planners (3 axes + rotation)=1616|tilt law with rates=743|PMD N=3 estimator (multirate tick with heights)=1693|PEN N=1 estimator (multirate tick with heights)=900|PMD N=3 estimator (exponential method with heights)=1808|PEN N=1 estimator (exponential method with heights)=947")
+    "full tick=6172|full tick worst=7920|(after the setpoint) full tick worst=6480|FIR planners (3 axes + rotation)=1616|tilt law with rates=743|PMD N=3 estimator (multirate tick with heights)=2245|PEN N=1 estimator (multirate tick with heights)=900|PMD N=3 estimator (exponential method with heights)=1808|PEN N=1 estimator (exponential method with heights)=947")
   slosh_count_test(controller_q31_instruction_counts slosh_bench_q31 "fixed build, Cortex-M4F"
-    "full tick=18993|full tick worst=30480|(after the setpoint) full tick worst=21520|FIR planners (3 axes + rotation)=3878|tilt law with rates=5234|PMD N=3 estimator (multirate tick with heights)=5580|PEN N=1 estimator (multirate tick with heights)=3153|PMD mode acceleration (one evaluation)=861|PEN mode acceleration (one evaluation)=1719|primitive: exact 64-bit square root=138|primitive: CORDIC atan2=448|primitive: polynomial sin and cos=282|primitive: Newton reciprocal=72|primitive: 64-bit division (slosh_fx_div)=89")
+    "full tick=20715|full tick worst=32240|(after the setpoint) full tick worst=23200|FIR planners (3 axes + rotation)=3878|tilt law with rates=5234|PMD N=3 estimator (multirate tick with heights)=7313|PEN N=1 estimator (multirate tick with heights)=3153|PMD mode acceleration (one evaluation)=861|PEN mode acceleration (one evaluation)=1719|primitive: exact 64-bit square root=138|primitive: CORDIC atan2=448|primitive: polynomial sin and cos=282|primitive: Newton reciprocal=72|primitive: 64-bit division (slosh_fx_div)=89")
   slosh_count_test(controller_softfloat_instruction_counts slosh_bench_softfloat "float build, emulated float"
-    "full tick=64190|full tick worst=80720|(after the setpoint) full tick worst=80720|FIR planners (3 axes + rotation)=10278|tilt law with rates=18086|PMD N=3 estimator (multirate tick with heights)=25156|PEN N=1 estimator (multirate tick with heights)=13438|PMD N=3 estimator (exponential method with heights)=29296|PEN N=1 estimator (exponential method with heights)=14889")
+    "full tick=72750|full tick worst=88400|(after the setpoint) full tick worst=88400|FIR planners (3 axes + rotation)=10278|tilt law with rates=18086|PMD N=3 estimator (multirate tick with heights)=33805|PEN N=1 estimator (multirate tick with heights)=13438|PMD N=3 estimator (exponential method with heights)=29296|PEN N=1 estimator (exponential method with heights)=14889")
 endif()
 
 # Processor-in-the-loop runs (need the host tool, built by the host preset first):

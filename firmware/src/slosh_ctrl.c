@@ -5,6 +5,25 @@
 
 #define CTRL_PI SLOSH_R(3.14159265358979323846)
 
+slosh_status slosh_ctrl_estimator_terms(slosh_ctrl_estimator preset, slosh_liquid_config *liquid,
+                                        slosh_calibration *cal)
+{
+    if (liquid == NULL || cal == NULL) return SLOSH_E_NULL;
+    if (preset == SLOSH_CTRL_ESTIMATOR_PUBLISHED) {
+        liquid->rotation = SLOSH_LIQUID_CONTAINER;
+        liquid->spin_up_time = SLOSH_R(0);
+        *cal = slosh_calibration_off;
+        return SLOSH_OK;
+    }
+    if (preset == SLOSH_CTRL_ESTIMATOR_CALIBRATED) {
+        liquid->rotation = SLOSH_LIQUID_VISCOUS;
+        liquid->spin_up_time = SLOSH_R(0); /* t99 = R^2 / nu */
+        *cal = slosh_calibration_tick;
+        return SLOSH_OK;
+    }
+    return SLOSH_E_RANGE;
+}
+
 void slosh_ctrl_config_default(slosh_ctrl_config *cfg, const slosh_container *container)
 {
     if (cfg == NULL || container == NULL) return;
@@ -31,6 +50,7 @@ void slosh_ctrl_config_default(slosh_ctrl_config *cfg, const slosh_container *co
     cfg->rot.acc = SLOSH_R(20.0);
     cfg->rot.jerk = SLOSH_R(400.0);
     cfg->rot.snap = SLOSH_R(0);
+    cfg->estimator = SLOSH_CTRL_ESTIMATOR_CALIBRATED;
 }
 
 /* Whether every acceleration of norm <= a keeps the tilt within tilt_max: the
@@ -78,6 +98,9 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
             return SLOSH_E_RANGE;
     }
     if (slosh_fabs(cfg->initial_gamma) > cfg->gamma_max) return SLOSH_E_RANGE;
+    slosh_liquid_config liquid;
+    slosh_calibration cal;
+    if (slosh_ctrl_estimator_terms(cfg->estimator, &liquid, &cal) != SLOSH_OK) return SLOSH_E_RANGE;
     if (cfg->rim_height != SLOSH_R(0) && !(cfg->rim_height > cfg->container.fill_height)) return SLOSH_E_RANGE;
     slosh_status st = slosh_params_compute(&cfg->container, 3, &c->params);
     if (st < 0) return st;
@@ -104,6 +127,10 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
     const slosh_estimator_config pmd = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0, 1};
     const slosh_estimator_config pen = {SLOSH_MODEL_PEN, SLOSH_HEIGHT_PEN_TAN, 0, 1};
     if ((st = slosh_multirate_init(&c->pmd, &c->params, &pmd, cfg->dt, &slosh_multirate_tick_pmd, &rest)) != SLOSH_OK)
+        return st;
+    if (cfg->estimator != SLOSH_CTRL_ESTIMATOR_PUBLISHED && /* published: the init's choice, untouched */
+        ((st = slosh_multirate_set_liquid(&c->pmd, &liquid)) != SLOSH_OK ||
+         (st = slosh_multirate_set_calibration(&c->pmd, &cal)) != SLOSH_OK))
         return st;
     if ((st = slosh_multirate_init(&c->pen, &p1, &pen, cfg->dt, &slosh_multirate_tick_pen, &rest)) != SLOSH_OK)
         return st;

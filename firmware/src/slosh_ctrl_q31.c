@@ -59,7 +59,8 @@ slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config 
     c->ready = 0;
     if ((cfg->lin_order != 3 && cfg->lin_order != 4) || cfg->lin_zero_len < 0 || cfg->gamma_max <= 0 ||
         cfg->tilt_acc_limit <= 0 || cfg->centre_height < 0 || cfg->eta_limit <= 0 || !pose_shifts_ok(cfg) || !link_ok(&cfg->pmd_link) ||
-        !link_ok(&cfg->pen_link))
+        !link_ok(&cfg->pen_link) ||
+        (cfg->estimator != SLOSH_CTRL_ESTIMATOR_PUBLISHED && cfg->estimator != SLOSH_CTRL_ESTIMATOR_CALIBRATED))
         return SLOSH_E_RANGE;
     for (int i = 0; i < 3; ++i)
         if (!(cfg->workspace_min[i] <= cfg->initial_position[i] && cfg->initial_position[i] <= cfg->workspace_max[i]))
@@ -78,6 +79,10 @@ slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config 
     slosh_excitation_q31 rest;
     rest_excitation(cfg, &cfg->pmd_link, &rest);
     if ((st = slosh_multirate_q31_init(&c->pmd, &cfg->pmd, &slosh_multirate_tick_pmd, &rest)) != SLOSH_OK) return st;
+    if (cfg->estimator == SLOSH_CTRL_ESTIMATOR_CALIBRATED && /* published: the init's choice, untouched */
+        ((st = slosh_multirate_q31_set_liquid(&c->pmd, &cfg->pmd_liquid)) != SLOSH_OK ||
+         (st = slosh_multirate_q31_set_calibration(&c->pmd, &cfg->pmd_cal)) != SLOSH_OK))
+        return st;
     rest_excitation(cfg, &cfg->pen_link, &rest);
     if ((st = slosh_multirate_q31_init(&c->pen, &cfg->pen, &slosh_multirate_tick_pen, &rest)) != SLOSH_OK) return st;
     c->eta_pmd = c->eta_pen = 0;

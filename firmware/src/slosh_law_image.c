@@ -7,7 +7,7 @@
 #include "slosh/slosh_link_bytes.h"
 
 /* Every member of slosh_ctrl_config is in the image: a new member must be added here. */
-_Static_assert(sizeof(slosh_ctrl_config) == (sizeof(slosh_real) == 8 ? 240u : 124u),
+_Static_assert(sizeof(slosh_ctrl_config) == (sizeof(slosh_real) == 8 ? 248u : 128u),
                "slosh_ctrl_config changed: add its new members to the law image");
 
 #define HEADER_WORDS 2u /* magic, configuration word count */
@@ -85,6 +85,7 @@ slosh_status slosh_law_put_image(const slosh_ctrl_config *cfg, const slosh_law *
         put_real(&p, lim[i]->jerk);
         put_real(&p, lim[i]->snap);
     }
+    put_int(&p, (int32_t)cfg->estimator);
     put_real(&p, law->dt);
     put_int(&p, law->seg_sub);
     put_int(&p, law->n_seg);
@@ -136,6 +137,7 @@ slosh_status slosh_law_get_image(const uint8_t *buf, uint32_t len, slosh_ctrl_co
         lim[i]->jerk = get_real(&p);
         lim[i]->snap = get_real(&p);
     }
+    c.estimator = (slosh_ctrl_estimator)get_int(&p); /* checked by slosh_ctrl_init */
     slosh_law l;
     l.dt = get_real(&p);
     l.seg_sub = get_int(&p);

@@ -101,6 +101,42 @@ void limits(Writer &w, const char *name, const slosh_limits_q31 &l)
     w.close();
 }
 
+void preset(Writer &w, slosh_ctrl_estimator e)
+{
+    if (e == SLOSH_CTRL_ESTIMATOR_CALIBRATED)
+        w.indent() << ".estimator = SLOSH_CTRL_ESTIMATOR_CALIBRATED,\n";
+    else if (e == SLOSH_CTRL_ESTIMATOR_PUBLISHED)
+        w.indent() << ".estimator = SLOSH_CTRL_ESTIMATOR_PUBLISHED,\n";
+    else
+        w.field("estimator", e); /* refused by the tick's init */
+}
+
+void liquid_q31(Writer &w, const char *name, const slosh_liquid_q31 &l)
+{
+    w.open(name);
+    w.field("rotation", l.rotation);
+    w.field("rate", l.rate);
+    w.array("decay", l.decay, 2);
+    w.array("g1", l.g1, 2);
+    w.array("g2", l.g2, 2);
+    w.field("vortex_gain", l.vortex_gain);
+    w.close();
+}
+
+void calibration_q31(Writer &w, const char *name, const slosh_calibration_q31 &c)
+{
+    w.open(name);
+    w.field("spin_gain", c.spin_gain);
+    w.array("drag_gain", c.drag_gain, SLOSH_MAX_MODES);
+    w.field("static_correction", c.static_correction);
+    w.field("axis_heights", c.axis_heights);
+    w.field("static_share", c.static_share);
+    w.field("fz_min", c.fz_min);
+    w.field("height_gain", c.height_gain);
+    w.field("residual", c.residual);
+    w.close();
+}
+
 void estimator(Writer &w, const char *name, const slosh_estimator_q31_config &e)
 {
     w.open(name);
@@ -194,6 +230,7 @@ std::string ctrl_config_f32_fields(const slosh_ctrl_config &c)
     w.real_field("initial_gamma", c.initial_gamma);
     real_limits(w, "lin", c.lin);
     real_limits(w, "rot", c.rot);
+    preset(w, c.estimator);
     return w.os.str();
 }
 
@@ -254,6 +291,9 @@ std::string ctrl_config_q31_fields(const slosh_ctrl_q31_config &c)
     link(w, "pmd_link", c.pmd_link);
     link(w, "pen_link", c.pen_link);
     w.field("eta_limit", c.eta_limit);
+    preset(w, c.estimator);
+    liquid_q31(w, "pmd_liquid", c.pmd_liquid);
+    calibration_q31(w, "pmd_cal", c.pmd_cal);
     return w.os.str();
 }
 

@@ -9,6 +9,7 @@ slosh_add_gtest(test_session_link slosh_fw_common)
 # The HIL image's ring buffer, watchdog logic and report frames.
 slosh_add_gtest(test_hil_parts slosh_fw_common)
 foreach(t test_fx test_fir_q31 test_planner_q31 test_tilt_q31 test_ctrl_q31 test_ctrl_limits test_session_q31
+          test_ctrl_estimator
           test_law_q31)
   slosh_add_gtest(${t} slosh_fw_design)
 endforeach()

@@ -247,6 +247,9 @@ void move_heights(int zero_periods, const slosh_limits &lim, double *peak, doubl
     slosh_container water;
     slosh_container_water(&water, 0.049, 0.078);
     slosh_ctrl_config_default(&cfg, &water);
+    // The modes' residual: the published PMD N = 3 (the calibrated height adds
+    // its residual c = 1.5 mm at rest and damps the waves faster).
+    cfg.estimator = SLOSH_CTRL_ESTIMATOR_PUBLISHED;
     cfg.zero_mode_periods = zero_periods;
     auto c = make_ctrl(cfg);
     slosh_setpoint sp{{0.4, 0, 0}, 0, lim, cfg.rot, 0};

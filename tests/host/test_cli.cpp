@@ -268,11 +268,16 @@ TEST(Cli, OnlineWritesCommandedMotionThatEstimatesAgain)
     EXPECT_NE(slurp(out).find("qw,qx,qy,qz,wx,wy,wz,dwx,dwy,dwz,eta_pmd,eta_pen"), std::string::npos);
     int w, h, distinct;
     EXPECT_TRUE(read_png(png, &w, &h, &distinct));
-    // The written motion through `slosh estimate` gives the tick's own PMD prediction.
-    r = slosh("estimate --motion " + out + " --rest 0 --out " + eta);
+    // The written motion through `slosh estimate --preset calibrated` gives the tick's own PMD
+    // prediction (the tick's default estimator).
+    r = slosh("estimate --motion " + out + " --rest 0 --preset calibrated --out " + eta);
     ASSERT_EQ(r.code, 0) << r.err;
     std::istringstream a(slurp(out)), b(slurp(eta));
     std::string la, lb;
+    std::getline(a, la);
+    std::getline(b, lb);
+    // Row 0 is the state before the first tick (heights 0; the calibrated
+    // estimator's height at rest is its residual c).
     std::getline(a, la);
     std::getline(b, lb);
     double worst = 0;
@@ -283,7 +288,7 @@ TEST(Cli, OnlineWritesCommandedMotionThatEstimatesAgain)
     }
     // The tick predicts with its multirate estimator, the offline run with RK4 at
     // every sample: within the multirate accuracy guard (0.1 mm over a trace,
-    // test_multirate), here 6.3 um measured; guarded at 2e-5 m.
+    // test_multirate), here 3.8 um measured (calibrated; 6.3 um published); guarded at 2e-5 m.
     EXPECT_LT(worst, 2e-5) << "tick and offline estimate differ";
     // Without tilt the motion is a pure yaw: SCARA block.
     r = slosh("online --to 0.2,0.1,0 --rotate 45 --tilt off --out " + out);

@@ -164,7 +164,10 @@ TEST(Multirate, TickOnTiltExperimentsWithinBoundsOfRk4AtEverySample)
     Worst worst[3];
     for (const TiltExperiment &x : tilt_paper_experiments())
         for (int mode = 0; mode < 3; ++mode) {
-            const TiltScenario sc = tilt_experiment_scenario(x, c, static_cast<TiltMode>(mode));
+            TiltScenario sc = tilt_experiment_scenario(x, c, static_cast<TiltMode>(mode));
+            // The published PMD N = 3 against its RK4 estimator (the calibrated preset's
+            // multirate estimator against RK4: Calibration.MultirateTickEstimatorMatchesRk4OnMeasuredRuns).
+            sc.cfg.estimator = SLOSH_CTRL_ESTIMATOR_PUBLISHED;
             const CommandedRun run = run_scenario(sc.cfg, sc.setpoints, 1.0);
             ASSERT_TRUE(run.finished && run.rejected == 0) << x.path;
             slosh_excitation e;

@@ -197,9 +197,11 @@ TEST_F(SimE2e, LogTablesAndDamagedLogs)
 
 // A planned law (slosh plan) played by the controller's law player in the
 // simulation: the commanded rotation centre follows the plan's law.csv to
-// 1 um (float build), the controller's prediction equals the planner's own
-// PMD N = 3 verification (the same model on the same motion) to 0.05 mm, and
-// the plant (PMSD N = 5 at the actual arm motion) stays within 1.5 mm of it.
+// 1 um (float build), the controller's prediction (the tick's default, the
+// calibrated estimator) equals `slosh estimate --preset calibrated` on the
+// plan's law.csv (the same model on the same motion, RK4 in double) to
+// 0.05 mm, and the plant (PMSD N = 5 at the actual arm motion) stays within
+// 1.5 mm of it. (The planner's own verification is the published PMD N = 3.)
 TEST_F(SimE2e, PlannedLawPlayedAndJudged)
 {
     const std::string root = out_root();
@@ -213,7 +215,15 @@ TEST_F(SimE2e, PlannedLawPlayedAndJudged)
     const double verified = p["containers"][0]["verified_peak"].get<double>();
     const double predicted = s["containers"][0]["predicted_peak_m"].get<double>();
     const double plant = s["containers"][0]["plant_peak_m"].get<double>();
-    EXPECT_NEAR(predicted, verified, 5e-5);
+    const std::string est = "\"" SLOSH_CLI_PATH "\" estimate --motion \"" + root + "/plan/law.csv\" --radius 0.049 "
+                            "--height 0.078 --preset calibrated --out \"" + root + "/est.csv\" > \"" + root + "/est.out\" 2>&1";
+    ASSERT_EQ(std::system(est.c_str()), 0) << text_of(root + "/est.out");
+    const std::string est_out = text_of(root + "/est.out");
+    const size_t at = est_out.find("max eta during motion:");
+    ASSERT_NE(at, std::string::npos) << est_out;
+    const double calibrated = 1e-3 * std::stod(est_out.substr(at + 22));  // printed in mm, 0.01 mm
+    EXPECT_NEAR(predicted, calibrated, 5e-5);
+    EXPECT_GT(verified, 0);
     EXPECT_NEAR(plant, predicted, 1.5e-3);
     // The law's samples (law.csv row k at t = k dt) against the commanded centre of tick k.
     std::vector<double> law_x;

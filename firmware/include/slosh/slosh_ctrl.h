@@ -6,7 +6,8 @@
  *     -> tilt-compensation law: orientation R, angular velocity and acceleration
  *     -> container base pose: S = C - R [0, 0, d]   (d: rotation centre above the base)
  *     -> PMD (N = 3) and PEN-tan estimators on the commanded container motion
- *        (multirate: slosh_multirate.h with the schedules slosh_multirate_tick_pmd/_pen)
+ *        (multirate: slosh_multirate.h with the schedules slosh_multirate_tick_pmd/_pen;
+ *        the PMD one calibrated or published, slosh_ctrl_estimator)
  *     -> output pose, velocity, acceleration, angular rates, predicted heights, flags
  *
  * Geometry: the planned path is that of the rotation centre, a point on the
@@ -41,6 +42,12 @@ extern "C" {
 #define SLOSH_CTRL_ROT_CAPACITY 4096 /* slosh_real values for the rotation cascade */
 #endif
 
+/* The liquid rotation and calibrated terms of a preset (the float tick's and
+ * slosh_qdesign_ctrl's one source): SLOSH_OK, SLOSH_E_NULL, SLOSH_E_RANGE for
+ * a value that is not a preset. */
+slosh_status slosh_ctrl_estimator_terms(slosh_ctrl_estimator preset, slosh_liquid_config *liquid,
+                                        slosh_calibration *cal);
+
 typedef struct {
     slosh_real dt;                   /* tick period [s] */
     slosh_container container;       /* liquid and geometry for the estimators and omega_1 */
@@ -56,6 +63,7 @@ typedef struct {
     slosh_real initial_position[3];  /* rotation centre at start [m] */
     slosh_real initial_gamma;        /* [rad] */
     slosh_limits lin, rot;           /* limits until the first setpoint */
+    slosh_ctrl_estimator estimator;  /* the PMD estimator's preset (default: calibrated) */
 } slosh_ctrl_config;
 
 typedef struct {
@@ -79,7 +87,7 @@ typedef struct {
     slosh_real centre_acc[3];   /* its acceleration [m/s^2] */
     slosh_real gamma, dgamma, ddgamma;
     slosh_real tilt;            /* angle between container axis and vertical [rad] */
-    slosh_real eta_pmd;         /* predicted height, PMD N = 3 [m] */
+    slosh_real eta_pmd;         /* predicted height, PMD N = 3 (cfg.estimator's preset) [m] */
     slosh_real eta_pen;         /* predicted height, PEN-tan [m] */
     unsigned flags;             /* SLOSH_CTRL_* (slosh_ctrl_flags.h) */
     slosh_limits lin_active, rot_active;
@@ -102,11 +110,13 @@ typedef struct {
 } slosh_ctrl;
 
 /* Fills a configuration with sensible defaults around a container (liquid and
- * geometry, e.g. from slosh_container_water); the controller derives its mode
+ * geometry, e.g. from slosh_container_water), the calibrated PMD estimator
+ * (SLOSH_CTRL_ESTIMATOR_CALIBRATED) among them; the controller derives its mode
  * parameters from it once, in slosh_ctrl_init. */
 void slosh_ctrl_config_default(slosh_ctrl_config *cfg, const slosh_container *container);
 
-/* Validates the configuration and starts at rest. */
+/* Validates the configuration and starts at rest (SLOSH_E_RANGE also for an
+ * estimator that is not a preset). */
 slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg);
 
 /* Checks a setpoint against the configuration (what slosh_ctrl_step would reject). */

@@ -1,6 +1,7 @@
 /*
  * slosh_ctrl_flags.h - the flags of a controller tick's output, the same bits
- * for the float tick (slosh_ctrl.h) and the fixed tick (slosh_ctrl_q31.h).
+ * for the float tick (slosh_ctrl.h) and the fixed tick (slosh_ctrl_q31.h), and
+ * the tick's estimator preset, a member of both configurations.
  * No float types: shared by both builds.
  */
 #ifndef SLOSH_CTRL_FLAGS_H
@@ -20,5 +21,19 @@ enum {
 #define SLOSH_CTRL_ALL_FLAGS                                                                                     \
     (SLOSH_CTRL_MOVING | SLOSH_CTRL_REJECTED | SLOSH_CTRL_TILT_SATURATED | SLOSH_CTRL_ESTIMATOR_FAULT |         \
      SLOSH_CTRL_TILT_PENDING | SLOSH_CTRL_HEIGHT_RANGE | SLOSH_CTRL_LAW)
+
+/*
+ * The tick's PMD N = 3 estimator (the PEN-tan one is always the published model):
+ *   CALIBRATED  the calibrated estimator (README, "Liquid rotation and the
+ *               calibrated estimator"): viscous dragging at t99 = R^2/nu and
+ *               slosh_calibration_tick (slosh_multirate_set_liquid,
+ *               _set_calibration); slosh_ctrl_config_default's choice
+ *   PUBLISHED   the published PMD N = 3 (the liquid turns with the container,
+ *               slosh_calibration_off): the tick as it was before the choice
+ */
+typedef enum {
+    SLOSH_CTRL_ESTIMATOR_PUBLISHED = 0,
+    SLOSH_CTRL_ESTIMATOR_CALIBRATED = 1
+} slosh_ctrl_estimator;
 
 #endif /* SLOSH_CTRL_FLAGS_H */

@@ -1,6 +1,7 @@
 /*
  * slosh_ctrl_q31.h - fixed-point twin of slosh_ctrl.h: the same 1 kHz tick
- * (planners -> tilt law -> base pose -> PMD N = 3 and PEN-tan estimators) in
+ * (planners -> tilt law -> base pose -> PMD N = 3 and PEN-tan estimators, the
+ * PMD one calibrated or published as designed, slosh_ctrl_estimator) in
  * integers only. Field names, flags, status codes and the order of
  * operations are those of the float tick; values are raw integers in the
  * formats of slosh_ctrl_q31_config:
@@ -60,6 +61,9 @@ typedef struct {
     slosh_estimator_q31_config pmd, pen;
     slosh_ctrl_q31_estimator_link pmd_link, pen_link;
     int32_t eta_limit;               /* slosh_height_limit (level 0): higher heights set HEIGHT_RANGE */
+    slosh_ctrl_estimator estimator;  /* the PMD estimator's preset (slosh_ctrl.h) */
+    slosh_liquid_q31 pmd_liquid;     /* its liquid rotation and calibrated terms, designed for pmd */
+    slosh_calibration_q31 pmd_cal;   /* (slosh_qdesign_liquid, _calibration); unused when published */
 } slosh_ctrl_q31_config;
 
 typedef struct {
@@ -96,8 +100,10 @@ typedef struct {
 
 /* Validates the (designed) configuration and starts at rest, the liquid at
  * rest. Errors: SLOSH_E_NULL, SLOSH_E_RANGE (a format or link the tick cannot
- * combine, initial pose or limits outside the configuration), and those of
- * the planners and estimators. */
+ * combine, initial pose or limits outside the configuration, an estimator
+ * that is not a preset), and those of the planners and estimators (for the
+ * calibrated preset those of slosh_multirate_q31_set_liquid / _set_calibration
+ * with pmd_liquid and pmd_cal). */
 slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config *cfg);
 
 /* What slosh_ctrl_q31_step would reject: targets outside the workspace, |gamma|

@@ -3,7 +3,7 @@
  * as one byte image, for loading a planned law into a controller over its
  * link (float build; slosh_law_image_q31.h is the fixed-point twin).
  *
- * Little-endian 32-bit words: the magic "SLF1", the configuration (every
+ * Little-endian 32-bit words: the magic "SLF2", the configuration (every
  * member of slosh_ctrl_config in declaration order; reals as IEEE-754
  * single precision, integers as int32: SLOSH_LAW_IMAGE_CONFIG_WORDS), the
  * law's dt (single), seg_sub and n_seg, then n_seg + 1 knots of 16 singles
@@ -23,8 +23,10 @@
 extern "C" {
 #endif
 
-#define SLOSH_LAW_IMAGE_MAGIC 0x31464C53u /* "SLF1" */
-#define SLOSH_LAW_IMAGE_CONFIG_WORDS 31u
+/* "SLF2": version 2 adds the estimator preset (the configuration's last word);
+ * "SLF1" images (31 configuration words) are refused. */
+#define SLOSH_LAW_IMAGE_MAGIC 0x32464C53u /* "SLF2" */
+#define SLOSH_LAW_IMAGE_CONFIG_WORDS 32u
 #define SLOSH_LAW_IMAGE_KNOT_WORDS 16u
 
 /* Bytes of the image of a law with n_seg segments (0 for n_seg outside 1..SLOSH_LAW_MAX_SEGMENTS). */

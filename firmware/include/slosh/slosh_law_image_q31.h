@@ -3,7 +3,7 @@
  * fixed-point law (slosh_qdesign_law) and the designed configuration it plays
  * under (slosh_qdesign_ctrl) as one byte image.
  *
- * Little-endian: the magic "SLQ1", the byte sizes of the configuration, of
+ * Little-endian: the magic "SLQ2", the byte sizes of the configuration, of
  * the law's header (its members before `knots`, without padding) and of a knot, and n_seg
  * (32-bit words each); then the configuration's, the header's and the
  * knots' bytes as they lie in memory. Every member of these structs is a
@@ -24,7 +24,9 @@
 extern "C" {
 #endif
 
-#define SLOSH_LAW_IMAGE_Q31_MAGIC 0x31514C53u /* "SLQ1" */
+/* "SLQ2": version 2, the configuration with the estimator preset and its designed
+ * liquid rotation and calibration; "SLQ1" images are refused. */
+#define SLOSH_LAW_IMAGE_Q31_MAGIC 0x32514C53u /* "SLQ2" */
 
 uint32_t slosh_law_q31_image_size(int32_t n_seg);
 
