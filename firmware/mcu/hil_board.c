@@ -11,6 +11,7 @@
 #define UART_BAUDDIV REG(UART0 + 0x010u)
 #define UART_TX_FULL 1u
 #define UART_RX_FULL 2u
+#define UART_RX_OVERRUN 8u /* STATE bit 3, write one to clear */
 
 #define WDOG 0x40008000u
 #define WDOG_LOAD REG(WDOG + 0x000u)
@@ -37,6 +38,7 @@ static uint8_t rx_storage[1024], tx_storage[4096];
 slosh_byte_ring hil_rx, hil_tx;
 static volatile int tx_busy;
 static volatile uint32_t rx_budget = HIL_RX_BYTES_PER_PERIOD; /* bytes the UART may still take this period */
+static volatile uint32_t rx_last_period, rx_worst, rx_paced, rx_lost; /* hil_uart_rx_stats */
 
 const slosh_boot_record *hil_boot(void) { return BOOT_RECORD; }
 
@@ -55,15 +57,22 @@ static void tx_next(void)
     }
 }
 
-/* Takes received bytes while the period's budget lasts; with interrupts masked or from the RX handler. */
+/* Takes received bytes while the period's budget lasts; from the RX or the
+ * SysTick handler (one priority: neither preempts the other) or with
+ * interrupts masked. A byte the UART lost before it was read (its receive
+ * buffer overran) is counted and the flag cleared. */
 static void rx_take(void)
 {
+    if (UART_STATE & UART_RX_OVERRUN) {
+        rx_lost++;
+        UART_STATE = UART_RX_OVERRUN; /* write one to clear */
+    }
     while ((UART_STATE & UART_RX_FULL) && rx_budget > 0u) {
         (void)slosh_byte_ring_put(&hil_rx, (uint8_t)UART_DATA);
         rx_budget--;
     }
     /* Budget spent: the byte stays in the data register and the link holds
-     * the rest until the next period (hil_uart_rx_period). */
+     * the rest until the next period. */
     if (rx_budget == 0u) UART_CTRL &= ~8u;
 }
 
@@ -73,21 +82,28 @@ void UART0_RX_Handler(void)
     rx_take();
 }
 
-uint32_t hil_uart_rx_taken(void) { return HIL_RX_BYTES_PER_PERIOD - rx_budget; }
-
-uint32_t hil_uart_rx_period(int *paced)
+void hil_uart_rx_period(void)
 {
-    irq_disable();
     const uint32_t taken = HIL_RX_BYTES_PER_PERIOD - rx_budget;
-    *paced = rx_budget == 0u;
+    rx_last_period = taken;
+    if (taken > rx_worst) rx_worst = taken;
+    if (rx_budget == 0u) rx_paced++;
     rx_budget = HIL_RX_BYTES_PER_PERIOD;
     UART_CTRL |= 8u;
     /* A byte that waited while the interrupt was off raises none by itself
      * (the UART flags arrivals only): take it here; reading it lets the
      * next one in, whose arrival interrupts as usual. */
     rx_take();
+}
+
+void hil_uart_rx_stats(uint32_t *last_period, uint32_t *worst, uint32_t *paced, uint32_t *lost)
+{
+    irq_disable();
+    *last_period = rx_last_period;
+    *worst = rx_worst;
+    *paced = rx_paced;
+    *lost = rx_lost;
     irq_enable();
-    return taken;
 }
 
 void UART0_TX_Handler(void)

@@ -13,6 +13,7 @@
 #include <stdint.h>
 
 #include "slosh/slosh_byte_ring.h"
+#include "slosh/slosh_hil_status.h"
 #include "slosh/slosh_watchdog.h"
 
 #define HIL_CORE_HZ 25000000u
@@ -25,7 +26,7 @@
  * has no line rate: it hands over whatever its host sent as fast as the core
  * reads, so a burst from a host that was descheduled would otherwise be taken
  * (an interrupt per byte) and parsed within one period. */
-#define HIL_RX_BYTES_PER_PERIOD 192u
+#define HIL_RX_BYTES_PER_PERIOD SLOSH_HIL_RX_BYTES_PER_PERIOD /* 192 */
 
 extern slosh_byte_ring hil_rx, hil_tx;
 
@@ -36,12 +37,14 @@ const slosh_boot_record *hil_boot(void);
  * the watchdog and the NVIC lines; returns this boot's cause. */
 slosh_boot_cause hil_board_init(void);
 
-/* Starts a period's receive budget (once per tick, before the ring is read):
- * returns the bytes taken in the period before, *paced = 1 if its budget ran
- * out (the link held bytes back). */
-uint32_t hil_uart_rx_period(int *paced);
-/* The bytes the UART took since the current budget began. */
-uint32_t hil_uart_rx_taken(void);
+/* Ends a period's receive budget and starts the next (from the SysTick
+ * handler, whose priority is the UART's, so that after a stall of several
+ * periods a real UART at full line rate is still read). */
+void hil_uart_rx_period(void);
+/* The bytes the UART took in the last whole period, the most in any period,
+ * the periods whose budget ran out and the bytes the UART itself lost (its
+ * receive buffer overran before it was read). */
+void hil_uart_rx_stats(uint32_t *last_period, uint32_t *worst, uint32_t *paced, uint32_t *lost);
 
 /* Starts sending what the TX ring holds if the UART is idle. */
 void hil_uart_kick_tx(void);

@@ -80,7 +80,11 @@ static int law_image_broken = 1; /* no image begun, or a frame out of order or b
 static int law_image_refused;    /* the image began while the board could not take one (moving, a law pending, armed) */
 static int law_loading;        /* the loaded table's check runs */
 
-void SysTick_Handler(void) { pending_ticks++; }
+void SysTick_Handler(void)
+{
+    pending_ticks++;
+    hil_uart_rx_period();
+}
 
 static uint16_t tx_seq;
 
@@ -104,7 +108,9 @@ static void fill_status(void)
     st.out_of_order = s->out_of_order;
     st.gaps = s->gaps;
     st.skipped = s->skipped;
-    st.rx_overrun = hil_rx.dropped + s->overrun;
+    uint32_t period_bytes, lost;
+    hil_uart_rx_stats(&period_bytes, &timing.rx_bytes_worst, &timing.rx_paced_periods, &lost);
+    st.rx_overrun = hil_rx.dropped + s->overrun + lost;
     st.timeouts = session.link.timeouts;
     st.rejected_setpoints = session.link.rejected_setpoints + law_refused;
     st.bad_frames = session.link.bad_frames;
@@ -243,11 +249,6 @@ int main(void)
         __asm volatile("cpsie i" ::: "memory");
         if (due > 1u) st.missed_periods += due - 1u; /* periods that passed without a tick of their own */
         hil_watchdog_kick();
-        /* The UART's bytes of the period before; a new budget for this one. */
-        int paced = 0;
-        const uint32_t rx_bytes = hil_uart_rx_period(&paced); /* the period before's */
-        if (rx_bytes > timing.rx_bytes_worst) timing.rx_bytes_worst = rx_bytes;
-        if (paced) timing.rx_paced_periods++;
 
         uint8_t b;
         slosh_link_frame f, cmd;
@@ -309,7 +310,11 @@ int main(void)
              * of the board's began stays the board's. */
             if (!previous_overran) cascade_late = due > 1u || late > HIL_LATE_START_CYCLES;
             if (cascade_late) st.late_start_overruns++;
-            else slosh_hil_timing_record(&timing, st.tick - 1u, hil_uart_rx_taken(), late);
+            else {
+                uint32_t period_bytes, worst, paced, lost;
+                hil_uart_rx_stats(&period_bytes, &worst, &paced, &lost); /* the period the tick overran */
+                slosh_hil_timing_record(&timing, st.tick - 1u, period_bytes, late);
+            }
         }
         previous_overran = overran;
         if (used > st.worst_tick_cycles) st.worst_tick_cycles = used;

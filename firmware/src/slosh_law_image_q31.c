@@ -13,7 +13,9 @@ _Static_assert(_Alignof(slosh_ctrl_q31_config) == 4 && sizeof(slosh_ctrl_q31_con
 _Static_assert(offsetof(slosh_law_q31, brake_rot) + sizeof(slosh_limits_q31) <= offsetof(slosh_law_q31, knots) &&
                    _Alignof(slosh_limits_q31) == 4,
                "slosh_law_q31's header: 32-bit members, brake_rot last before the knots");
-_Static_assert(sizeof(slosh_model_kind) == 4 && sizeof(slosh_height_formula) == 4, "32-bit enums in the configuration");
+_Static_assert(sizeof(slosh_model_kind) == 4 && sizeof(slosh_height_formula) == 4 && sizeof(slosh_ctrl_estimator) == 4 &&
+                   sizeof(slosh_liquid_rotation) == 4,
+               "32-bit enums in the configuration");
 _Static_assert(sizeof(slosh_law_q31_knot) == 64, "slosh_law_q31_knot: 4 int64 and 8 int32");
 _Static_assert(sizeof(int) == 4, "32-bit int");
 

@@ -242,8 +242,8 @@ const char *liquid_rotation_name(slosh_liquid_rotation r)
     case SLOSH_LIQUID_CONTAINER: return "container";
     case SLOSH_LIQUID_VISCOUS: return "viscous";
     case SLOSH_LIQUID_NONE: return "none";
+    default: return "?";
     }
-    return "?";
 }
 
 LiquidOptions::LiquidOptions(CommandLine &cl)

@@ -115,7 +115,6 @@ constexpr double kRateWindow = 3;                    // s of OUTPUT frames the b
 // a board's UART at 921 600 baud brings 92 bytes per millisecond, QEMU's
 // about 46).
 constexpr int kLawLoadGroup = 2;
-constexpr long kRxBudget = 192;                      // bytes the board's UART takes per period (HIL_RX_BYTES_PER_PERIOD, hil_board.h)
 constexpr long kLawLead = 30;                        // board ticks between a LAW_START and the law's start
 
 struct Sample {
@@ -1093,7 +1092,7 @@ private:
                                        {"late_us", json_number(static_cast<double>(t.own_late[i]) / core * 1e6, "late_us")}});
         }
         return Json{{"rx_bytes_per_period_worst", worst},
-                    {"rx_budget_per_period", static_cast<long>(kRxBudget)},
+                    {"rx_budget_per_period", static_cast<long>(SLOSH_HIL_RX_BYTES_PER_PERIOD)},
                     {"rx_paced_periods", paced},
                     {"own_overruns", own},
                     {"own_overrun_records", records}};

@@ -28,9 +28,8 @@ using namespace slosh;
 
 namespace {
 
-// The bytes the board's UART takes per period (HIL_RX_BYTES_PER_PERIOD in
-// firmware/mcu/hil_board.h: twice a 921 600-baud line's millisecond).
-constexpr uint32_t kRxBudget = 192;
+// The bytes the board's UART takes per period (twice a 921 600-baud line's millisecond).
+constexpr uint32_t kRxBudget = SLOSH_HIL_RX_BYTES_PER_PERIOD;
 
 double now_s()
 {

@@ -33,7 +33,8 @@ enum {
  */
 typedef enum {
     SLOSH_CTRL_ESTIMATOR_PUBLISHED = 0,
-    SLOSH_CTRL_ESTIMATOR_CALIBRATED = 1
+    SLOSH_CTRL_ESTIMATOR_CALIBRATED = 1,
+    SLOSH_CTRL_ESTIMATOR_INT32 = 0x7FFFFFFF /* not a preset: 32 bits wide everywhere (see SLOSH_MODEL_KIND_INT32) */
 } slosh_ctrl_estimator;
 
 #endif /* SLOSH_CTRL_FLAGS_H */

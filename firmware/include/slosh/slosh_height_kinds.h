@@ -42,7 +42,8 @@ typedef enum {
 typedef enum {
     SLOSH_LIQUID_CONTAINER = 0,
     SLOSH_LIQUID_VISCOUS = 1,
-    SLOSH_LIQUID_NONE = 2
+    SLOSH_LIQUID_NONE = 2,
+    SLOSH_LIQUID_INT32 = 0x7FFFFFFF /* not a rotation model: 32 bits wide everywhere (see SLOSH_MODEL_KIND_INT32) */
 } slosh_liquid_rotation;
 
 /* 1 if the total height adds the forced-vortex term R^2 w_z^2 / (4 g):

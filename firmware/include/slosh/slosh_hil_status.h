@@ -15,7 +15,8 @@
  *   tick             ticks since this boot
  *   frames, bad_crc, oversized, bad_type, truncated, repeated, out_of_order,
  *   gaps, skipped    the board's link parser (slosh_link_stats)
- *   rx_overrun       received bytes lost because the receive ring was full
+ *   rx_overrun       received bytes lost because the receive ring was full,
+ *                    or because the UART's receive buffer overran
  *   tx_overrun       frames not sent because the transmit ring was full
  *   deadline_overruns ticks whose work had not ended when the next period began
  *   missed_periods   SysTick periods that passed without a tick of their own
@@ -127,6 +128,8 @@ slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *s
  *   own_rx_bytes[7]  the bytes the UART took in each of those periods
  *   own_late[7]      how far into its period each of those ticks began [core cycles]
  * Counters start at zero on every boot. */
+/* The bytes the HIL image's UART takes per period at most (hil_board.h). */
+#define SLOSH_HIL_RX_BYTES_PER_PERIOD 192u
 #define SLOSH_HIL_TIMING_RECORDS 7u /* 25 words: the link's largest payload */
 #define SLOSH_HIL_TIMING_WORDS (4u + 3u * SLOSH_HIL_TIMING_RECORDS)
 #define SLOSH_HIL_TIMING_SIZE (4u * SLOSH_HIL_TIMING_WORDS)
