@@ -21,12 +21,14 @@
 #define HIL_WATCHDOG_US 500000u /* a loop that completes no tick for 500 ms is restarted (QEMU on a loaded
                                    host can pause its virtual CPU for ~100 ms while its clock runs on) */
 
-/* Bytes the UART takes per period at most: twice what 921 600 baud brings in a
- * millisecond (92), so a real board's line never meets the bound. QEMU's UART
- * has no line rate: it hands over whatever its host sent as fast as the core
- * reads, so a burst from a host that was descheduled would otherwise be taken
- * (an interrupt per byte) and parsed within one period. */
-#define HIL_RX_BYTES_PER_PERIOD SLOSH_HIL_RX_BYTES_PER_PERIOD /* 192 */
+/* Bytes the UART takes per period at most: 96, above the 92.16 that 921 600
+ * baud brings in a millisecond, so a real board's line never meets the bound.
+ * QEMU's UART has no line rate: it hands over what its host sent as fast as
+ * the core reads (up to 84 bytes in a period seen, 46 typical), so a backlog
+ * (a delayed host's frames sent at once) would otherwise be taken, an
+ * interrupt per byte, and parsed beside a tick. 192 let the fixed image's
+ * moving tick overrun once in such a backlog. */
+#define HIL_RX_BYTES_PER_PERIOD SLOSH_HIL_RX_BYTES_PER_PERIOD /* 96 */
 
 extern slosh_byte_ring hil_rx, hil_tx;
 

@@ -63,6 +63,14 @@
  * descheduled it can put the start anywhere in the period (a start 119 us
  * late was seen under QEMU, below the eighth of a period used before). */
 #define HIL_LATE_START_CYCLES (HIL_CORE_HZ / HIL_TICK_HZ / 32u)
+/* A start read fewer cycles than this into its period cannot follow the
+ * interrupt it woke for: the SysTick handler and the loop up to the read
+ * take more than 40 instructions (16 cycles of QEMU's counted clock at
+ * shift 4, more on a core), so the counter has wrapped again since that
+ * interrupt came, and the tick is a period or more late. Seen under QEMU
+ * after its clock jumped: 23 starts read 1-2 cycles into their period in
+ * the hour-long soak, all of them overruns. */
+#define HIL_WRAPPED_START_CYCLES 4u
 
 static volatile uint32_t pending_ticks;
 static slosh_tick_ctrl ctrl;
@@ -308,12 +316,13 @@ int main(void)
              * because of the one before and takes its class: a cascade that
              * a late interrupt began is the emulator host's, one that a tick
              * of the board's began stays the board's. */
-            if (!previous_overran) cascade_late = due > 1u || late > HIL_LATE_START_CYCLES;
+            if (!previous_overran) cascade_late = due > 1u || late > HIL_LATE_START_CYCLES || late < HIL_WRAPPED_START_CYCLES;
             if (cascade_late) st.late_start_overruns++;
             else {
                 uint32_t period_bytes, worst, paced, lost;
                 hil_uart_rx_stats(&period_bytes, &worst, &paced, &lost); /* the period the tick overran */
                 slosh_hil_timing_record(&timing, st.tick - 1u, period_bytes, late);
+                if (!armed) timing.unarmed_overruns++;
             }
         }
         previous_overran = overran;

@@ -111,7 +111,7 @@ constexpr long kOutageTicks = 400;                   // board ticks every outage
 constexpr double kOutageMaxWall = 20;                // s a freeze waits for the board's clock at most
 constexpr double kRateWindow = 3;                    // s of OUTPUT frames the board's tick rate is taken over
 // LAW_LOAD frames sent before each status round trip: two (210 bytes), a few
-// periods of the board's receive budget (192 bytes per period, hil_board.h;
+// periods of the board's receive budget (96 bytes per period, hil_board.h;
 // a board's UART at 921 600 baud brings 92 bytes per millisecond, QEMU's
 // about 46).
 constexpr int kLawLoadGroup = 2;
@@ -1078,12 +1078,13 @@ private:
     // The boards' TIMING frames: the receive pacing, and the tick of every own overrun kept.
     Json timing_report(double core) const
     {
-        long worst = 0, paced = 0, own = 0;
+        long worst = 0, paced = 0, own = 0, unarmed = 0;
         Json records = Json::array();
         for (const auto &[boot, t] : timing_by_boot_) {
             worst = std::max(worst, static_cast<long>(t.rx_bytes_worst));
             paced += t.rx_paced_periods;
             own += t.own_overruns;
+            unarmed += t.unarmed_overruns;
             const uint32_t kept = std::min(t.own_overruns, SLOSH_HIL_TIMING_RECORDS);
             for (uint32_t i = 0; i < kept; ++i)
                 records.push_back(Json{{"boot", static_cast<long>(boot)},
@@ -1095,6 +1096,7 @@ private:
                     {"rx_budget_per_period", static_cast<long>(SLOSH_HIL_RX_BYTES_PER_PERIOD)},
                     {"rx_paced_periods", paced},
                     {"own_overruns", own},
+                    {"unarmed_own_overruns", unarmed},
                     {"own_overrun_records", records}};
     }
 
@@ -1151,12 +1153,13 @@ private:
         // (scenario_law.h), so the law's start is held to the same deadline as
         // every other tick; the status window around it is also reported
         // under "law".
-        // A law loaded before the run (--law-source load) was checked at rest before the simulation
-        // began: the own overruns until its LAW_LOADED are the configuration's, reported under
-        // "law"/"load", not the run's (only while the board has not rebooted since).
-        const bool same_boot = !totals_.last_by_boot.empty() && totals_.last_by_boot.rbegin()->first == load_boots_;
-        want("deadline overruns of ticks that started on time", 0,
-             static_cast<long>(t.deadline_overruns) - t.late_start_overruns - (same_boot ? load_own_overruns_ : 0));
+        // The own overruns before the host's first command armed a boot's session (the board at rest:
+        // booting, checking its built-in table, loading a law) are the configuration's, reported
+        // apart (timing.unarmed_own_overruns; law.load.own_overruns for a load), not the run's.
+        long unarmed = 0;
+        for (const auto &[boot, tm] : timing_by_boot_) unarmed += tm.unarmed_overruns;
+        want("deadline overruns of ticks that started on time, once armed", 0,
+             static_cast<long>(t.deadline_overruns) - t.late_start_overruns - unarmed);
         long watchdog_boots = 0;
         for (const auto &[bn, s] : totals_.last_by_boot)
             if (s.boot_cause == SLOSH_BOOT_WATCHDOG) ++watchdog_boots;

@@ -134,16 +134,17 @@ static void through_link(slosh_link_frame f, size_t payload, slosh_link_frame &g
     ASSERT_EQ(slosh_link_parser_next(&p, &g), 1);
 }
 
-// The TIMING frame keeps the last SLOSH_HIL_TIMING_RECORDS (7) own overruns and carries them oldest
+// The TIMING frame keeps the last SLOSH_HIL_TIMING_RECORDS (6) own overruns and carries them oldest
 // first, through the link's encoder and parser.
 TEST(HilTiming, KeepsTheLastRecordsOldestFirst)
 {
-    for (uint32_t recorded : {0u, 3u, 7u, 8u, 11u, 35u}) {
+    for (uint32_t recorded : {0u, 3u, 6u, 7u, 11u, 35u}) {
         slosh_hil_timing t;
         std::memset(&t, 0, sizeof t);
         t.token = 77;
         t.rx_bytes_worst = 191;
         t.rx_paced_periods = 4;
+        t.unarmed_overruns = recorded / 2;
         for (uint32_t i = 0; i < recorded; ++i) slosh_hil_timing_record(&t, 1000u + i, 10u + i, 100u + i);
         EXPECT_EQ(t.own_overruns, recorded);
         slosh_link_frame f, g;
@@ -155,6 +156,7 @@ TEST(HilTiming, KeepsTheLastRecordsOldestFirst)
         EXPECT_EQ(back.rx_bytes_worst, 191u);
         EXPECT_EQ(back.rx_paced_periods, 4u);
         EXPECT_EQ(back.own_overruns, recorded);
+        EXPECT_EQ(back.unarmed_overruns, recorded / 2);
         const uint32_t kept = std::min(recorded, SLOSH_HIL_TIMING_RECORDS);
         const uint32_t oldest = recorded - kept;  // the index of the oldest record kept
         for (uint32_t i = 0; i < kept; ++i) {

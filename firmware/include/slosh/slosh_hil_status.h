@@ -123,20 +123,22 @@ slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *s
  *   rx_paced_periods periods in which the budget ran out
  *   own_overruns     deadline overruns of ticks that started on time
  *                    (deadline_overruns - late_start_overruns of STATUS)
- *   own_tick[7]      the board ticks of the last 7 of them, oldest first
- *                    (fewer than 7 so far: the first own_overruns are valid)
- *   own_rx_bytes[7]  the bytes the UART took in each of those periods
- *   own_late[7]      how far into its period each of those ticks began [core cycles]
+ *   unarmed_overruns those of them before the host's first command armed the
+ *                    session (the board at rest: booting, loading a law)
+ *   own_tick[6]      the board ticks of the last 6 own overruns, oldest first
+ *                    (fewer than 6 so far: the first own_overruns are valid)
+ *   own_rx_bytes[6]  the bytes the UART took in each of those periods
+ *   own_late[6]      how far into its period each of those ticks began [core cycles]
  * Counters start at zero on every boot. */
 /* The bytes the HIL image's UART takes per period at most (hil_board.h). */
-#define SLOSH_HIL_RX_BYTES_PER_PERIOD 192u
-#define SLOSH_HIL_TIMING_RECORDS 7u /* 25 words: the link's largest payload */
-#define SLOSH_HIL_TIMING_WORDS (4u + 3u * SLOSH_HIL_TIMING_RECORDS)
+#define SLOSH_HIL_RX_BYTES_PER_PERIOD 96u
+#define SLOSH_HIL_TIMING_RECORDS 6u
+#define SLOSH_HIL_TIMING_WORDS (5u + 3u * SLOSH_HIL_TIMING_RECORDS) /* 23: within the link's largest payload (25) */
 #define SLOSH_HIL_TIMING_SIZE (4u * SLOSH_HIL_TIMING_WORDS)
 typedef struct {
     uint32_t token;
     uint32_t rx_bytes_worst, rx_paced_periods;
-    uint32_t own_overruns;
+    uint32_t own_overruns, unarmed_overruns;
     uint32_t own_tick[SLOSH_HIL_TIMING_RECORDS];
     uint32_t own_rx_bytes[SLOSH_HIL_TIMING_RECORDS];
     uint32_t own_late[SLOSH_HIL_TIMING_RECORDS];
