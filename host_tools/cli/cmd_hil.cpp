@@ -306,6 +306,13 @@ int cmd_hil(const std::vector<std::string> &argv)
                  {"faults", fault_list},
                  {"expected_counters", br.at("expected_counters")},
                  {"fault_trials", br.at("fault_trials")},
+                 {"failed_trials", [&] {
+                      Json a = Json::array();
+                      for (const Json &t : br.at("trials"))
+                          if (!t.at("ok").get<bool>()) a.push_back(t);
+                      return a;
+                  }()},
+                 {"bad_frame_events", br.at("bad_frame_events")},
                  {"board", br.at("board")},
                  {"boots", br.at("boots")},
                  {"plant_ticks", br.at("plant_ticks")},
@@ -363,6 +370,24 @@ int cmd_hil(const std::vector<std::string> &argv)
         for (const Json &t : br.at("fault_trials"))
             std::printf("| %s | %ld | %ld |\n", t.at("fault").get<std::string>().c_str(), t.at("trials").get<long>(),
                         t.at("as_expected").get<long>());
+        for (const Json &t : br.at("trials"))
+            if (!t.at("ok").get<bool>())
+                std::printf("trial %ld (%s from board tick %ld): %ld stops, %ld resumes, %ld boots, %ld timeouts, %ld bad frames\n",
+                            t.at("index").get<long>(), t.at("fault").get<std::string>().c_str(), t.at("board_tick").get<long>(),
+                            t.at("stops").get<long>(), t.at("resumes").get<long>(), t.at("boots").get<long>(),
+                            t.at("timeouts").get<long>(), t.at("frames_bad").get<long>());
+    }
+    if (br.at("frames_bad").get<long>() > 0) {
+        std::printf("\nbad frames seen in %ld statuses:", br.at("bad_frame_events_seen").get<long>());
+        const char *sep = "";
+        for (const Json &e : br.at("bad_frame_events")) {
+            std::printf("%s boot %ld tick %ld (crc %ld, truncated %ld, oversized %ld, type %ld; %s)", sep, e.at("boot").get<long>(),
+                        e.at("tick").get<long>(), e.at("bad_crc").get<long>(), e.at("truncated").get<long>(),
+                        e.at("oversized").get<long>(), e.at("bad_type").get<long>(),
+                        e.at("fault").get<std::string>().empty() ? "no fault" : e.at("fault").get<std::string>().c_str());
+            sep = ",";
+        }
+        std::printf("\n");
     }
     for (const std::string &w : why) std::fprintf(stderr, "slosh hil: %s\n", w.c_str());
     return ok ? 0 : 1;

@@ -148,6 +148,17 @@ struct FaultEvent {
     bool active = false, finished = false;
     // The bridge's stop, resume and boot counts when it began (-1: never began).
     long stops0 = -1, resumes0 = -1, boots0 = -1;
+    // The board's tick, its timeouts and its bad frames (last STATUS) when it began.
+    long board_tick0 = -1, timeouts0 = 0, bad0 = 0;
+};
+
+// A STATUS whose bad-frame counters rose since the boot's last one: where
+// the bad frames came in and which fault (if any) was under way.
+struct BadFrameEvent {
+    uint32_t boot = 0;
+    long tick = 0;
+    long bad_crc = 0, truncated = 0, oversized = 0, bad_type = 0;
+    std::string fault;
 };
 
 struct StatusTotals {
@@ -347,6 +358,9 @@ private:
     slosh_setpoint sp_{};
     uint32_t token_ = 0;
     std::map<uint32_t, double> requests_;
+    static constexpr size_t kBadEventsKept = 200;
+    std::vector<BadFrameEvent> bad_events_;  // the first kBadEventsKept
+    long bad_events_seen_ = 0;
     int cut_waits_ = 0;  // slots the current cut waited for the board to read the link empty
     std::vector<double> rtt_;
     StatusTotals totals_;
@@ -661,6 +675,10 @@ private:
             f->stops0 = stops_;
             f->resumes0 = resumes_;
             f->boots0 = static_cast<long>(totals_.last_by_boot.size());
+            f->board_tick0 = board_ticks();
+            const slosh_hil_status t = totals_.sum();
+            f->timeouts0 = t.timeouts;
+            f->bad0 = slosh_hil_frames_bad(&t);
             cut_waits_ = 0;
             std::fprintf(stderr, "slosh-hil-bridge: fault %s at board tick %ld\n", f->name.c_str(), board_ticks());
         }
@@ -838,6 +856,29 @@ private:
         return true;
     }
 
+    void note_bad_frames(const slosh_hil_status &st)
+    {
+        const auto prev = totals_.last_by_boot.find(st.boots);
+        slosh_hil_status p{};
+        if (prev != totals_.last_by_boot.end()) p = prev->second;
+        if (slosh_hil_frames_bad(&st) <= slosh_hil_frames_bad(&p)) return;
+        ++bad_events_seen_;
+        if (bad_events_.size() >= kBadEventsKept) return;
+        BadFrameEvent e;
+        e.boot = st.boots;
+        e.tick = static_cast<long>(st.tick);
+        e.bad_crc = static_cast<long>(st.bad_crc) - static_cast<long>(p.bad_crc);
+        e.truncated = static_cast<long>(st.truncated) - static_cast<long>(p.truncated);
+        e.oversized = static_cast<long>(st.oversized) - static_cast<long>(p.oversized);
+        e.bad_type = static_cast<long>(st.bad_type) - static_cast<long>(p.bad_type);
+        for (const FaultEvent &f : faults_)
+            if (f.active && !f.finished) e.fault = f.name;
+        if (e.fault.empty())  // the last fault that began, if one has
+            for (const FaultEvent &f : faults_)
+                if (f.stops0 >= 0) e.fault = f.name + " (last begun)";
+        bad_events_.push_back(e);
+    }
+
     void take_frame(const slosh_link_frame &f, double now)
     {
         if (f.type == SLOSH_LINK_STATUS) {
@@ -857,6 +898,7 @@ private:
                     law_start_overruns_ += on_time(st) - on_time(prev->second);
                 }
             }
+            note_bad_frames(st);
             totals_.last_by_boot[st.boots] = st;
             if (st.timeouts != timeouts_seen_ && st.boots == boot_) {
                 timeouts_seen_ = st.timeouts;
@@ -1131,6 +1173,7 @@ private:
         // resumes it, a stream fault stops nothing.
         std::map<std::string, std::pair<long, long>> trials;  // name: trials, with the expected response
         long trials_all = 0, trials_ok = 0;
+        Json trial_list = Json::array();  // every trial's outcome, so a failed one can be found
         for (size_t i = 0; i < faults_.size(); ++i) {
             const FaultEvent &f = faults_[i];
             if (f.stops0 < 0) continue;
@@ -1143,6 +1186,13 @@ private:
             else if (f.name == "delay" || f.name == "freeze" || f.name == "cut" || f.name == "host-restart")
                 ok = stops == 1 && resumes == 1 && boots == 0;
             else ok = stops == 0 && boots == 0;
+            const FaultEvent *nf = next ? &faults_[i + 1] : nullptr;
+            const slosh_hil_status now_t = totals_.sum();
+            const long timeouts_d = (nf ? nf->timeouts0 : static_cast<long>(now_t.timeouts)) - f.timeouts0;
+            const long bad_d = (nf ? nf->bad0 : static_cast<long>(slosh_hil_frames_bad(&now_t))) - f.bad0;
+            trial_list.push_back(Json{{"index", static_cast<long>(i)}, {"fault", f.name}, {"board_tick", f.board_tick0},
+                                      {"stops", stops}, {"resumes", resumes}, {"boots", boots},
+                                      {"timeouts", timeouts_d}, {"frames_bad", bad_d}, {"ok", ok}});
             trials[f.name].first++;
             trials[f.name].second += ok ? 1 : 0;
             ++trials_all;
@@ -1196,6 +1246,16 @@ private:
                     for (const auto &[name, n] : trials) a.push_back(Json{{"fault", name}, {"trials", n.first}, {"as_expected", n.second}});
                     return a;
                 }()},
+               {"trials", trial_list},
+               {"bad_frame_events", [&] {
+                    Json a = Json::array();
+                    for (const BadFrameEvent &e : bad_events_)
+                        a.push_back(Json{{"boot", static_cast<long>(e.boot)}, {"tick", e.tick}, {"bad_crc", e.bad_crc},
+                                         {"truncated", e.truncated}, {"oversized", e.oversized}, {"bad_type", e.bad_type},
+                                         {"fault", e.fault}});
+                    return a;
+                }()},
+               {"bad_frame_events_seen", bad_events_seen_},
                {"expected_counters", expect},
                {"limits", Json{{"samples", samples_checked_}, {"violations", limit_violations_}, {"non_finite", non_finite_},
                                {"max_centre_speed", json_number(max_vc_, "v")}, {"max_centre_acc", json_number(max_ac_, "a")},
