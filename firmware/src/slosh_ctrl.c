@@ -1,5 +1,6 @@
 /* slosh_ctrl.c - the controller tick (see header). */
 #include "slosh/slosh_ctrl.h"
+#include "slosh/slosh_trig.h"
 
 #include <stddef.h>
 
@@ -376,8 +377,7 @@ slosh_status slosh_ctrl_rest_output(const slosh_ctrl *c, slosh_ctrl_output *out)
     /* At rest both laws give R = Rz(gamma); the base centre is d below the rotation centre. */
     const slosh_real gam = c->rot.fir.out[0][0], d = c->centre_height;
     for (int i = 0; i < 4; ++i) out->quat[i] = SLOSH_R(0);
-    out->quat[0] = slosh_cos(SLOSH_R(0.5) * gam);
-    out->quat[3] = slosh_sin(SLOSH_R(0.5) * gam);
+    slosh_sincos(SLOSH_R(0.5) * gam, &out->quat[3], &out->quat[0]);
     slosh_rotation_from_quat(out->quat, out->rot);
     for (int i = 0; i < 3; ++i) {
         out->centre[i] = out->position[i] = c->lin.fir.out[0][i];

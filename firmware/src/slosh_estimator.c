@@ -1,5 +1,6 @@
 /* slosh_estimator.c - RK4 integration of all modes and height output. */
 #include "slosh/slosh_estimator.h"
+#include "slosh/slosh_trig.h"
 
 #include <stddef.h>
 
@@ -203,7 +204,8 @@ slosh_status slosh_calibration_height(const slosh_estimator *est, slosh_real mod
     slosh_real sx = SLOSH_R(0), sy = SLOSH_R(0);
     if (c->static_correction) {
         const slosh_excitation *e = &est->last;
-        const slosh_real d = est->liquid_state.angle, cd = slosh_cos(d), sd = slosh_sin(d);
+        slosh_real cd, sd;
+        slosh_sincos(est->liquid_state.angle, &sd, &cd);
         const slosh_real fx = cd * e->f[0] + sd * e->f[1], fy = -sd * e->f[0] + cd * e->f[1];
         /* the flat surface's tilt needs the liquid pressed onto the base */
         if (!(e->f[2] > SLOSH_R(0.1) * est->params.container.gravity)) return SLOSH_E_RANGE;

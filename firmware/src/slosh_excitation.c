@@ -2,6 +2,7 @@
 #include "slosh/slosh_excitation.h"
 
 #include "slosh/slosh_rotation.h"
+#include "slosh/slosh_trig.h"
 
 #include <stddef.h>
 
@@ -57,7 +58,8 @@ slosh_status slosh_excitation_scara(slosh_excitation *e, const slosh_real acc[3]
 {
     if (e == NULL || acc == NULL) return SLOSH_E_NULL;
     if (!slosh_isfinite(theta)) return SLOSH_E_NONFINITE;
-    const slosh_real c = slosh_cos(theta), s = slosh_sin(theta);
+    slosh_real c, s;
+    slosh_sincos(theta, &s, &c);
     const slosh_real rot[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
     const slosh_real w[3] = {0, 0, dtheta};
     const slosh_real dw[3] = {0, 0, ddtheta};
@@ -69,7 +71,8 @@ slosh_status slosh_excitation_tilt(slosh_excitation *e, const slosh_real acc[3],
 {
     if (e == NULL || acc == NULL) return SLOSH_E_NULL;
     if (!slosh_isfinite(psi)) return SLOSH_E_NONFINITE;
-    const slosh_real c = slosh_cos(psi), s = slosh_sin(psi);
+    slosh_real c, s;
+    slosh_sincos(psi, &s, &c);
     const slosh_real rot[9] = {c, 0, s, 0, 1, 0, -s, 0, c};
     const slosh_real w[3] = {0, dpsi, 0};
     const slosh_real dw[3] = {0, ddpsi, 0};

@@ -150,21 +150,33 @@ slosh_q31 slosh_fx_sqrt(slosh_q31 x)
     return r > (uint32_t)INT32_MAX ? INT32_MAX : (slosh_q31)r;
 }
 
+/* round(a b / 2^s) (half up) where the result is known to fit: slosh_fx_mul
+ * without its saturation (the same value whenever that does not act). */
+static inline int32_t mul_fits(int32_t a, int32_t b, int s)
+{
+    return (int32_t)slosh_fx_asr64((int64_t)a * (int64_t)b + ((int64_t)1 << (s - 1)), s);
+}
+
 void slosh_fx_sincos(slosh_angle a, slosh_q31 *s, slosh_q31 *c)
 {
     if (s == NULL || c == NULL) return;
     /* a = q pi/2 + r with r in [-pi/4, pi/4): q from the top bits (mod 2^32) */
     const uint32_t shifted = (uint32_t)a + 0x20000000u;
     const unsigned q = (unsigned)(shifted >> 30);
-    const int32_t r = (int32_t)((int64_t)(shifted & 0x3FFFFFFFu) - 0x20000000); /* |r| <= 2^29 */
-    /* x = r pi / 2^31 rad in Q31 (|x| <= pi/4) */
-    const int32_t x = slosh_fx_mul(r, slosh_pi_q29, 29);
-    const int32_t x2 = slosh_fx_mul(x, x, 31); /* Q31 */
+    const int32_t r = (int32_t)(shifted & 0x3FFFFFFFu) - 0x20000000; /* |r| <= 2^29 */
+    /* x = r pi / 2^31 rad in Q31 (|x| <= pi/4 2^31). No step below saturates, so
+     * none is tested: |x2| <= 0.62 2^31 and every Horner partial sum of either
+     * series is a value of magnitude at most 1 (2^30 in Q30); the tests compare
+     * every result with the saturating products bit for bit. */
+    const int32_t x = mul_fits(r, slosh_pi_q29, 29);
+    const int32_t x2 = mul_fits(x, x, 31); /* Q31 */
     int32_t ps = slosh_sin_poly_q30[SLOSH_SIN_TERMS - 1], pc = slosh_cos_poly_q30[SLOSH_COS_TERMS - 1];
-    for (int i = SLOSH_SIN_TERMS - 2; i >= 0; --i) ps = slosh_fx_sat32((int64_t)slosh_sin_poly_q30[i] + slosh_fx_mul(x2, ps, 31));
-    for (int i = SLOSH_COS_TERMS - 2; i >= 0; --i) pc = slosh_fx_sat32((int64_t)slosh_cos_poly_q30[i] + slosh_fx_mul(x2, pc, 31));
-    const int32_t sr = slosh_fx_mul(x, ps, 30);                 /* Q31 */
-    const int32_t cr = slosh_fx_sat32((int64_t)pc * 2);            /* Q30 -> Q31, cos(0) saturates */
+    _Pragma("GCC unroll 8")
+    for (int i = SLOSH_SIN_TERMS - 2; i >= 0; --i) ps = slosh_sin_poly_q30[i] + mul_fits(x2, ps, 31);
+    _Pragma("GCC unroll 8")
+    for (int i = SLOSH_COS_TERMS - 2; i >= 0; --i) pc = slosh_cos_poly_q30[i] + mul_fits(x2, pc, 31);
+    const int32_t sr = mul_fits(x, ps, 30);                 /* Q31 */
+    const int32_t cr = slosh_fx_sat32((int64_t)pc * 2);     /* Q30 -> Q31, cos(0) saturates */
     switch (q & 3u) {
     case 0: *s = sr; *c = cr; break;
     case 1: *s = cr; *c = slosh_fx_neg(sr); break;

@@ -1,5 +1,6 @@
 /* slosh_height.c - sloshing-height formulations (see header). */
 #include "slosh/slosh_height.h"
+#include "slosh/slosh_trig.h"
 
 #include <stddef.h>
 
@@ -33,8 +34,9 @@ static slosh_status height_of_mode(const slosh_params *p, int n, slosh_height_fo
         return SLOSH_OK;
     default: break;
     }
-    const slosh_real sy = slosh_sin(q[0]), cy = slosh_cos(q[0]);
-    const slosh_real sx = slosh_sin(q[1]), cx = slosh_cos(q[1]);
+    slosh_real sy, cy, sx, cx;
+    slosh_sincos(q[0], &sy, &cy);
+    slosh_sincos(q[1], &sx, &cx);
     switch (formula) {
     case SLOSH_HEIGHT_PEN_RAD:
         *eta = SLOSH_R(2) * R / xi2m1 * slosh_sqrt(sy * sy * cx * cx + sx * sx);
@@ -42,7 +44,9 @@ static slosh_status height_of_mode(const slosh_params *p, int n, slosh_height_fo
     case SLOSH_HEIGHT_PEN_VERT: {
         /* 1 - cx cy = 2 sin^2 via half angles would be more accurate near 0;
          * use the identity 1 - cos a cos b = (1 - cos a) + cos a (1 - cos b). */
-        const slosh_real hx = slosh_sin(SLOSH_R(0.5) * q[1]), hy = slosh_sin(SLOSH_R(0.5) * q[0]);
+        slosh_real hx, hy, unused;
+        slosh_sincos(SLOSH_R(0.5) * q[1], &hx, &unused);
+        slosh_sincos(SLOSH_R(0.5) * q[0], &hy, &unused);
         const slosh_real one_minus = SLOSH_R(2) * hx * hx + cx * SLOSH_R(2) * hy * hy;
         *eta = SLOSH_R(2) * R / xi2m1 * slosh_sqrt(SLOSH_R(2) * (one_minus > 0 ? one_minus : 0));
         return SLOSH_OK;

@@ -1,5 +1,6 @@
 /* slosh_liquid.c - liquid rotation about the container axis (see header). */
 #include "slosh/slosh_liquid.h"
+#include "slosh/slosh_trig.h"
 
 #include <stddef.h>
 
@@ -119,7 +120,8 @@ void slosh_liquid_frame(const slosh_liquid_model *m, const slosh_liquid_state *s
     /* u = d(delta)/dt and du: -w_z and -dw_z without rotation, else from the drag. */
     const slosh_real u = m->rotation == SLOSH_LIQUID_NONE ? -e->w[2] : s->rate;
     const slosh_real du = m->rotation == SLOSH_LIQUID_NONE ? -e->dw[2] : -m->rate * u - e->dw[2];
-    const slosh_real c = slosh_cos(s->angle), sn = slosh_sin(s->angle);
+    slosh_real c, sn;
+    slosh_sincos(s->angle, &sn, &c);
     const slosh_real w[3] = {e->w[0], e->w[1], e->w[2] + u};
     /* dw + du e_z - u e_z x w, e_z x w = (-w_y, w_x, 0) */
     const slosh_real dw[3] = {e->dw[0] + u * e->w[1], e->dw[1] - u * e->w[0], e->dw[2] + du};

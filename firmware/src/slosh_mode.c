@@ -1,5 +1,6 @@
 /* slosh_mode.c - generic moving-frame equation of motion of one mode. */
 #include "slosh/slosh_mode.h"
+#include "slosh/slosh_trig.h"
 
 #include <stddef.h>
 
@@ -48,8 +49,9 @@ static inline void eval_surface(const slosh_mode_model *m, const slosh_real q[2]
 {
     const slosh_real l = m->length;
     if (m->kind == SLOSH_MODEL_PEN) {
-        const slosh_real sy = slosh_sin(q[0]), cy = slosh_cos(q[0]);
-        const slosh_real sx = slosh_sin(q[1]), cx = slosh_cos(q[1]);
+        slosh_real sy, cy, sx, cx;
+        slosh_sincos(q[0], &sy, &cy);
+        slosh_sincos(q[1], &sx, &cx);
         const slosh_real a = qd[0], b = qd[1];
         /* n = [-cx sy, sx, -cx cy] */
         s->p[0] = -l * cx * sy;

@@ -1,5 +1,6 @@
 /* slosh_tilt.c - tilt-compensation law with closed-form rates (see header). */
 #include "slosh/slosh_tilt.h"
+#include "slosh/slosh_trig.h"
 
 #include <stddef.h>
 
@@ -39,7 +40,8 @@ static slosh_status compute(int enable, const slosh_real acc[3], const slosh_rea
         !slosh_isfinite(beta_max))
         return SLOSH_E_NONFINITE;
     if (!(beta_max > SLOSH_R(0)) || !(beta_max < SLOSH_R(1.5707963267948966))) return SLOSH_E_RANGE;
-    const slosh_real qg[4] = {slosh_cos(SLOSH_R(0.5) * gamma), 0, 0, slosh_sin(SLOSH_R(0.5) * gamma)};
+    slosh_real qg[4] = {0, 0, 0, 0};
+    slosh_sincos(SLOSH_R(0.5) * gamma, &qg[3], &qg[0]);
     slosh_tilt t;
     t.saturated = 0;
     if (!enable) {
@@ -64,7 +66,8 @@ static slosh_status compute(int enable, const slosh_real acc[3], const slosh_rea
         for (int i = 0; i < 3; ++i) udd[i] = (snap[i] - SLOSH_R(2) * ud[i] * nd - u[i] * ndd) / n;
         slosh_real us[3] = {u[0], u[1], u[2]};
         if (t.beta > beta_max) { /* scale the horizontal part down to beta_max */
-            const slosh_real sb = slosh_sin(beta_max), cb = slosh_cos(beta_max);
+            slosh_real sb, cb;
+            slosh_sincos(beta_max, &sb, &cb);
             const slosh_real uh = slosh_sqrt(u[0] * u[0] + u[1] * u[1]);
             us[0] = u[0] / uh * sb;
             us[1] = u[1] / uh * sb;

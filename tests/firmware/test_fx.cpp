@@ -71,6 +71,48 @@ TEST(Fixmath, IntegerSquareRootIsExactFloor)
     EXPECT_EQ(slosh_fx_sqrt(0), 0);
 }
 
+// sin/cos with every product and sum saturated (slosh_fx_mul, slosh_fx_sat32): the
+// reference for slosh_fx_sincos, which skips the saturation it shows never acts.
+static void sincos_saturating(int32_t a, slosh_q31 *s, slosh_q31 *c)
+{
+    const uint32_t shifted = static_cast<uint32_t>(a) + 0x20000000u;
+    const unsigned q = shifted >> 30;
+    const int32_t r = static_cast<int32_t>(static_cast<int64_t>(shifted & 0x3FFFFFFFu) - 0x20000000);
+    const int32_t x = slosh_fx_mul(r, slosh_pi_q29, 29);
+    const int32_t x2 = slosh_fx_mul(x, x, 31);
+    int32_t ps = slosh_sin_poly_q30[SLOSH_SIN_TERMS - 1], pc = slosh_cos_poly_q30[SLOSH_COS_TERMS - 1];
+    for (int i = SLOSH_SIN_TERMS - 2; i >= 0; --i) ps = slosh_fx_sat32(static_cast<int64_t>(slosh_sin_poly_q30[i]) + slosh_fx_mul(x2, ps, 31));
+    for (int i = SLOSH_COS_TERMS - 2; i >= 0; --i) pc = slosh_fx_sat32(static_cast<int64_t>(slosh_cos_poly_q30[i]) + slosh_fx_mul(x2, pc, 31));
+    const int32_t sr = slosh_fx_mul(x, ps, 30), cr = slosh_fx_sat32(static_cast<int64_t>(pc) * 2);
+    const int32_t v[4][2] = {{sr, cr}, {cr, slosh_fx_neg(sr)}, {slosh_fx_neg(sr), slosh_fx_neg(cr)}, {slosh_fx_neg(cr), sr}};
+    *s = v[q & 3u][0];
+    *c = v[q & 3u][1];
+}
+
+TEST(Fixmath, SinCosEqualsTheSaturatingProductsBitForBit)
+{
+    // Every 4093rd angle of the 2^32 (about 1.05e6, all octants), the ends of every
+    // quadrant's reduced interval, and 1e6 random angles.
+    long n = 0, diff = 0;
+    auto check = [&](int32_t a) {
+        slosh_q31 s, c, rs, rc;
+        slosh_fx_sincos(a, &s, &c);
+        sincos_saturating(a, &rs, &rc);
+        diff += (s != rs) + (c != rc);
+        ++n;
+    };
+    for (uint64_t u = 0; u < (1ull << 32); u += 4093) check(static_cast<int32_t>(static_cast<uint32_t>(u)));
+    for (uint32_t k = 0; k < 4; ++k)
+        for (int d = -3; d <= 3; ++d) {
+            check(static_cast<int32_t>(k * 0x40000000u + 0x20000000u + static_cast<uint32_t>(d)));
+            check(static_cast<int32_t>(k * 0x40000000u + static_cast<uint32_t>(d)));
+        }
+    std::mt19937_64 rng(5);
+    for (int k = 0; k < 1000000; ++k) check(static_cast<int32_t>(rng()));
+    std::printf("slosh_fx_sincos against the saturating products: %ld angles, %ld different results\n", n, diff);
+    EXPECT_EQ(diff, 0);
+}
+
 TEST(Fixmath, PolynomialSinCosAndCordicAtan2)
 {
     std::mt19937_64 rng(21);

@@ -11,7 +11,7 @@ function(slosh_add_host_test name)
 endfunction()
 
 foreach(t test_integration_accuracy test_paper_paths test_motion_csv test_validation test_calibration test_tilt_experiments
-          test_estimator_q31 test_ctrl_runner test_line_scenario test_multirate)
+          test_estimator_q31 test_ctrl_runner test_line_scenario test_multirate test_trig)
   slosh_add_host_test(${t})
 endforeach()
 target_compile_definitions(test_line_scenario PRIVATE SLOSH_GENERATED_DIR="${CMAKE_SOURCE_DIR}/firmware/generated")
