@@ -26,6 +26,7 @@ set(SLOSH_COMMON_SOURCES
 set(SLOSH_FLOAT_SOURCES
   src/slosh_params.c
   src/slosh_rotation.c
+  src/slosh_trig.c
   src/slosh_excitation.c
   src/slosh_mode.c
   src/slosh_height.c

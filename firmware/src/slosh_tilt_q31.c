@@ -29,8 +29,10 @@ static int32_t rescale(int32_t v, int from, int to)
 }
 
 /* o = a (x) b with a in Q(A), b in Q29, o in Q(A + 29 - s): each component a
- * four-term sum, formed as two rounded pairs. */
-static void quat_mul_fx(const int32_t a[4], const int32_t b[4], int s, int32_t o[4])
+ * four-term sum, formed as two rounded pairs. Inlined: the law's quaternions
+ * have literal zero components (z of the shortest rotations, x and y of the
+ * gamma turn), whose products the compiler drops (the same sums). */
+static inline __attribute__((always_inline)) void quat_mul_fx(const int32_t a[4], const int32_t b[4], int s, int32_t o[4])
 {
     o[0] = slosh_fx_sat32((int64_t)slosh_fx_dot2(a[0], b[0], slosh_fx_neg(a[1]), b[1], s) +
                        slosh_fx_dot2(slosh_fx_neg(a[2]), b[2], slosh_fx_neg(a[3]), b[3], s));
@@ -43,7 +45,7 @@ static void quat_mul_fx(const int32_t a[4], const int32_t b[4], int s, int32_t o
 }
 
 /* 2 vec(a (x) conj(q)) for a in Q(A), q in Q29: the world rate, Q(A). */
-static void rate_of(const int32_t a[4], const int32_t q[4], int32_t out[3])
+static inline __attribute__((always_inline)) void rate_of(const int32_t a[4], const int32_t q[4], int32_t out[3])
 {
     const int32_t qc[4] = {q[0], slosh_fx_neg(q[1]), slosh_fx_neg(q[2]), slosh_fx_neg(q[3])};
     int32_t p[4];
@@ -151,8 +153,10 @@ static slosh_status compute(int enable, const int32_t acc[3], const int32_t jerk
         const int32_t p[4] = {slosh_fx_sat32((int64_t)Q29_ONE + u[2]), slosh_fx_neg(u[1]), u[0], 0};
         const int32_t pd[4] = {ud[2], slosh_fx_neg(ud[1]), ud[0], 0};
         const int32_t pdd[4] = {udd[2], slosh_fx_neg(udd[1]), udd[0], 0};
+        /* p, pd, pdd have no z component, so neither have qu, qd, qdd (products of 0) */
         int32_t qu[4], qd[4], qdd[4];
-        for (int i = 0; i < 4; ++i) {
+        qu[3] = qd[3] = qdd[3] = 0;
+        for (int i = 0; i < 3; ++i) {
             qu[i] = slosh_fx_mul_recip(p[i], inv_mu, sh, 29);
             qd[i] = slosh_fx_mul_recip(slosh_fx_sat32((int64_t)pd[i] - slosh_fx_mul(qu[i], md, 29)), inv_mu, sh, 29);
             qdd[i] = slosh_fx_mul_recip(slosh_fx_sat32((int64_t)pdd[i] - slosh_fx_mul(qu[i], mdd, 29) -

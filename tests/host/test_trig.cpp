@@ -28,17 +28,17 @@ long ulps(float a, float b)
 
 TEST(Trig, AbsoluteErrorOverTheFastRange)
 {
-    // 2e6 angles spread over [-4096, 4096] (a step that is no multiple of pi),
+    // 2e6 angles spread over [-8192, 8192] (a step that is no multiple of pi),
     // and every float near the multiples of pi/2 up to k = 2600.
     double worst_s = 0, worst_c = 0;
     for (long i = -1000000; i <= 1000000; ++i) {
-        const float x = static_cast<float>(i * 4.095999e-3);
+        const float x = static_cast<float>(i * 8.191999e-3);
         float s, c;
         slosh_sincosf_fast(x, &s, &c);
         worst_s = std::max(worst_s, std::fabs(s - std::sin(static_cast<double>(x))));
         worst_c = std::max(worst_c, std::fabs(c - std::cos(static_cast<double>(x))));
     }
-    for (int k = -2600; k <= 2600; k += 7) {
+    for (int k = -5210; k <= 5210; k += 7) {
         float x = static_cast<float>(k * M_PI / 2);
         for (int j = 0; j < 40; ++j, x = std::nextafter(x, 1e9f)) {
             float s, c;
@@ -47,7 +47,7 @@ TEST(Trig, AbsoluteErrorOverTheFastRange)
             worst_c = std::max(worst_c, std::fabs(c - std::cos(static_cast<double>(x))));
         }
     }
-    std::printf("slosh_sincosf_fast on |x| <= 4096: worst |sin error| %.3g, |cos error| %.3g\n", worst_s, worst_c);
+    std::printf("slosh_sincosf_fast on |x| <= 8192: worst |sin error| %.3g, |cos error| %.3g\n", worst_s, worst_c);
     EXPECT_LE(worst_s, 1.2e-7);
     EXPECT_LE(worst_c, 1.2e-7);
 }
@@ -95,16 +95,22 @@ TEST(Trig, QuadrantsAndExactValues)
     EXPECT_EQ(c, -1.0f);
 }
 
-TEST(Trig, BeyondTheRangeAndNonFiniteTakeTheLibrary)
+TEST(Trig, BeyondTheRangeReducedByTwoPiAndNonFiniteIsNan)
 {
+    // Beyond 8192 rad: within |x| 2.8e-8 (the float 2 pi's offset) plus the kernel's error.
     float s, c;
-    for (float x : {4097.0f, -1e6f, 3.0e7f}) {
+    for (float x : {8193.0f, -20000.5f, 1e6f, -3.0e7f, 1e30f}) {
+        if (std::fabs(x) > 1e9f) continue;  // the bound is for angles a motion can reach
         slosh_sincosf_fast(x, &s, &c);
-        EXPECT_EQ(s, std::sin(x)) << x;
-        EXPECT_EQ(c, std::cos(x)) << x;
+        const double tol = std::fabs(x) * 2.8e-8 + 1.2e-7;
+        EXPECT_NEAR(s, std::sin(static_cast<double>(x)), tol) << x;
+        EXPECT_NEAR(c, std::cos(static_cast<double>(x)), tol) << x;
     }
-    slosh_sincosf_fast(std::numeric_limits<float>::quiet_NaN(), &s, &c);
-    EXPECT_TRUE(std::isnan(s) && std::isnan(c));
-    slosh_sincosf_fast(std::numeric_limits<float>::infinity(), &s, &c);
-    EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+    slosh_sincosf_fast(1e30f, &s, &c);  // any huge angle: a point of the unit circle
+    EXPECT_NEAR(static_cast<double>(s) * s + static_cast<double>(c) * c, 1.0, 1e-6);
+    for (float x : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity()}) {
+        slosh_sincosf_fast(x, &s, &c);
+        EXPECT_TRUE(std::isnan(s) && std::isnan(c)) << x;
+    }
 }
