@@ -55,6 +55,7 @@ const char *const kPlanHelp =
     "                  --robot or --path way-volumes\n"
     "                  --constrain ic-ec (default: containers 1 and N), ec (N only) or all\n"
     "  --algorithm     slsqp (default), auglag-lbfgs or mma; --single-start: the quintic start only;\n"
+    "  --verbose       every solver start and every tightening round on stderr as it ends\n"
     "  --law-points N  control points of the law's degree-5 B-spline (8..50, default 20)\n"
     "  --robot smart-six  the Comau Smart-Six carries the tray (flange down, tool frame = tray frame)\n"
     "                  with the path's origin at --robot-origin in its base frame (default 0.8,0,0.3):\n"
@@ -123,6 +124,8 @@ int cmd_plan(const std::vector<std::string> &argv)
     cl.text("algorithm", algorithm, "NAME");
     cl.integer("law-points", law_points, 8, 50, "N");
     cl.flag("single-start", single);
+    bool verbose = false;
+    cl.flag("verbose", verbose);
     cl.required("out-dir", out_dir, "DIR");
     cl.flag("plot", plot);
     const CLI::Option *o_robot = cl.text("robot", robot, "smart-six", "none");
@@ -165,6 +168,7 @@ int cmd_plan(const std::vector<std::string> &argv)
     else if (algorithm == "mma") opt.algorithm = Algorithm::Mma;
     else throw UsageError("--algorithm: auglag-lbfgs, slsqp or mma, got '" + printable(algorithm) + "'");
     opt.multi_start = !single;
+    opt.verbose = verbose;
 
     const bool line = path_kind == "line", arch = path_kind == "arch", spline = path_kind == "bspline",
                volumes = path_kind == "way-volumes", path2 = path_kind == "thesis-path2";

@@ -240,6 +240,10 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     std::shared_ptr<const PlanProblem> best_p;
     auto keep = [&](const StartReport &r, const std::vector<double> &x, const std::shared_ptr<const PlanProblem> &p) {
         best.evaluations += r.evaluations;
+        if (opt.verbose)
+            std::fprintf(stderr, "  start %s on %d steps: t_end %.4f -> %.4f s, cost %.4f, %s, %s (largest scaled violation %.3g), %d evaluations, %.3f s\n",
+                         r.shape.c_str(), p->steps(), r.t_start, r.t_end, r.cost, r.status.c_str(),
+                         r.feasible ? "feasible" : "infeasible", r.max_violation, r.evaluations, r.seconds);
         if (r.feasible && r.cost < best.cost) {
             best.cost = r.cost;
             best.x = x;
@@ -291,7 +295,27 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
                 }
             }
             x = *warm;
-            if (stretch_feasible(*pw, x)) keep(run_restarting(*pw, "previous solve, stretched", opt, x, large(steps) ? opt.restarts : 0), x, pw);
+            if (stretch_feasible(*pw, x)) {
+                // Long motions: SLSQP started on the feasibility boundary often stalls there;
+                // if it does, from a little inside (a longer duration that is still feasible;
+                // up to three tries within 15 %). A law that moves from there is the warm
+                // law's local optimum at the new limits, and the initial laws are not
+                // started again (on Path 2 they took 3.4 s of 5.9). Short motions: one try,
+                // beside the initial laws, as before.
+                const std::vector<double> xs = x;
+                const int max_tries = large(steps) ? 3 : 1;
+                int tries = 0;
+                for (int k = 0; k <= 15 && tries < max_tries; ++k) {
+                    x = xs;
+                    x[0] = std::min(kMaxDuration, xs[0] * (1.0 + 0.01 * k));
+                    if (!(pw->max_constraint(x.data()) <= 0.0)) continue;
+                    ++tries;
+                    const double t_from = x[0];
+                    const StartReport r = run_restarting(*pw, "previous solve, stretched", opt, x, large(steps) ? opt.restarts : 0);
+                    keep(r, x, pw);
+                    if (large(steps) && r.feasible && r.t_end < 0.98 * t_from) return finish();
+                }
+            }
         }
     }
     const size_t n_shapes = opt.multi_start ? sizeof kShapes / sizeof kShapes[0] : 1;
@@ -305,14 +329,27 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     const int restarts = big ? opt.restarts : 0;
     const double start_step =
         big && opt.start_step_factor > 1.0 ? opt.start_step_factor * opt.step_seconds : opt.step_seconds;
-    const auto p = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, grid_steps(t_min, start_step));
+    // After a warm law failed on a long motion (a tightening), the optimum is near its
+    // duration, not near the initial laws' shortest feasible one (about 15 s for a 5.4 s law
+    // on Path 2): the starts' grid is sized from it (their durations unchanged; the
+    // regridding below follows).
+    const double t_grid = big && warm && steps > 0 && !warm->empty() ? std::min(t_min, 1.1 * (*warm)[0]) : t_min;
+    const auto p = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, grid_steps(t_grid, start_step));
     for (size_t i = 0; i < n_shapes; ++i) {
         std::vector<double> x;
         // The start just above the shortest feasible duration on this grid.
         // or at the shape's own unconstrained optimum (5 k int s_tautautau^2)^(1/6) if that is longer.
         const std::vector<double> xf = p->fit(kShapes[i].fn, 1.0);
         const double t_free = std::pow(5.0 * spec.jerk_weight * p->jerk_integral(xf.data()), 1.0 / 6.0);
-        keep(run_start(*p, kShapes[i], std::max(t_feas[i] * 1.01, t_free), opt, x, restarts), x, p);
+        const double best_before = best.cost;
+        const StartReport r = run_start(*p, kShapes[i], std::max(t_feas[i] * 1.01, t_free), opt, x, restarts);
+        keep(r, x, p);
+        // Long motions: two initial laws that end at the same cost (within 0.1 %) have found
+        // the optimum the others would (on Path 2 they agree to 1e-4 or stall far above it,
+        // at 0.2-0.8 s a start): the rest are not started.
+        if (big && opt.agreeing_starts_stop && r.feasible && best_before < 1e300 &&
+            std::fabs(r.cost - best_before) <= 1e-3 * best_before)
+            break;
     }
     if (best.x.empty() || !big || !(opt.regrid_ratio > 0)) return finish();
     // The grid was sized from the initial laws' shortest feasible duration, which
@@ -443,6 +480,9 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
         PlanResult r = solve_from(work, eta_plan, res_plan, opt, warm_steps > 0 ? &warm : nullptr, warm_steps,
                                   fails_verification, warm_lim[0] > 0 ? warm_lim : nullptr);
         r.lp_residual_modes = work.lp_residual_modes;
+        if (opt.verbose)
+            std::fprintf(stderr, "round %d at planning limits %.3f / %.3f mm (peak / residual): t_end %.4f s, %d evaluations, %.3f s\n",
+                         round, eta_plan * 1e3, res_plan * 1e3, r.t_end, r.evaluations, r.solve_seconds);
         seconds += r.solve_seconds;
         evals += r.evaluations;
         const PlanProblem p(work, r.eta_grid, r.residual_grid, r.steps);

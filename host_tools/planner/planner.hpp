@@ -61,6 +61,9 @@ struct SolveOptions {
     int relax_rounds = 3;
     int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
     bool multi_start = true;  // all initial laws, else the quintic only
+    // Long motions (regrid_min_steps): the initial laws stop once one ends within 0.1 %
+    // of the cost of an earlier one.
+    bool agreeing_starts_stop = true;
     double verify_rate = 1000.0;
     // plan(): after a tightening, start from the last law only (all initial laws
     // if that fails); false: all initial laws every round.
@@ -72,6 +75,8 @@ struct SolveOptions {
     // Upper bound on t_end in every solve [s] (0: 60 s): plan() holds a free
     // rotation law to the linear plan's duration this way.
     double t_end_max = 0;
+    // Each start and each round on stderr as it ends (slosh plan --verbose).
+    bool verbose = false;
 };
 
 struct StartReport {
