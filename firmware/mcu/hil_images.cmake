@@ -101,6 +101,20 @@ if(slosh_have_qemu AND SLOSH_HOST_TOOL)
             --fault corrupt,drop,duplicate,reorder,delay,freeze,cut,host-restart,board-reset
             --out-dir ${CMAKE_BINARY_DIR}/hil_runs/float_60000)
   set_tests_properties(hil_float_60000_ticks_every_fault PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  # Its report lists every trial in order, each with the expected outcome, and places every bad
+  # frame in a status during the corrupt trial (the only fault that makes them).
+  add_test(NAME hil_float_60000_trial_outcomes
+    COMMAND python3 -c "import json,sys
+b = json.load(open(sys.argv[1]))
+t = b['trials']
+ev = b['bad_frame_events']
+names = [x['fault'] for x in t]
+bad = sum(e['bad_crc'] + e['truncated'] + e['oversized'] + e['bad_type'] for e in ev)
+ok = names == sys.argv[2].split(',') and all(x['ok'] for x in t) and bad == b['frames_bad'] == 5 and all(e['fault'].startswith('corrupt') for e in ev)
+print('trials', names, 'bad-frame statuses', len(ev), 'bad frames', bad)
+sys.exit(0 if ok else 1)"
+            ${CMAKE_BINARY_DIR}/hil_runs/float_60000/bridge.json corrupt,drop,duplicate,reorder,delay,freeze,cut,host-restart,board-reset)
+  set_tests_properties(hil_float_60000_trial_outcomes PROPERTIES DEPENDS hil_float_60000_ticks_every_fault TIMEOUT 30)
   # The image over its UART alone (tests/sim/test_hil_board.cpp, a host-build program).
   get_filename_component(host_bin "${SLOSH_HOST_TOOL}" DIRECTORY)
   foreach(build float fixed)
