@@ -32,6 +32,10 @@ int32_t slosh_fx_mul64(int64_t a, uint32_t r, int s)
 
 uint32_t slosh_fx_udiv64_32(uint64_t n, uint32_t d, uint32_t *rem)
 {
+    if ((n >> 32) >= d) { /* d = 0 or a quotient of 2^32 or more: saturated, no division */
+        if (rem != NULL) *rem = 0;
+        return UINT32_MAX;
+    }
     /* Normalise d to d 2^z >= 2^31 (n shifted alike: the quotient is unchanged,
      * the remainder scaled by 2^z); then each quotient digit from the top 32 bits
      * of the partial remainder over the divisor's top 16, corrected down (at

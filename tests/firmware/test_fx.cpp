@@ -235,6 +235,13 @@ TEST(Fixmath, DivisionWithA32BitQuotientIsExact)
         if (k % 4 == 0) n = top - 1u - (rng() % std::min<uint64_t>(top, 4096u));
         check(n, d);
     }
+    // Outside the domain: a zero divisor or a quotient of 2^32 or more saturates (no trap).
+    for (const auto &[n, d] : {std::pair<uint64_t, uint32_t>{0, 0}, {12345, 0}, {~uint64_t{0}, 0}, {uint64_t{1} << 32, 1},
+                               {uint64_t{7} << 32, 7}, {~uint64_t{0}, 0xFFFFFFFFu}}) {
+        uint32_t r = 99;
+        EXPECT_EQ(slosh_fx_udiv64_32(n, d, &r), UINT32_MAX) << n << " / " << d;
+        EXPECT_EQ(r, 0u);
+    }
 }
 
 TEST(Fixmath, ScaledDivisionAndLog2)

@@ -141,7 +141,8 @@ static inline int32_t slosh_fx_mul64_inline(int64_t a, uint32_t r, int s)
 
 /* floor(n / d) for d >= 1 and n < d 2^32 (the quotient fits 32 bits), and the
  * remainder in *rem (may be NULL): long division in two 16-bit digits with
- * 32-bit divisions (UDIV) instead of a 64-bit division routine. */
+ * 32-bit divisions (UDIV) instead of a 64-bit division routine. Outside that
+ * domain (d = 0 included) UINT32_MAX with remainder 0, no division made. */
 uint32_t slosh_fx_udiv64_32(uint64_t n, uint32_t d, uint32_t *rem);
 
 /* num * 2^s / den rounded to nearest (ties away from zero), saturating;
