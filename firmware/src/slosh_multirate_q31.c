@@ -300,8 +300,8 @@ slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *
         const int ratio = mr->schedule.ratio[n];
         const int32_t p = m->phase == 0 ? ratio : m->phase;
         {
-            const int32_t inv6r =
-                m->phase == 1 ? 0 : (int32_t)((((int64_t)1 << 20) + 3 * ratio) / (6 * ratio));
+            /* round(2^20 / (6 ratio)): a 32-bit division (the 64-bit one was a library call) */
+            const int32_t inv6r = m->phase == 1 ? 0 : (int32_t)((((uint32_t)1 << 20) + 3u * (uint32_t)ratio) / (6u * (uint32_t)ratio));
             const int32_t p3inv = p * p * p * inv6r; /* p^3 inv6r < 2^26 */
             for (int i = 0; i < 2; ++i) {
                 const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32 */
@@ -333,5 +333,4 @@ slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *
         total += slosh_height_q31_vortex(gain, mr->est.last.w[2]);
     }
     return slosh_calibration_q31_height(&mr->est, modes, total, X, Y, eta);
-    return SLOSH_OK;
 }
