@@ -294,3 +294,28 @@ TEST(PlannerThesisPath2, GridSizedFromTheSolutionNoSlowerThanTheFineGrid)
     EXPECT_LE(rg.t_end, rf.t_end * 1.001);
     EXPECT_LE(rg.cost, rf.cost * 1.001);
 }
+
+TEST(PlannerThesisPath2, AgreeingStartsStopNoSlowerThanEveryStart)
+{
+    // Long motions stop starting initial laws once two end at one cost (0.1 %): on Path 2
+    // with 8 containers the solve is no slower than with every start, and makes fewer.
+    PlanSpec spec;
+    spec.path = thesis_path2();
+    spec.tray.n_containers = 8;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = kPi;
+    spec.constrain = Constrain::IcEc;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    SolveOptions every;
+    every.agreeing_starts_stop = false;
+    const PlanResult ra = solve(spec, spec.eta_max, 0.2 * spec.eta_max, every);
+    const PlanResult rs = solve(spec, spec.eta_max, 0.2 * spec.eta_max, SolveOptions());
+    ASSERT_TRUE(ra.dense_ok);
+    ASSERT_TRUE(rs.dense_ok);
+    std::printf("Path 2, 8 containers: every start t_end %.4f s (%d evaluations), agreeing stop %.4f s (%d)\n",
+                ra.t_end, ra.evaluations, rs.t_end, rs.evaluations);
+    EXPECT_LE(rs.t_end, ra.t_end * 1.001);
+    EXPECT_LE(rs.cost, ra.cost * 1.001);
+    EXPECT_LT(rs.evaluations, ra.evaluations);
+}
