@@ -526,6 +526,10 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
             r.containers.push_back(c);
         }
         r.verified = r.dense_ok && worst_peak <= 1.0 && worst_res <= 1.0;
+        if (opt.verbose)
+            std::fprintf(stderr, "  verified: worst peak %.3f mm, worst residual %.3f mm (limits %.3f, %.3f)%s%s\n", worst_peak * eta_lim * 1e3,
+                         worst_res * res_lim * 1e3, eta_lim * 1e3, res_lim * 1e3, r.dense_ok ? "" : ", dense check failed",
+                         r.verified ? ", verified" : "");
         round_t.push_back(r.t_end);
         round_peak.push_back(worst_peak * eta_lim);
         // A tightening overshoots when the residual falls faster than the rule assumes
