@@ -102,16 +102,22 @@ if(slosh_have_qemu AND SLOSH_HOST_TOOL)
             --out-dir ${CMAKE_BINARY_DIR}/hil_runs/float_60000)
   set_tests_properties(hil_float_60000_ticks_every_fault PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   # Its report lists every trial in order, each with the expected outcome, and places every bad
-  # frame in a status during the corrupt trial (the only fault that makes them).
+  # frame in a status during the fault that makes its kind: CRC errors in the corrupt trial,
+  # repeats in the duplicate one, out-of-order frames in the reorder one (5 each).
   add_test(NAME hil_float_60000_trial_outcomes
     COMMAND python3 -c "import json,sys
 b = json.load(open(sys.argv[1]))
 t = b['trials']
-ev = b['bad_frame_events']
 names = [x['fault'] for x in t]
-bad = sum(e['bad_crc'] + e['truncated'] + e['oversized'] + e['bad_type'] for e in ev)
-ok = names == sys.argv[2].split(',') and all(x['ok'] for x in t) and bad == b['frames_bad'] == 5 and all(e['fault'].startswith('corrupt') for e in ev)
-print('trials', names, 'bad-frame statuses', len(ev), 'bad frames', bad)
+kinds = {'bad_crc': 'corrupt', 'repeated': 'duplicate', 'out_of_order': 'reorder', 'truncated': '', 'oversized': '', 'bad_type': ''}
+seen = {k: 0 for k in kinds}
+placed = True
+for e in b['bad_frame_events']:
+    for k, f in kinds.items():
+        seen[k] += e[k]
+        placed = placed and (e[k] == 0 or (f != '' and e['fault'].split(' ')[0] == f))
+ok = names == sys.argv[2].split(',') and all(x['ok'] for x in t) and placed and sum(seen.values()) == b['frames_bad'] and seen['bad_crc'] == seen['repeated'] == seen['out_of_order'] == 5
+print('trials', names, 'bad frames by kind', seen, 'each in its fault' if placed else 'NOT each in its fault')
 sys.exit(0 if ok else 1)"
             ${CMAKE_BINARY_DIR}/hil_runs/float_60000/bridge.json corrupt,drop,duplicate,reorder,delay,freeze,cut,host-restart,board-reset)
   set_tests_properties(hil_float_60000_trial_outcomes PROPERTIES DEPENDS hil_float_60000_ticks_every_fault TIMEOUT 30)

@@ -381,9 +381,10 @@ int cmd_hil(const std::vector<std::string> &argv)
         std::printf("\nbad frames seen in %ld statuses:", br.at("bad_frame_events_seen").get<long>());
         const char *sep = "";
         for (const Json &e : br.at("bad_frame_events")) {
-            std::printf("%s boot %ld tick %ld (crc %ld, truncated %ld, oversized %ld, type %ld; %s)", sep, e.at("boot").get<long>(),
-                        e.at("tick").get<long>(), e.at("bad_crc").get<long>(), e.at("truncated").get<long>(),
-                        e.at("oversized").get<long>(), e.at("bad_type").get<long>(),
+            std::printf("%s boot %ld tick %ld (crc %ld, truncated %ld, oversized %ld, type %ld, repeated %ld, out of order %ld; %s)", sep,
+                        e.at("boot").get<long>(), e.at("tick").get<long>(), e.at("bad_crc").get<long>(), e.at("truncated").get<long>(),
+                        e.at("oversized").get<long>(), e.at("bad_type").get<long>(), e.at("repeated").get<long>(),
+                        e.at("out_of_order").get<long>(),
                         e.at("fault").get<std::string>().empty() ? "no fault" : e.at("fault").get<std::string>().c_str());
             sep = ",";
         }

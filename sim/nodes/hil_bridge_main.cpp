@@ -152,12 +152,13 @@ struct FaultEvent {
     long board_tick0 = -1, timeouts0 = 0, bad0 = 0;
 };
 
-// A STATUS whose bad-frame counters rose since the boot's last one: where
-// the bad frames came in and which fault (if any) was under way.
+// A STATUS whose bad-frame counters (slosh_hil_frames_bad: CRC, oversized,
+// type, truncated, repeated, out of order) rose since the boot's last one:
+// where the bad frames came in and which fault (if any) was under way.
 struct BadFrameEvent {
     uint32_t boot = 0;
     long tick = 0;
-    long bad_crc = 0, truncated = 0, oversized = 0, bad_type = 0;
+    long bad_crc = 0, truncated = 0, oversized = 0, bad_type = 0, repeated = 0, out_of_order = 0;
     std::string fault;
 };
 
@@ -871,6 +872,8 @@ private:
         e.truncated = static_cast<long>(st.truncated) - static_cast<long>(p.truncated);
         e.oversized = static_cast<long>(st.oversized) - static_cast<long>(p.oversized);
         e.bad_type = static_cast<long>(st.bad_type) - static_cast<long>(p.bad_type);
+        e.repeated = static_cast<long>(st.repeated) - static_cast<long>(p.repeated);
+        e.out_of_order = static_cast<long>(st.out_of_order) - static_cast<long>(p.out_of_order);
         for (const FaultEvent &f : faults_)
             if (f.active && !f.finished) e.fault = f.name;
         if (e.fault.empty())  // the last fault that began, if one has
@@ -1252,7 +1255,7 @@ private:
                     for (const BadFrameEvent &e : bad_events_)
                         a.push_back(Json{{"boot", static_cast<long>(e.boot)}, {"tick", e.tick}, {"bad_crc", e.bad_crc},
                                          {"truncated", e.truncated}, {"oversized", e.oversized}, {"bad_type", e.bad_type},
-                                         {"fault", e.fault}});
+                                         {"repeated", e.repeated}, {"out_of_order", e.out_of_order}, {"fault", e.fault}});
                     return a;
                 }()},
                {"bad_frame_events_seen", bad_events_seen_},
