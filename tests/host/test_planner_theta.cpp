@@ -233,6 +233,21 @@ TEST(PlannerThesisPath2, CornersOfTheReconstruction)
     EXPECT_EQ(thesis_path2_volumes().volumes.size(), 8u);
 }
 
+// Trajectory 2 (Path 2, theta 0 -> pi) with n containers at i_c 150 mm, eta_lim 15 mm,
+// IC and EC constrained, Lp, k = 1e-3.
+static PlanSpec trajectory2(int n)
+{
+    PlanSpec spec;
+    spec.path = thesis_path2();
+    spec.tray.n_containers = n;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = kPi;
+    spec.constrain = Constrain::IcEc;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    return spec;
+}
+
 // Trajectory 2 (Path 2, theta 0 -> pi) with 4 containers at i_c 150 mm,
 // eta_lim 15 mm, only IC and EC constrained (the thesis' strategy, section
 // 3.4): the plan verifies, and the firmware estimator finds every container,
@@ -241,14 +256,7 @@ TEST(PlannerThesisPath2, CornersOfTheReconstruction)
 // give, so it is not a reference for this path (README, benchmark 7).
 TEST(PlannerThesisPath2, Trajectory2PlanHoldsForEveryContainer)
 {
-    PlanSpec spec;
-    spec.path = thesis_path2();
-    spec.tray.n_containers = 4;
-    spec.tray.spacing = 0.15;
-    spec.tray.theta_end = kPi;
-    spec.constrain = Constrain::IcEc;
-    spec.eta_max = 0.015;
-    spec.jerk_weight = 1e-3;
+    const PlanSpec spec = trajectory2(4);
     const PlanResult r = plan(spec);
     ASSERT_TRUE(r.verified);
     const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
@@ -272,14 +280,7 @@ TEST(PlannerThesisPath2, Trajectory2PlanHoldsForEveryContainer)
 // than the solve on the grid sized from the starts (0.1 % allowed).
 TEST(PlannerThesisPath2, GridSizedFromTheSolutionNoSlowerThanTheFineGrid)
 {
-    PlanSpec spec;
-    spec.path = thesis_path2();
-    spec.tray.n_containers = 4;
-    spec.tray.spacing = 0.15;
-    spec.tray.theta_end = kPi;
-    spec.constrain = Constrain::IcEc;
-    spec.eta_max = 0.015;
-    spec.jerk_weight = 1e-3;
+    const PlanSpec spec = trajectory2(4);
     SolveOptions fine;
     fine.regrid_ratio = 0;
     fine.start_step_factor = 1;
@@ -299,14 +300,7 @@ TEST(PlannerThesisPath2, AgreeingStartsStopNoSlowerThanEveryStart)
 {
     // Long motions stop starting initial laws once two end at one cost (0.1 %): on Path 2
     // with 8 containers the solve is no slower than with every start, and makes fewer.
-    PlanSpec spec;
-    spec.path = thesis_path2();
-    spec.tray.n_containers = 8;
-    spec.tray.spacing = 0.15;
-    spec.tray.theta_end = kPi;
-    spec.constrain = Constrain::IcEc;
-    spec.eta_max = 0.015;
-    spec.jerk_weight = 1e-3;
+    const PlanSpec spec = trajectory2(8);
     SolveOptions every;
     every.agreeing_starts_stop = false;
     const PlanResult ra = solve(spec, spec.eta_max, 0.2 * spec.eta_max, every);
