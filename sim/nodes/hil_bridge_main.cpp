@@ -1190,9 +1190,8 @@ private:
                 ok = stops == 1 && resumes == 1 && boots == 0;
             else ok = stops == 0 && boots == 0;
             const FaultEvent *nf = next ? &faults_[i + 1] : nullptr;
-            const slosh_hil_status now_t = totals_.sum();
-            const long timeouts_d = (nf ? nf->timeouts0 : static_cast<long>(now_t.timeouts)) - f.timeouts0;
-            const long bad_d = (nf ? nf->bad0 : static_cast<long>(slosh_hil_frames_bad(&now_t))) - f.bad0;
+            const long timeouts_d = (nf ? nf->timeouts0 : static_cast<long>(t.timeouts)) - f.timeouts0;
+            const long bad_d = (nf ? nf->bad0 : static_cast<long>(slosh_hil_frames_bad(&t))) - f.bad0;
             trial_list.push_back(Json{{"index", static_cast<long>(i)}, {"fault", f.name}, {"board_tick", f.board_tick0},
                                       {"stops", stops}, {"resumes", resumes}, {"boots", boots},
                                       {"timeouts", timeouts_d}, {"frames_bad", bad_d}, {"ok", ok}});
