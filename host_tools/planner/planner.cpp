@@ -461,6 +461,7 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
     // round (hi, same planning model) and of the fastest verified one (lo, best).
     bool have_hi = false, relaxing = false;
     double hi_eta = 0, hi_res = 0, lo_eta = 0, lo_res = 0;
+    double hi_t = 0;  // t_end of the last refused round (higher limits: about a bound on the bisection)
     int relax_left = 0, relaxations = 0;
     PlanResult best;
     for (int round = 0;; ++round) {
@@ -543,15 +544,23 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
             } else {
                 ++relaxations;
             }
+            bool gained = true;  // the first verified law, or a relaxed one 0.1 % faster
             if (r.verified) {
                 lo_eta = eta_plan;
                 lo_res = res_plan;
+                gained = best.x.empty() || r.t_end < (1.0 - 1e-3) * best.t_end;
                 if (best.x.empty() || r.t_end < best.t_end) best = r;
             } else {
                 hi_eta = eta_plan;
                 hi_res = res_plan;
+                hi_t = r.t_end;
             }
-            if (relax_left-- > 0 && (hi_eta > 1.002 * lo_eta || hi_res > 1.002 * lo_res)) {
+            // A relaxation that verifies but gains under 0.1 % ends it: the law is the
+            // one the limits halfway up led to, and the rest of the bracket holds little more.
+            // Nor is it started or continued where the refused round's t_end, which bounds
+            // what a law between them can reach, is within opt.relax_min_gain of the best.
+            const bool worth = best.t_end - hi_t > opt.relax_min_gain * best.t_end;
+            if (gained && worth && relax_left-- > 0 && (hi_eta > 1.002 * lo_eta || hi_res > 1.002 * lo_res)) {
                 eta_plan = 0.5 * (lo_eta + hi_eta);
                 res_plan = 0.5 * (lo_res + hi_res);
                 warm = best.x;
@@ -604,10 +613,21 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
                 throw PlanInfeasible(b);
             }
         }
+        // Long motions (regrid_min_steps): a warm start survives a small tightening
+        // only, so each round lowers a planning limit by at most opt.max_tightening_step
+        // (a smaller step costs one more warm round; a larger one, where the rule
+        // overshoots, an infeasible warm start and all initial laws again, 1-2 s on
+        // Path 2). Short motions re-solve cheaply and keep the full step.
+        const bool long_motion = opt.regrid_min_steps >= 0 && r.steps > opt.regrid_min_steps;
+        if (opt.warm_tightening && opt.max_tightening_step > 0 && long_motion) {
+            next_eta = std::max(next_eta, eta_plan * (1.0 - opt.max_tightening_step));
+            next_res = std::max(next_res, res_plan * (1.0 - opt.max_tightening_step));
+        }
         // The refused limits, for the relaxation (not across a change of the planning model).
         have_hi = work.lp_residual_modes == r.lp_residual_modes;
         hi_eta = eta_plan;
         hi_res = res_plan;
+        hi_t = r.t_end;
         eta_plan = next_eta;
         res_plan = next_res;
         if (opt.warm_tightening) {

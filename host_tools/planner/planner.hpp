@@ -55,10 +55,16 @@ struct SolveOptions {
     // first at the limits halfway from the warm law's, then at the new ones.
     bool continuation = true;
     int max_tightenings = 6;
+    // plan(), long motions (regrid_min_steps): the largest fraction by which one
+    // tightening lowers a planning limit (warm_tightening only); 0: no bound.
+    double max_tightening_step = 0.05;
     // After a tightened law verifies: up to this many re-solves bisecting the
     // planning limits between it and the last refused round (the fastest
     // verified plan kept); 0: none.
     int relax_rounds = 3;
+    // ... only while the last refused round's t_end (a bound on what the bisection can
+    // reach) is more than this fraction below the fastest verified plan's.
+    double relax_min_gain = 0.01;
     int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
     bool multi_start = true;  // all initial laws, else the quintic only
     // Long motions (regrid_min_steps): the initial laws stop once one ends within 0.1 %

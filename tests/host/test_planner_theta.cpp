@@ -313,3 +313,39 @@ TEST(PlannerThesisPath2, AgreeingStartsStopNoSlowerThanEveryStart)
     EXPECT_LE(rs.cost, ra.cost * 1.001);
     EXPECT_LT(rs.evaluations, ra.evaluations);
 }
+
+// Long motions bound each tightening (SolveOptions::max_tightening_step, 5 %): on
+// Path 2 with 6 containers the amplitude rule asked for 10 % in one round (14.3 ->
+// 12.8 mm), the warm law then ended infeasible and all initial laws were started
+// again. Bounded, every round lowers the planning peak by at most 5 %, the plan
+// verifies on every container under the firmware estimator (PMD N = 3 at 1 kHz),
+// and it is within 2 % of the unbounded plan's t_end.
+TEST(PlannerThesisPath2, TighteningStepsAreBoundedOnLongMotions)
+{
+    const PlanSpec spec = trajectory2(6);
+    SolveOptions unbounded;
+    unbounded.max_tightening_step = 0;
+    const PlanResult ru = plan(spec, unbounded);
+    const PlanResult r = plan(spec);
+    ASSERT_TRUE(ru.verified);
+    ASSERT_TRUE(r.verified);
+    std::printf("Path 2, 6 containers: bounded steps t_end %.4f s (%d evaluations), unbounded %.4f s (%d)\n", r.t_end,
+                r.evaluations, ru.t_end, ru.evaluations);
+    double before = 1.0;
+    for (double f : r.tightening_factors) {
+        EXPECT_GE(f, before * (1.0 - 0.05) - 1e-12);
+        before = f;
+    }
+    EXPECT_LE(r.t_end, 1.02 * ru.t_end);
+    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    for (int i = 0; i < spec.tray.n_containers; ++i) {
+        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), i, 1000.0), par, s));
+        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
+        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
+    }
+}
