@@ -284,6 +284,30 @@ double outer_cost(unsigned, const double *x, double *, void *data)
     return f;
 }
 
+// The distance of each volume's path point from its centre (into distance), and the
+// volume the path misses by the most (beyond kGeomTol: sphere or z bounds), -1 if none.
+int misses(const Outer &o, const std::vector<Vec3> &c, std::vector<double> &distance)
+{
+    const WayProblem &w = *o.w;
+    distance.clear();
+    int worst = -1;
+    double worst_by = 0;
+    for (size_t j = 0; j < w.volumes.size(); ++j) {
+        const WayVolume &v = w.volumes[j];
+        const Vec3 r = point_at(o, c, (*o.s)[j]);
+        double d2 = 0;
+        for (size_t i = 0; i < 3; ++i) d2 += (r[i] - v.centre[i]) * (r[i] - v.centre[i]);
+        distance.push_back(std::sqrt(d2));
+        const double by = std::max({std::sqrt(d2) - v.radius, v.z_min - r[2], r[2] - v.z_max, w.z_min - r[2],
+                                    r[2] - w.z_max});
+        if (by > kGeomTol && by > worst_by) {
+            worst = static_cast<int>(j);
+            worst_by = by;
+        }
+    }
+    return worst;
+}
+
 // Volume constraints, all "<= 0": for each volume the sphere (squared distance
 // minus rho^2, scaled by rho^2 + 1e-4 m^2) and its two z bounds; waypoints are
 // equality constraints handled separately.
@@ -552,13 +576,11 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         st.path = start_spec.path;
         st.kept_start = true;
         st.final_cost = st.initial_cost;
-        st.distance.clear();
-        for (size_t j = 0; j < nv; ++j) {
-            const Vec3 r = point_at(o, c0, s[j]);
-            double d2 = 0;
-            for (size_t i = 0; i < 3; ++i) d2 += (r[i] - w.volumes[j].centre[i]) * (r[i] - w.volumes[j].centre[i]);
-            st.distance.push_back(std::sqrt(d2));
-        }
+        const int missed = misses(o, c0, st.distance);
+        if (missed >= 0)  // the least-squares start cut a sphere short (its z bounds, say)
+            throw PlanInfeasible(vol_name(static_cast<size_t>(missed)) +
+                                 ": the path search ended outside the volumes and the starting path misses this "
+                                 "one; nothing planned");
         st.plan = plan(start_spec, opt);
         if (!st.plan.verified)
             throw PlanInfeasible("no verified plan through the way-volumes (the limits are too tight on the paths "
@@ -608,17 +630,7 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
     // plan is returned. The geometry must hold to 1 um.
     auto finish = [&](const std::vector<double> &xv, WayResult &out) {
         out.control = controls(o, xv.data());
-        out.distance.clear();
-        for (size_t j = 0; j < nv; ++j) {
-            const WayVolume &v = w.volumes[j];
-            const Vec3 r = point_at(o, out.control, s[j]);
-            double d2 = 0;
-            for (size_t i = 0; i < 3; ++i) d2 += (r[i] - v.centre[i]) * (r[i] - v.centre[i]);
-            out.distance.push_back(std::sqrt(d2));
-            if (std::sqrt(d2) > v.radius + kGeomTol || r[2] < v.z_min - kGeomTol || r[2] > v.z_max + kGeomTol ||
-                r[2] < w.z_min - kGeomTol || r[2] > w.z_max + kGeomTol)
-                return false;
-        }
+        if (misses(o, out.control, out.distance) >= 0) return false;
         try {
             out.path = Path::spline(kPathDegree, out.control);
             PlanSpec final_spec = spec;
