@@ -15,6 +15,9 @@
 
 namespace slosh {
 namespace planner {
+
+int grid_steps_for(double t, double step) { return std::clamp(static_cast<int>(std::ceil(t / step)), 60, 2000); }
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -36,14 +39,13 @@ const Shape kShapes[] = {{"poly5", shape_quintic},
                          {"modified-trapezoid", shape_trapezoid},
                          {"cycloidal", shape_cycloid}};
 
-int grid_steps(double t, double step) { return std::clamp(static_cast<int>(std::ceil(t / step)), 60, 2000); }
 
 // Shortest duration at which `shape` meets every planning constraint (to 0.5 %).
 double feasible_duration(const PlanSpec &spec, double eta_plan, double res_plan, double (*shape)(double),
                          double step)
 {
     auto ok = [&](double T) {
-        const PlanProblem p(spec, eta_plan, res_plan, grid_steps(T, step));
+        const PlanProblem p(spec, eta_plan, res_plan, grid_steps_for(T, step));
         const std::vector<double> x = p.fit(shape, T);
         return p.max_constraint(x.data()) <= 0.0;
     };
@@ -325,7 +327,7 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     const double t_min = *std::min_element(t_feas.begin(), t_feas.end());
     // Coarse starts, restarts and the regridding for long motions only (a grid of more
     // than opt.regrid_min_steps steps at the starts' duration); shorter ones as before.
-    const bool big = large(grid_steps(t_min, opt.step_seconds));
+    const bool big = large(grid_steps_for(t_min, opt.step_seconds));
     const int restarts = big ? opt.restarts : 0;
     const double start_step =
         big && opt.start_step_factor > 1.0 ? opt.start_step_factor * opt.step_seconds : opt.step_seconds;
@@ -334,7 +336,7 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     // on Path 2): the starts' grid is sized from it (their durations unchanged; the
     // regridding below follows).
     const double t_grid = big && warm && steps > 0 && !warm->empty() ? std::min(t_min, 1.1 * (*warm)[0]) : t_min;
-    const auto p = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, grid_steps(t_grid, start_step));
+    const auto p = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, grid_steps_for(t_grid, start_step));
     for (size_t i = 0; i < n_shapes; ++i) {
         std::vector<double> x;
         // The start just above the shortest feasible duration on this grid.
@@ -357,7 +359,7 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
     // steps much shorter than step_seconds (or longer, after coarse starts) at the
     // solution. The best law is then solved again on the grid sized from its own
     // t_end, from that law (the same local optimum, moved by the change of grid).
-    const int target = grid_steps(best.x[0], opt.step_seconds);
+    const int target = grid_steps_for(best.x[0], opt.step_seconds);
     if (target >= opt.regrid_ratio * best_p->steps() && target <= best_p->steps()) return finish();
     const auto pr = std::make_shared<const PlanProblem>(spec, eta_plan, residual_plan, target);
     std::vector<double> x = best.x;

@@ -139,6 +139,9 @@ struct PlanResult {
 
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt = SolveOptions());
 
+// Grid steps for a law of duration t at steps of about `step` seconds (60..2000).
+int grid_steps_for(double t, double step);
+
 // One solve at fixed planning limits, kept by the planning model re-simulated at
 // opt.verify_rate (no nonlinear verification): used by plan() and the tests.
 PlanResult solve(const PlanSpec &spec, double eta_plan, double residual_plan, const SolveOptions &opt);

@@ -346,6 +346,12 @@ struct Joint {
     int np;
     int evals = 0;
     std::vector<std::pair<size_t, int>> ineq, eq;  // (volume, kind) as in VolumeCon
+    // Regridding: the first point found with t_end below regrid_below that meets
+    // every constraint (the law's to 0.01 %, the geometry to kGeomTol) stops the
+    // solve (stop_x), to go on on a grid sized for it; 0: never.
+    double regrid_below = 0;
+    nlopt::opt *opt = nullptr;
+    std::vector<double> stop_x;
 };
 
 // Path point at s_j of volume j and its basis row.
@@ -400,11 +406,21 @@ double joint_cost(unsigned, const double *x, double *grad, void *data)
 
 void joint_ineq(unsigned m, double *result, unsigned n, const double *x, double *grad, void *data)
 {
-    const Joint &J = *static_cast<const Joint *>(data);
+    Joint &J = *static_cast<Joint *>(data);
     const size_t m1 = static_cast<size_t>(J.p->n_constraints());
     J.p->constraints(x, result, grad);
     for (size_t q = 0; q < J.ineq.size() && m1 + q < m; ++q)
         result[m1 + q] = joint_volume(J, x, J.ineq[q].first, J.ineq[q].second, grad ? grad + (m1 + q) * n : nullptr);
+    if (J.regrid_below > 0 && x[0] < J.regrid_below && J.stop_x.empty() && J.opt) {
+        bool ok = *std::max_element(result, result + m1) <= 1e-4;
+        for (size_t q = m1; q < m && ok; ++q) ok = result[q] <= kGeomTol;
+        for (size_t q = 0; q < J.eq.size() && ok; ++q)
+            ok = std::fabs(joint_volume(J, x, J.eq[q].first, J.eq[q].second, nullptr)) <= kGeomTol;
+        if (ok) {
+            J.stop_x.assign(x, x + n);
+            J.opt->force_stop();
+        }
+    }
 }
 
 void joint_eq(unsigned, double *result, unsigned n, const double *x, double *grad, void *data)
@@ -491,20 +507,24 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         FreePath fp;
         fp.degree = kPathDegree;
         fp.control = c0;
-        const PlanProblem P(spec, r0.eta_grid, r0.residual_grid, r0.steps, &fp);
+        // The joint solve shortens the law (Path 2's volumes: 9.7 s on the starting path,
+        // 3.3 s found), so on a long motion (a grid of more than regrid_min_steps at the
+        // starting law's duration) a grid sized for the start would run ever shorter steps
+        // (2.7 ms at the end, 1196 steps, 513 evaluations of 22 ms). There the search
+        // starts on a grid of start_step_factor times the step and runs in stages: a point
+        // meeting every constraint whose steps have fallen below regrid_ratio of
+        // step_seconds stops a stage, and a stage that ends on steps longer than
+        // step_seconds / regrid_ratio is followed by one on the grid sized for its end
+        // (at most wopt.regrid_stages; each stage a fresh quasi-Newton model). Short
+        // motions keep the starting law's grid (their volumes move t_end by 5-10 %).
         std::vector<double> xj = r0.x;
         xj.insert(xj.end(), x0.begin(), x0.end());
-        const unsigned n = static_cast<unsigned>(P.n_params());
-        std::vector<double> jl(n, 0.0), ju(n, 1.0);
-        jl[0] = 0.02;
-        ju[0] = 60.0;
-        for (int k = 0; k < nx; ++k) {
-            const size_t K = static_cast<size_t>(P.n_law_params() + k);
-            const bool z = k % 3 == 2;
-            jl[K] = z && std::isfinite(w.z_min) ? w.z_min : -100.0;
-            ju[K] = z && std::isfinite(w.z_max) ? w.z_max : 100.0;
-        }
-        Joint J{&P, &w, &s, &knots, np, 0, {}, {}};
+        const bool long_motion = opt_in.regrid_min_steps >= 0 &&
+                                 grid_steps_for(r0.t_end, opt.step_seconds) > opt_in.regrid_min_steps;
+        const bool staged = long_motion && wopt.regrid_ratio > 0;
+        int steps = staged ? grid_steps_for(r0.t_end, opt_in.start_step_factor * opt.step_seconds) : r0.steps;
+        std::shared_ptr<const PlanProblem> pp;
+        Joint J{nullptr, &w, &s, &knots, np, 0, {}, {}, 0.0, nullptr, {}};
         for (size_t j = 0; j < nv; ++j) {
             const WayVolume &v = w.volumes[j];
             if (v.radius > 0) {
@@ -515,29 +535,65 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                 for (int k = 3; k < 6; ++k) J.eq.push_back({j, k});
             }
         }
-        nlopt::opt jo(nlopt::LD_SLSQP, n);
-        jo.set_lower_bounds(jl);
-        jo.set_upper_bounds(ju);
-        jo.set_min_objective(joint_cost, &J);
-        const size_t m = static_cast<size_t>(P.n_constraints()) + J.ineq.size();
-        jo.add_inequality_mconstraint(joint_ineq, &J, std::vector<double>(m, 1e-7));
-        if (!J.eq.empty()) jo.add_equality_mconstraint(joint_eq, &J, std::vector<double>(J.eq.size(), 1e-9));
-        jo.set_xtol_rel(opt.xtol_rel);
-        jo.set_maxeval(opt.max_evals);
-        // SLSQP can stall at a start on the boundary of many sampled constraints (it
-        // returns the start): then once more from the law stretched by 2 %, inside.
-        const std::vector<double> xs = xj;
-        for (int attempt = 0; attempt < 2; ++attempt) {
-            double f = 0;
-            try {
-                jo.optimize(xj, f);
-            } catch (const nlopt::roundoff_limited &) {
-            } catch (const std::exception &) {
+        size_t m = 0;
+        for (int stage = 0;; ++stage) {
+            pp = std::make_shared<const PlanProblem>(spec, r0.eta_grid, r0.residual_grid, steps, &fp);
+            const PlanProblem &P = *pp;
+            const unsigned n = static_cast<unsigned>(P.n_params());
+            std::vector<double> jl(n, 0.0), ju(n, 1.0);
+            jl[0] = 0.02;
+            ju[0] = 60.0;
+            for (int k = 0; k < nx; ++k) {
+                const size_t K = static_cast<size_t>(P.n_law_params() + k);
+                const bool z = k % 3 == 2;
+                jl[K] = z && std::isfinite(w.z_min) ? w.z_min : -100.0;
+                ju[K] = z && std::isfinite(w.z_max) ? w.z_max : 100.0;
             }
-            if (P.cost(xj.data(), nullptr) < r0.cost - 1e-6) break;
-            xj = xs;
-            xj[0] *= 1.02;
+            nlopt::opt jo(nlopt::LD_SLSQP, n);
+            J.p = &P;
+            J.opt = &jo;
+            J.stop_x.clear();
+            J.regrid_below = staged && stage < wopt.regrid_stages ? wopt.regrid_ratio * steps * opt.step_seconds : 0.0;
+            jo.set_lower_bounds(jl);
+            jo.set_upper_bounds(ju);
+            jo.set_min_objective(joint_cost, &J);
+            m = static_cast<size_t>(P.n_constraints()) + J.ineq.size();
+            jo.add_inequality_mconstraint(joint_ineq, &J, std::vector<double>(m, 1e-7));
+            if (!J.eq.empty()) jo.add_equality_mconstraint(joint_eq, &J, std::vector<double>(J.eq.size(), 1e-9));
+            jo.set_xtol_rel(opt.xtol_rel);
+            jo.set_maxeval(opt.max_evals);
+            // SLSQP can stall at a start on the boundary of many sampled constraints (it
+            // returns the start): then once more from the law stretched by 2 %, inside.
+            const std::vector<double> xs = xj;
+            const double c_start = stage == 0 ? r0.cost : P.cost(xs.data(), nullptr);
+            for (int attempt = 0; attempt < 2; ++attempt) {
+                double f = 0;
+                try {
+                    jo.optimize(xj, f);
+                } catch (const nlopt::roundoff_limited &) {
+                } catch (const std::exception &) {  // forced_stop too: stop_x holds the point
+                }
+                if (!J.stop_x.empty() || P.cost(xj.data(), nullptr) < c_start - 1e-6) break;
+                xj = xs;
+                xj[0] *= 1.02;
+            }
+            if (opt.verbose)
+                std::fprintf(stderr, "  joint stage %d on %d steps: t_end %.4f -> %.4f s, %d evaluations so far%s\n", stage,
+                             steps, xs[0], J.stop_x.empty() ? xj[0] : J.stop_x[0], J.evals,
+                             J.stop_x.empty() ? "" : " (regridded)");
+            if (J.stop_x.empty()) {
+                // Ended on a grid too coarse for its duration (the first stage's, sized at
+                // start_step_factor steps): once more from there on the grid sized for it.
+                const int fine = grid_steps_for(xj[0], opt.step_seconds);
+                if (!staged || stage >= wopt.regrid_stages || fine * wopt.regrid_ratio <= steps) break;
+                steps = fine;
+                continue;
+            }
+            xj = J.stop_x;
+            steps = grid_steps_for(xj[0], opt.step_seconds);
         }
+        const PlanProblem &P = *pp;
+        const unsigned n = static_cast<unsigned>(P.n_params());
         res.outer_evaluations = J.evals;
         res.final_cost = P.cost(xj.data(), nullptr);
         res.joint = true;
@@ -564,7 +620,7 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                 final_spec.path = res.path;
                 SolveOptions warm = opt;
                 warm.warm_start.assign(xj.begin(), xj.begin() + P.n_law_params());
-                warm.warm_steps = r0.steps;
+                warm.warm_steps = P.steps();
                 res.plan = plan(final_spec, warm);
                 if (res.plan.verified) return res;
             } catch (const InputError &) {

@@ -76,6 +76,13 @@ struct WayOptions {
     // Joint SLSQP over the law and the path (exact gradients); false, or more
     // than 48 unknowns, or a path-speed limit: the nested COBYLA search below.
     bool joint = true;
+    // Joint search on a long motion (SolveOptions::regrid_min_steps at the starting law's
+    // duration): it starts on a grid of SolveOptions::start_step_factor times the step
+    // and goes on on a grid sized for its point once a feasible point's steps fall below
+    // regrid_ratio of the step, or once it ends on steps above step / regrid_ratio (at
+    // most regrid_stages times); regrid_ratio 0: one grid, the starting law's.
+    double regrid_ratio = 0.7;
+    int regrid_stages = 4;
     int max_outer_evals = 250;
     double initial_step = 0.02;  // [m] outer search's first control-point moves
 };

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimate_run.hpp"
+#include "planner_thesis_paths.hpp"
 #include "planner_verify.hpp"
 #include "planner_volumes.hpp"
 
@@ -177,4 +178,52 @@ TEST(PlannerVolumes, JointSolveMeetsAWaypoint)
     const Vec3 p = de_boor(r.control, r.s[0]);
     for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(p[i], w.volumes[0].centre[i], 1e-6);
     EXPECT_LE(r.final_cost, r.initial_cost);
+}
+
+// A long way-volume motion (the eight volumes on the reconstruction of the thesis'
+// Path 2, 4 containers, theta 0 -> pi, 15 mm): the starting path's law takes about
+// 9.7 s and the joint search about 3.3 s, so the search runs on grids sized for the
+// law as it shortens (WayOptions::regrid_ratio). The plan verifies on every container
+// under the firmware estimator, the path passes every volume (de Boor here), the law
+// is faster than the starting path's, and the final grid's steps are within
+// regrid_ratio of step_seconds at its t_end (the starting law's grid: 2.7 ms).
+TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
+{
+    PlanSpec spec;
+    spec.tray.n_containers = 4;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = 3.14159265358979323846;
+    spec.constrain = Constrain::IcEc;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    const WayProblem w = thesis_path2_volumes();
+    const WayResult r = plan_way_volumes(spec, w);
+    ASSERT_TRUE(r.plan.verified);
+    ASSERT_TRUE(r.joint);
+    EXPECT_FALSE(r.kept_start);
+    std::printf("Path 2 volumes, 4 containers: t_end %.4f s on %d steps, starting path cost %.4f, search %d evaluations %.2f s\n",
+                r.plan.t_end, r.plan.steps, r.initial_cost, r.outer_evaluations, r.outer_seconds);
+    EXPECT_LT(r.plan.cost, 0.5 * r.initial_cost);
+    const double step = SolveOptions().step_seconds, ratio = WayOptions().regrid_ratio;
+    EXPECT_GE(r.plan.t_end / r.plan.steps, ratio * step);
+    EXPECT_LE(r.plan.t_end / r.plan.steps, step / ratio);
+    for (size_t j = 0; j < w.volumes.size(); ++j) {
+        const Vec3 p = de_boor(r.control, r.s[j]);
+        double d2 = 0;
+        for (size_t i = 0; i < 3; ++i) d2 += (p[i] - w.volumes[j].centre[i]) * (p[i] - w.volumes[j].centre[i]);
+        EXPECT_LE(std::sqrt(d2), w.volumes[j].radius + 1e-6) << "volume " << j + 1;
+    }
+    PlanSpec on_path = spec;
+    on_path.path = r.path;
+    const PlanProblem p(on_path, r.plan.eta_plan, r.plan.residual_plan, r.plan.steps);
+    slosh_params par;
+    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
+    EstimateSettings s;
+    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
+    s.rest = 2.0;
+    for (int i = 0; i < spec.tray.n_containers; ++i) {
+        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.plan.x.data(), i, 1000.0), par, s));
+        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
+        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
+    }
 }
