@@ -465,6 +465,8 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
     double hi_eta = 0, hi_res = 0, lo_eta = 0, lo_res = 0;
     double hi_t = 0;  // t_end of the last refused round (higher limits: about a bound on the bisection)
     int relax_left = 0, relaxations = 0;
+    bool last_res_only = false;  // the last tightening lowered the residual limit only
+    double last_res = 0;         // the worst verified residual / limit of the last round
     PlanResult best;
     for (int round = 0;; ++round) {
         // After a tightening the last law is the start (solve_grid): the tightening is
@@ -495,6 +497,12 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
         const std::vector<int> which = constrained_containers(spec);
         double worst_peak = 0, worst_res = 0;
         double next_eta = eta_plan, next_res = res_plan;  // tightened limits, if needed
+        // A residual that a residual-only tightening left at more than half its excess
+        // (the nonlinear mode 1 oscillating on, which the residual bound barely moves):
+        // the amplitude rule below, the planning peak lowered.
+        double round_res = 0;
+        for (const Verified &c : v) round_res = std::max(round_res, c.residual / res_lim);
+        const bool res_stalled = last_res_only && round_res > 1.0 && round_res - 1.0 > 0.5 * (last_res - 1.0);
         r.containers.clear();
         for (int i = 0; i < spec.tray.n_containers; ++i) {
             ContainerReport c;
@@ -517,8 +525,9 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
                 // oscillating: an amplitude effect, which grows about as the 3.5th power
                 // of the height (README), so the planning peak is lowered by
                 // (limit / verified)^(1/3.5) instead, the residual bound kept.
-                const bool amplitude = work.model == PlanModel::Lp && work.lp_residual_modes >= 3 &&
-                                       c.verified_residual > 1.25 * c.planned_residual && opt.warm_tightening;
+                const bool amplitude = (work.model == PlanModel::Lp && work.lp_residual_modes >= 3 &&
+                                        c.verified_residual > 1.25 * c.planned_residual && opt.warm_tightening) ||
+                                       res_stalled;
                 if (amplitude)
                     next_eta = std::min(next_eta, std::min(eta_plan, c.planned_peak) * 0.995 *
                                                       std::pow(res_lim / c.verified_residual, 1.0 / 3.5));
@@ -625,6 +634,8 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
             next_eta = std::max(next_eta, eta_plan * (1.0 - opt.max_tightening_step));
             next_res = std::max(next_res, res_plan * (1.0 - opt.max_tightening_step));
         }
+        last_res_only = next_eta == eta_plan && next_res < res_plan;
+        last_res = round_res;
         // The refused limits, for the relaxation (not across a change of the planning model).
         have_hi = work.lp_residual_modes == r.lp_residual_modes;
         hi_eta = eta_plan;
@@ -647,9 +658,51 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
 
 }  // namespace
 
+// plan_rounds, and for an Lp plan the verifier refuses (after max_tightenings, or a
+// residual it cannot verify: the nonlinear mode 1 ringing on after the Lp law's stop)
+// the PMD model's plan from the last Lp law, if that one verifies.
+PlanResult plan_rounds_verified(const PlanSpec &spec, const SolveOptions &opt, double eta_start, double res_start)
+{
+    PlanResult r;
+    bool refused = false;
+    try {
+        r = plan_rounds(spec, opt, eta_start, res_start);
+    } catch (const PlanInfeasible &) {
+        if (spec.model != PlanModel::Lp || !opt.pmd_fallback) throw;
+        refused = true;
+    }
+    r.model = spec.model;
+    if ((!refused && r.verified) || spec.model != PlanModel::Lp || !opt.pmd_fallback) return r;
+    PlanSpec pmd = spec;
+    pmd.model = PlanModel::Pmd;
+    SolveOptions o = opt;
+    if (!refused) {
+        o.warm_start = r.x;
+        o.warm_steps = r.steps;
+    }
+    if (opt.verbose)
+        std::fprintf(stderr, "the Lp plan did not verify: planning with the PMD model%s\n",
+                     refused ? "" : ", from the last Lp law");
+    PlanResult rp;
+    try {
+        rp = plan_rounds(pmd, o, 0, 0);
+    } catch (const PlanInfeasible &) {
+        if (refused) throw;
+        return r;
+    }
+    if (!rp.verified) return refused ? rp : r;
+    rp.model = PlanModel::Pmd;
+    rp.lp_unverified = true;
+    rp.lp_t_end = refused ? 0 : r.t_end;
+    rp.lp_tightenings = refused ? 0 : r.tightenings;
+    rp.solve_seconds += r.solve_seconds;
+    rp.evaluations += r.evaluations;
+    return rp;
+}
+
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
 {
-    if (spec.tray.theta_law != ThetaLaw::Free) return plan_rounds(spec, opt, 0, 0);
+    if (spec.tray.theta_law != ThetaLaw::Free) return plan_rounds_verified(spec, opt, 0, 0);
     // A free rotation law: first the linear law's plan, then the free law from
     // it (its law, theta linear, its planning limits and residual modes: a
     // feasible start that the dense and nonlinear checks already accepted);
@@ -658,8 +711,9 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
     PlanSpec lin = spec;
     lin.tray.theta_law = ThetaLaw::Linear;
     lin.tray.theta_control.clear();
-    PlanResult rl = plan_rounds(lin, opt, 0, 0);
+    PlanResult rl = plan_rounds_verified(lin, opt, 0, 0);
     PlanSpec free_spec = spec;
+    free_spec.model = rl.model;  // the linear plan's (PMD if the Lp plan did not verify)
     free_spec.lp_residual_modes = std::max(spec.lp_residual_modes, rl.lp_residual_modes);
     const PlanProblem pf(free_spec, rl.eta_grid, rl.residual_grid, rl.steps);
     std::vector<double> x = pf.fit(shape_quintic, 1.0);  // the starting theta(s) (linear unless given)
@@ -678,6 +732,10 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
     }
     const double lin_seconds = rl.solve_seconds;
     if (ok) {
+        rf.model = rl.model;
+        rf.lp_unverified = rl.lp_unverified;
+        rf.lp_t_end = rl.lp_t_end;
+        rf.lp_tightenings = rl.lp_tightenings;
         rf.linear_t_end = rl.t_end;
         rf.linear_cost = rl.cost;
         rf.linear_seconds = lin_seconds;

@@ -5,8 +5,11 @@
 // ratio found, starting from the last law (all initial laws only if that
 // fails). An Lp plan whose verified residual is too high first models modes
 // 2 and 3 in its residual bound; if the verified residual still exceeds that
-// bound by 25 % or more (the nonlinear mode 1's amplitude effect), the
-// planning peak is lowered by (limit / verified residual)^(1/3.5).
+// bound by 25 % or more (the nonlinear mode 1's amplitude effect), or a
+// residual-only tightening left more than half its excess, the planning peak
+// is lowered by (limit / verified residual)^(1/3.5). An Lp plan still refused
+// after max_tightenings is planned with the PMD model (the verifier's) from its
+// last law (SolveOptions::pmd_fallback, PlanResult::lp_unverified).
 #pragma once
 
 #include <string>
@@ -74,6 +77,9 @@ struct SolveOptions {
     // plan(): after a tightening, start from the last law only (all initial laws
     // if that fails); false: all initial laws every round.
     bool warm_tightening = true;
+    // plan(): an Lp plan that does not verify is planned again with the PMD model
+    // (PlanResult::lp_unverified); false: returned unverified.
+    bool pmd_fallback = true;
     // A law to start from instead of the initial laws (x of a PlanResult on
     // warm_steps grid steps, e.g. from a joint path and law solve); empty: none.
     std::vector<double> warm_start;
@@ -127,6 +133,15 @@ struct PlanResult {
     std::vector<ContainerReport> containers;
     double max_constraint = 0;  // largest scaled planning constraint at the solution
     bool verified = false;      // every container within eta_lim and the residual limit
+    // The planning model of this plan. An Lp plan the verifier still refuses after
+    // SolveOptions::max_tightenings (or whose residual cannot be verified) is planned
+    // again with the PMD model, the verifier's, from the last Lp law
+    // (SolveOptions::pmd_fallback): lp_unverified, with that Lp plan's t_end and
+    // tightenings.
+    PlanModel model = PlanModel::Lp;
+    bool lp_unverified = false;
+    double lp_t_end = 0;
+    int lp_tightenings = 0;
     // The rotation law: all control points of theta(s) (free law: the solution;
     // empty: linear in s). A free law is planned from the verified linear plan
     // (its law and theta linear, at its planning limits) and kept only if it

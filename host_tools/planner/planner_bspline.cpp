@@ -115,5 +115,50 @@ std::vector<std::vector<double>> bspline_rows(const std::vector<double> &knots, 
     return rows;
 }
 
+SplineBasisTable::SplineBasisTable(const std::vector<double> &knots, int degree, int n_control)
+    : degree_(degree), n_(n_control), knots_(knots)
+{
+    if (degree < 0 || degree >= kMaxOrder || n_control < degree + 1 ||
+        knots.size() != static_cast<size_t>(n_control + degree + 1))
+        throw std::invalid_argument("SplineBasisTable: degree 0..7 and n_control + degree + 1 knots");
+    coef_.assign(static_cast<size_t>(n_control), {});
+    std::vector<std::vector<double>> ders;
+    for (int k = degree; k < n_control; ++k) {
+        if (!(knots[static_cast<size_t>(k)] < knots[static_cast<size_t>(k + 1)])) continue;  // empty span
+        bspline_basis(knots, degree, k, knots[static_cast<size_t>(k)], degree, ders);
+        double fact = 1.0;
+        for (int p = 0; p <= degree; ++p) {
+            if (p > 0) fact *= p;
+            for (int j = 0; j <= degree; ++j)
+                coef_[static_cast<size_t>(k)][static_cast<size_t>(j)][static_cast<size_t>(p)] =
+                    ders[static_cast<size_t>(p)][static_cast<size_t>(j)] / fact;
+        }
+    }
+}
+
+int SplineBasisTable::eval(double x, Rows &rows) const
+{
+    const int span = bspline_span(knots_, degree_, n_, x);
+    const double t = x - knots_[static_cast<size_t>(span)];
+    const auto &c = coef_[static_cast<size_t>(span)];
+    for (int j = 0; j <= degree_; ++j) {
+        const auto &a = c[static_cast<size_t>(j)];
+        // Horner with the first three derivatives (repeated synthetic division).
+        double b = a[static_cast<size_t>(degree_)], d1 = 0.0, d2 = 0.0, d3 = 0.0;
+        for (int p = degree_ - 1; p >= 0; --p) {
+            d3 = d3 * t + d2;
+            d2 = d2 * t + d1;
+            d1 = d1 * t + b;
+            b = b * t + a[static_cast<size_t>(p)];
+        }
+        const size_t J = static_cast<size_t>(j);
+        rows[0][J] = b;
+        rows[1][J] = d1;
+        rows[2][J] = 2.0 * d2;
+        rows[3][J] = 6.0 * d3;
+    }
+    return span;
+}
+
 }  // namespace planner
 }  // namespace slosh

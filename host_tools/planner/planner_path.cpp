@@ -88,6 +88,7 @@ Path Path::spline(int degree, const std::vector<Vec3> &control, const std::vecto
         }
         p.knots_ = knots;
     }
+    p.basis_ = SplineBasisTable(p.knots_, degree, static_cast<int>(n));
     p.finish();
     return p;
 }
@@ -114,10 +115,8 @@ PathPoint Path::at(double s) const
         break;
     }
     case Kind::Spline: {
-        const int n = static_cast<int>(ctrl_.size());
-        const int span = bspline_span(knots_, degree_, n, s);
-        thread_local std::vector<std::vector<double>> ders;  // reused: no allocation per point
-        bspline_basis(knots_, degree_, span, s, 3, ders);
+        SplineBasisTable::Rows ders;
+        const int span = basis_.eval(s, ders);
         Vec3 *out[4] = {&q.r, &q.d1, &q.d2, &q.d3};
         for (size_t k = 0; k < 4; ++k)
             for (int j = 0; j <= degree_; ++j) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "input_error.hpp"
+#include "planner_bspline.hpp"
 
 #include <array>
 #include <string>
@@ -56,6 +57,7 @@ private:
     int degree_ = 0;
     std::vector<Vec3> ctrl_;
     std::vector<double> knots_;
+    SplineBasisTable basis_;  // the spline's basis, piecewise polynomial
     double length_ = 0;
     void finish();  // length and degeneracy checks
 };

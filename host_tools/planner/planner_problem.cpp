@@ -59,6 +59,72 @@ struct Excite {
 template <class S>
 using State4 = std::array<S, 4>;
 
+// One classical RK4 step of a mode of the Lp model (thesis eq. 2.45),
+//   q_dd = -omega^2 q - c q_d - a - k q a_z   (per horizontal coordinate),
+// on Dual numbers with the value and gradient loops written out (the operator
+// form builds a 49-double temporary per product: this step was a third of a
+// way-volume solve): e0, eh, e1 the excitation at the step's start, middle and
+// end, h the step. Dual<0> is the plain double run.
+template <int N>
+void lp_rk4_step(State4<Dual<N>> &y, const Excite<Dual<N>> &e0, const Excite<Dual<N>> &eh,
+                 const Excite<Dual<N>> &e1, const Dual<N> &h, double om2, double c, double k)
+{
+    using D = Dual<N>;
+    // d = f(t, e): (t2, t3, q_dd x, q_dd y)
+    auto f = [&](const State4<D> &t, const Excite<D> &e, State4<D> &d) {
+        d[0] = t[2];
+        d[1] = t[3];
+        const double a = om2 + k * e.az.v, kx = k * t[0].v, ky = k * t[1].v;
+        d[2].v = -a * t[0].v - c * t[2].v - e.ax.v;
+        d[3].v = -a * t[1].v - c * t[3].v - e.ay.v;
+        for (int i = 0; i < N; ++i) {
+            d[2].g[i] = -a * t[0].g[i] - c * t[2].g[i] - e.ax.g[i] - kx * e.az.g[i];
+            d[3].g[i] = -a * t[1].g[i] - c * t[3].g[i] - e.ay.g[i] - ky * e.az.g[i];
+        }
+    };
+    // t = y + w h d
+    auto stage = [&](const State4<D> &d, double w, State4<D> &t) {
+        const double hv = w * h.v;
+        for (size_t r = 0; r < 4; ++r) {
+            t[r].v = y[r].v + hv * d[r].v;
+            const double dv = w * d[r].v;
+            for (int i = 0; i < N; ++i) t[r].g[i] = y[r].g[i] + hv * d[r].g[i] + dv * h.g[i];
+        }
+    };
+    State4<D> k1, k2, k3, k4, t;
+    f(y, e0, k1);
+    stage(k1, 0.5, t);
+    f(t, eh, k2);
+    stage(k2, 0.5, t);
+    f(t, eh, k3);
+    stage(k3, 1.0, t);
+    f(t, e1, k4);
+    const double h6 = h.v / 6.0;
+    for (size_t r = 0; r < 4; ++r) {
+        const double sv = k1[r].v + 2.0 * k2[r].v + 2.0 * k3[r].v + k4[r].v;
+        y[r].v += h6 * sv;
+        for (int i = 0; i < N; ++i)
+            y[r].g[i] += h6 * (k1[r].g[i] + 2.0 * k2[r].g[i] + 2.0 * k3[r].g[i] + k4[r].g[i]) + sv * h.g[i] / 6.0;
+    }
+}
+
+// The plain double run: the same step on Dual<0>.
+inline void lp_rk4_step(State4<double> &y, const Excite<double> &e0, const Excite<double> &eh,
+                        const Excite<double> &e1, double h, double om2, double c, double k)
+{
+    auto dual = [](const Excite<double> &e) {
+        Excite<Dual<0>> d;
+        d.ax = e.ax;
+        d.ay = e.ay;
+        d.az = e.az;
+        return d;
+    };
+    State4<Dual<0>> z;
+    for (size_t r = 0; r < 4; ++r) z[r] = y[r];
+    lp_rk4_step<0>(z, dual(e0), dual(eh), dual(e1), Dual<0>(h), om2, c, k);
+    for (size_t r = 0; r < 4; ++r) y[r] = z[r].v;
+}
+
 }  // namespace
 
 const char *plan_model_name(PlanModel m) { return m == PlanModel::Lp ? "lp" : "pmd"; }
@@ -102,6 +168,7 @@ PlanProblem::PlanProblem(const PlanSpec &spec, double eta_plan, double residual_
             throw std::invalid_argument("free path: degree 3..7 and at least degree + 1 control points");
         free_path_ = *free_path;
         path_knots_ = clamped_uniform_knots(np, free_path->degree);
+        path_basis_ = SplineBasisTable(path_knots_, free_path->degree, np);
         n_path_ = 3 * (np - 2);
         if (1 + n_free_ + n_path_ > 48) throw std::invalid_argument("free path: at most 48 unknowns in all");
     }
@@ -110,6 +177,7 @@ PlanProblem::PlanProblem(const PlanSpec &spec, double eta_plan, double residual_
         const int m = tr.theta_law == ThetaLaw::Free ? tr.theta_points : static_cast<int>(tr.theta_control.size());
         if (m < 4 || m > 12) throw std::invalid_argument("rotation law: 4..12 control points");
         theta_knots_ = clamped_uniform_knots(m, 3);
+        theta_basis_ = SplineBasisTable(theta_knots_, 3, m);
         if (tr.theta_control.empty()) {  // the linear law: control points at the Greville abscissae
             for (size_t j = 0; j < static_cast<size_t>(m); ++j)
                 theta_ctrl_.push_back(tr.theta0 + (theta_knots_[j + 1] + theta_knots_[j + 2] + theta_knots_[j + 3]) /
@@ -227,7 +295,7 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
     const S dt = T / static_cast<double>(steps);
     const S iT = 1.0 / T, iT2 = iT * iT;
 
-    std::vector<std::vector<double>> pders, tders;
+    SplineBasisTable::Rows pders, tders;
     const int nt = static_cast<int>(theta_ctrl_.size());
     // Tray excitation at grid point j, for container offset d (tray frame).
     auto excite_tray = [&](int j, std::array<S, 3> &acc, S &th, S &w, S &dw) {
@@ -244,9 +312,8 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
         const S ds = s - sv;  // carries the gradient of s, value 0
         if (P) {  // free path: r^(k)(s) = sum_j N_j^(k)(s) P_j, its gradient in P exact
             const double sc = std::fmin(1.0, std::fmax(0.0, sv));
-            const int np = static_cast<int>(P->size()), deg = free_path_.degree;
-            const int span = bspline_span(path_knots_, deg, np, sc);
-            bspline_basis(path_knots_, deg, span, sc, 3, pders);
+            const int deg = free_path_.degree;
+            const int span = path_basis_.eval(sc, pders);
             for (size_t i = 0; i < 3; ++i) {
                 S d1 = 0.0, d2 = 0.0, d3 = 0.0;
                 for (int m = 0; m <= deg; ++m) {
@@ -270,8 +337,7 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
         }
         if (nt) {  // theta(s) spline: theta^(k)(s) exact to first order in s as the path's
             const double sc = std::fmin(1.0, std::fmax(0.0, sv));
-            const int span = bspline_span(theta_knots_, 3, nt, sc);
-            bspline_basis(theta_knots_, 3, span, sc, 3, tders);
+            const int span = theta_basis_.eval(sc, tders);
             S t0 = 0.0, t1 = 0.0, t2 = 0.0, t3 = 0.0;
             for (int m = 0; m <= 3; ++m) {
                 const size_t idx = static_cast<size_t>(span - 3 + m), M = static_cast<size_t>(m);
@@ -369,6 +435,11 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
         for (size_t q = 0; q < nw; ++q) {
             for (int n = 0; n < modes; ++n) {
                 State4<S> &y = st[q][static_cast<size_t>(n)];
+                if (lp) {
+                    const double om = params_.mode[n].omega;
+                    lp_rk4_step(y, e0[q], eh[q], e1[q], dt, om * om, 2.0 * params_.mode[n].zeta * om, om * om / g);
+                    continue;
+                }
                 const State4<S> k1 = rhs(n, y, e0[q]);
                 State4<S> t;
                 for (size_t i = 0; i < 4; ++i) t[i] = y[i] + 0.5 * dt * k1[i];

@@ -45,6 +45,7 @@
 // Dual numbers for the gradients (planner_dual.hpp).
 #pragma once
 
+
 #include <limits>
 #include <memory>
 #include <vector>
@@ -194,8 +195,10 @@ private:
     double eta_plan_, residual_plan_;
     int M_, n_ctrl_, n_free_, n_path_ = 0, n_theta_ = 0;
     std::vector<double> theta_knots_, theta_ctrl_;  // theta(s) spline (empty: linear)
+    SplineBasisTable theta_basis_;
     FreePath free_path_;
     std::vector<double> path_knots_;
+    SplineBasisTable path_basis_;  // the free path's basis
     std::vector<double> knots_;
     std::vector<double> offsets_;
     std::vector<int> constrained_;

@@ -163,7 +163,8 @@ TEST(PlannerProblem, LpResidualModesLeaveTheHeightsAlone)
 // that). plan() lowers the Lp planning peak by (limit / verified)^(1/3.5) until
 // the residual verifies; with the tightening restarted from all initial laws
 // and no peak scaling (warm_tightening false) it refuses the Lp plan and names
-// the PMD model. Both the Lp plan and the PMD plan are checked here again by
+// the PMD model, or, with SolveOptions::pmd_fallback, plans with the PMD model
+// instead. The Lp plan and the PMD plans are checked here again by
 // the firmware estimator (PMD N = 3, 1 kHz, 2 s of rest).
 TEST(PlannerSolve, LpResidualOnTheLineAt30mmNeedsALowerPlanningPeak)
 {
@@ -184,12 +185,22 @@ TEST(PlannerSolve, LpResidualOnTheLineAt30mmNeedsALowerPlanningPeak)
     };
     SolveOptions cold;
     cold.warm_tightening = false;
+    cold.pmd_fallback = false;
     try {
         plan(spec, cold);
         FAIL() << "the Lp plan verified";
     } catch (const PlanInfeasible &e) {
         EXPECT_NE(std::string(e.what()).find("--model pmd"), std::string::npos) << e.what();
     }
+    // With the PMD fallback (the default) that refusal is planned with the PMD model.
+    cold.pmd_fallback = true;
+    const PlanResult fb = plan(spec, cold);
+    ASSERT_TRUE(fb.verified);
+    EXPECT_EQ(fb.model, PlanModel::Pmd);
+    EXPECT_TRUE(fb.lp_unverified);
+    PlanSpec fb_spec = spec;
+    fb_spec.model = PlanModel::Pmd;
+    recheck(fb_spec, fb);
     const PlanResult lp = plan(spec);
     ASSERT_TRUE(lp.verified);
     EXPECT_LT(lp.eta_plan, 0.9 * spec.eta_max);  // the planning peak was lowered
