@@ -458,3 +458,32 @@ TEST(PlannerSolve, RelaxationAfterTighteningIsFasterAndVerified)
         EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
     }
 }
+
+// The piecewise polynomial basis (SplineBasisTable) against the Cox-de Boor
+// derivatives of bspline_basis at the same points, for clamped uniform and
+// non-uniform knots of degrees 3..7: values and the first three derivatives
+// to 1e-9 of the derivative's scale (N^(k) ~ (n / degree)^k), the span the same.
+TEST(PlannerPath, BasisTableEqualsCoxDeBoor)
+{
+    for (int degree = 3; degree <= 7; ++degree)
+        for (int uniform = 0; uniform < 2; ++uniform) {
+            const int n = degree + 9;
+            std::vector<double> knots = clamped_uniform_knots(n, degree);
+            if (!uniform)  // interior knots moved off the uniform grid (still increasing)
+                for (int i = degree + 1; i < n; ++i) knots[static_cast<size_t>(i)] += 0.3 / (n - degree) * std::sin(1.7 * i);
+            const SplineBasisTable table(knots, degree, n);
+            std::vector<std::vector<double>> ref;
+            SplineBasisTable::Rows rows;
+            for (int q = 0; q <= 400; ++q) {
+                const double x = q / 400.0;
+                const int span = bspline_span(knots, degree, n, x);
+                bspline_basis(knots, degree, span, x, 3, ref);
+                ASSERT_EQ(table.eval(x, rows), span) << x;
+                double scale = 1.0;
+                for (size_t k = 0; k < 4; ++k, scale *= static_cast<double>(n) / degree * 4.0)
+                    for (int j = 0; j <= degree; ++j)
+                        EXPECT_NEAR(rows[k][static_cast<size_t>(j)], ref[k][static_cast<size_t>(j)], 1e-9 * scale)
+                            << "degree " << degree << " x " << x << " derivative " << k;
+            }
+        }
+}
