@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
 #include "json.hpp"
 #include "motion_csv.hpp"
@@ -24,6 +25,7 @@ namespace {
 constexpr int kPathDegree = 3;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kGeomTol = 1e-6;  // [m] a volume constraint counts as met within this
+constexpr double kPullInside = 0.99;  // a path point pulled into its sphere lands at this fraction of the radius
 
 std::string num(double v)
 {
@@ -308,6 +310,51 @@ int misses(const Outer &o, const std::vector<Vec3> &c, std::vector<double> &dist
     return worst;
 }
 
+// A path that ends a little outside its volumes (SLSQP stopping on "xtol" there,
+// a few mm out on Path 2) pulled in: the least change of the free control points
+// (minimum norm, each coordinate) that moves every volume's path point onto its
+// sphere at kPullInside of the radius if it lies outside (a waypoint onto its
+// centre, z into the bounds) and keeps the others; the control points kept in the
+// path's z bounds. Up to three passes; true if the path then meets every volume.
+bool pull_into(const Outer &o, std::vector<Vec3> &c, std::vector<double> &distance)
+{
+    const WayProblem &w = *o.w;
+    const size_t nv = w.volumes.size();
+    const int nfree = o.np - 2;
+    if (nv == 0 || nfree < 1) return misses(o, c, distance) < 0;
+    for (int pass = 0; pass < 3; ++pass) {
+        Eigen::MatrixXd A(static_cast<int>(nv), nfree);
+        Eigen::MatrixXd d(static_cast<int>(nv), 3);
+        for (size_t j = 0; j < nv; ++j) {
+            const WayVolume &v = w.volumes[j];
+            const std::vector<double> b = basis(*o.knots, o.np, (*o.s)[j]);
+            for (int k = 0; k < nfree; ++k) A(static_cast<int>(j), k) = b[static_cast<size_t>(k + 1)];
+            const Vec3 r = point_at(o, c, (*o.s)[j]);
+            double dist = 0;
+            for (size_t i = 0; i < 3; ++i) dist += (r[i] - v.centre[i]) * (r[i] - v.centre[i]);
+            dist = std::sqrt(dist);
+            Vec3 target = r;
+            if (dist > v.radius)
+                for (size_t i = 0; i < 3; ++i)
+                    target[i] = v.centre[i] + (dist > 0 ? (r[i] - v.centre[i]) * kPullInside * v.radius / dist : 0.0);
+            const double zl = std::max(v.z_min, w.z_min), zu = std::min(v.z_max, w.z_max);
+            target[2] = std::min(std::max(target[2], zl), zu);
+            for (size_t i = 0; i < 3; ++i) d(static_cast<int>(j), static_cast<int>(i)) = target[i] - r[i];
+        }
+        const Eigen::MatrixXd G = A * A.transpose();
+        const Eigen::MatrixXd dP = A.transpose() * G.ldlt().solve(d);
+        if (!dP.allFinite()) return false;
+        for (int k = 0; k < nfree; ++k)
+            for (int i = 0; i < 3; ++i) {
+                double &p = c[static_cast<size_t>(k + 1)][static_cast<size_t>(i)];
+                p += dP(k, i);
+                if (i == 2) p = std::min(std::max(p, w.z_min), w.z_max);
+            }
+        if (misses(o, c, distance) < 0) return true;
+    }
+    return false;
+}
+
 // Volume constraints, all "<= 0": for each volume the sphere (squared distance
 // minus rho^2, scaled by rho^2 + 1e-4 m^2) and its two z bounds; waypoints are
 // equality constraints handled separately.
@@ -431,6 +478,17 @@ void joint_eq(unsigned, double *result, unsigned n, const double *x, double *gra
 }
 
 }  // namespace
+
+bool pull_into_volumes(const WayProblem &w, const std::vector<double> &s, std::vector<Vec3> &control)
+{
+    if (control.size() < static_cast<size_t>(kPathDegree + 1) || s.size() != w.volumes.size())
+        throw std::invalid_argument("pull_into_volumes: at least degree + 1 control points and one s per volume");
+    const int np = static_cast<int>(control.size());
+    const std::vector<double> knots = clamped_uniform_knots(np, kPathDegree);
+    const Outer o{nullptr, &w, &s, &knots, np, SolveOptions(), 0};
+    std::vector<double> distance;
+    return misses(o, control, distance) < 0 || pull_into(o, control, distance);
+}
 
 WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const SolveOptions &opt_in, const WayOptions &wopt)
 {
@@ -593,25 +651,17 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             steps = grid_steps_for(xj[0], opt.step_seconds);
         }
         const PlanProblem &P = *pp;
-        const unsigned n = static_cast<unsigned>(P.n_params());
         res.outer_evaluations = J.evals;
         res.final_cost = P.cost(xj.data(), nullptr);
         res.joint = true;
-        // The end counts if the law's constraints hold (0.01 % of a limit) and the geometry to 1 um.
-        std::vector<double> cv(m);
-        joint_ineq(static_cast<unsigned>(m), cv.data(), n, xj.data(), nullptr, &J);
-        bool ok = *std::max_element(cv.begin(), cv.begin() + P.n_constraints()) <= 1e-4;
+        J.opt = nullptr;  // the stages' optimisers are gone
+        J.regrid_below = 0;
+        // The path found counts if it meets every volume (to 1 um): plan() below solves
+        // the law on it again from the joint law, so a joint end a little outside the
+        // law's limits (SLSQP stopping on "xtol" there) still yields its plan.
         res.control = P.path_control(xj.data());
-        for (size_t j = 0; j < nv; ++j) {
-            const WayVolume &v = w.volumes[j];
-            const Vec3 r = point_at(o, res.control, s[j]);
-            double d2 = 0;
-            for (size_t i = 0; i < 3; ++i) d2 += (r[i] - v.centre[i]) * (r[i] - v.centre[i]);
-            res.distance.push_back(std::sqrt(d2));
-            if (std::sqrt(d2) > v.radius + kGeomTol || r[2] < v.z_min - kGeomTol || r[2] > v.z_max + kGeomTol ||
-                r[2] < w.z_min - kGeomTol || r[2] > w.z_max + kGeomTol)
-                ok = false;
-        }
+        bool ok = misses(o, res.control, res.distance) < 0;
+        if (!ok) ok = pull_into(o, res.control, res.distance);
         res.outer_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (ok) {
             try {
@@ -623,8 +673,12 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                 warm.warm_steps = P.steps();
                 res.plan = plan(final_spec, warm);
                 if (res.plan.verified) return res;
-            } catch (const InputError &) {
+                if (opt.verbose) std::fprintf(stderr, "  the path found did not verify: the starting path instead\n");
+            } catch (const InputError &e) {
+                if (opt.verbose) std::fprintf(stderr, "  the path found is refused (%s): the starting path instead\n", e.what());
             }
+        } else if (opt.verbose) {
+            std::fprintf(stderr, "  the path found misses a volume: the starting path instead\n");
         }
         // The starting path: planned with all starts and verified.
         WayResult st = res;

@@ -72,6 +72,14 @@ WayProblem parse_way_volumes_csv(const std::string &text, const std::string &nam
 // bounds); InputError for bad numbers.
 std::vector<double> check_way_problem(const WayProblem &w);
 
+// The least change (minimum norm, per coordinate) of a cubic path's free control
+// points (all but the two ends of `control`, clamped uniform knots) that puts each
+// volume's path point at s[j] inside it: onto its sphere at 0.99 of the radius if
+// outside (a waypoint onto its centre, z into the bounds), the others kept; up to
+// three passes. true if the path then meets every volume (to 1 um). The joint search
+// uses it on a path SLSQP left a few mm outside its volumes.
+bool pull_into_volumes(const WayProblem &w, const std::vector<double> &s, std::vector<Vec3> &control);
+
 struct WayOptions {
     // Joint SLSQP over the law and the path (exact gradients); false, or more
     // than 48 unknowns, or a path-speed limit: the nested COBYLA search below.

@@ -5,6 +5,7 @@
 // independent de Boor evaluation of the cubic B-spline).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -226,4 +227,39 @@ TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
         EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
         EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
     }
+}
+
+// pull_into_volumes on the straight path from Path 2's start to its end (12
+// control points, every volume missed by 0.1-0.3 m): afterwards the path meets
+// every volume (de Boor here, within the radius), the ends are where they were,
+// and a path already inside is left unchanged.
+TEST(PlannerVolumes, PullIntoVolumesMeetsEveryVolume)
+{
+    const WayProblem w = thesis_path2_volumes();
+    const std::vector<double> s = check_way_problem(w);
+    const int np = static_cast<int>(w.volumes.size()) + 4;
+    std::vector<Vec3> c(static_cast<size_t>(np));
+    for (int k = 0; k < np; ++k)
+        for (size_t i = 0; i < 3; ++i) c[static_cast<size_t>(k)][i] = w.start[i] + (w.end[i] - w.start[i]) * k / (np - 1.0);
+    auto worst = [&](const std::vector<Vec3> &cc) {
+        double out = -1;
+        for (size_t j = 0; j < w.volumes.size(); ++j) {
+            const Vec3 p = de_boor(cc, s[j]);
+            double d2 = 0;
+            for (size_t i = 0; i < 3; ++i) d2 += (p[i] - w.volumes[j].centre[i]) * (p[i] - w.volumes[j].centre[i]);
+            out = std::max(out, std::sqrt(d2) - w.volumes[j].radius);
+        }
+        return out;
+    };
+    ASSERT_GT(worst(c), 0.1);
+    ASSERT_TRUE(pull_into_volumes(w, s, c));
+    EXPECT_LE(worst(c), 1e-6);
+    for (size_t i = 0; i < 3; ++i) {
+        EXPECT_EQ(c.front()[i], w.start[i]);
+        EXPECT_EQ(c.back()[i], w.end[i]);
+    }
+    const std::vector<Vec3> inside = c;
+    ASSERT_TRUE(pull_into_volumes(w, s, c));
+    for (size_t k = 0; k < c.size(); ++k)
+        for (size_t i = 0; i < 3; ++i) EXPECT_EQ(c[k][i], inside[k][i]);
 }
