@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "estimate_run.hpp"
+#include "planner_recheck.hpp"
 #include "planner.hpp"
 #include "planner_path.hpp"
 #include "planner_problem.hpp"
@@ -376,19 +377,13 @@ TEST(PlannerSolve, ReturnedPlansHoldUnderTheNonlinearVerifier)
         spec.jerk_weight = 1e-3;
         const PlanResult r = plan(spec);
         ASSERT_TRUE(r.verified);
+        SCOPED_TRACE(plan_model_name(model));
+        expect_every_container_holds(spec, r);
         const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
-        slosh_params par;
-        ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
-        EstimateSettings s;
-        s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
-        s.rest = 2.0;
-        for (int i = 0; i < 3; ++i) {
+        for (int i = 0; i < 3; ++i) {  // each motion ends at rest
             const Motion m = container_motion(p, r.x.data(), i, 1000.0);
             EXPECT_EQ(m.samples.back().vel[0], 0.0);
             EXPECT_EQ(m.samples.back().acc[0], 0.0);
-            const TraceSummary sum = summarize(estimate_motion(m, par, s));
-            EXPECT_LE(sum.max_motion, spec.eta_max) << plan_model_name(model) << " container " << i + 1;
-            EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << plan_model_name(model) << " container " << i + 1;
         }
     }
 }
@@ -446,17 +441,7 @@ TEST(PlannerSolve, RelaxationAfterTighteningIsFasterAndVerified)
     EXPECT_EQ(r0.relaxations, 0);
     EXPECT_GT(r.relaxations, 0);
     EXPECT_LT(r.t_end, r0.t_end);
-    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
-    slosh_params par;
-    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
-    EstimateSettings s;
-    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
-    s.rest = 2.0;
-    for (int i = 0; i < 8; ++i) {
-        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), i, 1000.0), par, s));
-        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
-        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
-    }
+    expect_every_container_holds(spec, r);
 }
 
 // The piecewise polynomial basis (SplineBasisTable) against the Cox-de Boor

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimate_run.hpp"
+#include "planner_recheck.hpp"
 #include "planner.hpp"
 #include "planner_bspline.hpp"
 #include "planner_problem.hpp"
@@ -259,17 +260,7 @@ TEST(PlannerThesisPath2, Trajectory2PlanHoldsForEveryContainer)
     const PlanSpec spec = trajectory2(4);
     const PlanResult r = plan(spec);
     ASSERT_TRUE(r.verified);
-    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
-    slosh_params par;
-    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
-    EstimateSettings s;
-    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
-    s.rest = 2.0;
-    for (int i = 0; i < 4; ++i) {
-        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), i, 1000.0), par, s));
-        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
-        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
-    }
+    expect_every_container_holds(spec, r);
 }
 
 // The grid sized from the solution (SolveOptions::regrid_ratio, start_step_factor):
@@ -337,15 +328,5 @@ TEST(PlannerThesisPath2, TighteningStepsAreBoundedOnLongMotions)
         before = f;
     }
     EXPECT_LE(r.t_end, 1.02 * ru.t_end);
-    const PlanProblem p(spec, r.eta_plan, r.residual_plan, r.steps);
-    slosh_params par;
-    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
-    EstimateSettings s;
-    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
-    s.rest = 2.0;
-    for (int i = 0; i < spec.tray.n_containers; ++i) {
-        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.x.data(), i, 1000.0), par, s));
-        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
-        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
-    }
+    expect_every_container_holds(spec, r);
 }

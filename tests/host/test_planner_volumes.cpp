@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "estimate_run.hpp"
+#include "planner_recheck.hpp"
 #include "planner_thesis_paths.hpp"
 #include "planner_verify.hpp"
 #include "planner_volumes.hpp"
@@ -216,17 +217,7 @@ TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
     }
     PlanSpec on_path = spec;
     on_path.path = r.path;
-    const PlanProblem p(on_path, r.plan.eta_plan, r.plan.residual_plan, r.plan.steps);
-    slosh_params par;
-    ASSERT_GE(slosh_params_compute(&spec.container, 3, &par), 0);
-    EstimateSettings s;
-    s.config = {SLOSH_MODEL_PMD, SLOSH_HEIGHT_PMSD, 0.0, 1};
-    s.rest = 2.0;
-    for (int i = 0; i < spec.tray.n_containers; ++i) {
-        const TraceSummary sum = summarize(estimate_motion(container_motion(p, r.plan.x.data(), i, 1000.0), par, s));
-        EXPECT_LE(sum.max_motion, spec.eta_max) << "container " << i + 1;
-        EXPECT_LE(sum.max_rest, 0.2 * spec.eta_max) << "container " << i + 1;
-    }
+    expect_every_container_holds(on_path, r.plan);
 }
 
 // pull_into_volumes on the straight path from Path 2's start to its end (12
