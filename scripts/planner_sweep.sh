@@ -25,7 +25,7 @@ for n in 4 6 8; do
          --height "$h" --out-dir "$out/plan" > "$log" 2>&1; then
       t=$(sed -nE 's/^t_end = ([0-9.]+) s.*/\1/p' "$log")
       s=$(sed -nE 's/^t_end = .* solve ([0-9.]+) s.*/\1/p' "$log")
-      m=$(grep -q "planned with the pmd model" "$log" && echo "pmd (Lp refused)" || echo lp)
+      m=$(grep -q "planned with the pmd model" "$log" && echo "pmd (the Lp plan did not verify)" || echo lp)
     else
       t=-; s=-; m="no plan: $(grep -m1 'error' "$log" | cut -c1-60)"
     fi

@@ -235,10 +235,15 @@ int cmd_plan(const std::vector<std::string> &argv)
     }
     const PlanResult r = volumes ? wr.plan : plan(spec, opt);
     if (r.verified && r.model != spec.model) {
-        std::fprintf(stderr,
-                     "note: the %s plan did not verify under the nonlinear model (t_end %.4f s after %d tightening(s)); "
-                     "planned with the %s model instead\n",
-                     plan_model_name(spec.model), r.lp_t_end, r.lp_tightenings, plan_model_name(r.model));
+        if (r.lp_t_end > 0)
+            std::fprintf(stderr,
+                         "note: the %s plan did not verify under the nonlinear model (t_end %.4f s after %d "
+                         "tightening(s)); planned with the %s model instead\n",
+                         plan_model_name(spec.model), r.lp_t_end, r.lp_tightenings, plan_model_name(r.model));
+        else
+            std::fprintf(stderr, "note: the %s plan was refused (its residual cannot be verified); planned with the %s "
+                                 "model instead\n",
+                         plan_model_name(spec.model), plan_model_name(r.model));
         spec.model = r.model;  // the files describe the plan returned
     }
     if (!r.verified) {

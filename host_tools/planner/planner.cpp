@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <functional>
 #include <memory>
 
@@ -467,6 +468,8 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
     int relax_left = 0, relaxations = 0;
     bool last_res_only = false;  // the last tightening lowered the residual limit only
     double last_res = 0;         // the worst verified residual / limit of the last round
+    double last_res_step = 0;    // ... and the fraction by which that tightening lowered it
+    int capped = 0;              // tightenings max_tightening_step bounded (each allows one more)
     PlanResult best;
     for (int round = 0;; ++round) {
         // After a tightening the last law is the start (solve_grid): the tightening is
@@ -497,12 +500,14 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
         const std::vector<int> which = constrained_containers(spec);
         double worst_peak = 0, worst_res = 0;
         double next_eta = eta_plan, next_res = res_plan;  // tightened limits, if needed
-        // A residual that a residual-only tightening left at more than half its excess
-        // (the nonlinear mode 1 oscillating on, which the residual bound barely moves):
-        // the amplitude rule below, the planning peak lowered.
+        // A verified residual that a residual-only tightening moved by less than half as
+        // much as it moved the residual bound (relative; the nonlinear mode 1 oscillating
+        // on, which the bound barely moves): the amplitude rule below, the peak lowered.
         double round_res = 0;
         for (const Verified &c : v) round_res = std::max(round_res, c.residual / res_lim);
-        const bool res_stalled = last_res_only && round_res > 1.0 && round_res - 1.0 > 0.5 * (last_res - 1.0);
+        const bool res_stalled = work.model == PlanModel::Lp && opt.warm_tightening && last_res_only &&
+                                 round_res > 1.0 && last_res > 0 &&
+                                 (last_res - round_res) / last_res < 0.5 * last_res_step;
         r.containers.clear();
         for (int i = 0; i < spec.tray.n_containers; ++i) {
             ContainerReport c;
@@ -590,7 +595,7 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
             best.round_peak = round_peak;
             return best;
         }
-        if (r.verified || round >= opt.max_tightenings) {
+        if (r.verified || round >= opt.max_tightenings + std::min(capped, opt.max_tightenings)) {
             r.solve_seconds = seconds;
             r.evaluations = evals;
             r.tightenings = round;
@@ -631,11 +636,14 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
         // Path 2). Short motions re-solve cheaply and keep the full step.
         const bool long_motion = opt.regrid_min_steps >= 0 && r.steps > opt.regrid_min_steps;
         if (opt.warm_tightening && opt.max_tightening_step > 0 && long_motion) {
-            next_eta = std::max(next_eta, eta_plan * (1.0 - opt.max_tightening_step));
-            next_res = std::max(next_res, res_plan * (1.0 - opt.max_tightening_step));
+            const double lo_e = eta_plan * (1.0 - opt.max_tightening_step), lo_r = res_plan * (1.0 - opt.max_tightening_step);
+            if (next_eta < lo_e || next_res < lo_r) ++capped;  // a bounded step: one more round allowed
+            next_eta = std::max(next_eta, lo_e);
+            next_res = std::max(next_res, lo_r);
         }
         last_res_only = next_eta == eta_plan && next_res < res_plan;
         last_res = round_res;
+        last_res_step = res_plan > 0 ? (res_plan - next_res) / res_plan : 0.0;
         // The refused limits, for the relaxation (not across a change of the planning model).
         have_hi = work.lp_residual_modes == r.lp_residual_modes;
         hi_eta = eta_plan;
@@ -664,13 +672,14 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
 PlanResult plan_rounds_verified(const PlanSpec &spec, const SolveOptions &opt, double eta_start, double res_start)
 {
     PlanResult r;
-    bool refused = false;
+    std::exception_ptr refusal;  // the Lp plan's PlanInfeasible, rethrown if the PMD plan fails too
     try {
         r = plan_rounds(spec, opt, eta_start, res_start);
     } catch (const PlanInfeasible &) {
         if (spec.model != PlanModel::Lp || !opt.pmd_fallback) throw;
-        refused = true;
+        refusal = std::current_exception();
     }
+    const bool refused = static_cast<bool>(refusal);
     r.model = spec.model;
     if ((!refused && r.verified) || spec.model != PlanModel::Lp || !opt.pmd_fallback) return r;
     PlanSpec pmd = spec;
@@ -687,10 +696,15 @@ PlanResult plan_rounds_verified(const PlanSpec &spec, const SolveOptions &opt, d
     try {
         rp = plan_rounds(pmd, o, 0, 0);
     } catch (const PlanInfeasible &) {
-        if (refused) throw;
+        if (refused) std::rethrow_exception(refusal);
         return r;
     }
-    if (!rp.verified) return refused ? rp : r;
+    if (!rp.verified) {  // neither verified: the Lp outcome, as without the fallback
+        if (refused) std::rethrow_exception(refusal);
+        r.solve_seconds += rp.solve_seconds;
+        r.evaluations += rp.evaluations;
+        return r;
+    }
     rp.model = PlanModel::Pmd;
     rp.lp_unverified = true;
     rp.lp_t_end = refused ? 0 : r.t_end;

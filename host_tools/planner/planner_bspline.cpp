@@ -121,7 +121,7 @@ SplineBasisTable::SplineBasisTable(const std::vector<double> &knots, int degree,
     if (degree < 0 || degree >= kMaxOrder || n_control < degree + 1 ||
         knots.size() != static_cast<size_t>(n_control + degree + 1))
         throw std::invalid_argument("SplineBasisTable: degree 0..7 and n_control + degree + 1 knots");
-    coef_.assign(static_cast<size_t>(n_control), {});
+    auto coef = std::make_shared<std::vector<Span>>(static_cast<size_t>(n_control));
     std::vector<std::vector<double>> ders;
     for (int k = degree; k < n_control; ++k) {
         if (!(knots[static_cast<size_t>(k)] < knots[static_cast<size_t>(k + 1)])) continue;  // empty span
@@ -130,17 +130,18 @@ SplineBasisTable::SplineBasisTable(const std::vector<double> &knots, int degree,
         for (int p = 0; p <= degree; ++p) {
             if (p > 0) fact *= p;
             for (int j = 0; j <= degree; ++j)
-                coef_[static_cast<size_t>(k)][static_cast<size_t>(j)][static_cast<size_t>(p)] =
+                (*coef)[static_cast<size_t>(k)][static_cast<size_t>(j)][static_cast<size_t>(p)] =
                     ders[static_cast<size_t>(p)][static_cast<size_t>(j)] / fact;
         }
     }
+    coef_ = std::move(coef);
 }
 
 int SplineBasisTable::eval(double x, Rows &rows) const
 {
     const int span = bspline_span(knots_, degree_, n_, x);
     const double t = x - knots_[static_cast<size_t>(span)];
-    const auto &c = coef_[static_cast<size_t>(span)];
+    const Span &c = (*coef_)[static_cast<size_t>(span)];
     for (int j = 0; j <= degree_; ++j) {
         const auto &a = c[static_cast<size_t>(j)];
         // Horner with the first three derivatives (repeated synthetic division).

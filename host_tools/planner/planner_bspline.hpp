@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace slosh {
@@ -47,8 +48,10 @@ public:
 private:
     int degree_ = 0, n_ = 0;
     std::vector<double> knots_;
-    // coef_[span][j][p]: coefficient of t^p in N_{span-degree+j} on that span
-    std::vector<std::array<std::array<double, kMaxOrder>, kMaxOrder>> coef_;
+    // (*coef_)[span][j][p]: coefficient of t^p in N_{span-degree+j} on that span; shared
+    // by copies (a Path is copied with every PlanSpec, and holds up to 10000 spans)
+    using Span = std::array<std::array<double, kMaxOrder>, kMaxOrder>;
+    std::shared_ptr<const std::vector<Span>> coef_;
 };
 
 }  // namespace planner

@@ -88,8 +88,10 @@ Json plan_json(const PlanSpec &spec, const SolveOptions &opt, const PlanResult &
     if (spec.model == PlanModel::Lp) solver["lp_residual_modes"] = r.lp_residual_modes;
     if (r.lp_unverified) {  // planned with the PMD model after the Lp plan did not verify
         solver["lp_unverified"] = true;
-        solver["lp_t_end"] = json_number(r.lp_t_end, "lp_t_end");
-        solver["lp_tightenings"] = r.lp_tightenings;
+        if (r.lp_t_end > 0) {  // else the Lp plan was refused outright (its residual)
+            solver["lp_t_end"] = json_number(r.lp_t_end, "lp_t_end");
+            solver["lp_tightenings"] = r.lp_tightenings;
+        }
     }
     solver["tightenings"] = r.tightenings;
     solver["relaxations"] = r.relaxations;

@@ -333,17 +333,28 @@ bool pull_into(const Outer &o, std::vector<Vec3> &c, std::vector<double> &distan
             double dist = 0;
             for (size_t i = 0; i < 3; ++i) dist += (r[i] - v.centre[i]) * (r[i] - v.centre[i]);
             dist = std::sqrt(dist);
-            Vec3 target = r;
-            if (dist > v.radius)
-                for (size_t i = 0; i < 3; ++i)
-                    target[i] = v.centre[i] + (dist > 0 ? (r[i] - v.centre[i]) * kPullInside * v.radius / dist : 0.0);
+            // The target: the nearest point of the sphere at kPullInside of its radius cut by
+            // the z bounds (z clamped into both, then the horizontal offset shortened to fit).
             const double zl = std::max(v.z_min, w.z_min), zu = std::min(v.z_max, w.z_max);
-            target[2] = std::min(std::max(target[2], zl), zu);
+            const double rr = kPullInside * v.radius;
+            Vec3 target = r;
+            if (dist > v.radius || r[2] < zl || r[2] > zu) {
+                target[2] = std::min(std::max(r[2], std::max(zl, v.centre[2] - rr)), std::min(zu, v.centre[2] + rr));
+                const double dz = target[2] - v.centre[2];
+                const double h = std::hypot(r[0] - v.centre[0], r[1] - v.centre[1]);
+                const double hmax = std::sqrt(std::max(0.0, rr * rr - dz * dz));
+                for (size_t i = 0; i < 2; ++i)
+                    target[i] = h > hmax ? v.centre[i] + (r[i] - v.centre[i]) * hmax / h : r[i];
+            }
             for (size_t i = 0; i < 3; ++i) d(static_cast<int>(j), static_cast<int>(i)) = target[i] - r[i];
         }
         const Eigen::MatrixXd G = A * A.transpose();
         const Eigen::MatrixXd dP = A.transpose() * G.ldlt().solve(d);
-        if (!dP.allFinite()) return false;
+        // A singular or ill-conditioned system (volumes bunched in s, more than a span
+        // holds) gives no correction but wild control points: refused. A well-posed one
+        // moves a control point at most a few times the largest point move (the basis
+        // functions of a point sum to 1).
+        if (!dP.allFinite() || dP.cwiseAbs().maxCoeff() > 20.0 * d.cwiseAbs().maxCoeff() + 1e-9) return false;
         for (int k = 0; k < nfree; ++k)
             for (int i = 0; i < 3; ++i) {
                 double &p = c[static_cast<size_t>(k + 1)][static_cast<size_t>(i)];
@@ -623,7 +634,7 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             // SLSQP can stall at a start on the boundary of many sampled constraints (it
             // returns the start): then once more from the law stretched by 2 %, inside.
             const std::vector<double> xs = xj;
-            const double c_start = stage == 0 ? r0.cost : P.cost(xs.data(), nullptr);
+            const double c_start = P.cost(xs.data(), nullptr);
             for (int attempt = 0; attempt < 2; ++attempt) {
                 double f = 0;
                 try {
@@ -686,7 +697,14 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         st.path = start_spec.path;
         st.kept_start = true;
         st.final_cost = st.initial_cost;
-        const int missed = misses(o, c0, st.distance);
+        // The least-squares start passes near, not through, a waypoint: pulled onto it
+        // (and into any sphere it cuts short) first.
+        int missed = misses(o, st.control, st.distance);
+        if (missed >= 0 && pull_into(o, st.control, st.distance)) {
+            missed = -1;
+            st.path = Path::spline(kPathDegree, st.control);
+            start_spec.path = st.path;
+        }
         if (missed >= 0)  // the least-squares start cut a sphere short (its z bounds, say)
             throw PlanInfeasible(vol_name(static_cast<size_t>(missed)) +
                                  ": the path search ended outside the volumes and the starting path misses this "

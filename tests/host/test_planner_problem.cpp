@@ -447,7 +447,8 @@ TEST(PlannerSolve, RelaxationAfterTighteningIsFasterAndVerified)
 // The piecewise polynomial basis (SplineBasisTable) against the Cox-de Boor
 // derivatives of bspline_basis at the same points, for clamped uniform and
 // non-uniform knots of degrees 3..7: values and the first three derivatives
-// to 1e-9 of the derivative's scale (N^(k) ~ (n / degree)^k), the span the same.
+// to 1e-9 of the derivative's scale (N^(k) ~ (n / degree)^k), on a grid and at
+// every knot.
 TEST(PlannerPath, BasisTableEqualsCoxDeBoor)
 {
     for (int degree = 3; degree <= 7; ++degree)
@@ -459,8 +460,10 @@ TEST(PlannerPath, BasisTableEqualsCoxDeBoor)
             const SplineBasisTable table(knots, degree, n);
             std::vector<std::vector<double>> ref;
             SplineBasisTable::Rows rows;
-            for (int q = 0; q <= 400; ++q) {
-                const double x = q / 400.0;
+            std::vector<double> xs;
+            for (int q = 0; q <= 400; ++q) xs.push_back(q / 400.0);
+            xs.insert(xs.end(), knots.begin(), knots.end());  // exactly at every knot too
+            for (const double x : xs) {
                 const int span = bspline_span(knots, degree, n, x);
                 bspline_basis(knots, degree, span, x, 3, ref);
                 ASSERT_EQ(table.eval(x, rows), span) << x;

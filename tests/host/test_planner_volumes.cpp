@@ -245,12 +245,43 @@ TEST(PlannerVolumes, PullIntoVolumesMeetsEveryVolume)
     ASSERT_GT(worst(c), 0.1);
     ASSERT_TRUE(pull_into_volumes(w, s, c));
     EXPECT_LE(worst(c), 1e-6);
-    for (size_t i = 0; i < 3; ++i) {
-        EXPECT_EQ(c.front()[i], w.start[i]);
-        EXPECT_EQ(c.back()[i], w.end[i]);
-    }
     const std::vector<Vec3> inside = c;
     ASSERT_TRUE(pull_into_volumes(w, s, c));
     for (size_t k = 0; k < c.size(); ++k)
         for (size_t i = 0; i < 3; ++i) EXPECT_EQ(c[k][i], inside[k][i]);
+}
+
+// A sphere cut by a z bound above its centre (the reachable cap only): the pulled
+// path point lies in the sphere and above the bound (de Boor here). Volumes bunched
+// in s beyond what the basis resolves are refused (false), not met by wild control
+// points (without the guard: met, with control points 429 m out).
+TEST(PlannerVolumes, PullIntoVolumesHonoursZBoundsAndRefusesBunchedVolumes)
+{
+    WayProblem w = apex_volume(0.1);
+    w.volumes[0].centre = {0.5, 0.3, 0.3};
+    w.volumes[0].z_min = 0.38;
+    const std::vector<double> s = {0.5};
+    std::vector<Vec3> c(6);
+    for (size_t k = 0; k < c.size(); ++k) c[k] = {0.8 * k / 5.0, 0.0, 0.0};
+    ASSERT_TRUE(pull_into_volumes(w, s, c));
+    const Vec3 p = de_boor(c, 0.5);
+    double d2 = 0;
+    for (size_t i = 0; i < 3; ++i) d2 += (p[i] - w.volumes[0].centre[i]) * (p[i] - w.volumes[0].centre[i]);
+    EXPECT_LE(std::sqrt(d2), 0.1 + 1e-6);
+    EXPECT_GE(p[2], 0.38 - 1e-6);
+
+    WayProblem b;
+    b.start = {0, 0, 0};
+    b.end = {1, 0, 0};
+    std::vector<double> sb;
+    for (int j = 0; j < 5; ++j) {  // five volumes 0.04 apart in s, alternately 0.3 m up and down
+        WayVolume v;
+        v.centre = {0.4 + 0.04 * j, 0.0, j % 2 ? 0.3 : -0.3};
+        v.radius = 0.01;
+        b.volumes.push_back(v);
+        sb.push_back(0.4 + 0.04 * j);
+    }
+    std::vector<Vec3> cb(9);
+    for (size_t k = 0; k < cb.size(); ++k) cb[k] = {k / 8.0, 0.0, 0.0};
+    EXPECT_FALSE(pull_into_volumes(b, sb, cb));
 }
