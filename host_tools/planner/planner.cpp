@@ -40,7 +40,6 @@ const Shape kShapes[] = {{"poly5", shape_quintic},
                          {"modified-trapezoid", shape_trapezoid},
                          {"cycloidal", shape_cycloid}};
 
-
 // Shortest duration at which `shape` meets every planning constraint (to 0.5 %).
 double feasible_duration(const PlanSpec &spec, double eta_plan, double res_plan, double (*shape)(double),
                          double step)
@@ -664,8 +663,6 @@ PlanResult plan_rounds(const PlanSpec &spec, const SolveOptions &opt, double eta
     }
 }
 
-}  // namespace
-
 // plan_rounds, and for an Lp plan the verifier refuses (after max_tightenings, or a
 // residual it cannot verify: the nonlinear mode 1 ringing on after the Lp law's stop)
 // the PMD model's plan from the last Lp law, if that one verifies.
@@ -713,6 +710,8 @@ PlanResult plan_rounds_verified(const PlanSpec &spec, const SolveOptions &opt, d
     rp.evaluations += r.evaluations;
     return rp;
 }
+
+}  // namespace
 
 PlanResult plan(const PlanSpec &spec, const SolveOptions &opt)
 {
