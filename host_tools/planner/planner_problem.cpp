@@ -379,28 +379,22 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
         }
     };
 
-    // Right-hand side of mode n of one container.
+    // Right-hand side of mode n of the PMD model (slosh_mode.h, PMD surface, R = Rz(theta),
+    // w = [0, 0, theta_dot]); the Lp model's modes step by lp_rk4_step.
     auto rhs = [&](int n, const State4<S> &y, const Excite<S> &e) {
         const slosh_mode_params &mp = params_.mode[n];
-        const double om = mp.omega, ze = mp.zeta;
+        const double om = mp.omega, ze = mp.zeta, l = mp.length;
         State4<S> d;
         d[0] = y[2];
         d[1] = y[3];
-        if (lp) {  // eq. 2.45
-            const double k = om * om / g;
-            d[2] = -om * om * y[0] - 2.0 * ze * om * y[2] - e.ax - k * y[0] * e.az;
-            d[3] = -om * om * y[1] - 2.0 * ze * om * y[3] - e.ay - k * y[1] * e.az;
-        } else {  // slosh_mode.h, PMD surface, R = Rz(theta), w = [0, 0, theta_dot]
-            const double l = mp.length;
-            const S fx = e.c * e.ax + e.s * e.ay, fy = e.c * e.ay - e.s * e.ax, fz = e.az + g;
-            const S Ax = fx - e.dw * y[1] - e.w * e.w * y[0] - 2.0 * e.w * y[3];
-            const S Ay = fy + e.dw * y[0] - e.w * e.w * y[1] + 2.0 * e.w * y[2];
-            const S Az = fz + (y[2] * y[2] + y[3] * y[3]) / l;
-            const S bx = Ax + y[0] * Az / l, by = Ay + y[1] * Az / l;
-            const S k = (y[0] * bx + y[1] * by) / (l * l + y[0] * y[0] + y[1] * y[1]);
-            d[2] = -(bx - y[0] * k) - 2.0 * ze * om * y[2];
-            d[3] = -(by - y[1] * k) - 2.0 * ze * om * y[3];
-        }
+        const S fx = e.c * e.ax + e.s * e.ay, fy = e.c * e.ay - e.s * e.ax, fz = e.az + g;
+        const S Ax = fx - e.dw * y[1] - e.w * e.w * y[0] - 2.0 * e.w * y[3];
+        const S Ay = fy + e.dw * y[0] - e.w * e.w * y[1] + 2.0 * e.w * y[2];
+        const S Az = fz + (y[2] * y[2] + y[3] * y[3]) / l;
+        const S bx = Ax + y[0] * Az / l, by = Ay + y[1] * Az / l;
+        const S k = (y[0] * bx + y[1] * by) / (l * l + y[0] * y[0] + y[1] * y[1]);
+        d[2] = -(bx - y[0] * k) - 2.0 * ze * om * y[2];
+        d[3] = -(by - y[1] * k) - 2.0 * ze * om * y[3];
         return d;
     };
     // Height map per mode: thesis (2.19) for Lp, Table 1 / (2.18) for PMD.
