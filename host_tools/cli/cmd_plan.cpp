@@ -42,7 +42,9 @@ const char *const kPlanHelp =
     "                  \"z_max\": z, \"s\": s}], \"z_min\", \"z_max\", \"path_points\"} or CSV with the header\n"
     "                  kind,x,y,z,radius,z_min,z_max,s (kinds start, end, volume, point, bounds);\n"
     "                  the law and the path's control points are solved together (SLSQP, exact\n"
-    "                  gradients); also writes DIR/path.json (the path found, a --bspline file)\n"
+    "                  gradients); also writes DIR/path.json (the path found, a --bspline file);\n"
+    "                  an Lp joint law the nonlinear verifier refuses is moved on with its path by a\n"
+    "                  joint stage of the PMD model, and that path planned with it (said on stderr)\n"
     "  --model         lp: linearised mode 1 + forced-vortex term (thesis L_p, default);\n"
     "                  pmd: the nonlinear paraboloidal mass-damper, --pmd-modes N (default 3)\n"
     "  --containers N  in a row on the tray's x' axis at --spacing [m], centred on O' (+ --tray-offset);\n"
@@ -235,7 +237,14 @@ int cmd_plan(const std::vector<std::string> &argv)
     }
     const PlanResult r = volumes ? wr.plan : plan(spec, opt);
     if (r.verified && r.model != spec.model) {
-        if (r.lp_t_end > 0)
+        if (volumes && wr.pmd_stage)
+            std::fprintf(stderr,
+                         "note: the %s joint path and law (t_end %.4f s) did not verify under the nonlinear model "
+                         "(peak %.1f %%, residual %.1f %% of the limits); moved on by a joint stage of the %s model "
+                         "and planned with it\n",
+                         plan_model_name(spec.model), wr.lp_t_end, 100 * wr.lp_peak_ratio, 100 * wr.lp_residual_ratio,
+                         plan_model_name(r.model));
+        else if (r.lp_t_end > 0)
             std::fprintf(stderr,
                          "note: the %s plan did not verify under the nonlinear model (t_end %.4f s after %d "
                          "tightening(s)); planned with the %s model instead\n",
@@ -286,6 +295,11 @@ int cmd_plan(const std::vector<std::string> &argv)
         jw["path_search"] = wr.joint ? "joint" : "nested";
         jw["path_search_evaluations"] = wr.outer_evaluations;
         jw["path_search_seconds"] = json_number(wr.outer_seconds, "path_search_seconds", 4);
+        if (wr.lp_peak_ratio > 0) {  // the Lp joint law re-simulated by the verifier
+            jw["lp_joint_peak_ratio"] = json_number(wr.lp_peak_ratio, "lp_joint_peak_ratio", 4);
+            jw["lp_joint_residual_ratio"] = json_number(wr.lp_residual_ratio, "lp_joint_residual_ratio", 4);
+            jw["pmd_stage"] = wr.pmd_stage;
+        }
         report["way_volumes"] = jw;
         Json path;
         path["degree"] = 3;

@@ -276,6 +276,16 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
                 if (!(r.max_violation < opt.warm_restart_violation)) break;
             }
             if (!best.x.empty()) return finish();
+            // A warm law that SLSQP leaves nearly feasible (a dense round's small tightening
+            // on Path 2's volumes: 5e-4 over, "xtol" from every restart): once more from the
+            // law 0.2 % longer, a fresh start off the point where it stalls.
+            if (best.starts.back().max_violation < 1e-3) {
+                x = *warm;
+                x[0] = std::min(kMaxDuration, x[0] * 1.002);
+                const StartReport r = run_from(*pw, "previous solve, 0.2 % longer", opt, x, false);
+                keep(r, x, pw);
+                if (!best.x.empty()) return finish();
+            }
             // A long motion whose warm law no longer solves at the new limits (a large
             // tightening): continuation, first at the limits halfway between the warm
             // law's own (warm_lim: its grid limits) and the new ones, then at the new
@@ -305,7 +315,8 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
                 // started again (on Path 2 they took 3.4 s of 5.9). Short motions: one try,
                 // beside the initial laws, as before.
                 const std::vector<double> xs = x;
-                const int max_tries = large(steps) ? 3 : 1;
+                const bool trusted = large(steps) || opt.warm_trusted;
+                const int max_tries = trusted ? 3 : 1;
                 int tries = 0;
                 for (int k = 0; k <= 15 && tries < max_tries; ++k) {
                     x = xs;
@@ -315,7 +326,7 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
                     const double t_from = x[0];
                     const StartReport r = run_restarting(*pw, "previous solve, stretched", opt, x, large(steps) ? opt.restarts : 0);
                     keep(r, x, pw);
-                    if (large(steps) && r.feasible && r.t_end < 0.98 * t_from) return finish();
+                    if (trusted && r.feasible && r.t_end < 0.98 * t_from) return finish();
                 }
             }
         }

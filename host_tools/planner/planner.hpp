@@ -84,6 +84,12 @@ struct SolveOptions {
     // warm_steps grid steps, e.g. from a joint path and law solve); empty: none.
     std::vector<double> warm_start;
     int warm_steps = 0;
+    // A warm law that no longer solves after a tightening is stretched to feasibility
+    // and solved from there; a solve that then moves (t_end down by 2 % or more) is
+    // kept without starting the initial laws again, whatever the motion's length (the
+    // long motions do so anyway). plan_way_volumes() sets it for the path it found:
+    // that path was shaped for the joint law, the initial laws start far from it.
+    bool warm_trusted = false;
     // Upper bound on t_end in every solve [s] (0: 60 s): plan() holds a free
     // rotation law to the linear plan's duration this way.
     double t_end_max = 0;

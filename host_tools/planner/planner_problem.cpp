@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include "planner_bspline.hpp"
 #include "planner_dual.hpp"
@@ -54,33 +55,27 @@ template <class S>
 struct Excite {
     S ax, ay, az;       // world acceleration of the container base centre
     S c, s, w, dw;      // cos, sin of theta, theta_dot, theta_ddot
+    S fx, fy, fz;       // PMD only: the specific force in the tray frame (R^T (a + g e_z))
 };
 
 template <class S>
 using State4 = std::array<S, 4>;
 
-// One classical RK4 step of a mode of the Lp model (thesis eq. 2.45),
-//   q_dd = -omega^2 q - c q_d - a - k q a_z   (per horizontal coordinate),
-// on Dual numbers with the value and gradient loops written out (the operator
-// form builds a 49-double temporary per product: this step was a third of a
-// way-volume solve): e0, eh, e1 the excitation at the step's start, middle and
-// end, h the step. Dual<0> is the plain double run.
-template <int N>
-void lp_rk4_step(State4<Dual<N>> &y, const Excite<Dual<N>> &e0, const Excite<Dual<N>> &eh,
-                 const Excite<Dual<N>> &e1, const Dual<N> &h, double om2, double c, double k)
+// One classical RK4 step of a mode, y' = (y2, y3, f(y, e)), on Dual numbers with
+// the value and gradient loops written out (the operator form builds a 49-double
+// temporary per product: the Lp step was a third of a way-volume solve, the PMD
+// right-hand side a third of a PMD joint solve): e0, eh, e1 the excitation at the
+// step's start, middle and end, h the step; accel(t, e, d) writes d[2], d[3]
+// (value and gradient) for the state t.
+template <int N, class Accel>
+void rk4_fused(State4<Dual<N>> &y, const Excite<Dual<N>> &e0, const Excite<Dual<N>> &eh,
+               const Excite<Dual<N>> &e1, const Dual<N> &h, const Accel &accel)
 {
     using D = Dual<N>;
-    // d = f(t, e): (t2, t3, q_dd x, q_dd y)
     auto f = [&](const State4<D> &t, const Excite<D> &e, State4<D> &d) {
         d[0] = t[2];
         d[1] = t[3];
-        const double a = om2 + k * e.az.v, kx = k * t[0].v, ky = k * t[1].v;
-        d[2].v = -a * t[0].v - c * t[2].v - e.ax.v;
-        d[3].v = -a * t[1].v - c * t[3].v - e.ay.v;
-        for (int i = 0; i < N; ++i) {
-            d[2].g[i] = -a * t[0].g[i] - c * t[2].g[i] - e.ax.g[i] - kx * e.az.g[i];
-            d[3].g[i] = -a * t[1].g[i] - c * t[3].g[i] - e.ay.g[i] - ky * e.az.g[i];
-        }
+        accel(t, e, d);
     };
     // t = y + w h d
     auto stage = [&](const State4<D> &d, double w, State4<D> &t) {
@@ -106,6 +101,102 @@ void lp_rk4_step(State4<Dual<N>> &y, const Excite<Dual<N>> &e0, const Excite<Dua
         for (int i = 0; i < N; ++i)
             y[r].g[i] += h6 * (k1[r].g[i] + 2.0 * k2[r].g[i] + 2.0 * k3[r].g[i] + k4[r].g[i]) + sv * h.g[i] / 6.0;
     }
+}
+
+// A mode of the Lp model (thesis eq. 2.45),
+//   q_dd = -omega^2 q - c q_d - a - k q a_z   (per horizontal coordinate).
+// Dual<0> is the plain double run.
+template <int N>
+void lp_rk4_step(State4<Dual<N>> &y, const Excite<Dual<N>> &e0, const Excite<Dual<N>> &eh,
+                 const Excite<Dual<N>> &e1, const Dual<N> &h, double om2, double c, double k)
+{
+    rk4_fused(y, e0, eh, e1, h, [&](const State4<Dual<N>> &t, const Excite<Dual<N>> &e, State4<Dual<N>> &d) {
+        const double a = om2 + k * e.az.v, kx = k * t[0].v, ky = k * t[1].v;
+        d[2].v = -a * t[0].v - c * t[2].v - e.ax.v;
+        d[3].v = -a * t[1].v - c * t[3].v - e.ay.v;
+        for (int i = 0; i < N; ++i) {
+            d[2].g[i] = -a * t[0].g[i] - c * t[2].g[i] - e.ax.g[i] - kx * e.az.g[i];
+            d[3].g[i] = -a * t[1].g[i] - c * t[3].g[i] - e.ay.g[i] - ky * e.az.g[i];
+        }
+    });
+}
+
+// The accelerations of a PMD mode (slosh_mode.h, PMD surface, R = Rz(theta),
+// w = [0, 0, theta_dot]) at state (x, y, u, v) = (q, q_dot) for the specific force
+// (fx, fy, fz) in the tray frame, theta_dot w, theta_ddot dw, pendulum length l,
+// damping c = 2 zeta omega; on any scalar type.
+template <class T>
+void pmd_accel(const T &x, const T &y, const T &u, const T &v, const T &fx, const T &fy, const T &fz, const T &w,
+               const T &dw, double l, double c, T &ax, T &ay)
+{
+    const T Ax = fx - dw * y - w * w * x - 2.0 * w * v;
+    const T Ay = fy + dw * x - w * w * y + 2.0 * w * u;
+    const T Az = fz + (u * u + v * v) / l;
+    const T bx = Ax + x * Az / l, by = Ay + y * Az / l;
+    const T k = (x * bx + y * by) / (l * l + x * x + y * y);
+    ax = -(bx - x * k) - c * u;
+    ay = -(by - y * k) - c * v;
+}
+
+// The partial derivatives of pmd_accel's (ax, ay) in its nine inputs, in the
+// order x, y, u, v, fx, fy, fz, w, dw (differentiated by hand; the gradient tests
+// compare the result with finite differences):
+//   A = (fx - dw y - w^2 x - 2 w v, fy + dw x - w^2 y + 2 w u),  Az = fz + (u^2 + v^2)/l,
+//   b = A + (x, y) Az/l,  k = (x bx + y by)/D,  D = l^2 + x^2 + y^2,
+//   (ax, ay) = -b + (x, y) k - c (u, v).
+inline void pmd_accel_partials(const double in[9], double l, double c, double gx[9], double gy[9])
+{
+    const double x = in[0], y = in[1], u = in[2], v = in[3], fx = in[4], fy = in[5], fz = in[6], w = in[7],
+                 dw = in[8];
+    const double w2 = w * w, Az = fz + (u * u + v * v) / l, p = Az / l, qx = x / l, qy = y / l;
+    const double bx = fx - dw * y - w2 * x - 2.0 * w * v + x * p, by = fy + dw * x - w2 * y + 2.0 * w * u + y * p;
+    const double D = l * l + x * x + y * y, k = (x * bx + y * by) / D;
+    const double dAz[9] = {0, 0, 2.0 * u / l, 2.0 * v / l, 0, 0, 1, 0, 0};
+    double dbx[9] = {-w2 + p, -dw, 0, -2.0 * w, 1, 0, 0, -2.0 * w * x - 2.0 * v, -y};
+    double dby[9] = {dw, -w2 + p, 2.0 * w, 0, 0, 1, 0, -2.0 * w * y + 2.0 * u, x};
+    for (int j = 0; j < 9; ++j) {
+        dbx[j] += qx * dAz[j];
+        dby[j] += qy * dAz[j];
+    }
+    for (int j = 0; j < 9; ++j) {
+        // dk = (dN - k dD) / D,  dN = x dbx + y dby + bx dx + by dy,  dD = 2 x dx + 2 y dy
+        double dk = x * dbx[j] + y * dby[j];
+        if (j == 0) dk += bx - 2.0 * k * x;
+        if (j == 1) dk += by - 2.0 * k * y;
+        dk /= D;
+        gx[j] = -dbx[j] + x * dk;
+        gy[j] = -dby[j] + y * dk;
+    }
+    gx[0] += k;
+    gy[1] += k;
+    gx[2] -= c;
+    gy[3] -= c;
+}
+
+// A PMD mode: the accelerations' partial derivatives in their nine inputs (state,
+// force, rotation rates), the gradient their combination with the inputs'
+// gradients (18 products per parameter instead of some 50 Dual<N> operations).
+template <int N>
+void pmd_rk4_step(State4<Dual<N>> &y, const Excite<Dual<N>> &e0, const Excite<Dual<N>> &eh,
+                  const Excite<Dual<N>> &e1, const Dual<N> &h, double l, double c)
+{
+    rk4_fused(y, e0, eh, e1, h, [&](const State4<Dual<N>> &t, const Excite<Dual<N>> &e, State4<Dual<N>> &d) {
+        const Dual<N> *in[9] = {&t[0], &t[1], &t[2], &t[3], &e.fx, &e.fy, &e.fz, &e.w, &e.dw};
+        double val[9], ax[9], ay[9];
+        for (int j = 0; j < 9; ++j) val[j] = in[j]->v;
+        pmd_accel(val[0], val[1], val[2], val[3], val[4], val[5], val[6], val[7], val[8], l, c, d[2].v, d[3].v);
+        pmd_accel_partials(val, l, c, ax, ay);
+        for (size_t i = 0; i < static_cast<size_t>(N); ++i) {
+            double gx = 0.0, gy = 0.0;
+            for (int j = 0; j < 9; ++j) {
+                const double gi = in[j]->g[i];
+                gx += ax[j] * gi;
+                gy += ay[j] * gi;
+            }
+            d[2].g[i] = gx;
+            d[3].g[i] = gy;
+        }
+    });
 }
 
 // The plain double run: the same step on Dual<0>.
@@ -376,25 +467,22 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
             e.s = st;
             e.w = w;
             e.dw = dw;
+            if (!lp) {
+                e.fx = ct * e.ax + st * e.ay;
+                e.fy = ct * e.ay - st * e.ax;
+                e.fz = e.az + g;
+            }
         }
     };
 
-    // Right-hand side of mode n of the PMD model (slosh_mode.h, PMD surface, R = Rz(theta),
-    // w = [0, 0, theta_dot]); the Lp model's modes step by lp_rk4_step.
+    // Right-hand side of mode n of the PMD model (the plain double run; the Dual runs
+    // step by pmd_rk4_step, the Lp model's modes by lp_rk4_step).
     auto rhs = [&](int n, const State4<S> &y, const Excite<S> &e) {
         const slosh_mode_params &mp = params_.mode[n];
-        const double om = mp.omega, ze = mp.zeta, l = mp.length;
         State4<S> d;
         d[0] = y[2];
         d[1] = y[3];
-        const S fx = e.c * e.ax + e.s * e.ay, fy = e.c * e.ay - e.s * e.ax, fz = e.az + g;
-        const S Ax = fx - e.dw * y[1] - e.w * e.w * y[0] - 2.0 * e.w * y[3];
-        const S Ay = fy + e.dw * y[0] - e.w * e.w * y[1] + 2.0 * e.w * y[2];
-        const S Az = fz + (y[2] * y[2] + y[3] * y[3]) / l;
-        const S bx = Ax + y[0] * Az / l, by = Ay + y[1] * Az / l;
-        const S k = (y[0] * bx + y[1] * by) / (l * l + y[0] * y[0] + y[1] * y[1]);
-        d[2] = -(bx - y[0] * k) - 2.0 * ze * om * y[2];
-        d[3] = -(by - y[1] * k) - 2.0 * ze * om * y[3];
+        pmd_accel(y[0], y[1], y[2], y[3], e.fx, e.fy, e.fz, e.w, e.dw, mp.length, 2.0 * mp.zeta * mp.omega, d[2], d[3]);
         return d;
     };
     // Height map per mode: thesis (2.19) for Lp, Table 1 / (2.18) for PMD.
@@ -432,6 +520,11 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
                 if (lp) {
                     const double om = params_.mode[n].omega;
                     lp_rk4_step(y, e0[q], eh[q], e1[q], dt, om * om, 2.0 * params_.mode[n].zeta * om, om * om / g);
+                    continue;
+                }
+                if constexpr (!std::is_same<S, double>::value) {
+                    const slosh_mode_params &mp = params_.mode[n];
+                    pmd_rk4_step(y, e0[q], eh[q], e1[q], dt, mp.length, 2.0 * mp.zeta * mp.omega);
                     continue;
                 }
                 const State4<S> k1 = rhs(n, y, e0[q]);

@@ -17,6 +17,7 @@
 #include "json.hpp"
 #include "motion_csv.hpp"
 #include "planner_bspline.hpp"
+#include "planner_verify.hpp"
 
 namespace slosh {
 namespace planner {
@@ -25,7 +26,11 @@ namespace {
 constexpr int kPathDegree = 3;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kGeomTol = 1e-6;  // [m] a volume constraint counts as met within this
-constexpr double kPullInside = 0.99;  // a path point pulled into its sphere lands at this fraction of the radius
+constexpr double kPullInside = 0.99;
+// A joint point whose scaled constraints (the law's, the volumes') are at most this
+// counts as nearly feasible: plan() makes such a law feasible on its path cheaply, and
+// pull_into() moves such a path (0.05 % of a radius out) into its volumes.
+constexpr double kNearlyFeasible = 1e-3;  // a path point pulled into its sphere lands at this fraction of the radius
 
 std::string num(double v)
 {
@@ -410,6 +415,9 @@ struct Joint {
     double regrid_below = 0;
     nlopt::opt *opt = nullptr;
     std::vector<double> stop_x;
+    // The cheapest point visited that meets every constraint to kNearlyFeasible.
+    std::vector<double> best_x;
+    double best_cost = 0;
 };
 
 // Path point at s_j of volume j and its basis row.
@@ -469,6 +477,16 @@ void joint_ineq(unsigned m, double *result, unsigned n, const double *x, double 
     J.p->constraints(x, result, grad);
     for (size_t q = 0; q < J.ineq.size() && m1 + q < m; ++q)
         result[m1 + q] = joint_volume(J, x, J.ineq[q].first, J.ineq[q].second, grad ? grad + (m1 + q) * n : nullptr);
+    if (J.opt && (J.best_x.empty() || J.p->cost(x, nullptr) < J.best_cost)) {
+        bool ok = *std::max_element(result, result + m1) <= kNearlyFeasible;
+        for (size_t q = m1; q < m && ok; ++q) ok = result[q] <= kNearlyFeasible;
+        for (size_t q = 0; q < J.eq.size() && ok; ++q)
+            ok = std::fabs(joint_volume(J, x, J.eq[q].first, J.eq[q].second, nullptr)) <= kGeomTol;
+        if (ok) {
+            J.best_x.assign(x, x + n);
+            J.best_cost = J.p->cost(x, nullptr);
+        }
+    }
     if (J.regrid_below > 0 && x[0] < J.regrid_below && J.stop_x.empty() && J.opt) {
         bool ok = *std::max_element(result, result + m1) <= 1e-4;
         for (size_t q = m1; q < m && ok; ++q) ok = result[q] <= kGeomTol;
@@ -604,9 +622,10 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                 for (int k = 3; k < 6; ++k) J.eq.push_back({j, k});
             }
         }
-        size_t m = 0;
-        for (int stage = 0;; ++stage) {
-            pp = std::make_shared<const PlanProblem>(spec, r0.eta_grid, r0.residual_grid, steps, &fp);
+        // One SLSQP run of the joint problem of spec js on `steps` grid steps from xj
+        // (regrid_below > 0: stopped at the first feasible point below it, J.stop_x).
+        auto joint_stage = [&](const PlanSpec &js, int stage_steps, double regrid_below) {
+            pp = std::make_shared<const PlanProblem>(js, r0.eta_grid, r0.residual_grid, stage_steps, &fp);
             const PlanProblem &P = *pp;
             const unsigned n = static_cast<unsigned>(P.n_params());
             std::vector<double> jl(n, 0.0), ju(n, 1.0);
@@ -622,11 +641,12 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             J.p = &P;
             J.opt = &jo;
             J.stop_x.clear();
-            J.regrid_below = staged && stage < wopt.regrid_stages ? wopt.regrid_ratio * steps * opt.step_seconds : 0.0;
+            J.best_x.clear();
+            J.regrid_below = regrid_below;
             jo.set_lower_bounds(jl);
             jo.set_upper_bounds(ju);
             jo.set_min_objective(joint_cost, &J);
-            m = static_cast<size_t>(P.n_constraints()) + J.ineq.size();
+            const size_t m = static_cast<size_t>(P.n_constraints()) + J.ineq.size();
             jo.add_inequality_mconstraint(joint_ineq, &J, std::vector<double>(m, 1e-7));
             if (!J.eq.empty()) jo.add_equality_mconstraint(joint_eq, &J, std::vector<double>(J.eq.size(), 1e-9));
             jo.set_xtol_rel(opt.xtol_rel);
@@ -635,21 +655,37 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             // returns the start): then once more from the law stretched by 2 %, inside.
             const std::vector<double> xs = xj;
             const double c_start = P.cost(xs.data(), nullptr);
+            std::string status = "?";
             for (int attempt = 0; attempt < 2; ++attempt) {
                 double f = 0;
                 try {
-                    jo.optimize(xj, f);
+                    status = std::to_string(static_cast<int>(jo.optimize(xj, f)));
                 } catch (const nlopt::roundoff_limited &) {
-                } catch (const std::exception &) {  // forced_stop too: stop_x holds the point
+                    status = "roundoff";
+                } catch (const std::exception &e) {  // forced_stop too: stop_x holds the point
+                    status = e.what();
                 }
                 if (!J.stop_x.empty() || P.cost(xj.data(), nullptr) < c_start - 1e-6) break;
                 xj = xs;
                 xj[0] *= 1.02;
             }
+            J.opt = nullptr;
+            // SLSQP can also stop ("xtol") far from feasibility, its line search stuck (Path
+            // 2's volumes, PMD: a law 164 % over its limits, where restarting it from there
+            // went further out): then the stage ends at the cheapest nearly feasible point
+            // it visited, which plan() below makes feasible on its path.
+            if (J.stop_x.empty() && !J.best_x.empty() && P.max_constraint(xj.data()) > kNearlyFeasible &&
+                J.best_cost < P.cost(xs.data(), nullptr)) {
+                xj = J.best_x;
+                status += ", the best nearly feasible point visited";
+            }
             if (opt.verbose)
-                std::fprintf(stderr, "  joint stage %d on %d steps: t_end %.4f -> %.4f s, %d evaluations so far%s\n", stage,
-                             steps, xs[0], J.stop_x.empty() ? xj[0] : J.stop_x[0], J.evals,
-                             J.stop_x.empty() ? "" : " (regridded)");
+                std::fprintf(stderr, "  joint %s stage on %d steps: t_end %.4f -> %.4f s, %d evaluations so far%s, %s, violation %.3g\n",
+                             plan_model_name(js.model), stage_steps, xs[0], J.stop_x.empty() ? xj[0] : J.stop_x[0],
+                             J.evals, J.stop_x.empty() ? "" : " (regridded)", status.c_str(), P.max_constraint(xj.data()));
+        };
+        for (int stage = 0;; ++stage) {
+            joint_stage(spec, steps, staged && stage < wopt.regrid_stages ? wopt.regrid_ratio * steps * opt.step_seconds : 0.0);
             if (J.stop_x.empty()) {
                 // Ended on a grid too coarse for its duration (the first stage's, sized at
                 // start_step_factor steps): once more from there on the grid sized for it.
@@ -661,11 +697,34 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             xj = J.stop_x;
             steps = grid_steps_for(xj[0], opt.step_seconds);
         }
+        // An Lp joint law the verifier refuses by more than a tightening on the path found
+        // repairs well (its residual: the nonlinear mode 1 rings on after the Lp law's stop;
+        // on Path 2's volumes the tightened Lp plans ended 12-60 % slower, or needed the PMD
+        // fallback at 5-9 s): the law and the path moved on together by a PMD stage.
+        PlanSpec found_spec = spec;
+        if (spec.model == PlanModel::Lp && wopt.pmd_stage_peak > 0) {
+            PlanSpec vs = spec;
+            vs.path = Path::spline(kPathDegree, pp->path_control(xj.data()));
+            const PlanProblem pv(vs, spec.eta_max, spec.residual_fraction * spec.eta_max, pp->steps());
+            for (const Verified &c : verify(pv, xj.data(), opt.verify_rate)) {
+                res.lp_peak_ratio = std::max(res.lp_peak_ratio, c.peak / spec.eta_max);
+                res.lp_residual_ratio = std::max(res.lp_residual_ratio, c.residual / (spec.residual_fraction * spec.eta_max));
+            }
+            if (res.lp_peak_ratio > wopt.pmd_stage_peak || res.lp_residual_ratio > wopt.pmd_stage_residual) {
+                res.pmd_stage = true;
+                res.lp_t_end = xj[0];
+                found_spec.model = PlanModel::Pmd;
+                if (opt.verbose)
+                    std::fprintf(stderr, "  the Lp joint law verifies at %.1f %% of the peak limit, %.1f %% of the residual "
+                                         "limit: a PMD stage\n",
+                                 100 * res.lp_peak_ratio, 100 * res.lp_residual_ratio);
+                joint_stage(found_spec, steps, 0.0);
+            }
+        }
         const PlanProblem &P = *pp;
         res.outer_evaluations = J.evals;
         res.final_cost = P.cost(xj.data(), nullptr);
         res.joint = true;
-        J.opt = nullptr;  // the stages' optimisers are gone
         J.regrid_below = 0;
         // The path found counts if it meets every volume (to 1 um): plan() below solves
         // the law on it again from the joint law, so a joint end a little outside the
@@ -677,12 +736,18 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         if (ok) {
             try {
                 res.path = Path::spline(kPathDegree, res.control);
-                PlanSpec final_spec = spec;
+                PlanSpec final_spec = found_spec;
                 final_spec.path = res.path;
                 SolveOptions warm = opt;
                 warm.warm_start.assign(xj.begin(), xj.begin() + P.n_law_params());
                 warm.warm_steps = P.steps();
+                warm.warm_trusted = true;
                 res.plan = plan(final_spec, warm);
+                if (res.pmd_stage) {
+                    res.plan.lp_unverified = true;
+                    res.plan.lp_t_end = res.lp_t_end;
+                    res.plan.lp_tightenings = 0;
+                }
                 if (res.plan.verified) return res;
                 if (opt.verbose) std::fprintf(stderr, "  the path found did not verify: the starting path instead\n");
             } catch (const InputError &e) {

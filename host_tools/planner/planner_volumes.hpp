@@ -91,6 +91,12 @@ struct WayOptions {
     // most regrid_stages times); regrid_ratio 0: one grid, the starting law's.
     double regrid_ratio = 0.7;
     int regrid_stages = 4;
+    // Joint search, Lp model: a joint law whose verified peak exceeds pmd_stage_peak
+    // times eta_lim, or its residual pmd_stage_residual times the residual limit, is
+    // moved on with its path by a joint stage of the PMD model (the verifier's), and
+    // that path is planned with the PMD model (PlanResult::lp_unverified); smaller
+    // excesses are left to plan()'s tightening on the path found. 0: never.
+    double pmd_stage_peak = 1.0, pmd_stage_residual = 1.0;
     int max_outer_evals = 250;
     double initial_step = 0.02;  // [m] outer search's first control-point moves
 };
@@ -107,6 +113,11 @@ struct WayResult {
     bool kept_start = false;     // the starting path verified faster than the one found (nested), or
                                  // the path found did not verify (joint)
     bool joint = false;          // found by the joint path and law solve
+    // The Lp joint law verified (the worst container, as fractions of eta_lim and of the
+    // residual limit; 0: not checked), and whether a PMD stage followed (its t_end before).
+    double lp_peak_ratio = 0, lp_residual_ratio = 0;
+    bool pmd_stage = false;
+    double lp_t_end = 0;
     PlanResult plan;             // the verified plan on the best path
 };
 

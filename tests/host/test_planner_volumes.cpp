@@ -220,6 +220,49 @@ TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
     expect_every_container_holds(on_path, r.plan);
 }
 
+// Path 2's volumes with 8 containers (Trajectory Volumes 2): the Lp joint law
+// is refused by the nonlinear verifier (its residual about 60 % over the limit on
+// this problem), so a PMD stage moves the law and the path on together and the
+// path is planned with the PMD model. The plan verifies for every container under
+// the firmware estimator, says it is a PMD plan after an unverified Lp law, meets
+// every volume, and stays within 5 % of the Lp joint law's duration (tightening
+// the Lp law on its path instead ended 18 % slower, 3.996 s against 3.39 s).
+TEST(PlannerVolumes, RefusedLpJointLawMovesOnWithAPmdStage)
+{
+    PlanSpec spec;
+    slosh_container_water(&spec.container, 0.049, 0.08);
+    spec.tray.n_containers = 8;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = 3.14159265358979323846;
+    spec.constrain = Constrain::IcEc;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    const WayProblem w = thesis_path2_volumes();
+    const WayResult r = plan_way_volumes(spec, w);
+    std::printf("Path 2 volumes, 8 containers: Lp joint law %.4f s verified at %.1f %% / %.1f %% of the limits; "
+                "plan %.4f s (%s)\n",
+                r.lp_t_end, 100 * r.lp_peak_ratio, 100 * r.lp_residual_ratio, r.plan.t_end, plan_model_name(r.plan.model));
+    ASSERT_TRUE(r.plan.verified);
+    ASSERT_TRUE(r.joint);
+    EXPECT_FALSE(r.kept_start);
+    EXPECT_TRUE(r.pmd_stage);
+    EXPECT_GT(std::max(r.lp_peak_ratio, r.lp_residual_ratio), 1.0);
+    EXPECT_EQ(r.plan.model, PlanModel::Pmd);
+    EXPECT_TRUE(r.plan.lp_unverified);
+    EXPECT_DOUBLE_EQ(r.plan.lp_t_end, r.lp_t_end);
+    EXPECT_LT(r.plan.t_end, 1.05 * r.lp_t_end);
+    for (size_t j = 0; j < w.volumes.size(); ++j) {
+        const Vec3 p = de_boor(r.control, r.s[j]);
+        double d2 = 0;
+        for (size_t i = 0; i < 3; ++i) d2 += (p[i] - w.volumes[j].centre[i]) * (p[i] - w.volumes[j].centre[i]);
+        EXPECT_LE(std::sqrt(d2), w.volumes[j].radius + 1e-6) << "volume " << j + 1;
+    }
+    PlanSpec on_path = spec;
+    on_path.path = r.path;
+    on_path.model = PlanModel::Pmd;
+    expect_every_container_holds(on_path, r.plan);
+}
+
 // pull_into_volumes on the straight path from Path 2's start to its end (12
 // control points, every volume missed by 0.1-0.3 m): afterwards the path meets
 // every volume (de Boor here, within the radius), the ends are where they were,
