@@ -20,8 +20,10 @@
 // the path's free control points together, with the volume constraints
 // (linear or quadratic in the control points) beside the law's, every
 // gradient exact (the forward sensitivities carry the control points:
-// PlanProblem's FreePath). The path found is planned by plan() from that law
-// and verified; only if it does not verify is the starting path planned. A
+// PlanProblem's FreePath). An Lp joint law the verifier refuses moves on with
+// its path by a joint stage of the PMD model (WayOptions::pmd_stage_peak). The
+// path found is planned by plan() from that law (with the PMD model after such a
+// stage) and verified; only if it does not verify is the starting path planned. A
 // problem of more than 48 unknowns, or one with a path-speed limit, falls back
 // to the nested search (WayOptions::joint false): an outer derivative-free
 // search (NLopt COBYLA) over the control points whose objective is the cost of
@@ -95,7 +97,9 @@ struct WayOptions {
     // times eta_lim, or its residual pmd_stage_residual times the residual limit, is
     // moved on with its path by a joint stage of the PMD model (the verifier's), and
     // that path is planned with the PMD model (PlanResult::lp_unverified); smaller
-    // excesses are left to plan()'s tightening on the path found. 0: never.
+    // excesses are left to plan()'s Lp tightening on the path found. pmd_stage_peak 0:
+    // never. The default, any refusal, was chosen on Path 2's volumes (README): with
+    // 1.05 / 1.25 one of nine problems kept the Lp tightening and ended 20 % slower.
     double pmd_stage_peak = 1.0, pmd_stage_residual = 1.0;
     int max_outer_evals = 250;
     double initial_step = 0.02;  // [m] outer search's first control-point moves
