@@ -82,9 +82,11 @@ void mconstraint(unsigned, double *result, unsigned, const double *x, double *gr
     static_cast<Counted *>(data)->p->constraints(x, result, grad);
 }
 
-const char *result_name(nlopt::result r)
+}  // namespace
+
+const char *solver_result_name(int nlopt_result)
 {
-    switch (r) {
+    switch (static_cast<nlopt::result>(nlopt_result)) {
     case nlopt::SUCCESS: return "success";
     case nlopt::STOPVAL_REACHED: return "stopval";
     case nlopt::FTOL_REACHED: return "ftol";
@@ -96,6 +98,10 @@ const char *result_name(nlopt::result r)
     default: return "failure";
     }
 }
+
+namespace {
+
+const char *result_name(nlopt::result r) { return solver_result_name(static_cast<int>(r)); }
 
 // One local solve from x (in: the start, out: the end; if the end is infeasible, the start
 // again unless restore_start is false).
@@ -277,12 +283,17 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
             }
             if (!best.x.empty()) return finish();
             // A warm law that SLSQP leaves nearly feasible (a dense round's small tightening
-            // on Path 2's volumes: 5e-4 over, "xtol" from every restart): once more from the
-            // law 0.2 % longer, a fresh start off the point where it stalls.
-            if (best.starts.back().max_violation < 1e-3) {
+            // on Path 2's volumes: 5e-4 over, "xtol" from every restart): again from the law
+            // 0.2, 0.5 and 1 % longer, fresh starts off the point where it stalls (the
+            // stretch to feasibility below can land 15 % longer: the residual oscillates
+            // with the duration).
+            for (const double f : {1.002, 1.005, 1.01}) {
+                if (!(best.starts.back().max_violation < opt.warm_restart_violation)) break;
                 x = *warm;
-                x[0] = std::min(kMaxDuration, x[0] * 1.002);
-                const StartReport r = run_from(*pw, "previous solve, 0.2 % longer", opt, x, false);
+                x[0] = std::min(kMaxDuration, x[0] * f);
+                char name[48];
+                std::snprintf(name, sizeof name, "previous solve, %.1f %% longer", 100.0 * (f - 1.0));
+                const StartReport r = run_from(*pw, name, opt, x, false);
                 keep(r, x, pw);
                 if (!best.x.empty()) return finish();
             }

@@ -29,6 +29,8 @@ struct PlanInfeasible : InputError {
 
 enum class Algorithm { AuglagLbfgs, Slsqp, Mma };
 const char *algorithm_name(Algorithm a);
+// NLopt's result code as the reports name it ("xtol", "roundoff-limited", ...).
+const char *solver_result_name(int nlopt_result);
 
 struct SolveOptions {
     Algorithm algorithm = Algorithm::Slsqp;  // measured fastest here (README)
@@ -44,7 +46,7 @@ struct SolveOptions {
     // initial laws' shortest feasible duration has more than this many steps (long
     // motions, e.g. Path 2; the short ones solve fast as they are); -1: never.
     int regrid_min_steps = 600;
-    bool regrid_way_volumes = false;  // plan_way_volumes(): regrid_min_steps as given, else -1
+    bool regrid_way_volumes = true;  // plan_way_volumes(): regrid_min_steps as given (false: -1)
     // The initial laws on a grid of start_step_factor x step_seconds (1: the planning
     // grid), the best of them regridded (regrid_ratio > 0 only).
     double start_step_factor = 2.0;

@@ -53,9 +53,9 @@ LawGrid law_grid(const std::vector<double> &knots, int n_ctrl, int steps)
 
 template <class S>
 struct Excite {
-    S ax, ay, az;       // world acceleration of the container base centre
-    S c, s, w, dw;      // cos, sin of theta, theta_dot, theta_ddot
-    S fx, fy, fz;       // PMD only: the specific force in the tray frame (R^T (a + g e_z))
+    S ax, ay, az;       // Lp: world acceleration of the container base centre
+    S w, dw;            // PMD: theta_dot, theta_ddot
+    S fx, fy, fz;       // PMD: the specific force in the tray frame (R^T (a + g e_z))
 };
 
 template <class S>
@@ -405,6 +405,33 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
             const double sc = std::fmin(1.0, std::fmax(0.0, sv));
             const int deg = free_path_.degree;
             const int span = path_basis_.eval(sc, pders);
+            if constexpr (!std::is_same<S, double>::value) {
+                // Dual runs: acc_i = r2 sd^2 + r1 sdd with r1 = d1 + d2 ds, r2 = d2 + d3 ds (ds
+                // of value 0) written out: its gradient is A s' + B sd' + C sdd' + sum_m
+                // (sd^2 N''_m + sdd N'_m) P_m' with A = d3 sd^2 + d2 sdd, B = 2 d2 sd, C = d1
+                // (one pass over the parameters instead of some 25; the same value).
+                const double sdv = sd.v, sddv = sdd.v;
+                for (size_t i = 0; i < 3; ++i) {
+                    const S *pm[8];  // degree <= 7 (Path::spline)
+                    double d1 = 0.0, d2 = 0.0, d3 = 0.0, wm[8];
+                    for (int m = 0; m <= deg; ++m) {
+                        const size_t M = static_cast<size_t>(m);
+                        pm[M] = &(*P)[static_cast<size_t>(span - deg + m)][i];
+                        d1 += pders[1][M] * pm[M]->v;
+                        d2 += pders[2][M] * pm[M]->v;
+                        d3 += pders[3][M] * pm[M]->v;
+                        wm[M] = sdv * sdv * pders[2][M] + sddv * pders[1][M];
+                    }
+                    const double r1 = d1 + d2 * 0.0, r2 = d2;
+                    acc[i].v = r2 * sdv * sdv + r1 * sddv;
+                    const double A = d3 * sdv * sdv + d2 * sddv, B = 2.0 * d2 * sdv, C = d1;
+                    for (size_t k = 0; k < acc[i].g.size(); ++k) {
+                        double gk = A * s.g[k] + B * sd.g[k] + C * sdd.g[k];
+                        for (int m = 0; m <= deg; ++m) gk += wm[m] * pm[m]->g[k];
+                        acc[i].g[k] = gk;
+                    }
+                }
+            } else
             for (size_t i = 0; i < 3; ++i) {
                 S d1 = 0.0, d2 = 0.0, d3 = 0.0;
                 for (int m = 0; m <= deg; ++m) {
@@ -448,29 +475,66 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
             dw = sdd * dtheta;
         }
     };
-    // Excitation of the watched containers at grid point j.
+    // Excitation of the watched containers at grid point j: Lp the world acceleration
+    // (ax, ay, az), PMD the tray-frame force (fx, fy, fz) and the rotation rates.
     auto excite = [&](int j, std::vector<Excite<S>> &out, S &w_out) {
         std::array<S, 3> acc;
         S th, w, dw;
         excite_tray(j, acc, th, w, dw);
-        const S ct = cos(th), st = sin(th);
         w_out = w;
-        const S w2 = w * w;
-        for (size_t q = 0; q < nw; ++q) {
-            const double dx = offsets_[static_cast<size_t>(which[q])], dy = spec_.tray.offset_y;
-            const S Dx = ct * dx - st * dy, Dy = st * dx + ct * dy;
-            Excite<S> &e = out[q];
-            e.ax = acc[0] - dw * Dy - w2 * Dx;
-            e.ay = acc[1] + dw * Dx - w2 * Dy;
-            e.az = acc[2];
-            e.c = ct;
-            e.s = st;
-            e.w = w;
-            e.dw = dw;
-            if (!lp) {
-                e.fx = ct * e.ax + st * e.ay;
-                e.fy = ct * e.ay - st * e.ax;
-                e.fz = e.az + g;
+        if constexpr (!std::is_same<S, double>::value) {
+            // Dual runs: the values as below, the gradients written out (one pass per
+            // container): with D = R(theta) d, a = acc - dw J D - w^2 D (J the quarter turn),
+            //   a' = acc' - dw' J D - 2 w w' D + (w^2 D - dw J D)_theta-turned theta',
+            // and f = R^T a: f' = R^T a' + (f_y, -f_x) theta'.
+            const double ctv = std::cos(th.v), stv = std::sin(th.v), w2v = w.v * w.v;
+            for (size_t q = 0; q < nw; ++q) {
+                const double dx = offsets_[static_cast<size_t>(which[q])], dy = spec_.tray.offset_y;
+                const double Dx = ctv * dx - stv * dy, Dy = stv * dx + ctv * dy;
+                const double axv = acc[0].v - dw.v * Dy - w2v * Dx, ayv = acc[1].v + dw.v * Dx - w2v * Dy;
+                const double tx = w2v * Dy - dw.v * Dx, ty = -dw.v * Dy - w2v * Dx;  // d(ax, ay)/dtheta
+                const double kx = 2.0 * w.v * Dx, ky = 2.0 * w.v * Dy;
+                Excite<S> &e = out[q];
+                if (lp) {
+                    e.ax.v = axv;
+                    e.ay.v = ayv;
+                    e.az = acc[2];
+                    for (size_t i = 0; i < th.g.size(); ++i) {
+                        e.ax.g[i] = acc[0].g[i] - Dy * dw.g[i] - kx * w.g[i] + tx * th.g[i];
+                        e.ay.g[i] = acc[1].g[i] + Dx * dw.g[i] - ky * w.g[i] + ty * th.g[i];
+                    }
+                } else {
+                    const double fxv = ctv * axv + stv * ayv, fyv = ctv * ayv - stv * axv;
+                    e.fx.v = fxv;
+                    e.fy.v = fyv;
+                    e.fz = acc[2] + g;
+                    e.w = w;
+                    e.dw = dw;
+                    for (size_t i = 0; i < th.g.size(); ++i) {
+                        const double ax = acc[0].g[i] - Dy * dw.g[i] - kx * w.g[i] + tx * th.g[i];
+                        const double ay = acc[1].g[i] + Dx * dw.g[i] - ky * w.g[i] + ty * th.g[i];
+                        e.fx.g[i] = ctv * ax + stv * ay + fyv * th.g[i];
+                        e.fy.g[i] = ctv * ay - stv * ax - fxv * th.g[i];
+                    }
+                }
+            }
+        } else {
+            const S ct = cos(th), st = sin(th);
+            const S w2 = w * w;
+            for (size_t q = 0; q < nw; ++q) {
+                const double dx = offsets_[static_cast<size_t>(which[q])], dy = spec_.tray.offset_y;
+                const S Dx = ct * dx - st * dy, Dy = st * dx + ct * dy;
+                Excite<S> &e = out[q];
+                e.ax = acc[0] - dw * Dy - w2 * Dx;
+                e.ay = acc[1] + dw * Dx - w2 * Dy;
+                e.az = acc[2];
+                e.w = w;
+                e.dw = dw;
+                if (!lp) {
+                    e.fx = ct * e.ax + st * e.ay;
+                    e.fy = ct * e.ay - st * e.ax;
+                    e.fz = e.az + g;
+                }
             }
         }
     };

@@ -26,11 +26,7 @@ namespace {
 constexpr int kPathDegree = 3;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kGeomTol = 1e-6;  // [m] a volume constraint counts as met within this
-constexpr double kPullInside = 0.99;
-// A joint point whose scaled constraints (the law's, the volumes') are at most this
-// counts as nearly feasible: plan() makes such a law feasible on its path cheaply, and
-// pull_into() moves such a path (0.05 % of a radius out) into its volumes.
-constexpr double kNearlyFeasible = 1e-3;  // a path point pulled into its sphere lands at this fraction of the radius
+constexpr double kPullInside = 0.99;  // a path point pulled into its sphere lands at this fraction of the radius
 
 std::string num(double v)
 {
@@ -415,9 +411,6 @@ struct Joint {
     double regrid_below = 0;
     nlopt::opt *opt = nullptr;
     std::vector<double> stop_x;
-    // The cheapest point visited that meets every constraint to kNearlyFeasible.
-    std::vector<double> best_x;
-    double best_cost = 0;
 };
 
 // Path point at s_j of volume j and its basis row.
@@ -477,16 +470,6 @@ void joint_ineq(unsigned m, double *result, unsigned n, const double *x, double 
     J.p->constraints(x, result, grad);
     for (size_t q = 0; q < J.ineq.size() && m1 + q < m; ++q)
         result[m1 + q] = joint_volume(J, x, J.ineq[q].first, J.ineq[q].second, grad ? grad + (m1 + q) * n : nullptr);
-    if (J.opt && (J.best_x.empty() || J.p->cost(x, nullptr) < J.best_cost)) {
-        bool ok = *std::max_element(result, result + m1) <= kNearlyFeasible;
-        for (size_t q = m1; q < m && ok; ++q) ok = result[q] <= kNearlyFeasible;
-        for (size_t q = 0; q < J.eq.size() && ok; ++q)
-            ok = std::fabs(joint_volume(J, x, J.eq[q].first, J.eq[q].second, nullptr)) <= kGeomTol;
-        if (ok) {
-            J.best_x.assign(x, x + n);
-            J.best_cost = J.p->cost(x, nullptr);
-        }
-    }
     if (J.regrid_below > 0 && x[0] < J.regrid_below && J.stop_x.empty() && J.opt) {
         bool ok = *std::max_element(result, result + m1) <= 1e-4;
         for (size_t q = m1; q < m && ok; ++q) ok = result[q] <= kGeomTol;
@@ -521,9 +504,11 @@ bool pull_into_volumes(const WayProblem &w, const std::vector<double> &s, std::v
 
 WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const SolveOptions &opt_in, const WayOptions &wopt)
 {
-    // The long-motion regridding (SolveOptions::regrid_min_steps) is left out here:
-    // the joint path and law solve runs on the starting path's grid, and on the
-    // way-volume Path 2 the regridded start led to a slower search (README).
+    // The long-motion rules (SolveOptions::regrid_min_steps: coarse starts, restarts,
+    // regridding) apply here too unless regrid_way_volumes is false: on Path 2's volumes
+    // they stop a start stalled far from the optimum (7.70 s for 5.9 s, which sent the
+    // joint search to 1 115 evaluations and 6.8 s) at the cost of about 0.3 s elsewhere
+    // (README). Earlier, before the PMD stage, they made that search slower.
     SolveOptions opt = opt_in;
     if (!opt.regrid_way_volumes) opt.regrid_min_steps = -1;
     const std::vector<double> s = check_way_problem(w);
@@ -641,7 +626,6 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             J.p = &P;
             J.opt = &jo;
             J.stop_x.clear();
-            J.best_x.clear();
             J.regrid_below = regrid_below;
             jo.set_lower_bounds(jl);
             jo.set_upper_bounds(ju);
@@ -659,9 +643,9 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             for (int attempt = 0; attempt < 2; ++attempt) {
                 double f = 0;
                 try {
-                    status = std::to_string(static_cast<int>(jo.optimize(xj, f)));
+                    status = solver_result_name(static_cast<int>(jo.optimize(xj, f)));
                 } catch (const nlopt::roundoff_limited &) {
-                    status = "roundoff";
+                    status = "roundoff-limited";
                 } catch (const std::exception &e) {  // forced_stop too: stop_x holds the point
                     status = e.what();
                 }
@@ -670,56 +654,53 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                 xj[0] *= 1.02;
             }
             J.opt = nullptr;
-            // SLSQP can also stop ("xtol") far from feasibility, its line search stuck (Path
-            // 2's volumes, PMD: a law 164 % over its limits, where restarting it from there
-            // went further out): then the stage ends at the cheapest nearly feasible point
-            // it visited, which plan() below makes feasible on its path.
-            if (J.stop_x.empty() && !J.best_x.empty() && P.max_constraint(xj.data()) > kNearlyFeasible &&
-                J.best_cost < P.cost(xs.data(), nullptr)) {
-                xj = J.best_x;
-                status += ", the best nearly feasible point visited";
-            }
             if (opt.verbose)
                 std::fprintf(stderr, "  joint %s stage on %d steps: t_end %.4f -> %.4f s, %d evaluations so far%s, %s, violation %.3g\n",
                              plan_model_name(js.model), stage_steps, xs[0], J.stop_x.empty() ? xj[0] : J.stop_x[0],
                              J.evals, J.stop_x.empty() ? "" : " (regridded)", status.c_str(), P.max_constraint(xj.data()));
         };
-        for (int stage = 0;; ++stage) {
-            joint_stage(spec, steps, staged && stage < wopt.regrid_stages ? wopt.regrid_ratio * steps * opt.step_seconds : 0.0);
-            if (J.stop_x.empty()) {
-                // Ended on a grid too coarse for its duration (the first stage's, sized at
-                // start_step_factor steps): once more from there on the grid sized for it.
-                const int fine = grid_steps_for(xj[0], opt.step_seconds);
-                if (!staged || stage >= wopt.regrid_stages || fine * wopt.regrid_ratio <= steps) break;
-                steps = fine;
-                continue;
-            }
-            xj = J.stop_x;
-            steps = grid_steps_for(xj[0], opt.step_seconds);
-        }
-        // An Lp joint law the verifier refuses by more than a tightening on the path found
-        // repairs well (its residual: the nonlinear mode 1 rings on after the Lp law's stop;
-        // on Path 2's volumes the tightened Lp plans ended 12-60 % slower, or needed the PMD
-        // fallback at 5-9 s): the law and the path moved on together by a PMD stage.
-        PlanSpec found_spec = spec;
-        if (spec.model == PlanModel::Lp && wopt.pmd_stage_peak > 0) {
+        // An Lp joint law the verifier refuses (on Path 2's volumes its residual: the
+        // nonlinear mode 1 rings on after the Lp law's stop) repairs badly by tightening on
+        // the path found (the tightened Lp plans ended 12-60 % slower there, or needed the
+        // PMD fallback at 5-9 s): the law and the path move on together by a PMD stage. The
+        // check follows every Lp stage, so that a refused law is not polished further.
+        auto lp_refused = [&]() {
             PlanSpec vs = spec;
             vs.path = Path::spline(kPathDegree, pp->path_control(xj.data()));
             const PlanProblem pv(vs, spec.eta_max, spec.residual_fraction * spec.eta_max, pp->steps());
+            res.lp_peak_ratio = res.lp_residual_ratio = 0;
             for (const Verified &c : verify(pv, xj.data(), opt.verify_rate)) {
                 res.lp_peak_ratio = std::max(res.lp_peak_ratio, c.peak / spec.eta_max);
                 res.lp_residual_ratio = std::max(res.lp_residual_ratio, c.residual / (spec.residual_fraction * spec.eta_max));
             }
-            if (res.lp_peak_ratio > wopt.pmd_stage_peak || res.lp_residual_ratio > wopt.pmd_stage_residual) {
+            return res.lp_peak_ratio > wopt.pmd_stage_peak || res.lp_residual_ratio > wopt.pmd_stage_residual;
+        };
+        const bool check_lp = spec.model == PlanModel::Lp && wopt.pmd_stage_peak > 0;
+        for (int stage = 0;; ++stage) {
+            joint_stage(spec, steps, staged && stage < wopt.regrid_stages ? wopt.regrid_ratio * steps * opt.step_seconds : 0.0);
+            const bool stopped = !J.stop_x.empty();
+            if (stopped) xj = J.stop_x;
+            // The grid sized for the stage's end: the next stage's (a stop, or an end on a
+            // grid too coarse for its duration, the first stage's at start_step_factor steps).
+            const int fine = grid_steps_for(xj[0], opt.step_seconds);
+            const bool regrid = staged && (stopped || (stage < wopt.regrid_stages && fine * wopt.regrid_ratio > steps));
+            if (check_lp && lp_refused()) {
                 res.pmd_stage = true;
-                res.lp_t_end = xj[0];
-                found_spec.model = PlanModel::Pmd;
-                if (opt.verbose)
-                    std::fprintf(stderr, "  the Lp joint law verifies at %.1f %% of the peak limit, %.1f %% of the residual "
-                                         "limit: a PMD stage\n",
-                                 100 * res.lp_peak_ratio, 100 * res.lp_residual_ratio);
-                joint_stage(found_spec, steps, 0.0);
+                if (regrid) steps = fine;
+                break;
             }
+            if (!regrid) break;
+            steps = fine;
+        }
+        PlanSpec found_spec = spec;
+        if (res.pmd_stage) {
+            res.lp_t_end = xj[0];
+            found_spec.model = PlanModel::Pmd;
+            if (opt.verbose)
+                std::fprintf(stderr, "  the Lp joint law verifies at %.1f %% of the peak limit, %.1f %% of the residual "
+                                     "limit: a PMD stage\n",
+                             100 * res.lp_peak_ratio, 100 * res.lp_residual_ratio);
+            joint_stage(found_spec, steps, 0.0);
         }
         const PlanProblem &P = *pp;
         res.outer_evaluations = J.evals;
