@@ -57,6 +57,36 @@ WayProblem apex_volume(double radius)
     return w;
 }
 
+// Trajectory Volumes 2's tray: n containers at 150 mm, theta 0 -> pi, IC and EC at
+// 15 mm, k 1e-3.
+PlanSpec path2_tray(int n)
+{
+    PlanSpec spec;
+    spec.tray.n_containers = n;
+    spec.tray.spacing = 0.15;
+    spec.tray.theta_end = 3.14159265358979323846;
+    spec.constrain = Constrain::IcEc;
+    spec.eta_max = 0.015;
+    spec.jerk_weight = 1e-3;
+    return spec;
+}
+
+// The path found passes every volume (de Boor here, within the radius + 1 um) and
+// every container holds under the firmware estimator.
+void expect_path2_plan_holds(const PlanSpec &spec, const WayProblem &w, const WayResult &r)
+{
+    for (size_t j = 0; j < w.volumes.size(); ++j) {
+        const Vec3 p = de_boor(r.control, r.s[j]);
+        double d2 = 0;
+        for (size_t i = 0; i < 3; ++i) d2 += (p[i] - w.volumes[j].centre[i]) * (p[i] - w.volumes[j].centre[i]);
+        EXPECT_LE(std::sqrt(d2), w.volumes[j].radius + 1e-6) << "volume " << j + 1;
+    }
+    PlanSpec on_path = spec;
+    on_path.path = r.path;
+    on_path.model = r.plan.model;
+    expect_every_container_holds(on_path, r.plan);
+}
+
 }  // namespace
 
 TEST(PlannerVolumes, FilesParseAndBadFilesAreRefused)
@@ -191,13 +221,7 @@ TEST(PlannerVolumes, JointSolveMeetsAWaypoint)
 // regrid_ratio of step_seconds at its t_end (the starting law's grid: 2.7 ms).
 TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
 {
-    PlanSpec spec;
-    spec.tray.n_containers = 4;
-    spec.tray.spacing = 0.15;
-    spec.tray.theta_end = 3.14159265358979323846;
-    spec.constrain = Constrain::IcEc;
-    spec.eta_max = 0.015;
-    spec.jerk_weight = 1e-3;
+    const PlanSpec spec = path2_tray(4);
     const WayProblem w = thesis_path2_volumes();
     const WayResult r = plan_way_volumes(spec, w);
     ASSERT_TRUE(r.plan.verified);
@@ -209,15 +233,7 @@ TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
     const double step = SolveOptions().step_seconds, ratio = WayOptions().regrid_ratio;
     EXPECT_GE(r.plan.t_end / r.plan.steps, ratio * step);
     EXPECT_LE(r.plan.t_end / r.plan.steps, step / ratio);
-    for (size_t j = 0; j < w.volumes.size(); ++j) {
-        const Vec3 p = de_boor(r.control, r.s[j]);
-        double d2 = 0;
-        for (size_t i = 0; i < 3; ++i) d2 += (p[i] - w.volumes[j].centre[i]) * (p[i] - w.volumes[j].centre[i]);
-        EXPECT_LE(std::sqrt(d2), w.volumes[j].radius + 1e-6) << "volume " << j + 1;
-    }
-    PlanSpec on_path = spec;
-    on_path.path = r.path;
-    expect_every_container_holds(on_path, r.plan);
+    expect_path2_plan_holds(spec, w, r);
 }
 
 // Path 2's volumes with 8 containers (Trajectory Volumes 2): the Lp joint law
@@ -229,14 +245,8 @@ TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
 // the Lp law on its path instead ended 18 % slower, 3.996 s against 3.39 s).
 TEST(PlannerVolumes, RefusedLpJointLawMovesOnWithAPmdStage)
 {
-    PlanSpec spec;
+    PlanSpec spec = path2_tray(8);
     slosh_container_water(&spec.container, 0.049, 0.08);
-    spec.tray.n_containers = 8;
-    spec.tray.spacing = 0.15;
-    spec.tray.theta_end = 3.14159265358979323846;
-    spec.constrain = Constrain::IcEc;
-    spec.eta_max = 0.015;
-    spec.jerk_weight = 1e-3;
     const WayProblem w = thesis_path2_volumes();
     const WayResult r = plan_way_volumes(spec, w);
     std::printf("Path 2 volumes, 8 containers: Lp joint law %.4f s verified at %.1f %% / %.1f %% of the limits; "
@@ -251,16 +261,7 @@ TEST(PlannerVolumes, RefusedLpJointLawMovesOnWithAPmdStage)
     EXPECT_TRUE(r.plan.lp_unverified);
     EXPECT_DOUBLE_EQ(r.plan.lp_t_end, r.lp_t_end);
     EXPECT_LT(r.plan.t_end, 1.05 * r.lp_t_end);
-    for (size_t j = 0; j < w.volumes.size(); ++j) {
-        const Vec3 p = de_boor(r.control, r.s[j]);
-        double d2 = 0;
-        for (size_t i = 0; i < 3; ++i) d2 += (p[i] - w.volumes[j].centre[i]) * (p[i] - w.volumes[j].centre[i]);
-        EXPECT_LE(std::sqrt(d2), w.volumes[j].radius + 1e-6) << "volume " << j + 1;
-    }
-    PlanSpec on_path = spec;
-    on_path.path = r.path;
-    on_path.model = PlanModel::Pmd;
-    expect_every_container_holds(on_path, r.plan);
+    expect_path2_plan_holds(spec, w, r);
 }
 
 // pull_into_volumes on the straight path from Path 2's start to its end (12
