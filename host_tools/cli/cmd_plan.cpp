@@ -44,7 +44,8 @@ const char *const kPlanHelp =
     "                  the law and the path's control points are solved together (SLSQP, exact\n"
     "                  gradients); also writes DIR/path.json (the path found, a --bspline file);\n"
     "                  an Lp joint law the nonlinear verifier refuses is moved on with its path by a\n"
-    "                  joint stage of the PMD model, and that path planned with it (said on stderr)\n"
+    "                  joint stage of the PMD model, and that path planned with it (said on stderr;\n"
+    "                  plan.json solver.lp_t_end: the joint Lp law's duration, lp_tightenings 0)\n"
     "  --model         lp: linearised mode 1 + forced-vortex term (thesis L_p, default);\n"
     "                  pmd: the nonlinear paraboloidal mass-damper, --pmd-modes N (default 3)\n"
     "  --containers N  in a row on the tray's x' axis at --spacing [m], centred on O' (+ --tray-offset);\n"
@@ -237,7 +238,7 @@ int cmd_plan(const std::vector<std::string> &argv)
     }
     const PlanResult r = volumes ? wr.plan : plan(spec, opt);
     if (r.verified && r.model != spec.model) {
-        if (volumes && wr.pmd_stage)
+        if (volumes && wr.pmd_stage && !wr.kept_start)
             std::fprintf(stderr,
                          "note: the %s joint path and law (t_end %.4f s) did not verify under the nonlinear model "
                          "(peak %.1f %%, residual %.1f %% of the limits); moved on by a joint stage of the %s model "

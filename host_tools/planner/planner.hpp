@@ -46,7 +46,9 @@ struct SolveOptions {
     // initial laws' shortest feasible duration has more than this many steps (long
     // motions, e.g. Path 2; the short ones solve fast as they are); -1: never.
     int regrid_min_steps = 600;
-    bool regrid_way_volumes = true;  // plan_way_volumes(): regrid_min_steps as given (false: -1)
+    // plan_way_volumes(): its solves take regrid_min_steps as given (false: -1; the joint
+    // search's staging, WayOptions::regrid_ratio, follows regrid_min_steps either way).
+    bool regrid_way_volumes = true;
     // The initial laws on a grid of start_step_factor x step_seconds (1: the planning
     // grid), the best of them regridded (regrid_ratio > 0 only).
     double start_step_factor = 2.0;

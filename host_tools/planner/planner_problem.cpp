@@ -175,7 +175,9 @@ inline void pmd_accel_partials(const double in[9], double l, double c, double gx
 
 // A PMD mode: the accelerations' partial derivatives in their nine inputs (state,
 // force, rotation rates), the gradient their combination with the inputs'
-// gradients (18 products per parameter instead of some 50 Dual<N> operations).
+// gradients (18 products per parameter instead of some 50 Dual<N> operations). The
+// values are the plain double run's bit for bit (the operator form divided a Dual by
+// a double as a product with the reciprocal: up to 2.3e-13 relative apart).
 template <int N>
 void pmd_rk4_step(State4<Dual<N>> &y, const Excite<Dual<N>> &e0, const Excite<Dual<N>> &eh,
                   const Excite<Dual<N>> &e1, const Dual<N> &h, double l, double c)

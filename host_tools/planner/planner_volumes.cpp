@@ -636,9 +636,13 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             jo.set_xtol_rel(opt.xtol_rel);
             jo.set_maxeval(opt.max_evals);
             // SLSQP can stall at a start on the boundary of many sampled constraints (it
-            // returns the start): then once more from the law stretched by 2 %, inside.
+            // returns the start): then once more from the law stretched by 2 %, inside. An
+            // end that is cheaper counts, and so does a feasible end from an infeasible start
+            // (a PMD stage starts from the Lp law, often over the PMD limits: its feasible
+            // end may cost more).
             const std::vector<double> xs = xj;
             const double c_start = P.cost(xs.data(), nullptr);
+            const bool start_infeasible = P.max_constraint(xs.data()) > 1e-4;
             std::string status = "?";
             for (int attempt = 0; attempt < 2; ++attempt) {
                 double f = 0;
@@ -649,7 +653,9 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                 } catch (const std::exception &e) {  // forced_stop too: stop_x holds the point
                     status = e.what();
                 }
-                if (!J.stop_x.empty() || P.cost(xj.data(), nullptr) < c_start - 1e-6) break;
+                if (!J.stop_x.empty() || P.cost(xj.data(), nullptr) < c_start - 1e-6 ||
+                    (start_infeasible && P.max_constraint(xj.data()) <= 1e-4))
+                    break;
                 xj = xs;
                 xj[0] *= 1.02;
             }
@@ -657,21 +663,31 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             if (opt.verbose)
                 std::fprintf(stderr, "  joint %s stage on %d steps: t_end %.4f -> %.4f s, %d evaluations so far%s, %s, violation %.3g\n",
                              plan_model_name(js.model), stage_steps, xs[0], J.stop_x.empty() ? xj[0] : J.stop_x[0],
-                             J.evals, J.stop_x.empty() ? "" : " (regridded)", status.c_str(), P.max_constraint(xj.data()));
+                             J.evals, J.stop_x.empty() ? "" : " (regridded)", status.c_str(),
+                             P.max_constraint(J.stop_x.empty() ? xj.data() : J.stop_x.data()));
         };
         // An Lp joint law the verifier refuses (on Path 2's volumes its residual: the
         // nonlinear mode 1 rings on after the Lp law's stop) repairs badly by tightening on
         // the path found (the tightened Lp plans ended 12-60 % slower there, or needed the
         // PMD fallback at 5-9 s): the law and the path move on together by a PMD stage. The
         // check follows every Lp stage, so that a refused law is not polished further.
+        // A path the checks cannot take (degenerate or non-finite control points) is not
+        // refused here: it is refused below as before, and the starting path planned.
         auto lp_refused = [&]() {
-            PlanSpec vs = spec;
-            vs.path = Path::spline(kPathDegree, pp->path_control(xj.data()));
-            const PlanProblem pv(vs, spec.eta_max, spec.residual_fraction * spec.eta_max, pp->steps());
             res.lp_peak_ratio = res.lp_residual_ratio = 0;
-            for (const Verified &c : verify(pv, xj.data(), opt.verify_rate)) {
-                res.lp_peak_ratio = std::max(res.lp_peak_ratio, c.peak / spec.eta_max);
-                res.lp_residual_ratio = std::max(res.lp_residual_ratio, c.residual / (spec.residual_fraction * spec.eta_max));
+            try {
+                PlanSpec vs = spec;
+                vs.path = Path::spline(kPathDegree, pp->path_control(xj.data()));
+                const PlanProblem pv(vs, spec.eta_max, spec.residual_fraction * spec.eta_max, pp->steps());
+                for (const Verified &c : verify(pv, xj.data(), opt.verify_rate)) {
+                    res.lp_peak_ratio = std::max(res.lp_peak_ratio, c.peak / spec.eta_max);
+                    res.lp_residual_ratio =
+                        std::max(res.lp_residual_ratio, c.residual / (spec.residual_fraction * spec.eta_max));
+                }
+            } catch (const std::exception &e) {
+                if (opt.verbose) std::fprintf(stderr, "  the Lp joint law cannot be verified (%s)\n", e.what());
+                res.lp_peak_ratio = res.lp_residual_ratio = 0;
+                return false;
             }
             return res.lp_peak_ratio > wopt.pmd_stage_peak || res.lp_residual_ratio > wopt.pmd_stage_residual;
         };
@@ -742,6 +758,8 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         st.control = c0;
         st.path = start_spec.path;
         st.kept_start = true;
+        st.pmd_stage = false;  // the starting path is planned by plan() alone (its own PMD fallback)
+        st.lp_t_end = 0;
         st.final_cost = st.initial_cost;
         // The least-squares start passes near, not through, a waypoint: pulled onto it
         // (and into any sphere it cuts short) first.

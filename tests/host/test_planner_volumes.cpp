@@ -237,8 +237,8 @@ TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
 }
 
 // Path 2's volumes with 8 containers (Trajectory Volumes 2): the Lp joint law
-// is refused by the nonlinear verifier (its residual about 60 % over the limit on
-// this problem), so a PMD stage moves the law and the path on together and the
+// is refused by the nonlinear verifier (its residual 57 % over the limit on this
+// problem when written), so a PMD stage moves the law and the path on together and the
 // path is planned with the PMD model. The plan verifies for every container under
 // the firmware estimator, says it is a PMD plan after an unverified Lp law, meets
 // every volume, and stays within 5 % of the Lp joint law's duration (tightening
