@@ -591,17 +591,17 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
                 if constexpr (!std::is_same<S, double>::value) {
                     const slosh_mode_params &mp = params_.mode[n];
                     pmd_rk4_step(y, e0[q], eh[q], e1[q], dt, mp.length, 2.0 * mp.zeta * mp.omega);
-                    continue;
+                } else {
+                    const State4<S> k1 = rhs(n, y, e0[q]);
+                    State4<S> t;
+                    for (size_t i = 0; i < 4; ++i) t[i] = y[i] + 0.5 * dt * k1[i];
+                    const State4<S> k2 = rhs(n, t, eh[q]);
+                    for (size_t i = 0; i < 4; ++i) t[i] = y[i] + 0.5 * dt * k2[i];
+                    const State4<S> k3 = rhs(n, t, eh[q]);
+                    for (size_t i = 0; i < 4; ++i) t[i] = y[i] + dt * k3[i];
+                    const State4<S> k4 = rhs(n, t, e1[q]);
+                    for (size_t i = 0; i < 4; ++i) y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
                 }
-                const State4<S> k1 = rhs(n, y, e0[q]);
-                State4<S> t;
-                for (size_t i = 0; i < 4; ++i) t[i] = y[i] + 0.5 * dt * k1[i];
-                const State4<S> k2 = rhs(n, t, eh[q]);
-                for (size_t i = 0; i < 4; ++i) t[i] = y[i] + 0.5 * dt * k2[i];
-                const State4<S> k3 = rhs(n, t, eh[q]);
-                for (size_t i = 0; i < 4; ++i) t[i] = y[i] + dt * k3[i];
-                const State4<S> k4 = rhs(n, t, e1[q]);
-                for (size_t i = 0; i < 4; ++i) y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
             if (eta) (*eta)[q][static_cast<size_t>(k + 1)] = height(st[q], w1);
         }

@@ -686,7 +686,6 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                 }
             } catch (const std::exception &e) {
                 if (opt.verbose) std::fprintf(stderr, "  the Lp joint law cannot be verified (%s)\n", e.what());
-                res.lp_peak_ratio = res.lp_residual_ratio = 0;
                 return false;
             }
             return res.lp_peak_ratio > wopt.pmd_stage_peak || res.lp_residual_ratio > wopt.pmd_stage_residual;
