@@ -34,7 +34,10 @@
  * period began, as an emulator's does when its host deschedules it), and
  * every overrun that follows it without a tick in time between, is also
  * counted as a late start; the others, the board's own, are recorded with
- * their tick (TIMING frame, after every STATUS). The UART takes at most
+ * their tick (TIMING frame, after every STATUS), and those of configuration
+ * steps at rest (before the first command armed the session, or in the tick
+ * that re-initialised the controller for a law: the fixed build's
+ * initialisation alone takes about half a period) are also counted apart. The UART takes at most
  * HIL_RX_BYTES_PER_PERIOD bytes per period (hil_board.h): the link holds the
  * rest back, as a real line's rate does. The longest tick is kept in core cycles.
  * The image never exits. Built float (slosh_hil.elf) and fixed point
@@ -81,6 +84,7 @@ static slosh_hil_timing timing; /* where the own overruns were, the receive paci
 static uint32_t law_refused; /* LAW_START frames not followed (reported as rejected setpoints) */
 static int law_config;       /* 1 once the controller runs in the law's configuration */
 static uint32_t law_at;      /* the tick the law starts before (0: none pending) */
+static int reconfigured;     /* 1 in a tick that re-initialised the controller (a configuration step at rest) */
 
 /* A law image received over the link (LAW_LOAD frames) into scenario_law_image(). */
 static uint32_t law_image_len;   /* bytes received in order */
@@ -135,6 +139,7 @@ static void law_start(const slosh_link_frame *f, uint32_t last_flags)
         return;
     }
     if (!law_config) {
+        reconfigured = 1;
         if (scenario_law_init(&ctrl) != SLOSH_OK) {
             law_refused++;
             (void)scenario_init(&ctrl); /* back to the line's configuration */
@@ -210,6 +215,7 @@ static void law_load_step(void)
     law_loading = 0;
     slosh_status st = (slosh_status)r;
     if (st == SLOSH_OK) {
+        reconfigured = 1;
         st = scenario_law_init(&ctrl);
         if (st == SLOSH_OK) law_config = 1;
         else (void)scenario_init(&ctrl);
@@ -261,6 +267,7 @@ int main(void)
         uint8_t b;
         slosh_link_frame f, cmd;
         int have_cmd = 0, request = 0;
+        reconfigured = 0;
         /* Frames are taken as they complete, so the parser's queue never fills. */
         for (uint32_t n = 0; n < 1024u && slosh_byte_ring_take(&hil_rx, &b); ++n) {
             (void)slosh_link_parser_push(&parser, b);
@@ -322,7 +329,7 @@ int main(void)
                 uint32_t period_bytes, worst, paced, lost;
                 hil_uart_rx_stats(&period_bytes, &worst, &paced, &lost); /* the period the tick overran */
                 slosh_hil_timing_record(&timing, st.tick - 1u, period_bytes, late);
-                if (!armed) timing.unarmed_overruns++;
+                if (!armed || reconfigured) timing.config_overruns++;
             }
         }
         previous_overran = overran;

@@ -165,7 +165,7 @@ void slosh_hil_put_timing(const slosh_hil_timing *t, slosh_link_frame *f)
     slosh_link_put_u32(p + 4, t->rx_bytes_worst);
     slosh_link_put_u32(p + 8, t->rx_paced_periods);
     slosh_link_put_u32(p + 12, t->own_overruns);
-    slosh_link_put_u32(p + 16, t->unarmed_overruns);
+    slosh_link_put_u32(p + 16, t->config_overruns);
     p += 20;
     /* Oldest first: with n records, the oldest sits at slot n % SLOSH_HIL_TIMING_RECORDS once the ring is full. */
     const uint32_t n = t->own_overruns;
@@ -187,7 +187,7 @@ slosh_status slosh_hil_get_timing(const slosh_link_frame *f, slosh_hil_timing *t
     t->rx_bytes_worst = slosh_link_get_u32(p + 4);
     t->rx_paced_periods = slosh_link_get_u32(p + 8);
     t->own_overruns = slosh_link_get_u32(p + 12);
-    t->unarmed_overruns = slosh_link_get_u32(p + 16);
+    t->config_overruns = slosh_link_get_u32(p + 16);
     p += 20;
     for (uint32_t i = 0; i < SLOSH_HIL_TIMING_RECORDS; ++i) {
         t->own_tick[i] = slosh_link_get_u32(p + 4u * i);

@@ -346,9 +346,11 @@ int cmd_hil(const std::vector<std::string> &argv)
                 br.at("frames_bad").get<long>(), br.at("timeouts").get<long>(), within ? "yes" : "no", ok ? "ok" : "FAILED");
     {
         const Json &tm = br.at("timing");
-        std::printf("\nreceive: at most %ld bytes in a period (budget %ld), %ld periods paced; own overruns %ld",
+        std::printf("\nreceive: at most %ld bytes in a period (budget %ld), %ld periods paced; own overruns %ld (%ld in "
+                    "configuration steps)",
                     tm.at("rx_bytes_per_period_worst").get<long>(), tm.at("rx_budget_per_period").get<long>(),
-                    tm.at("rx_paced_periods").get<long>(), tm.at("own_overruns").get<long>());
+                    tm.at("rx_paced_periods").get<long>(), tm.at("own_overruns").get<long>(),
+                    tm.at("configuration_own_overruns").get<long>());
         const char *sep = ":";
         for (const Json &r : tm.at("own_overrun_records")) {
             std::printf("%s boot %ld tick %ld (%ld bytes, began %.0f us late)", sep, r.at("boot").get<long>(), r.at("tick").get<long>(),

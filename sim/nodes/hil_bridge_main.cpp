@@ -1123,13 +1123,13 @@ private:
     // The boards' TIMING frames: the receive pacing, and the tick of every own overrun kept.
     Json timing_report(double core) const
     {
-        long worst = 0, paced = 0, own = 0, unarmed = 0;
+        long worst = 0, paced = 0, own = 0, configuration = 0;
         Json records = Json::array();
         for (const auto &[boot, t] : timing_by_boot_) {
             worst = std::max(worst, static_cast<long>(t.rx_bytes_worst));
             paced += t.rx_paced_periods;
             own += t.own_overruns;
-            unarmed += t.unarmed_overruns;
+            configuration += t.config_overruns;
             const uint32_t kept = std::min(t.own_overruns, SLOSH_HIL_TIMING_RECORDS);
             for (uint32_t i = 0; i < kept; ++i)
                 records.push_back(Json{{"boot", static_cast<long>(boot)},
@@ -1141,7 +1141,7 @@ private:
                     {"rx_budget_per_period", static_cast<long>(SLOSH_HIL_RX_BYTES_PER_PERIOD)},
                     {"rx_paced_periods", paced},
                     {"own_overruns", own},
-                    {"unarmed_own_overruns", unarmed},
+                    {"configuration_own_overruns", configuration},
                     {"own_overrun_records", records}};
     }
 
@@ -1205,13 +1205,14 @@ private:
         // (scenario_law.h), so the law's start is held to the same deadline as
         // every other tick; the status window around it is also reported
         // under "law".
-        // The own overruns before the host's first command armed a boot's session (the board at rest:
-        // booting, checking its built-in table, loading a law) are the configuration's, reported
-        // apart (timing.unarmed_own_overruns; law.load.own_overruns for a load), not the run's.
-        long unarmed = 0;
-        for (const auto &[boot, tm] : timing_by_boot_) unarmed += tm.unarmed_overruns;
-        want("deadline overruns of ticks that started on time, once armed", 0,
-             static_cast<long>(t.deadline_overruns) - t.late_start_overruns - unarmed);
+        // The own overruns of configuration steps at rest (before the host's first command armed a
+        // boot's session: booting, checking the built-in table, loading a law; or the tick that
+        // re-initialised the controller for a LAW_START) are the configuration's, reported apart
+        // (timing.configuration_own_overruns; law.load.own_overruns for a load), not the run's.
+        long configuration = 0;
+        for (const auto &[boot, tm] : timing_by_boot_) configuration += tm.config_overruns;
+        want("deadline overruns of ticks that started on time, outside configuration steps", 0,
+             static_cast<long>(t.deadline_overruns) - t.late_start_overruns - configuration);
         long watchdog_boots = 0;
         for (const auto &[bn, s] : totals_.last_by_boot)
             if (s.boot_cause == SLOSH_BOOT_WATCHDOG) ++watchdog_boots;

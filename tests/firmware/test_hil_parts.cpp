@@ -144,7 +144,7 @@ TEST(HilTiming, KeepsTheLastRecordsOldestFirst)
         t.token = 77;
         t.rx_bytes_worst = 191;
         t.rx_paced_periods = 4;
-        t.unarmed_overruns = recorded / 2;
+        t.config_overruns = recorded / 2;
         for (uint32_t i = 0; i < recorded; ++i) slosh_hil_timing_record(&t, 1000u + i, 10u + i, 100u + i);
         EXPECT_EQ(t.own_overruns, recorded);
         slosh_link_frame f, g;
@@ -156,7 +156,7 @@ TEST(HilTiming, KeepsTheLastRecordsOldestFirst)
         EXPECT_EQ(back.rx_bytes_worst, 191u);
         EXPECT_EQ(back.rx_paced_periods, 4u);
         EXPECT_EQ(back.own_overruns, recorded);
-        EXPECT_EQ(back.unarmed_overruns, recorded / 2);
+        EXPECT_EQ(back.config_overruns, recorded / 2);
         const uint32_t kept = std::min(recorded, SLOSH_HIL_TIMING_RECORDS);
         const uint32_t oldest = recorded - kept;  // the index of the oldest record kept
         for (uint32_t i = 0; i < kept; ++i) {

@@ -1,7 +1,8 @@
 // test_hil_board.cpp - the HIL image itself under QEMU, over its UART with no
 // simulator: the receive pacing against a burst, the TIMING frame after
-// every STATUS, and a law load refused once the host's commands armed the
-// session. Run by the arm-m4f preset (hil_images.cmake) with the image in
+// every STATUS, a law load refused once the host's commands armed the
+// session, and a LAW_START's re-initialisation counted as a configuration
+// step. Run by the arm-m4f preset (hil_images.cmake) with the image in
 // SLOSH_HIL_ELF, inside a private network namespace; without that variable
 // (the host suite) there is no image to run and the test says so.
 #include <unistd.h>
@@ -78,13 +79,15 @@ public:
         return false;
     }
 
-    // A STATUS_REQUEST answered: the STATUS and the TIMING frame right after it.
-    void status(slosh_hil_status &st, slosh_hil_timing &tm)
+    // A STATUS_REQUEST answered: the STATUS and the TIMING frame right after it;
+    // `before` goes out in the same write, ahead of the request.
+    void status(slosh_hil_status &st, slosh_hil_timing &tm, std::vector<slosh_link_frame> before = {})
     {
         slosh_link_frame f;
         const uint32_t token = ++token_;
         slosh_hil_put_request(token, &f);
-        send({f});
+        before.push_back(f);
+        send(before);
         for (;;) {
             ASSERT_TRUE(await(SLOSH_LINK_STATUS, f, 10.0)) << "no STATUS";
             ASSERT_EQ(slosh_hil_get_status(&f, &st), SLOSH_OK);
@@ -166,4 +169,33 @@ TEST(HilBoard, TakesABurstWithinItsBudgetAndRefusesALoadOnceArmed)
     ASSERT_EQ(slosh_hil_get_law_loaded(&loaded, &result, &n_seg), SLOSH_OK);
     EXPECT_EQ(result, SLOSH_E_STATE);
     EXPECT_EQ(n_seg, 0u);
+}
+
+// The first LAW_START of a boot re-initialises the controller in the law's
+// configuration: a configuration step at rest. Sent at boot with a TICK and a
+// STATUS_REQUEST in one write, as the HIL bridge's law scenario does after its
+// probe, all three are taken by the board's first tick, which re-initialises,
+// arms the session and answers the request: more work than a counted period
+// holds in the fixed build (about 29 000 of 25 000 core cycles). Its overrun is
+// counted among the configuration's (config_overruns), so the run's own
+// overruns, which the HIL verdict holds to 0, stay 0. The longest tick is printed.
+TEST(HilBoard, ALawStartsReinitialisationIsAConfigurationStep)
+{
+    const std::string elf = image();
+    if (elf.empty()) GTEST_SKIP() << "SLOSH_HIL_ELF names no HIL image (the arm-m4f preset runs this test with one)";
+    ASSERT_TRUE(std::filesystem::exists(elf)) << elf;
+    Board board(elf);
+    slosh_hil_status st0, st;
+    slosh_hil_timing tm0, tm;
+    slosh_link_frame start;
+    slosh_hil_put_law_start(0, &start);
+    board.status(st0, tm0, {tick_frame(), start});  // answered by that tick, before its end
+    board.status(st, tm);
+    std::printf("re-initialising at board tick %u: own overruns %u, of configuration %u; longest tick %u core cycles "
+                "(period %u)\n",
+                st0.tick - 1u, tm.own_overruns, tm.config_overruns, st.worst_tick_cycles, st.core_hz / 1000u);
+    EXPECT_EQ(st.boots, 1u);
+    EXPECT_EQ(st.rejected_setpoints, 0u) << "the LAW_START was followed";
+    EXPECT_EQ(tm.own_overruns, tm.config_overruns)
+        << "the re-initialising tick is a configuration step, not the run's own overrun";
 }

@@ -123,8 +123,10 @@ slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *s
  *   rx_paced_periods periods in which the budget ran out
  *   own_overruns     deadline overruns of ticks that started on time
  *                    (deadline_overruns - late_start_overruns of STATUS)
- *   unarmed_overruns those of them before the host's first command armed the
- *                    session (the board at rest: booting, loading a law)
+ *   config_overruns  those of them in configuration steps at rest: before the
+ *                    host's first command armed the session (booting, loading
+ *                    a law), or in the tick that re-initialised the controller
+ *                    in a law's configuration (the first LAW_START of a boot)
  *   own_tick[6]      the board ticks of the last 6 own overruns, oldest first
  *                    (fewer than 6 so far: the first own_overruns are valid)
  *   own_rx_bytes[6]  the bytes the UART took in each of those periods
@@ -138,7 +140,7 @@ slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *s
 typedef struct {
     uint32_t token;
     uint32_t rx_bytes_worst, rx_paced_periods;
-    uint32_t own_overruns, unarmed_overruns;
+    uint32_t own_overruns, config_overruns;
     uint32_t own_tick[SLOSH_HIL_TIMING_RECORDS];
     uint32_t own_rx_bytes[SLOSH_HIL_TIMING_RECORDS];
     uint32_t own_late[SLOSH_HIL_TIMING_RECORDS];
