@@ -8,9 +8,17 @@
 # and in all, the mean and largest solve time, the solves above 2 s and the
 # problems without a plan.
 #
-# usage: scripts/planner_sweep.sh [SLOSH_BINARY]   (default build/host/bin/slosh)
+# --volumes: Trajectory Volumes 2 instead (the same tray and limits, the path
+# free through spheres of radius 50 mm at the eight corners of the reconstructed
+# Path 2, thesis_path2_volumes() in host_tools/planner/planner_thesis_paths.cpp),
+# at fill heights 79, 80 and 81 mm; solve is the path search plus the plan on the
+# path found, as `slosh plan` prints it.
+#
+# usage: scripts/planner_sweep.sh [--volumes] [SLOSH_BINARY]   (default build/host/bin/slosh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+volumes=0
+if [ "${1:-}" = "--volumes" ]; then volumes=1; shift; fi
 bin=${1:-build/host/bin/slosh}
 [ -x "$bin" ] || { cmake --preset host && cmake --build --preset host; bin=build/host/bin/slosh; }
 out=$(mktemp -d)
@@ -18,14 +26,29 @@ trap 'rm -rf "$out"' EXIT
 printf '%-4s %-8s %-10s %-10s %s\n' n_c height t_end_s solve_s model
 rows="$out/rows"
 : > "$rows"
+heights="0.079 0.0795 0.08 0.0805 0.081"
+path=(--path thesis-path2)
+if [ "$volumes" = 1 ]; then
+  heights="0.079 0.08 0.081"
+  cat > "$out/volumes.json" <<'JSON'
+{"start": [0, 0, 0], "end": [0.8, 0.2, 0], "volumes": [
+  {"centre": [0, 0, 0.3], "radius": 0.05}, {"centre": [0.2, 0, 0.3], "radius": 0.05},
+  {"centre": [0.2, 0.2, 0.3], "radius": 0.05}, {"centre": [0.4, 0.2, 0.3], "radius": 0.05},
+  {"centre": [0.4, 0, 0.3], "radius": 0.05}, {"centre": [0.6, 0, 0.3], "radius": 0.05},
+  {"centre": [0.6, 0.2, 0.3], "radius": 0.05}, {"centre": [0.8, 0.2, 0.3], "radius": 0.05}]}
+JSON
+  path=(--path way-volumes --way-volumes "$out/volumes.json")
+fi
 for n in 4 6 8; do
-  for h in 0.079 0.0795 0.08 0.0805 0.081; do
+  for h in $heights; do
     log="$out/log"
-    if "$bin" plan --path thesis-path2 --containers "$n" --spacing 0.15 --theta-end-deg 180 --eta-max 0.015 \
+    if "$bin" plan "${path[@]}" --containers "$n" --spacing 0.15 --theta-end-deg 180 --eta-max 0.015 \
          --height "$h" --out-dir "$out/plan" > "$log" 2>&1; then
       t=$(sed -nE 's/^t_end = ([0-9.]+) s.*/\1/p' "$log")
       s=$(sed -nE 's/^t_end = .* solve ([0-9.]+) s.*/\1/p' "$log")
-      m=$(grep -q "planned with the pmd model" "$log" && echo "pmd (the Lp plan did not verify)" || echo lp)
+      if grep -q "moved on by a joint stage" "$log"; then m="pmd (PMD stage of the path search)"
+      elif grep -q "planned with the pmd model" "$log"; then m="pmd (the Lp plan did not verify)"
+      else m=lp; fi
     else
       t=-; s=-; m="no plan: $(grep -m1 'error' "$log" | cut -c1-60)"
     fi

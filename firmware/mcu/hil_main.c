@@ -250,7 +250,7 @@ int main(void)
     slosh_link_parser_init(&parser);
     hil_systick_start();
     const uint32_t period = hil_systick_reload() + 1u;
-    int armed = 0, previous_overran = 0, cascade_late = 0;
+    int armed = 0, previous_overran = 0, cascade_late = 0, cascade_config = 0;
     uint32_t timeouts_seen = 0, last_flags = 0;
     for (;;) {
         while (pending_ticks == 0u) __asm volatile("wfi");
@@ -323,13 +323,16 @@ int main(void)
              * because of the one before and takes its class: a cascade that
              * a late interrupt began is the emulator host's, one that a tick
              * of the board's began stays the board's. */
-            if (!previous_overran) cascade_late = due > 1u || late > HIL_LATE_START_CYCLES || late < HIL_WRAPPED_START_CYCLES;
+            if (!previous_overran) {
+                cascade_late = due > 1u || late > HIL_LATE_START_CYCLES || late < HIL_WRAPPED_START_CYCLES;
+                cascade_config = !armed || reconfigured; /* a configuration step's, as the cascade it begins */
+            }
             if (cascade_late) st.late_start_overruns++;
             else {
                 uint32_t period_bytes, worst, paced, lost;
                 hil_uart_rx_stats(&period_bytes, &worst, &paced, &lost); /* the period the tick overran */
                 slosh_hil_timing_record(&timing, st.tick - 1u, period_bytes, late);
-                if (!armed || reconfigured) timing.config_overruns++;
+                if (cascade_config || !armed || reconfigured) timing.config_overruns++;
             }
         }
         previous_overran = overran;

@@ -126,7 +126,8 @@ slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *s
  *   config_overruns  those of them in configuration steps at rest: before the
  *                    host's first command armed the session (booting, loading
  *                    a law), or in the tick that re-initialised the controller
- *                    in a law's configuration (the first LAW_START of a boot)
+ *                    in a law's configuration (the first LAW_START of a boot),
+ *                    and the overruns of a cascade that one of them began
  *   own_tick[6]      the board ticks of the last 6 own overruns, oldest first
  *                    (fewer than 6 so far: the first own_overruns are valid)
  *   own_rx_bytes[6]  the bytes the UART took in each of those periods
