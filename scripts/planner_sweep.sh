@@ -46,7 +46,12 @@ for n in 4 6 8; do
          --height "$h" --out-dir "$out/plan" > "$log" 2>&1; then
       t=$(sed -nE 's/^t_end = ([0-9.]+) s.*/\1/p' "$log")
       s=$(sed -nE 's/^t_end = .* solve ([0-9.]+) s.*/\1/p' "$log")
-      if grep -q "moved on by a joint stage" "$log"; then m="pmd (PMD stage of the path search)"
+      if [ "$volumes" = 1 ]; then  # the path search, then the plan on the path found
+        search=$(sed -nE 's/^way-volumes: path search [0-9]+ evaluations, ([0-9.]+) s.*/\1/p' "$log")
+        s=$(awk -v a="$search" -v b="$s" 'BEGIN { printf "%.3f", a + b }')
+      fi
+      if grep -q "searched and planned with the pmd model" "$log"; then m="pmd (the Lp starting law did not verify: PMD search)"
+      elif grep -q "moved on by a joint stage" "$log"; then m="pmd (PMD stage of the path search)"
       elif grep -q "planned with the pmd model" "$log"; then m="pmd (the Lp plan did not verify)"
       else m=lp; fi
     else

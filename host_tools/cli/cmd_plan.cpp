@@ -44,8 +44,10 @@ const char *const kPlanHelp =
     "                  the law and the path's control points are solved together (SLSQP, exact\n"
     "                  gradients); also writes DIR/path.json (the path found, a --bspline file);\n"
     "                  an Lp joint law the nonlinear verifier refuses is moved on with its path by a\n"
-    "                  joint stage of the PMD model, and that path planned with it (said on stderr;\n"
-    "                  plan.json solver.lp_t_end: the joint Lp law's duration, lp_tightenings 0)\n"
+    "                  joint stage of the PMD model, and that path planned with it; an Lp law the\n"
+    "                  verifier refuses already on the starting path sends the whole search to the\n"
+    "                  PMD model (both said on stderr; plan.json way_volumes.pmd_stage, pmd_from_start,\n"
+    "                  solver.lp_t_end: the refused Lp law's duration, lp_tightenings 0)\n"
     "  --model         lp: linearised mode 1 + forced-vortex term (thesis L_p, default);\n"
     "                  pmd: the nonlinear paraboloidal mass-damper, --pmd-modes N (default 3)\n"
     "  --containers N  in a row on the tray's x' axis at --spacing [m], centred on O' (+ --tray-offset);\n"
@@ -238,7 +240,14 @@ int cmd_plan(const std::vector<std::string> &argv)
     }
     const PlanResult r = volumes ? wr.plan : plan(spec, opt);
     if (r.verified && r.model != spec.model) {
-        if (volumes && wr.pmd_stage && !wr.kept_start)
+        if (volumes && wr.pmd_from_start && !wr.kept_start)
+            std::fprintf(stderr,
+                         "note: the %s law on the starting path (t_end %.4f s) did not verify under the nonlinear model "
+                         "(peak %.1f %%, residual %.1f %% of the limits); the path and law were searched and planned "
+                         "with the %s model\n",
+                         plan_model_name(spec.model), wr.lp_t_end, 100 * wr.lp_peak_ratio, 100 * wr.lp_residual_ratio,
+                         plan_model_name(r.model));
+        else if (volumes && wr.pmd_stage && !wr.kept_start)
             std::fprintf(stderr,
                          "note: the %s joint path and law (t_end %.4f s) did not verify under the nonlinear model "
                          "(peak %.1f %%, residual %.1f %% of the limits); moved on by a joint stage of the %s model "
@@ -296,10 +305,12 @@ int cmd_plan(const std::vector<std::string> &argv)
         jw["path_search"] = wr.joint ? "joint" : "nested";
         jw["path_search_evaluations"] = wr.outer_evaluations;
         jw["path_search_seconds"] = json_number(wr.outer_seconds, "path_search_seconds", 4);
-        if (wr.lp_peak_ratio > 0) {  // the Lp joint law re-simulated by the verifier
-            jw["lp_joint_peak_ratio"] = json_number(wr.lp_peak_ratio, "lp_joint_peak_ratio", 4);
-            jw["lp_joint_residual_ratio"] = json_number(wr.lp_residual_ratio, "lp_joint_residual_ratio", 4);
+        if (wr.lp_peak_ratio > 0) {  // the refused Lp law re-simulated by the verifier
+            const std::string law = wr.pmd_from_start ? "lp_start" : "lp_joint";  // the starting path's, or the joint one
+            jw[law + "_peak_ratio"] = json_number(wr.lp_peak_ratio, "lp_peak_ratio", 4);
+            jw[law + "_residual_ratio"] = json_number(wr.lp_residual_ratio, "lp_residual_ratio", 4);
             jw["pmd_stage"] = wr.pmd_stage;
+            jw["pmd_from_start"] = wr.pmd_from_start;
         }
         report["way_volumes"] = jw;
         Json path;

@@ -666,40 +666,57 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                              J.evals, J.stop_x.empty() ? "" : " (regridded)", status.c_str(),
                              P.max_constraint(J.stop_x.empty() ? xj.data() : J.stop_x.data()));
         };
-        // An Lp joint law the verifier refuses (on Path 2's volumes its residual: the
-        // nonlinear mode 1 rings on after the Lp law's stop) repairs badly by tightening on
-        // the path found (the tightened Lp plans ended 12-60 % slower there, or needed the
-        // PMD fallback at 5-9 s): the law and the path move on together by a PMD stage. The
-        // check follows every Lp stage, so that a refused law is not polished further.
-        // A path the checks cannot take (degenerate or non-finite control points) is not
-        // refused here: it is refused below as before, and the starting path planned.
-        auto lp_refused = [&]() {
+        // The Lp law x on the path of `control` (`steps` grid steps) verified: the worst
+        // container's peak and residual as fractions of the limits in res; true if that is
+        // a refusal (WayOptions::pmd_stage_peak, pmd_stage_residual). A path the checks
+        // cannot take (degenerate or non-finite control points) is not refused here: it is
+        // refused below as before, and the starting path planned.
+        auto lp_refused = [&](const std::vector<Vec3> &control, const double *x, int lp_steps) {
             res.lp_peak_ratio = res.lp_residual_ratio = 0;
             try {
                 PlanSpec vs = spec;
-                vs.path = Path::spline(kPathDegree, pp->path_control(xj.data()));
-                const PlanProblem pv(vs, spec.eta_max, spec.residual_fraction * spec.eta_max, pp->steps());
-                for (const Verified &c : verify(pv, xj.data(), opt.verify_rate)) {
+                vs.path = Path::spline(kPathDegree, control);
+                const PlanProblem pv(vs, spec.eta_max, spec.residual_fraction * spec.eta_max, lp_steps);
+                for (const Verified &c : verify(pv, x, opt.verify_rate)) {
                     res.lp_peak_ratio = std::max(res.lp_peak_ratio, c.peak / spec.eta_max);
                     res.lp_residual_ratio =
                         std::max(res.lp_residual_ratio, c.residual / (spec.residual_fraction * spec.eta_max));
                 }
             } catch (const std::exception &e) {
-                if (opt.verbose) std::fprintf(stderr, "  the Lp joint law cannot be verified (%s)\n", e.what());
+                if (opt.verbose) std::fprintf(stderr, "  the Lp law cannot be verified (%s)\n", e.what());
                 return false;
             }
             return res.lp_peak_ratio > wopt.pmd_stage_peak || res.lp_residual_ratio > wopt.pmd_stage_residual;
         };
         const bool check_lp = spec.model == PlanModel::Lp && wopt.pmd_stage_peak > 0;
+        PlanSpec pmd_spec = spec;
+        pmd_spec.model = PlanModel::Pmd;
+        // A refused Lp law on the starting path: the Lp model does not hold on this problem,
+        // and an Lp joint law would be refused too (on Path 2's volumes every one was): the
+        // search runs in the PMD model from the start, without the Lp stage and its check.
+        if (check_lp && wopt.pmd_from_start && lp_refused(c0, r0.x.data(), r0.steps)) {
+            res.pmd_stage = res.pmd_from_start = true;
+            res.lp_t_end = r0.t_end;
+            if (opt.verbose)
+                std::fprintf(stderr, "  the Lp law on the starting path verifies at %.1f %% of the peak limit, %.1f %% of "
+                                     "the residual limit: the joint search in the PMD model\n",
+                             100 * res.lp_peak_ratio, 100 * res.lp_residual_ratio);
+        }
+        // An Lp joint law the verifier refuses (on Path 2's volumes its residual: the
+        // nonlinear mode 1 rings on after the Lp law's stop) repairs badly by tightening on
+        // the path found (the tightened Lp plans ended 12-60 % slower there, or needed the
+        // PMD fallback at 5-9 s): the law and the path move on together by a PMD stage. The
+        // check follows every Lp stage, so that a refused law is not polished further.
         for (int stage = 0;; ++stage) {
-            joint_stage(spec, steps, staged && stage < wopt.regrid_stages ? wopt.regrid_ratio * steps * opt.step_seconds : 0.0);
+            joint_stage(res.pmd_from_start ? pmd_spec : spec, steps,
+                        staged && stage < wopt.regrid_stages ? wopt.regrid_ratio * steps * opt.step_seconds : 0.0);
             const bool stopped = !J.stop_x.empty();
             if (stopped) xj = J.stop_x;
             // The grid sized for the stage's end: the next stage's (a stop, or an end on a
             // grid too coarse for its duration, the first stage's at start_step_factor steps).
             const int fine = grid_steps_for(xj[0], opt.step_seconds);
             const bool regrid = staged && (stopped || (stage < wopt.regrid_stages && fine * wopt.regrid_ratio > steps));
-            if (check_lp && lp_refused()) {
+            if (check_lp && !res.pmd_from_start && lp_refused(pp->path_control(xj.data()), xj.data(), pp->steps())) {
                 res.pmd_stage = true;
                 if (regrid) steps = fine;
                 break;
@@ -707,10 +724,9 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             if (!regrid) break;
             steps = fine;
         }
-        PlanSpec found_spec = spec;
-        if (res.pmd_stage) {
+        PlanSpec found_spec = res.pmd_stage ? pmd_spec : spec;
+        if (res.pmd_stage && !res.pmd_from_start) {
             res.lp_t_end = xj[0];
-            found_spec.model = PlanModel::Pmd;
             if (opt.verbose)
                 std::fprintf(stderr, "  the Lp joint law verifies at %.1f %% of the peak limit, %.1f %% of the residual "
                                      "limit: a PMD stage\n",
@@ -757,7 +773,7 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         st.control = c0;
         st.path = start_spec.path;
         st.kept_start = true;
-        st.pmd_stage = false;  // the starting path is planned by plan() alone (its own PMD fallback)
+        st.pmd_stage = st.pmd_from_start = false;  // the starting path is planned by plan() alone (its own PMD fallback)
         st.lp_t_end = 0;
         st.final_cost = st.initial_cost;
         // The least-squares start passes near, not through, a waypoint: pulled onto it

@@ -21,7 +21,9 @@
 // (linear or quadratic in the control points) beside the law's, every
 // gradient exact (the forward sensitivities carry the control points:
 // PlanProblem's FreePath). An Lp joint law the verifier refuses moves on with
-// its path by a joint stage of the PMD model (WayOptions::pmd_stage_peak). The
+// its path by a joint stage of the PMD model (WayOptions::pmd_stage_peak); a
+// refused Lp law on the starting path sends the whole search to the PMD model
+// (WayOptions::pmd_from_start). The
 // path found is planned by plan() from that law (with the PMD model after such a
 // stage) and verified; only if it does not verify is the starting path planned. A
 // problem of more than 48 unknowns, or one with a path-speed limit, falls back
@@ -101,6 +103,13 @@ struct WayOptions {
     // never. The default, any refusal, was chosen on Path 2's volumes (README): with
     // 1.05 / 1.25 one of nine problems kept the Lp tightening and ended 20 % slower.
     double pmd_stage_peak = 1.0, pmd_stage_residual = 1.0;
+    // Joint search, Lp model: the starting path's Lp law is verified first, and if the
+    // verifier refuses it by the same thresholds the joint search runs in the PMD model
+    // from the start (no Lp stage). On Path 2's nine volume problems every starting law
+    // was refused (residual 113-155 % of its limit) and so was every Lp joint law: the
+    // PMD search from the start took 200-370 evaluations where the Lp and PMD stages took
+    // 370-530 (README). false: the Lp stage always runs first.
+    bool pmd_from_start = true;
     int max_outer_evals = 250;
     double initial_step = 0.02;  // [m] outer search's first control-point moves
 };
@@ -117,10 +126,13 @@ struct WayResult {
     bool kept_start = false;     // the starting path verified faster than the one found (nested), or
                                  // the path found did not verify (joint)
     bool joint = false;          // found by the joint path and law solve
-    // The Lp joint law verified (the worst container, as fractions of eta_lim and of the
-    // residual limit; 0: not checked), and whether a PMD stage followed (its t_end before).
+    // The refused Lp law verified (the worst container, as fractions of eta_lim and of the
+    // residual limit; 0: not checked): the joint law's, or with pmd_from_start the starting
+    // path's. pmd_stage: the joint search ended in the PMD model (after an Lp stage, or
+    // from the start: pmd_from_start); lp_t_end: that refused Lp law's duration.
     double lp_peak_ratio = 0, lp_residual_ratio = 0;
     bool pmd_stage = false;
+    bool pmd_from_start = false;
     double lp_t_end = 0;
     PlanResult plan;             // the verified plan on the best path
 };

@@ -236,32 +236,51 @@ TEST(PlannerVolumes, LongJointSearchRunsOnGridsSizedForItsLaw)
     expect_path2_plan_holds(spec, w, r);
 }
 
-// Path 2's volumes with 8 containers (Trajectory Volumes 2): the Lp joint law
-// is refused by the nonlinear verifier (its residual 57 % over the limit on this
-// problem when written), so a PMD stage moves the law and the path on together and the
-// path is planned with the PMD model. The plan verifies for every container under
-// the firmware estimator, says it is a PMD plan after an unverified Lp law, meets
-// every volume, and stays within 5 % of the Lp joint law's duration (tightening
-// the Lp law on its path instead ended 18 % slower, 3.996 s against 3.39 s).
-TEST(PlannerVolumes, RefusedLpJointLawMovesOnWithAPmdStage)
+// Path 2's volumes with 8 containers (Trajectory Volumes 2), both routes to the
+// PMD model. With the Lp stage first (pmd_from_start false) the Lp joint law is
+// refused by the nonlinear verifier (its residual 57 % over the limit on this
+// problem when written), so a PMD stage moves the law and the path on together and
+// the path is planned with the PMD model; the plan stays within 5 % of the Lp joint
+// law's duration (tightening the Lp law on its path instead ended 18 % slower,
+// 3.996 s against 3.39 s). By default the Lp law on the starting path is verified
+// first; it is refused too (residual 13 % over), so the search runs in the PMD model
+// from the start. Each plan verifies for every container under the firmware
+// estimator, says it is a PMD plan after an unverified Lp law, and meets every
+// volume; the default's plan is no more than 1 % longer than the staged one's (it
+// was 3.6 % shorter when written, in a third of the search's evaluations).
+TEST(PlannerVolumes, RefusedLpLawMovesTheSearchToThePmdModel)
 {
     PlanSpec spec = path2_tray(8);
     slosh_container_water(&spec.container, 0.049, 0.08);
     const WayProblem w = thesis_path2_volumes();
+    WayOptions staged_opt;
+    staged_opt.pmd_from_start = false;
+    const WayResult staged = plan_way_volumes(spec, w, SolveOptions(), staged_opt);
     const WayResult r = plan_way_volumes(spec, w);
     std::printf("Path 2 volumes, 8 containers: Lp joint law %.4f s verified at %.1f %% / %.1f %% of the limits; "
-                "plan %.4f s (%s)\n",
-                r.lp_t_end, 100 * r.lp_peak_ratio, 100 * r.lp_residual_ratio, r.plan.t_end, plan_model_name(r.plan.model));
-    ASSERT_TRUE(r.plan.verified);
-    ASSERT_TRUE(r.joint);
-    EXPECT_FALSE(r.kept_start);
-    EXPECT_TRUE(r.pmd_stage);
-    EXPECT_GT(std::max(r.lp_peak_ratio, r.lp_residual_ratio), 1.0);
-    EXPECT_EQ(r.plan.model, PlanModel::Pmd);
-    EXPECT_TRUE(r.plan.lp_unverified);
-    EXPECT_DOUBLE_EQ(r.plan.lp_t_end, r.lp_t_end);
-    EXPECT_LT(r.plan.t_end, 1.05 * r.lp_t_end);
-    expect_path2_plan_holds(spec, w, r);
+                "plan %.4f s (%s), search %d evaluations\n",
+                staged.lp_t_end, 100 * staged.lp_peak_ratio, 100 * staged.lp_residual_ratio, staged.plan.t_end,
+                plan_model_name(staged.plan.model), staged.outer_evaluations);
+    std::printf("  from the start: Lp starting law %.4f s verified at %.1f %% / %.1f %%; plan %.4f s (%s), search %d "
+                "evaluations\n",
+                r.lp_t_end, 100 * r.lp_peak_ratio, 100 * r.lp_residual_ratio, r.plan.t_end, plan_model_name(r.plan.model),
+                r.outer_evaluations);
+    for (const WayResult *x : {&staged, &r}) {
+        ASSERT_TRUE(x->plan.verified);
+        ASSERT_TRUE(x->joint);
+        EXPECT_FALSE(x->kept_start);
+        EXPECT_TRUE(x->pmd_stage);
+        EXPECT_GT(std::max(x->lp_peak_ratio, x->lp_residual_ratio), 1.0);
+        EXPECT_EQ(x->plan.model, PlanModel::Pmd);
+        EXPECT_TRUE(x->plan.lp_unverified);
+        EXPECT_DOUBLE_EQ(x->plan.lp_t_end, x->lp_t_end);
+        expect_path2_plan_holds(spec, w, *x);
+    }
+    EXPECT_FALSE(staged.pmd_from_start);
+    EXPECT_LT(staged.plan.t_end, 1.05 * staged.lp_t_end);
+    EXPECT_TRUE(r.pmd_from_start);
+    EXPECT_GT(r.lp_t_end, 1.5 * r.plan.t_end) << "lp_t_end is the starting path's law";
+    EXPECT_LE(r.plan.t_end, 1.01 * staged.plan.t_end);
 }
 
 // pull_into_volumes on the straight path from Path 2's start to its end (12
