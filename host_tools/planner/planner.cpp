@@ -375,6 +375,24 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
             std::fabs(r.cost - best_before) <= 1e-3 * best_before)
             break;
     }
+    // Stuck inside the limits (no constraint active, so a shorter law is feasible nearby):
+    // through the residual's infeasible windows with its limit relaxed, then back to it.
+    if (big && !best.x.empty() && opt.residual_relax > 1.0 && best_p->max_constraint(best.x.data()) < -1e-3) {
+        const PlanProblem relaxed(spec, eta_plan, residual_plan * opt.residual_relax, best_p->steps());
+        std::vector<double> x = best.x;
+        const StartReport rr = run_restarting(relaxed, "residual relaxed", opt, x, restarts);
+        best.evaluations += rr.evaluations;  // not a candidate: its residual may exceed the limit
+        if (opt.verbose)
+            std::fprintf(stderr, "  best start inside every limit: residual limit x%.1f, t_end %.4f -> %.4f s, %s, %d evaluations, %.3f s\n",
+                         opt.residual_relax, rr.t_start, rr.t_end, rr.status.c_str(), rr.evaluations, rr.seconds);
+        std::vector<double> y = x;
+        StartReport r = run_from(*best_p, "residual restored", opt, y, false);
+        if (!r.feasible) {
+            y = x;
+            if (stretch_feasible(*best_p, y)) r = run_restarting(*best_p, "residual restored, stretched", opt, y, restarts);
+        }
+        keep(r, y, best_p);
+    }
     if (best.x.empty() || !big || !(opt.regrid_ratio > 0)) return finish();
     // The grid was sized from the initial laws' shortest feasible duration, which
     // may be far above the optimum's (a 9.4 s start for a 5.3 s law on Path 2):

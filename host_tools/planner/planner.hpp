@@ -77,6 +77,14 @@ struct SolveOptions {
     // Long motions (regrid_min_steps): the initial laws stop once one ends within 0.1 %
     // of the cost of an earlier one.
     bool agreeing_starts_stop = true;
+    // Long motions (regrid_min_steps): a best initial law that SLSQP left with every
+    // constraint more than 0.1 % inside its limit (stuck in a feasible window of the
+    // residual constraint, which oscillates with the duration: Trajectory 2, 8
+    // containers at 81 mm, all four starts at 8.3-10.2 s where the neighbours plan
+    // 5.4 s) is solved again with the residual limit this many times looser, and from
+    // there at the real limits (stretched to feasibility if it ends outside); the
+    // result is kept if it is cheaper. 0 or 1: never.
+    double residual_relax = 2.0;
     double verify_rate = 1000.0;
     // plan(): after a tightening, start from the last law only (all initial laws
     // if that fails); false: all initial laws every round.

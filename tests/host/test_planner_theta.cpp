@@ -330,3 +330,29 @@ TEST(PlannerThesisPath2, TighteningStepsAreBoundedOnLongMotions)
     EXPECT_LE(r.t_end, 1.02 * ru.t_end);
     expect_every_container_holds(spec, r);
 }
+
+// A long motion whose initial laws all stall inside the limits: Trajectory 2 with 8
+// containers at a fill of 81 mm, where every start ended at 8.3-10.2 s with every
+// constraint at least 4.4 % inside its limit (SLSQP in a feasible window of the
+// residual, which oscillates with the duration; the plan then took 8.285 s). The
+// best start is solved again with the residual limit relaxed, then at the real one
+// (SolveOptions::residual_relax): the first Lp solve ends on a limit, as a
+// time-optimal law must (some constraint within 0.1 % of its limit), keeps the
+// limits on the dense re-simulation, and is within 3 % of the first solve at the
+// neighbouring fill of 80.5 mm.
+TEST(PlannerThesisPath2, StartsStuckInsideTheLimitsGoOnThroughARelaxedResidual)
+{
+    PlanSpec spec = trajectory2(8);
+    slosh_container_water(&spec.container, 0.049, 0.081);
+    PlanSpec near = spec;
+    slosh_container_water(&near.container, 0.049, 0.0805);
+    const PlanResult r = solve(spec, spec.eta_max, 0.2 * spec.eta_max, SolveOptions());
+    const PlanResult rn = solve(near, near.eta_max, 0.2 * near.eta_max, SolveOptions());
+    ASSERT_TRUE(r.dense_ok);
+    ASSERT_TRUE(rn.dense_ok);
+    std::printf("Path 2, 8 containers: fill 81 mm t_end %.4f s (largest scaled constraint %.2g, %d evaluations), "
+                "80.5 mm %.4f s\n",
+                r.t_end, r.max_constraint, r.evaluations, rn.t_end);
+    EXPECT_GE(r.max_constraint, -1e-3);
+    EXPECT_NEAR(r.t_end, rn.t_end, 0.03 * rn.t_end);
+}
