@@ -226,9 +226,15 @@ void bench_planner()
                 const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
                 double opt = 0;
                 for (const auto &c : r.plan.containers) opt = std::max(opt, c.verified_peak);
-                std::printf("    theta 0..%s n_c %d: t_end %.3f s, cost %.4f (starting path %.4f), %s, peak %.2f mm; "
+                // The model of the plan: Lp, or PMD where the verifier refused an Lp law (the
+                // starting path's: "PMD from the start", or the joint one: "PMD stage").
+                const char *model = r.plan.model == PlanModel::Lp
+                                        ? "Lp"
+                                        : (r.pmd_from_start ? "PMD (searched from the start)"
+                                                            : (r.pmd_stage ? "PMD (after an Lp stage)" : "PMD"));
+                std::printf("    theta 0..%s n_c %d: t_end %.3f s, cost %.4f (starting path %.4f), %s plan %s, peak %.2f mm; "
                             "apex point %.1f mm from the centre; %s path search %d evaluations %.2f s, total %.2f s (CPU %.2f s)\n",
-                            turn < 4 ? "pi " : "2pi", n, r.plan.t_end, r.plan.cost, r.initial_cost,
+                            turn < 4 ? "pi " : "2pi", n, r.plan.t_end, r.plan.cost, r.initial_cost, model,
                             r.plan.verified ? "verified" : "NOT verified", opt * 1e3, r.distance[0] * 1e3,
                             r.joint ? "joint" : "nested", r.outer_evaluations, r.outer_seconds,
                             r.outer_seconds + r.plan.solve_seconds, cpu);
