@@ -18,8 +18,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 volumes=0
-if [ "${1:-}" = "--volumes" ]; then volumes=1; shift; fi
-bin=${1:-build/host/bin/slosh}
+bin=build/host/bin/slosh
+for a in "$@"; do
+  if [ "$a" = "--volumes" ]; then volumes=1; else bin=$a; fi
+done
 [ -x "$bin" ] || { cmake --preset host && cmake --build --preset host; bin=build/host/bin/slosh; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -332,7 +332,7 @@ int main(void)
                 uint32_t period_bytes, worst, paced, lost;
                 hil_uart_rx_stats(&period_bytes, &worst, &paced, &lost); /* the period the tick overran */
                 slosh_hil_timing_record(&timing, st.tick - 1u, period_bytes, late);
-                if (cascade_config || !armed || reconfigured) timing.config_overruns++;
+                if (cascade_config) timing.config_overruns++;
             }
         }
         previous_overran = overran;

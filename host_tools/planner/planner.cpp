@@ -389,7 +389,11 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
         StartReport r = run_from(*best_p, "residual restored", opt, y, false);
         if (!r.feasible) {
             y = x;
-            if (stretch_feasible(*best_p, y)) r = run_restarting(*best_p, "residual restored, stretched", opt, y, restarts);
+            if (stretch_feasible(*best_p, y)) {
+                const int before = r.evaluations;
+                r = run_restarting(*best_p, "residual restored, stretched", opt, y, restarts);
+                r.evaluations += before;
+            }
         }
         keep(r, y, best_p);
     }

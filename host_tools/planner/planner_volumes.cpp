@@ -694,7 +694,11 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         // A refused Lp law on the starting path: the Lp model does not hold on this problem,
         // and an Lp joint law would be refused too (on Path 2's volumes every one was): the
         // search runs in the PMD model from the start, without the Lp stage and its check.
-        if (check_lp && wopt.pmd_from_start && lp_refused(c0, r0.x.data(), r0.steps)) {
+        // Not with waypoints (equality constraints): from the start, the PMD search on Path
+        // 2's eight waypoints stepped into laws whose PMD simulation diverges (violations of
+        // 1e77) and ran to its evaluation limit (plans 5.4-8.1 s, against 5.28-5.33 s with
+        // the Lp stage first).
+        if (check_lp && wopt.pmd_from_start && J.eq.empty() && lp_refused(c0, r0.x.data(), r0.steps)) {
             res.pmd_stage = res.pmd_from_start = true;
             res.lp_t_end = r0.t_end;
             if (opt.verbose)
@@ -775,6 +779,7 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
         st.kept_start = true;
         st.pmd_stage = st.pmd_from_start = false;  // the starting path is planned by plan() alone (its own PMD fallback)
         st.lp_t_end = 0;
+        st.lp_peak_ratio = st.lp_residual_ratio = 0;  // no Lp law of the search is reported
         st.final_cost = st.initial_cost;
         // The least-squares start passes near, not through, a waypoint: pulled onto it
         // (and into any sphere it cuts short) first.

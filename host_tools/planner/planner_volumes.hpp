@@ -108,7 +108,9 @@ struct WayOptions {
     // from the start (no Lp stage). On Path 2's nine volume problems every starting law
     // was refused (residual 113-155 % of its limit) and so was every Lp joint law: the
     // PMD search from the start took 200-370 evaluations where the Lp and PMD stages took
-    // 370-530 (README). false: the Lp stage always runs first.
+    // 370-530 (README). Problems with waypoints (equality constraints) keep the Lp stage
+    // first (from the start the PMD search diverged on Path 2's eight waypoints). false:
+    // the Lp stage always runs first.
     bool pmd_from_start = true;
     int max_outer_evals = 250;
     double initial_step = 0.02;  // [m] outer search's first control-point moves
@@ -129,7 +131,8 @@ struct WayResult {
     // The refused Lp law verified (the worst container, as fractions of eta_lim and of the
     // residual limit; 0: not checked): the joint law's, or with pmd_from_start the starting
     // path's. pmd_stage: the joint search ended in the PMD model (after an Lp stage, or
-    // from the start: pmd_from_start); lp_t_end: that refused Lp law's duration.
+    // from the start: pmd_from_start); lp_t_end: that refused Lp law's duration. All
+    // four are cleared when the starting path is planned instead (kept_start).
     double lp_peak_ratio = 0, lp_residual_ratio = 0;
     bool pmd_stage = false;
     bool pmd_from_start = false;

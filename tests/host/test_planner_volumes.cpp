@@ -283,6 +283,32 @@ TEST(PlannerVolumes, RefusedLpLawMovesTheSearchToThePmdModel)
     EXPECT_LE(r.plan.t_end, 1.01 * staged.plan.t_end);
 }
 
+// Trajectory Points 2: the eight corners of Path 2 as waypoints (rho 0), 8
+// containers. The Lp law on the starting path is refused here too, but waypoints
+// keep the Lp stage first (WayOptions::pmd_from_start): from the start, the PMD
+// search stepped into laws whose simulation diverges and planned 7.22 s. The plan
+// verifies, passes every waypoint within 1 um and every container holds under the
+// firmware estimator, and it is no more than 2 % slower than the plan on the
+// assigned Path 2 through the same corners (5.327 against 5.387 s when written).
+TEST(PlannerVolumes, WaypointsOnPath2KeepTheLpStageFirst)
+{
+    PlanSpec spec = path2_tray(8);
+    slosh_container_water(&spec.container, 0.049, 0.08);
+    const WayProblem w = thesis_path2_volumes(0.0);
+    const WayResult r = plan_way_volumes(spec, w);
+    PlanSpec assigned = spec;
+    assigned.path = thesis_path2();
+    const PlanResult ra = plan(assigned);
+    std::printf("Path 2 waypoints, 8 containers: %.4f s (%s, search %d evaluations); assigned Path 2 %.4f s\n",
+                r.plan.t_end, plan_model_name(r.plan.model), r.outer_evaluations, ra.t_end);
+    ASSERT_TRUE(r.plan.verified);
+    ASSERT_TRUE(ra.verified);
+    EXPECT_FALSE(r.pmd_from_start);
+    EXPECT_FALSE(r.kept_start);
+    expect_path2_plan_holds(spec, w, r);
+    EXPECT_LE(r.plan.t_end, 1.02 * ra.t_end);
+}
+
 // pull_into_volumes on the straight path from Path 2's start to its end (12
 // control points, every volume missed by 0.1-0.3 m): afterwards the path meets
 // every volume (de Boor here, within the radius), the ends are where they were,

@@ -176,14 +176,17 @@ TEST(HilBoard, TakesABurstWithinItsBudgetAndRefusesALoadOnceArmed)
 // STATUS_REQUEST in one write, as the HIL bridge's law scenario does after its
 // probe, all three are taken by the board's first tick, which re-initialises,
 // arms the session and answers the request: more work than a counted period
-// holds in the fixed build (about 29 000 of 25 000 core cycles). Its overrun is
-// counted among the configuration's (config_overruns), so the run's own
-// overruns, which the HIL verdict holds to 0, stay 0. The longest tick is printed.
+// holds in the fixed build (about 29 000 of 25 000 core cycles; the float build's
+// about 17 500 fit). The fixed build's tick must overrun, and that overrun must be
+// counted as a configuration step's (config_overruns) or, if the tick began late,
+// as a late start; never as the run's own, which the HIL verdict holds to 0. The
+// longest tick is printed (a tick that overran reads as a whole period).
 TEST(HilBoard, ALawStartsReinitialisationIsAConfigurationStep)
 {
     const std::string elf = image();
     if (elf.empty()) GTEST_SKIP() << "SLOSH_HIL_ELF names no HIL image (the arm-m4f preset runs this test with one)";
     ASSERT_TRUE(std::filesystem::exists(elf)) << elf;
+    const bool fixed = std::filesystem::path(elf).filename().string().find("q31") != std::string::npos;
     Board board(elf);
     slosh_hil_status st0, st;
     slosh_hil_timing tm0, tm;
@@ -191,11 +194,15 @@ TEST(HilBoard, ALawStartsReinitialisationIsAConfigurationStep)
     slosh_hil_put_law_start(0, &start);
     board.status(st0, tm0, {tick_frame(), start});  // answered by that tick, before its end
     board.status(st, tm);
-    std::printf("re-initialising at board tick %u: own overruns %u, of configuration %u; longest tick %u core cycles "
-                "(period %u)\n",
-                st0.tick - 1u, tm.own_overruns, tm.config_overruns, st.worst_tick_cycles, st.core_hz / 1000u);
+    std::printf("%s build, re-initialising at board tick %u: overruns %u (late starts %u), own %u, of configuration "
+                "%u; longest tick %u core cycles (period %u)\n",
+                fixed ? "fixed" : "float", st0.tick - 1u, st.deadline_overruns, st.late_start_overruns,
+                tm.own_overruns, tm.config_overruns, st.worst_tick_cycles, st.core_hz / 1000u);
     EXPECT_EQ(st.boots, 1u);
     EXPECT_EQ(st.rejected_setpoints, 0u) << "the LAW_START was followed";
     EXPECT_EQ(tm.own_overruns, tm.config_overruns)
         << "the re-initialising tick is a configuration step, not the run's own overrun";
+    if (fixed) {
+        EXPECT_GE(tm.config_overruns + st.late_start_overruns, 1u) << "the fixed build's re-initialising tick overran";
+    }
 }

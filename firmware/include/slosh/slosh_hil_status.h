@@ -39,7 +39,8 @@
  * (25 words: the link's largest payload. Version 1 had no protocol,
  * missed_periods or late_start_overruns word, but last_seq and a last word
  * status_requests. Version 3 added the TIMING frame below; STATUS is
- * unchanged.)
+ * unchanged. Version 4: TIMING's fifth word counts the configuration steps'
+ * own overruns, version 3's only those before the session was armed.)
  * Counters start at zero on every boot.
  */
 #ifndef SLOSH_HIL_STATUS_H
@@ -65,7 +66,7 @@ typedef struct {
     uint32_t late_start_overruns, stopped;
 } slosh_hil_status;
 
-#define SLOSH_HIL_PROTOCOL 3u
+#define SLOSH_HIL_PROTOCOL 4u
 #define SLOSH_HIL_STATUS_WORDS 25u
 #define SLOSH_HIL_STATUS_SIZE (4u * SLOSH_HIL_STATUS_WORDS)
 #define SLOSH_HIL_REQUEST_SIZE 4u
@@ -125,9 +126,12 @@ slosh_status slosh_hil_get_law_loaded(const slosh_link_frame *f, slosh_status *s
  *                    (deadline_overruns - late_start_overruns of STATUS)
  *   config_overruns  those of them in configuration steps at rest: before the
  *                    host's first command armed the session (booting, loading
- *                    a law), or in the tick that re-initialised the controller
- *                    in a law's configuration (the first LAW_START of a boot),
- *                    and the overruns of a cascade that one of them began
+ *                    a law), or in a tick that re-initialised the controller
+ *                    (a LAW_START's switch to the law's configuration, the
+ *                    first after boot or after a law load, or its fallback
+ *                    to the line's; the end of a law load), and the overruns
+ *                    of a cascade that one of them began (a cascade takes the
+ *                    class of its first overrun, as for late starts)
  *   own_tick[6]      the board ticks of the last 6 own overruns, oldest first
  *                    (fewer than 6 so far: the first own_overruns are valid)
  *   own_rx_bytes[6]  the bytes the UART took in each of those periods
