@@ -227,7 +227,8 @@ void bench_planner()
                 double opt = 0;
                 for (const auto &c : r.plan.containers) opt = std::max(opt, c.verified_peak);
                 // The model of the plan: Lp, or PMD where the verifier refused an Lp law (the
-                // starting path's: "PMD from the start", or the joint one: "PMD stage").
+                // starting path's: searched in PMD from the start; or the joint one: a PMD stage
+                // after the Lp stage).
                 const char *model = r.plan.model == PlanModel::Lp
                                         ? "Lp"
                                         : (r.pmd_from_start ? "PMD (searched from the start)"
