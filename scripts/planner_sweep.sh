@@ -14,13 +14,18 @@
 # at fill heights 79, 80 and 81 mm; solve is the path search plus the plan on the
 # path found, as `slosh plan` prints it.
 #
-# usage: scripts/planner_sweep.sh [--volumes] [SLOSH_BINARY]   (default build/host/bin/slosh)
+# --points: Trajectory Points 2 (the same, with the eight corners as waypoints,
+# radius 0), at the same three fill heights.
+#
+# usage: scripts/planner_sweep.sh [--volumes|--points] [SLOSH_BINARY]   (default build/host/bin/slosh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 volumes=0
 bin=build/host/bin/slosh
 for a in "$@"; do
-  if [ "$a" = "--volumes" ]; then volumes=1; else bin=$a; fi
+  if [ "$a" = "--volumes" ]; then volumes=1; radius=0.05
+  elif [ "$a" = "--points" ]; then volumes=1; radius=0
+  else bin=$a; fi
 done
 [ -x "$bin" ] || { cmake --preset host && cmake --build --preset host; bin=build/host/bin/slosh; }
 out=$(mktemp -d)
@@ -32,13 +37,16 @@ heights="0.079 0.0795 0.08 0.0805 0.081"
 path=(--path thesis-path2)
 if [ "$volumes" = 1 ]; then
   heights="0.079 0.08 0.081"
-  cat > "$out/volumes.json" <<'JSON'
-{"start": [0, 0, 0], "end": [0.8, 0.2, 0], "volumes": [
-  {"centre": [0, 0, 0.3], "radius": 0.05}, {"centre": [0.2, 0, 0.3], "radius": 0.05},
-  {"centre": [0.2, 0.2, 0.3], "radius": 0.05}, {"centre": [0.4, 0.2, 0.3], "radius": 0.05},
-  {"centre": [0.4, 0, 0.3], "radius": 0.05}, {"centre": [0.6, 0, 0.3], "radius": 0.05},
-  {"centre": [0.6, 0.2, 0.3], "radius": 0.05}, {"centre": [0.8, 0.2, 0.3], "radius": 0.05}]}
-JSON
+  corners="0,0 0.2,0 0.2,0.2 0.4,0.2 0.4,0 0.6,0 0.6,0.2 0.8,0.2"
+  {
+    printf '{"start": [0, 0, 0], "end": [0.8, 0.2, 0], "volumes": ['
+    sep=""
+    for c in $corners; do
+      printf '%s{"centre": [%s, 0.3], "radius": %s}' "$sep" "$c" "$radius"
+      sep=", "
+    done
+    printf ']}\n'
+  } > "$out/volumes.json"
   path=(--path way-volumes --way-volumes "$out/volumes.json")
 fi
 for n in 4 6 8; do

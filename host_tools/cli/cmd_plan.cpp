@@ -304,6 +304,7 @@ int cmd_plan(const std::vector<std::string> &argv)
         jw["kept_starting_path"] = wr.kept_start;
         jw["path_search"] = wr.joint ? "joint" : "nested";
         jw["path_search_evaluations"] = wr.outer_evaluations;
+        jw["joint_restarts"] = wr.joint_restarts;
         jw["path_search_seconds"] = json_number(wr.outer_seconds, "path_search_seconds", 4);
         if (wr.lp_peak_ratio > 0) {  // the refused Lp law re-simulated by the verifier
             const std::string law = wr.pmd_from_start ? "lp_start" : "lp_joint";  // the starting path's, or the joint one

@@ -19,6 +19,12 @@ namespace planner {
 
 int grid_steps_for(double t, double step) { return std::clamp(static_cast<int>(std::ceil(t / step)), 60, 2000); }
 
+double grid_sampling_margin(const PlanSpec &spec, double step)
+{
+    const PlanProblem p(spec, spec.eta_max, spec.residual_fraction * spec.eta_max, 60);
+    return 1.0 - std::cos(0.5 * p.params().mode[0].omega * step);
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -417,7 +423,10 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
         if (stretch_feasible(*pr, x)) r = run_restarting(*pr, "regridded, stretched", opt, x, restarts);
     }
     keep(r, x, pr);
-    if (best.x.empty()) {  // keep the law of the starting grid
+    // The law of the starting grid is kept if the regridded one is none or costs over
+    // 1 % more (a regridded start that needed the stretch and stalled there: 5.40 s for a
+    // 3.90 s law, a plan on Path 2's volumes); the dense rounds check it at the dense rate.
+    if (best.x.empty() || best.cost > 1.01 * coarse.cost) {
         best.x = coarse.x;
         best.cost = coarse.cost;
         best_p = coarse_p;
@@ -439,7 +448,7 @@ PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_pla
     // excess and solves again with the grid limits scaled by it (heights scale
     // about linearly with the grid limit near the optimum), until the dense
     // re-simulation keeps eta_plan and residual_plan.
-    double eta_grid = eta_plan, res_grid = residual_plan, seconds = 0;
+    double eta_grid = eta_plan * (1.0 - opt.grid_margin), res_grid = residual_plan * (1.0 - opt.grid_margin), seconds = 0;
     int evals = 0;
     const std::vector<int> which = constrained_containers(spec);
     PlanResult prev;
@@ -468,6 +477,9 @@ PlanResult solve_from(const PlanSpec &spec, double eta_plan, double residual_pla
         r.dense_residual = res;
         r.dense_rounds = round;
         r.dense_ok = peak <= eta_plan && res <= residual_plan;
+        if (opt.verbose)
+            std::fprintf(stderr, "  dense check %d at grid limits %.4f / %.4f mm: peak %.4f, residual %.4f mm (%s)\n", round,
+                         eta_grid * 1e3, res_grid * 1e3, peak * 1e3, res * 1e3, r.dense_ok ? "kept" : "over");
         if (r.dense_ok || round >= opt.max_dense_rounds || (skip_dense && skip_dense(r))) {
             r.solve_seconds = seconds;
             r.evaluations = evals;

@@ -73,6 +73,10 @@ struct SolveOptions {
     // reach) is more than this fraction below the fastest verified plan's.
     double relax_min_gain = 0.01;
     int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
+    // The grid limits of a solve's first round start this fraction below its planning
+    // limits (the dense rounds tighten from there); 0: at them. plan_way_volumes()
+    // sets it (WayOptions::grid_margin).
+    double grid_margin = 0;
     bool multi_start = true;  // all initial laws, else the quintic only
     // Long motions (regrid_min_steps): the initial laws stop once one ends within 0.1 %
     // of the cost of an earlier one.
@@ -174,6 +178,12 @@ PlanResult plan(const PlanSpec &spec, const SolveOptions &opt = SolveOptions());
 
 // Grid steps for a law of duration t at steps of about `step` seconds (60..2000).
 int grid_steps_for(double t, double step);
+
+// The fraction by which heights sampled every `step` seconds can read below their
+// peak for the spec's container: 1 - cos(omega_1 step / 2), omega_1 its first mode
+// (a peak of an oscillation at omega_1 lies within step / 2 of a sample). Higher
+// modes and the tray's turn are not in it: a bound of the main term, not of all.
+double grid_sampling_margin(const PlanSpec &spec, double step);
 
 // One solve at fixed planning limits, kept by the planning model re-simulated at
 // opt.verify_rate (no nonlinear verification): used by plan() and the tests.

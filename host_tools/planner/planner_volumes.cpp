@@ -512,6 +512,8 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
     SolveOptions opt = opt_in;
     if (!opt.regrid_way_volumes) opt.regrid_min_steps = -1;
     const std::vector<double> s = check_way_problem(w);
+    if (!(wopt.grid_margin < 0.5)) throw InputError("way-volumes: grid_margin must be below 0.5");
+    opt.grid_margin = wopt.grid_margin >= 0 ? wopt.grid_margin : grid_sampling_margin(spec, opt.step_seconds);
     const int np = w.path_points ? w.path_points : static_cast<int>(w.volumes.size()) + 4;
     const std::vector<double> knots = clamped_uniform_knots(np, kPathDegree);
     const int nfree = np - 2, nx = 3 * nfree;
@@ -658,6 +660,24 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                     break;
                 xj = xs;
                 xj[0] *= 1.02;
+            }
+            // An end far outside the limits (SLSQP stopping on "xtol" with a height 76 % over
+            // its limit, 4 containers on Path 2's volumes at 79 mm): once more from there, with
+            // a fresh quasi-Newton model. The plan on the path found restores small
+            // violations (a restart from ends 0.05-8 % over took 125-225 more evaluations
+            // for the same plan), not this.
+            if (J.stop_x.empty() && !(P.max_constraint(xj.data()) <= wopt.joint_restart_violation)) {
+                const std::vector<double> xe = xj;
+                ++res.joint_restarts;
+                double f = 0;
+                try {
+                    status = std::string(solver_result_name(static_cast<int>(jo.optimize(xj, f)))) + " (restarted)";
+                } catch (const nlopt::roundoff_limited &) {
+                    status = "roundoff-limited (restarted)";
+                } catch (const std::exception &e) {
+                    status = std::string(e.what()) + " (restarted)";
+                }
+                if (J.stop_x.empty() && !(P.max_constraint(xj.data()) < P.max_constraint(xe.data()))) xj = xe;
             }
             J.opt = nullptr;
             if (opt.verbose)

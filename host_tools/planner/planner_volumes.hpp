@@ -112,6 +112,20 @@ struct WayOptions {
     // first (from the start the PMD search diverged on Path 2's eight waypoints). false:
     // the Lp stage always runs first.
     bool pmd_from_start = true;
+    // Every solve of the search (the starting law, the joint stages) and the plan on
+    // the path found hold the grid samples this fraction below the planning limits
+    // (SolveOptions::grid_margin; the starting path's fallback plan too); -1:
+    // the sampling bound 1 - cos(omega_1 dt / 2) of mode 1 on grid steps dt of
+    // SolveOptions::step_seconds (the largest peak of an oscillation at omega_1 lies
+    // within dt / 2 of a sample). The grid constrains the heights at its samples only;
+    // at the limits, the dense re-simulation peaked about 0.1 % higher between them on
+    // Path 2's waypoints, and the dense round's re-solve, 0.13 % tighter, found no
+    // feasible law near the joint law (a dozen height samples and the residual active
+    // on 16 unknowns): the plan then took 1 075 evaluations instead of 21 (README).
+    double grid_margin = -1;
+    // A joint stage that ends with a scaled violation above this (and not on a regrid
+    // stop) is run once more from its end.
+    double joint_restart_violation = 0.1;
     int max_outer_evals = 250;
     double initial_step = 0.02;  // [m] outer search's first control-point moves
 };
@@ -124,6 +138,7 @@ struct WayResult {
     double initial_cost = 0;     // inner cost on the starting path
     double final_cost = 0;       // ... and on the path found
     int outer_evaluations = 0;
+    int joint_restarts = 0;      // joint stages run again from an end far outside the limits
     double outer_seconds = 0;
     bool kept_start = false;     // the starting path verified faster than the one found (nested), or
                                  // the path found did not verify (joint)

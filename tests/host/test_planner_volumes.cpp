@@ -309,6 +309,86 @@ TEST(PlannerVolumes, WaypointsOnPath2KeepTheLpStageFirst)
     EXPECT_LE(r.plan.t_end, 1.02 * ra.t_end);
 }
 
+// The grid's sampling margin against its derivation: for the container of Path 2's
+// tray (R 49 mm, h 80 mm) omega_1^2 = g xi_11 / R tanh(xi_11 h / R), xi_11 = 1.8412
+// (the first root of J_1'), and an oscillation at omega_1 whose peak falls midway
+// between two samples (the worst phase) reads 1 - margin of its peak at both.
+TEST(PlannerVolumes, GridSamplingMarginIsTheMidwayPeakOfModeOne)
+{
+    PlanSpec spec = path2_tray(4);
+    slosh_container_water(&spec.container, 0.049, 0.08);
+    const double g = spec.container.gravity, R = 0.049, h = 0.08, xi = 1.84118378134066;
+    const double w1 = std::sqrt(g * xi / R * std::tanh(xi * h / R));
+    const double dt = 0.008, m = grid_sampling_margin(spec, dt);
+    EXPECT_NEAR(m, 1.0 - std::cos(0.5 * w1 * dt), 1e-4 * m);
+    double sampled = 0;
+    for (int k = -3; k <= 3; ++k) sampled = std::max(sampled, std::cos(w1 * (k + 0.5) * dt));
+    EXPECT_NEAR(sampled, 1.0 - m, 1e-4 * m);
+    EXPECT_GT(m, 2e-3);  // about 0.28 % here: more than the dense excesses of Path 2's plans (0.04-0.14 %)
+    EXPECT_LT(m, 4e-3);
+    WayOptions bad;
+    for (const double v : {0.5, std::nan("")}) {
+        bad.grid_margin = v;
+        EXPECT_THROW(plan_way_volumes(spec, thesis_path2_volumes(), SolveOptions(), bad), InputError);
+    }
+}
+
+// Trajectory Points 2 with 4 containers: the joint search and the plan on the path
+// found run with the grid limits the sampling margin below the planning limits, so
+// the plan's first solve from the joint law passes the dense check. At the limits
+// themselves (grid_margin 0) the dense re-simulation peaked 0.1 % over, and the
+// re-solve 0.13 % tighter found no feasible law near the joint law (a dozen height
+// samples active on 16 unknowns): 1 075 evaluations and a 2.4 % longer law than the
+// first solve's, when written. Here the plan keeps its first solve (no dense round, a
+// few tens of evaluations), verifies, meets every waypoint and every container holds.
+TEST(PlannerVolumes, WaypointPlanOnThePathFoundKeepsItsFirstSolve)
+{
+    PlanSpec spec = path2_tray(4);
+    slosh_container_water(&spec.container, 0.049, 0.08);
+    const WayProblem w = thesis_path2_volumes(0.0);
+    const WayResult r = plan_way_volumes(spec, w);
+    std::printf("Path 2 waypoints, 4 containers: %.4f s (%s), search %d evaluations %.2f s, plan %d evaluations "
+                "%.3f s, %d dense rounds\n",
+                r.plan.t_end, plan_model_name(r.plan.model), r.outer_evaluations, r.outer_seconds, r.plan.evaluations,
+                r.plan.solve_seconds, r.plan.dense_rounds);
+    ASSERT_TRUE(r.plan.verified);
+    EXPECT_FALSE(r.kept_start);
+    EXPECT_EQ(r.plan.dense_rounds, 0);
+    EXPECT_EQ(r.plan.tightenings, 0);
+    EXPECT_LT(r.plan.evaluations, 100);
+    expect_path2_plan_holds(spec, w, r);
+}
+
+// A joint stage that SLSQP leaves far outside its limits ("xtol" at a scaled violation
+// above WayOptions::joint_restart_violation) runs once more from its end. On Path 2's
+// waypoints with 6 containers the Lp stage stops 56 % over (when written); restarted,
+// it ends feasible, and the PMD stage after it plans 5.277 s where it planned 5.289 s
+// from the far end (which it repaired here; on Path 2's volumes, 4 containers at 79 mm,
+// a PMD search from the start stopped 76 % over and the path found planned 5.40 s
+// instead of 3.21 s). The restarted search is no slower than 0.5 % over the other, both
+// verify, and every container holds.
+TEST(PlannerVolumes, JointStageEndingFarOutsideItsLimitsGoesOnFromItsEnd)
+{
+    PlanSpec spec = path2_tray(6);
+    slosh_container_water(&spec.container, 0.049, 0.08);
+    const WayProblem w = thesis_path2_volumes(0.0);
+    WayOptions never;
+    never.joint_restart_violation = 1e300;
+    const WayResult r = plan_way_volumes(spec, w);
+    const WayResult r0 = plan_way_volumes(spec, w, SolveOptions(), never);
+    std::printf("Path 2 waypoints, 6 containers: %.4f s with %d restart(s), %d evaluations; %.4f s without, %d "
+                "evaluations\n",
+                r.plan.t_end, r.joint_restarts, r.outer_evaluations, r0.plan.t_end, r0.outer_evaluations);
+    EXPECT_GE(r.joint_restarts, 1);
+    EXPECT_EQ(r0.joint_restarts, 0);
+    for (const WayResult *x : {&r, &r0}) {
+        ASSERT_TRUE(x->plan.verified);
+        EXPECT_FALSE(x->kept_start);
+        expect_path2_plan_holds(spec, w, *x);
+    }
+    EXPECT_LE(r.plan.t_end, 1.005 * r0.plan.t_end);
+}
+
 // pull_into_volumes on the straight path from Path 2's start to its end (12
 // control points, every volume missed by 0.1-0.3 m): afterwards the path meets
 // every volume (de Boor here, within the radius), the ends are where they were,
