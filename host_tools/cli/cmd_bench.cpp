@@ -293,6 +293,35 @@ void bench_planner()
         for (const auto &c : r.containers) std::printf(" %.2f", c.verified_peak * 1e3);
         std::printf("\n");
     }
+    std::printf("(8) Trajectory Points 2 and Volumes 2: from Path 2's start to its end through its eight corners as\n");
+    std::printf("    waypoints (radius 0) or spheres of radius 50 mm (thesis_path2_volumes()), the path free (cubic\n");
+    std::printf("    B-spline, 12 control points, joint SLSQP of law and path), the tray of (7) (thesis Table 4.6:\n");
+    std::printf("    assigned points 4.95 s in 20.2 / 18.5 / 15.3 s, assigned volumes 4.14 s in 26.6 / 15.7 / 18.0 s\n");
+    std::printf("    for 4 / 6 / 8 containers; its waypoints are reached at assigned times, here the times are free)\n");
+    for (const double radius : {0.0, 0.05})
+        for (int n : {4, 6, 8}) {
+            PlanSpec s = arch;
+            s.eta_max = 0.015;
+            s.tray.n_containers = n;
+            s.tray.spacing = 0.15;
+            s.tray.theta_end = kPi;
+            const char *kind = radius > 0 ? "volumes" : "points ";
+            try {
+                const auto w0 = std::chrono::steady_clock::now();
+                const std::clock_t c0 = std::clock();
+                const WayResult r = plan_way_volumes(s, thesis_path2_volumes(radius));
+                const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+                double peak = 0;
+                for (const auto &c : r.plan.containers) peak = std::max(peak, c.verified_peak);
+                std::printf("    %s n_c %d: t_end %.3f s (%s model), %s, worst verified peak %.2f mm; path search %d "
+                            "evaluations, plan %d; solve %.2f s wall, %.2f s CPU\n",
+                            kind, n, r.plan.t_end, plan_model_name(r.plan.model),
+                            r.plan.verified ? "verified" : "NOT verified", peak * 1e3, r.outer_evaluations,
+                            r.plan.evaluations, wall_since(w0), cpu);
+            } catch (const std::exception &e) {
+                std::printf("    %s n_c %d: %s\n", kind, n, e.what());
+            }
+        }
 }
 
 }  // namespace
