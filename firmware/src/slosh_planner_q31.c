@@ -17,32 +17,47 @@ static int64_t log2_count(uint32_t N)
     return (int64_t)slosh_fx_log2(((uint64_t)N << 20) + 105u) - 20 * LOG_ONE; /* 105 = 1e-4 2^20 */
 }
 
-/* 2^target (target in Q24, 0 <= target < 30 2^24) rounded to an integer, to
- * about 2e-5 relative: 2^e times a degree-6 Taylor polynomial of 2^f in Q30. */
-static uint32_t exp2_estimate(int64_t target)
+/* 2^target in Q30 (target in Q24, 0 <= target < 30 2^24): 2^e times the degree-9
+ * Taylor polynomial of 2^f = e^(f ln 2), f in [0, 1), in Q30. Relative error below
+ * 2.8e-8: the remainder 2 (ln 2)^10 / 10! = 1.4e-8, the coefficients' rounding 5e-9
+ * and the Horner steps' truncations 9e-9 (the polynomial is at least 1). */
+static uint64_t exp2_q30(int64_t target)
 {
-    static const int64_t c[7] = {1073741824, 744261118, 257941268, 59597512, 10327418, 1431684, 165392};
+    static const uint32_t c[10] = {1073741824u, 744261118u, 257941248u, 59597083u, 10327387u,
+                                   1431680u,    165394u,    16377u,     1419u,     109u};
     const int e = (int)(target >> SLOSH_LOG2_FRAC);
-    const int64_t f = target & (LOG_ONE - 1); /* Q24 */
-    int64_t p = c[6];
-    for (int i = 5; i >= 0; --i) p = c[i] + ((p * f) >> SLOSH_LOG2_FRAC); /* Q30, < 2^31 */
-    return (uint32_t)((((uint64_t)p << e) + ((uint64_t)1 << 29)) >> 30);
+    const uint32_t f = (uint32_t)(target & (LOG_ONE - 1)); /* Q24 */
+    uint32_t p = c[9];
+    for (int i = 8; i >= 0; --i) p = c[i] + (uint32_t)(((uint64_t)p * f) >> SLOSH_LOG2_FRAC); /* < 2^31 */
+    return (uint64_t)p << e; /* < 2^60 */
 }
 
-/* Smallest N >= 1 with N + 1e-4 >= 2^target (target in log2 samples, Q24), i.e.
+/* Smallest N >= 1 with log2_count(N) >= target (target in log2 samples, Q24), i.e.
  * N = ceil(T/dt - 1e-4) as in the float build; -1 if N would exceed 2^30.
- * log2_count is non-decreasing in N, so stepping from the estimate 2^target
- * (within a sample or two of the answer) finds exactly that N. log2_one: log2_count(1). */
+ * log2_one: log2_count(1). log2_count(N) >= target means that the Q24 log2 of
+ * z = N 2^20 + 105 reaches target + 20 2^24; that log2 is within 2 units of
+ * 2^24 log2(z) (its truncations lower it by at most 1.05), so it holds for sure
+ * where z 2^10 >= A (1 + 8.3e-8) and fails for sure where z 2^10 < A (1 - 8.3e-8),
+ * A = 2^target in Q30 (exp2_q30, within 2.8e-8). N is then the smallest count
+ * past the first band (A 2^-22 wide, 2.4e-7), unless N - 1 is inside the band
+ * too (a threshold within about 2.4e-7 N of a whole count): only there are the
+ * logarithms taken, stepping from that N (log2_count is non-decreasing in N). */
 static int samples_for(int64_t target, int64_t log2_one)
 {
     if (log2_one >= target) return 1;
     if ((target >> SLOSH_LOG2_FRAC) >= 30) return -1; /* target > 0 here */
-    uint32_t N = exp2_estimate(target);
+    const uint64_t A = exp2_q30(target), band = (A >> 22) + 1u, c = (uint64_t)105u << 10;
+    const uint64_t hi = A + band, lo = A - band; /* A >= 2^30: lo > c */
+    uint32_t N = (uint32_t)((hi - c + ((uint64_t)1 << 30) - 1u) >> 30); /* smallest N with N 2^30 + c >= hi */
     if (N < 1) N = 1;
+    if (N > ((uint32_t)1 << 30)) return -1;
+    if (N == 1 || ((uint64_t)(N - 1u) << 30) + c < lo) return (int)N;
     while (N > 1 && log2_count(N - 1) >= target) --N;
     while (log2_count(N) < target) ++N;
     return (int)N;
 }
+
+int slosh_planner_q31_samples_for(int64_t target) { return samples_for(target, log2_count(1)); }
 
 static int same_limits(const slosh_limits_q31 *a, const slosh_limits_q31 *b)
 {

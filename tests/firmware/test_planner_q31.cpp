@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "slosh/slosh_planner.h"
+#include "slosh/slosh_fx.h"
 #include "slosh/slosh_planner_q31.h"
 #include "slosh/slosh_qdesign.h"
 
@@ -94,6 +95,49 @@ TEST(PlannerQ31, DesignedLengthsMatchTheFloatRule)
     std::printf("stage lengths: %d of %d differ from the float rule, by one sample\n", differ, total);
     // Requirement: at most one sample apart (checked above); regression guard: none differ (measured 0 of 12 000).
     EXPECT_EQ(differ, 0);
+}
+
+// The stage-length search (slosh_planner_q31_samples_for, exp2 with a guard band,
+// logarithms only near a whole count) against its definition, by bisection over N
+// with slosh_fx_log2 here: the smallest N >= 1 whose Q24 log2 of N 2^20 + 105, less
+// 20, reaches the target. Every target within one unit of each count's logarithm
+// for N up to 30 000 (where the band is hit), 300 000 random targets over the whole
+// range (up to 2^30 samples), and -1 beyond it. Bit for bit: the design it serves is
+// the same, so are the fixed traces.
+TEST(PlannerQ31, StageLengthSearchEqualsItsDefinition)
+{
+    constexpr int64_t one = int64_t(1) << SLOSH_LOG2_FRAC;
+    auto L = [&](uint32_t N) { return int64_t(slosh_fx_log2((uint64_t(N) << 20) + 105u)) - 20 * one; };
+    auto reference = [&](int64_t target) {
+        uint32_t lo = 1, hi = uint32_t(1) << 30;
+        if (L(lo) >= target) return 1;
+        if (L(hi) < target) return -1;
+        while (hi - lo > 1) {  // L(lo) < target <= L(hi)
+            const uint32_t mid = lo + (hi - lo) / 2;
+            (L(mid) >= target ? hi : lo) = mid;
+        }
+        return int(hi);
+    };
+    long checked = 0, mismatches = 0;
+    auto check = [&](int64_t target) {
+        const int want = reference(target), got = slosh_planner_q31_samples_for(target);
+        ++checked;
+        if (got != want && ++mismatches <= 10) ADD_FAILURE() << "target " << target << ": " << got << ", definition " << want;
+    };
+    int64_t prev = L(1);
+    for (uint32_t N = 1; N <= 30000; ++N) {
+        const int64_t l = L(N);
+        ASSERT_GE(l, prev) << "log2_count decreasing at N = " << N;
+        prev = l;
+        for (int64_t d = -1; d <= 1; ++d) check(l + d);
+    }
+    std::mt19937_64 rng(14);
+    std::uniform_int_distribution<int64_t> any(0, 30 * one - 1);
+    for (int k = 0; k < 300000; ++k) check(any(rng));
+    for (const int64_t t : {30 * one, 31 * one, 40 * one}) EXPECT_EQ(slosh_planner_q31_samples_for(t), -1);
+    EXPECT_EQ(slosh_planner_q31_samples_for(INT64_MIN / 2), 1);
+    std::printf("stage-length search: %ld targets, %ld differ from the definition\n", checked, mismatches);
+    EXPECT_EQ(mismatches, 0);
 }
 
 TEST(PlannerQ31, FollowsTheFloatPlannerThroughRetargets)

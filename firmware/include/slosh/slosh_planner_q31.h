@@ -104,6 +104,11 @@ int slosh_planner_q31_moving(const slosh_planner_q31 *p);
 slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint32_t h, const slosh_limits_q31 *lim,
                                        int *len, int *n_out);
 
+/* The design's stage length for a duration of 2^(target 2^-24) samples (target in
+ * Q24): the smallest N >= 1 whose Q24 log2 of N + 105 2^-20 (slosh_fx_log2 of
+ * N 2^20 + 105, less 20) reaches target; -1 above 2^30 samples. Exposed for tests. */
+int slosh_planner_q31_samples_for(int64_t target);
+
 #ifdef __cplusplus
 }
 #endif
