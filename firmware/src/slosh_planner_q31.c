@@ -33,8 +33,8 @@ static uint64_t exp2_q30(int64_t target)
 }
 
 /* Smallest N >= 1 with log2_count(N) >= target (target in log2 samples, Q24), i.e.
- * N = ceil(T/dt - 1e-4) as in the float build; -1 if N would exceed 2^30.
- * log2_one: log2_count(1). log2_count(N) >= target means that the Q24 log2 of
+ * N = ceil(T/dt - 1e-4) as in the float build; -1 for targets of 30 2^24 and more
+ * (below, N <= 2^30: log2_count(2^30) = 30 2^24). log2_one: log2_count(1). log2_count(N) >= target means that the Q24 log2 of
  * z = N 2^20 + 105 reaches target + 20 2^24; that log2 is within 2 units of
  * 2^24 log2(z) (its truncations lower it by at most 1.05), so it holds for sure
  * where z 2^10 >= A (1 + 8.3e-8) and fails for sure where z 2^10 < A (1 - 8.3e-8),
@@ -49,9 +49,9 @@ static int samples_for(int64_t target, int64_t log2_one)
     const uint64_t A = exp2_q30(target), band = (A >> 22) + 1u, c = (uint64_t)105u << 10;
     const uint64_t hi = A + band, lo = A - band; /* A >= 2^30: lo > c */
     uint32_t N = (uint32_t)((hi - c + ((uint64_t)1 << 30) - 1u) >> 30); /* smallest N with N 2^30 + c >= hi */
-    if (N < 1) N = 1;
-    if (N > ((uint32_t)1 << 30)) return -1;
-    if (N == 1 || ((uint64_t)(N - 1u) << 30) + c < lo) return (int)N;
+    if (N < 2) N = 2; /* the answer is at least 2 here (log2_count(1) < target) */
+    if (N <= ((uint32_t)1 << 30) && ((uint64_t)(N - 1u) << 30) + c < lo) return (int)N;
+    if (N > ((uint32_t)1 << 30)) N = (uint32_t)1 << 30; /* a target just below 30 2^24 */
     while (N > 1 && log2_count(N - 1) >= target) --N;
     while (log2_count(N) < target) ++N;
     return (int)N;

@@ -423,10 +423,7 @@ PlanResult solve_grid(const PlanSpec &spec, double eta_plan, double residual_pla
         if (stretch_feasible(*pr, x)) r = run_restarting(*pr, "regridded, stretched", opt, x, restarts);
     }
     keep(r, x, pr);
-    // The law of the starting grid is kept if the regridded one is none or costs over
-    // 1 % more (a regridded start that needed the stretch and stalled there: 5.40 s for a
-    // 3.90 s law, a plan on Path 2's volumes); the dense rounds check it at the dense rate.
-    if (best.x.empty() || best.cost > 1.01 * coarse.cost) {
+    if (best.x.empty()) {  // keep the law of the starting grid
         best.x = coarse.x;
         best.cost = coarse.cost;
         best_p = coarse_p;

@@ -73,9 +73,9 @@ struct SolveOptions {
     // reach) is more than this fraction below the fastest verified plan's.
     double relax_min_gain = 0.01;
     int max_dense_rounds = 4;  // re-solves until the dense re-simulation keeps the planning limits
-    // The grid limits of a solve's first round start this fraction below its planning
-    // limits (the dense rounds tighten from there); 0: at them. plan_way_volumes()
-    // sets it (WayOptions::grid_margin).
+    // The grid limits of a solve's first round (heights and residual) start this
+    // fraction below its planning limits (the dense rounds tighten from there); 0: at
+    // them. plan_way_volumes() sets it (WayOptions::grid_margin).
     double grid_margin = 0;
     bool multi_start = true;  // all initial laws, else the quintic only
     // Long motions (regrid_min_steps): the initial laws stop once one ends within 0.1 %

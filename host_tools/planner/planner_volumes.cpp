@@ -512,8 +512,11 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
     SolveOptions opt = opt_in;
     if (!opt.regrid_way_volumes) opt.regrid_min_steps = -1;
     const std::vector<double> s = check_way_problem(w);
-    if (!(wopt.grid_margin < 0.5)) throw InputError("way-volumes: grid_margin must be below 0.5");
+    if (!(wopt.grid_margin == -1.0 || (wopt.grid_margin >= 0 && wopt.grid_margin < 0.5)))
+        throw InputError("way-volumes: grid_margin must be -1 (the sampling bound) or in [0, 0.5)");
     opt.grid_margin = wopt.grid_margin >= 0 ? wopt.grid_margin : grid_sampling_margin(spec, opt.step_seconds);
+    if (!(opt.grid_margin < 0.5))
+        throw InputError("way-volumes: the grid's sampling margin is 0.5 or more (grid steps too long for mode 1)");
     const int np = w.path_points ? w.path_points : static_cast<int>(w.volumes.size()) + 4;
     const std::vector<double> knots = clamped_uniform_knots(np, kPathDegree);
     const int nfree = np - 2, nx = 3 * nfree;
@@ -677,7 +680,10 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
                 } catch (const std::exception &e) {
                     status = std::string(e.what()) + " (restarted)";
                 }
-                if (J.stop_x.empty() && !(P.max_constraint(xj.data()) < P.max_constraint(xe.data()))) xj = xe;
+                // The restarted end is kept if it is nearer the law's limits (or the first end's
+                // simulation diverged); the volumes are pulled in below either way.
+                const double before = P.max_constraint(xe.data());
+                if (J.stop_x.empty() && !(std::isnan(before) || P.max_constraint(xj.data()) < before)) xj = xe;
             }
             J.opt = nullptr;
             if (opt.verbose)

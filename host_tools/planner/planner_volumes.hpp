@@ -121,7 +121,11 @@ struct WayOptions {
     // at the limits, the dense re-simulation peaked about 0.1 % higher between them on
     // Path 2's waypoints, and the dense round's re-solve, 0.13 % tighter, found no
     // feasible law near the joint law (a dozen height samples and the residual active
-    // on 16 unknowns): the plan then took 1 075 evaluations instead of 21 (README).
+    // on 16 unknowns): the plan then took 1 075 evaluations where, with the margin, it
+    // keeps its first solve (README). The residual limit takes the same margin: it is not
+    // sampled, but the grid's RK4 steps put it 0.03-0.2 % off the dense rate's on these
+    // plans, which the margin covers too (not derived). Other negative values, and margins
+    // of 0.5 or more (given or computed), are refused.
     double grid_margin = -1;
     // A joint stage that ends with a scaled violation above this (and not on a regrid
     // stop) is run once more from its end.

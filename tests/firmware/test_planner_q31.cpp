@@ -102,7 +102,7 @@ TEST(PlannerQ31, DesignedLengthsMatchTheFloatRule)
 // with slosh_fx_log2 here: the smallest N >= 1 whose Q24 log2 of N 2^20 + 105, less
 // 20, reaches the target. Every target within one unit of each count's logarithm
 // for N up to 30 000 (where the band is hit), 300 000 random targets over the whole
-// range (up to 2^30 samples), and -1 beyond it. Bit for bit: the design it serves is
+// range (up to 2^30 samples), the 200 just below 2^30 samples, and -1 from there. Bit for bit: the design it serves is
 // the same, so are the fixed traces.
 TEST(PlannerQ31, StageLengthSearchEqualsItsDefinition)
 {
@@ -111,7 +111,8 @@ TEST(PlannerQ31, StageLengthSearchEqualsItsDefinition)
     auto reference = [&](int64_t target) {
         uint32_t lo = 1, hi = uint32_t(1) << 30;
         if (L(lo) >= target) return 1;
-        if (L(hi) < target) return -1;
+        if (target >= 30 * one) return -1;  // the contract: 2^30 samples and beyond are refused
+        EXPECT_GE(L(hi), target);
         while (hi - lo > 1) {  // L(lo) < target <= L(hi)
             const uint32_t mid = lo + (hi - lo) / 2;
             (L(mid) >= target ? hi : lo) = mid;
@@ -134,7 +135,8 @@ TEST(PlannerQ31, StageLengthSearchEqualsItsDefinition)
     std::mt19937_64 rng(14);
     std::uniform_int_distribution<int64_t> any(0, 30 * one - 1);
     for (int k = 0; k < 300000; ++k) check(any(rng));
-    for (const int64_t t : {30 * one, 31 * one, 40 * one}) EXPECT_EQ(slosh_planner_q31_samples_for(t), -1);
+    for (int64_t d = 1; d <= 200; ++d) check(30 * one - d);  // answers near 2^30, where the first estimate is 2^30 + 1
+    for (const int64_t t : {30 * one, 30 * one + 1, 31 * one, 40 * one}) EXPECT_EQ(slosh_planner_q31_samples_for(t), -1);
     EXPECT_EQ(slosh_planner_q31_samples_for(INT64_MIN / 2), 1);
     std::printf("stage-length search: %ld targets, %ld differ from the definition\n", checked, mismatches);
     EXPECT_EQ(mismatches, 0);

@@ -311,36 +311,40 @@ TEST(PlannerVolumes, WaypointsOnPath2KeepTheLpStageFirst)
 
 // The grid's sampling margin against its derivation: for the container of Path 2's
 // tray (R 49 mm, h 80 mm) omega_1^2 = g xi_11 / R tanh(xi_11 h / R), xi_11 = 1.8412
-// (the first root of J_1'), and an oscillation at omega_1 whose peak falls midway
-// between two samples (the worst phase) reads 1 - margin of its peak at both.
+// (the first root of J_1'), so an oscillation at omega_1 peaking midway between
+// samples dt apart reads cos(omega_1 dt / 2) of its peak at both. About 0.29 % at
+// 8 ms: more than the dense excesses of Path 2's plans (0.04-0.14 %). Margins other
+// than -1 or [0, 0.5), and a computed one of 0.5 or more, are refused.
 TEST(PlannerVolumes, GridSamplingMarginIsTheMidwayPeakOfModeOne)
 {
     PlanSpec spec = path2_tray(4);
     slosh_container_water(&spec.container, 0.049, 0.08);
     const double g = spec.container.gravity, R = 0.049, h = 0.08, xi = 1.84118378134066;
     const double w1 = std::sqrt(g * xi / R * std::tanh(xi * h / R));
-    const double dt = 0.008, m = grid_sampling_margin(spec, dt);
-    EXPECT_NEAR(m, 1.0 - std::cos(0.5 * w1 * dt), 1e-4 * m);
-    double sampled = 0;
-    for (int k = -3; k <= 3; ++k) sampled = std::max(sampled, std::cos(w1 * (k + 0.5) * dt));
-    EXPECT_NEAR(sampled, 1.0 - m, 1e-4 * m);
-    EXPECT_GT(m, 2e-3);  // about 0.28 % here: more than the dense excesses of Path 2's plans (0.04-0.14 %)
-    EXPECT_LT(m, 4e-3);
-    WayOptions bad;
-    for (const double v : {0.5, std::nan("")}) {
-        bad.grid_margin = v;
-        EXPECT_THROW(plan_way_volumes(spec, thesis_path2_volumes(), SolveOptions(), bad), InputError);
+    for (const double dt : {0.002, 0.008, 0.02}) {
+        const double m = grid_sampling_margin(spec, dt);
+        EXPECT_NEAR(m, 1.0 - std::cos(0.5 * w1 * dt), 1e-4 * m) << "dt " << dt;
     }
+    EXPECT_GT(grid_sampling_margin(spec, 0.008), 2e-3);
+    EXPECT_LT(grid_sampling_margin(spec, 0.008), 4e-3);
+    WayOptions bad;
+    for (const double v : {0.5, -0.3, -2.0, std::nan("")}) {
+        bad.grid_margin = v;
+        EXPECT_THROW(plan_way_volumes(spec, thesis_path2_volumes(), SolveOptions(), bad), InputError) << v;
+    }
+    SolveOptions coarse;  // 0.2 s steps: omega_1 dt / 2 = 1.9 rad, a margin above 1
+    coarse.step_seconds = 0.2;
+    EXPECT_THROW(plan_way_volumes(spec, thesis_path2_volumes(), coarse), InputError);
 }
 
 // Trajectory Points 2 with 4 containers: the joint search and the plan on the path
 // found run with the grid limits the sampling margin below the planning limits, so
 // the plan's first solve from the joint law passes the dense check. At the limits
-// themselves (grid_margin 0) the dense re-simulation peaked 0.1 % over, and the
-// re-solve 0.13 % tighter found no feasible law near the joint law (a dozen height
-// samples active on 16 unknowns): 1 075 evaluations and a 2.4 % longer law than the
-// first solve's, when written. Here the plan keeps its first solve (no dense round, a
-// few tens of evaluations), verifies, meets every waypoint and every container holds.
+// themselves (grid_margin 0) this problem needs 2 dense rounds (20 evaluations, when
+// written); on the command line's container (README) the dense round's re-solve,
+// 0.13 % tighter, found no feasible law near the joint law and took 1 075. Here the
+// plan keeps its first solve (no dense round, fewer than 100 evaluations), verifies,
+// meets every waypoint and every container holds.
 TEST(PlannerVolumes, WaypointPlanOnThePathFoundKeepsItsFirstSolve)
 {
     PlanSpec spec = path2_tray(4);
@@ -363,10 +367,10 @@ TEST(PlannerVolumes, WaypointPlanOnThePathFoundKeepsItsFirstSolve)
 // above WayOptions::joint_restart_violation) runs once more from its end. On Path 2's
 // waypoints with 6 containers the Lp stage stops 56 % over (when written); restarted,
 // it ends feasible, and the PMD stage after it plans 5.277 s where it planned 5.289 s
-// from the far end (which it repaired here; on Path 2's volumes, 4 containers at 79 mm,
-// a PMD search from the start stopped 76 % over and the path found planned 5.40 s
-// instead of 3.21 s). The restarted search is no slower than 0.5 % over the other, both
-// verify, and every container holds.
+// from the far end (which it repaired here; on the command line's container, Path 2's
+// volumes, 4 containers at 79 mm, a PMD search from the start stopped 76 % over and
+// the path found planned 5.40 s instead of 3.21 s). The restarted search plans the
+// shorter law, both verify, and every container holds.
 TEST(PlannerVolumes, JointStageEndingFarOutsideItsLimitsGoesOnFromItsEnd)
 {
     PlanSpec spec = path2_tray(6);
@@ -386,7 +390,7 @@ TEST(PlannerVolumes, JointStageEndingFarOutsideItsLimitsGoesOnFromItsEnd)
         EXPECT_FALSE(x->kept_start);
         expect_path2_plan_holds(spec, w, *x);
     }
-    EXPECT_LE(r.plan.t_end, 1.005 * r0.plan.t_end);
+    EXPECT_LT(r.plan.t_end, r0.plan.t_end);
 }
 
 // pull_into_volumes on the straight path from Path 2's start to its end (12

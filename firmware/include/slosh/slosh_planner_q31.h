@@ -106,7 +106,8 @@ slosh_status slosh_planner_q31_lengths(const slosh_planner_q31_config *cfg, uint
 
 /* The design's stage length for a duration of 2^(target 2^-24) samples (target in
  * Q24): the smallest N >= 1 whose Q24 log2 of N + 105 2^-20 (slosh_fx_log2 of
- * N 2^20 + 105, less 20) reaches target; -1 above 2^30 samples. Exposed for tests. */
+ * N 2^20 + 105, less 20) reaches target (at most 2^30); -1 for targets of 30 2^24
+ * and more. Exposed for tests. */
 int slosh_planner_q31_samples_for(int64_t target);
 
 #ifdef __cplusplus
