@@ -132,6 +132,16 @@ void bench_planner()
     arch.path = Path::arch(0.4, kPi / 2);
     arch.eta_max = 0.030;
     arch.jerk_weight = 1e-3;
+    // The thesis' tray problems ((3), (5), (7), (8)): n containers at i_c 150 mm on the
+    // semicircle (another path set after), eta_lim 15 mm, the tray turning by `turn`.
+    auto thesis_tray = [&](int n, double turn) {
+        PlanSpec s = arch;
+        s.eta_max = 0.015;
+        s.tray.n_containers = n;
+        s.tray.spacing = 0.15;
+        s.tray.theta_end = turn;
+        return s;
+    };
     std::printf("(1) thesis semicircle r = 0.4 m, gamma = 90 deg, R = 49 mm, h = 80 mm, eta_lim 30 mm, Lp, k = 1e-3\n");
     std::printf("    reference (CasADi/IPOPT, N = 150): t_end 1.4187 s, cost 1.6072\n");
     for (Algorithm a : {Algorithm::Slsqp, Algorithm::AuglagLbfgs}) {
@@ -184,11 +194,7 @@ void bench_planner()
     std::printf("    of equal duration\n");
     for (double turn : {kPi, 2 * kPi})
         for (int n : {4, 6, 8}) {
-            PlanSpec s = arch;
-            s.eta_max = 0.015;
-            s.tray.n_containers = n;
-            s.tray.spacing = 0.15;
-            s.tray.theta_end = turn;
+            const PlanSpec s = thesis_tray(n, turn);
             const std::clock_t c0 = std::clock();
             const PlanResult r = plan(s);
             const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
@@ -208,11 +214,7 @@ void bench_planner()
     std::printf("    volumes 2.15/2.33/2.49 and 2.51/2.93/3.32 s)\n");
     for (double turn : {kPi, 2 * kPi})
         for (int n : {4, 6, 8}) {
-            PlanSpec s = arch;
-            s.eta_max = 0.015;
-            s.tray.n_containers = n;
-            s.tray.spacing = 0.15;
-            s.tray.theta_end = turn;
+            const PlanSpec s = thesis_tray(n, turn);
             WayProblem w;
             w.start = {0, 0, 0};
             w.end = {0.8, 0, 0};
@@ -276,12 +278,8 @@ void bench_planner()
     const double thesis2[2] = {4.73, 5.01};
     int k2 = 0;
     for (int n : {4, 8}) {
-        PlanSpec s = arch;
+        PlanSpec s = thesis_tray(n, kPi);
         s.path = thesis_path2();
-        s.eta_max = 0.015;
-        s.tray.n_containers = n;
-        s.tray.spacing = 0.15;
-        s.tray.theta_end = kPi;
         const auto w0 = std::chrono::steady_clock::now();
         const std::clock_t c0 = std::clock();
         const PlanResult r = plan(s);
@@ -300,11 +298,7 @@ void bench_planner()
     std::printf("    for 4 / 6 / 8 containers; its waypoints are reached at assigned times, here the times are free)\n");
     for (const double radius : {0.0, 0.05})
         for (int n : {4, 6, 8}) {
-            PlanSpec s = arch;
-            s.eta_max = 0.015;
-            s.tray.n_containers = n;
-            s.tray.spacing = 0.15;
-            s.tray.theta_end = kPi;
+            const PlanSpec s = thesis_tray(n, kPi);
             const char *kind = radius > 0 ? "volumes" : "points ";
             try {
                 const auto w0 = std::chrono::steady_clock::now();
