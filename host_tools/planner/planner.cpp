@@ -10,6 +10,7 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 
 #include "motion_law.hpp"
 #include "planner_verify.hpp"
@@ -21,8 +22,9 @@ int grid_steps_for(double t, double step) { return std::clamp(static_cast<int>(s
 
 double grid_sampling_margin(const PlanSpec &spec, double step)
 {
-    const PlanProblem p(spec, spec.eta_max, spec.residual_fraction * spec.eta_max, 60);
-    return 1.0 - std::cos(0.5 * p.params().mode[0].omega * step);
+    slosh_params p;
+    if (slosh_params_compute(&spec.container, 1, &p) < 0) throw std::invalid_argument("container outside the model's ranges");
+    return 1.0 - std::cos(0.5 * p.mode[0].omega * step);
 }
 
 namespace {

@@ -648,16 +648,20 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             const std::vector<double> xs = xj;
             const double c_start = P.cost(xs.data(), nullptr);
             const bool start_infeasible = P.max_constraint(xs.data()) > 1e-4;
-            std::string status = "?";
-            for (int attempt = 0; attempt < 2; ++attempt) {
+            // One SLSQP run from xj; its result (or what stopped it) names the status.
+            auto optimize = [&]() -> std::string {
                 double f = 0;
                 try {
-                    status = solver_result_name(static_cast<int>(jo.optimize(xj, f)));
+                    return solver_result_name(static_cast<int>(jo.optimize(xj, f)));
                 } catch (const nlopt::roundoff_limited &) {
-                    status = "roundoff-limited";
+                    return "roundoff-limited";
                 } catch (const std::exception &e) {  // forced_stop too: stop_x holds the point
-                    status = e.what();
+                    return e.what();
                 }
+            };
+            std::string status = "?";
+            for (int attempt = 0; attempt < 2; ++attempt) {
+                status = optimize();
                 if (!J.stop_x.empty() || P.cost(xj.data(), nullptr) < c_start - 1e-6 ||
                     (start_infeasible && P.max_constraint(xj.data()) <= 1e-4))
                     break;
@@ -672,14 +676,7 @@ WayResult plan_way_volumes(const PlanSpec &spec, const WayProblem &w, const Solv
             if (J.stop_x.empty() && !(P.max_constraint(xj.data()) <= wopt.joint_restart_violation)) {
                 const std::vector<double> xe = xj;
                 ++res.joint_restarts;
-                double f = 0;
-                try {
-                    status = std::string(solver_result_name(static_cast<int>(jo.optimize(xj, f)))) + " (restarted)";
-                } catch (const nlopt::roundoff_limited &) {
-                    status = "roundoff-limited (restarted)";
-                } catch (const std::exception &e) {
-                    status = std::string(e.what()) + " (restarted)";
-                }
+                status = optimize() + " (restarted)";
                 // The restarted end is kept if it is nearer the law's limits (or the first end's
                 // simulation diverged); the volumes are pulled in below either way.
                 const double before = P.max_constraint(xe.data());
