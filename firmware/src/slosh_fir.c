@@ -101,14 +101,17 @@ static inline __attribute__((always_inline)) void step_stage(slosh_fir_stage *st
     const slosh_real *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
     const slosh_real *old = slot_read(st, j, dim, st->head);
     slosh_real *put = slot_write(st, j, dim, st->head);
+    /* Same input as the newest slot? While moving, level 0 already differs: the
+     * other elements are not compared. */
     int same = 1;
+    for (int l = 0; l <= j && same; ++l)
+        for (int i = 0; i < dim && same; ++i) same = newest[l * dim + i] == lv[l][i];
     slosh_real top[SLOSH_FIR_MAX_DIM];
     FIR_LEVEL_LOOP
     for (int l = 0; l < j; ++l)
         for (int i = 0; i < dim; ++i) {
             const int x = l * dim + i;
             const slosh_real v = lv[l][i];
-            same &= (newest[x] == v);
             const slosh_real d = v - old[x];
             st->sum[l][i] += d;
             put[x] = v;
@@ -116,7 +119,6 @@ static inline __attribute__((always_inline)) void step_stage(slosh_fir_stage *st
     for (int i = 0; i < dim; ++i) { /* the top level also makes the next derivative */
         const int x = j * dim + i;
         const slosh_real v = lv[j][i];
-        same &= (newest[x] == v);
         const slosh_real d = v - old[x];
         top[i] = d * inv_t;
         st->sum[j][i] += d;

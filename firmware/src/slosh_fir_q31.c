@@ -159,14 +159,15 @@ static inline __attribute__((always_inline)) void step_cascade(slosh_fir_q31 *f,
         const int32_t *newest = slot_read(st, j, dim, st->head == 0 ? st->len - 1 : st->head - 1);
         const int32_t *old = slot_read(st, j, dim, st->head);
         int32_t *put = slot_write(st, j, dim, st->head);
+        /* Same input as the newest slot? While moving, level 0 already differs: the
+         * other elements are not compared. */
         int same = 1;
+        for (int k = 0; k < n && same; ++k) same = newest[k] == lv[k];
         for (int k = 0; k < top0; ++k) {
-            same &= (newest[k] == lv[k]);
             st->sum[k] += (int64_t)lv[k] - old[k]; /* |sum| <= N 2^31: exact */
             put[k] = lv[k];
         }
         for (int k = top0; k < n; ++k) { /* level j also makes level j + 1 */
-            same &= (newest[k] == lv[k]);
             const int64_t diff = (int64_t)lv[k] - old[k];
             lv[dim + k] = slosh_fx_mul64_inline(diff, st->diff_mul, st->diff_shift);
             st->sum[k] += diff;
