@@ -240,21 +240,18 @@ int cmd_plan(const std::vector<std::string> &argv)
     }
     const PlanResult r = volumes ? wr.plan : plan(spec, opt);
     if (r.verified && r.model != spec.model) {
-        if (volumes && wr.pmd_from_start && !wr.kept_start)
+        if (volumes && wr.pmd_stage && !wr.kept_start) {
+            // The refused Lp law: the starting path's (the search ran in the PMD model from
+            // the start) or the joint one (a PMD stage moved it on).
+            const bool from_start = wr.pmd_from_start;
             std::fprintf(stderr,
-                         "note: the %s law on the starting path (t_end %.4f s) did not verify under the nonlinear model "
-                         "(peak %.1f %%, residual %.1f %% of the limits); the path and law were searched and planned "
-                         "with the %s model\n",
-                         plan_model_name(spec.model), wr.lp_t_end, 100 * wr.lp_peak_ratio, 100 * wr.lp_residual_ratio,
-                         plan_model_name(r.model));
-        else if (volumes && wr.pmd_stage && !wr.kept_start)
-            std::fprintf(stderr,
-                         "note: the %s joint path and law (t_end %.4f s) did not verify under the nonlinear model "
-                         "(peak %.1f %%, residual %.1f %% of the limits); moved on by a joint stage of the %s model "
-                         "and planned with it\n",
-                         plan_model_name(spec.model), wr.lp_t_end, 100 * wr.lp_peak_ratio, 100 * wr.lp_residual_ratio,
-                         plan_model_name(r.model));
-        else if (r.lp_t_end > 0)
+                         "note: the %s %s (t_end %.4f s) did not verify under the nonlinear model (peak %.1f %%, "
+                         "residual %.1f %% of the limits); %s %s model%s\n",
+                         plan_model_name(spec.model), from_start ? "law on the starting path" : "joint path and law",
+                         wr.lp_t_end, 100 * wr.lp_peak_ratio, 100 * wr.lp_residual_ratio,
+                         from_start ? "the path and law were searched and planned with the" : "moved on by a joint stage of the",
+                         plan_model_name(r.model), from_start ? "" : " and planned with it");
+        } else if (r.lp_t_end > 0)
             std::fprintf(stderr,
                          "note: the %s plan did not verify under the nonlinear model (t_end %.4f s after %d "
                          "tightening(s)); planned with the %s model instead\n",
