@@ -51,10 +51,18 @@ target_link_libraries(slosh_host_target PUBLIC slosh_host_lib)
 target_compile_options(slosh_host_target PRIVATE ${SLOSH_HOST_WARNINGS})
 
 find_package(NLopt CONFIG REQUIRED)
+# The planner's gradient runs a second time, compiled for AVX2 inside the unit
+# (planner_simulation.hpp); an object library of its own so that
+# tests/host/check_avx2_symbols.cmake can read exactly that object file.
+add_library(slosh_planner_avx2 OBJECT planner/planner_simulation_avx2.cpp)
+target_include_directories(slosh_planner_avx2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planner)
+target_link_libraries(slosh_planner_avx2 PRIVATE slosh_host_lib)
+target_compile_options(slosh_planner_avx2 PRIVATE ${SLOSH_HOST_WARNINGS})
 add_library(slosh_planner_lib STATIC
   planner/planner_bspline.cpp
   planner/planner_path.cpp
   planner/planner_problem.cpp
+  $<TARGET_OBJECTS:slosh_planner_avx2>
   planner/planner_verify.cpp
   planner/planner.cpp
   planner/planner_output.cpp

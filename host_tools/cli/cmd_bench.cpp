@@ -14,6 +14,7 @@
 
 #include "motion_law.hpp"
 #include "planner.hpp"
+#include "planner_problem.hpp"
 #include "planner_thesis_paths.hpp"
 #include "planner_verify.hpp"
 #include "planner_volumes.hpp"
@@ -142,6 +143,8 @@ void bench_planner()
         s.tray.theta_end = turn;
         return s;
     };
+    std::printf("gradient runs on the %s kernel (planner_simulation.hpp; (9) compares the two)\n",
+                simd_kernel_name(simd_kernel()));
     std::printf("(1) thesis semicircle r = 0.4 m, gamma = 90 deg, R = 49 mm, h = 80 mm, eta_lim 30 mm, Lp, k = 1e-3\n");
     std::printf("    reference (CasADi/IPOPT, N = 150): t_end 1.4187 s, cost 1.6072\n");
     for (Algorithm a : {Algorithm::Slsqp, Algorithm::AuglagLbfgs}) {
@@ -316,6 +319,27 @@ void bench_planner()
                 std::printf("    %s n_c %d: %s\n", kind, n, e.what());
             }
         }
+    std::printf("(9) the gradient runs' kernels on (8)'s points with 4 containers: the same plan bit for bit\n");
+    if (!simd_kernel_available(SimdKernel::Avx2)) {
+        std::printf("    no AVX2 on this processor or build: the baseline kernel only\n");
+        return;
+    }
+    const SimdKernel in_use = simd_kernel();
+    double wall[2] = {0, 0}, t_end[2] = {0, 0};
+    int evaluations[2] = {0, 0};
+    const SimdKernel kernels[2] = {SimdKernel::Baseline, SimdKernel::Avx2};
+    for (int k = 0; k < 2; ++k) {
+        set_simd_kernel(kernels[k]);
+        const auto w0 = std::chrono::steady_clock::now();
+        const WayResult r = plan_way_volumes(thesis_tray(4, kPi), thesis_path2_volumes(0.0));
+        wall[k] = wall_since(w0);
+        t_end[k] = r.plan.t_end;
+        evaluations[k] = r.outer_evaluations + r.plan.evaluations;
+    }
+    set_simd_kernel(in_use);
+    std::printf("    baseline %.2f s, avx2 %.2f s (%.2fx); t_end %.17g / %.17g s, %d / %d evaluations (%s)\n", wall[0],
+                wall[1], wall[0] / wall[1], t_end[0], t_end[1], evaluations[0], evaluations[1],
+                t_end[0] == t_end[1] && evaluations[0] == evaluations[1] ? "equal" : "DIFFERENT");
 }
 
 }  // namespace

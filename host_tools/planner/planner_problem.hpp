@@ -57,6 +57,19 @@ namespace slosh {
 namespace planner {
 
 struct LawGrid;
+
+// The instruction set of the planner's gradient runs (PlanProblem::constraints with a
+// gradient): the same operations in the same order on either, so the results are equal bit
+// for bit; AVX2 takes four derivatives per instruction where the baseline takes two
+// (planner_simulation.hpp). The default is AVX2 where the processor and the build have it.
+enum class SimdKernel { Baseline, Avx2 };
+const char *simd_kernel_name(SimdKernel k);
+bool simd_kernel_available(SimdKernel k);
+// Selects the kernel for every later solve of the process (std::invalid_argument if this
+// processor or build lacks it); a test and benchmark switch, not a planning option.
+void set_simd_kernel(SimdKernel k);
+SimdKernel simd_kernel();
+
 enum class PlanModel { Lp, Pmd };
 enum class Constrain { All, Ec, IcEc };
 
@@ -207,13 +220,15 @@ private:
     std::shared_ptr<const LawGrid> grid_;  // the law's basis on the planning grid
 
     // P: the path's control points (free path), else spec.path.
-    template <class S>
+    template <class S, int K = 0>  // K: the kernel tag (planner_simulation.hpp)
     void run(const std::vector<S> &c, const S &T, int steps, const std::vector<int> &which,
              std::vector<std::vector<S>> *eta, std::vector<S> *residual,
              const std::vector<std::array<S, 3>> *P = nullptr, const std::vector<S> *Th = nullptr) const;
     TrayState tray_with(const LawValue &l, const std::vector<double> &theta_ctrl) const;
-    template <int N>
+    template <int N, int K>
     void constraints_n(const double *x, double *c, double *grad_c) const;
+    template <int K>
+    void constraints_sized(const double *x, double *c, double *grad_c) const;
 };
 
 }  // namespace planner

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -115,6 +116,60 @@ TEST(PlannerProblem, FreePathGradientsMatchFiniteDifferences)
     ASSERT_EQ(PlanProblem(turning_arch(PlanModel::Lp), 0.02, 0.004, 120, &f).n_path_params(), 12);
     check_gradients(PlanModel::Lp, 1, &f);
     check_gradients(PlanModel::Pmd, 1, &f);
+}
+
+// The AVX2 instance of the gradient runs (planner_simulation_avx2.cpp) against the
+// baseline one: the same constraints and gradients bit for bit, for every Dual<N> size
+// the dispatch picks (8, 16, 24, 32, 48), both models, assigned and free paths, a free
+// rotation law. (FreePathGradientsMatchFiniteDifferences and the tests above check the
+// default kernel against differences; this one ties the other to it.)
+TEST(PlannerProblem, Avx2GradientKernelEqualsTheBaselineBitForBit)
+{
+    if (!simd_kernel_available(SimdKernel::Avx2)) GTEST_SKIP() << "no AVX2 on this processor or build";
+    struct KernelRestore {
+        SimdKernel k = simd_kernel();
+        ~KernelRestore() { set_simd_kernel(k); }
+    } restore;
+    FreePath wide = free_arch();  // 8 control points: 18 path unknowns
+    wide.control.insert(wide.control.begin() + 3, {{0.42, 0.04, 0.47}, {0.47, 0.0, 0.46}});
+    struct Case {
+        PlanModel model;
+        int law_points;
+        const FreePath *path;
+        bool free_theta;
+    };
+    const FreePath arch = free_arch();
+    const Case cases[] = {{PlanModel::Lp, 8, nullptr, false},  {PlanModel::Pmd, 14, nullptr, false},
+                          {PlanModel::Pmd, 14, &arch, false},  {PlanModel::Lp, 14, &arch, true},
+                          {PlanModel::Pmd, 20, &arch, true},   {PlanModel::Pmd, 26, &wide, false},
+                          {PlanModel::Lp, 26, &wide, true}};
+    std::vector<int> sizes;  // the Dual<N> of each case (PlanProblem::constraints' choice)
+    for (const Case &cs : cases) {
+        PlanSpec spec = turning_arch(cs.model);
+        spec.law_points = cs.law_points;
+        if (cs.free_theta) spec.tray.theta_law = ThetaLaw::Free;
+        const PlanProblem p(spec, 0.02, 0.004, 120, cs.path);
+        const int np = p.n_params();
+        sizes.push_back(np <= 8 ? 8 : (np <= 16 ? 16 : (np <= 24 ? 24 : (np <= 32 ? 32 : 48))));
+        std::vector<double> x = p.fit(poly7, 1.8);
+        for (size_t i = 1; i < x.size(); ++i) x[i] += 0.004 * std::sin(3.0 * static_cast<double>(i));
+        const size_t m = static_cast<size_t>(p.n_constraints()), n = static_cast<size_t>(np);
+        std::vector<double> cb(m), Jb(m * n), ca(m), Ja(m * n);
+        set_simd_kernel(SimdKernel::Baseline);
+        p.constraints(x.data(), cb.data(), Jb.data());
+        set_simd_kernel(SimdKernel::Avx2);
+        p.constraints(x.data(), ca.data(), Ja.data());
+        size_t differ = 0;
+        for (size_t i = 0; i < m; ++i) differ += std::memcmp(&ca[i], &cb[i], sizeof(double)) != 0;
+        for (size_t i = 0; i < m * n; ++i) differ += std::memcmp(&Ja[i], &Jb[i], sizeof(double)) != 0;
+        EXPECT_EQ(differ, 0u) << plan_model_name(cs.model) << ", " << np << " unknowns";
+        double norm = 0;  // not a trivially zero Jacobian
+        for (double v : Ja) norm = std::fmax(norm, std::fabs(v));
+        EXPECT_GT(norm, 0.1);
+    }
+    std::sort(sizes.begin(), sizes.end());
+    sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
+    EXPECT_EQ(sizes, (std::vector<int>{8, 16, 24, 32, 48}));
 }
 
 // The free path evaluated from x equals the assigned spline path through the
