@@ -29,7 +29,11 @@ const char *const kBenchHelp =
     "and the time for the whole motion for PMD and PEN with N = 1 and 3.\n"
     "Only the estimator loop is timed (excitations are precomputed).\n"
     "Then times the 1 kHz controller tick (translation FIR 3 axes + rotation FIR, tilt law,\n"
-    "PMD N = 3 and PEN estimators) and its parts on the straight-line move with a 180 deg turn.\n";
+    "PMD N = 3 and PEN estimators) and its parts on the straight-line move with a 180 deg turn.\n"
+    "\n"
+    "--planner instead runs the offline planner's benchmarks (1)-(9) (README, Offline planner);\n"
+    "--simd baseline|avx2 picks the instruction set of its gradient runs (default: avx2 where the\n"
+    "processor has it; the plans are the same bit for bit, only the solve times differ).\n";
 
 namespace {
 
@@ -353,7 +357,15 @@ int cmd_bench(const std::vector<std::string> &argv)
     cl.number("seconds", seconds, "S", true);
     bool planner_bench = false;
     cl.flag("planner", planner_bench);
+    std::string simd = "auto";
+    cl.text("simd", simd, "KERNEL");
     cl.parse(argv);
+    if (simd != "auto") {
+        if (simd != "baseline" && simd != "avx2") throw UsageError("--simd: baseline, avx2 or auto, not '" + simd + "'");
+        const planner::SimdKernel k = simd == "avx2" ? planner::SimdKernel::Avx2 : planner::SimdKernel::Baseline;
+        if (!planner::simd_kernel_available(k)) throw UsageError("--simd avx2: this processor or build has no AVX2");
+        planner::set_simd_kernel(k);
+    }
     if (planner_bench) {
         bench_planner();
         return 0;
