@@ -54,10 +54,20 @@ find_package(NLopt CONFIG REQUIRED)
 # The planner's gradient runs a second time, compiled for AVX2 inside the unit
 # (planner_simulation.hpp); an object library of its own so that
 # tests/host/check_avx2_symbols.cmake can read exactly that object file.
+# SLOSH_PLANNER_AVX2 (GCC on x86-64) decides for both units and for that check; both
+# are compiled with -ffp-contract=off, so that no instruction set the compiler may
+# target contracts a product and a sum into an FMA (the kernels agree bit for bit).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(SLOSH_PLANNER_AVX2 ON)
+else()
+  set(SLOSH_PLANNER_AVX2 OFF)
+endif()
+set(SLOSH_PLANNER_AVX2 ${SLOSH_PLANNER_AVX2} PARENT_SCOPE)
 add_library(slosh_planner_avx2 OBJECT planner/planner_simulation_avx2.cpp)
 target_include_directories(slosh_planner_avx2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/planner)
-target_link_libraries(slosh_planner_avx2 PRIVATE slosh_host_lib)
-target_compile_options(slosh_planner_avx2 PRIVATE ${SLOSH_HOST_WARNINGS})
+target_link_libraries(slosh_planner_avx2 PRIVATE slosh_host_lib slosh_robot NLopt::nlopt)
+target_compile_options(slosh_planner_avx2 PRIVATE ${SLOSH_HOST_WARNINGS} -ffp-contract=off)
+target_compile_definitions(slosh_planner_avx2 PRIVATE SLOSH_PLANNER_AVX2_KERNEL=$<BOOL:${SLOSH_PLANNER_AVX2}>)
 add_library(slosh_planner_lib STATIC
   planner/planner_bspline.cpp
   planner/planner_path.cpp
@@ -74,6 +84,8 @@ add_library(slosh_planner_lib STATIC
 target_include_directories(slosh_planner_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/planner)
 target_link_libraries(slosh_planner_lib PUBLIC slosh_host_lib PRIVATE slosh_robot NLopt::nlopt)
 target_compile_options(slosh_planner_lib PRIVATE ${SLOSH_HOST_WARNINGS})
+target_compile_definitions(slosh_planner_lib PRIVATE SLOSH_PLANNER_AVX2_KERNEL=$<BOOL:${SLOSH_PLANNER_AVX2}>)
+set_source_files_properties(planner/planner_problem.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 add_executable(slosh
   cli/main.cpp

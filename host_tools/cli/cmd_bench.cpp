@@ -3,6 +3,7 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 #include "cli_args.hpp"
@@ -32,8 +33,8 @@ const char *const kBenchHelp =
     "PMD N = 3 and PEN estimators) and its parts on the straight-line move with a 180 deg turn.\n"
     "\n"
     "--planner instead runs the offline planner's benchmarks (1)-(9) (README, Offline planner);\n"
-    "--simd baseline|avx2 picks the instruction set of its gradient runs (default: avx2 where the\n"
-    "processor has it; the plans are the same bit for bit, only the solve times differ).\n";
+    "--simd baseline|avx2|auto picks the instruction set of its gradient runs (auto: avx2 where\n"
+    "the processor has it; the plans are the same bit for bit, only the solve times differ).\n";
 
 namespace {
 
@@ -323,27 +324,35 @@ void bench_planner()
                 std::printf("    %s n_c %d: %s\n", kind, n, e.what());
             }
         }
-    std::printf("(9) the gradient runs' kernels on (8)'s points with 4 containers: the same plan bit for bit\n");
+    std::printf("(9) the gradient runs' kernels on (8)'s points with 4 containers (the plans compared bit for bit:\n");
+    std::printf("    the law's and the path's unknowns, t_end, the evaluations)\n");
     if (!simd_kernel_available(SimdKernel::Avx2)) {
         std::printf("    no AVX2 on this processor or build: the baseline kernel only\n");
         return;
     }
     const SimdKernel in_use = simd_kernel();
-    double wall[2] = {0, 0}, t_end[2] = {0, 0};
-    int evaluations[2] = {0, 0};
+    double wall[2] = {0, 0};
+    WayResult result[2];
     const SimdKernel kernels[2] = {SimdKernel::Baseline, SimdKernel::Avx2};
     for (int k = 0; k < 2; ++k) {
         set_simd_kernel(kernels[k]);
         const auto w0 = std::chrono::steady_clock::now();
-        const WayResult r = plan_way_volumes(thesis_tray(4, kPi), thesis_path2_volumes(0.0));
+        result[k] = plan_way_volumes(thesis_tray(4, kPi), thesis_path2_volumes(0.0));
         wall[k] = wall_since(w0);
-        t_end[k] = r.plan.t_end;
-        evaluations[k] = r.outer_evaluations + r.plan.evaluations;
     }
     set_simd_kernel(in_use);
-    std::printf("    baseline %.2f s, avx2 %.2f s (%.2fx); t_end %.17g / %.17g s, %d / %d evaluations (%s)\n", wall[0],
-                wall[1], wall[0] / wall[1], t_end[0], t_end[1], evaluations[0], evaluations[1],
-                t_end[0] == t_end[1] && evaluations[0] == evaluations[1] ? "equal" : "DIFFERENT");
+    const WayResult &b = result[0], &a = result[1];
+    const int evaluations[2] = {b.outer_evaluations + b.plan.evaluations, a.outer_evaluations + a.plan.evaluations};
+    auto same_bits = [](const std::vector<double> &u, const std::vector<double> &v) {
+        return u.size() == v.size() && (u.empty() || std::memcmp(u.data(), v.data(), u.size() * sizeof(double)) == 0);
+    };
+    bool same_path = b.control.size() == a.control.size();
+    for (size_t j = 0; same_path && j < b.control.size(); ++j)
+        for (size_t i = 0; i < 3; ++i) same_path = same_path && std::memcmp(&b.control[j][i], &a.control[j][i], sizeof(double)) == 0;
+    const bool equal = same_bits(b.plan.x, a.plan.x) && same_path && evaluations[0] == evaluations[1];
+    std::printf("    baseline %.2f s, avx2 %.2f s (%.2fx); t_end %.17g / %.17g s, %d / %d evaluations: %s\n", wall[0],
+                wall[1], wall[0] / wall[1], b.plan.t_end, a.plan.t_end, evaluations[0], evaluations[1],
+                equal ? "the same plan" : "DIFFERENT plans");
 }
 
 }  // namespace
@@ -360,6 +369,7 @@ int cmd_bench(const std::vector<std::string> &argv)
     std::string simd = "auto";
     cl.text("simd", simd, "KERNEL");
     cl.parse(argv);
+    if (simd != "auto" && !planner_bench) throw UsageError("--simd applies to --planner only");
     if (simd != "auto") {
         if (simd != "baseline" && simd != "avx2") throw UsageError("--simd: baseline, avx2 or auto, not '" + simd + "'");
         const planner::SimdKernel k = simd == "avx2" ? planner::SimdKernel::Avx2 : planner::SimdKernel::Baseline;

@@ -232,9 +232,9 @@ void set_simd_kernel(SimdKernel k)
 SimdKernel simd_kernel()
 {
     int k = g_simd_kernel.load();
-    if (k < 0) {
-        k = static_cast<int>(avx2_kernel_built_and_supported() ? SimdKernel::Avx2 : SimdKernel::Baseline);
-        g_simd_kernel = k;
+    if (k < 0) {  // the default, unless a set_simd_kernel() came first
+        const int d = static_cast<int>(avx2_kernel_built_and_supported() ? SimdKernel::Avx2 : SimdKernel::Baseline);
+        k = g_simd_kernel.compare_exchange_strong(k, d) ? d : k;
     }
     return static_cast<SimdKernel>(k);
 }

@@ -65,8 +65,9 @@ struct LawGrid;
 enum class SimdKernel { Baseline, Avx2 };
 const char *simd_kernel_name(SimdKernel k);
 bool simd_kernel_available(SimdKernel k);
-// Selects the kernel for every later solve of the process (std::invalid_argument if this
-// processor or build lacks it); a test and benchmark switch, not a planning option.
+// Selects the kernel for every later gradient evaluation of the process, in any problem
+// (std::invalid_argument if this processor or build lacks it); a test and benchmark switch,
+// not a planning option.
 void set_simd_kernel(SimdKernel k);
 SimdKernel simd_kernel();
 

@@ -4,7 +4,9 @@
 // planner_simulation_avx2.cpp (the gradient runs again, compiled for AVX2). The kernels
 // below are in an unnamed namespace, so each unit has its own; the members are templates
 // on the kernel tag K (planner_simulation.hpp), so the two units never instantiate the
-// same function.
+// same function. It includes nothing: in the AVX2 unit a header included here would be
+// compiled for AVX2 (its inline functions shared with the baseline code); planner_problem.cpp
+// and planner_simulation_avx2.cpp include what it needs first.
 
 namespace {
 

@@ -55,8 +55,8 @@ target_link_libraries(test_planner_theta PRIVATE slosh_planner_lib)
 slosh_add_host_test(test_planner_robot)
 target_link_libraries(test_planner_robot PRIVATE slosh_planner_lib slosh_robot)
 # The planner's AVX2 unit gives AVX2 code only to its own kernel-tagged functions (where
-# it is built: GCC on x86-64, planner_simulation.hpp).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+# it is built: SLOSH_PLANNER_AVX2, host_tools/CMakeLists.txt).
+if(SLOSH_PLANNER_AVX2)
   add_test(NAME planner_avx2_symbols
            COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DNM=${CMAKE_NM}
                    -DOBJECT=$<TARGET_OBJECTS:slosh_planner_avx2>

@@ -121,7 +121,7 @@ TEST(PlannerProblem, FreePathGradientsMatchFiniteDifferences)
 // The AVX2 instance of the gradient runs (planner_simulation_avx2.cpp) against the
 // baseline one: the same constraints and gradients bit for bit, for every Dual<N> size
 // the dispatch picks (8, 16, 24, 32, 48), both models, assigned and free paths, a free
-// rotation law. (FreePathGradientsMatchFiniteDifferences and the tests above check the
+// rotation law, a speed limit along the path. (FreePathGradientsMatchFiniteDifferences and the tests above check the
 // default kernel against differences; this one ties the other to it.)
 TEST(PlannerProblem, Avx2GradientKernelEqualsTheBaselineBitForBit)
 {
@@ -137,17 +137,22 @@ TEST(PlannerProblem, Avx2GradientKernelEqualsTheBaselineBitForBit)
         int law_points;
         const FreePath *path;
         bool free_theta;
+        bool sdot_limit = false;  // a joint-speed table (the robot's ds/dt limit)
     };
     const FreePath arch = free_arch();
     const Case cases[] = {{PlanModel::Lp, 8, nullptr, false},  {PlanModel::Pmd, 14, nullptr, false},
                           {PlanModel::Pmd, 14, &arch, false},  {PlanModel::Lp, 14, &arch, true},
                           {PlanModel::Pmd, 20, &arch, true},   {PlanModel::Pmd, 26, &wide, false},
-                          {PlanModel::Lp, 26, &wide, true}};
+                          {PlanModel::Lp, 26, &wide, true},    {PlanModel::Pmd, 14, &arch, false, true}};
     std::vector<int> sizes;  // the Dual<N> of each case (PlanProblem::constraints' choice)
     for (const Case &cs : cases) {
         PlanSpec spec = turning_arch(cs.model);
         spec.law_points = cs.law_points;
         if (cs.free_theta) spec.tray.theta_law = ThetaLaw::Free;
+        if (cs.sdot_limit) {
+            spec.sdot_limit_s = {0.0, 0.3, 0.7, 1.0};
+            spec.sdot_limit = {0.9, 0.6, 0.7, 1.1};
+        }
         const PlanProblem p(spec, 0.02, 0.004, 120, cs.path);
         const int np = p.n_params();
         sizes.push_back(np <= 8 ? 8 : (np <= 16 ? 16 : (np <= 24 ? 24 : (np <= 32 ? 32 : 48))));
