@@ -202,6 +202,27 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
     const S iT = 1.0 / T, iT2 = iT * iT;
 
     SplineBasisTable::Rows pders, tders;
+    // Dual runs on a free path: for each control point and axis, the one entry of its
+    // gradient (an unknown of the solve: a unit vector), kConstantGradient (none) or
+    // kGeneralGradient (any other gradient: every entry is used).
+    constexpr int kConstantGradient = -1, kGeneralGradient = -2;
+    std::vector<std::array<int, 3>> p_unit;
+    if constexpr (!std::is_same<S, double>::value) {
+        if (P) {
+            p_unit.resize(P->size());
+            for (size_t j = 0; j < P->size(); ++j)
+                for (size_t i = 0; i < 3; ++i) {
+                    int unit = kConstantGradient;
+                    for (size_t k = 0; k < (*P)[j][i].g.size(); ++k) {
+                        const double gk = (*P)[j][i].g[k];
+                        if (gk == 0.0) continue;
+                        unit = (unit == kConstantGradient && gk == 1.0) ? static_cast<int>(k) : kGeneralGradient;
+                        if (unit == kGeneralGradient) break;
+                    }
+                    p_unit[j][i] = unit;
+                }
+        }
+    }
     const int nt = static_cast<int>(theta_ctrl_.size());
     // Tray excitation at grid point j, for container offset d (tray frame).
     auto excite_tray = [&](int j, std::array<S, 3> &acc, S &th, S &w, S &dw) {
@@ -240,10 +261,16 @@ void PlanProblem::run(const std::vector<S> &c, const S &T, int steps, const std:
                     const double r1 = d1 + d2 * 0.0, r2 = d2;
                     acc[i].v = r2 * sdv * sdv + r1 * sddv;
                     const double A = d3 * sdv * sdv + d2 * sddv, B = 2.0 * d2 * sdv, C = d1;
-                    for (size_t k = 0; k < acc[i].g.size(); ++k) {
-                        double gk = A * s.g[k] + B * sd.g[k] + C * sdd.g[k];
-                        for (int m = 0; m <= deg; ++m) gk += wm[m] * pm[m]->g[k];
-                        acc[i].g[k] = gk;
+                    for (size_t k = 0; k < acc[i].g.size(); ++k) acc[i].g[k] = A * s.g[k] + B * sd.g[k] + C * sdd.g[k];
+                    // The control points' terms, in the same order per parameter: a point that
+                    // is one unknown (its gradient a unit vector) adds wm to that entry alone.
+                    for (int m = 0; m <= deg; ++m) {
+                        const int unit = p_unit[static_cast<size_t>(span - deg + m)][i];
+                        if (unit >= 0) {
+                            acc[i].g[static_cast<size_t>(unit)] += wm[m];
+                        } else if (unit == kGeneralGradient) {
+                            for (size_t k = 0; k < acc[i].g.size(); ++k) acc[i].g[k] += wm[m] * pm[m]->g[k];
+                        }
                     }
                 }
             } else
