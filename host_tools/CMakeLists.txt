@@ -51,8 +51,8 @@ target_link_libraries(slosh_host_target PUBLIC slosh_host_lib)
 target_compile_options(slosh_host_target PRIVATE ${SLOSH_HOST_WARNINGS})
 
 find_package(NLopt CONFIG REQUIRED)
-# The planner's gradient runs a second time, compiled for AVX2 inside the unit
-# (planner_simulation.hpp); an object library of its own so that
+# The planner's gradient runs, compiled a second time for AVX2 inside their unit
+# (planner_simulation.hpp): an object library of its own, so that
 # tests/host/check_avx2_symbols.cmake can read exactly that object file.
 # SLOSH_PLANNER_AVX2 (GCC on x86-64) decides for both units and for that check; both
 # are compiled with -ffp-contract=off, so that no instruction set the compiler may

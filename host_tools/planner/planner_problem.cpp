@@ -1,5 +1,7 @@
 // planner_problem.cpp - the motion-law program: law, kinematics, planning
-// models, cost and constraints with forward sensitivities (see header).
+// models, cost and constraints with forward sensitivities (see header). The
+// simulation itself is planner_simulation.inc, compiled here for the baseline
+// instruction set and in planner_simulation_avx2.cpp for AVX2.
 #include "planner_problem.hpp"
 
 #include <Eigen/Dense>
