@@ -343,13 +343,10 @@ void bench_planner()
     set_simd_kernel(in_use);
     const WayResult &b = result[0], &a = result[1];
     const int evaluations[2] = {b.outer_evaluations + b.plan.evaluations, a.outer_evaluations + a.plan.evaluations};
-    auto same_bits = [](const std::vector<double> &u, const std::vector<double> &v) {
-        return u.size() == v.size() && (u.empty() || std::memcmp(u.data(), v.data(), u.size() * sizeof(double)) == 0);
+    auto same_bits = [](const auto &u, const auto &v) {  // vectors of doubles or of Vec3
+        return u.size() == v.size() && (u.empty() || std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0);
     };
-    bool same_path = b.control.size() == a.control.size();
-    for (size_t j = 0; same_path && j < b.control.size(); ++j)
-        for (size_t i = 0; i < 3; ++i) same_path = same_path && std::memcmp(&b.control[j][i], &a.control[j][i], sizeof(double)) == 0;
-    const bool equal = same_bits(b.plan.x, a.plan.x) && same_path && evaluations[0] == evaluations[1];
+    const bool equal = same_bits(b.plan.x, a.plan.x) && same_bits(b.control, a.control) && evaluations[0] == evaluations[1];
     std::printf("    baseline %.2f s, avx2 %.2f s (%.2fx); t_end %.17g / %.17g s, %d / %d evaluations: %s\n", wall[0],
                 wall[1], wall[0] / wall[1], b.plan.t_end, a.plan.t_end, evaluations[0], evaluations[1],
                 equal ? "the same plan" : "DIFFERENT plans");
