@@ -33,12 +33,38 @@ static slosh_status derivative(const slosh_estimator_q31_config *c, int n, int32
     return SLOSH_OK;
 }
 
-/* y + k ratio 2^-shift, rounded, saturated. */
+/* y + k ratio 2^-shift, rounded, saturated (0 <= shift <= 22). The product is
+ * formed as k (ratio 2^(22 - shift)) / 2^22, the same rational number, so the
+ * rounding is the same; the constant shift costs a few instructions where a
+ * shift known only at run time costs some twenty on a Cortex-M. */
 static void along(const slosh_mode_q31_state *y, int ratio, int shift, const slosh_mode_q31_state *k,
                   slosh_mode_q31_state *o)
 {
+    const int32_t mul = (int32_t)((uint32_t)ratio << (22 - shift)); /* <= 16 2^22 */
     for (int i = 0; i < 4; ++i)
-        o->s[i] = slosh_fx_sat32((int64_t)y->s[i] + slosh_fx_round_shift((int64_t)k->s[i] * ratio, shift));
+        o->s[i] = slosh_fx_sat32((int64_t)y->s[i] + slosh_fx_round_shift((int64_t)k->s[i] * mul, 22));
+}
+
+/* round(v / 2^s) for |v| < 2^62 and 1 <= s <= 62, not saturated (once per step). */
+static int64_t round_shift64(int64_t v, int s) { return slosh_fx_asr64(v + ((int64_t)1 << (s - 1)), s); }
+
+/* The coefficients of mode m's extrapolation in units of 2^-EXT_SHIFT raw per
+ * tick^k (see the header), from its state: C1 = qd 2^(22 - m) exactly,
+ * C2 = qdd 2^(21 - 2m) and C3 = (qdd - qdd_prev) / (6 ratio) 2^(22 - 2m) rounded
+ * (the last as a product with round(2^26 / (6 ratio))); C3 = 0 when `cubic` is 0
+ * (the update's tick, where qdd is k4's). */
+#define EXT_SHIFT 22
+static void set_extrapolation(slosh_multirate_q31_mode *m, int ratio, int sh, int cubic)
+{
+    const int32_t inv6r = (int32_t)((((uint32_t)1 << 26) + 3u * (uint32_t)ratio) / (6u * (uint32_t)ratio));
+    for (int i = 0; i < 2; ++i) {
+        const int64_t qdd = m->k[0].s[2 + i];
+        m->ext[i][0] = (int64_t)m->y.s[2 + i] * ((int64_t)1 << (EXT_SHIFT - sh));
+        m->ext[i][1] = 2 * sh <= EXT_SHIFT - 1 ? qdd * ((int64_t)1 << (EXT_SHIFT - 1 - 2 * sh))
+                                               : round_shift64(qdd, 2 * sh + 1 - EXT_SHIFT);
+        /* |jerk| < 2^32, times inv6r < 2^22: < 2^54; shifted by 2m + 4 >= 4 */
+        m->ext[i][2] = cubic ? round_shift64((qdd - m->qdd_prev[i]) * inv6r, 2 * sh + 4) : 0;
+    }
 }
 
 /* floor(x / (d 2^s)) for x >= 0, d >= 1: floor(floor(x / 2^s) / d), in 32 bits when it fits. */
@@ -60,30 +86,70 @@ static int32_t clamp_range(int64_t v)
     return (int32_t)(v > SLOSH_Q31_RANGE_LIMIT ? SLOSH_Q31_RANGE_LIMIT : v < -SLOSH_Q31_RANGE_LIMIT ? -SLOSH_Q31_RANGE_LIMIT : v);
 }
 
-/* k3's and k4's matched samples at the step's end sample e (as slosh_multirate.c):
- *   R^2 (e3 - e_mid) = (3R - 1 - R^2) e_0 + 6 sum2 + e_R - 2 R^2 e_mid
- *   R (e4 - e_R) = (3 - R) (e_0 + e_R) + 6 sum - 4 R e_mid - 2 R (e3 - e_mid)
- * exact integer numerators, the divisions as products with round(2^24 / R^2)
- * and round(2^24 / R) rounded half up; both clamped to the excitation range. */
-static void matched_samples(const slosh_multirate_q31_mode *m, int ratio, const slosh_excitation_q31 *e,
-                            slosh_excitation_q31 *e3, slosh_excitation_q31 *e4)
+/* k3's and k4's matched samples (slosh_multirate.h) as weighted sums of the
+ * step's samples e_0..e_R (R = ratio), the formulas expanded:
+ *   R^2 e3 = sum_j A_j e_j,   R^2 e4 = sum_j B_j e_j,
+ *   A_0 = 3R - 1 - R^2,  A_j = 6 (R - j) for 0 < j < R,  A_R = 1,  and -R^2 more at j = R/2;
+ *   B_j = R^2 [j = R] + R (3 - R) [j = 0 or R] + 6R [0 < j < R] - 2 R^2 [j = R/2] - 2 A_j
+ * (sum_j A_j = sum_j B_j = R^2). Each weight is kept as round(2^26 W_j / R^2),
+ * the rounding residue added to j = 0 so that the weights sum to 2^26 exactly
+ * (a constant excitation is matched exactly); |weights| sum to less than 5 2^26
+ * for R <= 16, so an accumulator of samples within +-2^30 stays below 2^59. */
+#define MATCH_SHIFT 26
+static void matched_weights(int ratio, int32_t w3[], int32_t w4[])
 {
-    /* small factors as int32, so that the products below are 32 x 32 (or 64 x 32) multiplications */
-    const int32_t R = ratio, a0 = 3 * R - 1 - R * R, b0 = 3 - R, R2x2 = 2 * R * R, Rx4 = 4 * R, Rx2 = 2 * R;
-    const int32_t inv2 = ((1 << 24) + R * R / 2) / (R * R), inv1 = ((1 << 24) + R / 2) / R;
-    const int32_t *x0[3] = {m->start.f, m->start.w, m->start.dw}, *xm[3] = {m->mid.f, m->mid.w, m->mid.dw},
-                  *xr[3] = {e->f, e->w, e->dw};
-    const int64_t *s1[3] = {m->sum.f, m->sum.w, m->sum.dw}, *s2[3] = {m->sum2.f, m->sum2.w, m->sum2.dw};
+    const int32_t R = ratio, R2 = R * R, mid = R / 2;
+    int32_t s3 = 0, s4 = 0;
+    for (int32_t j = 0; j <= R; ++j) {
+        int32_t a = j == 0 ? 3 * R - 1 - R2 : j == R ? 1 : 6 * (R - j);
+        if (j == mid) a -= R2;
+        const int32_t b = (j == R ? R2 : 0) + (j == 0 || j == R ? R * (3 - R) : 6 * R) - (j == mid ? 2 * R2 : 0) - 2 * a;
+        w3[j] = (int32_t)div_round_scaled((int64_t)a * ((int64_t)1 << MATCH_SHIFT), (uint32_t)R2, 0); /* |.| < 2^30 */
+        w4[j] = (int32_t)div_round_scaled((int64_t)b * ((int64_t)1 << MATCH_SHIFT), (uint32_t)R2, 0);
+        s3 += w3[j];
+        s4 += w4[j];
+    }
+    w3[0] += ((int32_t)1 << MATCH_SHIFT) - s3;
+    w4[0] += ((int32_t)1 << MATCH_SHIFT) - s4;
+}
+
+/* a3 = a3 + a x, a4 = a4 + b x over three components (restarted when `restart`). */
+static inline __attribute__((always_inline)) void accumulate3(int restart, int32_t a, int32_t b, const int32_t x[3],
+                                                              int64_t a3[3], int64_t a4[3])
+{
+    for (int i = 0; i < 3; ++i) {
+        a3[i] = (restart ? 0 : a3[i]) + (int64_t)a * x[i];
+        a4[i] = (restart ? 0 : a4[i]) + (int64_t)b * x[i];
+    }
+}
+
+/* The running sums of mode m with the sample e at weight index j: restarted (j = 0) or added to. */
+static void accumulate(const int32_t *w3, const int32_t *w4, int j, const slosh_excitation_q31 *e,
+                       slosh_multirate_q31_mode *m)
+{
+    const int32_t a = w3[j], b = w4[j];
+    if (j == 0) {
+        accumulate3(1, a, b, e->f, m->acc3[0], m->acc4[0]);
+        accumulate3(1, a, b, e->w, m->acc3[1], m->acc4[1]);
+        accumulate3(1, a, b, e->dw, m->acc3[2], m->acc4[2]);
+    } else {
+        accumulate3(0, a, b, e->f, m->acc3[0], m->acc4[0]);
+        accumulate3(0, a, b, e->w, m->acc3[1], m->acc4[1]);
+        accumulate3(0, a, b, e->dw, m->acc3[2], m->acc4[2]);
+    }
+}
+
+/* k3's and k4's matched samples at the step's end sample e, clamped to the excitation range. */
+static void matched_samples(const int32_t *w3, const int32_t *w4, int ratio, const slosh_multirate_q31_mode *m,
+                            const slosh_excitation_q31 *e, slosh_excitation_q31 *e3, slosh_excitation_q31 *e4)
+{
+    const int32_t a = w3[ratio], b = w4[ratio];
+    const int32_t *x[3] = {e->f, e->w, e->dw};
     int32_t *o3[3] = {e3->f, e3->w, e3->dw}, *o4[3] = {e4->f, e4->w, e4->dw};
-    for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 3; ++i) {
-            /* |numerators| < 2^40 for samples within +-2^30 and R <= 16; products < 2^61 */
-            const int64_t n3 = (int64_t)a0 * x0[j][i] + 6 * s2[j][i] + xr[j][i] - (int64_t)R2x2 * xm[j][i];
-            const int32_t d3 = slosh_fx_round_shift(n3 * inv2, 24);
-            const int64_t n4 = (int64_t)b0 * ((int64_t)x0[j][i] + xr[j][i]) + 6 * s1[j][i] - (int64_t)Rx4 * xm[j][i] -
-                               (int64_t)Rx2 * d3;
-            o3[j][i] = clamp_range(xm[j][i] + d3);
-            o4[j][i] = clamp_range(xr[j][i] + slosh_fx_round_shift(n4 * inv1, 24));
+            o3[k][i] = clamp_range(round_shift64(m->acc3[k][i] + (int64_t)a * x[k][i], MATCH_SHIFT));
+            o4[k][i] = clamp_range(round_shift64(m->acc4[k][i] + (int64_t)b * x[k][i], MATCH_SHIFT));
         }
 }
 
@@ -108,7 +174,7 @@ static slosh_status evaluate(const slosh_multirate_q31 *mr, int n, const slosh_e
     switch (p->action) {
     case SLOSH_MULTIRATE_K3: { /* phase 0: the sums hold the step's interior samples */
         slosh_excitation_q31 e3;
-        matched_samples(m, ratio, e, &e3, &p->e4);
+        matched_samples(mr->match3[n], mr->match4[n], ratio, m, e, &e3, &p->e4);
         along(&m->y, ratio, sh + 1, &m->k[1], &t);
         return derivative(c, n, m->damping, &t, &e3, &p->k);
     }
@@ -146,12 +212,7 @@ static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_
 {
     const int ratio = mr->schedule.ratio[n];
     m->phase = p->phase;
-    if (m->phase != 0)
-        for (int i = 0; i < 3; ++i) {
-            m->sum2.f[i] += (m->sum.f[i] += e->f[i]);
-            m->sum2.w[i] += (m->sum.w[i] += e->w[i]);
-            m->sum2.dw[i] += (m->sum.dw[i] += e->dw[i]);
-        }
+    accumulate(mr->match3[n], mr->match4[n], m->phase, e, m); /* the end sample (phase 0) starts the next step */
     if (m->phase == ratio / 2) m->mid = *e;
     switch (p->action) {
     case SLOSH_MULTIRATE_K3:
@@ -159,8 +220,6 @@ static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_
         m->e4 = p->e4;
         m->start = *e;
         m->wz_start = wz;
-        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
-        m->sum2 = m->sum;
         break;
     case SLOSH_MULTIRATE_K4:
         m->y = p->y;
@@ -168,8 +227,12 @@ static void commit(const slosh_multirate_q31 *mr, int n, const slosh_excitation_
         m->qdd_prev[1] = m->k[0].s[3];
         m->k[0] = p->k; /* k4: the extrapolation's accelerations until k1 */
         m->damping = step_damping(&mr->est, n, &m->y, m->wz_start); /* for the step that starts at y */
+        set_extrapolation(m, ratio, mr->est.cfg.step_shift, 0);
         break;
-    case SLOSH_MULTIRATE_K1: m->k[0] = p->k; break;
+    case SLOSH_MULTIRATE_K1:
+        m->k[0] = p->k;
+        set_extrapolation(m, ratio, mr->est.cfg.step_shift, 1);
+        break;
     case SLOSH_MULTIRATE_K2: m->k[1] = p->k; break;
     default: break;
     }
@@ -202,9 +265,9 @@ static slosh_status start_modes(slosh_multirate_q31 *mr, const slosh_excitation_
         m->qdd_prev[0] = m->k[0].s[2];
         m->qdd_prev[1] = m->k[0].s[3];
         m->start = m->mid = m->e4 = *initial;
-        for (int i = 0; i < 3; ++i) m->sum.f[i] = m->sum.w[i] = m->sum.dw[i] = 0;
-        m->sum2 = m->sum;
         m->phase = 0;
+        accumulate(mr->match3[n], mr->match4[n], 0, initial, m);
+        set_extrapolation(m, mr->schedule.ratio[n], cfg->step_shift, 1);
         for (int k = 0; k < mr->schedule.phase[n]; ++k)
             if ((st = advance(mr, n, initial, wz, m)) != SLOSH_OK) return st;
     }
@@ -222,6 +285,7 @@ slosh_status slosh_multirate_q31_init(slosh_multirate_q31 *mr, const slosh_estim
     if (schedule->method != SLOSH_MULTIRATE_RK4) return SLOSH_E_UNSUPPORTED;
     if (cfg->step_shift > 21) return SLOSH_E_RANGE;
     mr->schedule = *schedule;
+    for (int n = 0; n < cfg->n_modes; ++n) matched_weights(schedule->ratio[n], mr->match3[n], mr->match4[n]);
     if ((st = start_modes(mr, initial, abs32(initial->w[2]))) != SLOSH_OK) return st;
     mr->ready = 1;
     return SLOSH_OK;
@@ -290,25 +354,17 @@ slosh_status slosh_multirate_q31_height(const slosh_multirate_q31 *mr, int32_t *
     if (mr == NULL || eta == NULL) return SLOSH_E_NULL;
     if (!mr->ready) return SLOSH_E_STATE;
     const slosh_estimator_q31_config *c = &mr->est.cfg;
-    const int sum = slosh_height_sums_modes(c->formula), sh = c->step_shift;
+    const int sum = slosh_height_sums_modes(c->formula);
     const int calibrated = mr->est.calibrated, F = SLOSH_Q31_FRAC;
     int64_t total = 0, X = 0, Y = 0;
     for (int n = 0; n < c->n_modes; ++n) {
         const slosh_multirate_q31_mode *m = &mr->mode[n];
-        int32_t q[2] = {m->y.s[0], m->y.s[1]};
         /* The state is that of the cycle's start, updated on c = 1: age c, or ratio on c = 0. */
-        const int ratio = mr->schedule.ratio[n];
-        const int32_t p = m->phase == 0 ? ratio : m->phase;
-        {
-            /* round(2^20 / (6 ratio)): a 32-bit division (the 64-bit one was a library call) */
-            const int32_t inv6r = m->phase == 1 ? 0 : (int32_t)((((uint32_t)1 << 20) + 3u * (uint32_t)ratio) / (6u * (uint32_t)ratio));
-            const int32_t p3inv = p * p * p * inv6r; /* p^3 inv6r < 2^26 */
-            for (int i = 0; i < 2; ++i) {
-                const int64_t jerk = (int64_t)m->k[0].s[2 + i] - m->qdd_prev[i]; /* < 2^32 */
-                q[i] = slosh_fx_sat32((int64_t)q[i] + slosh_fx_round_shift((int64_t)m->y.s[2 + i] * p, sh) +
-                                      slosh_fx_round_shift((int64_t)m->k[0].s[2 + i] * (p * p), 2 * sh + 1) +
-                                      slosh_fx_round_shift(jerk * p3inv, 2 * sh + 20));
-            }
+        const int32_t p = m->phase == 0 ? mr->schedule.ratio[n] : m->phase;
+        int32_t q[2];
+        for (int i = 0; i < 2; ++i) { /* ((C3 p + C2) p + C1) p: |.| < 2^62 (header) */
+            const int64_t v = ((m->ext[i][2] * p + m->ext[i][1]) * p + m->ext[i][0]) * p;
+            q[i] = slosh_fx_sat32((int64_t)m->y.s[i] + slosh_fx_round_shift(v, EXT_SHIFT));
         }
         int32_t e;
         const slosh_status st = slosh_height_q31_mode(&c->mode[n], c->model, c->formula, &c->fmt, q, &e);

@@ -10,11 +10,19 @@
  * y + k ratio 2^-m, the update y + (k1 + 2 k2 + 2 k3 + k4) ratio 2^-m / 6 as
  * one rounded 64-bit division; the extrapolation
  *   q + qd p 2^-m + qdd p^2 2^-(2m+1) + (qdd - qdd_prev) p^3 / (6 ratio) 2^-2m
- * for the state's age p (ticks, 1..ratio; no cubic term on the update's tick),
- * each term rounded half up, the sum saturated; 1/(6 ratio) is
- * round(2^20 / (6 ratio)) / 2^20. The matched samples from exact 64-bit
- * numerators times round(2^24 / R^2) or round(2^24 / R), rounded, clamped to
- * the excitation range. Needs m <= 21.
+ * for the state's age p (ticks, 1..ratio; no cubic term on the update's tick)
+ * as y + round(((C3 p + C2) p + C1) p / 2^22), saturated, with coefficients
+ * in units of 2^-22 raw set when the state or qdd changes (on the update and
+ * on k1): C1 = qd 2^(22-m) exact, C2 = qdd 2^(21-2m) (exact for m <= 10),
+ * C3 = (qdd - qdd_prev) round(2^26 / (6 ratio)) / 2^(2m+4), both rounded half
+ * up; |C3 p^3 + C2 p^2 + C1 p| < 2^62 for |qd| <= 2^30, |qdd| < 2^31 and
+ * p <= 16, so a tick's heights take three 64 x 32-bit products and one
+ * constant shift per coordinate. The matched samples are weighted sums of
+ * the step's samples (the formulas of slosh_multirate.h expanded), kept in
+ * 64-bit accumulators with weights round(2^26 W_j / R^2) that sum to 2^26
+ * exactly: two multiply-accumulates per component and tick, one rounding
+ * and the clamp to the excitation range when the step's end sample arrives.
+ * Needs m <= 21.
  *
  * Range: as the estimator: a state beyond +-2^30 raw or an excitation outside
  * it returns SLOSH_E_RANGE, a singular pendulum SLOSH_E_SINGULAR, and the
@@ -34,12 +42,12 @@ typedef struct {
     slosh_mode_q31_state y;      /* state at the last step's end */
     slosh_mode_q31_state k[3];   /* RK4 stages k1..k3 of the step in progress (k1: k4 on the update's tick) */
     int32_t qdd_prev[2];         /* k1's accelerations of the step before */
+    int64_t ext[2][3];           /* the extrapolation's C1, C2, C3 per coordinate (see above) */
     slosh_excitation_q31 start;  /* sample at the step's start */
     slosh_excitation_q31 mid;    /* sample at its middle */
     slosh_excitation_q31 e4;     /* k4's matched sample, from the tick of the step's end */
-    struct {
-        int64_t f[3], w[3], dw[3];
-    } sum, sum2;                 /* interior samples: their sum, the sum of the running sums */
+    int64_t acc3[3][3], acc4[3][3]; /* the step's samples so far, weighted for k3's and k4's matched samples
+                                     * ([f, w, dw][component], 2^-26 raw) */
     int phase;                   /* cycle position c, 0..ratio-1 (0: the step's end sample) */
     int32_t damping;             /* c_n of the step in progress (calibrated: set on the update) */
     int32_t wz_start;            /* |w_z| of the container at the step's start (QF) */
@@ -49,6 +57,8 @@ typedef struct {
     slosh_estimator_q31 est;     /* configuration and the last sample (its state is unused) */
     slosh_multirate_schedule schedule;
     slosh_multirate_q31_mode mode[SLOSH_MAX_MODES];
+    int32_t match3[SLOSH_MAX_MODES][SLOSH_MULTIRATE_MAX_RATIO + 1]; /* the matched samples' weights per */
+    int32_t match4[SLOSH_MAX_MODES][SLOSH_MULTIRATE_MAX_RATIO + 1]; /* sample of a step (2^26 = 1) */
     int ready;
 } slosh_multirate_q31;
 
