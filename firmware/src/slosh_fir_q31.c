@@ -163,21 +163,32 @@ static inline __attribute__((always_inline)) void step_cascade(slosh_fir_q31 *f,
          * other elements are not compared. */
         int same = 1;
         for (int k = 0; k < n && same; ++k) same = newest[k] == lv[k];
+        int64_t *sum = st->sum;
         for (int k = 0; k < top0; ++k) {
-            st->sum[k] += (int64_t)lv[k] - old[k]; /* |sum| <= N 2^31: exact */
+            sum[k] += (int64_t)lv[k] - old[k]; /* |sum| <= N 2^31: exact */
             put[k] = lv[k];
         }
+        /* The scalings' shifts are the stage's: where the 64-bit rounding shift is
+         * below 32 bits (and the sums below 2^46) the short form, checked once here. */
+        const uint32_t diff_mul = st->diff_mul, avg_mul = st->avg_mul;
+        const int diff_shift = st->diff_shift, avg_shift = st->avg_shift, len = st->len;
+        const int diff_low = diff_shift >= 17 && diff_shift <= 47; /* |diff| < 2^33 */
         for (int k = top0; k < n; ++k) { /* level j also makes level j + 1 */
             const int64_t diff = (int64_t)lv[k] - old[k];
-            lv[dim + k] = slosh_fx_mul64_inline(diff, st->diff_mul, st->diff_shift);
-            st->sum[k] += diff;
+            lv[dim + k] = diff_low ? slosh_fx_mul64_low(diff, diff_mul, diff_shift)
+                                   : slosh_fx_mul64(diff, diff_mul, diff_shift);
+            sum[k] += diff;
             put[k] = lv[k];
         }
-        if (st->filled < st->len) st->filled++;
-        st->head = (st->head + 1 == st->len) ? 0 : st->head + 1;
-        st->quiet = same ? (st->quiet < st->len ? st->quiet + 1 : st->len) : 1;
-        if (st->quiet < st->len && st->len > 1)
-            for (int k = 0; k < n; ++k) lv[k] = slosh_fx_mul64_inline(st->sum[k], st->avg_mul, st->avg_shift);
+        if (st->filled < len) st->filled++;
+        st->head = (st->head + 1 == len) ? 0 : st->head + 1;
+        st->quiet = same ? (st->quiet < len ? st->quiet + 1 : len) : 1;
+        if (st->quiet < len && len > 1) {
+            if (avg_shift >= 17 && avg_shift <= 47 && len <= (1 << 14)) /* |sum| <= N 2^31 < 2^46 */
+                for (int k = 0; k < n; ++k) lv[k] = slosh_fx_mul64_low(sum[k], avg_mul, avg_shift);
+            else
+                for (int k = 0; k < n; ++k) lv[k] = slosh_fx_mul64(sum[k], avg_mul, avg_shift);
+        }
         /* else: a uniform window (or N = 1) averages to the input itself */
     }
     for (int k = 0; k <= f->n_stages; ++k)

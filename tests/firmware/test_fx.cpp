@@ -211,6 +211,37 @@ TEST(Fixmath, WideProductIsExactlyRounded)
     }
 }
 
+// The cascade's short forms (slosh_fx_round_shift_low, slosh_fx_mul64_low) against the general
+// ones, on their whole domains' edges and spread magnitudes: the same values bit for bit.
+TEST(Fixmath, ShortRoundingShiftsEqualTheGeneralOnes)
+{
+    std::mt19937_64 rng(37);
+    const int64_t lim62 = (1ll << 62) - 1;
+    for (int k = 1; k <= 31; ++k) {
+        const int64_t half = 1ll << (k - 1);
+        const int64_t edge[] = {-lim62, -lim62 + 1, -(1ll << (31 + k)) - half, -(1ll << (31 + k)) - half - 1,
+                                -half - 1, -half, -half + 1, -1, 0, 1, half - 1, half, half + 1,
+                                (1ll << (31 + k)) - half - 1, (1ll << (31 + k)) - half, lim62 - 1, lim62};
+        for (int64_t t : edge) ASSERT_EQ(slosh_fx_round_shift_low(t, k), slosh_fx_round_shift(t, k)) << t << " " << k;
+        for (int i = 0; i < 20000; ++i) {
+            const int64_t t = (static_cast<int64_t>(rng()) >> 2) >> static_cast<int>(rng() % 62);  // |t| < 2^62
+            ASSERT_EQ(slosh_fx_round_shift_low(t, k), slosh_fx_round_shift(t, k)) << t << " " << k;
+        }
+    }
+    const int64_t lim46 = (1ll << 46) - 1;
+    const int64_t edge_a[] = {-lim46, -lim46 + 1, -(1ll << 31), -65537, -65536, -1, 0, 1, 65535, 65536, lim46};
+    const uint32_t edge_r[] = {0u, 1u, 3u, 0x80000000u, 0xFFFFFFFFu};
+    for (int s = 17; s <= 47; ++s) {
+        for (int64_t a : edge_a)
+            for (uint32_t r : edge_r) ASSERT_EQ(slosh_fx_mul64_low(a, r, s), slosh_fx_mul64(a, r, s)) << a << " " << r << " " << s;
+        for (int i = 0; i < 20000; ++i) {
+            const int64_t a = (static_cast<int64_t>(rng()) >> 18) >> static_cast<int>(rng() % 46);  // |a| < 2^46
+            const uint32_t r = static_cast<uint32_t>(rng()) >> static_cast<int>(rng() % 32);
+            ASSERT_EQ(slosh_fx_mul64_low(a, r, s), slosh_fx_mul64(a, r, s)) << a << " " << r << " " << s;
+        }
+    }
+}
+
 TEST(Fixmath, DivisionWithA32BitQuotientIsExact)
 {
     // Against the compiler's 64-bit division: random divisors of every width, numerators

@@ -126,12 +126,41 @@ static inline int slosh_fx_mul64_fast_ok(int64_t a, int s)
 {
     return s >= 17 && a < ((int64_t)1 << 46) && a > -((int64_t)1 << 46);
 }
-static inline int32_t slosh_fx_mul64_fast(int64_t a, uint32_t r, int s)
+/* round(t / 2^k) half up, saturated to int32, for |t| < 2^62 and a run-time
+ * 1 <= k <= 31: the 64-bit shift written in 32-bit halves. (A Cortex-M has no
+ * 64-bit shift; for a k known only at run time the compiler's sequence also
+ * covers k >= 32, and with the rounding term and the saturation it takes about
+ * twice the instructions.) The same value as slosh_fx_round_shift(t, k). */
+static inline int32_t slosh_fx_round_shift_low(int64_t t, int k)
+{
+    const int64_t u = t + (int64_t)((uint32_t)1 << (k - 1)); /* |t| < 2^62: no overflow */
+    const uint32_t lo = (uint32_t)(uint64_t)u;
+    const int32_t hi = (int32_t)slosh_fx_asr64(u, 32);
+    const uint32_t qlo = (lo >> k) | ((uint32_t)hi << (32 - k));
+    const int32_t qhi = slosh_fx_asr32(hi, k);
+    const int32_t low = qlo <= (uint32_t)INT32_MAX ? (int32_t)qlo : -(int32_t)(~qlo) - 1; /* qlo as int32 */
+    if (qhi == (low < 0 ? -1 : 0)) return low;
+    return qhi < 0 ? INT32_MIN : INT32_MAX;
+}
+
+/* floor(a r / 2^16) for |a| < 2^46: |.| < 2^62. */
+static inline int64_t slosh_fx_mul64_part(int64_t a, uint32_t r)
 {
     const int32_t ah = (int32_t)slosh_fx_asr64(a, 16); /* |ah| < 2^30 */
     const uint32_t al = (uint32_t)a & 0xFFFFu;
-    const int64_t t = (int64_t)ah * (int64_t)r + (int64_t)(((uint64_t)al * r) >> 16);
+    return (int64_t)ah * (int64_t)r + (int64_t)(((uint64_t)al * r) >> 16);
+}
+static inline int32_t slosh_fx_mul64_fast(int64_t a, uint32_t r, int s)
+{
+    const int64_t t = slosh_fx_mul64_part(a, r);
+    if (s - 16 < 32) return slosh_fx_round_shift_low(t, s - 16);
     return slosh_fx_sat32(slosh_fx_asr64(t + ((int64_t)1 << (s - 17)), s - 16));
+}
+/* slosh_fx_mul64 where the caller knows 17 <= s <= 47 and |a| < 2^46 (the
+ * cascade's scalings of a stage, checked once per stage). */
+static inline int32_t slosh_fx_mul64_low(int64_t a, uint32_t r, int s)
+{
+    return slosh_fx_round_shift_low(slosh_fx_mul64_part(a, r), s - 16);
 }
 /* slosh_fx_mul64 with the common case inline (the same value for every argument). */
 static inline int32_t slosh_fx_mul64_inline(int64_t a, uint32_t r, int s)
