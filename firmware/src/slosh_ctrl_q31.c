@@ -53,6 +53,13 @@ static void rest_excitation(const slosh_ctrl_q31_config *cfg, const slosh_ctrl_q
     e->f[2] = slosh_fx_mul(cfg->tilt.gravity, l->f_mul, l->f_shift);
 }
 
+/* Two links that give the same excitation (the PMD's and the PEN's, for one container). */
+static int same_excitation(const slosh_ctrl_q31_estimator_link *a, const slosh_ctrl_q31_estimator_link *b)
+{
+    return a->f_mul == b->f_mul && a->f_shift == b->f_shift && a->w_mul == b->w_mul && a->w_shift == b->w_shift &&
+           a->dw_mul == b->dw_mul && a->dw_shift == b->dw_shift;
+}
+
 slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config *cfg)
 {
     if (c == NULL || cfg == NULL) return SLOSH_E_NULL;
@@ -89,6 +96,7 @@ slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config 
     c->tilt_active = c->tilt_requested = 1;
     c->ticks = 0;
     slosh_law_q31_player_reset(&c->law);
+    c->pen_excitation_shared = same_excitation(&cfg->pmd_link, &cfg->pen_link);
     c->ready = 1;
     return SLOSH_OK;
 }
@@ -194,18 +202,23 @@ static void rotate_to_body(const int32_t rot[9], const int32_t v[3], int32_t o[3
     }
 }
 
-/* One estimator step on the commanded motion; the height (level 0) in *eta on success. */
-static int step_estimator(slosh_multirate_q31 *est, const slosh_ctrl_q31_estimator_link *l, const int32_t f[3],
-                          const int32_t wb[3], const int32_t dwb[3], int32_t *eta)
+/* The commanded motion in an estimator's formats. */
+static void excitation_of(const slosh_ctrl_q31_estimator_link *l, const int32_t f[3], const int32_t wb[3],
+                          const int32_t dwb[3], slosh_excitation_q31 *e)
 {
-    slosh_excitation_q31 e;
     for (int i = 0; i < 3; ++i) {
-        e.f[i] = slosh_fx_mul(f[i], l->f_mul, l->f_shift);
-        e.w[i] = slosh_fx_mul(wb[i], l->w_mul, l->w_shift);
-        e.dw[i] = slosh_fx_mul(dwb[i], l->dw_mul, l->dw_shift);
+        e->f[i] = slosh_fx_mul(f[i], l->f_mul, l->f_shift);
+        e->w[i] = slosh_fx_mul(wb[i], l->w_mul, l->w_shift);
+        e->dw[i] = slosh_fx_mul(dwb[i], l->dw_mul, l->dw_shift);
     }
+}
+
+/* One estimator step on the excitation e; the height (level 0) in *eta on success. */
+static int step_estimator(slosh_multirate_q31 *est, const slosh_ctrl_q31_estimator_link *l,
+                          const slosh_excitation_q31 *e, int32_t *eta)
+{
     int32_t h;
-    if (slosh_multirate_q31_step(est, &e) != SLOSH_OK || slosh_multirate_q31_height(est, &h, NULL) != SLOSH_OK)
+    if (slosh_multirate_q31_step(est, e) != SLOSH_OK || slosh_multirate_q31_height(est, &h, NULL) != SLOSH_OK)
         return 0;
     *eta = slosh_fx_mul(h, l->eta_mul, l->eta_shift);
     return 1;
@@ -290,11 +303,14 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     fw[2] = slosh_fx_sat32((int64_t)fw[2] + cfg->tilt.gravity);
     rotate_to_body(t.rot, fw, fb);
     int32_t eta;
-    if (step_estimator(&c->pmd, &cfg->pmd_link, fb, wb, dwb, &eta))
+    slosh_excitation_q31 e_pmd, e_pen;
+    excitation_of(&cfg->pmd_link, fb, wb, dwb, &e_pmd);
+    if (!c->pen_excitation_shared) excitation_of(&cfg->pen_link, fb, wb, dwb, &e_pen);
+    if (step_estimator(&c->pmd, &cfg->pmd_link, &e_pmd, &eta))
         c->eta_pmd = eta;
     else
         flags |= SLOSH_CTRL_ESTIMATOR_FAULT;
-    if (step_estimator(&c->pen, &cfg->pen_link, fb, wb, dwb, &eta))
+    if (step_estimator(&c->pen, &cfg->pen_link, c->pen_excitation_shared ? &e_pmd : &e_pen, &eta))
         c->eta_pen = eta;
     else
         flags |= SLOSH_CTRL_ESTIMATOR_FAULT;

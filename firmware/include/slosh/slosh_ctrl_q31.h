@@ -91,6 +91,7 @@ typedef struct {
     slosh_multirate_q31 pmd, pen; /* the schedules slosh_multirate_tick_pmd/_pen, as the float tick */
     int32_t eta_pmd, eta_pen;
     int tilt_active, tilt_requested;
+    int pen_excitation_shared; /* the PEN's link gives the PMD's excitation: converted once per tick */
     unsigned long ticks;
     int ready;
     slosh_law_q31_player law;  /* a precomputed law in play (slosh_ctrl_q31_play_law) */
