@@ -91,8 +91,11 @@ function(slosh_add_fw_common name soft)
   slosh_fw_abi(${name} ${soft})
 endfunction()
 
-# The exponential method's constants are computed at init only: compiled for size.
-set_source_files_properties(src/slosh_multirate_linear.c PROPERTIES COMPILE_OPTIONS -Os)
+# Compiled for size, off the controller tick: the exponential method's constants
+# (computed at init) and the HIL's status and timing frames (sent on a
+# STATUS_REQUEST, after the tick). The space goes to the fixed tick's inlined
+# arithmetic in the fixed HIL image's 64 KiB.
+set_source_files_properties(src/slosh_multirate_linear.c src/slosh_hil_status.c PROPERTIES COMPILE_OPTIONS -Os)
 
 function(slosh_add_fw_float name real_double common soft)
   add_library(${name} STATIC ${SLOSH_FLOAT_SOURCES})

@@ -32,8 +32,9 @@ static void frame_accel(const slosh_excitation_q31 *e, const int32_t p[3], const
     int32_t wp[3];
     cross_fx(e->w, p, F, wp);
     const int64_t one = (int64_t)1 << (F - 3); /* a QF value times this is Q(2F - 3) */
+    _Pragma("GCC unroll 3") /* the cyclic indices become constants */
     for (int i = 0; i < 3; ++i) {
-        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const int j = i == 2 ? 0 : i + 1, k = i == 0 ? 2 : i - 1;
         const int64_t acc = (int64_t)e->f[i] * one + (int64_t)jdqd[i] * one +
                             acc_term(e->dw[j], p[k]) - acc_term(e->dw[k], p[j]) +
                             acc_term(e->w[j], wp[k]) - acc_term(e->w[k], wp[j]) +
