@@ -119,6 +119,52 @@ TEST(Multirate, PaperPathsWithinBoundsOfRk4AtEverySample)
     EXPECT_LE(std::max(dbl.trace, fx.trace), 6e-5);
 }
 
+// The fixed twin keeps the matched samples as weighted running sums (weights A_j / R^2, B_j / R^2 of
+// the step's samples) and the extrapolation as per-step coefficients; the double build forms both from
+// the step's sums. With the same schedule at step ratios other than the tick's (4, 8, 12, 16 ticks,
+// one phase per mode) the two must agree to the fixed build's rounding: an independent check of the
+// weights and coefficients for every ratio the fixed build may be given.
+TEST(Multirate, FixedTwinEqualsTheDoubleMultirateAtOtherRatios)
+{
+    const slosh_params p = container_params(0.049, 0.078, 3);
+    // Guards 2 x the fixed build's own rounding measured at each ratio (Q23 states in container radii;
+    // integer arithmetic, so the same figures on every host): trace 1.1e-2, 7.7e-3, 2.9e-3, 9.4e-4 mm
+    // (PMD-L on Tc), peak 5.5e-4 mm (PEN-tan on Tc). Moving one of k4's weights by 1 / R^2 between two
+    // samples at ratios 8-16 gives 1.6e-3 mm (peak); 1 / (6R + 1) for the extrapolation's 1 / (6R)
+    // there, 1.7e-2 mm (trace).
+    const int ratios[] = {4, 8, 12, 16};
+    const double trace_guard[] = {2.2e-5, 1.6e-5, 6e-6, 2e-6};
+    double worst_peak = 0, worst_trace = 0;
+    for (int r = 0; r < 4; ++r) {
+        const int ratio = ratios[r];
+        const slosh_multirate_schedule sched = {{ratio, ratio, ratio, ratio, ratio}, {0, 1, 2, 3, 0}, SLOSH_MULTIRATE_RK4};
+        double trace = 0;
+        for (const Cfg &c : {kConfigs[1], kConfigs[4]})  // PMD-L and PEN-tan
+            for (PaperPath path : {PaperPath::Sc, PaperPath::Tc}) {
+                const double T = paper_path_duration(path);
+                const Motion m = PaperPathMotion(path, T).sample(1000.0, T);
+                EstimateSettings s;
+                s.config = {c.model, c.formula, 0.0, 1};
+                s.rest = 0.5 * T;
+                s.multirate = true;
+                s.schedule = &sched;
+                const HeightTrace dbl = estimate_motion(m, p, s);
+                s.fixed_point = true;
+                const Deviation d = compare_traces(dbl, estimate_motion(m, p, s), dbl.motion_end);
+                std::printf("ratio %2d %-8s %-3s peak %7.2f mm: fixed against double |peak diff| %.1e mm, trace %.1e mm\n",
+                            ratio, c.name, paper_path_name(path), d.peak_ref * 1e3, d.peak_diff * 1e3,
+                            d.trace_diff * 1e3);
+                worst_peak = std::max(worst_peak, d.peak_diff);
+                trace = std::max(trace, d.trace_diff);
+            }
+        EXPECT_LE(trace, trace_guard[r]) << "ratio " << ratio;
+        worst_trace = std::max(worst_trace, trace);
+    }
+    std::printf("fixed twin against the double multirate, ratios 4-16: worst |peak diff| %.3e mm, trace %.3e mm\n",
+                worst_peak * 1e3, worst_trace * 1e3);
+    EXPECT_LE(worst_peak, 1.1e-6);
+}
+
 TEST(Multirate, ValidationMotionsWithinBoundsOfRk4AtEverySample)
 {
     const std::vector<std::string> runs = list_validation_runs(std::string(SLOSH_TEST_DATA_DIR) + "/validation");
