@@ -12,6 +12,12 @@ static slosh_excitation exc;
 static int prepare_tick(void) { return scenario_init(&ctrl) == SLOSH_OK ? 0 : 1; }
 static void run_tick(int k) { slosh_ctrl_step(&ctrl, k == 0 ? scenario_line() : 0, &out); }
 
+/* The same move with moves from rest started on the tick after their setpoint. */
+static int prepare_tick_next(void)
+{
+    return scenario_init(&ctrl) == SLOSH_OK && slosh_ctrl_set_start_next_tick(&ctrl, 1) == SLOSH_OK ? 0 : 1;
+}
+
 static int prepare_planners(void)
 {
     if (scenario_init(&ctrl) != SLOSH_OK) return 1;
@@ -85,6 +91,7 @@ static void run_pen_exp(int k)
 
 const bench_part bench_parts[] = {
     {"full tick", prepare_tick, run_tick, 2},
+    {"full tick, moves from rest started on the next tick", prepare_tick_next, run_tick, 2},
     {"FIR planners (3 axes + rotation)", prepare_planners, run_planners, 1},
     {"tilt law with rates", prepare_none, run_tilt, 1},
     {"PMD N=3 estimator (multirate tick with heights)", prepare_estimators, run_pmd, 1},

@@ -137,6 +137,8 @@ slosh_status slosh_ctrl_init(slosh_ctrl *c, const slosh_ctrl_config *cfg)
         return st;
     c->eta_pmd = c->eta_pen = SLOSH_R(0);
     c->tilt_active = c->tilt_requested = 1;
+    c->start_next_tick = 0;
+    c->start_pending[0] = c->start_pending[1] = 0;
     c->ticks = 0;
     slosh_law_player_reset(&c->law);
     c->ready = 1;
@@ -188,11 +190,48 @@ static void law_tick(slosh_ctrl *c, slosh_real C[3], slosh_real Cd[3], slosh_rea
     }
 }
 
-/* A law may start: at rest, none in play. */
+/* A law may start: at rest, none in play, no move waiting to start. */
 static int law_may_start(const slosh_ctrl *c)
 {
     return c->ready && !slosh_law_player_active(&c->law) && !slosh_planner_moving(&c->lin) &&
-           !slosh_planner_moving(&c->rot);
+           !slosh_planner_moving(&c->rot) && !c->start_pending[0] && !c->start_pending[1];
+}
+
+/* Sets planner k's accepted target now, or with start_next_tick and the
+ * planner at rest keeps it for the next tick. */
+static void take_target(slosh_ctrl *c, int k, const slosh_real *target, const slosh_limits *limits,
+                        const slosh_planner_plan *plan)
+{
+    slosh_planner *p = k == 0 ? &c->lin : &c->rot;
+    if (c->start_next_tick && plan->design) {
+        c->start_pending[k] = 1;
+        for (int i = 0; i < p->cfg.dim; ++i) c->pending_target[3 * k + i] = target[i];
+        c->pending_limits[k] = *limits;
+        c->pending_plan[k] = *plan;
+        return;
+    }
+    c->start_pending[k] = 0;
+    slosh_planner_set_planned(p, target, limits, plan);
+}
+
+slosh_status slosh_ctrl_set_start_next_tick(slosh_ctrl *c, int on)
+{
+    if (c == NULL) return SLOSH_E_NULL;
+    if (!c->ready || c->start_pending[0] || c->start_pending[1]) return SLOSH_E_STATE;
+    if (on != 0 && on != 1) return SLOSH_E_RANGE;
+    c->start_next_tick = on;
+    return SLOSH_OK;
+}
+
+/* The moves that waited for this tick start (the planners have rested since their design). */
+static void start_pending(slosh_ctrl *c)
+{
+    for (int k = 0; k < 2; ++k)
+        if (c->start_pending[k]) {
+            slosh_planner_set_planned(k == 0 ? &c->lin : &c->rot, &c->pending_target[3 * k], &c->pending_limits[k],
+                                      &c->pending_plan[k]);
+            c->start_pending[k] = 0;
+        }
 }
 
 slosh_status slosh_ctrl_play_law(slosh_ctrl *c, const slosh_law *law)
@@ -238,6 +277,7 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     if (!c->ready) return SLOSH_E_STATE;
     unsigned flags = 0;
     slosh_status sp_status = SLOSH_OK;
+    start_pending(c);
     if (sp != NULL && slosh_law_player_active(&c->law)) sp = law_setpoint(c, sp, &sp_status, &flags);
     if (sp != NULL) {
         sp_status = slosh_ctrl_check_setpoint(c, sp);
@@ -251,8 +291,8 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
              * target starts the next move; otherwise it waits for the next rest. */
             c->tilt_requested = sp->tilt;
             if (!slosh_planner_moving(&c->lin)) c->tilt_active = sp->tilt;
-            slosh_planner_set_planned(&c->lin, sp->target, &sp->lin, &lin_plan);
-            slosh_planner_set_planned(&c->rot, &sp->gamma, &sp->rot, &rot_plan);
+            take_target(c, 0, sp->target, &sp->lin, &lin_plan);
+            take_target(c, 1, &sp->gamma, &sp->rot, &rot_plan);
         } else {
             flags |= SLOSH_CTRL_REJECTED;
         }
@@ -326,7 +366,8 @@ slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
     flags |= height_flags(c);
-    if (slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot) || slosh_law_player_active(&c->law))
+    if (slosh_planner_moving(&c->lin) || slosh_planner_moving(&c->rot) || slosh_law_player_active(&c->law) ||
+        c->start_pending[0] || c->start_pending[1])
         flags |= SLOSH_CTRL_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;

@@ -94,6 +94,8 @@ slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config 
     if ((st = slosh_multirate_q31_init(&c->pen, &cfg->pen, &slosh_multirate_tick_pen, &rest)) != SLOSH_OK) return st;
     c->eta_pmd = c->eta_pen = 0;
     c->tilt_active = c->tilt_requested = 1;
+    c->start_next_tick = 0;
+    c->start_pending[0] = c->start_pending[1] = 0;
     c->ticks = 0;
     slosh_law_q31_player_reset(&c->law);
     c->pen_excitation_shared = same_excitation(&cfg->pmd_link, &cfg->pen_link);
@@ -149,7 +151,44 @@ static int within(int32_t a, int32_t b, int32_t tol)
 static int law_may_start(const slosh_ctrl_q31 *c)
 {
     return c->ready && !slosh_law_q31_player_active(&c->law) && !slosh_planner_q31_moving(&c->lin) &&
-           !slosh_planner_q31_moving(&c->rot);
+           !slosh_planner_q31_moving(&c->rot) && !c->start_pending[0] && !c->start_pending[1];
+}
+
+/* Sets planner k's accepted target now, or with start_next_tick and the
+ * planner at rest keeps it for the next tick (as slosh_ctrl.c). */
+static void take_target(slosh_ctrl_q31 *c, int k, const int32_t *target, const slosh_limits_q31 *limits,
+                        const slosh_planner_q31_plan *plan)
+{
+    slosh_planner_q31 *p = k == 0 ? &c->lin : &c->rot;
+    if (c->start_next_tick && plan->design) {
+        c->start_pending[k] = 1;
+        for (int i = 0; i < p->cfg.dim; ++i) c->pending_target[3 * k + i] = target[i];
+        c->pending_limits[k] = *limits;
+        c->pending_plan[k] = *plan;
+        return;
+    }
+    c->start_pending[k] = 0;
+    slosh_planner_q31_set_planned(p, target, limits, plan);
+}
+
+slosh_status slosh_ctrl_q31_set_start_next_tick(slosh_ctrl_q31 *c, int on)
+{
+    if (c == NULL) return SLOSH_E_NULL;
+    if (!c->ready || c->start_pending[0] || c->start_pending[1]) return SLOSH_E_STATE;
+    if (on != 0 && on != 1) return SLOSH_E_RANGE;
+    c->start_next_tick = on;
+    return SLOSH_OK;
+}
+
+/* The moves that waited for this tick start (the planners have rested since their design). */
+static void start_pending(slosh_ctrl_q31 *c)
+{
+    for (int k = 0; k < 2; ++k)
+        if (c->start_pending[k]) {
+            slosh_planner_q31_set_planned(k == 0 ? &c->lin : &c->rot, &c->pending_target[3 * k],
+                                          &c->pending_limits[k], &c->pending_plan[k]);
+            c->start_pending[k] = 0;
+        }
 }
 
 slosh_status slosh_ctrl_q31_play_law(slosh_ctrl_q31 *c, const slosh_law_q31 *law)
@@ -231,6 +270,7 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     const slosh_ctrl_q31_config *cfg = &c->cfg;
     unsigned flags = 0;
     slosh_status sp_status = SLOSH_OK;
+    start_pending(c);
     if (sp != NULL && slosh_law_q31_player_active(&c->law)) sp = law_setpoint(c, sp, &sp_status, &flags);
     if (sp != NULL) {
         sp_status = slosh_ctrl_q31_check_setpoint(c, sp);
@@ -240,8 +280,8 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
         if (sp_status == SLOSH_OK) {
             c->tilt_requested = sp->tilt;
             if (!slosh_planner_q31_moving(&c->lin)) c->tilt_active = sp->tilt;
-            slosh_planner_q31_set_planned(&c->lin, sp->target, &sp->lin, &lin_plan);
-            slosh_planner_q31_set_planned(&c->rot, &sp->gamma, &sp->rot, &rot_plan);
+            take_target(c, 0, sp->target, &sp->lin, &lin_plan);
+            take_target(c, 1, &sp->gamma, &sp->rot, &rot_plan);
         } else {
             flags |= SLOSH_CTRL_REJECTED;
         }
@@ -317,7 +357,8 @@ slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp
     out->eta_pmd = c->eta_pmd;
     out->eta_pen = c->eta_pen;
     if (c->eta_pmd > cfg->eta_limit || c->eta_pen > cfg->eta_limit) flags |= SLOSH_CTRL_HEIGHT_RANGE;
-    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot) || slosh_law_q31_player_active(&c->law))
+    if (slosh_planner_q31_moving(&c->lin) || slosh_planner_q31_moving(&c->rot) || slosh_law_q31_player_active(&c->law) ||
+        c->start_pending[0] || c->start_pending[1])
         flags |= SLOSH_CTRL_MOVING;
     out->flags = flags;
     out->lin_active = c->lin.active;

@@ -2,7 +2,9 @@
 // first-mode zero stage, rejection behaviour, and compensation physics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <vector>
@@ -567,4 +569,87 @@ TEST(Ctrl, RestOutputIsTheOutputAtRest)
         EXPECT_EQ(r.eta_pen, o.eta_pen);
         EXPECT_EQ(r.flags, o.flags);
     }
+}
+
+// slosh_ctrl_set_start_next_tick: a move from rest starts one tick after its
+// setpoint. Given each later setpoint one tick later too, the delayed
+// controller's planned path and pose (every output but the predicted heights
+// and MOVING) are the default one's one tick later, bit for bit; the heights
+// differ only because the estimators' schedule meets the move one tick later.
+// MOVING is set from the setpoint's tick on; statuses are the setpoint's tick's.
+TEST(Ctrl, StartOnTheNextTickDelaysTheMoveByOneTick)
+{
+    slosh_ctrl_config cfg;
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
+    const slosh_setpoint go{{0.5, 0.1, 0.05}, 3.0, {1.0, 3.0, 30, 0}, {6, 20, 300, 0}, 1};
+    const slosh_setpoint retarget{{0.3, -0.1, 0.0}, 2.0, {1.0, 3.0, 30, 0}, {6, 20, 300, 0}, 1};
+    const slosh_setpoint back{{0.0, 0.0, 0.0}, 0.0, {0.8, 2.0, 20, 0}, {6, 20, 300, 0}, 0};  // new limits, tilt off
+    auto a = make_ctrl(cfg), b = make_ctrl(cfg);
+    EXPECT_EQ(slosh_ctrl_set_start_next_tick(b.get(), 2), SLOSH_E_RANGE);
+    ASSERT_EQ(slosh_ctrl_set_start_next_tick(b.get(), 1), SLOSH_OK);
+    const int n = 5000;
+    std::vector<slosh_ctrl_output> oa(n), ob(n);
+    std::vector<slosh_status> sa(n), sb(n);
+    for (int k = 0; k < n; ++k) {  // moves from rest at 0 and 3000, a retarget mid-motion at 400 (401 for b)
+        sa[k] = slosh_ctrl_step(a.get(), k == 0 ? &go : k == 400 ? &retarget : k == 3000 ? &back : nullptr, &oa[k]);
+        sb[k] = slosh_ctrl_step(b.get(), k == 0 ? &go : k == 401 ? &retarget : k == 3000 ? &back : nullptr, &ob[k]);
+    }
+    EXPECT_EQ(sa[0], SLOSH_OK);
+    EXPECT_EQ(sb[0], SLOSH_OK);
+    EXPECT_EQ(sa[400], sb[401]);
+    EXPECT_EQ(sa[3000], sb[3000]);
+    ASSERT_FALSE(oa[2999].flags & SLOSH_CTRL_MOVING);  // at rest before the second move
+    for (int k : {0, 3000}) {
+        EXPECT_TRUE(ob[k].flags & SLOSH_CTRL_MOVING) << k;  // waiting to start
+        for (int i = 0; i < 3; ++i) EXPECT_EQ(ob[k].centre[i], ob[k > 0 ? k - 1 : 0].centre[i]);
+    }
+    double eta = 0;
+    const unsigned kMask = ~static_cast<unsigned>(SLOSH_CTRL_MOVING);
+    for (int t = 0; t + 1 < n; ++t) {
+        slosh_ctrl_output x = oa[t], y = ob[t + 1];
+        eta = std::max({eta, std::fabs(x.eta_pmd - y.eta_pmd), std::fabs(x.eta_pen - y.eta_pen)});
+        x.eta_pmd = y.eta_pmd = x.eta_pen = y.eta_pen = 0;
+        x.flags &= kMask;
+        y.flags &= kMask;
+        ASSERT_TRUE(same_output(x, y)) << "tick " << t;
+        ASSERT_EQ((oa[t].flags & SLOSH_CTRL_MOVING) || t + 1 == 3000, (ob[t + 1].flags & SLOSH_CTRL_MOVING) != 0) << t;
+    }
+    std::printf("moves started on the next tick: pose the same one tick later; heights within %.2e mm\n", eta * 1e3);
+    EXPECT_LE(eta, 5e-6);  // the default tick's own agreement with RK4 at every sample is within 0.1 mm
+}
+
+// While a move waits for its tick: a law cannot start, the choice cannot
+// change; a setpoint on the next tick finds the move started (a host that
+// repeats its setpoint every tick still moves).
+TEST(Ctrl, StartOnTheNextTickWhileAMoveWaits)
+{
+    slosh_ctrl_config cfg;
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
+    const slosh_setpoint go{{0.5, 0.0, 0.0}, 1.0, {1.0, 3.0, 30, 0}, {6, 20, 300, 0}, 1};
+    auto c = make_ctrl(cfg);
+    EXPECT_EQ(slosh_ctrl_set_start_next_tick(nullptr, 1), SLOSH_E_NULL);
+    ASSERT_EQ(slosh_ctrl_set_start_next_tick(c.get(), 1), SLOSH_OK);
+    slosh_law law{};
+    const slosh_status at_rest = slosh_ctrl_play_law(c.get(), &law);  // an empty law: refused, but not for the state
+    EXPECT_NE(at_rest, SLOSH_E_STATE);
+    slosh_ctrl_output o;
+    ASSERT_EQ(slosh_ctrl_step(c.get(), &go, &o), SLOSH_OK);
+    EXPECT_EQ(slosh_ctrl_play_law(c.get(), &law), SLOSH_E_STATE);
+    EXPECT_EQ(slosh_ctrl_set_start_next_tick(c.get(), 0), SLOSH_E_STATE);
+    auto d = make_ctrl(cfg);  // the default tick, given the same setpoint on every tick
+    slosh_ctrl_output od;
+    for (int k = 0; k < 200; ++k) {
+        ASSERT_EQ(slosh_ctrl_step(d.get(), &go, &od), SLOSH_OK);
+        ASSERT_EQ(slosh_ctrl_step(c.get(), &go, &o), SLOSH_OK);
+        ASSERT_EQ(o.centre[0], od.centre[0]) << k;  // c one tick behind: its tick k + 1 is d's tick k
+    }
+    EXPECT_GT(o.centre[0], 1e-3);  // moving along the line
+    EXPECT_TRUE(o.flags & SLOSH_CTRL_MOVING);
+    auto u = make_ctrl(cfg);
+    slosh_ctrl_init(u.get(), &cfg);
+    EXPECT_EQ(u->start_next_tick, 0);  // the default after init
 }

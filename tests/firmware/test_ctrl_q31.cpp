@@ -4,8 +4,10 @@
 // (peak within 0.05 mm, trace within 0.1 mm), statuses and flags.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <random>
 #include <vector>
@@ -44,7 +46,7 @@ slosh_setpoint from_q(const slosh_setpoint_q31 &q, const slosh_ctrl_q31_config &
     return sp;
 }
 
-Worst run(const slosh_ctrl_config &cfg, const std::vector<Timed> &plan, long ticks)
+Worst run(const slosh_ctrl_config &cfg, const std::vector<Timed> &plan, long ticks, int start_next_tick = 0)
 {
     slosh_ctrl_q31_config qc;
     EXPECT_EQ(slosh_qdesign_ctrl(&cfg, nullptr, nullptr, &qc), SLOSH_OK);
@@ -57,6 +59,8 @@ Worst run(const slosh_ctrl_config &cfg, const std::vector<Timed> &plan, long tic
     auto fq = std::make_unique<slosh_ctrl_q31>();
     EXPECT_EQ(slosh_ctrl_init(fd.get(), &dcfg), SLOSH_OK);
     EXPECT_EQ(slosh_ctrl_q31_init(fq.get(), &qc), SLOSH_OK);
+    EXPECT_EQ(slosh_ctrl_set_start_next_tick(fd.get(), start_next_tick), SLOSH_OK);
+    EXPECT_EQ(slosh_ctrl_q31_set_start_next_tick(fq.get(), start_next_tick), SLOSH_OK);
     const int s0 = qc.lin_fmt.level_shift[0], s1 = qc.lin_fmt.level_shift[1], s2 = qc.lin_fmt.level_shift[2];
     Worst w;
     double peak_fd_pmd = 0, peak_fq_pmd = 0, peak_fd_pen = 0, peak_fq_pen = 0;
@@ -183,6 +187,69 @@ TEST(CtrlQ31, RetargetsTiltSwitchAndRejectionsMatchTheDoubleTick)
         report_and_check(e ? "retargets, tilt switch, rejections, calibrated" : "retargets, tilt switch, rejections",
                          run(cfg, plan, 9000), e);
     }
+}
+
+// Moves from rest started on the next tick (slosh_ctrl_q31_set_start_next_tick) in both ticks: the same
+// agreement and the same guards as above.
+TEST(CtrlQ31, StartOnTheNextTickMatchesTheDoubleTick)
+{
+    slosh_ctrl_config cfg;
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
+    const slosh_limits lin = {1.0, 3.0, 30.0, 0}, rot = {6.0, 20.0, 300.0, 0};
+    const std::vector<Timed> plan = {{0, {{0.5, 0, 0}, kPi, lin, rot, 1}},
+                                     {400, {{0.3, -0.1, 0.0}, 2.0, lin, rot, 1}},   // mid-motion: taken at once
+                                     {3000, {{0.0, 0.0, 0.0}, 0.0, lin, rot, 0}},   // from rest, tilt off
+                                     {3001, {{0.1, 0.1, 0.0}, 0.5, lin, rot, 0}}};  // while it waits: started first
+    for (const slosh_ctrl_estimator e : {SLOSH_CTRL_ESTIMATOR_PUBLISHED, SLOSH_CTRL_ESTIMATOR_CALIBRATED}) {
+        cfg.estimator = e;
+        report_and_check(e ? "moves started on the next tick, calibrated" : "moves started on the next tick",
+                         run(cfg, plan, 6000, 1), e);
+    }
+}
+
+// The fixed tick with and without the choice, the later setpoints one tick later for the delayed one:
+// its pose (position, velocity, acceleration, orientation, rates, planned centre, gamma, tilt, active
+// limits) is the default tick's one tick later, bit for bit; heights within 2e-3 mm (the estimators'
+// schedule meets the move one tick later).
+TEST(CtrlQ31, StartOnTheNextTickDelaysTheMoveByOneTick)
+{
+    slosh_ctrl_config cfg;
+    slosh_container water;
+    slosh_container_water(&water, 0.049, 0.078);
+    slosh_ctrl_config_default(&cfg, &water);
+    slosh_ctrl_q31_config qc;
+    ASSERT_EQ(slosh_qdesign_ctrl(&cfg, nullptr, nullptr, &qc), SLOSH_OK);
+    const slosh_limits lin = {1.0, 3.0, 30.0, 0}, rot = {6.0, 20.0, 300.0, 0};
+    const slosh_setpoint go = {{0.5, 0, 0}, kPi, lin, rot, 1}, retarget = {{0.3, -0.1, 0.0}, 2.0, lin, rot, 1};
+    slosh_setpoint_q31 qgo, qre;
+    slosh_qdesign_setpoint(&go, &qc, &qgo);
+    slosh_qdesign_setpoint(&retarget, &qc, &qre);
+    auto a = std::make_unique<slosh_ctrl_q31>(), b = std::make_unique<slosh_ctrl_q31>();
+    ASSERT_EQ(slosh_ctrl_q31_init(a.get(), &qc), SLOSH_OK);
+    ASSERT_EQ(slosh_ctrl_q31_init(b.get(), &qc), SLOSH_OK);
+    EXPECT_EQ(slosh_ctrl_q31_set_start_next_tick(b.get(), -1), SLOSH_E_RANGE);
+    ASSERT_EQ(slosh_ctrl_q31_set_start_next_tick(b.get(), 1), SLOSH_OK);
+    const int n = 3000;
+    std::vector<slosh_ctrl_q31_output> oa(n), ob(n);
+    for (int k = 0; k < n; ++k) {
+        EXPECT_EQ(slosh_ctrl_q31_step(a.get(), k == 0 ? &qgo : k == 400 ? &qre : nullptr, &oa[k]), SLOSH_OK);
+        EXPECT_EQ(slosh_ctrl_q31_step(b.get(), k == 0 ? &qgo : k == 401 ? &qre : nullptr, &ob[k]), SLOSH_OK);
+    }
+    EXPECT_TRUE(ob[0].flags & SLOSH_CTRL_MOVING);
+    EXPECT_EQ(slosh_ctrl_q31_set_start_next_tick(nullptr, 1), SLOSH_E_NULL);
+    double eta = 0;
+    for (int t = 0; t + 1 < n; ++t) {
+        slosh_ctrl_q31_output x = oa[t], y = ob[t + 1];
+        eta = std::max({eta, std::fabs(std::ldexp(x.eta_pmd - y.eta_pmd, -qc.lin_fmt.level_shift[0])),
+                        std::fabs(std::ldexp(x.eta_pen - y.eta_pen, -qc.lin_fmt.level_shift[0]))});
+        x.eta_pmd = y.eta_pmd = x.eta_pen = y.eta_pen = 0;
+        ASSERT_EQ(std::memcmp(&x, &y, sizeof x), 0) << "tick " << t;  // flags too: MOVING from tick 0 on
+    }
+    std::printf("fixed tick, moves started on the next tick: pose the same one tick later; heights within %.2e mm\n",
+                eta * 1e3);
+    EXPECT_LE(eta, 2e-6);
 }
 
 // The float tick's property test for the fixed tick: 3e5 ticks in blocks of

@@ -102,6 +102,12 @@ typedef struct {
     slosh_real eta_pmd, eta_pen;
     slosh_real eta_limit;     /* slosh_height_limit of the container and rim */
     int tilt_active, tilt_requested;
+    int start_next_tick;      /* slosh_ctrl_set_start_next_tick */
+    /* with it: a planner's accepted move from rest, started by the next tick */
+    int start_pending[2];     /* translation, rotation */
+    slosh_real pending_target[4]; /* x, y, z; gamma */
+    slosh_limits pending_limits[2];
+    slosh_planner_plan pending_plan[2];
     unsigned long ticks;
     int ready;
     slosh_law_player law;     /* a precomputed law in play (slosh_ctrl_play_law) */
@@ -126,8 +132,26 @@ slosh_status slosh_ctrl_check_setpoint(const slosh_ctrl *c, const slosh_setpoint
  * One tick. sp may be NULL (no new setpoint). Returns the setpoint's status
  * (SLOSH_OK, or the reason it was rejected); the tick itself always runs and
  * fills *out with finite values.
+ *
+ * After slosh_ctrl_set_start_next_tick(c, 1), a planner at rest that takes a
+ * setpoint's target keeps the checked and designed move and starts it on the
+ * next tick, before
+ * that tick's setpoint (which then finds the planner moving): the work of a
+ * move from rest is split over two ticks (the design on the first, the
+ * cascade's re-initialisation on the second) at the price of one tick of
+ * latency. The status is the setpoint's tick's, as without the option; MOVING
+ * is set from that tick on; a law cannot start while a move waits. A planner
+ * already moving takes the target at once, as without the option.
  */
 slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl_output *out);
+
+/* Moves from rest start on the tick after their setpoint (on = 1) or on it
+ * (0, the default after slosh_ctrl_init): see slosh_ctrl_step. A choice of the
+ * controller that runs a configuration, not of the configuration (laws and
+ * law images do not carry it). SLOSH_E_NULL, SLOSH_E_STATE before a
+ * successful init or while a move waits to start, SLOSH_E_RANGE for other
+ * values than 0 and 1. */
+slosh_status slosh_ctrl_set_start_next_tick(slosh_ctrl *c, int on);
 
 /*
  * The setpoint that brings the controller to a controlled stop within its

@@ -92,6 +92,12 @@ typedef struct {
     int32_t eta_pmd, eta_pen;
     int tilt_active, tilt_requested;
     int pen_excitation_shared; /* the PEN's link gives the PMD's excitation: converted once per tick */
+    int start_next_tick;      /* slosh_ctrl_set_start_next_tick */
+    /* with it: a planner's accepted move from rest, started by the next tick */
+    int start_pending[2];      /* translation, rotation */
+    int32_t pending_target[4]; /* x, y, z; gamma */
+    slosh_limits_q31 pending_limits[2];
+    slosh_planner_q31_plan pending_plan[2];
     unsigned long ticks;
     int ready;
     slosh_law_q31_player law;  /* a precomputed law in play (slosh_ctrl_q31_play_law) */
@@ -113,8 +119,13 @@ slosh_status slosh_ctrl_q31_init(slosh_ctrl_q31 *c, const slosh_ctrl_q31_config 
 slosh_status slosh_ctrl_q31_check_setpoint(const slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp);
 
 /* One tick, as slosh_ctrl_step: sp may be NULL; returns the setpoint's status;
- * the tick always runs and fills *out (integers: always defined). */
+ * the tick always runs and fills *out (integers: always defined); after
+ * slosh_ctrl_q31_set_start_next_tick a move from rest starts on the next tick,
+ * as there. */
 slosh_status slosh_ctrl_q31_step(slosh_ctrl_q31 *c, const slosh_setpoint_q31 *sp, slosh_ctrl_q31_output *out);
+
+/* As slosh_ctrl_set_start_next_tick. */
+slosh_status slosh_ctrl_q31_set_start_next_tick(slosh_ctrl_q31 *c, int on);
 
 /* The stop setpoint of slosh_ctrl_stop_setpoint in integers: target
  * x + v |v| / (2 a) per axis (|v| the exact integer square root of the 64-bit
