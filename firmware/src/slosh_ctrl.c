@@ -197,13 +197,13 @@ static int law_may_start(const slosh_ctrl *c)
            !slosh_planner_moving(&c->rot) && !c->start_pending[0] && !c->start_pending[1];
 }
 
-/* Sets planner k's accepted target now, or with start_next_tick and the
- * planner at rest keeps it for the next tick. */
+/* Sets planner k's accepted target now, or with start_next_tick keeps a move
+ * from rest (designed: the planner at rest, a distance to go) for the next tick. */
 static void take_target(slosh_ctrl *c, int k, const slosh_real *target, const slosh_limits *limits,
                         const slosh_planner_plan *plan)
 {
     slosh_planner *p = k == 0 ? &c->lin : &c->rot;
-    if (c->start_next_tick && plan->design) {
+    if (c->start_next_tick && plan->design && plan->h > 0) { /* a move from rest to start */
         c->start_pending[k] = 1;
         for (int i = 0; i < p->cfg.dim; ++i) c->pending_target[3 * k + i] = target[i];
         c->pending_limits[k] = *limits;

@@ -154,13 +154,13 @@ static int law_may_start(const slosh_ctrl_q31 *c)
            !slosh_planner_q31_moving(&c->rot) && !c->start_pending[0] && !c->start_pending[1];
 }
 
-/* Sets planner k's accepted target now, or with start_next_tick and the
- * planner at rest keeps it for the next tick (as slosh_ctrl.c). */
+/* Sets planner k's accepted target now, or with start_next_tick keeps a move
+ * from rest (designed: the planner at rest, a distance to go) for the next tick (as slosh_ctrl.c). */
 static void take_target(slosh_ctrl_q31 *c, int k, const int32_t *target, const slosh_limits_q31 *limits,
                         const slosh_planner_q31_plan *plan)
 {
     slosh_planner_q31 *p = k == 0 ? &c->lin : &c->rot;
-    if (c->start_next_tick && plan->design) {
+    if (c->start_next_tick && plan->design && plan->h > 0) { /* a move from rest to start */
         c->start_pending[k] = 1;
         for (int i = 0; i < p->cfg.dim; ++i) c->pending_target[3 * k + i] = target[i];
         c->pending_limits[k] = *limits;

@@ -602,8 +602,8 @@ TEST(Ctrl, StartOnTheNextTickDelaysTheMoveByOneTick)
     EXPECT_EQ(sa[3000], sb[3000]);
     ASSERT_FALSE(oa[2999].flags & SLOSH_CTRL_MOVING);  // at rest before the second move
     for (int k : {0, 3000}) {
-        EXPECT_TRUE(ob[k].flags & SLOSH_CTRL_MOVING) << k;  // waiting to start
-        for (int i = 0; i < 3; ++i) EXPECT_EQ(ob[k].centre[i], ob[k > 0 ? k - 1 : 0].centre[i]);
+        EXPECT_TRUE(ob[k].flags & SLOSH_CTRL_MOVING) << k;  // waiting to start, where it rests
+        for (int i = 0; i < 3; ++i) EXPECT_EQ(ob[k].centre[i], k == 0 ? cfg.initial_position[i] : oa[2999].centre[i]);
     }
     double eta = 0;
     const unsigned kMask = ~static_cast<unsigned>(SLOSH_CTRL_MOVING);
@@ -617,7 +617,9 @@ TEST(Ctrl, StartOnTheNextTickDelaysTheMoveByOneTick)
         ASSERT_EQ((oa[t].flags & SLOSH_CTRL_MOVING) || t + 1 == 3000, (ob[t + 1].flags & SLOSH_CTRL_MOVING) != 0) << t;
     }
     std::printf("moves started on the next tick: pose the same one tick later; heights within %.2e mm\n", eta * 1e3);
-    EXPECT_LE(eta, 5e-6);  // the default tick's own agreement with RK4 at every sample is within 0.1 mm
+    // Both estimators are within 0.05 / 0.1 mm of RK4 at every sample (test_multirate); here they see the
+    // same motion with their schedules one tick apart: measured 1.12e-3 mm, guard about 2 x.
+    EXPECT_LE(eta, 2.5e-6);
 }
 
 // While a move waits for its tick: a law cannot start, the choice cannot
@@ -649,7 +651,27 @@ TEST(Ctrl, StartOnTheNextTickWhileAMoveWaits)
     }
     EXPECT_GT(o.centre[0], 1e-3);  // moving along the line
     EXPECT_TRUE(o.flags & SLOSH_CTRL_MOVING);
-    auto u = make_ctrl(cfg);
-    slosh_ctrl_init(u.get(), &cfg);
-    EXPECT_EQ(u->start_next_tick, 0);  // the default after init
+    // A setpoint where the planners rest is no move: taken at once, MOVING stays off (a host that repeats
+    // its last setpoint at rest can start a law).
+    auto r = make_ctrl(cfg);
+    ASSERT_EQ(slosh_ctrl_set_start_next_tick(r.get(), 1), SLOSH_OK);
+    const slosh_setpoint here{{0.0, 0.0, 0.0}, 0.0, {0.8, 2.0, 20, 0}, {6, 20, 300, 0}, 0};  // new limits, tilt off
+    for (int k = 0; k < 5; ++k) {
+        ASSERT_EQ(slosh_ctrl_step(r.get(), &here, &o), SLOSH_OK);
+        EXPECT_FALSE(o.flags & SLOSH_CTRL_MOVING) << k;
+    }
+    EXPECT_NE(slosh_ctrl_play_law(r.get(), &law), SLOSH_E_STATE);
+    EXPECT_EQ(slosh_ctrl_set_start_next_tick(r.get(), 0), SLOSH_OK);
+    // Re-initialised with a move waiting: no move waits, moves start on their setpoint's tick again.
+    ASSERT_EQ(slosh_ctrl_set_start_next_tick(r.get(), 1), SLOSH_OK);
+    ASSERT_EQ(slosh_ctrl_step(r.get(), &go, &o), SLOSH_OK);
+    ASSERT_TRUE(r->start_pending[0]);
+    ASSERT_EQ(slosh_ctrl_init(r.get(), &cfg), SLOSH_OK);
+    EXPECT_EQ(r->start_next_tick, 0);
+    EXPECT_FALSE(r->start_pending[0] || r->start_pending[1]);
+    ASSERT_EQ(slosh_ctrl_step(r.get(), nullptr, &o), SLOSH_OK);
+    EXPECT_FALSE(o.flags & SLOSH_CTRL_MOVING);  // the waiting move is gone
+    ASSERT_EQ(slosh_ctrl_step(r.get(), &go, &o), SLOSH_OK);
+    ASSERT_EQ(slosh_ctrl_step(d.get(), nullptr, &od), SLOSH_OK);  // (d keeps its own move)
+    EXPECT_GT(o.centre[0], 0.0);  // started on its own tick
 }

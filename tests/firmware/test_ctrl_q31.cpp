@@ -126,7 +126,9 @@ void report_and_check(const char *name, const Worst &w, slosh_ctrl_estimator pre
     // Regression guards, 3-4 x the worst measured over both scenarios (line; retargets):
     // position 7.95e-9 / 1.02e-8 m, velocity 2.61e-8 / 3.31e-8 m/s, acceleration 1.53e-6 / 1.31e-6 m/s^2,
     // tilt 1.26e-8 / 1.73e-8 rad, quaternion 4.93e-9 / 5.46e-9, omega 3.19e-7 / 3.63e-7 rad/s,
-    // domega 3.05e-5 / 3.50e-5 rad/s^2, height trace 6.98e-8 / 7.02e-7 m, peak 1.67e-8 / 5.57e-8 m.
+    // domega 3.05e-5 / 3.50e-5 rad/s^2, height trace 3.54e-8 / 6.77e-7 m, peak 1.65e-8 / 1.74e-8 m
+    // (6.98e-8 / 7.02e-7 and 1.67e-8 / 5.57e-8 before the fixed multirate's weighted matched samples
+    // and per-step extrapolation coefficients).
     EXPECT_LE(w.pos, 4e-8) << name;
     EXPECT_LE(w.vel, 1.2e-7) << name;
     EXPECT_LE(w.acc, 6e-6) << name;
@@ -139,7 +141,7 @@ void report_and_check(const char *name, const Worst &w, slosh_ctrl_estimator pre
         EXPECT_LE(w.eta_peak, 2e-7) << name;
     } else {
         // The calibrated PMD estimator (the default), measured (line; retargets):
-        // height trace 2.23e-8 / 2.67e-6 m, peak 1.65e-8 / 2.66e-6 m (the fixed twin's
+        // height trace 2.67e-8 / 2.67e-6 m, peak 1.65e-8 / 2.66e-6 m (the fixed twin's
         // calibrated terms; the published guards above hold for the published preset).
         EXPECT_LE(w.eta_trace, 1e-5) << name;
         EXPECT_LE(w.eta_peak, 1e-5) << name;
@@ -249,7 +251,25 @@ TEST(CtrlQ31, StartOnTheNextTickDelaysTheMoveByOneTick)
     }
     std::printf("fixed tick, moves started on the next tick: pose the same one tick later; heights within %.2e mm\n",
                 eta * 1e3);
-    EXPECT_LE(eta, 2e-6);
+    EXPECT_LE(eta, 2.5e-6);  // measured 1.13e-3 mm (the schedules one tick apart, as the float test), guard about 2 x
+
+    // At rest, a setpoint where the planners rest is taken at once (MOVING off); a re-init forgets a waiting move.
+    slosh_setpoint_q31 here = qgo;
+    for (int i = 0; i < 3; ++i) here.target[i] = ob[n - 1].centre[i];
+    here.gamma = ob[n - 1].gamma;
+    ASSERT_FALSE(ob[n - 1].flags & SLOSH_CTRL_MOVING);
+    slosh_ctrl_q31_output o;
+    for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(slosh_ctrl_q31_step(b.get(), &here, &o), SLOSH_OK);
+        EXPECT_FALSE(o.flags & SLOSH_CTRL_MOVING) << k;
+    }
+    ASSERT_EQ(slosh_ctrl_q31_step(b.get(), &qgo, &o), SLOSH_OK);
+    ASSERT_TRUE(b->start_pending[0]);
+    ASSERT_EQ(slosh_ctrl_q31_init(b.get(), &qc), SLOSH_OK);
+    EXPECT_EQ(b->start_next_tick, 0);
+    EXPECT_FALSE(b->start_pending[0] || b->start_pending[1]);
+    ASSERT_EQ(slosh_ctrl_q31_step(b.get(), nullptr, &o), SLOSH_OK);
+    EXPECT_FALSE(o.flags & SLOSH_CTRL_MOVING);
 }
 
 // The float tick's property test for the fixed tick: 3e5 ticks in blocks of

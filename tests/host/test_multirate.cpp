@@ -127,15 +127,18 @@ TEST(Multirate, PaperPathsWithinBoundsOfRk4AtEverySample)
 TEST(Multirate, FixedTwinEqualsTheDoubleMultirateAtOtherRatios)
 {
     const slosh_params p = container_params(0.049, 0.078, 3);
-    // Guards 2 x the fixed build's own rounding measured at each ratio (Q23 states in container radii;
-    // integer arithmetic, so the same figures on every host): trace 1.1e-2, 7.7e-3, 2.9e-3, 9.4e-4 mm
-    // (PMD-L on Tc), peak 5.5e-4 mm (PEN-tan on Tc). Moving one of k4's weights by 1 / R^2 between two
-    // samples at ratios 8-16 gives 1.6e-3 mm (peak); 1 / (6R + 1) for the extrapolation's 1 / (6R)
-    // there, 1.7e-2 mm (trace).
-    const int ratios[] = {4, 8, 12, 16};
-    const double trace_guard[] = {2.2e-5, 1.6e-5, 6e-6, 2e-6};
+    // Guards 2 x the fixed build's own rounding measured at each ratio (Q23 states in container radii):
+    // trace (PMD-L on Tc) in the table below, peak 7.8e-4 mm (guard 1.4 x). Planted errors at ratios
+    // above 6: B_1 raised by one (1 / R^2 of a sample, taken back at j = 0 by the fix-up) gives 1.6e-3 mm
+    // (peak); 1 / (6R + 1) for the extrapolation's 1 / (6R), 1.7e-2 mm (trace, ratios 12 and 16); one
+    // part in R^2 moved from k4's sample 2 to sample 1 only fails ratio 16 (trace 2.3e-3 mm): smaller
+    // weight errors at a single sample are below this test. Ratios 10 and 14 are the ones whose weights
+    // need the fix-up to sum to 2^26.
+    const int ratios[] = {4, 6, 8, 10, 12, 14, 16};
+    // measured 1.05e-2, 2.70e-3, 7.72e-3, 5.36e-3, 2.87e-3, 6.51e-3, 9.42e-4 mm
+    const double trace_guard[] = {2.2e-5, 5.4e-6, 1.6e-5, 1.1e-5, 6e-6, 1.3e-5, 2e-6};
     double worst_peak = 0, worst_trace = 0;
-    for (int r = 0; r < 4; ++r) {
+    for (int r = 0; r < 7; ++r) {
         const int ratio = ratios[r];
         const slosh_multirate_schedule sched = {{ratio, ratio, ratio, ratio, ratio}, {0, 1, 2, 3, 0}, SLOSH_MULTIRATE_RK4};
         double trace = 0;
@@ -157,6 +160,7 @@ TEST(Multirate, FixedTwinEqualsTheDoubleMultirateAtOtherRatios)
                 worst_peak = std::max(worst_peak, d.peak_diff);
                 trace = std::max(trace, d.trace_diff);
             }
+        std::printf("ratio %2d: worst trace %.2e mm\n", ratio, trace * 1e3);
         EXPECT_LE(trace, trace_guard[r]) << "ratio " << ratio;
         worst_trace = std::max(worst_trace, trace);
     }

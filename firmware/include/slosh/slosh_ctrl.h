@@ -134,14 +134,15 @@ slosh_status slosh_ctrl_check_setpoint(const slosh_ctrl *c, const slosh_setpoint
  * fills *out with finite values.
  *
  * After slosh_ctrl_set_start_next_tick(c, 1), a planner at rest that takes a
- * setpoint's target keeps the checked and designed move and starts it on the
- * next tick, before
+ * setpoint's target away from where it rests keeps the checked and designed
+ * move and starts it on the next tick, before
  * that tick's setpoint (which then finds the planner moving): the work of a
  * move from rest is split over two ticks (the design on the first, the
  * cascade's re-initialisation on the second) at the price of one tick of
  * latency. The status is the setpoint's tick's, as without the option; MOVING
  * is set from that tick on; a law cannot start while a move waits. A planner
- * already moving takes the target at once, as without the option.
+ * already moving, or a target where the planner rests, is taken at once, as
+ * without the option.
  */
 slosh_status slosh_ctrl_step(slosh_ctrl *c, const slosh_setpoint *sp, slosh_ctrl_output *out);
 

@@ -24,7 +24,6 @@ typedef slosh_setpoint_q31 slosh_tick_setpoint;
 typedef slosh_ctrl_q31_output slosh_tick_output;
 typedef slosh_session_q31 slosh_tick_session;
 #define slosh_tick_step slosh_ctrl_q31_step
-#define slosh_tick_set_start_next_tick slosh_ctrl_q31_set_start_next_tick
 #define slosh_tick_session_init slosh_session_q31_init
 #define slosh_tick_session_step slosh_session_q31_tick
 #define slosh_tick_put_output slosh_link_q31_put_output
@@ -36,7 +35,6 @@ typedef slosh_setpoint slosh_tick_setpoint;
 typedef slosh_ctrl_output slosh_tick_output;
 typedef slosh_session slosh_tick_session;
 #define slosh_tick_step slosh_ctrl_step
-#define slosh_tick_set_start_next_tick slosh_ctrl_set_start_next_tick
 #define slosh_tick_session_init slosh_session_init
 #define slosh_tick_session_step slosh_session_tick
 #define slosh_tick_put_output slosh_link_put_output
