@@ -198,19 +198,18 @@ static int law_may_start(const slosh_ctrl *c)
 }
 
 /* Sets planner k's accepted target now, or with start_next_tick keeps a move
- * from rest (designed: the planner at rest, a distance to go) for the next tick. */
+ * from rest (the plan restarts the cascade) for the next tick. */
 static void take_target(slosh_ctrl *c, int k, const slosh_real *target, const slosh_limits *limits,
                         const slosh_planner_plan *plan)
 {
     slosh_planner *p = k == 0 ? &c->lin : &c->rot;
-    if (c->start_next_tick && plan->design && plan->h > 0) { /* a move from rest to start */
+    if (c->start_next_tick && slosh_planner_plan_starts_move(plan)) {
         c->start_pending[k] = 1;
         for (int i = 0; i < p->cfg.dim; ++i) c->pending_target[3 * k + i] = target[i];
         c->pending_limits[k] = *limits;
         c->pending_plan[k] = *plan;
         return;
     }
-    c->start_pending[k] = 0;
     slosh_planner_set_planned(p, target, limits, plan);
 }
 

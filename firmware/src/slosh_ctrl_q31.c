@@ -155,19 +155,18 @@ static int law_may_start(const slosh_ctrl_q31 *c)
 }
 
 /* Sets planner k's accepted target now, or with start_next_tick keeps a move
- * from rest (designed: the planner at rest, a distance to go) for the next tick (as slosh_ctrl.c). */
+ * from rest (the plan restarts the cascade) for the next tick (as slosh_ctrl.c). */
 static void take_target(slosh_ctrl_q31 *c, int k, const int32_t *target, const slosh_limits_q31 *limits,
                         const slosh_planner_q31_plan *plan)
 {
     slosh_planner_q31 *p = k == 0 ? &c->lin : &c->rot;
-    if (c->start_next_tick && plan->design && plan->h > 0) { /* a move from rest to start */
+    if (c->start_next_tick && slosh_planner_q31_plan_starts_move(plan)) {
         c->start_pending[k] = 1;
         for (int i = 0; i < p->cfg.dim; ++i) c->pending_target[3 * k + i] = target[i];
         c->pending_limits[k] = *limits;
         c->pending_plan[k] = *plan;
         return;
     }
-    c->start_pending[k] = 0;
     slosh_planner_q31_set_planned(p, target, limits, plan);
 }
 

@@ -187,7 +187,7 @@ slosh_status slosh_planner_set_planned(slosh_planner *p, const slosh_real *targe
                                       const slosh_planner_plan *plan)
 {
     if (p == NULL || target == NULL || limits == NULL || plan == NULL) return SLOSH_E_NULL;
-    if (plan->design && plan->h > SLOSH_R(0)) {
+    if (slosh_planner_plan_starts_move(plan)) {
         slosh_real here[SLOSH_FIR_MAX_DIM];
         for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
         const slosh_status st = apply_lengths(p, plan->len, plan->n, limits, here);

@@ -351,7 +351,7 @@ slosh_status slosh_planner_q31_set_planned(slosh_planner_q31 *p, const int32_t *
                                            const slosh_planner_q31_plan *plan)
 {
     if (p == NULL || target == NULL || limits == NULL || plan == NULL) return SLOSH_E_NULL;
-    if (plan->design && plan->h > 0) {
+    if (slosh_planner_q31_plan_starts_move(plan)) {
         int32_t here[SLOSH_FIR_Q31_MAX_DIM];
         for (int i = 0; i < p->cfg.dim; ++i) here[i] = p->fir.out[0][i];
         const slosh_status st = apply_lengths(p, plan->len, plan->n, limits, here);

@@ -73,6 +73,11 @@ typedef struct {
 slosh_status slosh_planner_plan_target(const slosh_planner *p, const slosh_real *target, const slosh_limits *limits,
                                       slosh_planner_plan *plan);
 
+/* 1 when applying the plan restarts the cascade for a move from rest (the
+ * planner was at rest and the target is away from it), 0 when it only sets
+ * the target. */
+static inline int slosh_planner_plan_starts_move(const slosh_planner_plan *plan) { return plan->design && plan->h > SLOSH_R(0); }
+
 /* Applies a plan that slosh_planner_plan_target accepted for this target and
  * these limits with the planner unchanged since (no step between the two calls). */
 slosh_status slosh_planner_set_planned(slosh_planner *p, const slosh_real *target, const slosh_limits *limits,

@@ -80,6 +80,9 @@ typedef struct {
 slosh_status slosh_planner_q31_plan_target(const slosh_planner_q31 *p, const int32_t *target,
                                            const slosh_limits_q31 *limits, slosh_planner_q31_plan *plan);
 
+/* As slosh_planner_plan_starts_move. */
+static inline int slosh_planner_q31_plan_starts_move(const slosh_planner_q31_plan *plan) { return plan->design && plan->h > 0; }
+
 /* Applies a plan that slosh_planner_q31_plan_target accepted for this target and
  * these limits with the planner unchanged since (no step between the two calls). */
 slosh_status slosh_planner_q31_set_planned(slosh_planner_q31 *p, const int32_t *target, const slosh_limits_q31 *limits,
